@@ -1,0 +1,80 @@
+"""crosslink: choose a robot arm link's cross section by how precisely the arm reaches.
+
+A faithful implementation, and extension, of B. Naveen and B. K. Rout, "Performance
+Evaluation of Manipulators with Links of Different Cross Sections", Materials Today:
+Proceedings 4 (2017) 1778-1787, doi:10.1016/j.matpr.2017.02.020.
+
+All quantities in SI: m, kg, s, rad, N·m.
+
+Map of the package
+------------------
+``sections``     the six cross sections: area, centroid, second moments, equal-area solver
+``arm``          pseudo-inertia matrix J, joint inertia M11, gravity torque G1
+``trajectory``   the quintic joint trajectory
+``case``         an operating case (motion time, payload, gravity, final angle)
+``dynamics``     nominal torque and the batched open-loop forward dynamics
+``uncertainty``  tolerance bands and the 2^n worst-case design
+``metrics``      MPP, MPD and the performance ellipse
+``sensitivity``  TI, K, the normalised sensitivities c_i and their length L
+``study``        :func:`run_study`, its options and its result objects
+``presets``      the paper's Table 2 and Table 3, and named materials
+``paper``        the paper's stated findings, checked against a study
+``cli``          the ``crosslink`` command
+"""
+
+from .case import Case
+from .dynamics import SolverOptions
+from .errors import CrosslinkError, IntegrationError, InvalidParameterError, NoSolutionError
+from .metrics import EllipseMeasures, ellipse_measures, ellipse_outline
+from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
+from .sections import (
+    HollowCircle,
+    HollowRectangle,
+    HollowTrapezoid,
+    Section,
+    SolidCircle,
+    SolidRectangle,
+    SolidTrapezoid,
+    section_from_dimensions,
+    solve_equal_area,
+)
+from .sensitivity import Sensitivity, inertia_sensitivity
+from .study import CaseResult, StudyOptions, StudyResult, Validity, run_study
+from .uncertainty import Band, Tolerances
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "MATERIALS",
+    "PAPER_AREA",
+    "PAPER_CASES",
+    "PAPER_SECTIONS",
+    "Band",
+    "Case",
+    "CaseResult",
+    "CrosslinkError",
+    "EllipseMeasures",
+    "HollowCircle",
+    "HollowRectangle",
+    "HollowTrapezoid",
+    "IntegrationError",
+    "InvalidParameterError",
+    "NoSolutionError",
+    "Section",
+    "Sensitivity",
+    "SolidCircle",
+    "SolidRectangle",
+    "SolidTrapezoid",
+    "SolverOptions",
+    "StudyOptions",
+    "StudyResult",
+    "Tolerances",
+    "Validity",
+    "__version__",
+    "ellipse_measures",
+    "ellipse_outline",
+    "inertia_sensitivity",
+    "run_study",
+    "section_from_dimensions",
+    "solve_equal_area",
+]

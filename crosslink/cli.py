@@ -1,0 +1,332 @@
+"""The ``crosslink`` command: run studies and export CSV.
+
+All quantities in SI: m, kg, s, rad, N·m; tolerances as fractions (0.001 = 0.1 %).
+
+Subcommands: ``study`` (one row per section × case), ``runs`` (every run),
+``sensitivity`` (TI, K, c_i, L) and ``paper`` (the paper's findings, checked).
+Bad input prints one line naming the parameter, its value and the valid range, and
+exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from collections.abc import Sequence
+
+import pandas as pd
+
+from .case import Case
+from .dynamics import SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
+from .errors import CrosslinkError, InvalidParameterError
+from .metrics import COVARIANCE_KINDS
+from .paper import check_findings
+from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
+from .sections import IN_PLANE_AXES, Section, solve_equal_area
+from .study import StudyOptions, StudyResult, run_study
+from .uncertainty import Band, Tolerances
+
+__all__ = ["build_parser", "main"]
+
+_TABLE_COLUMNS = {
+    "section": "section",
+    "case": "case",
+    "n_runs": "runs",
+    "mpd": "MPD [m]",
+    "semi_major": "semi-major [m]",
+    "semi_minor": "semi-minor [m]",
+    "area": "area [m²]",
+    "TI": "TI [kg·m²]",
+    "L": "L",
+}
+
+
+def _options_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(add_help=False)
+    g = p.add_argument_group("what to run")
+    g.add_argument(
+        "--sections",
+        nargs="+",
+        metavar="NAME",
+        choices=list(PAPER_SECTIONS),
+        default=list(PAPER_SECTIONS),
+        help="sections of the paper's Table 2 (default: all six)",
+    )
+    g.add_argument(
+        "--cases",
+        nargs="+",
+        type=int,
+        metavar="N",
+        choices=sorted(PAPER_CASES),
+        default=sorted(PAPER_CASES),
+        help="cases of the paper's Table 3 (default: 1 2 3 4)",
+    )
+    g.add_argument(
+        "--dim",
+        action="append",
+        default=[],
+        metavar="SECTION.NAME=VALUE",
+        help="set a section dimension [m], e.g. hollow_circle.t=0.008 (repeatable)",
+    )
+    g.add_argument(
+        "--equal-area",
+        action="append",
+        default=[],
+        metavar="SECTION.NAME",
+        help="after --dim, re-solve this dimension so the section keeps the "
+        "paper's area π·0.02² m² (repeatable)",
+    )
+    g.add_argument("--motion-time", type=float, metavar="S", help="override T in every case [s]")
+    g.add_argument("--payload", type=float, metavar="KG", help="override the payload [kg]")
+    g.add_argument("--gravity", type=float, metavar="M_S2", help="override g [m/s²]")
+    g.add_argument("--theta-final", type=float, metavar="RAD", help="override θf [rad]")
+
+    g = p.add_argument_group("arm and material")
+    g.add_argument(
+        "--link-length", type=float, default=0.5, metavar="M", help="link length [m] (default 0.5)"
+    )
+    g.add_argument(
+        "--density", type=float, metavar="KG_M3", help="density [kg/m³] (default 7850, steel)"
+    )
+    g.add_argument("--material", choices=list(MATERIALS), help="named material (sets density)")
+    g.add_argument(
+        "--in-plane",
+        choices=IN_PLANE_AXES,
+        default="height",
+        help="section direction in the plane of motion (default height)",
+    )
+
+    g = p.add_argument_group("tolerances (fractions of nominal: 0.001 = 0.1 %%)")
+    for name, default in (("dim", 0.001), ("length", 0.001), ("torque", 0.002)):
+        g.add_argument(
+            f"--{name}-tol",
+            type=float,
+            metavar="FRAC",
+            help=f"symmetric band ±FRAC (default {default:g})",
+        )
+        g.add_argument(
+            f"--{name}-band",
+            type=float,
+            nargs=2,
+            metavar=("LOWER", "UPPER"),
+            help="asymmetric band as two signed fractions, e.g. -0.001 0.002",
+        )
+    g.add_argument(
+        "--sigma-level",
+        type=float,
+        default=3.0,
+        metavar="K",
+        help="the band's half-width is K σ (default 3)",
+    )
+    g.add_argument(
+        "--worst-case-level",
+        type=float,
+        default=3.0,
+        metavar="K",
+        help="worst-case corners at μ ± K σ (default 3)",
+    )
+    g.add_argument(
+        "--torque-error",
+        choices=TORQUE_ERROR_MODELS,
+        default="relative",
+        help="torque error as a fraction of τ_nom(t) (relative, default) or of max|τ_nom| (peak)",
+    )
+
+    g = p.add_argument_group("measures and solver")
+    g.add_argument(
+        "--covariance",
+        choices=COVARIANCE_KINDS,
+        default="sample",
+        help="divide by N-1 (sample, default) or N (population)",
+    )
+    g.add_argument(
+        "--ellipse-scale",
+        type=float,
+        default=3.0,
+        metavar="S",
+        help="ellipse semi-axes S·√λ (default 3)",
+    )
+    g.add_argument(
+        "--include-length",
+        action="store_true",
+        help="include the link length in the sensitivities and L",
+    )
+    g.add_argument(
+        "--solver",
+        choices=SOLVER_METHODS,
+        default="DOP853",
+        help="Runge-Kutta pair (default DOP853)",
+    )
+    g.add_argument("--rtol", type=float, default=1e-12, help="relative tolerance (default 1e-12)")
+    g.add_argument("--atol", type=float, default=1e-14, help="absolute tolerance (default 1e-14)")
+    p.add_argument("--out", metavar="FILE.csv", help="write the CSV here ('-' for stdout)")
+    return p
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``crosslink`` command."""
+    common = _options_parser()
+    parser = argparse.ArgumentParser(
+        prog="crosslink",
+        description="Worst-case study of a one-link arm with six cross sections "
+        "(Naveen & Rout, 2017). SI units; tolerances as fractions.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, text in (
+        ("study", "one row per section × case: MPP, MPD, ellipse, TI, K, L, warning"),
+        ("runs", "every worst-case run's parameters and end position"),
+        ("sensitivity", "TI, K, each normalised sensitivity c_i and L per section"),
+        ("paper", "run Table 3 and check each of the paper's stated findings"),
+    ):
+        sub.add_parser(name, parents=[common], help=text, description=text)
+    return parser
+
+
+def _band(args: argparse.Namespace, name: str, default: float) -> Band:
+    tol, band = getattr(args, f"{name}_tol"), getattr(args, f"{name}_band")
+    if tol is not None and band is not None:
+        raise InvalidParameterError(f"--{name}-tol", tol, f"given alone (not with --{name}-band)")
+    if band is not None:
+        try:
+            return Band(*band)
+        except InvalidParameterError as err:
+            raise InvalidParameterError(f"--{name}-band", tuple(band), err.valid) from err
+    try:
+        return Band.symmetric(default if tol is None else tol)
+    except InvalidParameterError as err:
+        raise InvalidParameterError(f"--{name}-tol", tol, err.valid) from err
+
+
+def _sections(args: argparse.Namespace) -> dict[str, Section]:
+    sections = {name: PAPER_SECTIONS[name] for name in args.sections}
+    for item in args.dim:
+        target, sep, raw = item.partition("=")
+        kind, dot, dim = target.partition(".")
+        if not sep or not dot:
+            raise InvalidParameterError(
+                "--dim", item, "SECTION.NAME=VALUE, e.g. hollow_circle.t=0.008"
+            )
+        if kind not in sections:
+            raise InvalidParameterError(
+                "--dim", item, "a section among --sections: " + ", ".join(sections)
+            )
+        try:
+            value = float(raw)
+        except ValueError:
+            raise InvalidParameterError(f"{kind}.{dim}", raw, "a number [m]") from None
+        sections[kind] = sections[kind].replace(**{dim: value})
+    for item in args.equal_area:
+        kind, dot, dim = item.partition(".")
+        if not dot or kind not in sections:
+            raise InvalidParameterError(
+                "--equal-area",
+                item,
+                "SECTION.NAME for a section among --sections: " + ", ".join(sections),
+            )
+        sections[kind] = solve_equal_area(sections[kind], PAPER_AREA, dim)
+    return sections
+
+
+def _cases(args: argparse.Namespace) -> dict[str, Case]:
+    changes = {
+        k: v
+        for k, v in (
+            ("motion_time", args.motion_time),
+            ("payload_mass", args.payload),
+            ("gravity", args.gravity),
+            ("theta_final", args.theta_final),
+        )
+        if v is not None
+    }
+    return {str(n): dataclasses.replace(PAPER_CASES[n], **changes) for n in args.cases}
+
+
+def _study_options(args: argparse.Namespace) -> StudyOptions:
+    if args.density is not None and args.material is not None:
+        raise InvalidParameterError("--density", args.density, "given alone (not with --material)")
+    density = (
+        MATERIALS[args.material]
+        if args.material
+        else (7850.0 if args.density is None else args.density)
+    )
+    tolerances = Tolerances(
+        dimension=_band(args, "dim", 0.001),
+        length=_band(args, "length", 0.001),
+        torque=_band(args, "torque", 0.002),
+        sigma_level=args.sigma_level,
+        worst_case_level=args.worst_case_level,
+    )
+    return StudyOptions(
+        link_length=args.link_length,
+        density=density,
+        in_plane_axis=args.in_plane,
+        tolerances=tolerances,
+        torque_error=args.torque_error,
+        covariance=args.covariance,
+        ellipse_scale=args.ellipse_scale,
+        include_length_sensitivity=args.include_length,
+        solver=SolverOptions(args.solver, args.rtol, args.atol),
+    )
+
+
+def _write(frame: pd.DataFrame, out: str | None) -> None:
+    if out == "-":
+        frame.to_csv(sys.stdout, index=False)
+    elif out:
+        try:
+            frame.to_csv(out, index=False)
+        except OSError as err:
+            raise InvalidParameterError(
+                "--out", out, f"a writable file path ({err.strerror})"
+            ) from None
+        print(f"wrote {len(frame)} rows to {out}")
+
+
+def _print_study(result: StudyResult) -> None:
+    frame = result.to_dataframe()
+    table = frame[list(_TABLE_COLUMNS)].rename(columns=_TABLE_COLUMNS)
+    print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    for _, row in frame[frame["warning"] != ""].iterrows():
+        print(f"warning: {row['section']}, case {row['case']}: {row['warning']}")
+    print(f"({sum(r.n_runs for r in result.results)} runs in {result.seconds * 1e3:.1f} ms)")
+
+
+def _print_paper(result: StudyResult) -> None:
+    findings = check_findings(result)
+    for f in findings:
+        verdict = {True: "REPRODUCED", False: "NOT REPRODUCED", None: "NOT EVALUATED"}
+        print(f"({f.key}) {verdict[f.reproduced]}: {f.claim}\n    ours: {f.evidence}\n")
+    held = sum(f.reproduced is True for f in findings)
+    print(f"{held} of {len(findings)} findings reproduced under these conventions.")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``crosslink`` command; return its exit status (2 for bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        result = run_study(_sections(args), _cases(args), _study_options(args))
+        if args.command == "study":
+            if args.out != "-":
+                _print_study(result)
+            _write(result.to_dataframe(), args.out)
+        elif args.command == "runs":
+            frame = result.runs_dataframe()
+            _write(frame, args.out or "-")
+        elif args.command == "sensitivity":
+            frame = result.sensitivity_dataframe()
+            if args.out != "-":
+                print(frame.to_string(index=False, float_format=lambda x: f"{x:.6g}"))
+            _write(frame, args.out)
+        else:
+            _print_paper(result)
+            _write(result.to_dataframe(), args.out)
+    except CrosslinkError as err:
+        print(f"crosslink {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

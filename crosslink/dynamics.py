@@ -1,0 +1,256 @@
+"""Inverse dynamics of the nominal arm and batched open-loop forward dynamics.
+
+All quantities in SI: m, kg, s, rad, N·m.
+
+The nominal torque is τ_nom(t) = M11 θ̈(t) + G cos θ(t) along the quintic (Eq. 4).
+Each run of a study drives a perturbed arm (M11', G') open loop with a perturbed
+torque τ_in(t) from rest at θ = 0:
+
+    θ̈ = (τ_in(t) - G' cos θ) / M11'
+
+where τ_in = (1 + δ) τ_nom for the ``"relative"`` torque-error model, or
+τ_in = τ_nom + δ max|τ_nom| for the ``"peak"`` (pull-out torque) model.
+
+In normalised time s = t / T both models take one form,
+
+    d²θ/ds² = A q''(s) + B cos(θf q(s)) - C cos θ + D,
+
+with per-run coefficients A, B, C, D (see :func:`run_coefficients`). Every run of a
+study, across sections and cases, is integrated in one call of
+:func:`scipy.integrate.solve_ivp` on the stacked system (shared steps, error norm over
+the whole batch), which is what makes a study take milliseconds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import minimize_scalar
+
+from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
+from .trajectory import QuinticTrajectory, normalised_acceleration, normalised_position
+
+__all__ = [
+    "SOLVER_METHODS",
+    "TORQUE_ERROR_MODELS",
+    "RunCoefficients",
+    "SolverOptions",
+    "integrate_batch",
+    "nominal_torque",
+    "peak_torque",
+    "run_coefficients",
+]
+
+#: Explicit Runge-Kutta pairs of :func:`scipy.integrate.solve_ivp`; ``"RK45"`` is
+#: Dormand-Prince 5(4), the pair of MATLAB's ``ode45``.
+SOLVER_METHODS = ("DOP853", "RK45", "RK23")
+
+#: What the torque tolerance is a fraction of.
+TORQUE_ERROR_MODELS = ("relative", "peak")
+
+
+@dataclasses.dataclass(frozen=True)
+class SolverOptions:
+    """Tolerances of the forward-dynamics integration.
+
+    Parameters
+    ----------
+    method : {"DOP853", "RK45", "RK23"}
+        Runge-Kutta pair (default DOP853, 8th order).
+    rtol : float
+        Relative tolerance (default 1e-12; MATLAB's ode45 default is 1e-3, which
+        inflates the MPD by orders of magnitude -- try it).
+    atol : float
+        Absolute tolerance on θ [rad] and dθ/ds [rad] (default 1e-14).
+    """
+
+    method: str = "DOP853"
+    rtol: float = 1e-12
+    atol: float = 1e-14
+
+    def __post_init__(self) -> None:
+        check_choice("solver.method", self.method, SOLVER_METHODS)
+        for name in ("rtol", "atol"):
+            value = check_number(
+                f"solver.{name}", getattr(self, name), low=1e-15, high=0.1, low_open=False
+            )
+            object.__setattr__(self, name, value)
+
+
+def nominal_torque(
+    trajectory: QuinticTrajectory, inertia: float, gravity_coeff: float, t: Any
+) -> Any:
+    """τ_nom(t) = M11 θ̈(t) + G cos θ(t) [N·m] (Eq. 4).
+
+    Parameters
+    ----------
+    trajectory : QuinticTrajectory
+        The joint trajectory.
+    inertia : float
+        M11 [kg·m²].
+    gravity_coeff : float
+        G = g l (m/2 + m_p) [N·m].
+    t : array_like
+        Times [s].
+    """
+    return inertia * trajectory.acceleration(t) + gravity_coeff * np.cos(trajectory.position(t))
+
+
+def peak_torque(trajectory: QuinticTrajectory, inertia: float, gravity_coeff: float) -> float:
+    """Peak over the motion of |τ_nom(t)| [N·m], the paper's "pull-out torque"."""
+    T = trajectory.motion_time
+    s = np.linspace(0.0, 1.0, 2049)
+    mag = np.abs(nominal_torque(trajectory, inertia, gravity_coeff, s * T))
+    k = int(np.argmax(mag))
+    lo, hi = s[max(k - 1, 0)], s[min(k + 1, len(s) - 1)]
+    res = minimize_scalar(
+        lambda x: -abs(float(nominal_torque(trajectory, inertia, gravity_coeff, x * T))),
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
+    return float(max(mag[k], -res.fun))
+
+
+@dataclasses.dataclass(frozen=True)
+class RunCoefficients:
+    """Per-run coefficients of d²θ/ds² = A q'' + B cos(θf q) - C cos θ + D (arrays)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    theta_final: np.ndarray
+
+    @staticmethod
+    def concatenate(parts: list[RunCoefficients]) -> RunCoefficients:
+        """Stack several batches into one."""
+        return RunCoefficients(
+            *(
+                np.concatenate([getattr(p, f.name) for p in parts])
+                for f in dataclasses.fields(RunCoefficients)
+            )
+        )
+
+
+def run_coefficients(
+    trajectory: QuinticTrajectory,
+    inertia: float,
+    gravity_coeff: float,
+    run_inertia: np.ndarray,
+    run_gravity_coeff: np.ndarray,
+    torque_error: np.ndarray,
+    model: str = "relative",
+    torque_peak: float | None = None,
+) -> RunCoefficients:
+    """Coefficients of the normalised forward dynamics of each run.
+
+    Parameters
+    ----------
+    trajectory : QuinticTrajectory
+        Nominal trajectory (θf, T).
+    inertia, gravity_coeff : float
+        Nominal M11 [kg·m²] and G [N·m], which define τ_nom.
+    run_inertia, run_gravity_coeff : numpy.ndarray
+        Each run's M11' [kg·m²] and G' [N·m].
+    torque_error : numpy.ndarray
+        Each run's torque error δ [fraction].
+    model : {"relative", "peak"}
+        δ is a fraction of τ_nom(t) or of max|τ_nom| (``torque_peak``).
+    torque_peak : float, optional
+        max|τ_nom| [N·m]; computed if not given and needed.
+
+    Returns
+    -------
+    RunCoefficients
+    """
+    check_choice("torque_error", model, TORQUE_ERROR_MODELS)
+    T2 = trajectory.motion_time**2
+    ratio = inertia / run_inertia
+    delta = np.asarray(torque_error, dtype=float)
+    C = T2 * run_gravity_coeff / run_inertia
+    theta_f = np.full_like(ratio, trajectory.theta_final)
+    if model == "relative":
+        A = (1 + delta) * ratio * trajectory.theta_final
+        B = (1 + delta) * T2 * gravity_coeff / run_inertia
+        D = np.zeros_like(ratio)
+    else:
+        if torque_peak is None:
+            torque_peak = peak_torque(trajectory, inertia, gravity_coeff)
+        A = ratio * trajectory.theta_final
+        B = T2 * gravity_coeff / run_inertia
+        D = T2 * delta * torque_peak / run_inertia
+    return RunCoefficients(A, B, C, D, theta_f)
+
+
+def integrate_batch(
+    coeffs: RunCoefficients, solver: SolverOptions = SolverOptions(), s_eval: Any = None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Integrate every run from rest at θ = 0 over s ∈ [0, 1] in one solver call.
+
+    Parameters
+    ----------
+    coeffs : RunCoefficients
+        One entry per run.
+    solver : SolverOptions
+        Method and tolerances.
+    s_eval : array_like, optional
+        Normalised times at which to also return θ.
+
+    Returns
+    -------
+    end_angles : numpy.ndarray
+        θ(T) of each run [rad].
+    history : numpy.ndarray or None
+        θ at ``s_eval``, shape ``(n_runs, len(s_eval))`` [rad].
+
+    Raises
+    ------
+    IntegrationError
+        If the solver fails or any run's angle is not finite.
+    """
+    A, B, C, D, tf = coeffs.A, coeffs.B, coeffs.C, coeffs.D, coeffs.theta_final
+    n = len(A)
+
+    def rhs(s: float, y: np.ndarray) -> np.ndarray:
+        q, qdd = normalised_position(s), normalised_acceleration(s)
+        out = np.empty_like(y)
+        out[:n] = y[n:]
+        out[n:] = A * qdd + B * np.cos(tf * q) - C * np.cos(y[:n]) + D
+        return out
+
+    grid = None
+    if s_eval is not None:
+        s_eval = np.asarray(s_eval, dtype=float)
+        if (
+            s_eval.ndim != 1
+            or np.any((s_eval < 0) | (s_eval > 1))
+            or not np.all(np.isfinite(s_eval))
+        ):
+            raise InvalidParameterError("s_eval", s_eval, "a 1-D array of times in [0, 1]")
+        grid = np.union1d(s_eval, [1.0])
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(
+            rhs,
+            (0.0, 1.0),
+            np.zeros(2 * n),
+            method=solver.method,
+            rtol=solver.rtol,
+            atol=solver.atol,
+            t_eval=grid,
+        )
+    if not sol.success:
+        raise IntegrationError(f"forward dynamics failed: {sol.message}")
+    end = sol.y[:n, -1]
+    history = None if grid is None else sol.y[:n][:, np.searchsorted(grid, s_eval)]
+    bad = ~np.isfinite(end)
+    if history is not None:
+        bad |= ~np.all(np.isfinite(history), axis=1)
+    if np.any(bad):
+        raise IntegrationError(
+            f"forward dynamics produced non-finite angles in {int(bad.sum())} of {n} runs"
+        )
+    return end, history

@@ -1,0 +1,173 @@
+"""Performance measures of a set of end positions (paper Eq. 9-15).
+
+All quantities in SI: m, m², rad.
+
+The Most Probable Point (MPP) is the mean end position, the Most Probable Distance
+(MPD) its distance from the target; the 2x2 covariance of the end positions gives the
+performance ellipse, whose semi-axes are ``scale`` times the square roots of its
+eigenvalues and whose area is π times their product.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .errors import InvalidParameterError, check_choice, check_number
+
+__all__ = ["COVARIANCE_KINDS", "EllipseMeasures", "ellipse_measures", "ellipse_outline"]
+
+#: ``"sample"`` divides by N - 1 (MATLAB's ``cov``), ``"population"`` by N.
+COVARIANCE_KINDS = ("sample", "population")
+
+
+@dataclasses.dataclass(frozen=True)
+class EllipseMeasures:
+    """MPP, MPD and the performance ellipse of a set of points.
+
+    Attributes
+    ----------
+    mpp : tuple of float
+        Most probable point, the mean (x, y) [m] (Eq. 9-10).
+    target : tuple of float
+        Target point (x, y) [m].
+    dx, dy : float
+        Signed components MPP - target [m].
+    mpd : float
+        Most probable distance |MPP - target| [m] (Eq. 11-12).
+    covariance : tuple of tuple of float
+        2x2 covariance matrix [m²] (Eq. 13).
+    eigenvalues : tuple of float
+        λ1 >= λ2 of the covariance [m²] (Eq. 14).
+    semi_major, semi_minor : float
+        ``scale`` √λ1 and ``scale`` √λ2 [m].
+    orientation : float
+        Angle of the major axis from the x axis, in (-π/2, π/2] [rad].
+    area : float
+        π · semi_major · semi_minor [m²] (Eq. 15).
+    scale : float
+        How many σ the ellipse spans.
+    max_mahalanobis : float
+        Largest Mahalanobis distance of any point from the MPP [σ]; ``inf`` if a
+        point lies off the line of a degenerate (zero-area) ellipse.
+    encloses_all : bool
+        Whether every point lies inside or on the ellipse.
+    n_points : int
+        Number of points.
+    """
+
+    mpp: tuple[float, float]
+    target: tuple[float, float]
+    dx: float
+    dy: float
+    mpd: float
+    covariance: tuple[tuple[float, float], tuple[float, float]]
+    eigenvalues: tuple[float, float]
+    semi_major: float
+    semi_minor: float
+    orientation: float
+    area: float
+    scale: float
+    max_mahalanobis: float
+    encloses_all: bool
+    n_points: int
+
+
+def ellipse_measures(
+    points: np.ndarray,
+    target: tuple[float, float] | np.ndarray,
+    covariance: str = "sample",
+    scale: float = 3.0,
+) -> EllipseMeasures:
+    """Compute MPP, MPD and the ``scale``-σ performance ellipse of ``points``.
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 2)
+        End positions [m].
+    target : array_like, shape (2,)
+        Target position [m].
+    covariance : {"sample", "population"}
+        Divide by N - 1 (default, as MATLAB's ``cov``) or by N.
+    scale : float
+        Semi-axes are ``scale`` √λ (default 3).
+
+    Returns
+    -------
+    EllipseMeasures
+
+    Raises
+    ------
+    InvalidParameterError
+        If the points are not a finite (N, 2) array with enough points for the
+        covariance (N >= 2 for "sample"), or scale is not > 0.
+    """
+    check_choice("covariance", covariance, COVARIANCE_KINDS)
+    scale = check_number("ellipse_scale", scale, low=0.0, high=100.0)
+    p = np.asarray(points, dtype=float)
+    need = 2 if covariance == "sample" else 1
+    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < need or not np.all(np.isfinite(p)):
+        raise InvalidParameterError(
+            "points",
+            f"array of shape {p.shape}",
+            f"a finite (N, 2) array with N >= {need} for the {covariance} covariance",
+        )
+    goal = np.asarray(target, dtype=float).reshape(2)
+    n = p.shape[0]
+    mpp = p.mean(axis=0)
+    d = mpp - goal
+    centred = p - mpp
+    cov = centred.T @ centred / (n - 1 if covariance == "sample" else n)
+    lam, vec = np.linalg.eigh(cov)  # ascending
+    lam = np.clip(lam, 0.0, None)[::-1]
+    major = vec[:, 1]
+    orientation = float(np.arctan2(major[1], major[0]))
+    if orientation <= -np.pi / 2:
+        orientation += np.pi
+    elif orientation > np.pi / 2:
+        orientation -= np.pi
+    semi = scale * np.sqrt(lam)
+    maha = _max_mahalanobis(centred, lam, vec[:, ::-1])
+    return EllipseMeasures(
+        mpp=(float(mpp[0]), float(mpp[1])),
+        target=(float(goal[0]), float(goal[1])),
+        dx=float(d[0]),
+        dy=float(d[1]),
+        mpd=float(np.hypot(d[0], d[1])),
+        covariance=((float(cov[0, 0]), float(cov[0, 1])), (float(cov[1, 0]), float(cov[1, 1]))),
+        eigenvalues=(float(lam[0]), float(lam[1])),
+        semi_major=float(semi[0]),
+        semi_minor=float(semi[1]),
+        orientation=orientation,
+        area=float(np.pi * semi[0] * semi[1]),
+        scale=scale,
+        max_mahalanobis=maha,
+        encloses_all=bool(maha <= scale * (1 + 1e-9)),
+        n_points=n,
+    )
+
+
+def _max_mahalanobis(centred: np.ndarray, lam: np.ndarray, axes: np.ndarray) -> float:
+    """Largest √(dᵀ C⁻¹ d) over the points, in the eigenbasis (λ descending)."""
+    coords = centred @ axes  # components along the major and minor axes
+    if lam[0] == 0.0:
+        return 0.0
+    # An eigenvalue below round-off of the larger one is a degenerate (line) ellipse.
+    tiny = lam[0] * 1e-24
+    d2 = np.zeros(len(coords))
+    for k in range(2):
+        if lam[k] > tiny:
+            d2 += coords[:, k] ** 2 / lam[k]
+        elif np.any(np.abs(coords[:, k]) > 1e-12 * np.sqrt(lam[0])):
+            return float("inf")
+    return float(np.sqrt(d2.max()))
+
+
+def ellipse_outline(measures: EllipseMeasures, n: int = 181) -> np.ndarray:
+    """Points on the performance ellipse around the MPP, shape ``(n, 2)`` [m]."""
+    phi = np.linspace(0.0, 2 * np.pi, n)
+    c, s = np.cos(measures.orientation), np.sin(measures.orientation)
+    u = measures.semi_major * np.cos(phi)
+    v = measures.semi_minor * np.sin(phi)
+    return np.column_stack([measures.mpp[0] + c * u - s * v, measures.mpp[1] + s * u + c * v])

@@ -1,0 +1,63 @@
+"""The paper's tables as presets, and named materials.
+
+All quantities in SI: m, kg, s, rad, kg/m³.
+
+References
+----------
+B. Naveen and B. K. Rout, "Performance Evaluation of Manipulators with Links of
+Different Cross Sections", Materials Today: Proceedings 4 (2017) 1778-1787,
+doi:10.1016/j.matpr.2017.02.020. Table 2 (sections) and Table 3 (cases).
+"""
+
+from __future__ import annotations
+
+import math
+from types import MappingProxyType
+
+from .case import Case
+from .sections import (
+    HollowCircle,
+    HollowRectangle,
+    HollowTrapezoid,
+    Section,
+    SolidCircle,
+    SolidRectangle,
+    SolidTrapezoid,
+)
+
+__all__ = ["MATERIALS", "PAPER_AREA", "PAPER_CASES", "PAPER_SECTIONS"]
+
+#: The common area of the paper's sections, π (0.02 m)² [m²].
+PAPER_AREA = math.pi * 0.02**2
+
+#: Table 2: the six equal-area sections (INNER dimensions for the hollow ones) [m].
+PAPER_SECTIONS: MappingProxyType[str, Section] = MappingProxyType(
+    {
+        "solid_circle": SolidCircle(r=0.02),
+        "hollow_circle": HollowCircle(r=0.015, t=0.01),
+        "solid_rectangle": SolidRectangle(a=0.04, b=0.03142),
+        "hollow_rectangle": HollowRectangle(a=0.04, b=0.0527, t=0.006),
+        "solid_trapezoid": SolidTrapezoid(a=0.06, b=0.03, h=0.0279),
+        "hollow_trapezoid": HollowTrapezoid(a=0.05, b=0.025, h=0.017, t=0.008),
+    }
+)
+
+#: Table 3: the four cases, θ from 0 to π/3.
+PAPER_CASES: MappingProxyType[int, Case] = MappingProxyType(
+    {
+        1: Case(motion_time=0.5, payload_mass=5.0, gravity=9.81, theta_final=math.pi / 3),
+        2: Case(motion_time=2.0, payload_mass=5.0, gravity=9.81, theta_final=math.pi / 3),
+        3: Case(motion_time=0.5, payload_mass=0.0, gravity=0.0, theta_final=math.pi / 3),
+        4: Case(motion_time=2.0, payload_mass=0.0, gravity=0.0, theta_final=math.pi / 3),
+    }
+)
+
+#: Densities of common link materials [kg/m³] (typical handbook values).
+MATERIALS: MappingProxyType[str, float] = MappingProxyType(
+    {
+        "steel": 7850.0,
+        "aluminium": 2700.0,
+        "titanium": 4430.0,
+        "cfrp": 1600.0,
+    }
+)

@@ -1,0 +1,630 @@
+"""One call that runs the paper's worst-case study and returns a result object.
+
+All quantities in SI: m, kg, s, rad, N·m.
+
+:func:`run_study` takes sections, cases and :class:`StudyOptions` (every convention the
+paper leaves open, each with a stated default), builds the 2^n worst-case runs of every
+section in every case, integrates them all in one batched solve and returns a
+:class:`StudyResult` with the measures of each section × case, every run's parameters
+and end position, and the sensitivity of each section.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .arm import gravity_coefficient, joint_inertia
+from .case import Case
+from .dynamics import (
+    TORQUE_ERROR_MODELS,
+    RunCoefficients,
+    SolverOptions,
+    integrate_batch,
+    peak_torque,
+    run_coefficients,
+)
+from .errors import (
+    CrosslinkError,
+    IntegrationError,
+    InvalidParameterError,
+    check_choice,
+    check_number,
+)
+from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures
+from .sections import IN_PLANE_AXES, Section, in_plane_moments
+from .sensitivity import Sensitivity, inertia_sensitivity
+from .uncertainty import Tolerances, worst_case_levels
+
+__all__ = [
+    "MAX_DENSITY",
+    "MAX_LINK_LENGTH",
+    "CaseResult",
+    "StudyOptions",
+    "StudyResult",
+    "Validity",
+    "run_study",
+]
+
+#: Longest accepted link [m].
+MAX_LINK_LENGTH = 100.0
+#: Densest accepted material [kg/m³] (osmium is 22 590).
+MAX_DENSITY = 50_000.0
+
+LENGTH = "link_length"
+TORQUE = "torque_error"
+
+
+@dataclasses.dataclass(frozen=True)
+class StudyOptions:
+    """Every convention of a study, each with its default. Frozen and hashable.
+
+    Parameters
+    ----------
+    link_length : float
+        Link length l [m] (default 0.5; the paper does not state one).
+    density : float
+        Link density ρ [kg/m³] (default 7850, steel; see :data:`crosslink.MATERIALS`).
+    in_plane_axis : {"height", "width"}
+        Which section direction lies in the plane of motion (default "height":
+        b of a rectangle, h of a trapezoid).
+    tolerances : Tolerances
+        Bands of dimensions, length and torque, σ level and worst-case level.
+    torque_error : {"relative", "peak"}
+        The torque error is a fraction of the instantaneous nominal torque (default)
+        or of its peak |τ_nom| over the motion (the paper's "pull-out torque").
+    covariance : {"sample", "population"}
+        Covariance of the end positions divided by N - 1 (default, MATLAB's ``cov``)
+        or by N.
+    ellipse_scale : float
+        Semi-axes of the performance ellipse are ``ellipse_scale`` √λ (default 3).
+    include_length_sensitivity : bool
+        Add c_l = l ∂K/∂l to the sensitivities and to L (default False).
+    solver : SolverOptions
+        Integration method and tolerances (default DOP853, rtol 1e-12, atol 1e-14).
+    nonlinearity_limit : float
+        Warn when more than this fraction of the end positions' variance is not
+        explained by a linear model in the parameters (default 0.01).
+    """
+
+    link_length: float = 0.5
+    density: float = 7850.0
+    in_plane_axis: str = "height"
+    tolerances: Tolerances = Tolerances()
+    torque_error: str = "relative"
+    covariance: str = "sample"
+    ellipse_scale: float = 3.0
+    include_length_sensitivity: bool = False
+    solver: SolverOptions = SolverOptions()
+    nonlinearity_limit: float = 0.01
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(
+            self,
+            "link_length",
+            check_number("link_length", self.link_length, low=0.0, high=MAX_LINK_LENGTH, unit="m"),
+        )
+        set_(
+            self,
+            "density",
+            check_number("density", self.density, low=0.0, high=MAX_DENSITY, unit="kg/m³"),
+        )
+        check_choice("in_plane_axis", self.in_plane_axis, IN_PLANE_AXES)
+        check_choice("torque_error", self.torque_error, TORQUE_ERROR_MODELS)
+        check_choice("covariance", self.covariance, COVARIANCE_KINDS)
+        set_(
+            self,
+            "ellipse_scale",
+            check_number("ellipse_scale", self.ellipse_scale, low=0.0, high=100.0),
+        )
+        set_(
+            self,
+            "nonlinearity_limit",
+            check_number("nonlinearity_limit", self.nonlinearity_limit, low=0.0, high=1.0),
+        )
+        if not isinstance(self.include_length_sensitivity, bool):
+            raise InvalidParameterError(
+                "include_length_sensitivity", self.include_length_sensitivity, "True or False"
+            )
+        for name, cls in (("tolerances", Tolerances), ("solver", SolverOptions)):
+            if not isinstance(getattr(self, name), cls):
+                raise InvalidParameterError(name, getattr(self, name), f"a {cls.__name__}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Validity:
+    """Whether the performance ellipse describes the spread of the end positions.
+
+    Attributes
+    ----------
+    end_angle_spread : float
+        max - min of the runs' end angles [rad].
+    nonlinearity : float
+        Fraction of the end positions' variance that a linear model in the
+        parameters' coded levels does not explain (0 for a linear response).
+    warning : str
+        Plain-language warning, or ``""`` when the ellipse is a fair description.
+    """
+
+    end_angle_spread: float
+    nonlinearity: float
+    warning: str
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class CaseResult:
+    """Worst-case study of one section in one case.
+
+    Attributes
+    ----------
+    section_name, case_name : str
+        Identifiers used in tables.
+    section : Section
+    case : Case
+    parameter_names : tuple of str
+        The uncertain parameters: the section's dimensions, ``"link_length"`` and
+        ``"torque_error"``.
+    nominal_values : numpy.ndarray, shape (n,)
+        Nominal values [m for dimensions and length; the torque error's is 0].
+    levels : numpy.ndarray, shape (N, n)
+        Coded level (-1 or +1) of each parameter in each run.
+    parameter_values : numpy.ndarray, shape (N, n)
+        Actual values [m; the torque error as a fraction].
+    end_angles : numpy.ndarray, shape (N,)
+        θ(T) of each run [rad].
+    end_positions : numpy.ndarray, shape (N, 2)
+        l' (cos θ(T), sin θ(T)) of each run [m].
+    target : tuple of float
+        l (cos θf, sin θf) [m].
+    nominal_end_position : tuple of float
+        End position of the run with every parameter at its nominal value [m].
+    torque_peak : float
+        max |τ_nom| over the motion [N·m].
+    measures : EllipseMeasures
+    sensitivity : Sensitivity
+    validity : Validity
+    """
+
+    section_name: str
+    case_name: str
+    section: Section
+    case: Case
+    parameter_names: tuple[str, ...]
+    nominal_values: np.ndarray
+    levels: np.ndarray
+    parameter_values: np.ndarray
+    end_angles: np.ndarray
+    end_positions: np.ndarray
+    target: tuple[float, float]
+    nominal_end_position: tuple[float, float]
+    torque_peak: float
+    measures: EllipseMeasures
+    sensitivity: Sensitivity
+    validity: Validity
+
+    @property
+    def n_parameters(self) -> int:
+        """Number of uncertain parameters n."""
+        return len(self.parameter_names)
+
+    @property
+    def n_runs(self) -> int:
+        """Number of worst-case runs, 2^n."""
+        return len(self.end_angles)
+
+    @property
+    def nominal_error(self) -> float:
+        """Distance of the nominal run's end from the target [m] (integration error)."""
+        return float(np.hypot(*np.subtract(self.nominal_end_position, self.target)))
+
+    def row(self) -> dict[str, Any]:
+        """The result as one table row (SI units)."""
+        m, s, v = self.measures, self.sensitivity, self.validity
+        return {
+            "section": self.section_name,
+            "case": self.case_name,
+            "n_parameters": self.n_parameters,
+            "n_runs": self.n_runs,
+            "target_x": m.target[0],
+            "target_y": m.target[1],
+            "mpp_x": m.mpp[0],
+            "mpp_y": m.mpp[1],
+            "dx": m.dx,
+            "dy": m.dy,
+            "mpd": m.mpd,
+            "cov_xx": m.covariance[0][0],
+            "cov_xy": m.covariance[0][1],
+            "cov_yy": m.covariance[1][1],
+            "lambda_1": m.eigenvalues[0],
+            "lambda_2": m.eigenvalues[1],
+            "semi_major": m.semi_major,
+            "semi_minor": m.semi_minor,
+            "orientation": m.orientation,
+            "area": m.area,
+            "max_mahalanobis": m.max_mahalanobis,
+            "encloses_all": m.encloses_all,
+            "end_angle_spread": v.end_angle_spread,
+            "nonlinearity": v.nonlinearity,
+            "nominal_error": self.nominal_error,
+            "TI": s.total_inertia,
+            "K": s.trace,
+            "L": s.vector_length,
+            "warning": v.warning,
+        }
+
+    def runs_frame(self) -> pd.DataFrame:
+        """Every run's parameters and end position, one row per run (SI units)."""
+        frame = pd.DataFrame(self.parameter_values, columns=list(self.parameter_names))
+        frame.insert(0, "run", np.arange(1, self.n_runs + 1))
+        frame.insert(0, "case", self.case_name)
+        frame.insert(0, "section", self.section_name)
+        frame["end_angle"] = self.end_angles
+        frame["end_x"] = self.end_positions[:, 0]
+        frame["end_y"] = self.end_positions[:, 1]
+        return frame
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class StudyResult:
+    """Results of :func:`run_study`: one :class:`CaseResult` per section × case.
+
+    Attributes
+    ----------
+    options : StudyOptions
+    results : tuple of CaseResult
+        Ordered case by case, sections in the order given.
+    seconds : float
+        Wall time of the study [s].
+    """
+
+    options: StudyOptions
+    results: tuple[CaseResult, ...]
+    seconds: float
+
+    @property
+    def section_names(self) -> tuple[str, ...]:
+        """Section identifiers, in order."""
+        return tuple(dict.fromkeys(r.section_name for r in self.results))
+
+    @property
+    def case_names(self) -> tuple[str, ...]:
+        """Case identifiers, in order."""
+        return tuple(dict.fromkeys(r.case_name for r in self.results))
+
+    def get(self, section: str, case: str | int) -> CaseResult:
+        """The result of one section in one case.
+
+        Raises
+        ------
+        InvalidParameterError
+            If that pair is not in the study.
+        """
+        for r in self.results:
+            if r.section_name == section and r.case_name == str(case):
+                return r
+        raise InvalidParameterError(
+            "section, case",
+            (section, case),
+            f"a pair from sections {', '.join(self.section_names)} and cases "
+            f"{', '.join(self.case_names)}",
+        )
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per section × case: MPP, MPD, covariance, ellipse, TI, K, L, warning."""
+        return pd.DataFrame([r.row() for r in self.results])
+
+    def runs_dataframe(self) -> pd.DataFrame:
+        """Every run of every section × case (parameters and end position)."""
+        frames = [r.runs_frame() for r in self.results]
+        dims: list[str] = []
+        for r in self.results:
+            dims += [n for n in r.parameter_names[:-2] if n not in dims]
+        order = ["section", "case", "run", *dims, LENGTH, TORQUE, "end_angle", "end_x", "end_y"]
+        return pd.concat(frames, ignore_index=True).reindex(columns=order)
+
+    def sensitivity_dataframe(self) -> pd.DataFrame:
+        """TI, K, each c_i and L per section (and payload, which enters K)."""
+        rows, seen = [], set()
+        for r in self.results:
+            key = (r.section_name, r.case.payload_mass)
+            if key in seen:
+                continue
+            seen.add(key)
+            s = r.sensitivity
+            row = {
+                "section": r.section_name,
+                "payload_mass": r.case.payload_mass,
+                "TI": s.total_inertia,
+                "K": s.trace,
+                "eigenvalue_sum": s.eigenvalue_sum,
+            }
+            row.update({f"c_{name}": c for name, c in s.coefficients})
+            row["L"] = s.vector_length
+            rows.append(row)
+        frame = pd.DataFrame(rows)
+        coeffs = [c for c in frame.columns if c.startswith("c_")]
+        ordered = sorted(coeffs, key=lambda c: (c == "c_link_length", coeffs.index(c)))
+        head = ["section", "payload_mass", "TI", "K", "eigenvalue_sum"]
+        return frame[[*head, *ordered, "L"]]
+
+
+# --------------------------------------------------------------------------------------
+
+
+def _resolve_sections(sections: Any) -> list[tuple[str, Section]]:
+    from .presets import PAPER_SECTIONS
+
+    if sections is None:
+        return list(PAPER_SECTIONS.items())
+    if isinstance(sections, Section | str):
+        sections = [sections]
+    items: list[tuple[str, Any]]
+    if isinstance(sections, Mapping):
+        items = [(str(k), v) for k, v in sections.items()]
+    elif isinstance(sections, Iterable):
+        items = []
+        for s in sections:
+            if isinstance(s, str):
+                check_choice("section", s, tuple(PAPER_SECTIONS))
+                items.append((s, PAPER_SECTIONS[s]))
+            else:
+                items.append((getattr(s, "kind", repr(s)), s))
+    else:
+        raise InvalidParameterError("sections", sections, "section names or Section objects")
+    names = [n for n, _ in items]
+    for name, s in items:
+        if not isinstance(s, Section):
+            raise InvalidParameterError(f"sections[{name!r}]", s, "a Section")
+        if names.count(name) > 1:
+            raise InvalidParameterError(
+                "sections",
+                name,
+                "listed once",
+                "To compare two sections of one kind, pass a mapping {name: section}.",
+            )
+    if not items:
+        raise InvalidParameterError("sections", sections, "at least one section")
+    return items
+
+
+def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
+    from .presets import PAPER_CASES
+
+    if cases is None:
+        return [(str(k), v) for k, v in PAPER_CASES.items()]
+    if isinstance(cases, Case | int | str):
+        cases = [cases]
+    items: list[tuple[str, Any]] = []
+    if isinstance(cases, Mapping):
+        items = [(str(k), v) for k, v in cases.items()]
+    elif isinstance(cases, Iterable):
+        for i, c in enumerate(cases, start=1):
+            if isinstance(c, Case):
+                items.append((str(i), c))
+                continue
+            key = c
+            if isinstance(c, str) and c.strip().isdigit():
+                key = int(c)
+            if isinstance(key, bool) or key not in PAPER_CASES:
+                raise InvalidParameterError("case", c, "one of the paper's cases 1, 2, 3, 4")
+            items.append((str(key), PAPER_CASES[key]))
+    else:
+        raise InvalidParameterError("cases", cases, "case numbers or Case objects")
+    for name, c in items:
+        if not isinstance(c, Case):
+            raise InvalidParameterError(f"cases[{name!r}]", c, "a Case")
+    names = [n for n, _ in items]
+    if len(set(names)) != len(names) or not items:
+        raise InvalidParameterError("cases", names, "at least one case, each listed once")
+    return items
+
+
+def _options(options: StudyOptions | None, overrides: Mapping[str, Any]) -> StudyOptions:
+    opts = StudyOptions() if options is None else options
+    if not isinstance(opts, StudyOptions):
+        raise InvalidParameterError("options", opts, "a StudyOptions")
+    fields = {f.name for f in dataclasses.fields(StudyOptions)}
+    for name in overrides:
+        if name not in fields:
+            raise InvalidParameterError(
+                name, overrides[name], "one of the options " + ", ".join(sorted(fields))
+            )
+    return dataclasses.replace(opts, **overrides) if overrides else opts
+
+
+@dataclasses.dataclass(frozen=True)
+class _Group:
+    """The runs of one section in one case, before integration (last run nominal)."""
+
+    section_name: str
+    case_name: str
+    section: Section
+    case: Case
+    names: tuple[str, ...]
+    nominal: np.ndarray
+    levels: np.ndarray
+    values: np.ndarray
+    torque_peak: float
+    coeffs: RunCoefficients
+
+
+def _prepare(name: str, section: Section, case_name: str, case: Case, opts: StudyOptions) -> _Group:
+    tol = opts.tolerances
+    dim_names = section.dimension_names()
+    names = (*dim_names, LENGTH, TORQUE)
+    nominal = np.array([*section.dimensions.values(), opts.link_length, 0.0])
+    levels = worst_case_levels(len(names))
+    bands = [tol.dimension] * len(dim_names) + [tol.length, tol.torque]
+    low = np.array([tol.corner_fractions(b)[0] for b in bands])
+    high = np.array([tol.corner_fractions(b)[1] for b in bands])
+    fractions = np.where(levels < 0, low, high)
+    fractions = np.vstack([fractions, np.zeros(len(names))])  # the nominal run, last
+    values = nominal * (1 + fractions)
+    values[:, -1] = fractions[:, -1]  # the torque error is itself a fraction
+
+    n_dim = len(dim_names)
+    props = section.formula(*values[:, :n_dim].T)
+    i_y, _ = in_plane_moments(props, opts.in_plane_axis)
+    l_run = values[:, n_dim]
+    rho, m_p, g = opts.density, case.payload_mass, case.gravity
+    run_inertia = joint_inertia(props[0], i_y, l_run, rho, m_p)
+    run_gravity = gravity_coefficient(props[0], l_run, rho, m_p, g)
+    inertia, gravity = float(run_inertia[-1]), float(run_gravity[-1])
+    trajectory = case.trajectory
+    torque_peak = peak_torque(trajectory, inertia, gravity)
+    coeffs = run_coefficients(
+        trajectory,
+        inertia,
+        gravity,
+        run_inertia,
+        run_gravity,
+        values[:, -1],
+        opts.torque_error,
+        torque_peak,
+    )
+    return _Group(
+        name, case_name, section, case, names, nominal, levels, values[:-1], torque_peak, coeffs
+    )
+
+
+def _integrate(groups: list[_Group], solver: SolverOptions) -> list[np.ndarray]:
+    """Integrate all groups in one batch; name the failing group if it fails."""
+    sizes = [len(g.coeffs.A) for g in groups]
+    try:
+        end, _ = integrate_batch(RunCoefficients.concatenate([g.coeffs for g in groups]), solver)
+    except IntegrationError:
+        for g in groups:
+            try:
+                integrate_batch(g.coeffs, solver)
+            except IntegrationError as err:
+                raise IntegrationError(
+                    f"{g.section_name} in case {g.case_name}: {err}. Check the dimensions, "
+                    "tolerances and case; a looser solver tolerance may also help."
+                ) from err
+        raise
+    return np.split(end, np.cumsum(sizes)[:-1])
+
+
+def _validity(
+    levels: np.ndarray, positions: np.ndarray, angles: np.ndarray, limit: float
+) -> Validity:
+    design = np.column_stack([np.ones(len(levels)), levels])
+    beta, *_ = np.linalg.lstsq(design, positions, rcond=None)
+    residual = positions - design @ beta
+    total = float(np.sum((positions - positions.mean(axis=0)) ** 2))
+    nonlinearity = float(np.sum(residual**2) / total) if total > 0 else 0.0
+    spread = float(angles.max() - angles.min())
+    warning = ""
+    if nonlinearity > limit:
+        warning = (
+            f"The end positions do not spread like an ellipse: {nonlinearity:.1%} of their "
+            f"variance is not explained by a linear response to the parameters, and the end "
+            f"angles span {spread:.3g} rad. The open-loop arm amplifies small errors here "
+            f"(gravity makes it unstable), so the 3σ ellipse, its area and the MPD describe "
+            f"the spread poorly; read them as indicative only."
+        )
+    return Validity(spread, nonlinearity, warning)
+
+
+def _finish(g: _Group, end_angles: np.ndarray, opts: StudyOptions) -> CaseResult:
+    l_run = g.values[:, len(g.names) - 2]
+    angles, nominal_angle = end_angles[:-1], end_angles[-1]
+    positions = np.column_stack([l_run * np.cos(angles), l_run * np.sin(angles)])
+    l, tf = opts.link_length, g.case.theta_final
+    target = (l * np.cos(tf), l * np.sin(tf))
+    measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
+    sens = inertia_sensitivity(
+        g.section,
+        l,
+        opts.density,
+        g.case.payload_mass,
+        opts.in_plane_axis,
+        opts.include_length_sensitivity,
+    )
+    for arr in (g.nominal, g.levels, g.values, angles, positions):
+        arr.setflags(write=False)
+    return CaseResult(
+        section_name=g.section_name,
+        case_name=g.case_name,
+        section=g.section,
+        case=g.case,
+        parameter_names=g.names,
+        nominal_values=g.nominal,
+        levels=g.levels,
+        parameter_values=g.values,
+        end_angles=angles,
+        end_positions=positions,
+        target=(float(target[0]), float(target[1])),
+        nominal_end_position=(float(l * np.cos(nominal_angle)), float(l * np.sin(nominal_angle))),
+        torque_peak=g.torque_peak,
+        measures=measures,
+        sensitivity=sens,
+        validity=_validity(g.levels, positions, angles, opts.nonlinearity_limit),
+    )
+
+
+def run_study(
+    sections: Any = None,
+    cases: Any = None,
+    options: StudyOptions | None = None,
+    **overrides: Any,
+) -> StudyResult:
+    """Run the worst-case study of the given sections in the given cases.
+
+    Parameters
+    ----------
+    sections : None, str, Section, sequence of those, or mapping {name: Section}
+        Default: the paper's six sections (Table 2). Names refer to
+        :data:`crosslink.PAPER_SECTIONS`.
+    cases : None, int, Case, sequence of those, or mapping {name: Case}
+        Default: the paper's four cases (Table 3). Integers refer to
+        :data:`crosslink.PAPER_CASES`.
+    options : StudyOptions, optional
+        Conventions (defaults: :class:`StudyOptions`).
+    **overrides
+        Fields of :class:`StudyOptions` to replace, e.g. ``link_length=0.6``.
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    CrosslinkError
+        For invalid input (an :class:`InvalidParameterError`) or a failed integration
+        (an :class:`IntegrationError` naming the section and case).
+
+    Examples
+    --------
+    >>> import crosslink
+    >>> result = crosslink.run_study(cases=[1, 3])
+    >>> result.to_dataframe()[["section", "case", "n_runs"]].head(2)
+               section case  n_runs
+    0     solid_circle    1       8
+    1    hollow_circle    1      16
+    """
+    start = time.perf_counter()
+    opts = _options(options, overrides)
+    section_items = _resolve_sections(sections)
+    case_items = _resolve_cases(cases)
+    groups = [
+        _prepare(name, section, case_name, case, opts)
+        for case_name, case in case_items
+        for name, section in section_items
+    ]
+    ends = _integrate(groups, opts.solver)
+    results = tuple(_finish(g, end, opts) for g, end in zip(groups, ends, strict=True))
+    for r in results:
+        row = r.row()
+        row.pop("max_mahalanobis")  # inf is a legitimate answer for a degenerate ellipse
+        if not all(np.isfinite(v) for v in row.values() if isinstance(v, float)):
+            raise CrosslinkError(  # pragma: no cover - guarded by the checks above
+                f"{r.section_name} in case {r.case_name} produced a non-finite measure"
+            )
+    return StudyResult(opts, results, time.perf_counter() - start)

@@ -1,0 +1,11 @@
+"""Shared fixtures: the paper's study, run once per test session."""
+
+import pytest
+
+import crosslink
+
+
+@pytest.fixture(scope="session")
+def paper_study() -> crosslink.StudyResult:
+    """The paper's six sections in its four cases, with crosslink's defaults."""
+    return crosslink.run_study()
