@@ -42,8 +42,15 @@ _TABLE_COLUMNS = {
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (no usage dump), exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def _options_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(add_help=False)
+    p = _Parser(add_help=False)
     g = p.add_argument_group("what to run")
     g.add_argument(
         "--sections",
@@ -167,7 +174,7 @@ def _options_parser() -> argparse.ArgumentParser:
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``crosslink`` command."""
     common = _options_parser()
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="crosslink",
         description="Worst-case study of a one-link arm with six cross sections "
         "(Naveen & Rout, 2017). SI units; tolerances as fractions.",
@@ -317,7 +324,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.command == "sensitivity":
             frame = result.sensitivity_dataframe()
             if args.out != "-":
-                print(frame.to_string(index=False, float_format=lambda x: f"{x:.6g}"))
+                print(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
             _write(frame, args.out)
         else:
             _print_paper(result)

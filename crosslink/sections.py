@@ -43,6 +43,7 @@ from .errors import InvalidParameterError, NoSolutionError, check_choice, check_
 __all__ = [
     "IN_PLANE_AXES",
     "MAX_DIMENSION",
+    "MIN_DIMENSION",
     "SECTION_TYPES",
     "HollowCircle",
     "HollowRectangle",
@@ -59,6 +60,8 @@ __all__ = [
 
 #: Largest accepted section dimension [m]; beyond it the "link" is no longer a beam.
 MAX_DIMENSION = 10.0
+#: Smallest accepted section dimension [m] (a micrometre; below it fourth powers underflow).
+MIN_DIMENSION = 1e-6
 
 #: Choices of which section axis lies in the plane of motion.
 IN_PLANE_AXES = ("height", "width")
@@ -191,8 +194,9 @@ class Section:
             value = check_number(
                 f"{self.kind}.{name}",
                 getattr(self, name),
-                low=0.0,
+                low=MIN_DIMENSION,
                 high=MAX_DIMENSION,
+                low_open=False,
                 unit="m",
             )
             object.__setattr__(self, name, value)
@@ -433,6 +437,15 @@ class HollowTrapezoid(Section):
 
     def _check_shape(self) -> None:
         _check_trapezoid(self.kind, self.a, self.b)
+        outer_long = _trapezoid_offset(self.a, self.b, self.h, self.t)[0]
+        if outer_long > MAX_DIMENSION:
+            raise InvalidParameterError(
+                f"{self.kind}.t",
+                self.t,
+                f"small enough that the outer long side stays <= {MAX_DIMENSION:g} m "
+                f"(it is {outer_long:.4g} m)",
+                "The legs are nearly flat: make h larger relative to a - b, or t smaller.",
+            )
 
     @classmethod
     def from_outer(
@@ -549,7 +562,7 @@ def solve_equal_area(section: Section, target_area: float, free: str) -> Section
         raise InvalidParameterError(
             "free", free, f"a dimension of {section.kind}: " + ", ".join(names)
         )
-    target = check_number("target_area", target_area, low=0.0, high=MAX_DIMENSION**2, unit="m²")
+    target = check_number("target_area", target_area, low=0.0, unit="m²")
     dims = section.dimensions
     low, high = _free_interval(section, free)
 
@@ -559,7 +572,7 @@ def solve_equal_area(section: Section, target_area: float, free: str) -> Section
 
     # The area is monotonic in every dimension except the hollow trapezoid's b and h,
     # so scan a log-spaced grid over the open interval for sign changes.
-    lo = max(low, 1e-9) if low == 0 else low * (1 + 1e-12)
+    lo = MIN_DIMENSION if low == 0 else low * (1 + 1e-12)
     hi = high * (1 - 1e-12)
     grid = np.geomspace(lo, hi, 400) if low == 0 else np.linspace(lo, hi, 400)
     values = np.array([residual(x) for x in grid])
@@ -575,5 +588,15 @@ def solve_equal_area(section: Section, target_area: float, free: str) -> Section
             f" with {others}: the reachable areas are {reach_lo:.6g} to {reach_hi:.6g} m²."
             f" Change the other dimensions (a thinner wall or smaller sides) or the target."
         )
-    best = min(roots, key=lambda x: abs(x - dims[free]))
-    return section.replace(**{free: best})
+    valid = []
+    for x in sorted(roots, key=lambda x: abs(x - dims[free])):
+        try:
+            valid.append(section.replace(**{free: x}))
+        except InvalidParameterError:
+            continue
+    if not valid:
+        raise NoSolutionError(
+            f"The {section.kind}.{free} that gives the area {target:.6g} m² makes the section "
+            f"invalid (e.g. a wall too large for the shape). Change the other dimensions."
+        )
+    return valid[0]

@@ -511,14 +511,20 @@ def _integrate(groups: list[_Group], solver: SolverOptions) -> list[np.ndarray]:
     return np.split(end, np.cumsum(sizes)[:-1])
 
 
+#: A spread (RMS distance from the MPP) below this fraction of the link length is at the
+#: level of integration and round-off error; its shape is not judged.
+SPREAD_NOISE_FLOOR = 1e-10
+
+
 def _validity(
-    levels: np.ndarray, positions: np.ndarray, angles: np.ndarray, limit: float
+    levels: np.ndarray, positions: np.ndarray, angles: np.ndarray, limit: float, length: float
 ) -> Validity:
     design = np.column_stack([np.ones(len(levels)), levels])
     beta, *_ = np.linalg.lstsq(design, positions, rcond=None)
     residual = positions - design @ beta
     total = float(np.sum((positions - positions.mean(axis=0)) ** 2))
-    nonlinearity = float(np.sum(residual**2) / total) if total > 0 else 0.0
+    noise = len(positions) * (SPREAD_NOISE_FLOOR * length) ** 2
+    nonlinearity = float(np.sum(residual**2) / total) if total > noise else 0.0
     spread = float(angles.max() - angles.min())
     warning = ""
     if nonlinearity > limit:
@@ -565,7 +571,7 @@ def _finish(g: _Group, end_angles: np.ndarray, opts: StudyOptions) -> CaseResult
         torque_peak=g.torque_peak,
         measures=measures,
         sensitivity=sens,
-        validity=_validity(g.levels, positions, angles, opts.nonlinearity_limit),
+        validity=_validity(g.levels, positions, angles, opts.nonlinearity_limit, l),
     )
 
 

@@ -1,0 +1,200 @@
+"""The ``crosslink`` command: CSV exports, readable output and bad input (exit status 2)."""
+
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+import crosslink
+from crosslink.cli import main
+
+STUDY_COLUMNS = (
+    "section,case,n_parameters,n_runs,mpp_x,mpp_y,dx,dy,mpd,cov_xx,cov_xy,cov_yy,"
+    "semi_major,semi_minor,area,TI,K,L,warning"
+).split(",")
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "crosslink", *args], capture_output=True, text=True, timeout=120
+    )
+
+
+def test_study_writes_the_csv_and_prints_a_table(tmp_path, capsys):
+    out = tmp_path / "study.csv"
+    assert main(["study", "--cases", "1", "3", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "MPD [m]" in printed and "hollow_trapezoid" in printed and "wrote 12 rows" in printed
+    df = pd.read_csv(out, keep_default_na=False)
+    assert set(STUDY_COLUMNS) <= set(df.columns)
+    assert len(df) == 12
+    expected = crosslink.run_study(cases=[1, 3]).to_dataframe()
+    pd.testing.assert_series_equal(df["mpd"], expected["mpd"], rtol=1e-15)
+    assert set(df["section"]) == set(crosslink.PAPER_SECTIONS)
+
+
+def test_study_options_reach_the_core(tmp_path):
+    out = tmp_path / "s.csv"
+    args = ["study", "--sections", "solid_circle", "--cases", "3", "--link-length", "0.7",
+            "--material", "aluminium", "--torque-band", "0", "0.002", "--dim-tol", "0.002",
+            "--sigma-level", "2", "--covariance", "population", "--torque-error", "peak",
+            "--in-plane", "width", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    tol = crosslink.Tolerances(
+        dimension=crosslink.Band(-0.002, 0.002), torque=crosslink.Band(0, 0.002), sigma_level=2
+    )
+    expected = crosslink.run_study(
+        ["solid_circle"], [3], link_length=0.7, density=2700.0, tolerances=tol,
+        covariance="population", torque_error="peak", in_plane_axis="width",
+    ).to_dataframe()  # fmt: skip
+    got = pd.read_csv(out, keep_default_na=False)
+    assert got["mpd"].iloc[0] == pytest.approx(expected["mpd"].iloc[0], rel=1e-15)
+    assert got["area"].iloc[0] == pytest.approx(expected["area"].iloc[0], rel=1e-15)
+
+
+def test_dimension_overrides_and_equal_area(tmp_path):
+    out = tmp_path / "s.csv"
+    args = [
+        "study",
+        "--sections",
+        "hollow_circle",
+        "--cases",
+        "3",
+        "--dim",
+        "hollow_circle.t=0.008",
+        "--equal-area",
+        "hollow_circle.r",
+        "--out",
+        str(out),
+    ]
+    assert main(args) == 0
+    sec = crosslink.solve_equal_area(
+        crosslink.HollowCircle(0.015, 0.008), crosslink.PAPER_AREA, "r"
+    )
+    expected = crosslink.run_study({"hollow_circle": sec}, [3]).to_dataframe()
+    assert pd.read_csv(out)["mpd"].iloc[0] == pytest.approx(expected["mpd"].iloc[0], rel=1e-14)
+
+
+def test_case_overrides(capsys):
+    assert (
+        main(
+            [
+                "study",
+                "--sections",
+                "solid_circle",
+                "--cases",
+                "1",
+                "--motion-time",
+                "1.0",
+                "--payload",
+                "2",
+                "--gravity",
+                "0",
+                "--theta-final",
+                "1.0",
+                "--out",
+                "-",
+            ]
+        )
+        == 0
+    )
+    df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out), keep_default_na=False)
+    case = crosslink.Case(1.0, 2.0, 0.0, 1.0)
+    expected = crosslink.run_study(["solid_circle"], {"1": case}).to_dataframe()
+    assert df["mpd"].iloc[0] == pytest.approx(expected["mpd"].iloc[0], rel=1e-14)
+
+
+def test_runs_csv(tmp_path):
+    out = tmp_path / "runs.csv"
+    assert main(["runs", "--cases", "2", "--out", str(out)]) == 0
+    df = pd.read_csv(out)
+    assert len(df) == 8 + 16 + 16 + 32 + 32 + 64
+    assert {"section", "case", "run", "r", "t", "a", "b", "h", "link_length", "torque_error",
+            "end_angle", "end_x", "end_y"} <= set(df.columns)  # fmt: skip
+
+
+def test_sensitivity_csv(tmp_path, capsys):
+    out = tmp_path / "sens.csv"
+    assert main(["sensitivity", "--cases", "1", "--include-length", "--out", str(out)]) == 0
+    df = pd.read_csv(out)
+    assert len(df) == 6 and "c_link_length" in df.columns and "L" in df.columns
+    assert "NaN" not in capsys.readouterr().out  # absent dimensions print as blanks
+
+
+def test_paper_prints_each_finding_with_numbers(capsys):
+    assert main(["paper"]) == 0
+    text = capsys.readouterr().out
+    for key in "abcdef":
+        assert f"({key}) " in text
+    assert "ours:" in text and "findings reproduced under these conventions" in text
+
+
+def test_console_entry_point_runs():
+    proc = run("study", "--sections", "solid_circle", "--cases", "3")
+    assert proc.returncode == 0, proc.stderr
+    assert "solid_circle" in proc.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--dim", "solid_circle.r=-0.02"], "solid_circle.r = -0.02"),
+        (["--dim", "solid_circle.r=0"], "solid_circle.r = 0"),
+        (["--dim", "solid_circle.r=nan"], "solid_circle.r = nan"),
+        (["--dim", "solid_circle.r=inf"], "solid_circle.r = inf"),
+        (["--dim", "solid_circle.r=1e300"], "<= 10 m"),
+        (["--dim", "solid_circle.r=abc"], "solid_circle.r = 'abc'"),
+        (["--dim", "solid_circle.q=0.1"], "solid_circle.q"),
+        (["--dim", "solid_circle"], "SECTION.NAME=VALUE"),
+        (["--dim", "ellipse.a=0.1"], "--dim"),
+        (["--dim", "solid_trapezoid.b=0.07"], "solid_trapezoid.b = 0.07"),
+        (["--dim", "hollow_rectangle.t=0.03", "--equal-area", "hollow_rectangle.a"],
+         "No hollow_rectangle.a"),
+        (["--equal-area", "solid_circle"], "--equal-area"),
+        (["--motion-time", "0"], "motion_time = 0"),
+        (["--motion-time", "-2"], "motion_time = -2"),
+        (["--dim-tol", "1.0"], "--dim-tol = 1"),
+        (["--torque-tol", "nan"], "--torque-tol = nan"),
+        (["--dim-band", "0.002", "0.001"], "--dim-band"),
+        (["--dim-tol", "0.001", "--dim-band", "-0.001", "0.001"], "given alone"),
+        (["--length-band", "-1.5", "0.1"], "--length-band"),
+        (["--link-length", "0"], "link_length = 0"),
+        (["--link-length", "inf"], "link_length = inf"),
+        (["--density", "-7850"], "density = -7850"),
+        (["--density", "7850", "--material", "steel"], "given alone"),
+        (["--payload", "-1"], "payload_mass = -1"),
+        (["--gravity", "nan"], "gravity = nan"),
+        (["--sigma-level", "0"], "sigma_level = 0"),
+        (["--rtol", "0"], "solver.rtol = 0"),
+        (["--ellipse-scale", "-1"], "ellipse_scale = -1"),
+        (["--out", "/nonexistent-dir/x.csv"], "--out"),
+        (["--sections", "ellipse"], "invalid choice: 'ellipse'"),
+        (["--cases", "7"], "invalid choice: 7"),
+        (["--link-length", "long"], "invalid float value: 'long'"),
+    ],
+)  # fmt: skip
+def test_bad_input_exits_2_with_one_clear_line(args, needle, capsys):
+    """In process: an exception escaping main() would fail the test with its traceback."""
+    base = (
+        []
+        if "--sections" in args
+        else ["--sections", "solid_circle", "solid_trapezoid", "hollow_rectangle", "--cases", "3"]
+    )
+    try:
+        status = main(["study", *base, *args])
+    except SystemExit as exc:  # argparse's own errors
+        status = exc.code
+    err = capsys.readouterr().err
+    assert status == 2, err
+    assert needle in err
+    assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "args", [["--dim", "solid_circle.r=-1"], ["--cases", "0"], ["--rtol", "x"]]
+)
+def test_bad_input_in_a_real_process_has_no_traceback(args):
+    proc = run("study", *args)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
