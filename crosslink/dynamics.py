@@ -215,11 +215,27 @@ def integrate_batch(
     A, B, C, D, tf = coeffs.A, coeffs.B, coeffs.C, coeffs.D, coeffs.theta_final
     n = len(A)
 
+    # One θf for the whole batch (the usual case) needs one cosine, not one per run.
+    single_tf = float(tf[0]) if n and np.all(tf == tf[0]) else None
+    work = np.empty(n)
+
     def rhs(s: float, y: np.ndarray) -> np.ndarray:
         q, qdd = normalised_position(s), normalised_acceleration(s)
         out = np.empty_like(y)
         out[:n] = y[n:]
-        out[n:] = A * qdd + B * np.cos(tf * q) - C * np.cos(y[:n]) + D
+        acc = out[n:]
+        if single_tf is None:
+            np.multiply(tf, q, out=work)
+            np.cos(work, out=work)
+            np.multiply(B, work, out=acc)
+        else:
+            np.multiply(B, np.cos(single_tf * q), out=acc)
+        acc += D
+        np.multiply(A, qdd, out=work)
+        acc += work
+        np.cos(y[:n], out=work)
+        np.multiply(work, C, out=work)
+        acc -= work
         return out
 
     grid = None

@@ -17,6 +17,7 @@ approximation", ACM TOMS 29 (2003) 245-262, doi:10.1145/838250.838251).
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -54,6 +55,7 @@ class Sensitivity:
     vector_length: float
 
 
+@functools.lru_cache(maxsize=256)
 def inertia_sensitivity(
     section: Section,
     link_length: float,
@@ -82,6 +84,11 @@ def inertia_sensitivity(
     Returns
     -------
     Sensitivity
+
+    Notes
+    -----
+    Results are cached (all arguments are hashable): the cases of a study that share a
+    payload share one computation.
     """
     names = section.dimension_names()
     dims = np.array([getattr(section, n) for n in names], dtype=complex)

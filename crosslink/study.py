@@ -184,8 +184,9 @@ class CaseResult:
         l (cos θf, sin θf) [m].
     nominal_end_position : tuple of float
         End position of the run with every parameter at its nominal value [m].
-    torque_peak : float
-        max |τ_nom| over the motion [N·m].
+    torque_peak : float or None
+        max |τ_nom| over the motion [N·m] for the "peak" torque-error model (None for
+        "relative", which does not need it; see :func:`crosslink.dynamics.peak_torque`).
     measures : EllipseMeasures
     sensitivity : Sensitivity
     validity : Validity
@@ -203,7 +204,7 @@ class CaseResult:
     end_positions: np.ndarray
     target: tuple[float, float]
     nominal_end_position: tuple[float, float]
-    torque_peak: float
+    torque_peak: float | None
     measures: EllipseMeasures
     sensitivity: Sensitivity
     validity: Validity
@@ -450,7 +451,7 @@ class _Group:
     nominal: np.ndarray
     levels: np.ndarray
     values: np.ndarray
-    torque_peak: float
+    torque_peak: float | None
     coeffs: RunCoefficients
 
 
@@ -477,7 +478,8 @@ def _prepare(name: str, section: Section, case_name: str, case: Case, opts: Stud
     run_gravity = gravity_coefficient(props[0], l_run, rho, m_p, g)
     inertia, gravity = float(run_inertia[-1]), float(run_gravity[-1])
     trajectory = case.trajectory
-    torque_peak = peak_torque(trajectory, inertia, gravity)
+    # max|τ_nom| is needed only when the torque error is a fraction of it.
+    torque_peak = peak_torque(trajectory, inertia, gravity) if opts.torque_error == "peak" else None
     coeffs = run_coefficients(
         trajectory,
         inertia,

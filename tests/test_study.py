@@ -209,7 +209,8 @@ def test_population_covariance_is_n_minus_1_over_n_of_the_sample_one():
 def test_peak_torque_model_differs_from_the_relative_one():
     rel = crosslink.run_study(["solid_circle"], [1]).results[0]
     peak = crosslink.run_study(["solid_circle"], [1], torque_error="peak").results[0]
-    assert peak.torque_peak == rel.torque_peak > 0
+    assert peak.torque_peak > 0
+    assert rel.torque_peak is None  # not needed by the relative model
     assert peak.measures.semi_major != pytest.approx(rel.measures.semi_major, rel=1e-3)
 
 
