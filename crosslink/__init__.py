@@ -19,6 +19,8 @@ Map of the package
 ``study``        :func:`run_study`, its options and its result objects
 ``presets``      the paper's Table 2 and Table 3, and named materials
 ``paper``        the paper's stated findings, checked against a study
+``figures``      Plotly figure builders (needs the ``app`` extra)
+``export``       CSV text shared by the command line and the dashboard
 ``cli``          the ``crosslink`` command
 """
 
@@ -39,7 +41,15 @@ from .sections import (
     solve_equal_area,
 )
 from .sensitivity import Sensitivity, inertia_sensitivity
-from .study import CaseResult, StudyOptions, StudyResult, Validity, run_study
+from .study import (
+    CaseResult,
+    RunHistory,
+    StudyOptions,
+    StudyResult,
+    Validity,
+    run_history,
+    run_study,
+)
 from .uncertainty import Band, Tolerances
 
 __version__ = "0.1.0"
@@ -60,6 +70,7 @@ __all__ = [
     "IntegrationError",
     "InvalidParameterError",
     "NoSolutionError",
+    "RunHistory",
     "Section",
     "Sensitivity",
     "SolidCircle",
@@ -74,6 +85,7 @@ __all__ = [
     "ellipse_measures",
     "ellipse_outline",
     "inertia_sensitivity",
+    "run_history",
     "run_study",
     "section_from_dimensions",
     "solve_equal_area",

@@ -20,9 +20,10 @@ import pandas as pd
 from .case import Case
 from .dynamics import SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
+from .export import table_csv
 from .metrics import COVARIANCE_KINDS
 from .paper import check_findings
-from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
+from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS, case_label
 from .sections import IN_PLANE_AXES, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
 from .uncertainty import Band, Tolerances
@@ -236,6 +237,7 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
 
 
 def _cases(args: argparse.Namespace) -> dict[str, Case]:
+    """The selected cases with any overrides, named as the dashboard names them."""
     changes = {
         k: v
         for k, v in (
@@ -246,7 +248,11 @@ def _cases(args: argparse.Namespace) -> dict[str, Case]:
         )
         if v is not None
     }
-    return {str(n): dataclasses.replace(PAPER_CASES[n], **changes) for n in args.cases}
+    cases = [dataclasses.replace(PAPER_CASES[n], **changes) for n in args.cases]
+    labels = [case_label(c) for c in cases]
+    if len(set(labels)) < len(labels):  # overrides made two cases alike: keep them apart
+        labels = [f"{label}-{n}" for label, n in zip(labels, args.cases, strict=True)]
+    return dict(zip(labels, cases, strict=True))
 
 
 def _study_options(args: argparse.Namespace) -> StudyOptions:
@@ -278,11 +284,13 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
 
 
 def _write(frame: pd.DataFrame, out: str | None) -> None:
+    text = table_csv(frame)
     if out == "-":
-        frame.to_csv(sys.stdout, index=False)
+        sys.stdout.write(text)
     elif out:
         try:
-            frame.to_csv(out, index=False)
+            with open(out, "w", encoding="utf-8", newline="") as handle:
+                handle.write(text)
         except OSError as err:
             raise InvalidParameterError(
                 "--out", out, f"a writable file path ({err.strerror})"

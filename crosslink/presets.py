@@ -25,7 +25,7 @@ from .sections import (
     SolidTrapezoid,
 )
 
-__all__ = ["MATERIALS", "PAPER_AREA", "PAPER_CASES", "PAPER_SECTIONS"]
+__all__ = ["MATERIALS", "PAPER_AREA", "PAPER_CASES", "PAPER_SECTIONS", "case_label"]
 
 #: The common area of the paper's sections, π (0.02 m)² [m²].
 PAPER_AREA = math.pi * 0.02**2
@@ -61,3 +61,11 @@ MATERIALS: MappingProxyType[str, float] = MappingProxyType(
         "cfrp": 1600.0,
     }
 )
+
+
+def case_label(case: Case) -> str:
+    """The paper's case number ("1" to "4") if ``case`` is one of Table 3, else "custom"."""
+    for number, paper in PAPER_CASES.items():
+        if case == paper:
+            return str(number)
+    return "custom"

@@ -45,9 +45,11 @@ __all__ = [
     "MAX_DENSITY",
     "MAX_LINK_LENGTH",
     "CaseResult",
+    "RunHistory",
     "StudyOptions",
     "StudyResult",
     "Validity",
+    "run_history",
     "run_study",
 ]
 
@@ -636,3 +638,95 @@ def run_study(
                 f"{r.section_name} in case {r.case_name} produced a non-finite measure"
             )
     return StudyResult(opts, results, time.perf_counter() - start)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RunHistory:
+    """Time histories of one section in one case: the nominal motion and every run's θ(t).
+
+    Attributes
+    ----------
+    section_name : str
+    case : Case
+    link_length : float
+        Nominal link length [m].
+    theta_final : float
+        Target angle θf [rad].
+    times : numpy.ndarray, shape (k,)
+        Sample times [s].
+    position, velocity, acceleration : numpy.ndarray, shape (k,)
+        Nominal θ [rad], θ̇ [rad/s], θ̈ [rad/s²] of the quintic.
+    torque : numpy.ndarray, shape (k,)
+        Nominal torque τ_nom [N·m].
+    run_angles : numpy.ndarray, shape (N, k)
+        θ(t) of each worst-case run, open loop [rad].
+    """
+
+    section_name: str
+    case: Case
+    link_length: float
+    theta_final: float
+    times: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    torque: np.ndarray
+    run_angles: np.ndarray
+
+
+def run_history(
+    section: Section,
+    case: Case,
+    options: StudyOptions | None = None,
+    n_points: int = 201,
+    name: str | None = None,
+    **overrides: Any,
+) -> RunHistory:
+    """Integrate one section's worst-case runs and return θ(t) of each, for plots.
+
+    Parameters
+    ----------
+    section : Section
+    case : Case
+    options : StudyOptions, optional
+    n_points : int
+        Number of sample times on [0, T] (2 to 5000).
+    name : str, optional
+        Name used in titles (default: the section's kind).
+    **overrides
+        Fields of :class:`StudyOptions` to replace.
+
+    Returns
+    -------
+    RunHistory
+    """
+    from .arm import gravity_coefficient, joint_inertia
+    from .dynamics import nominal_torque
+
+    if isinstance(n_points, bool) or not isinstance(n_points, int) or not 2 <= n_points <= 5000:
+        raise InvalidParameterError("n_points", n_points, "an integer from 2 to 5000")
+    [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
+    [(case_name, case)] = _resolve_cases({"1": case})
+    opts = _options(options, overrides)
+    group = _prepare(label, sec, case_name, case, opts)
+    s = np.linspace(0.0, 1.0, n_points)
+    _, history = integrate_batch(group.coeffs, opts.solver, s_eval=s)
+    traj = case.trajectory
+    t = s * case.motion_time
+    props = sec.properties
+    i_y, _ = in_plane_moments(props, opts.in_plane_axis)
+    m11 = joint_inertia(props.area, i_y, opts.link_length, opts.density, case.payload_mass)
+    g = gravity_coefficient(props.area, opts.link_length, opts.density, case.payload_mass,
+                            case.gravity)  # fmt: skip
+    return RunHistory(
+        section_name=label,
+        case=case,
+        link_length=opts.link_length,
+        theta_final=case.theta_final,
+        times=t,
+        position=traj.position(t),
+        velocity=traj.velocity(t),
+        acceleration=traj.acceleration(t),
+        torque=nominal_torque(traj, m11, g, t),
+        run_angles=history[:-1],
+    )

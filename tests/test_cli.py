@@ -101,7 +101,8 @@ def test_case_overrides(capsys):
     )
     df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out), keep_default_na=False)
     case = crosslink.Case(1.0, 2.0, 0.0, 1.0)
-    expected = crosslink.run_study(["solid_circle"], {"1": case}).to_dataframe()
+    expected = crosslink.run_study(["solid_circle"], {"custom": case}).to_dataframe()
+    assert df["case"].tolist() == ["custom"]  # an overridden case is no longer the paper's
     assert df["mpd"].iloc[0] == pytest.approx(expected["mpd"].iloc[0], rel=1e-14)
 
 
@@ -198,3 +199,18 @@ def test_bad_input_in_a_real_process_has_no_traceback(args):
     proc = run("study", *args)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_overrides_that_make_cases_alike_keep_them_apart(capsys):
+    args = ["study", "--sections", "solid_circle", "--cases", "3", "4", "--motion-time", "1",
+            "--out", "-"]  # fmt: skip
+    assert main(args) == 0
+    df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out))
+    assert df["case"].tolist() == ["custom-3", "custom-4"]
+
+
+def test_an_override_equal_to_the_paper_keeps_the_paper_case_number(capsys):
+    assert main(["study", "--sections", "solid_circle", "--cases", "2", "--motion-time", "2",
+                 "--out", "-"]) == 0  # fmt: skip
+    df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out))
+    assert df["case"].tolist() == [2]

@@ -1,0 +1,517 @@
+"""Plotly figure builders for the dashboard and for notebooks.
+
+The core computes in SI; these builders convert to the units people read -- millimetres,
+degrees -- and say so in every axis title. They import Plotly (the ``app`` extra) but not
+Streamlit, so a notebook can use them as they are.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+import plotly.graph_objects as go
+from plotly.subplots import make_subplots
+
+from .metrics import ellipse_outline
+from .sections import Section
+from .study import CaseResult, RunHistory
+
+__all__ = [
+    "COLOURS",
+    "arm_animation",
+    "bar_figure",
+    "case_bars_figure",
+    "end_effector_figure",
+    "motion_figure",
+    "sections_figure",
+    "sensitivity_figure",
+]
+
+MM = 1e3
+#: One colour per section kind (colour-blind-safe Okabe-Ito palette).
+COLOURS = {
+    "solid_circle": "#0072B2",
+    "hollow_circle": "#56B4E9",
+    "solid_rectangle": "#D55E00",
+    "hollow_rectangle": "#E69F00",
+    "solid_trapezoid": "#009E73",
+    "hollow_trapezoid": "#CC79A7",
+}
+BEST = "#F0E442"
+
+
+def _colour(name: str, section: Section | None = None) -> str:
+    kind = section.kind if section is not None else name
+    return COLOURS.get(kind, COLOURS.get(name, "#555555"))
+
+
+def _label(name: str) -> str:
+    return name.replace("_", " ")
+
+
+def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Figure:
+    """The sections drawn to one scale [mm], each titled with its dimensions and area."""
+    names = list(sections)
+    rows = -(-len(names) // columns)
+    titles = []
+    for name in names:
+        s = sections[name]
+        dims = ", ".join(f"{k} = {v * MM:.3g}" for k, v in s.dimensions.items())
+        titles.append(f"{_label(name)}<br><sub>{dims} mm · A = {s.area * MM**2:.1f} mm²</sub>")
+    fig = make_subplots(
+        rows=rows,
+        cols=columns,
+        subplot_titles=titles,
+        horizontal_spacing=0.04,
+        vertical_spacing=0.16,
+    )
+    extent = 0.0
+    for k, name in enumerate(names):
+        outer, inner = sections[name].outline()
+        centroid = sections[name].properties.centroid
+        row, col = divmod(k, columns)
+        for ring, fill in ((outer, _colour(name, sections[name])), (inner, "white")):
+            if ring is None:
+                continue
+            pts = np.vstack([ring, ring[:1]]) * MM
+            pts[:, 1] -= centroid * MM
+            extent = max(extent, np.abs(pts).max())
+            fig.add_trace(
+                go.Scatter(
+                    x=pts[:, 0],
+                    y=pts[:, 1],
+                    fill="toself",
+                    fillcolor=fill,
+                    line={"color": "#333333", "width": 1},
+                    mode="lines",
+                    hoverinfo="skip",
+                    showlegend=False,
+                ),
+                row=row + 1,
+                col=col + 1,
+            )
+        fig.add_trace(
+            go.Scatter(
+                x=[0],
+                y=[0],
+                mode="markers",
+                marker={"symbol": "cross", "color": "black"},
+                name="centroid",
+                showlegend=k == 0,
+                hovertemplate="centroid",
+            ),
+            row=row + 1,
+            col=col + 1,
+        )
+    lim = extent * 1.1
+    for k in range(len(names)):
+        row, col = divmod(k, columns)
+        fig.update_xaxes(
+            range=[-lim, lim], title_text="width [mm]", row=row + 1, col=col + 1, constrain="domain"
+        )
+        fig.update_yaxes(
+            range=[-lim, lim],
+            title_text="height [mm]",
+            row=row + 1,
+            col=col + 1,
+            scaleanchor=f"x{k + 1 if k else ''}",
+            scaleratio=1,
+        )
+    fig.update_layout(
+        height=330 * rows,
+        margin={"t": 70, "b": 20},
+        title="The cross sections, to scale (centroid at the origin)",
+    )
+    return fig
+
+
+def _best(values: Sequence[float], lower_is_better: bool) -> int:
+    return int(np.argmin(values) if lower_is_better else np.argmax(values))
+
+
+def bar_figure(
+    names: Sequence[str],
+    values: Sequence[float],
+    title: str,
+    axis_title: str,
+    lower_is_better: bool = True,
+    scale: float = 1.0,
+) -> go.Figure:
+    """Bars of one measure across sections, the best one outlined and labelled."""
+    vals = np.asarray(values, dtype=float) * scale
+    best = _best(vals, lower_is_better) if len(vals) else -1
+    colours = [_colour(n) for n in names]
+    fig = go.Figure(
+        go.Bar(
+            x=[_label(n) for n in names],
+            y=vals,
+            marker_color=colours,
+            marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
+            marker_line_color="black",
+            text=[f"{v:.4g}" for v in vals],
+            textposition="outside",
+            hovertemplate="%{x}: %{y:.6g}<extra></extra>",
+        )
+    )
+    if best >= 0:
+        fig.add_annotation(
+            x=_label(names[best]),
+            y=vals[best],
+            text="best",
+            showarrow=True,
+            arrowhead=2,
+            ay=-40,
+            yshift=14,
+        )
+    fig.update_layout(
+        title=title,
+        yaxis_title=axis_title,
+        height=380,
+        margin={"t": 60, "b": 40},
+        yaxis_rangemode="tozero",
+    )
+    return fig
+
+
+def case_bars_figure(
+    table: pd.DataFrame, measure: str, axis_title: str, scale: float = 1.0, title: str = ""
+) -> go.Figure:
+    """One panel per case of a measure across sections (each panel its own y scale).
+
+    ``table`` is a study table (``StudyResult.to_dataframe()``) with columns ``section``,
+    ``case`` and ``measure``; the best (lowest) section of each case is outlined.
+    """
+    cases = list(dict.fromkeys(table["case"]))
+    fig = make_subplots(
+        rows=1,
+        cols=len(cases),
+        subplot_titles=[f"case {c}" for c in cases],
+        horizontal_spacing=0.06,
+    )
+    for k, c in enumerate(cases):
+        sub = table[table["case"] == c]
+        vals = sub[measure].to_numpy(dtype=float) * scale
+        best = _best(vals, True)
+        fig.add_trace(
+            go.Bar(
+                x=[_label(n) for n in sub["section"]],
+                y=vals,
+                marker_color=[_colour(n) for n in sub["section"]],
+                marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
+                marker_line_color="black",
+                showlegend=False,
+                name=f"case {c}",
+                hovertemplate="%{x}: %{y:.6g}<extra>case " + str(c) + "</extra>",
+            ),
+            row=1,
+            col=k + 1,
+        )
+        fig.update_yaxes(
+            rangemode="tozero", row=1, col=k + 1, title_text=axis_title if k == 0 else None
+        )
+    fig.update_xaxes(tickangle=-45)
+    fig.update_layout(
+        title=title or f"{axis_title} per section (outlined: lowest)",
+        height=420,
+        margin={"t": 70, "b": 20},
+    )
+    return fig
+
+
+def end_effector_figure(
+    results: Sequence[CaseResult],
+    overlay: bool = False,
+    equal_axes: bool = True,
+    columns: int = 3,
+) -> go.Figure:
+    """Every run's end point, the MPP, the target and the performance ellipse [mm].
+
+    Coordinates are relative to the target. With ``overlay`` all sections share one panel;
+    otherwise each has its own (small multiples). ``equal_axes`` keeps 1 mm = 1 mm on both
+    axes, so the ellipse's true shape shows; turn it off to magnify the tiny minor axis.
+    """
+    if overlay:
+        fig = go.Figure()
+        panels = [(1, 1)] * len(results)
+    else:
+        rows = max(1, -(-len(results) // columns))
+        fig = make_subplots(
+            rows=rows,
+            cols=columns,
+            horizontal_spacing=0.06,
+            vertical_spacing=0.12,
+            subplot_titles=[_label(r.section_name) for r in results],
+        )
+        panels = [divmod(k, columns) for k in range(len(results))]
+        panels = [(r + 1, c + 1) for r, c in panels]
+    for k, (r, (row, col)) in enumerate(zip(results, panels, strict=True)):
+        colour = _colour(r.section_name, r.section)
+        tx, ty = r.target
+        pts = (r.end_positions - (tx, ty)) * MM
+        ell = (ellipse_outline(r.measures) - (tx, ty)) * MM
+        mpp = (np.array(r.measures.mpp) - (tx, ty)) * MM
+        label = _label(r.section_name)
+        where = {} if overlay else {"row": row, "col": col}
+        fig.add_trace(
+            go.Scatter(
+                x=pts[:, 0],
+                y=pts[:, 1],
+                mode="markers",
+                name=f"{label}: runs",
+                marker={"color": colour, "size": 6, "opacity": 0.75},
+                legendgroup=label,
+                showlegend=overlay or k == 0,
+                hovertemplate="run %{customdata}<br>x %{x:.4g} mm<br>y %{y:.4g} mm<extra>"
+                + label
+                + "</extra>",
+                customdata=np.arange(1, len(pts) + 1),
+            ),
+            **where,
+        )
+        fig.add_trace(
+            go.Scatter(
+                x=ell[:, 0],
+                y=ell[:, 1],
+                mode="lines",
+                name=f"{label}: {r.measures.scale:g}σ ellipse",
+                line={"color": colour, "width": 2},
+                legendgroup=label,
+                showlegend=overlay or k == 0,
+                hoverinfo="skip",
+            ),
+            **where,
+        )
+        fig.add_trace(
+            go.Scatter(
+                x=[mpp[0]],
+                y=[mpp[1]],
+                mode="markers",
+                name=f"{label}: MPP",
+                legendgroup=label,
+                marker={"symbol": "x", "size": 11, "color": "black"},
+                showlegend=overlay or k == 0,
+                hovertemplate=f"MPP<br>MPD {r.measures.mpd * MM:.4g} mm<extra>{label}</extra>",
+            ),
+            **where,
+        )
+        if not overlay or k == 0:
+            fig.add_trace(
+                go.Scatter(
+                    x=[0],
+                    y=[0],
+                    mode="markers",
+                    name="target",
+                    legendgroup="target",
+                    marker={"symbol": "star", "size": 13, "color": "#D62728"},
+                    showlegend=k == 0,
+                    hovertemplate="target<extra></extra>",
+                ),
+                **where,
+            )
+    n_axes = 1 if overlay else len(results)
+    for k in range(n_axes):
+        suffix = "" if k == 0 else str(k + 1)
+        fig.layout[f"xaxis{suffix}"].title = "x − target [mm]"
+        fig.layout[f"yaxis{suffix}"].title = "y − target [mm]"
+        if equal_axes:
+            fig.layout[f"yaxis{suffix}"].scaleanchor = f"x{suffix}"
+            fig.layout[f"yaxis{suffix}"].scaleratio = 1
+    rows = 1 if overlay else max(1, -(-len(results) // columns))
+    fig.update_layout(
+        title="End points of the worst-case runs, MPP and performance ellipse",
+        height=(560 if overlay else 340 * rows),
+        margin={"t": 70, "b": 20},
+        legend={"orientation": "h", "y": -0.12},
+    )
+    return fig
+
+
+def sensitivity_figure(table: pd.DataFrame) -> go.Figure:
+    """Grouped bars of the normalised sensitivities c_i, one group per section."""
+    coeffs = [c for c in table.columns if c.startswith("c_")]
+    fig = go.Figure()
+    for c in coeffs:
+        fig.add_trace(
+            go.Bar(
+                x=[_label(s) for s in table["section"]],
+                y=table[c],
+                name=c[2:],
+                hovertemplate="%{x}: " + c + " = %{y:.5g}<extra></extra>",
+            )
+        )
+    fig.add_trace(
+        go.Scatter(
+            x=[_label(s) for s in table["section"]],
+            y=table["L"],
+            name="L",
+            mode="markers",
+            marker={"symbol": "diamond", "size": 12, "color": "black"},
+        )
+    )
+    fig.update_layout(
+        barmode="group",
+        title="Normalised sensitivities c_i = a_i ∂K/∂a_i and L",
+        yaxis_title="c_i, L [kg·m² + kg, as K]",
+        height=420,
+    )
+    return fig
+
+
+def motion_figure(history: RunHistory) -> go.Figure:
+    """θ, θ̇, θ̈ and τ_nom of the quintic, with the worst-case runs' θ(t) as a band."""
+    t = history.times
+    fig = make_subplots(
+        rows=2,
+        cols=2,
+        shared_xaxes=True,
+        vertical_spacing=0.12,
+        subplot_titles=[
+            "joint angle θ [deg]",
+            "velocity θ̇ [deg/s]",
+            "acceleration θ̈ [deg/s²]",
+            "nominal torque τ [N·m]",
+        ],
+    )
+    deg = np.degrees
+    lo, hi = deg(history.run_angles.min(axis=0)), deg(history.run_angles.max(axis=0))
+    fig.add_trace(
+        go.Scatter(
+            x=np.concatenate([t, t[::-1]]),
+            y=np.concatenate([hi, lo[::-1]]),
+            fill="toself",
+            fillcolor="rgba(213,94,0,0.25)",
+            line={"width": 0},
+            name="worst-case runs (band)",
+            hoverinfo="skip",
+        ),
+        row=1,
+        col=1,
+    )
+    fig.add_trace(
+        go.Scatter(x=t, y=deg(history.position), name="nominal θ", line={"color": "#0072B2"}),
+        row=1,
+        col=1,
+    )
+    fig.add_trace(
+        go.Scatter(
+            x=t, y=deg(history.velocity), name="θ̇", showlegend=False, line={"color": "#0072B2"}
+        ),
+        row=1,
+        col=2,
+    )
+    fig.add_trace(
+        go.Scatter(
+            x=t, y=deg(history.acceleration), name="θ̈", showlegend=False, line={"color": "#0072B2"}
+        ),
+        row=2,
+        col=1,
+    )
+    fig.add_trace(
+        go.Scatter(
+            x=t, y=history.torque, name="τ_nom", showlegend=False, line={"color": "#009E73"}
+        ),
+        row=2,
+        col=2,
+    )
+    fig.update_xaxes(title_text="time [s]", row=2)
+    fig.update_layout(
+        height=560,
+        title=f"Motion of the {_label(history.section_name)} link",
+        legend={"orientation": "h", "y": -0.15},
+    )
+    return fig
+
+
+def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
+    """Plotly animation of the nominal arm and the worst-case arms moving to the target [m]."""
+    idx = np.linspace(0, len(history.times) - 1, frames).round().astype(int)
+    l = history.link_length
+
+    def arm(k: int) -> list[go.Scatter]:
+        th = history.position[k]
+        ends = history.run_angles[:, k]
+        xs = np.column_stack([np.zeros_like(ends), l * np.cos(ends), np.full_like(ends, np.nan)])
+        ys = np.column_stack([np.zeros_like(ends), l * np.sin(ends), np.full_like(ends, np.nan)])
+        return [
+            go.Scatter(
+                x=xs.ravel(),
+                y=ys.ravel(),
+                mode="lines",
+                name="worst-case runs",
+                line={"color": "rgba(213,94,0,0.35)", "width": 2},
+            ),
+            go.Scatter(
+                x=[0, l * np.cos(th)],
+                y=[0, l * np.sin(th)],
+                mode="lines+markers",
+                name="nominal arm",
+                line={"color": "#0072B2", "width": 6},
+                marker={"size": [12, 9]},
+            ),
+        ]
+
+    tx, ty = l * np.cos(history.theta_final), l * np.sin(history.theta_final)
+    target = go.Scatter(
+        x=[tx],
+        y=[ty],
+        mode="markers",
+        name="target",
+        marker={"symbol": "star", "size": 16, "color": "#D62728"},
+    )
+    fig = go.Figure(
+        data=[*arm(idx[0]), target],
+        frames=[go.Frame(data=arm(k), name=f"{history.times[k]:.3f}", traces=[0, 1]) for k in idx],
+    )
+    r = 1.15 * l
+    fig.update_layout(
+        title="The arm moving to its target (open loop)",
+        height=520,
+        xaxis={"range": [-r, r], "title": "x [m]"},
+        yaxis={"range": [-r, r], "title": "y [m]", "scaleanchor": "x", "scaleratio": 1},
+        updatemenus=[
+            {
+                "type": "buttons",
+                "showactive": False,
+                "x": 0.05,
+                "y": 1.12,
+                "buttons": [
+                    {
+                        "label": "▶ play",
+                        "method": "animate",
+                        "args": [
+                            None,
+                            {
+                                "frame": {"duration": 60, "redraw": False},
+                                "fromcurrent": True,
+                                "transition": {"duration": 0},
+                            },
+                        ],
+                    },
+                    {
+                        "label": "❚❚ pause",
+                        "method": "animate",
+                        "args": [[None], {"mode": "immediate", "frame": {"duration": 0}}],
+                    },
+                ],
+            }
+        ],
+        sliders=[
+            {
+                "currentvalue": {"prefix": "t = ", "suffix": " s"},
+                "steps": [
+                    {
+                        "label": f"{history.times[k]:.2f}",
+                        "method": "animate",
+                        "args": [
+                            [f"{history.times[k]:.3f}"],
+                            {"mode": "immediate", "frame": {"duration": 0}},
+                        ],
+                    }
+                    for k in idx
+                ],
+            }
+        ],
+    )
+    return fig

@@ -1,0 +1,43 @@
+"""Cached wrappers around the core: every argument is a frozen, hashable crosslink object.
+
+Each section is computed on its own, so moving one section's slider recomputes only that
+section; revisiting a setting is served from the cache. The caches are bounded.
+"""
+
+from __future__ import annotations
+
+import streamlit as st
+
+import crosslink
+from crosslink.presets import case_label
+
+
+@st.cache_data(max_entries=600, show_spinner=False)
+def section_result(
+    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
+) -> crosslink.StudyResult:
+    """The worst-case study of one section in one case."""
+    return crosslink.run_study({name: section}, {case_label(case): case}, options)
+
+
+def study(
+    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
+) -> crosslink.StudyResult:
+    """All sections in one case, assembled from the per-section cache."""
+    parts = [section_result(name, s, case, options) for name, s in sections.items()]
+    results = tuple(r for part in parts for r in part.results)
+    return crosslink.StudyResult(options, results, sum(p.seconds for p in parts))
+
+
+@st.cache_data(max_entries=64, show_spinner=False)
+def paper_study(options: crosslink.StudyOptions) -> crosslink.StudyResult:
+    """The paper's six sections in its four cases, under the given conventions."""
+    return crosslink.run_study(options=options)
+
+
+@st.cache_data(max_entries=64, show_spinner=False)
+def history(
+    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
+) -> crosslink.RunHistory:
+    """θ(t) of the nominal motion and of every worst-case run."""
+    return crosslink.run_history(section, case, options, n_points=241, name=name)

@@ -1,0 +1,86 @@
+"""Tables and small page pieces shared by the pages (display units: mm, mm², deg)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import pandas as pd
+import streamlit as st
+
+import crosslink
+from crosslink.export import runs_csv, study_csv
+
+MM, MM2 = 1e3, 1e6
+
+
+def results_table(result: crosslink.StudyResult) -> pd.DataFrame:
+    """The study table in display units, one row per section."""
+    df = result.to_dataframe()
+    return pd.DataFrame(
+        {
+            "section": df["section"].str.replace("_", " "),
+            "case": df["case"],
+            "runs": df["n_runs"],
+            "MPP x − target [mm]": df["dx"] * MM,
+            "MPP y − target [mm]": df["dy"] * MM,
+            "MPD [mm]": df["mpd"] * MM,
+            "semi-major [mm]": df["semi_major"] * MM,
+            "semi-minor [mm]": df["semi_minor"] * MM,
+            "area [mm²]": df["area"] * MM2,
+            "max Mahalanobis [σ]": df["max_mahalanobis"],
+            "ellipse holds all runs": df["encloses_all"],
+            "warning": df["warning"].where(df["warning"] == "", "see warning above"),
+        }
+    )
+
+
+def show_warnings(result: crosslink.StudyResult) -> None:
+    """One st.warning per distinct validity warning, naming the sections it concerns."""
+    by_text: dict[str, list[str]] = {}
+    for r in result.results:
+        if r.validity.warning:
+            by_text.setdefault(r.validity.warning, []).append(r.section_name.replace("_", " "))
+    for text, names in by_text.items():
+        st.warning(f"**{', '.join(names)}** (case {result.results[0].case_name}): {text}", icon="⚠️")
+
+
+def export_study(
+    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
+) -> crosslink.StudyResult:
+    """All sections in one batch, exactly as ``crosslink study`` computes them."""
+    from crosslink.presets import case_label
+
+    return crosslink.run_study(sections, {case_label(case): case}, options)
+
+
+def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:
+    """Buttons for the study table and every run's end point (computed on click)."""
+    left, right = st.columns(2)
+    left.download_button(
+        "⬇ Results table (CSV)",
+        data=lambda: study_csv(make()),
+        file_name=f"{stem}.csv",
+        mime="text/csv",
+        key=f"dl_{stem}",
+        help="The same file `crosslink study` writes for these settings.",
+    )
+    right.download_button(
+        "⬇ Every run's end point (CSV)",
+        data=lambda: runs_csv(make()),
+        file_name=f"{stem}-runs.csv",
+        mime="text/csv",
+        key=f"dl_{stem}_runs",
+        help="The same file `crosslink runs` writes for these settings.",
+    )
+
+
+def need_valid_inputs(inputs: object) -> bool:
+    """Say what to fix when the sidebar's case or options are invalid."""
+    if getattr(inputs, "ready", False):
+        return True
+    st.info(
+        "Fix the setting marked in the sidebar to see results; the other pages and the "
+        "Overview keep working.",
+        icon="ℹ️",
+    )
+    return False

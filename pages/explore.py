@@ -1,0 +1,72 @@
+"""Explore: move the sliders, see every worst-case run, the MPP and the ellipses."""
+
+import streamlit as st
+
+from crosslink.figures import bar_figure, end_effector_figure
+from dashboard import compute, legacy, sidebar, views
+from dashboard.sidebar import Inputs
+
+legacy.leave()
+inputs: Inputs = sidebar.render()
+
+st.title("Explore")
+st.caption(
+    "Every worst-case run of each section (all 2ⁿ combinations of its parameters at μ ± Kσ), "
+    "the Most Probable Point (MPP, their mean), the target and the performance ellipse. "
+    "Coordinates are relative to the target, in millimetres."
+)
+
+if views.need_valid_inputs(inputs):
+    with st.spinner("Integrating the worst-case runs…"):
+        result = compute.study(inputs.sections, inputs.case, inputs.options)
+    views.show_warnings(result)
+    left, right = st.columns(2)
+    overlay = left.toggle(
+        "Overlay all sections in one plot", value=False, key="overlay", bind="query-params"
+    )
+    equal_axes = right.toggle(
+        "Equal axis scaling (1 mm = 1 mm)",
+        value=True,
+        key="equal_axes",
+        bind="query-params",
+        help="Turn off to stretch the tiny minor axis of the ellipse across the plot.",
+    )
+    st.plotly_chart(
+        end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes),
+        key="fig_end_effector",
+    )
+
+    names = [r.section_name for r in result.results]
+    mpd = [r.measures.mpd for r in result.results]
+    area = [r.measures.area for r in result.results]
+    best_mpd = names[mpd.index(min(mpd))].replace("_", " ")
+    col1, col2 = st.columns(2)
+    col1.metric("Least MPD", f"{min(mpd) * 1e3:.4g} mm", help=f"{best_mpd}")
+    col1.caption(f"best: **{best_mpd}**")
+    col2.metric("Least ellipse area", f"{min(area) * 1e6:.4g} mm²")
+    col2.caption(f"best: **{names[area.index(min(area))].replace('_', ' ')}**")
+    col1.plotly_chart(
+        bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3), key="fig_mpd"
+    )
+    col2.plotly_chart(
+        bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6), key="fig_area"
+    )
+
+    st.subheader("Results")
+    st.dataframe(
+        views.results_table(result),
+        hide_index=True,
+        key="results_table",
+        column_config={
+            c: st.column_config.NumberColumn(format="%.4g")
+            for c in views.results_table(result).columns
+            if "[" in c
+        },
+    )
+    st.caption(
+        f"{sum(r.n_runs for r in result.results)} runs. The CSV files are computed in one batch "
+        "exactly as the command line does, so they match `crosslink study` / `crosslink runs` "
+        "byte for byte; the numbers on screen agree with them to about 1e-12."
+    )
+    sections, case, options = inputs.sections, inputs.case, inputs.options
+    views.download_buttons(lambda: views.export_study(sections, case, options), "crosslink-explore")

@@ -1,0 +1,28 @@
+"""Motion: the quintic trajectory, its torque, and the worst-case runs drifting open loop."""
+
+import streamlit as st
+
+from crosslink.figures import arm_animation, motion_figure
+from dashboard import compute, legacy, sidebar, views
+from dashboard.sidebar import Inputs
+
+legacy.leave()
+inputs: Inputs = sidebar.render()
+
+st.title("Motion")
+st.caption(
+    "The joint follows a quintic from 0 to θf with zero velocity and acceleration at both ends. "
+    "The nominal torque comes from inverse dynamics; each worst-case run applies its perturbed "
+    "torque to its perturbed arm **open loop**, so its angle drifts from the plan."
+)
+
+if views.need_valid_inputs(inputs):
+    names = list(inputs.sections)
+    name = st.selectbox(
+        "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
+    )
+    with st.spinner("Integrating the runs' time histories…"):
+        history = compute.history(name, inputs.sections[name], inputs.case, inputs.options)
+    st.plotly_chart(motion_figure(history), key="fig_motion")
+    st.subheader("Animation")
+    st.plotly_chart(arm_animation(history), key="fig_animation")

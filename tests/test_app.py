@@ -1,0 +1,196 @@
+"""The dashboard, run headless with Streamlit's AppTest (no browser)."""
+
+import io
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from streamlit.testing.v1 import AppTest
+
+import crosslink
+from crosslink.cli import main as cli_main
+from crosslink.export import runs_csv, study_csv
+from dashboard import views
+
+ROOT = Path(__file__).resolve().parent.parent
+PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/motion.py"]
+TIMEOUT = 90  # s; the 3 s default flakes on two shared cores
+
+
+def fresh(query: dict[str, str] | None = None) -> AppTest:
+    at = AppTest.from_file(str(ROOT / "app.py"), default_timeout=TIMEOUT)
+    for k, v in (query or {}).items():
+        at.query_params[k] = v
+    return at.run()
+
+
+def explore(query: dict[str, str] | None = None) -> AppTest:
+    """The Explore page on its own (AppTest's switch_page drops URL-bound values)."""
+    at = AppTest.from_file(str(ROOT / "pages" / "explore.py"), default_timeout=TIMEOUT)
+    for k, v in (query or {}).items():
+        at.query_params[k] = v
+    return at.run()
+
+
+def test_switching_pages_keeps_the_app_running():
+    at = fresh()
+    for page in [*PAGES, PAGES[0]]:
+        at.switch_page(page).run()
+        no_trouble(at)
+        assert at.get("plotly_chart")
+
+
+def no_trouble(at: AppTest) -> None:
+    assert not at.exception, [e.value for e in at.exception]
+
+
+def test_overview_runs_with_defaults():
+    at = fresh()
+    no_trouble(at)
+    assert not at.error
+    assert len(at.get("plotly_chart")) == 5  # sections, MPD, area, TI, L
+    findings = at.dataframe[-1].value
+    assert list(findings[""]) == list("abcdef")
+    assert any("Case 2" in w.value for w in at.warning)  # the validity warning
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_every_page_runs_with_defaults(page):
+    at = fresh().switch_page(page).run()
+    no_trouble(at)
+    assert not at.error
+    assert at.get("plotly_chart")
+
+
+def test_moving_a_slider_changes_the_numbers_shown():
+    at = explore()
+    before = [m.value for m in at.metric]
+    at.slider(key="payload").set_value(2.0).run()
+    no_trouble(at)
+    after = [m.value for m in at.metric]
+    assert after != before
+    table = at.dataframe[0].value
+    assert len(table) == 6
+
+
+def test_exact_number_box_and_slider_stay_in_sync():
+    at = explore()
+    at.number_input(key="T__exact").set_value(1.25).run()
+    assert at.slider(key="T").value == pytest.approx(1.25)
+    at.slider(key="T").set_value(0.75).run()
+    assert at.number_input(key="T__exact").value == pytest.approx(0.75)
+
+
+def test_an_invalid_section_shows_an_error_at_its_input_and_the_rest_works():
+    at = explore()
+    at.slider(key="st_b").set_value(70.0).run()  # short side longer than the long side
+    no_trouble(at)
+    errors = [e.value for e in at.sidebar.error]
+    assert len(errors) == 1
+    assert "short parallel side [mm] = 70" in errors[0]
+    assert "< the long side a = 0.06 m" in errors[0]
+    table = at.dataframe[0].value
+    assert len(table) == 5 and "solid trapezoid" not in set(table["section"])
+    assert at.get("plotly_chart")
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "needle"),
+    [
+        ("T", 0.0, "motion_time = 0 is invalid"),
+        ("l", 0.0, "link_length = 0 is invalid"),
+        ("dim_lo", 0.5, "Dimensions band"),
+    ],
+)
+def test_an_invalid_case_or_option_stops_the_study_with_a_clear_message(key, value, needle):
+    at = explore()
+    at.slider(key=key).set_value(value).run()
+    no_trouble(at)
+    assert any(needle in e.value for e in at.sidebar.error)
+    assert any("Fix the setting" in i.value for i in at.info)
+    # the Overview keeps working with a bad case (it runs the paper's own cases)
+    if key == "T":
+        overview = fresh({"T": "0"})
+        no_trouble(overview)
+        assert len(overview.get("plotly_chart")) == 5
+        assert any("motion_time = 0" in e.value for e in overview.sidebar.error)
+
+
+def test_keep_equal_area_solves_one_dimension_per_section():
+    at = explore()
+    at.toggle(key="equal").set_value(True).run()
+    at.slider(key="sr_a").set_value(50.0).run()
+    no_trouble(at)
+    solved = [i.value for i in at.sidebar.info]
+    assert any(s.startswith("b = 25.133 mm") for s in solved)  # 1256.64 / 50
+
+
+def test_url_parameters_set_the_inputs():
+    at = explore({"payload": "2.5", "theta": "45", "equal_axes": "false", "axis": "width"})
+    no_trouble(at)
+    assert at.slider(key="payload").value == pytest.approx(2.5)
+    assert at.slider(key="theta").value == pytest.approx(45.0)
+    assert at.toggle(key="equal_axes").value is False
+    assert at.radio(key="axis").value == "width"
+    default = explore()
+    assert [m.value for m in at.metric] != [m.value for m in default.metric]
+
+
+@pytest.mark.parametrize("bad", ["abc", "1e9", "nan", "-inf", ""])
+def test_malformed_url_parameters_fall_back_to_defaults(bad):
+    at = explore({"payload": bad, "T": bad})
+    no_trouble(at)
+    assert at.slider(key="payload").value == pytest.approx(5.0)
+    assert at.slider(key="T").value == pytest.approx(0.5)
+
+
+def test_motion_page_section_choice():
+    at = fresh().switch_page("pages/motion.py").run()
+    at.selectbox(key="motion_section").set_value("hollow_trapezoid").run()
+    no_trouble(at)
+    assert "hollow trapezoid" in str(at.get("plotly_chart")[0].proto.spec)
+
+
+def test_sensitivity_page_table():
+    at = fresh().switch_page("pages/sensitivity.py").run()
+    table = at.dataframe[0].value
+    assert len(table) == 6
+    at.toggle(key="sens_length").set_value(True).run()
+    assert "c_link_length" in at.dataframe[0].value.columns
+
+
+# -- the CSV files equal the command line's ------------------------------------------------
+
+
+def cli_csv(capsys, *args: str) -> str:
+    assert cli_main([*args, "--out", "-"]) == 0
+    return capsys.readouterr().out
+
+
+def test_explore_csv_equals_the_cli(capsys):
+    sections = dict(crosslink.PAPER_SECTIONS)
+    case = crosslink.PAPER_CASES[1]
+    result = views.export_study(sections, case, crosslink.StudyOptions())
+    assert study_csv(result) == cli_csv(capsys, "study", "--cases", "1")
+    assert runs_csv(result) == cli_csv(capsys, "runs", "--cases", "1")
+
+
+def test_explore_csv_with_changed_settings_equals_the_cli(capsys):
+    sections = dict(crosslink.PAPER_SECTIONS)
+    sections["hollow_circle"] = crosslink.HollowCircle(0.015, 0.008)
+    case = crosslink.Case(0.5, 2.5, 9.81)
+    opts = crosslink.StudyOptions(link_length=0.6)
+    text = study_csv(views.export_study(sections, case, opts))
+    assert text == cli_csv(
+        capsys,
+        "study",
+        "--cases",
+        "1",
+        "--payload",
+        "2.5",
+        "--link-length",
+        "0.6",
+        "--dim",
+        "hollow_circle.t=0.008",
+    )
+    assert pd.read_csv(io.StringIO(text))["case"].unique().tolist() == ["custom"]
