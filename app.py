@@ -139,7 +139,7 @@ def overview() -> None:
 
 
 pages = [
-    st.Page(overview, title="Overview", icon=":material/home:", default=True, url_path="overview"),
+    st.Page(overview, title="Overview", icon=":material/home:", default=True),
     st.Page(
         "pages/explore.py", title="Explore", icon=":material/scatter_plot:", url_path="explore"
     ),

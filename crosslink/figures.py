@@ -64,8 +64,8 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
         rows=rows,
         cols=columns,
         subplot_titles=titles,
-        horizontal_spacing=0.04,
-        vertical_spacing=0.16,
+        horizontal_spacing=0.05,
+        vertical_spacing=0.22,
     )
     extent = 0.0
     for k, name in enumerate(names):
@@ -120,8 +120,8 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
             scaleratio=1,
         )
     fig.update_layout(
-        height=330 * rows,
-        margin={"t": 70, "b": 20},
+        height=380 * rows,
+        margin={"t": 110, "b": 20},
         title="The cross sections, to scale (centroid at the origin)",
     )
     return fig
@@ -241,7 +241,7 @@ def end_effector_figure(
             rows=rows,
             cols=columns,
             horizontal_spacing=0.06,
-            vertical_spacing=0.12,
+            vertical_spacing=0.2,
             subplot_titles=[_label(r.section_name) for r in results],
         )
         panels = [divmod(k, columns) for k in range(len(results))]
@@ -321,7 +321,7 @@ def end_effector_figure(
     rows = 1 if overlay else max(1, -(-len(results) // columns))
     fig.update_layout(
         title="End points of the worst-case runs, MPP and performance ellipse",
-        height=(560 if overlay else 340 * rows),
+        height=(560 if overlay else 400 * rows),
         margin={"t": 70, "b": 20},
         legend={"orientation": "h", "y": -0.12},
     )
@@ -381,7 +381,7 @@ def motion_figure(history: RunHistory) -> go.Figure:
             x=np.concatenate([t, t[::-1]]),
             y=np.concatenate([hi, lo[::-1]]),
             fill="toself",
-            fillcolor="rgba(213,94,0,0.25)",
+            fillcolor="rgba(213,94,0,0.45)",
             line={"width": 0},
             name="worst-case runs (band)",
             hoverinfo="skip",

@@ -59,8 +59,9 @@ def number(container: Any, p: Param, disabled: bool = False) -> float:
         bind="query-params",
         disabled=disabled,
     )
-    if st.session_state.get(exact) != value:
-        st.session_state[exact] = value
+    # Set every run: on a page switch Streamlit re-creates the (unbound) box, which would
+    # otherwise show its minimum instead of the slider's value.
+    st.session_state[exact] = value
     right.number_input(
         f"{p.label} (exact)",
         p.low,

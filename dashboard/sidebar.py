@@ -71,7 +71,12 @@ def _case_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
     cols = box.columns(4)
     for k, col in enumerate(cols, start=1):
         col.button(
-            f"Case {k}", key=f"load_case_{k}", on_click=_load_case, args=(k,), width="stretch"
+            str(k),
+            key=f"load_case_{k}",
+            on_click=_load_case,
+            args=(k,),
+            width="stretch",
+            help=f"Load the paper's case {k}",
         )
     values = {"T": P.number(box, P.MOTION_TIME)}
     slots["T"] = _error_slot(box)

@@ -1,8 +1,27 @@
 #!/usr/bin/env bash
-# Install everything the test suite needs into .venv, then lint and run the whole suite.
+# Install everything the test suite needs, then lint and run the whole suite.
+#   - Python packages: into .venv, from requirements-dev.txt (pinned);
+#   - Chromium for the browser tests: Debian's package (needs root or sudo), because
+#     `playwright install` cannot download browsers here. Without it those tests FAIL.
 # Usage: bash scripts/test.sh [pytest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+if [ ! -x /usr/bin/chromium ]; then
+  if [ "$(id -u)" = 0 ]; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      chromium fonts-liberation >/dev/null
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo apt-get update -qq
+    sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      chromium fonts-liberation >/dev/null
+  else
+    echo "warning: /usr/bin/chromium is missing and cannot be installed without root;" \
+         "the browser tests will fail" >&2
+  fi
+fi
+
 python3 -m venv .venv
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet -r requirements-dev.txt -e .

@@ -194,3 +194,13 @@ def test_explore_csv_with_changed_settings_equals_the_cli(capsys):
         "hollow_circle.t=0.008",
     )
     assert pd.read_csv(io.StringIO(text))["case"].unique().tolist() == ["custom"]
+
+
+def test_loading_a_paper_case_sets_the_case_inputs():
+    at = explore()
+    at.button(key="load_case_4").click().run()
+    no_trouble(at)
+    assert at.slider(key="T").value == pytest.approx(2.0)
+    assert at.slider(key="payload").value == pytest.approx(0.0)
+    assert at.toggle(key="gravity_on").value is False
+    assert at.dataframe[0].value["case"].unique().tolist() == ["4"]

@@ -1,0 +1,107 @@
+"""Benchmark: the dashboard in a real Chromium -- cold start and slider-to-chart latency.
+
+Starts ``streamlit run app.py`` (the README's command) on a free port, opens Explore in
+Debian's Chromium and measures:
+  * cold: from launching the server process to the first chart drawn;
+  * uncached: >= 20 slider moves to new values, each timed from the key release to the
+    end-effector chart showing new data (and the script finished);
+  * cached: >= 20 moves back and forth between two values already computed.
+
+    python benchmarks/bench_browser.py [--moves 20]
+
+Prints figures (p50, p95) and asserts nothing about time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+from playwright.sync_api import sync_playwright
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+from tests.browser.conftest import CHROMIUM, CHROMIUM_ARGS, free_port  # noqa: E402
+
+SIGNATURE = """() => {
+  const app = document.querySelector('[data-testid="stApp"]');
+  const el = document.querySelector('[data-testid="stPlotlyChart"] .js-plotly-plot');
+  if (!el || !el._fullData || app.getAttribute('data-test-script-state') !== 'notRunning')
+    return null;
+  return JSON.stringify(Array.from(el._fullData[0].x).slice(0, 4));
+}"""
+
+
+def percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    k = (len(ordered) - 1) * q
+    lo, hi = int(k), min(int(k) + 1, len(ordered) - 1)
+    return ordered[lo] + (ordered[hi] - ordered[lo]) * (k - lo)
+
+
+def move(page, key: str, before: str) -> float:
+    """Press a key on the focused slider; seconds until the chart shows new data."""
+    page.keyboard.down(key)
+    page.keyboard.up(key)
+    released = time.perf_counter()
+    page.wait_for_function(f"b => {{ const s = ({SIGNATURE})(); return s !== null && s !== b; }}",
+                           arg=before, polling="raf", timeout=60_000)  # fmt: skip
+    return time.perf_counter() - released
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--moves", type=int, default=20)
+    args = parser.parse_args()
+    port = free_port()
+    launched = time.perf_counter()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "streamlit", "run", "app.py", "--server.port", str(port),
+         "--server.address", "127.0.0.1"],
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    try:
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/_stcore/health") as r:
+                    if r.read() == b"ok":
+                        break
+            except OSError:
+                time.sleep(0.05)
+        healthy = time.perf_counter() - launched
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            page = browser.new_page(viewport={"width": 1400, "height": 1600})
+            page.goto(f"http://127.0.0.1:{port}/explore")
+            page.wait_for_function(f"() => ({SIGNATURE})() !== null", polling="raf",
+                                   timeout=120_000)  # fmt: skip
+            cold = time.perf_counter() - launched
+            slider = page.get_by_role("slider", name="Payload m_p [kg]")
+            slider.focus()
+            uncached = []
+            for _ in range(args.moves):
+                uncached.append(move(page, "ArrowLeft", page.evaluate(SIGNATURE)))
+            cached = []
+            for k in range(args.moves):
+                key = "ArrowRight" if k % 2 == 0 else "ArrowLeft"
+                cached.append(move(page, key, page.evaluate(SIGNATURE)))
+            browser.close()
+    finally:
+        server.terminate()
+        server.wait(10)
+
+    print(f"server healthy after      : {healthy:6.2f} s")
+    print(f"cold: launch → first chart: {cold:6.2f} s")
+    for label, times in (("uncached", uncached), ("cached", cached)):
+        print(f"{label:9s} slider → chart   : p50 {statistics.median(times) * 1e3:6.0f} ms, "
+              f"p95 {percentile(times, 0.95) * 1e3:6.0f} ms, max {max(times) * 1e3:6.0f} ms "
+              f"({len(times)} moves)")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

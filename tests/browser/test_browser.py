@@ -1,0 +1,120 @@
+"""What a person does with the dashboard, in a real Chromium."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+
+from playwright.sync_api import Page, expect
+
+from .conftest import ARTIFACTS, ROOT
+
+CHART = '[data-testid="stPlotlyChart"] .js-plotly-plot'
+METRIC = '[data-testid="stMetricValue"]'
+
+
+def settle(page: Page) -> None:
+    """Wait until the script has finished its run (connected, not running)."""
+    app = page.locator('[data-testid="stApp"]')
+    expect(app).to_have_attribute("data-test-connection-state", "CONNECTED")
+    expect(app).to_have_attribute("data-test-script-state", "notRunning")
+    page.wait_for_timeout(300)
+    expect(app).to_have_attribute("data-test-script-state", "notRunning")
+
+
+def open_page(page: Page, url: str, charts: int) -> None:
+    page.goto(url)
+    expect(page.locator(CHART)).to_have_count(charts, timeout=60_000)
+    settle(page)
+
+
+def no_error_elements(page: Page) -> None:
+    expect(page.locator('[data-testid="stException"]')).to_have_count(0)
+    expect(page.locator('[data-testid="stAlertContentError"]')).to_have_count(0)
+
+
+FIRST_CHART_X = """() => {
+  const el = document.querySelector('[data-testid="stPlotlyChart"] .js-plotly-plot');
+  return JSON.stringify(Array.from(el._fullData[0].x).slice(0, 4));
+}"""
+
+
+def chart_signature(page: Page) -> str:
+    return page.evaluate(FIRST_CHART_X)
+
+
+def test_overview_draws_its_charts(page, server):
+    open_page(page, server, charts=5)
+    titles = page.locator(f"{CHART} .gtitle").all_text_contents()
+    assert any("to scale" in t for t in titles)
+    assert any("Most Probable Distance" in t for t in titles)
+    assert any("Sum of inertias" in t for t in titles)
+    no_error_elements(page)
+    expect(page.get_by_text("findings reproduced")).to_be_visible()
+    page.screenshot(path=ARTIFACTS / "overview.png")
+
+
+def test_moving_a_slider_updates_the_chart_and_the_mpd(page, server):
+    open_page(page, f"{server}/explore", charts=3)
+    mpd_before = page.locator(METRIC).first.inner_text()
+    chart_before = chart_signature(page)
+    slider = page.get_by_role("slider", name="Payload m_p [kg]")
+    slider.focus()
+    for _ in range(5):
+        page.keyboard.press("ArrowLeft")
+    settle(page)
+    expect(page.locator(METRIC).first).not_to_have_text(mpd_before)
+    page.wait_for_function(f"before => ({FIRST_CHART_X})() !== before", arg=chart_before)
+    assert "payload=4.5" in page.url
+    no_error_elements(page)
+    page.screenshot(path=ARTIFACTS / "explore.png")
+
+
+def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
+    open_page(page, f"{server}/explore?payload=2.5&l=0.6&hc_t=8", charts=3)
+    with page.expect_download() as download:
+        page.get_by_test_id("stDownloadButton").get_by_role(
+            "button", name="Results table (CSV)"
+        ).click()
+    path = tmp_path / "dashboard.csv"
+    download.value.save_as(path)
+    cli = subprocess.run(
+        [sys.executable, "-m", "crosslink", "study", "--cases", "1", "--payload", "2.5",
+         "--link-length", "0.6", "--dim", "hollow_circle.t=0.008", "--out", "-"],
+        cwd=ROOT, capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert path.read_text() == cli.stdout
+
+
+def test_every_page_opens_from_the_sidebar(page, server):
+    open_page(page, server, charts=5)
+    for title, charts in (("Explore", 3), ("Sensitivity", 3), ("Motion", 2), ("Overview", 5)):
+        page.locator('[data-testid="stSidebarNavLink"]').filter(has_text=title).click()
+        expect(page.locator(CHART)).to_have_count(charts, timeout=60_000)
+        settle(page)
+        expect(page.get_by_role("heading", level=1).first).to_be_visible()
+        no_error_elements(page)
+        page.screenshot(path=ARTIFACTS / f"page-{title.lower()}.png")
+
+
+def test_a_link_with_query_parameters_restores_the_settings(page, server):
+    url = f"{server}/explore?payload=2.5&theta=45&T=1&equal_axes=false"
+    open_page(page, url, charts=3)
+    expect(page.get_by_role("slider", name="Payload m_p [kg]")).to_have_value("2.5")
+    expect(page.get_by_role("slider", name="Final angle θf [deg]")).to_have_value("45")
+    expect(page.get_by_role("slider", name="Motion time T [s]")).to_have_value("1")
+    mpd_shared = page.locator(METRIC).first.inner_text()
+    page.reload()
+    expect(page.locator(CHART)).to_have_count(3, timeout=60_000)
+    settle(page)
+    expect(page.locator(METRIC).first).to_have_text(mpd_shared)
+    assert re.search(r"payload=2\.5", page.url)
+
+
+def test_an_invalid_input_shows_an_error_and_the_page_keeps_working(page, server):
+    open_page(page, f"{server}/explore?st_b=70", charts=3)
+    error = page.locator('[data-testid="stSidebar"] [data-testid="stAlertContentError"]')
+    expect(error).to_have_count(1)
+    expect(error).to_contain_text("solid_trapezoid.b = 0.07 is invalid")
+    expect(page.locator('[data-testid="stException"]')).to_have_count(0)
