@@ -4,7 +4,7 @@ Starts ``streamlit run app.py`` (the README's command) on a free port, opens Exp
 Debian's Chromium and measures:
   * cold: from launching the server process to the first chart drawn;
   * uncached: >= 20 slider moves to new values, each timed from the key release to the
-    end-effector chart showing new data (and the script finished);
+    end-effector chart showing new data, and to the script run having finished;
   * cached: >= 20 moves back and forth between two values already computed.
 
     python benchmarks/bench_browser.py [--moves 20]
@@ -28,13 +28,14 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 from tests.browser.conftest import CHROMIUM, CHROMIUM_ARGS, free_port  # noqa: E402
 
+#: The end-effector chart's first data, or null while it is not drawn.
 SIGNATURE = """() => {
-  const app = document.querySelector('[data-testid="stApp"]');
   const el = document.querySelector('[data-testid="stPlotlyChart"] .js-plotly-plot');
-  if (!el || !el._fullData || app.getAttribute('data-test-script-state') !== 'notRunning')
-    return null;
+  if (!el || !el._fullData) return null;
   return JSON.stringify(Array.from(el._fullData[0].x).slice(0, 4));
 }"""
+IDLE = """() => document.querySelector('[data-testid="stApp"]')
+  .getAttribute('data-test-script-state') === 'notRunning'"""
 
 
 def percentile(values: list[float], q: float) -> float:
@@ -44,14 +45,19 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[lo] + (ordered[hi] - ordered[lo]) * (k - lo)
 
 
-def move(page, key: str, before: str) -> float:
-    """Press a key on the focused slider; seconds until the chart shows new data."""
+def move(page, key: str) -> tuple[float, float]:
+    """Press a key on the focused slider; seconds to the new chart and to the run's end."""
+    page.wait_for_function(IDLE, polling="raf", timeout=60_000)
+    page.wait_for_timeout(200)
+    before = page.evaluate(SIGNATURE)
     page.keyboard.down(key)
     page.keyboard.up(key)
     released = time.perf_counter()
     page.wait_for_function(f"b => {{ const s = ({SIGNATURE})(); return s !== null && s !== b; }}",
                            arg=before, polling="raf", timeout=60_000)  # fmt: skip
-    return time.perf_counter() - released
+    drawn = time.perf_counter() - released
+    page.wait_for_function(IDLE, polling="raf", timeout=60_000)
+    return drawn, time.perf_counter() - released
 
 
 def main() -> None:
@@ -83,13 +89,9 @@ def main() -> None:
             cold = time.perf_counter() - launched
             slider = page.get_by_role("slider", name="Payload m_p [kg]")
             slider.focus()
-            uncached = []
-            for _ in range(args.moves):
-                uncached.append(move(page, "ArrowLeft", page.evaluate(SIGNATURE)))
-            cached = []
-            for k in range(args.moves):
-                key = "ArrowRight" if k % 2 == 0 else "ArrowLeft"
-                cached.append(move(page, key, page.evaluate(SIGNATURE)))
+            uncached = [move(page, "ArrowLeft") for _ in range(args.moves)]
+            cached = [move(page, "ArrowRight" if k % 2 == 0 else "ArrowLeft")
+                      for k in range(args.moves)]  # fmt: skip
             browser.close()
     finally:
         server.terminate()
@@ -97,10 +99,12 @@ def main() -> None:
 
     print(f"server healthy after      : {healthy:6.2f} s")
     print(f"cold: launch → first chart: {cold:6.2f} s")
-    for label, times in (("uncached", uncached), ("cached", cached)):
-        print(f"{label:9s} slider → chart   : p50 {statistics.median(times) * 1e3:6.0f} ms, "
-              f"p95 {percentile(times, 0.95) * 1e3:6.0f} ms, max {max(times) * 1e3:6.0f} ms "
-              f"({len(times)} moves)")  # fmt: skip
+    for label, pairs in (("uncached", uncached), ("cached", cached)):
+        for what, times in (("chart drawn", [d for d, _ in pairs]),
+                            ("run finished", [f for _, f in pairs])):  # fmt: skip
+            print(f"{label:8s} slider → {what:12s}: p50 {statistics.median(times) * 1e3:5.0f} ms,"
+                  f" p95 {percentile(times, 0.95) * 1e3:5.0f} ms, max {max(times) * 1e3:5.0f} ms"
+                  f" ({len(times)} moves)")  # fmt: skip
 
 
 if __name__ == "__main__":

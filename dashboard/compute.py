@@ -6,9 +6,11 @@ section; revisiting a setting is served from the cache. The caches are bounded.
 
 from __future__ import annotations
 
+import plotly.graph_objects as go
 import streamlit as st
 
 import crosslink
+from crosslink.figures import end_effector_figure
 from crosslink.presets import case_label
 
 
@@ -41,3 +43,16 @@ def history(
 ) -> crosslink.RunHistory:
     """θ(t) of the nominal motion and of every worst-case run."""
     return crosslink.run_history(section, case, options, n_points=241, name=name)
+
+
+@st.cache_data(max_entries=128, show_spinner=False)
+def end_effector(
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+    overlay: bool,
+    equal_axes: bool,
+) -> go.Figure:
+    """The end-effector figure of Explore (building six subplots costs ~50 ms: cache it)."""
+    result = study(dict(sections), case, options)
+    return end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)

@@ -2,7 +2,7 @@
 
 import streamlit as st
 
-from crosslink.figures import bar_figure, end_effector_figure
+from crosslink.figures import bar_figure
 from dashboard import compute, legacy, sidebar, views
 from dashboard.sidebar import Inputs
 
@@ -32,7 +32,9 @@ if views.need_valid_inputs(inputs):
         help="Turn off to stretch the tiny minor axis of the ellipse across the plot.",
     )
     st.plotly_chart(
-        end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes),
+        compute.end_effector(
+            tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
+        ),
         key="fig_end_effector",
     )
 
