@@ -9,7 +9,7 @@ import crosslink
 from crosslink.export import study_csv
 from crosslink.figures import bar_figure, case_bars_figure, sections_figure
 from crosslink.paper import check_findings
-from dashboard import compute, legacy, sidebar
+from dashboard import compute, legacy, sidebar, views
 
 st.set_page_config(
     page_title="crosslink", page_icon=":material/precision_manufacturing:", layout="wide"
@@ -60,7 +60,7 @@ def overview() -> None:
         st.info("Fix the tolerance or convention marked in the sidebar to see the study.")
         return
     with st.spinner("Running the paper's study (672 runs)…"):
-        result = compute.paper_study(inputs.options)
+        result = views.computed(lambda: compute.paper_study(inputs.options))
     table = result.to_dataframe()
     warned = sorted({r.case_name for r in result.results if r.validity.warning})
     for case in warned:

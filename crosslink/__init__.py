@@ -26,7 +26,13 @@ Map of the package
 
 from .case import Case
 from .dynamics import SolverOptions
-from .errors import CrosslinkError, IntegrationError, InvalidParameterError, NoSolutionError
+from .errors import (
+    ComputationTimeout,
+    CrosslinkError,
+    IntegrationError,
+    InvalidParameterError,
+    NoSolutionError,
+)
 from .metrics import EllipseMeasures, ellipse_measures, ellipse_outline
 from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
 from .sections import (
@@ -62,6 +68,7 @@ __all__ = [
     "Band",
     "Case",
     "CaseResult",
+    "ComputationTimeout",
     "CrosslinkError",
     "EllipseMeasures",
     "HollowCircle",

@@ -168,6 +168,13 @@ def _options_parser() -> argparse.ArgumentParser:
     )
     g.add_argument("--rtol", type=float, default=1e-12, help="relative tolerance (default 1e-12)")
     g.add_argument("--atol", type=float, default=1e-14, help="absolute tolerance (default 1e-14)")
+    g.add_argument(
+        "--time-limit",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="stop a computation after S seconds (default 60)",
+    )
     p.add_argument("--out", metavar="FILE.csv", help="write the CSV here ('-' for stdout)")
     return p
 
@@ -279,7 +286,7 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         covariance=args.covariance,
         ellipse_scale=args.ellipse_scale,
         include_length_sensitivity=args.include_length,
-        solver=SolverOptions(args.solver, args.rtol, args.atol),
+        solver=SolverOptions(args.solver, args.rtol, args.atol, args.time_limit),
     )
 
 

@@ -24,13 +24,20 @@ the whole batch), which is what makes a study take milliseconds.
 from __future__ import annotations
 
 import dataclasses
+import time
 from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
+from .errors import (
+    ComputationTimeout,
+    IntegrationError,
+    InvalidParameterError,
+    check_choice,
+    check_number,
+)
 from .trajectory import QuinticTrajectory, normalised_acceleration, normalised_position
 
 __all__ = [
@@ -65,11 +72,16 @@ class SolverOptions:
         inflates the MPD by orders of magnitude -- try it).
     atol : float
         Absolute tolerance on θ [rad] and dθ/ds [rad] (default 1e-14).
+    time_limit : float
+        Wall time after which an integration is stopped with a
+        :class:`crosslink.ComputationTimeout` [s] (default 60; at most 3600), so that one
+        huge request cannot hold a shared server.
     """
 
     method: str = "DOP853"
     rtol: float = 1e-12
     atol: float = 1e-14
+    time_limit: float = 60.0
 
     def __post_init__(self) -> None:
         check_choice("solver.method", self.method, SOLVER_METHODS)
@@ -78,6 +90,12 @@ class SolverOptions:
                 f"solver.{name}", getattr(self, name), low=1e-15, high=0.1, low_open=False
             )
             object.__setattr__(self, name, value)
+        limit = check_number("solver.time_limit", self.time_limit, low=0.0, high=3600.0, unit="s")
+        object.__setattr__(self, "time_limit", limit)
+
+
+class _OutOfTime(Exception):
+    """Raised inside the right-hand side to stop solve_ivp at the time limit."""
 
 
 def nominal_torque(
@@ -219,7 +237,11 @@ def integrate_batch(
     single_tf = float(tf[0]) if n and np.all(tf == tf[0]) else None
     work = np.empty(n)
 
+    deadline = time.perf_counter() + solver.time_limit
+
     def rhs(s: float, y: np.ndarray) -> np.ndarray:
+        if time.perf_counter() > deadline:
+            raise _OutOfTime
         q, qdd = normalised_position(s), normalised_acceleration(s)
         out = np.empty_like(y)
         out[:n] = y[n:]
@@ -248,16 +270,18 @@ def integrate_batch(
         ):
             raise InvalidParameterError("s_eval", s_eval, "a 1-D array of times in [0, 1]")
         grid = np.union1d(s_eval, [1.0])
-    with np.errstate(all="ignore"):
-        sol = solve_ivp(
-            rhs,
-            (0.0, 1.0),
-            np.zeros(2 * n),
-            method=solver.method,
-            rtol=solver.rtol,
-            atol=solver.atol,
-            t_eval=grid,
-        )
+    try:
+        with np.errstate(all="ignore"):
+            sol = solve_ivp(
+                rhs, (0.0, 1.0), np.zeros(2 * n), method=solver.method, rtol=solver.rtol,
+                atol=solver.atol, t_eval=grid,
+            )  # fmt: skip
+    except _OutOfTime:
+        raise ComputationTimeout(
+            f"The forward dynamics of {n} runs took longer than the time limit of "
+            f"{solver.time_limit:g} s (solver.time_limit) and was stopped. Shorten the motion "
+            "time, study fewer sections, or raise the limit."
+        ) from None
     if not sol.success:
         raise IntegrationError(f"forward dynamics failed: {sol.message}")
     end = sol.y[:n, -1]

@@ -11,6 +11,7 @@ import math
 import numbers
 
 __all__ = [
+    "ComputationTimeout",
     "CrosslinkError",
     "IntegrationError",
     "InvalidParameterError",
@@ -54,6 +55,10 @@ class NoSolutionError(CrosslinkError):
 
 class IntegrationError(CrosslinkError):
     """The forward dynamics failed or produced non-finite values."""
+
+
+class ComputationTimeout(CrosslinkError):
+    """A computation ran past its time limit and was stopped."""
 
 
 def _show(value: object) -> str:

@@ -13,9 +13,28 @@ from .study import StudyResult
 __all__ = ["runs_csv", "sensitivity_csv", "study_csv", "table_csv"]
 
 
+#: A text cell starting with one of these is a formula to a spreadsheet (CSV injection).
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def _defuse(value: object) -> object:
+    if isinstance(value, str) and value.startswith(FORMULA_STARTS):
+        return "'" + value  # OWASP's advice: a leading quote makes it plain text
+    return value
+
+
 def table_csv(frame: pd.DataFrame) -> str:
-    """A table as CSV text: no index, full float precision, empty cells for missing values."""
-    return frame.to_csv(index=False, lineterminator="\n")
+    """A table as CSV text: no index, full float precision, empty cells for missing values.
+
+    Numbers are written as numbers; a text cell that a spreadsheet would read as a formula
+    (starting with ``=``, ``+``, ``-``, ``@``, tab or carriage return -- possible only for
+    names a user gave through the Python API) is prefixed with ``'``.
+    """
+    safe = frame.copy()
+    for column in safe.columns:
+        if not pd.api.types.is_numeric_dtype(safe[column]):
+            safe[column] = safe[column].map(_defuse)
+    return safe.to_csv(index=False, lineterminator="\n")
 
 
 def study_csv(result: StudyResult) -> str:

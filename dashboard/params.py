@@ -140,11 +140,15 @@ AREA = Param(
     "area", "Common area [mm²]", 200.0, 5000.0, round(crosslink.PAPER_AREA * 1e6, 2), 0.01, "%.2f"
 )
 
+#: Wall-time limit of one computation on the shared server [s].
+TIME_LIMIT = 20.0
 #: Solver presets (label → SolverOptions).
 SOLVERS = {
-    "DOP853, rtol 1e-12 (default)": crosslink.SolverOptions(),
-    "RK45, rtol 1e-6": crosslink.SolverOptions("RK45", 1e-6, 1e-9),
-    "RK45, rtol 1e-3 (MATLAB ode45 default)": crosslink.SolverOptions("RK45", 1e-3, 1e-6),
+    "DOP853, rtol 1e-12 (default)": crosslink.SolverOptions(time_limit=TIME_LIMIT),
+    "RK45, rtol 1e-6": crosslink.SolverOptions("RK45", 1e-6, 1e-9, TIME_LIMIT),
+    "RK45, rtol 1e-3 (MATLAB ode45 default)": crosslink.SolverOptions(
+        "RK45", 1e-3, 1e-6, TIME_LIMIT
+    ),
 }
 
 # -- sections (mm) -------------------------------------------------------------------------

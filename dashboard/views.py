@@ -84,3 +84,15 @@ def need_valid_inputs(inputs: object) -> bool:
         icon="ℹ️",
     )
     return False
+
+
+def computed(make: Callable[[], object]) -> object:
+    """Run a core computation; show a crosslink error where the results would be, and stop.
+
+    The sidebar is already drawn, so the user can change the input that caused it.
+    """
+    try:
+        return make()
+    except crosslink.CrosslinkError as err:
+        st.error(str(err), icon="⚠️")
+        st.stop()

@@ -18,7 +18,7 @@ st.caption(
 
 if views.need_valid_inputs(inputs):
     with st.spinner("Integrating the worst-case runs…"):
-        result = compute.study(inputs.sections, inputs.case, inputs.options)
+        result = views.computed(lambda: compute.study(inputs.sections, inputs.case, inputs.options))
     views.show_warnings(result)
     left, right = st.columns(2)
     overlay = left.toggle(

@@ -22,7 +22,9 @@ if views.need_valid_inputs(inputs):
         "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
     )
     with st.spinner("Integrating the runs' time histories…"):
-        history = compute.history(name, inputs.sections[name], inputs.case, inputs.options)
+        history = views.computed(
+            lambda: compute.history(name, inputs.sections[name], inputs.case, inputs.options)
+        )
     st.plotly_chart(motion_figure(history), key="fig_motion")
     st.subheader("Animation")
     st.plotly_chart(arm_animation(history), key="fig_animation")

@@ -31,7 +31,7 @@ if views.need_valid_inputs(inputs):
         bind="query-params",
     )
     options = dataclasses.replace(inputs.options, include_length_sensitivity=include)
-    result = compute.study(inputs.sections, inputs.case, options)
+    result = views.computed(lambda: compute.study(inputs.sections, inputs.case, options))
     table = result.sensitivity_dataframe()
     shown = table.drop(columns=["payload_mass"]).assign(
         section=table["section"].str.replace("_", " ")

@@ -204,3 +204,20 @@ def test_loading_a_paper_case_sets_the_case_inputs():
     assert at.slider(key="payload").value == pytest.approx(0.0)
     assert at.toggle(key="gravity_on").value is False
     assert at.dataframe[0].value["case"].unique().tolist() == ["4"]
+
+
+def test_a_failing_computation_shows_an_error_not_a_traceback():
+    def script():
+        import streamlit as st
+
+        import crosslink
+        from dashboard import views
+
+        slow = crosslink.SolverOptions(time_limit=1e-6)
+        views.computed(lambda: crosslink.run_study(["solid_circle"], [2], solver=slow))
+        st.write("not reached")
+
+    at = AppTest.from_function(script, default_timeout=TIMEOUT).run()
+    no_trouble(at)
+    assert "time limit" in at.error[0].value
+    assert not at.markdown

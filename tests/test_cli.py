@@ -168,6 +168,7 @@ def test_console_entry_point_runs():
         (["--gravity", "nan"], "gravity = nan"),
         (["--sigma-level", "0"], "sigma_level = 0"),
         (["--rtol", "0"], "solver.rtol = 0"),
+        (["--time-limit", "0"], "solver.time_limit = 0"),
         (["--ellipse-scale", "-1"], "ellipse_scale = -1"),
         (["--out", "/nonexistent-dir/x.csv"], "--out"),
         (["--sections", "ellipse"], "invalid choice: 'ellipse'"),

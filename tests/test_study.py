@@ -284,3 +284,32 @@ def test_mpd_is_second_order_in_the_tolerances(case_id):
     assert half.measures.mpd / full.measures.mpd == pytest.approx(0.25, rel=0.01)
     # ... while the ellipse's semi-axes are first order
     assert half.measures.semi_major / full.measures.semi_major == pytest.approx(0.5, rel=0.01)
+
+
+def test_more_bad_parameters():
+    with pytest.raises(crosslink.InvalidParameterError, match=r"cases\['x'\] = 3"):
+        crosslink.run_study(cases={"x": 3})
+    with pytest.raises(crosslink.InvalidParameterError, match="nonlinearity_limit"):
+        crosslink.StudyOptions(nonlinearity_limit=2.0)
+    with pytest.raises(crosslink.InvalidParameterError, match=r"solver\.atol"):
+        crosslink.SolverOptions(atol=-1.0)
+    with pytest.raises(crosslink.InvalidParameterError, match=r"solver\.time_limit"):
+        crosslink.SolverOptions(time_limit=0.0)
+    with pytest.raises(crosslink.InvalidParameterError, match="n_points"):
+        crosslink.run_history(crosslink.SolidCircle(0.02), crosslink.PAPER_CASES[1], n_points=1)
+
+
+def test_a_computation_past_its_time_limit_is_stopped_with_a_clear_error():
+    solver = crosslink.SolverOptions(time_limit=1e-6)
+    with pytest.raises(crosslink.ComputationTimeout, match=r"time limit of 1e-06 s"):
+        crosslink.run_study(["solid_circle"], [2], solver=solver)
+
+
+def test_run_history_matches_the_study_end_angles():
+    case = crosslink.PAPER_CASES[1]
+    section = crosslink.PAPER_SECTIONS["hollow_circle"]
+    history = crosslink.run_history(section, case, n_points=11)
+    r = crosslink.run_study({"hollow_circle": section}, [1]).results[0]
+    np.testing.assert_allclose(history.run_angles[:, -1], r.end_angles, atol=1e-9)
+    np.testing.assert_allclose(history.position[-1], case.theta_final, rtol=1e-14)
+    assert history.times[-1] == pytest.approx(case.motion_time)
