@@ -24,6 +24,7 @@ from .export import table_csv
 from .metrics import COVARIANCE_KINDS
 from .paper import check_findings
 from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS, case_label
+from .propagation import MAX_SAMPLES, METHODS, normalise_seed, propagate
 from .sections import IN_PLANE_AXES, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
 from .uncertainty import Band, Tolerances
@@ -175,6 +176,23 @@ def _options_parser() -> argparse.ArgumentParser:
         metavar="S",
         help="stop a computation after S seconds (default 60)",
     )
+    g = p.add_argument_group("propagation methods (study only)")
+    g.add_argument(
+        "--method",
+        action="append",
+        choices=METHODS,
+        metavar="METHOD",
+        help="worst-case (default), monte-carlo, sobol, unscented or linear; "
+        "repeat to compare several in one file",
+    )
+    g.add_argument(
+        "--samples",
+        type=int,
+        default=4096,
+        metavar="N",
+        help=f"Monte Carlo / Sobol' samples (default 4096, at most {MAX_SAMPLES:,})",
+    )
+    g.add_argument("--seed", type=int, metavar="S", help="seed of the random sampling")
     p.add_argument("--out", metavar="FILE.csv", help="write the CSV here ('-' for stdout)")
     return p
 
@@ -323,11 +341,43 @@ def _print_paper(result: StudyResult) -> None:
     print(f"{held} of {len(findings)} findings reproduced under these conventions.")
 
 
+def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
+    """One row per section × case × method (``study --method ...``)."""
+    sections, cases, options = _sections(args), _cases(args), _study_options(args)
+    rng = normalise_seed(args.seed)
+    rows = [
+        propagate(section, case, method, args.samples, rng, options, name=name,
+                  case_name=case_name).row()
+        for case_name, case in cases.items()
+        for name, section in sections.items()
+        for method in args.method
+    ]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def _print_methods(frame: pd.DataFrame) -> None:
+    columns = {"method": "method", "section": "section", "case": "case", "n_runs": "runs",
+               "mpd": "MPD [m]", "mpp_std_error": "± SE [m]", "semi_major": "semi-major [m]",
+               "area": "area [m²]", "seconds": "time [s]"}  # fmt: skip
+    table = frame[list(columns)].rename(columns=columns)
+    print(table.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.4g}"))
+    for _, row in frame[frame["warning"] != ""].iterrows():
+        print(f"warning: {row['section']}, case {row['case']}, {row['method']}: {row['warning']}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``crosslink`` command; return its exit status (2 for bad input)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        if args.method:
+            if args.command != "study":
+                raise InvalidParameterError("--method", args.method, "used with `study` only")
+            frame = _methods_table(args)
+            if args.out != "-":
+                _print_methods(frame)
+            _write(frame, args.out)
+            return 0
         result = run_study(_sections(args), _cases(args), _study_options(args))
         if args.command == "study":
             if args.out != "-":

@@ -188,9 +188,10 @@ def run_coefficients(
     check_choice("torque_error", model, TORQUE_ERROR_MODELS)
     T2 = trajectory.motion_time**2
     ratio = inertia / run_inertia
-    delta = np.asarray(torque_error, dtype=float)
+    delta = np.asarray(torque_error)
+    delta = delta.astype(np.result_type(delta, float))  # complex for the complex step
     C = T2 * run_gravity_coeff / run_inertia
-    theta_f = np.full_like(ratio, trajectory.theta_final)
+    theta_f = np.full(np.shape(ratio), trajectory.theta_final)
     if model == "relative":
         A = (1 + delta) * ratio * trajectory.theta_final
         B = (1 + delta) * T2 * gravity_coeff / run_inertia
@@ -235,7 +236,9 @@ def integrate_batch(
 
     # One θf for the whole batch (the usual case) needs one cosine, not one per run.
     single_tf = float(tf[0]) if n and np.all(tf == tf[0]) else None
-    work = np.empty(n)
+    # Complex coefficients carry a complex-step derivative through the integration.
+    dtype = np.result_type(A, B, C, D, float)
+    work = np.empty(n, dtype=dtype)
 
     deadline = time.perf_counter() + solver.time_limit
 
@@ -273,7 +276,8 @@ def integrate_batch(
     try:
         with np.errstate(all="ignore"):
             sol = solve_ivp(
-                rhs, (0.0, 1.0), np.zeros(2 * n), method=solver.method, rtol=solver.rtol,
+                rhs, (0.0, 1.0), np.zeros(2 * n, dtype=dtype), method=solver.method,
+                rtol=solver.rtol,
                 atol=solver.atol, t_eval=grid,
             )  # fmt: skip
     except _OutOfTime:

@@ -8,6 +8,7 @@ Streamlit, so a notebook can use them as they are.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -220,6 +221,25 @@ def case_bars_figure(
     return fig
 
 
+def _unit(v: float) -> float:
+    """Clip a domain end to [0, 1] (the grid arithmetic leaves round-off at the edges)."""
+    return min(1.0, max(0.0, v))
+
+
+def _grid(n: int, columns: int, h_space: float, v_space: float) -> list[dict]:
+    """Axis domains of an n-panel grid, row by row from the top (as make_subplots)."""
+    rows = max(1, -(-n // columns))
+    width = (1 - (columns - 1) * h_space) / columns
+    height = (1 - (rows - 1) * v_space) / rows
+    cells = []
+    for k in range(n):
+        row, col = divmod(k, columns)
+        x0 = col * (width + h_space)
+        y1 = 1 - row * (height + v_space)
+        cells.append({"x": [_unit(x0), _unit(x0 + width)], "y": [_unit(y1 - height), _unit(y1)]})
+    return cells
+
+
 def end_effector_figure(
     results: Sequence[CaseResult],
     overlay: bool = False,
@@ -231,101 +251,73 @@ def end_effector_figure(
     Coordinates are relative to the target. With ``overlay`` all sections share one panel;
     otherwise each has its own (small multiples). ``equal_axes`` keeps 1 mm = 1 mm on both
     axes, so the ellipse's true shape shows; turn it off to magnify the tiny minor axis.
+
+    The figure is built as one dictionary (the dashboard redraws it on every change, and
+    Plotly's incremental ``add_trace``/``update_layout`` cost ~50 ms for six panels).
     """
-    if overlay:
-        fig = go.Figure()
-        panels = [(1, 1)] * len(results)
-    else:
-        rows = max(1, -(-len(results) // columns))
-        fig = make_subplots(
-            rows=rows,
-            cols=columns,
-            horizontal_spacing=0.06,
-            vertical_spacing=0.2,
-            subplot_titles=[_label(r.section_name) for r in results],
-        )
-        panels = [divmod(k, columns) for k in range(len(results))]
-        panels = [(r + 1, c + 1) for r, c in panels]
-    for k, (r, (row, col)) in enumerate(zip(results, panels, strict=True)):
+    n_panels = 1 if overlay else len(results)
+    cells = _grid(n_panels, 1 if overlay else columns, 0.06, 0.2)
+    layout: dict[str, Any] = {
+        "title": {"text": "End points of the worst-case runs, MPP and performance ellipse"},
+        "height": 560 if overlay else 400 * max(1, -(-len(results) // columns)),
+        "margin": {"t": 70, "b": 20},
+        "legend": {"orientation": "h", "y": -0.12},
+        "annotations": [],
+    }
+    for k, cell in enumerate(cells):
+        suffix = "" if k == 0 else str(k + 1)
+        layout[f"xaxis{suffix}"] = {"domain": cell["x"], "anchor": f"y{suffix}",
+                                    "title": {"text": "x − target [mm]"}}  # fmt: skip
+        layout[f"yaxis{suffix}"] = {"domain": cell["y"], "anchor": f"x{suffix}",
+                                    "title": {"text": "y − target [mm]"}}  # fmt: skip
+        if equal_axes:
+            layout[f"yaxis{suffix}"].update(scaleanchor=f"x{suffix}", scaleratio=1)
+        if not overlay:
+            layout["annotations"].append({
+                "text": _label(results[k].section_name), "showarrow": False,
+                "x": sum(cell["x"]) / 2, "y": cell["y"][1], "xref": "paper", "yref": "paper",
+                "xanchor": "center", "yanchor": "bottom", "font": {"size": 16},
+            })  # fmt: skip
+    data: list[dict[str, Any]] = []
+    for k, r in enumerate(results):
+        suffix = "" if overlay or k == 0 else str(k + 1)
+        axes = {"xaxis": f"x{suffix}", "yaxis": f"y{suffix}"}
         colour = _colour(r.section_name, r.section)
         tx, ty = r.target
         pts = (r.end_positions - (tx, ty)) * MM
         ell = (ellipse_outline(r.measures) - (tx, ty)) * MM
         mpp = (np.array(r.measures.mpp) - (tx, ty)) * MM
         label = _label(r.section_name)
-        where = {} if overlay else {"row": row, "col": col}
-        fig.add_trace(
-            go.Scatter(
-                x=pts[:, 0],
-                y=pts[:, 1],
-                mode="markers",
-                name=f"{label}: runs",
-                marker={"color": colour, "size": 6, "opacity": 0.75},
-                legendgroup=label,
-                showlegend=overlay or k == 0,
-                hovertemplate="run %{customdata}<br>x %{x:.4g} mm<br>y %{y:.4g} mm<extra>"
-                + label
-                + "</extra>",
-                customdata=np.arange(1, len(pts) + 1),
-            ),
-            **where,
-        )
-        fig.add_trace(
-            go.Scatter(
-                x=ell[:, 0],
-                y=ell[:, 1],
-                mode="lines",
-                name=f"{label}: {r.measures.scale:g}σ ellipse",
-                line={"color": colour, "width": 2},
-                legendgroup=label,
-                showlegend=overlay or k == 0,
-                hoverinfo="skip",
-            ),
-            **where,
-        )
-        fig.add_trace(
-            go.Scatter(
-                x=[mpp[0]],
-                y=[mpp[1]],
-                mode="markers",
-                name=f"{label}: MPP",
-                legendgroup=label,
-                marker={"symbol": "x", "size": 11, "color": "black"},
-                showlegend=overlay or k == 0,
-                hovertemplate=f"MPP<br>MPD {r.measures.mpd * MM:.4g} mm<extra>{label}</extra>",
-            ),
-            **where,
-        )
+        shown = overlay or k == 0
+        data.append({
+            "type": "scatter", "x": pts[:, 0], "y": pts[:, 1], "mode": "markers",
+            "name": f"{label}: runs", "legendgroup": label, "showlegend": shown,
+            "marker": {"color": colour, "size": 6, "opacity": 0.75},
+            "customdata": np.arange(1, len(pts) + 1),
+            "hovertemplate": "run %{customdata}<br>x %{x:.4g} mm<br>y %{y:.4g} mm<extra>"
+                             + label + "</extra>", **axes,
+        })  # fmt: skip
+        data.append({
+            "type": "scatter", "x": ell[:, 0], "y": ell[:, 1], "mode": "lines",
+            "name": f"{label}: {r.measures.scale:g}σ ellipse", "legendgroup": label,
+            "showlegend": shown, "line": {"color": colour, "width": 2}, "hoverinfo": "skip",
+            **axes,
+        })  # fmt: skip
+        data.append({
+            "type": "scatter", "x": [mpp[0]], "y": [mpp[1]], "mode": "markers",
+            "name": f"{label}: MPP", "legendgroup": label, "showlegend": shown,
+            "marker": {"symbol": "x", "size": 11, "color": "black"},
+            "hovertemplate": f"MPP<br>MPD {r.measures.mpd * MM:.4g} mm<extra>{label}</extra>",
+            **axes,
+        })  # fmt: skip
         if not overlay or k == 0:
-            fig.add_trace(
-                go.Scatter(
-                    x=[0],
-                    y=[0],
-                    mode="markers",
-                    name="target",
-                    legendgroup="target",
-                    marker={"symbol": "star", "size": 13, "color": "#D62728"},
-                    showlegend=k == 0,
-                    hovertemplate="target<extra></extra>",
-                ),
-                **where,
-            )
-    n_axes = 1 if overlay else len(results)
-    for k in range(n_axes):
-        suffix = "" if k == 0 else str(k + 1)
-        fig.layout[f"xaxis{suffix}"].title = "x − target [mm]"
-        fig.layout[f"yaxis{suffix}"].title = "y − target [mm]"
-        if equal_axes:
-            fig.layout[f"yaxis{suffix}"].scaleanchor = f"x{suffix}"
-            fig.layout[f"yaxis{suffix}"].scaleratio = 1
-    rows = 1 if overlay else max(1, -(-len(results) // columns))
-    fig.update_layout(
-        title="End points of the worst-case runs, MPP and performance ellipse",
-        height=(560 if overlay else 400 * rows),
-        margin={"t": 70, "b": 20},
-        legend={"orientation": "h", "y": -0.12},
-    )
-    return fig
+            data.append({
+                "type": "scatter", "x": [0], "y": [0], "mode": "markers", "name": "target",
+                "legendgroup": "target", "showlegend": k == 0,
+                "marker": {"symbol": "star", "size": 13, "color": "#D62728"},
+                "hovertemplate": "target<extra></extra>", **axes,
+            })  # fmt: skip
+    return go.Figure({"data": data, "layout": layout})
 
 
 def sensitivity_figure(table: pd.DataFrame) -> go.Figure:

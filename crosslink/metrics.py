@@ -11,12 +11,19 @@ eigenvalues and whose area is π times their product.
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 
 from .errors import InvalidParameterError, check_choice, check_number
 
-__all__ = ["COVARIANCE_KINDS", "EllipseMeasures", "ellipse_measures", "ellipse_outline"]
+__all__ = [
+    "COVARIANCE_KINDS",
+    "EllipseMeasures",
+    "ellipse_from_moments",
+    "ellipse_measures",
+    "ellipse_outline",
+]
 
 #: ``"sample"`` divides by N - 1 (MATLAB's ``cov``), ``"population"`` by N.
 COVARIANCE_KINDS = ("sample", "population")
@@ -48,13 +55,13 @@ class EllipseMeasures:
         π · semi_major · semi_minor [m²] (Eq. 15).
     scale : float
         How many σ the ellipse spans.
-    max_mahalanobis : float
+    max_mahalanobis : float or None
         Largest Mahalanobis distance of any point from the MPP [σ]; ``inf`` if a
-        point lies off the line of a degenerate (zero-area) ellipse.
-    encloses_all : bool
-        Whether every point lies inside or on the ellipse.
+        point lies off the line of a degenerate (zero-area) ellipse; None without points.
+    encloses_all : bool or None
+        Whether every point lies inside or on the ellipse; None without points.
     n_points : int
-        Number of points.
+        Number of points (0 for measures computed from moments).
     """
 
     mpp: tuple[float, float]
@@ -69,8 +76,8 @@ class EllipseMeasures:
     orientation: float
     area: float
     scale: float
-    max_mahalanobis: float
-    encloses_all: bool
+    max_mahalanobis: float | None
+    encloses_all: bool | None
     n_points: int
 
 
@@ -113,12 +120,33 @@ def ellipse_measures(
             f"array of shape {p.shape}",
             f"a finite (N, 2) array with N >= {need} for the {covariance} covariance",
         )
-    goal = np.asarray(target, dtype=float).reshape(2)
     n = p.shape[0]
     mpp = p.mean(axis=0)
-    d = mpp - goal
     centred = p - mpp
     cov = centred.T @ centred / (n - 1 if covariance == "sample" else n)
+    return _measures(mpp, cov, target, scale, centred)
+
+
+def ellipse_from_moments(
+    mpp: np.ndarray, covariance: np.ndarray, target: Any, scale: float = 3.0
+) -> EllipseMeasures:
+    """The same measures from a mean [m] and a 2x2 covariance [m²] (no point cloud).
+
+    Used by methods that propagate moments (unscented, first order); ``max_mahalanobis``
+    and ``encloses_all`` are None and ``n_points`` is 0.
+    """
+    scale = check_number("ellipse_scale", scale, low=0.0, high=100.0)
+    c = np.asarray(covariance, dtype=float)
+    if c.shape != (2, 2) or not np.all(np.isfinite(c)):
+        raise InvalidParameterError("covariance", c.shape, "a finite 2x2 matrix")
+    return _measures(np.asarray(mpp, dtype=float), (c + c.T) / 2, target, scale, None)
+
+
+def _measures(
+    mpp: np.ndarray, cov: np.ndarray, target: Any, scale: float, centred: np.ndarray | None
+) -> EllipseMeasures:
+    goal = np.asarray(target, dtype=float).reshape(2)
+    d = mpp - goal
     lam, vec = np.linalg.eigh(cov)  # ascending
     lam = np.clip(lam, 0.0, None)[::-1]
     major = vec[:, 1]
@@ -128,7 +156,7 @@ def ellipse_measures(
     elif orientation > np.pi / 2:
         orientation -= np.pi
     semi = scale * np.sqrt(lam)
-    maha = _max_mahalanobis(centred, lam, vec[:, ::-1])
+    maha = None if centred is None else _max_mahalanobis(centred, lam, vec[:, ::-1])
     return EllipseMeasures(
         mpp=(float(mpp[0]), float(mpp[1])),
         target=(float(goal[0]), float(goal[1])),
@@ -143,8 +171,8 @@ def ellipse_measures(
         area=float(np.pi * semi[0] * semi[1]),
         scale=scale,
         max_mahalanobis=maha,
-        encloses_all=bool(maha <= scale * (1 + 1e-9)),
-        n_points=n,
+        encloses_all=None if maha is None else bool(maha <= scale * (1 + 1e-9)),
+        n_points=0 if centred is None else len(centred),
     )
 
 

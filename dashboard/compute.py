@@ -2,6 +2,10 @@
 
 Each section is computed on its own, so moving one section's slider recomputes only that
 section; revisiting a setting is served from the cache. The caches are bounded.
+
+Cache keys use ``repr`` of the frozen parameter objects: it is exact (floats print so that
+they read back bit for bit) and several times cheaper than Streamlit's default hashing,
+which showed up in the load benchmark.
 """
 
 from __future__ import annotations
@@ -12,9 +16,13 @@ import streamlit as st
 import crosslink
 from crosslink.figures import end_effector_figure
 from crosslink.presets import case_label
+from crosslink.sections import SECTION_TYPES
+
+#: Hash crosslink's frozen parameter objects by their exact repr.
+HASH = {cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions)}
 
 
-@st.cache_data(max_entries=600, show_spinner=False)
+@st.cache_data(max_entries=600, show_spinner=False, hash_funcs=HASH)
 def section_result(
     name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
 ) -> crosslink.StudyResult:
@@ -31,13 +39,13 @@ def study(
     return crosslink.StudyResult(options, results, sum(p.seconds for p in parts))
 
 
-@st.cache_data(max_entries=64, show_spinner=False)
+@st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
 def paper_study(options: crosslink.StudyOptions) -> crosslink.StudyResult:
     """The paper's six sections in its four cases, under the given conventions."""
     return crosslink.run_study(options=options)
 
 
-@st.cache_data(max_entries=64, show_spinner=False)
+@st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
 def history(
     name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
 ) -> crosslink.RunHistory:
@@ -45,7 +53,7 @@ def history(
     return crosslink.run_history(section, case, options, n_points=241, name=name)
 
 
-@st.cache_data(max_entries=128, show_spinner=False)
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
 def end_effector(
     sections: tuple[tuple[str, crosslink.Section], ...],
     case: crosslink.Case,

@@ -209,12 +209,44 @@ def _build_sections(
     return sections
 
 
+#: URL keys bound by widgets outside the sidebar (on the pages).
+PAGE_KEYS = {"overlay", "equal_axes", "sens_length"}
+
+
+def _matches(text: str, value: Any) -> bool:
+    """Whether a widget took the URL's text as its value."""
+    if isinstance(value, bool):
+        return text.lower() == str(value).lower()
+    if isinstance(value, float):
+        try:
+            x = float(text)
+        except ValueError:
+            return False
+        return abs(x - value) <= 1e-9 * max(1.0, abs(value))
+    return text == str(value)
+
+
+def url_notices(raw: dict[str, str], accepted: dict[str, Any]) -> list[str]:
+    """Describe the link's settings that the inputs did not take (they keep defaults)."""
+    notes = []
+    for key, text in raw.items():
+        if key in PAGE_KEYS:
+            continue
+        if key not in accepted:
+            notes.append(f"`{key}` is not a setting of this app")
+        elif accepted[key] is not None and not _matches(text, accepted[key]):
+            notes.append(f"`{key}={text}` is not a valid value here; using {accepted[key]}")
+    return notes
+
+
 def render() -> Inputs:
     """Draw the sidebar and return the sections, case and options it describes."""
+    raw = st.query_params.to_dict()  # before the widgets drop invalid values from the URL
     sb = st.sidebar
     slots: dict[str, Any] = {}
     sb.header("Settings")
     sb.caption("Every setting is kept in the page's address: copy it to share these settings.")
+    notice = sb.empty()
     case_values = _case_inputs(sb.expander("Case: motion, payload, gravity", expanded=True), slots)
     tol_values = _tolerance_inputs(sb.expander("Tolerances [% of nominal]"), slots)
     conv_values = _convention_inputs(sb.expander("Conventions the paper leaves open"), slots)
@@ -272,4 +304,18 @@ def render() -> Inputs:
     sections = _build_sections(dim_values, equal, area, errors, slots)
     for key, message in errors.items():
         slots[key].error(message, icon="⚠️")
+
+    accepted: dict[str, Any] = {**case_values, **tol_values, **conv_values, **dim_values}
+    accepted.update(equal=equal, material=st.session_state.get("material"))
+    if equal:
+        accepted["area"] = area
+    for name in crosslink.PAPER_SECTIONS:  # a solved dimension has no input to take a value
+        accepted.setdefault(P.dimension_params(name)[P.FREE[name]].key, None)
+    notes = url_notices(raw, accepted)
+    for key in raw:
+        if key not in accepted and key not in PAGE_KEYS:
+            del st.query_params[key]  # unknown: drop it so the notice is shown once
+    if notes:
+        notice.warning("Some settings in this link were ignored and keep their defaults: "
+                       + "; ".join(notes) + ".", icon="🔗")  # fmt: skip
     return Inputs(sections, case, options, errors)

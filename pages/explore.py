@@ -55,14 +55,13 @@ if views.need_valid_inputs(inputs):
     )
 
     st.subheader("Results")
+    table = views.results_table(result)
     st.dataframe(
-        views.results_table(result),
+        table,
         hide_index=True,
         key="results_table",
         column_config={
-            c: st.column_config.NumberColumn(format="%.4g")
-            for c in views.results_table(result).columns
-            if "[" in c
+            c: st.column_config.NumberColumn(format="%.4g") for c in table.columns if "[" in c
         },
     )
     st.caption(

@@ -221,3 +221,35 @@ def test_a_failing_computation_shows_an_error_not_a_traceback():
     no_trouble(at)
     assert "time limit" in at.error[0].value
     assert not at.markdown
+
+
+def test_malformed_url_parameters_are_reported_once_and_dropped():
+    at = explore({"payload": "abc", "axis": "diagonal", "junk": "1", "sc_r": "500", "T": "2"})
+    no_trouble(at)
+    [notice] = [w.value for w in at.sidebar.warning]
+    for part in ("`payload=abc`", "`axis=diagonal`", "`junk` is not a setting", "`sc_r=500`"):
+        assert part in notice
+    assert "`T=2`" not in notice  # a valid value is taken silently
+    assert at.slider(key="T").value == pytest.approx(2.0)
+    at.slider(key="payload").set_value(3.0).run()
+    assert not at.sidebar.warning
+
+
+@pytest.mark.parametrize(
+    ("query", "key", "default"),
+    [
+        ({"payload": "-1"}, "payload", 5.0),
+        ({"payload": "0"}, "payload", 0.0),  # zero payload is valid
+        ({"T": "nan"}, "T", 0.5),
+        ({"T": "inf"}, "T", 0.5),
+        ({"l": "1e308"}, "l", 0.5),
+        ({"dim_hi": "150"}, "dim_hi", 0.1),  # a tolerance of 150 %
+        ({"ht_t": "-8"}, "ht_t", 8.0),
+        ({"theta": "9999"}, "theta", 60.0),
+    ],
+)
+def test_bad_values_in_the_url_never_reach_the_core(query, key, default):
+    at = explore(query)
+    no_trouble(at)
+    assert at.slider(key=key).value == pytest.approx(default)
+    assert at.get("plotly_chart")

@@ -215,3 +215,41 @@ def test_an_override_equal_to_the_paper_keeps_the_paper_case_number(capsys):
                  "--out", "-"]) == 0  # fmt: skip
     df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out))
     assert df["case"].tolist() == [2]
+
+
+def test_study_compares_methods_in_one_file(tmp_path, capsys):
+    out = tmp_path / "methods.csv"
+    args = ["study", "--sections", "solid_circle", "--cases", "1", "3", "--method", "worst-case",
+            "--method", "monte-carlo", "--method", "sobol", "--method", "unscented", "--method",
+            "linear", "--samples", "512", "--seed", "4", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    assert "sampling noise" in capsys.readouterr().out
+    df = pd.read_csv(out, keep_default_na=False)
+    assert len(df) == 2 * 5
+    assert set(STUDY_COLUMNS) | {"method", "mpp_std_error", "seconds"} <= set(df.columns)
+    mc = df[df["method"] == "monte-carlo"]
+    assert (mc["mpp_std_error"] != "").all()
+    assert (df[df["method"] == "linear"]["mpp_std_error"] == "").all()
+    assert df[df["method"] == "monte-carlo"]["n_runs"].tolist() == [512, 512]
+    again = tmp_path / "again.csv"
+    assert main([*args[:-1], str(again)]) == 0
+    cols = [c for c in df.columns if c != "seconds"]
+    pd.testing.assert_frame_equal(pd.read_csv(again, keep_default_na=False)[cols], df[cols])
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["study", "--method", "bootstrap"], "invalid choice: 'bootstrap'"),
+        (["study", "--method", "monte-carlo", "--samples", "1"], "samples = 1"),
+        (["study", "--method", "monte-carlo", "--seed", "-1"], "seed = -1"),
+        (["runs", "--method", "sobol"], "used with `study` only"),
+    ],
+)
+def test_bad_method_input(args, needle, capsys):
+    try:
+        status = main([*args, "--sections", "solid_circle", "--cases", "3"])
+    except SystemExit as exc:
+        status = exc.code
+    assert status == 2
+    assert needle in capsys.readouterr().err

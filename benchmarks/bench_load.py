@@ -1,0 +1,202 @@
+"""Load benchmark: a classroom of 30 sessions on one crosslink server.
+
+Starts ``streamlit run app.py`` on a free loopback port and drives N concurrent sessions
+(default 30) that speak Streamlit's own WebSocket protocol -- the protobuf ``BackMsg`` and
+``ForwardMsg`` messages the ``streamlit`` package ships -- so each session makes the server
+run the Explore page script for real, exactly as a browser tab would, without 30 browsers
+competing with the server for two cores.
+
+Each session opens Explore with its own payload (``?payload=...``), then makes 10 changes of
+the final-angle slider at random intervals over about two minutes. Every run's "Least MPD"
+metric is compared with the value the core computes for that session's own settings: a
+mismatch would mean a session saw another's state.
+
+Reports: sessions completed, errors, p50/p95 time from a change to the script finishing, the
+server's peak memory (VmHWM), and state leaks. Prints figures; asserts nothing about time.
+
+    python benchmarks/bench_load.py [--sessions 30] [--changes 10] [--spread 120]
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import math
+import random
+import statistics
+import subprocess
+import sys
+import time
+import urllib.request
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import websockets
+from streamlit.proto.BackMsg_pb2 import BackMsg
+from streamlit.proto.Common_pb2 import DoubleArray
+from streamlit.proto.ForwardMsg_pb2 import ForwardMsg
+from streamlit.proto.WidgetStates_pb2 import WidgetState
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+import crosslink  # noqa: E402
+from dashboard.params import SOLVERS  # noqa: E402
+from tests.browser.conftest import free_port  # noqa: E402
+
+THETA_LABEL = "Final angle θf [deg]"
+MPD_LABEL = "Least MPD"
+
+
+@dataclass
+class Session:
+    """What one simulated student saw."""
+
+    index: int
+    payload: float
+    run_times: list[float] = field(default_factory=list)
+    errors: list[str] = field(default_factory=list)
+    leaks: int = 0
+    completed: bool = False
+
+
+def expected_mpd(payload: float, theta_deg: float) -> str:
+    """The "Least MPD" metric the page must show for these settings."""
+    case = crosslink.Case(0.5, payload, 9.81, math.radians(theta_deg))
+    options = crosslink.StudyOptions(solver=next(iter(SOLVERS.values())))
+    result = crosslink.run_study(None, {"custom": case}, options)
+    return f"{min(r.measures.mpd for r in result.results) * 1e3:.4g} mm"
+
+
+async def run_script(ws, state) -> tuple[float, dict, list[str]]:
+    """Send one rerun request; wait for the script to finish; return time, elements, errors."""
+    msg = BackMsg()
+    msg.rerun_script.CopyFrom(state)
+    start = time.perf_counter()
+    await ws.send(msg.SerializeToString())
+    found: dict[str, object] = {}
+    errors: list[str] = []
+    while True:
+        fm = ForwardMsg()
+        fm.ParseFromString(await ws.recv())
+        kind = fm.WhichOneof("type")
+        if kind == "delta" and fm.delta.WhichOneof("type") == "new_element":
+            el = fm.delta.new_element
+            which = el.WhichOneof("type")
+            if which == "slider":
+                found[el.slider.label] = el.slider
+            elif which == "metric":
+                found[el.metric.label] = el.metric.body
+            elif which == "exception":
+                errors.append(f"exception: {el.exception.message}")
+            elif which == "alert" and el.alert.format == el.alert.ERROR:
+                errors.append(f"error: {el.alert.body}")
+        elif kind == "page_not_found":
+            errors.append("page not found")
+        elif kind == "script_finished":
+            if fm.script_finished == ForwardMsg.FINISHED_EARLY_FOR_RERUN:
+                continue  # the server reruns at once (e.g. leaving legacy multipage mode)
+            if fm.script_finished == ForwardMsg.FINISHED_WITH_COMPILE_ERROR:
+                errors.append("script compile error")
+            return time.perf_counter() - start, found, errors
+
+
+async def student(s: Session, port: int, changes: int, spread: float, rng: random.Random,
+                  expected: dict) -> None:  # fmt: skip
+    await asyncio.sleep(rng.uniform(0, 10))  # students arrive over ten seconds
+    try:
+        async with websockets.connect(f"ws://127.0.0.1:{port}/_stcore/stream",
+                                      subprotocols=["streamlit"], max_size=None) as ws:  # fmt: skip
+            state = BackMsg().rerun_script
+            state.query_string = f"payload={s.payload}"
+            state.page_name = "explore"
+            _, found, errors = await run_script(ws, state)
+            s.errors += errors
+            theta_id = found[THETA_LABEL].id
+            for k in range(1, changes + 1):
+                await asyncio.sleep(rng.uniform(0.5, 1.5) * spread / changes)
+                theta = 60.0 + k
+                widget = WidgetState(id=theta_id, double_array_value=DoubleArray(data=[theta]))
+                state.widget_states.widgets.clear()
+                state.widget_states.widgets.append(widget)
+                seconds, found, errors = await run_script(ws, state)
+                s.run_times.append(seconds)
+                s.errors += errors
+                if found.get(MPD_LABEL) != expected[(s.payload, theta)]:
+                    s.leaks += 1
+            s.completed = True
+    except Exception as exc:  # a benchmark reports failures instead of stopping
+        s.errors.append(f"{type(exc).__name__}: {exc}")
+
+
+def peak_memory_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    k = (len(ordered) - 1) * q
+    lo, hi = int(k), min(int(k) + 1, len(ordered) - 1)
+    return ordered[lo] + (ordered[hi] - ordered[lo]) * (k - lo)
+
+
+async def drive(port: int, sessions: list[Session], changes: int, spread: float,
+                expected: dict) -> None:  # fmt: skip
+    rng = random.Random(2026)
+    await asyncio.gather(*(student(s, port, changes, spread, random.Random(rng.random()),
+                                   expected) for s in sessions))  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sessions", type=int, default=30)
+    parser.add_argument("--changes", type=int, default=10)
+    parser.add_argument("--spread", type=float, default=120.0, help="seconds of activity")
+    args = parser.parse_args()
+
+    sessions = [Session(i, round(0.5 * i, 1)) for i in range(args.sessions)]
+    expected = {(s.payload, 60.0 + k): expected_mpd(s.payload, 60.0 + k)
+                for s in sessions for k in range(1, args.changes + 1)}  # fmt: skip
+    port = free_port()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "streamlit", "run", "app.py", "--server.port", str(port),
+         "--server.address", "127.0.0.1"],
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    try:
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/_stcore/health") as r:
+                    if r.read() == b"ok":
+                        break
+            except OSError:
+                time.sleep(0.1)
+        start = time.perf_counter()
+        asyncio.run(drive(port, sessions, args.changes, args.spread, expected))
+        wall = time.perf_counter() - start
+        peak = peak_memory_mb(server.pid)
+    finally:
+        server.terminate()
+        server.wait(10)
+
+    times = [t for s in sessions for t in s.run_times]
+    errors = [e for s in sessions for e in s.errors]
+    print(f"sessions completed        : {sum(s.completed for s in sessions)} of {len(sessions)}"
+          f" in {wall:.0f} s")  # fmt: skip
+    print(f"widget changes            : {len(times)}")
+    print(f"errors                    : {len(errors)}")
+    for e in errors[:5]:
+        print(f"  {e}")
+    if times:
+        print(
+            f"change → script finished  : p50 {statistics.median(times) * 1e3:.0f} ms, "
+            f"p95 {percentile(times, 0.95) * 1e3:.0f} ms, max {max(times) * 1e3:.0f} ms"
+        )
+    print(f"server peak memory (VmHWM): {peak:.0f} MB")
+    print(f"runs showing another session's state: {sum(s.leaks for s in sessions)}")
+
+
+if __name__ == "__main__":
+    main()

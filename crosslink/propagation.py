@@ -1,0 +1,451 @@
+"""Beyond the worst case: Monte Carlo, Sobol', unscented and first-order propagation.
+
+All quantities in SI: m, kg, s, rad.
+
+Every method works on the same model, tolerance bands and options as the worst-case study.
+Each uncertain parameter (every section dimension, the link length, the torque error) is
+normal with its mean at the centre of its band and σ = half-width / ``sigma_level``:
+
+* ``"worst-case"`` -- the paper's 2^n corners at μ ± ``worst_case_level`` σ;
+* ``"monte-carlo"`` -- N pseudo-random normal samples (``numpy.random.Generator``);
+* ``"sobol"`` -- N scrambled Sobol' points (:class:`scipy.stats.qmc.Sobol`) mapped through
+  the normal quantile; use a power of two for N;
+* ``"unscented"`` -- the 2n + 1 sigma points of the scaled unscented transform
+  (E. A. Wan and R. van der Merwe, "The unscented Kalman filter for nonlinear estimation",
+  IEEE AS-SPCC 2000, doi:10.1109/ASSPCC.2000.882463) with α = 1, β = 2, κ = 0 by default:
+  points at μ ± √(n + λ) σ_i, λ = α²(n + κ) − n;
+* ``"linear"`` -- first-order propagation: MPP = f(μ), covariance J Σ Jᵀ with the exact
+  Jacobian J of the end position, by the complex step through the batched integrator.
+
+Why the worst case's covariance is about (worst-case level)² times the others': for a
+response that is linear in the parameters, p = p0 + J δ, the 2^n corners put every δ_i at
+±k σ_i independently and evenly, so their population covariance is exactly
+k² J Σ Jᵀ (sample covariance: × N/(N−1)), while the statistical methods estimate J Σ Jᵀ
+itself. With the default k = 3 the worst-case ellipse is three times as long and wide.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+import warnings
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from scipy.stats import norm, qmc
+
+from .case import Case
+from .dynamics import RunCoefficients, integrate_batch, run_coefficients
+from .errors import InvalidParameterError, check_choice, check_number
+from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures
+from .sections import Section, in_plane_moments
+from .sensitivity import inertia_sensitivity
+from .study import StudyOptions, Validity, _options, _prepare, _resolve_cases, _resolve_sections
+from .study import _validity as validity_of
+
+__all__ = [
+    "MAX_SAMPLES",
+    "METHODS",
+    "MethodResult",
+    "UnscentedParameters",
+    "compare_methods",
+    "fraction_inside",
+    "normalise_seed",
+    "probability_within",
+    "propagate",
+]
+
+#: The propagation methods, by name.
+METHODS = ("worst-case", "monte-carlo", "sobol", "unscented", "linear")
+#: Largest accepted sample count of a Monte Carlo or Sobol' study.
+MAX_SAMPLES = 1_000_000
+
+_STEP = 1e-20
+
+
+def normalise_seed(seed: int | np.random.Generator | None) -> np.random.Generator:
+    """One ``numpy.random.Generator`` from ``None``, an int, or a Generator (used as is).
+
+    Raises
+    ------
+    InvalidParameterError
+        For anything else, or a negative int.
+    """
+    if isinstance(seed, np.random.Generator):
+        return seed
+    if seed is None:
+        return np.random.default_rng()
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise InvalidParameterError("seed", seed, "None, an integer >= 0 or a numpy Generator")
+    return np.random.default_rng(int(seed))
+
+
+@dataclasses.dataclass(frozen=True)
+class UnscentedParameters:
+    """Scaling of the unscented transform (Wan & van der Merwe 2000).
+
+    Parameters
+    ----------
+    alpha : float
+        Spread of the sigma points, in (0, 10] (default 1).
+    beta : float
+        Prior knowledge of the distribution, >= 0 (default 2, optimal for a normal).
+    kappa : float
+        Secondary scaling, >= 0 (default 0).
+    """
+
+    alpha: float = 1.0
+    beta: float = 2.0
+    kappa: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "alpha", check_number("unscented.alpha", self.alpha,
+                                                       low=0.0, high=10.0))  # fmt: skip
+        object.__setattr__(self, "beta", check_number("unscented.beta", self.beta, low=0.0,
+                                                      high=100.0, low_open=False))  # fmt: skip
+        object.__setattr__(self, "kappa", check_number("unscented.kappa", self.kappa, low=0.0,
+                                                       high=100.0, low_open=False))  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class MethodResult:
+    """What one propagation method says about one section in one case.
+
+    Attributes
+    ----------
+    method : str
+    section_name, case_name : str
+    measures : EllipseMeasures
+        MPP, MPD, covariance and ellipse (for "unscented" and "linear" computed from the
+        propagated moments; their Mahalanobis fields are None).
+    mpp_std_error : float or None
+        Standard error of the MPP, √(trace C / N) [m], for "monte-carlo" and "sobol"
+        (for Sobol' points this is the plain Monte Carlo bound, an overestimate).
+    n_runs : int
+        Model runs (forward-dynamics integrations).
+    seconds : float
+        Wall time [s].
+    points : numpy.ndarray or None
+        End positions of the runs, shape (n_runs, 2) [m] (None for "linear").
+    validity : Validity or None
+        Nonlinearity of the runs' response (a linear fit in the parameters' standardised
+        deviations) and end-angle spread; None for "linear", which has no spread to judge.
+    n_parameters : int
+        Number of uncertain parameters n.
+    warning : str
+        Plain-language warnings: the validity warning, and for sampling methods whether
+        the MPD is within the MPP's sampling noise ("" if none).
+    """
+
+    method: str
+    section_name: str
+    case_name: str
+    measures: EllipseMeasures
+    mpp_std_error: float | None
+    n_runs: int
+    seconds: float
+    points: np.ndarray | None
+    validity: Validity | None
+    n_parameters: int
+    section: Section
+    case: Case
+    options: StudyOptions
+    warning: str
+
+    def row(self) -> dict[str, Any]:
+        """One table row: the study table's columns plus method, mpp_std_error, seconds.
+
+        None (an empty CSV cell) where a method has no value.
+        """
+        m, v, o = self.measures, self.validity, self.options
+        sens = inertia_sensitivity(self.section, o.link_length, o.density,
+                                   self.case.payload_mass, o.in_plane_axis,
+                                   o.include_length_sensitivity)  # fmt: skip
+        return {
+            "method": self.method,
+            "section": self.section_name,
+            "case": self.case_name,
+            "n_parameters": self.n_parameters,
+            "n_runs": self.n_runs,
+            "target_x": m.target[0],
+            "target_y": m.target[1],
+            "mpp_x": m.mpp[0],
+            "mpp_y": m.mpp[1],
+            "dx": m.dx,
+            "dy": m.dy,
+            "mpd": m.mpd,
+            "mpp_std_error": self.mpp_std_error,
+            "cov_xx": m.covariance[0][0],
+            "cov_xy": m.covariance[0][1],
+            "cov_yy": m.covariance[1][1],
+            "lambda_1": m.eigenvalues[0],
+            "lambda_2": m.eigenvalues[1],
+            "semi_major": m.semi_major,
+            "semi_minor": m.semi_minor,
+            "orientation": m.orientation,
+            "area": m.area,
+            "max_mahalanobis": m.max_mahalanobis,
+            "encloses_all": m.encloses_all,
+            "end_angle_spread": None if v is None else v.end_angle_spread,
+            "nonlinearity": None if v is None else v.nonlinearity,
+            "TI": sens.total_inertia,
+            "K": sens.trace,
+            "L": sens.vector_length,
+            "seconds": self.seconds,
+            "warning": self.warning,
+        }
+
+
+def _distribution(group: Any, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and σ of each parameter [m; the torque error as a fraction]."""
+    tol = opts.tolerances
+    n_dim = len(group.names) - 2
+    bands = [tol.dimension] * n_dim + [tol.length, tol.torque]
+    centre = np.array([b.centre for b in bands])
+    sigma = np.array([tol.sigma(b) for b in bands])
+    scale = group.nominal.copy()
+    scale[-1] = 1.0  # the torque error is itself a fraction
+    mean = group.nominal + scale * centre
+    mean[-1] = centre[-1]
+    return mean, scale * sigma
+
+
+def _coefficients(group: Any, values: np.ndarray, opts: StudyOptions) -> RunCoefficients:
+    """Forward-dynamics coefficients of runs with the given parameter values (rows)."""
+    from .arm import gravity_coefficient, joint_inertia
+
+    section, case = group.section, group.case
+    n_dim = len(group.names) - 2
+    props = section.formula(*values[:, :n_dim].T)
+    i_y, _ = in_plane_moments(props, opts.in_plane_axis)
+    length = values[:, n_dim]
+    rho, m_p, g = opts.density, case.payload_mass, case.gravity
+    nom = section.properties
+    nom_iy, _ = in_plane_moments(nom, opts.in_plane_axis)
+    inertia = joint_inertia(nom.area, nom_iy, opts.link_length, rho, m_p)
+    gravity = gravity_coefficient(nom.area, opts.link_length, rho, m_p, g)
+    return run_coefficients(
+        case.trajectory, inertia, gravity, joint_inertia(props[0], i_y, length, rho, m_p),
+        gravity_coefficient(props[0], length, rho, m_p, g), values[:, -1], opts.torque_error,
+        group.torque_peak,
+    )  # fmt: skip
+
+
+def _end_positions(group: Any, values: np.ndarray, opts: StudyOptions) -> np.ndarray:
+    """End positions [m] of runs with these parameter values (rows); see :func:`_ends`."""
+    return _ends(group, values, opts)[0]
+
+
+def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
+    """End positions [m] and end angles [rad] of runs with these parameter values."""
+    angles, _ = integrate_batch(_coefficients(group, values, opts), opts.solver)
+    length = values[:, len(group.names) - 2]
+    return np.column_stack([length * np.cos(angles), length * np.sin(angles)]), angles
+
+
+def _noise_warning(m: EllipseMeasures, std_error: float) -> str:
+    """A warning when the MPD is within two standard errors of the MPP."""
+    if m.mpd < 2 * std_error:
+        return (f"The MPD ({m.mpd:.3g} m) is smaller than twice the standard error of the MPP "
+                f"({std_error:.3g} m): it is sampling noise, not a property of the arm. Use "
+                f"more samples.")  # fmt: skip
+    return ""
+
+
+def propagate(
+    section: Section,
+    case: Case,
+    method: str = "monte-carlo",
+    samples: int = 4096,
+    seed: int | np.random.Generator | None = None,
+    options: StudyOptions | None = None,
+    unscented: UnscentedParameters = UnscentedParameters(),
+    name: str | None = None,
+    case_name: str = "1",
+    **overrides: Any,
+) -> MethodResult:
+    """Propagate the tolerances of one section in one case with one method.
+
+    Parameters
+    ----------
+    section : Section
+    case : Case
+    method : {"worst-case", "monte-carlo", "sobol", "unscented", "linear"}
+    samples : int
+        Sample count for "monte-carlo" and "sobol", 2 to :data:`MAX_SAMPLES`.
+    seed : None, int or numpy.random.Generator
+        Randomness of "monte-carlo" and of Sobol's scrambling (see :func:`normalise_seed`).
+    options : StudyOptions, optional
+    unscented : UnscentedParameters
+    name, case_name : str, optional
+        Identifiers used in tables.
+    **overrides
+        Fields of :class:`StudyOptions` to replace.
+
+    Returns
+    -------
+    MethodResult
+    """
+    check_choice("method", method, METHODS)
+    if method in ("monte-carlo", "sobol") and (
+        isinstance(samples, bool) or not isinstance(samples, int | np.integer)
+        or not 2 <= samples <= MAX_SAMPLES
+    ):  # fmt: skip
+        raise InvalidParameterError("samples", samples, f"an integer from 2 to {MAX_SAMPLES:,}")
+    if not isinstance(unscented, UnscentedParameters):
+        raise InvalidParameterError("unscented", unscented, "an UnscentedParameters")
+    rng = normalise_seed(seed)
+    start = time.perf_counter()
+    opts = _options(options, overrides)
+    [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
+    [(_, cas)] = _resolve_cases({case_name: case})
+    group = _prepare(label, sec, case_name, cas, opts)
+    l0, tf = opts.link_length, cas.theta_final
+    target = (l0 * math.cos(tf), l0 * math.sin(tf))
+    mean, sigma = _distribution(group, opts)
+    n = len(mean)
+    std_error, points, z, angles = None, None, None, None
+
+    if method == "worst-case":
+        z = group.levels
+        points, angles = _ends(group, group.values, opts)
+        measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
+    elif method in ("monte-carlo", "sobol"):
+        if method == "monte-carlo":
+            z = rng.standard_normal((samples, n))
+        else:
+            with warnings.catch_warnings():  # scipy warns when N is not a power of two
+                warnings.simplefilter("ignore", UserWarning)
+                u = qmc.Sobol(d=n, scramble=True, seed=rng).random(samples)
+            z = norm.ppf(u)
+        points, angles = _ends(group, mean + sigma * z, opts)
+        measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
+        std_error = float(math.sqrt((measures.covariance[0][0] + measures.covariance[1][1])
+                                    / samples))  # fmt: skip
+    elif method == "unscented":
+        a, b, k = unscented.alpha, unscented.beta, unscented.kappa
+        lam = a * a * (n + k) - n
+        offsets = math.sqrt(n + lam) * np.diag(sigma)
+        values = np.vstack([mean, mean + offsets, mean - offsets])
+        z = np.vstack([np.zeros(n), np.eye(n), -np.eye(n)])
+        wm = np.full(2 * n + 1, 1 / (2 * (n + lam)))
+        wc = wm.copy()
+        wm[0] = lam / (n + lam)
+        wc[0] = wm[0] + 1 - a * a + b
+        points, angles = _ends(group, values, opts)
+        mpp = wm @ points
+        d = points - mpp
+        cov = (wc[:, None] * d).T @ d
+        measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
+    else:  # linear
+        jac = _jacobian(group, mean, sigma, opts)
+        f0 = _end_positions(group, mean[None, :], opts)[0]
+        cov = jac @ np.diag(sigma**2) @ jac.T
+        measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
+    validity = None
+    if points is not None:
+        validity = validity_of(z, points, angles, opts.nonlinearity_limit, l0)
+    warnings_ = [] if validity is None or not validity.warning else [validity.warning]
+    if std_error is not None:
+        warnings_.append(_noise_warning(measures, std_error))
+    n_runs = n + 1 if method == "linear" else len(points)
+    return MethodResult(
+        method=method,
+        section_name=label,
+        case_name=case_name,
+        measures=measures,
+        mpp_std_error=std_error,
+        n_runs=n_runs,
+        seconds=time.perf_counter() - start,
+        points=points,
+        validity=validity,
+        n_parameters=n,
+        section=sec,
+        case=cas,
+        options=opts,
+        warning=" ".join(w for w in warnings_ if w),
+    )
+
+
+def _jacobian(group: Any, mean: np.ndarray, sigma: np.ndarray, opts: StudyOptions) -> np.ndarray:
+    """∂(end x, end y)/∂(parameters) at the mean, exact by the complex step, shape (2, n)."""
+    n = len(mean)
+    values = np.tile(mean.astype(complex), (n, 1))
+    h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
+    values[np.arange(n), np.arange(n)] += 1j * h
+    coeffs = _coefficients(group, values, opts)
+    angles, _ = integrate_batch(coeffs, opts.solver)
+    length = values[:, n - 2]
+    ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
+    return (ends.imag / h[:, None]).T
+
+
+def compare_methods(
+    section: Section,
+    case: Case,
+    methods: tuple[str, ...] = METHODS,
+    samples: int = 4096,
+    seed: int | np.random.Generator | None = None,
+    options: StudyOptions | None = None,
+    name: str | None = None,
+    case_name: str = "1",
+    **overrides: Any,
+) -> pd.DataFrame:
+    """One row per method for one section and case (see :meth:`MethodResult.row`)."""
+    rng = normalise_seed(seed)
+    rows = [propagate(section, case, m, samples, rng, options, name=name, case_name=case_name,
+                      **overrides).row() for m in methods]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float:
+    """Fraction of ``points`` [m] inside or on the ellipse of ``measures``.
+
+    For example, the Monte Carlo points inside the worst-case ellipse.
+    """
+    c = np.array(measures.covariance)
+    d = np.asarray(points, dtype=float) - measures.mpp
+    lam, vec = np.linalg.eigh(c)
+    if lam[0] <= 0:
+        raise InvalidParameterError("measures", "a degenerate ellipse", "an ellipse of area > 0")
+    coords = d @ vec
+    inside = (coords**2 / lam).sum(axis=1) <= measures.scale**2
+    return float(inside.mean())
+
+
+def probability_within(
+    points: np.ndarray, target: Any, epsilon: float, confidence: float = 0.95
+) -> tuple[float, float, float]:
+    """P(|end − target| <= ε) estimated from sample points, with its Wilson interval.
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (N, 2)
+        Sampled end positions [m] (Monte Carlo; the corners of a worst-case design are not
+        a sample and give no probability).
+    target : array_like, shape (2,)
+        Target [m].
+    epsilon : float
+        Allowed distance [m], > 0.
+    confidence : float
+        Level of the interval, in (0, 1) (default 0.95).
+
+    Returns
+    -------
+    (p, low, high) : tuple of float
+        The estimate and the Wilson score interval (E. B. Wilson, JASA 22 (1927) 209-212).
+    """
+    epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
+    confidence = check_number("confidence", confidence, low=0.0, high=1.0, high_open=True)
+    p_points = np.asarray(points, dtype=float)
+    n = len(p_points)
+    if n < 1:
+        raise InvalidParameterError("points", n, "at least one point")
+    hits = int((np.hypot(*(p_points - np.asarray(target)).T) <= epsilon).sum())
+    z = norm.ppf(0.5 + confidence / 2)
+    p = hits / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return p, max(0.0, centre - half), min(1.0, centre + half)
