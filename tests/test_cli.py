@@ -253,3 +253,15 @@ def test_bad_method_input(args, needle, capsys):
         status = exc.code
     assert status == 2
     assert needle in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args", [["study", "--cases", "3"], ["runs", "--out", "-"]])
+def test_a_closed_pipe_ends_quietly(args):
+    """`crosslink study | head -1`: no traceback when the reader has gone."""
+    proc = subprocess.Popen([sys.executable, "-m", "crosslink", *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)  # fmt: skip
+    proc.stdout.close()  # the reader leaves before anything is written
+    _, err = proc.communicate(timeout=120)
+    assert b"Traceback" not in err
+    assert b"Exception ignored" not in err
+    assert proc.returncode == 1
