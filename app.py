@@ -150,6 +150,12 @@ pages = [
         url_path="sensitivity",
     ),
     st.Page("pages/motion.py", title="Motion", icon=":material/animation:", url_path="motion"),
+    st.Page(
+        "pages/methods.py",
+        title="Methods",
+        icon=":material/stacked_line_chart:",
+        url_path="methods",
+    ),
 ]
 legacy.leave()  # see dashboard/legacy.py
 st.navigation(pages).run()

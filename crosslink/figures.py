@@ -24,7 +24,9 @@ __all__ = [
     "arm_animation",
     "bar_figure",
     "case_bars_figure",
+    "convergence_figure",
     "end_effector_figure",
+    "methods_figure",
     "motion_figure",
     "sections_figure",
     "sensitivity_figure",
@@ -506,4 +508,63 @@ def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
             }
         ],
     )
+    return fig
+
+
+def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figure:
+    """Each method's ellipse over the Monte Carlo cloud, relative to the target [mm].
+
+    ``results`` are :class:`crosslink.propagation.MethodResult` objects of one section and
+    case. Sample clouds are downsampled to ``max_points`` and drawn with WebGL.
+    """
+    colours = {"worst-case": "#D55E00", "monte-carlo": "#0072B2", "sobol": "#56B4E9",
+               "unscented": "#009E73", "linear": "#CC79A7"}  # fmt: skip
+    data: list[dict[str, Any]] = []
+    target = np.array(results[0].measures.target) if results else np.zeros(2)
+    for r in results:
+        if r.method in ("monte-carlo", "sobol") and r.points is not None:
+            pts = r.points[:: max(1, len(r.points) // max_points)]
+            d = (pts - target) * MM
+            data.append({"type": "scattergl", "x": d[:, 0], "y": d[:, 1], "mode": "markers",
+                         "name": f"{r.method} samples ({len(pts):,} of {len(r.points):,})",
+                         "marker": {"size": 3, "opacity": 0.35,
+                                    "color": colours[r.method]}, "hoverinfo": "skip"})  # fmt: skip
+    for r in results:
+        ell = (ellipse_outline(r.measures) - target) * MM
+        mpp = (np.array(r.measures.mpp) - target) * MM
+        colour = colours.get(r.method, "#555555")
+        data.append({"type": "scatter", "x": ell[:, 0], "y": ell[:, 1], "mode": "lines",
+                     "name": f"{r.method}: {r.measures.scale:g}σ ellipse",
+                     "line": {"color": colour, "width": 2.5}, "hoverinfo": "skip"})  # fmt: skip
+        data.append({"type": "scatter", "x": [mpp[0]], "y": [mpp[1]], "mode": "markers",
+                     "name": f"{r.method}: MPP", "showlegend": False,
+                     "marker": {"symbol": "x", "size": 10, "color": colour},
+                     "hovertemplate": f"{r.method} MPP<br>MPD {r.measures.mpd * MM:.4g} mm"
+                                      "<extra></extra>"})  # fmt: skip
+    data.append({"type": "scatter", "x": [0], "y": [0], "mode": "markers", "name": "target",
+                 "marker": {"symbol": "star", "size": 14, "color": "#D62728"}})  # fmt: skip
+    layout = {
+        "title": {"text": "Each method's performance ellipse over the Monte Carlo cloud"},
+        "xaxis": {"title": {"text": "x − target [mm]"}},
+        "yaxis": {"title": {"text": "y − target [mm]"}, "scaleanchor": "x", "scaleratio": 1},
+        "height": 560,
+        "legend": {"orientation": "h", "y": -0.15},
+    }
+    return go.Figure({"data": data, "layout": layout})
+
+
+def convergence_figure(table: pd.DataFrame) -> go.Figure:
+    """Monte Carlo MPD and area against the sample count N, with ±1 standard error bars.
+
+    ``table`` has columns ``samples``, ``mpd``, ``mpd_error``, ``area``, ``area_error``.
+    """
+    fig = make_subplots(rows=1, cols=2, subplot_titles=["MPD [mm]", "ellipse area [mm²]"])
+    fig.add_trace(go.Scatter(x=table["samples"], y=table["mpd"] * MM, mode="lines+markers",
+                             error_y={"type": "data", "array": table["mpd_error"] * MM},
+                             name="MPD ± SE"), row=1, col=1)  # fmt: skip
+    fig.add_trace(go.Scatter(x=table["samples"], y=table["area"] * MM**2, mode="lines+markers",
+                             error_y={"type": "data", "array": table["area_error"] * MM**2},
+                             name="area ± SE"), row=1, col=2)  # fmt: skip
+    fig.update_xaxes(type="log", title_text="samples N")
+    fig.update_layout(title="Monte Carlo estimates as N grows", height=400)
     return fig

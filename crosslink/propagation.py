@@ -51,6 +51,7 @@ __all__ = [
     "MethodResult",
     "UnscentedParameters",
     "compare_methods",
+    "convergence_row",
     "fraction_inside",
     "normalise_seed",
     "probability_within",
@@ -449,3 +450,27 @@ def probability_within(
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     return p, max(0.0, centre - half), min(1.0, centre + half)
+
+
+def convergence_row(result: MethodResult) -> dict[str, float]:
+    """One point of a convergence plot: N, the MPD and the area with their standard errors.
+
+    The MPD's error bar is the MPP's standard error; the area's is area/√N, the first-order
+    standard error of π s² √(λ1 λ2) estimated from N normal samples (each eigenvalue has a
+    relative standard error of about √(2/N)).
+
+    Raises
+    ------
+    InvalidParameterError
+        If the result is not from "monte-carlo" or "sobol".
+    """
+    if result.mpp_std_error is None:
+        raise InvalidParameterError("result.method", result.method, "monte-carlo or sobol")
+    n = result.n_runs
+    return {
+        "samples": n,
+        "mpd": result.measures.mpd,
+        "mpd_error": result.mpp_std_error,
+        "area": result.measures.area,
+        "area_error": result.measures.area / math.sqrt(n),
+    }

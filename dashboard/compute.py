@@ -16,6 +16,7 @@ import streamlit as st
 import crosslink
 from crosslink.figures import end_effector_figure
 from crosslink.presets import case_label
+from crosslink.propagation import MethodResult, propagate
 from crosslink.sections import SECTION_TYPES
 
 #: Hash crosslink's frozen parameter objects by their exact repr.
@@ -64,3 +65,18 @@ def end_effector(
     """The end-effector figure of Explore (building six subplots costs ~50 ms: cache it)."""
     result = study(dict(sections), case, options)
     return end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)
+
+
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
+def method_result(
+    name: str,
+    section: crosslink.Section,
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+    method: str,
+    samples: int,
+    seed: int,
+) -> MethodResult:
+    """One propagation method for one section and case (seeded, so cacheable)."""
+    return propagate(section, case, method, samples, seed, options, name=name,
+                     case_name=case_label(case))  # fmt: skip

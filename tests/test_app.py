@@ -13,7 +13,7 @@ from crosslink.export import runs_csv, study_csv
 from dashboard import views
 
 ROOT = Path(__file__).resolve().parent.parent
-PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/motion.py"]
+PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/motion.py", "pages/methods.py"]
 TIMEOUT = 90  # s; the 3 s default flakes on two shared cores
 
 
@@ -253,3 +253,18 @@ def test_bad_values_in_the_url_never_reach_the_core(query, key, default):
     no_trouble(at)
     assert at.slider(key=key).value == pytest.approx(default)
     assert at.get("plotly_chart")
+
+
+def test_methods_page_compares_the_methods_and_explains_case_two():
+    at = AppTest.from_file(str(ROOT / "pages" / "methods.py"), default_timeout=TIMEOUT)
+    at.run()
+    no_trouble(at)
+    table = at.dataframe[0].value
+    assert list(table["method"]) == ["worst-case", "monte-carlo", "sobol", "unscented", "linear"]
+    assert len(at.get("plotly_chart")) == 2  # ellipses over the cloud, convergence
+    assert any("sampling noise" in w.value for w in at.warning)
+    at.button(key="load_case_2").click().run()
+    no_trouble(at)
+    assert sum("do not spread like an ellipse" in w.value for w in at.warning) >= 3
+    at.multiselect(key="methods").set_value(["linear"]).run()
+    assert list(at.dataframe[0].value["method"]) == ["linear"]

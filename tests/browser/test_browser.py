@@ -89,7 +89,8 @@ def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
 
 def test_every_page_opens_from_the_sidebar(page, server):
     open_page(page, server, charts=5)
-    for title, charts in (("Explore", 3), ("Sensitivity", 3), ("Motion", 2), ("Overview", 5)):
+    pages = (("Explore", 3), ("Sensitivity", 3), ("Motion", 2), ("Methods", 2), ("Overview", 5))
+    for title, charts in pages:
         page.locator('[data-testid="stSidebarNavLink"]').filter(has_text=title).click()
         expect(page.locator(CHART)).to_have_count(charts, timeout=60_000)
         settle(page)
