@@ -25,7 +25,14 @@ from .export import table_csv
 from .metrics import COVARIANCE_KINDS
 from .paper import check_findings
 from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS, case_label
-from .propagation import MAX_SAMPLES, METHODS, normalise_seed, propagate
+from .propagation import (
+    MAX_SAMPLES,
+    METHODS,
+    fraction_inside,
+    normalise_seed,
+    probability_within,
+    propagate,
+)
 from .sections import IN_PLANE_AXES, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
 from .uncertainty import Band, Tolerances
@@ -194,6 +201,13 @@ def _options_parser() -> argparse.ArgumentParser:
         help=f"Monte Carlo / Sobol' samples (default 4096, at most {MAX_SAMPLES:,})",
     )
     g.add_argument("--seed", type=int, metavar="S", help="seed of the random sampling")
+    g.add_argument(
+        "--epsilon",
+        type=float,
+        metavar="M",
+        help="with monte-carlo/sobol: also estimate P(|end - target| <= M) [m] "
+        "and its 95 %% Wilson interval",
+    )
     p.add_argument("--out", metavar="FILE.csv", help="write the CSV here ('-' for stdout)")
     return p
 
@@ -346,13 +360,22 @@ def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
     """One row per section × case × method (``study --method ...``)."""
     sections, cases, options = _sections(args), _cases(args), _study_options(args)
     rng = normalise_seed(args.seed)
-    rows = [
-        propagate(section, case, method, args.samples, rng, options, name=name,
-                  case_name=case_name).row()
-        for case_name, case in cases.items()
-        for name, section in sections.items()
-        for method in args.method
-    ]  # fmt: skip
+    rows = []
+    for case_name, case in cases.items():
+        for name, section in sections.items():
+            results = [propagate(section, case, method, args.samples, rng, options, name=name,
+                                 case_name=case_name) for method in args.method]  # fmt: skip
+            worst = next((r for r in results if r.method == "worst-case"), None)
+            for r in results:
+                row = r.row()
+                sampled = r.mpp_std_error is not None
+                row["inside_worst_case"] = (fraction_inside(r.points, worst.measures)
+                                            if sampled and worst is not None else None)  # fmt: skip
+                if args.epsilon is not None:
+                    p, lo, hi = (probability_within(r.points, r.measures.target, args.epsilon)
+                                 if sampled else (None, None, None))  # fmt: skip
+                    row.update(p_within=p, p_within_low=lo, p_within_high=hi)
+                rows.append(row)
     return pd.DataFrame(rows)
 
 

@@ -210,7 +210,7 @@ def _build_sections(
 
 
 #: URL keys bound by widgets outside the sidebar (on the pages).
-PAGE_KEYS = {"overlay", "equal_axes", "sens_length", "samples", "seed"}
+PAGE_KEYS = {"overlay", "equal_axes", "sens_length", "samples", "seed", "epsilon"}
 
 
 def _matches(text: str, value: Any) -> bool:

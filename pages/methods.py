@@ -5,7 +5,7 @@ import streamlit as st
 
 from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
-from crosslink.propagation import METHODS, convergence_row
+from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
 from dashboard import compute, legacy, sidebar, views
 from dashboard.sidebar import Inputs
 
@@ -61,6 +61,22 @@ if views.need_valid_inputs(inputs):
         st.dataframe(shown, hide_index=True, key="methods_table",
                      column_config={c: st.column_config.NumberColumn(format="%.4g")
                                     for c in shown.columns if "[" in c})  # fmt: skip
+        by_method = {r.method: r for r in results}
+        sample = by_method.get("monte-carlo") or by_method.get("sobol")
+        if sample is not None:
+            st.subheader("What the samples say")
+            col1, col2 = st.columns(2)
+            if "worst-case" in by_method:
+                inside = fraction_inside(sample.points, by_method["worst-case"].measures)
+                col1.metric(f"{sample.method} points inside the worst-case ellipse",
+                            f"{inside:.2%}")  # fmt: skip
+            eps_mm = col2.number_input("Distance ε from the target [mm]", 0.001, 1000.0, 1.0,
+                                       key="epsilon", bind="query-params")  # fmt: skip
+            p, lo, hi = probability_within(sample.points, sample.measures.target, eps_mm / 1e3)
+            col2.metric(f"P(|end − target| ≤ {eps_mm:g} mm)", f"{p:.2%}",
+                        help=f"95 % Wilson interval {lo:.2%} – {hi:.2%}, "
+                             f"from {sample.n_runs:,} {sample.method} samples")  # fmt: skip
+            col2.caption(f"95 % confidence interval: {lo:.2%} – {hi:.2%}")
         st.download_button("⬇ Methods table (CSV)", data=table_csv(table),
                            file_name="crosslink-methods.csv", mime="text/csv",
                            help="The same columns as `crosslink study --method ...`.")  # fmt: skip

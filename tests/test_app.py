@@ -263,6 +263,11 @@ def test_methods_page_compares_the_methods_and_explains_case_two():
     assert list(table["method"]) == ["worst-case", "monte-carlo", "sobol", "unscented", "linear"]
     assert len(at.get("plotly_chart")) == 2  # ellipses over the cloud, convergence
     assert any("sampling noise" in w.value for w in at.warning)
+    metrics = {m.label: m.value for m in at.metric}
+    assert float(metrics["monte-carlo points inside the worst-case ellipse"].rstrip("%")) > 99
+    at.number_input(key="epsilon").set_value(5.0).run()
+    assert any(label.startswith("P(|end − target| ≤ 5 mm)") for label in
+               (m.label for m in at.metric))  # fmt: skip
     at.button(key="load_case_2").click().run()
     no_trouble(at)
     assert sum("do not spread like an ellipse" in w.value for w in at.warning) >= 3

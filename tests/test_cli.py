@@ -231,6 +231,9 @@ def test_study_compares_methods_in_one_file(tmp_path, capsys):
     assert (mc["mpp_std_error"] != "").all()
     assert (df[df["method"] == "linear"]["mpp_std_error"] == "").all()
     assert df[df["method"] == "monte-carlo"]["n_runs"].tolist() == [512, 512]
+    inside = pd.to_numeric(mc["inside_worst_case"])
+    assert (inside > 0.99).all()  # the worst-case ellipse is ~3x the samples' 3σ one
+    assert (df[df["method"] == "linear"]["inside_worst_case"] == "").all()
     again = tmp_path / "again.csv"
     assert main([*args[:-1], str(again)]) == 0
     cols = [c for c in df.columns if c != "seconds"]
@@ -265,3 +268,15 @@ def test_a_closed_pipe_ends_quietly(args):
     assert b"Traceback" not in err
     assert b"Exception ignored" not in err
     assert proc.returncode == 1
+
+
+def test_probability_within_epsilon_in_the_methods_csv(capsys):
+    args = ["study", "--sections", "solid_circle", "--cases", "1", "--method", "monte-carlo",
+            "--method", "linear", "--samples", "2048", "--seed", "1", "--epsilon", "0.002",
+            "--out", "-"]  # fmt: skip
+    assert main(args) == 0
+    df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out), keep_default_na=False)
+    mc = df[df["method"] == "monte-carlo"].iloc[0]
+    lo, p, hi = (float(mc[c]) for c in ("p_within_low", "p_within", "p_within_high"))
+    assert 0 < lo <= p <= hi < 1
+    assert df[df["method"] == "linear"].iloc[0]["p_within"] == ""
