@@ -14,8 +14,10 @@ import argparse
 import dataclasses
 import os
 import sys
+import zlib
 from collections.abc import Sequence
 
+import numpy as np
 import pandas as pd
 
 from .case import Case
@@ -246,7 +248,14 @@ def _band(args: argparse.Namespace, name: str, default: float) -> Band:
         raise InvalidParameterError(f"--{name}-tol", tol, err.valid) from err
 
 
+def _once(option: str, values: list) -> None:
+    repeated = sorted({v for v in values if values.count(v) > 1}, key=str)
+    if repeated:
+        raise InvalidParameterError(option, repeated[0], "listed once")
+
+
 def _sections(args: argparse.Namespace) -> dict[str, Section]:
+    _once("--sections", args.sections)
     sections = {name: PAPER_SECTIONS[name] for name in args.sections}
     for item in args.dim:
         target, sep, raw = item.partition("=")
@@ -278,6 +287,7 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
 
 def _cases(args: argparse.Namespace) -> dict[str, Case]:
     """The selected cases with any overrides, named as the dashboard names them."""
+    _once("--cases", args.cases)
     changes = {
         k: v
         for k, v in (
@@ -356,15 +366,28 @@ def _print_paper(result: StudyResult) -> None:
     print(f"{held} of {len(findings)} findings reproduced under these conventions.")
 
 
+def _row_seed(seed: int | None, *names: str) -> np.random.Generator | None:
+    """A generator for one row, from --seed and the row's names.
+
+    A row's numbers then do not depend on which other rows are on the command line.
+    """
+    if seed is None:
+        return None
+    key = zlib.crc32("|".join(names).encode())
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(key,)))
+
+
 def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
     """One row per section × case × method (``study --method ...``)."""
     sections, cases, options = _sections(args), _cases(args), _study_options(args)
-    rng = normalise_seed(args.seed)
+    normalise_seed(args.seed)  # validate it once
     rows = []
     for case_name, case in cases.items():
         for name, section in sections.items():
-            results = [propagate(section, case, method, args.samples, rng, options, name=name,
-                                 case_name=case_name) for method in args.method]  # fmt: skip
+            results = [propagate(section, case, method, args.samples,
+                                 _row_seed(args.seed, name, case_name, method), options,
+                                 name=name, case_name=case_name)
+                       for method in args.method]  # fmt: skip
             worst = next((r for r in results if r.method == "worst-case"), None)
             for r in results:
                 row = r.row()

@@ -68,8 +68,8 @@ class SolverOptions:
     method : {"DOP853", "RK45", "RK23"}
         Runge-Kutta pair (default DOP853, 8th order).
     rtol : float
-        Relative tolerance (default 1e-12; MATLAB's ode45 default is 1e-3, which
-        inflates the MPD by orders of magnitude -- try it).
+        Relative tolerance, in [1e-13, 0.1] (default 1e-12; MATLAB's ode45 default is 1e-3,
+        which inflates the MPD by orders of magnitude -- try it).
     atol : float
         Absolute tolerance on θ [rad] and dθ/ds [rad] (default 1e-14).
     time_limit : float
@@ -85,9 +85,10 @@ class SolverOptions:
 
     def __post_init__(self) -> None:
         check_choice("solver.method", self.method, SOLVER_METHODS)
-        for name in ("rtol", "atol"):
+        # SciPy raises an rtol below 100 machine epsilons to that value, with a warning.
+        for name, low in (("rtol", 1e-13), ("atol", 1e-300)):
             value = check_number(
-                f"solver.{name}", getattr(self, name), low=1e-15, high=0.1, low_open=False
+                f"solver.{name}", getattr(self, name), low=low, high=0.1, low_open=False
             )
             object.__setattr__(self, name, value)
         limit = check_number("solver.time_limit", self.time_limit, low=0.0, high=3600.0, unit="s")

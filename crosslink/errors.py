@@ -105,7 +105,10 @@ def check_number(
     valid = _describe_range(low, high, low_open, high_open, unit)
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InvalidParameterError(parameter, value, valid)
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:  # an int too large for a float
+        raise InvalidParameterError(parameter, value, valid) from None
     if not math.isfinite(x):
         raise InvalidParameterError(parameter, x, valid)
     if low is not None and (x < low or (low_open and x == low)):

@@ -234,6 +234,19 @@ def _coefficients(group: Any, values: np.ndarray, opts: StudyOptions) -> RunCoef
     )  # fmt: skip
 
 
+def _check_samples(values: np.ndarray, method: str) -> None:
+    """Raise if a sample has a non-positive dimension or length, or reverses the torque."""
+    bad = np.any(values[:, :-1].real <= 0, axis=1) | (values[:, -1].real <= -1)
+    if np.any(bad):
+        raise InvalidParameterError(
+            "tolerances",
+            f"{int(bad.sum())} of {len(values)} {method} samples",
+            "narrow enough that every sampled dimension and length stays > 0 and the torque "
+            "error > -100 % (a normal model of such a wide band is not physical)",
+            "Narrow the bands or raise sigma_level.",
+        )
+
+
 def _end_positions(group: Any, values: np.ndarray, opts: StudyOptions) -> np.ndarray:
     """End positions [m] of runs with these parameter values (rows); see :func:`_ends`."""
     return _ends(group, values, opts)[0]
@@ -241,6 +254,7 @@ def _end_positions(group: Any, values: np.ndarray, opts: StudyOptions) -> np.nda
 
 def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
     """End positions [m] and end angles [rad] of runs with these parameter values."""
+    _check_samples(values, "model")
     angles, _ = integrate_batch(_coefficients(group, values, opts), opts.solver)
     length = values[:, len(group.names) - 2]
     return np.column_stack([length * np.cos(angles), length * np.sin(angles)]), angles
@@ -347,7 +361,7 @@ def propagate(
         measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
     validity = None
     if points is not None:
-        validity = validity_of(z, points, angles, opts.nonlinearity_limit, l0)
+        validity = validity_of(z, points, angles, opts.nonlinearity_limit, l0, cas.gravity > 0)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None:
         warnings_.append(_noise_warning(measures, std_error))
@@ -401,16 +415,18 @@ def compare_methods(
     return pd.DataFrame(rows)
 
 
-def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float:
+def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | None:
     """Fraction of ``points`` [m] inside or on the ellipse of ``measures``.
 
-    For example, the Monte Carlo points inside the worst-case ellipse.
+    For example, the Monte Carlo points inside the worst-case ellipse. None when the
+    ellipse has no area (e.g. no tolerances, or θf = 0 without gravity): a share of a zero-area
+    region says nothing.
     """
     c = np.array(measures.covariance)
     d = np.asarray(points, dtype=float) - measures.mpp
     lam, vec = np.linalg.eigh(c)
-    if lam[0] <= 0:
-        raise InvalidParameterError("measures", "a degenerate ellipse", "an ellipse of area > 0")
+    if lam[0] <= lam[1] * 1e-20 or lam[1] <= 0:
+        return None
     coords = d @ vec
     inside = (coords**2 / lam).sum(axis=1) <= measures.scale**2
     return float(inside.mean())

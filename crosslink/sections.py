@@ -257,6 +257,18 @@ class Section:
         raise NotImplementedError  # pragma: no cover - every subclass defines it
 
 
+def _check_outer(section: Section, sizes: dict[str, float]) -> None:
+    """Raise if an outer size of a hollow section exceeds MAX_DIMENSION."""
+    for what, size in sizes.items():
+        if size > MAX_DIMENSION:
+            raise InvalidParameterError(
+                f"{section.kind}.t",
+                section.t,
+                f"small enough that the {what} stays <= {MAX_DIMENSION:g} m (it is {size:.4g} m)",
+                "Make the section or its wall smaller.",
+            )
+
+
 def _circle(radius: float, centre: float, n: int) -> np.ndarray:
     phi = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     return np.column_stack([radius * np.cos(phi), centre + radius * np.sin(phi)])
@@ -294,6 +306,9 @@ class HollowCircle(Section):
     label: ClassVar[str] = "Hollow circle"
     descriptions: ClassVar[Mapping[str, str]] = {"r": "inner radius", "t": "wall thickness"}
     _formula = staticmethod(_hollow_circle)
+
+    def _check_shape(self) -> None:
+        _check_outer(self, {"outer radius": self.r + self.t})
 
     @classmethod
     def from_outer(cls, outer_radius: float, t: float) -> HollowCircle:
@@ -350,6 +365,10 @@ class HollowRectangle(Section):
         "t": "wall thickness",
     }
     _formula = staticmethod(_hollow_rectangle)
+
+    def _check_shape(self) -> None:
+        t = self.t
+        _check_outer(self, {"outer width": self.a + 2 * t, "outer height": self.b + 2 * t})
 
     @classmethod
     def from_outer(cls, outer_width: float, outer_height: float, t: float) -> HollowRectangle:
@@ -437,7 +456,7 @@ class HollowTrapezoid(Section):
 
     def _check_shape(self) -> None:
         _check_trapezoid(self.kind, self.a, self.b)
-        outer_long = _trapezoid_offset(self.a, self.b, self.h, self.t)[0]
+        outer_long, _, outer_height = _trapezoid_offset(self.a, self.b, self.h, self.t)
         if outer_long > MAX_DIMENSION:
             raise InvalidParameterError(
                 f"{self.kind}.t",
@@ -446,6 +465,7 @@ class HollowTrapezoid(Section):
                 f"(it is {outer_long:.4g} m)",
                 "The legs are nearly flat: make h larger relative to a - b, or t smaller.",
             )
+        _check_outer(self, {"outer height": outer_height})
 
     @classmethod
     def from_outer(

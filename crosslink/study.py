@@ -414,7 +414,11 @@ def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
             key = c
             if isinstance(c, str) and c.strip().isdigit():
                 key = int(c)
-            if isinstance(key, bool) or key not in PAPER_CASES:
+            try:
+                known = not isinstance(key, bool) and key in PAPER_CASES
+            except TypeError:  # unhashable, e.g. a list
+                known = False
+            if not known:
                 raise InvalidParameterError("case", c, "one of the paper's cases 1, 2, 3, 4")
             items.append((str(key), PAPER_CASES[key]))
     else:
@@ -521,7 +525,12 @@ SPREAD_NOISE_FLOOR = 1e-10
 
 
 def _validity(
-    levels: np.ndarray, positions: np.ndarray, angles: np.ndarray, limit: float, length: float
+    levels: np.ndarray,
+    positions: np.ndarray,
+    angles: np.ndarray,
+    limit: float,
+    length: float,
+    gravity: bool = True,
 ) -> Validity:
     design = np.column_stack([np.ones(len(levels)), levels])
     beta, *_ = np.linalg.lstsq(design, positions, rcond=None)
@@ -535,9 +544,14 @@ def _validity(
         warning = (
             f"The end positions do not spread like an ellipse: {nonlinearity:.1%} of their "
             f"variance is not explained by a linear response to the parameters, and the end "
-            f"angles span {spread:.3g} rad. The open-loop arm amplifies small errors here "
-            f"(gravity makes it unstable), so the 3σ ellipse, its area and the MPD describe "
-            f"the spread poorly; read them as indicative only."
+            f"angles span {spread:.3g} rad. "
+            + (
+                "The open-loop arm amplifies small errors here (gravity makes it unstable), "
+                if gravity
+                else "The tolerances are too wide for a linear response, "
+            )
+            + "so the 3σ ellipse, its area and the MPD describe the spread poorly; read them "
+            "as indicative only."
         )
     return Validity(spread, nonlinearity, warning)
 
@@ -575,7 +589,9 @@ def _finish(g: _Group, end_angles: np.ndarray, opts: StudyOptions) -> CaseResult
         torque_peak=g.torque_peak,
         measures=measures,
         sensitivity=sens,
-        validity=_validity(g.levels, positions, angles, opts.nonlinearity_limit, l),
+        validity=_validity(
+            g.levels, positions, angles, opts.nonlinearity_limit, l, g.case.gravity > 0
+        ),
     )
 
 

@@ -69,7 +69,7 @@ if views.need_valid_inputs(inputs):
             if "worst-case" in by_method:
                 inside = fraction_inside(sample.points, by_method["worst-case"].measures)
                 col1.metric(f"{sample.method} points inside the worst-case ellipse",
-                            f"{inside:.2%}")  # fmt: skip
+                            "–" if inside is None else f"{inside:.2%}")  # fmt: skip
             eps_mm = col2.number_input("Distance ε from the target [mm]", 0.001, 1000.0, 1.0,
                                        key="epsilon", bind="query-params")  # fmt: skip
             p, lo, hi = probability_within(sample.points, sample.measures.target, eps_mm / 1e3)
