@@ -24,10 +24,8 @@ import asyncio
 import math
 import random
 import statistics
-import subprocess
 import sys
 import time
-import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,7 +39,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 import crosslink  # noqa: E402
 from dashboard.params import SOLVERS  # noqa: E402
-from tests.browser.conftest import free_port  # noqa: E402
+from tests.browser.conftest import free_port, start_server, wait_healthy  # noqa: E402
 
 THETA_LABEL = "Final angle θf [deg]"
 MPD_LABEL = "Least MPD"
@@ -160,19 +158,9 @@ def main() -> None:
     expected = {(s.payload, 60.0 + k): expected_mpd(s.payload, 60.0 + k)
                 for s in sessions for k in range(1, args.changes + 1)}  # fmt: skip
     port = free_port()
-    server = subprocess.Popen(
-        [sys.executable, "-m", "streamlit", "run", "app.py", "--server.port", str(port),
-         "--server.address", "127.0.0.1"],
-        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )  # fmt: skip
+    server = start_server(port)
     try:
-        while True:
-            try:
-                with urllib.request.urlopen(f"http://127.0.0.1:{port}/_stcore/health") as r:
-                    if r.read() == b"ok":
-                        break
-            except OSError:
-                time.sleep(0.1)
+        wait_healthy(port, server)
         start = time.perf_counter()
         asyncio.run(drive(port, sessions, args.changes, args.spread, expected))
         wall = time.perf_counter() - start

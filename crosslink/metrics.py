@@ -23,6 +23,7 @@ __all__ = [
     "ellipse_from_moments",
     "ellipse_measures",
     "ellipse_outline",
+    "measure_columns",
 ]
 
 #: ``"sample"`` divides by N - 1 (MATLAB's ``cov``), ``"population"`` by N.
@@ -190,6 +191,30 @@ def _max_mahalanobis(centred: np.ndarray, lam: np.ndarray, axes: np.ndarray) -> 
         elif np.any(np.abs(coords[:, k]) > 1e-12 * np.sqrt(lam[0])):
             return float("inf")
     return float(np.sqrt(d2.max()))
+
+
+def measure_columns(m: EllipseMeasures) -> dict[str, Any]:
+    """The measures as the study table's columns (SI units), shared by every result table."""
+    return {
+        "target_x": m.target[0],
+        "target_y": m.target[1],
+        "mpp_x": m.mpp[0],
+        "mpp_y": m.mpp[1],
+        "dx": m.dx,
+        "dy": m.dy,
+        "mpd": m.mpd,
+        "cov_xx": m.covariance[0][0],
+        "cov_xy": m.covariance[0][1],
+        "cov_yy": m.covariance[1][1],
+        "lambda_1": m.eigenvalues[0],
+        "lambda_2": m.eigenvalues[1],
+        "semi_major": m.semi_major,
+        "semi_minor": m.semi_minor,
+        "orientation": m.orientation,
+        "area": m.area,
+        "max_mahalanobis": m.max_mahalanobis,
+        "encloses_all": m.encloses_all,
+    }
 
 
 def ellipse_outline(measures: EllipseMeasures, n: int = 181) -> np.ndarray:

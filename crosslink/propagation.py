@@ -34,12 +34,11 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy.stats import norm, qmc
 
 from .case import Case
 from .dynamics import RunCoefficients, integrate_batch, run_coefficients
 from .errors import InvalidParameterError, check_choice, check_number
-from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures
+from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
 from .sections import Section, in_plane_moments
 from .sensitivity import inertia_sensitivity
 from .study import StudyOptions, Validity, _options, _prepare, _resolve_cases, _resolve_sections
@@ -170,25 +169,8 @@ class MethodResult:
             "case": self.case_name,
             "n_parameters": self.n_parameters,
             "n_runs": self.n_runs,
-            "target_x": m.target[0],
-            "target_y": m.target[1],
-            "mpp_x": m.mpp[0],
-            "mpp_y": m.mpp[1],
-            "dx": m.dx,
-            "dy": m.dy,
-            "mpd": m.mpd,
+            **measure_columns(m),
             "mpp_std_error": self.mpp_std_error,
-            "cov_xx": m.covariance[0][0],
-            "cov_xy": m.covariance[0][1],
-            "cov_yy": m.covariance[1][1],
-            "lambda_1": m.eigenvalues[0],
-            "lambda_2": m.eigenvalues[1],
-            "semi_major": m.semi_major,
-            "semi_minor": m.semi_minor,
-            "orientation": m.orientation,
-            "area": m.area,
-            "max_mahalanobis": m.max_mahalanobis,
-            "encloses_all": m.encloses_all,
             "end_angle_spread": None if v is None else v.end_angle_spread,
             "nonlinearity": None if v is None else v.nonlinearity,
             "TI": sens.total_inertia,
@@ -303,6 +285,8 @@ def propagate(
     -------
     MethodResult
     """
+    from scipy.stats import norm, qmc  # ~0.4 s to import: only when sampling
+
     check_choice("method", method, METHODS)
     if method in ("monte-carlo", "sobol") and (
         isinstance(samples, bool) or not isinstance(samples, int | np.integer)
@@ -454,6 +438,8 @@ def probability_within(
     (p, low, high) : tuple of float
         The estimate and the Wilson score interval (E. B. Wilson, JASA 22 (1927) 209-212).
     """
+    from scipy.stats import norm
+
     epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
     confidence = check_number("confidence", confidence, low=0.0, high=1.0, high_open=True)
     p_points = np.asarray(points, dtype=float)

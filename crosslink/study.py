@@ -36,7 +36,7 @@ from .errors import (
     check_choice,
     check_number,
 )
-from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures
+from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures, measure_columns
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
 from .sensitivity import Sensitivity, inertia_sensitivity
 from .uncertainty import Tolerances, worst_case_levels
@@ -234,24 +234,7 @@ class CaseResult:
             "case": self.case_name,
             "n_parameters": self.n_parameters,
             "n_runs": self.n_runs,
-            "target_x": m.target[0],
-            "target_y": m.target[1],
-            "mpp_x": m.mpp[0],
-            "mpp_y": m.mpp[1],
-            "dx": m.dx,
-            "dy": m.dy,
-            "mpd": m.mpd,
-            "cov_xx": m.covariance[0][0],
-            "cov_xy": m.covariance[0][1],
-            "cov_yy": m.covariance[1][1],
-            "lambda_1": m.eigenvalues[0],
-            "lambda_2": m.eigenvalues[1],
-            "semi_major": m.semi_major,
-            "semi_minor": m.semi_minor,
-            "orientation": m.orientation,
-            "area": m.area,
-            "max_mahalanobis": m.max_mahalanobis,
-            "encloses_all": m.encloses_all,
+            **measure_columns(m),
             "end_angle_spread": v.end_angle_spread,
             "nonlinearity": v.nonlinearity,
             "nominal_error": self.nominal_error,

@@ -41,6 +41,7 @@ def free_port() -> int:
 
 def start_server(port: int) -> subprocess.Popen:
     """The README's run command (`streamlit run app.py`), on a free loopback port."""
+    ARTIFACTS.mkdir(exist_ok=True)
     log = (ARTIFACTS / f"server-{port}.log").open("w")
     return subprocess.Popen(
         [sys.executable, "-m", "streamlit", "run", "app.py", "--server.port", str(port),
