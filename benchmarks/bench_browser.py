@@ -24,7 +24,14 @@ from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-from tests.browser.conftest import CHROMIUM, CHROMIUM_ARGS, free_port, start_server, wait_healthy  # noqa: E402
+from tests.browser.conftest import (  # noqa: E402
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    free_port,
+    start_server,
+    stop,
+    wait_healthy,
+)
 
 #: The end-effector chart's first data, or null while it is not drawn.
 SIGNATURE = """() => {
@@ -82,8 +89,7 @@ def main() -> None:
                       for k in range(args.moves)]  # fmt: skip
             browser.close()
     finally:
-        server.terminate()
-        server.wait(10)
+        stop(server)
 
     print(f"server healthy after      : {healthy:6.2f} s")
     print(f"cold: launch → first chart: {cold:6.2f} s")

@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 import crosslink  # noqa: E402
 from dashboard.params import SOLVERS  # noqa: E402
-from tests.browser.conftest import free_port, start_server, wait_healthy  # noqa: E402
+from tests.browser.conftest import free_port, start_server, stop, wait_healthy  # noqa: E402
 
 THETA_LABEL = "Final angle θf [deg]"
 MPD_LABEL = "Least MPD"
@@ -166,8 +166,7 @@ def main() -> None:
         wall = time.perf_counter() - start
         peak = peak_memory_mb(server.pid)
     finally:
-        server.terminate()
-        server.wait(10)
+        stop(server)
 
     times = [t for s in sessions for t in s.run_times]
     errors = [e for s in sessions for e in s.errors]

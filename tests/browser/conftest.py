@@ -64,20 +64,24 @@ def wait_healthy(port: int, proc: subprocess.Popen, limit: float = 60.0) -> floa
     raise RuntimeError(f"streamlit not healthy after {limit} s")
 
 
+def stop(proc: subprocess.Popen) -> None:
+    """SIGTERM (Streamlit stops in under a second), then SIGKILL after 10 s."""
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
 @pytest.fixture(scope="session")
 def server() -> Iterator[str]:
-    ARTIFACTS.mkdir(exist_ok=True)
     port = free_port()
     proc = start_server(port)
     try:
         wait_healthy(port, proc)
         yield f"http://127.0.0.1:{port}"
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        stop(proc)
 
 
 @pytest.fixture(scope="session")

@@ -24,6 +24,8 @@ from pathlib import Path
 
 import pytest
 
+from .conftest import stop
+
 ROOT = Path(__file__).resolve().parents[2]
 DOCKERFILE = ROOT / "Dockerfile"
 
@@ -207,8 +209,4 @@ def test_replayed_image_serves_the_app(image_root, browser):
         finally:
             page.close()
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        stop(proc)
