@@ -7,7 +7,7 @@ import streamlit as st
 
 import crosslink
 from crosslink.export import study_csv
-from crosslink.figures import bar_figure, case_bars_figure, sections_figure
+from crosslink.figures import case_bars_figure, sections_figure
 from crosslink.paper import check_findings
 from dashboard import compute, legacy, sidebar, views
 
@@ -88,16 +88,7 @@ def overview() -> None:
         key="fig_area_cases",
     )
     first = table[table["case"] == table["case"].iloc[0]]
-    col1, col2 = st.columns(2)
-    col1.plotly_chart(
-        bar_figure(
-            first["section"], first["TI"], "Sum of inertias TI", "TI [kg·m²]", lower_is_better=False
-        ),
-        key="fig_ti",
-    )
-    col2.plotly_chart(
-        bar_figure(first["section"], first["L"], "Sensitivity vector length L", "L"), key="fig_l"
-    )
+    views.inertia_bars(first["section"], first["TI"], first["L"], key="overview")
 
     st.subheader("The paper's findings, under the current conventions")
     findings = check_findings(result)

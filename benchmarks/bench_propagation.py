@@ -19,7 +19,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import crosslink
-from crosslink.propagation import _coefficients, _distribution, propagate
+from crosslink.propagation import _distribution, propagate
 from crosslink.study import StudyOptions, _prepare
 from crosslink.trajectory import normalised_acceleration, normalised_position
 
@@ -30,7 +30,7 @@ def per_sample_loop(section, case, n: int) -> float:
     group = _prepare("s", section, "1", case, opts)
     mean, sigma = _distribution(group, opts)
     values = mean + sigma * np.random.default_rng(0).standard_normal((n, len(mean)))
-    c = _coefficients(group, values, opts)
+    c = group.coefficients(values, opts)
     solver = opts.solver
     start = time.perf_counter()
     for i in range(n):

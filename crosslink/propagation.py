@@ -36,10 +36,10 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
-from .dynamics import RunCoefficients, integrate_batch, run_coefficients
+from .dynamics import integrate_batch
 from .errors import InvalidParameterError, check_choice, check_number
 from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
-from .sections import Section, in_plane_moments
+from .sections import Section
 from .sensitivity import inertia_sensitivity
 from .study import StudyOptions, Validity, _options, _prepare, _resolve_cases, _resolve_sections
 from .study import _validity as validity_of
@@ -195,27 +195,6 @@ def _distribution(group: Any, opts: StudyOptions) -> tuple[np.ndarray, np.ndarra
     return mean, scale * sigma
 
 
-def _coefficients(group: Any, values: np.ndarray, opts: StudyOptions) -> RunCoefficients:
-    """Forward-dynamics coefficients of runs with the given parameter values (rows)."""
-    from .arm import gravity_coefficient, joint_inertia
-
-    section, case = group.section, group.case
-    n_dim = len(group.names) - 2
-    props = section.formula(*values[:, :n_dim].T)
-    i_y, _ = in_plane_moments(props, opts.in_plane_axis)
-    length = values[:, n_dim]
-    rho, m_p, g = opts.density, case.payload_mass, case.gravity
-    nom = section.properties
-    nom_iy, _ = in_plane_moments(nom, opts.in_plane_axis)
-    inertia = joint_inertia(nom.area, nom_iy, opts.link_length, rho, m_p)
-    gravity = gravity_coefficient(nom.area, opts.link_length, rho, m_p, g)
-    return run_coefficients(
-        case.trajectory, inertia, gravity, joint_inertia(props[0], i_y, length, rho, m_p),
-        gravity_coefficient(props[0], length, rho, m_p, g), values[:, -1], opts.torque_error,
-        group.torque_peak,
-    )  # fmt: skip
-
-
 def _check_samples(values: np.ndarray, method: str) -> None:
     """Raise if a sample has a non-positive dimension or length, or reverses the torque."""
     bad = np.any(values[:, :-1].real <= 0, axis=1) | (values[:, -1].real <= -1)
@@ -237,7 +216,7 @@ def _end_positions(group: Any, values: np.ndarray, opts: StudyOptions) -> np.nda
 def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
     """End positions [m] and end angles [rad] of runs with these parameter values."""
     _check_samples(values, "model")
-    angles, _ = integrate_batch(_coefficients(group, values, opts), opts.solver)
+    angles, _ = integrate_batch(group.coefficients(values, opts), opts.solver)
     length = values[:, len(group.names) - 2]
     return np.column_stack([length * np.cos(angles), length * np.sin(angles)]), angles
 
@@ -339,7 +318,7 @@ def propagate(
         cov = (wc[:, None] * d).T @ d
         measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
-        jac = _jacobian(group, mean, sigma, opts)
+        jac = _jacobian(group, mean, opts)
         f0 = _end_positions(group, mean[None, :], opts)[0]
         cov = jac @ np.diag(sigma**2) @ jac.T
         measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
@@ -368,13 +347,13 @@ def propagate(
     )
 
 
-def _jacobian(group: Any, mean: np.ndarray, sigma: np.ndarray, opts: StudyOptions) -> np.ndarray:
+def _jacobian(group: Any, mean: np.ndarray, opts: StudyOptions) -> np.ndarray:
     """∂(end x, end y)/∂(parameters) at the mean, exact by the complex step, shape (2, n)."""
     n = len(mean)
     values = np.tile(mean.astype(complex), (n, 1))
     h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
     values[np.arange(n), np.arange(n)] += 1j * h
-    coeffs = _coefficients(group, values, opts)
+    coeffs = group.coefficients(values, opts)
     angles, _ = integrate_batch(coeffs, opts.solver)
     length = values[:, n - 2]
     ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])

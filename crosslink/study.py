@@ -440,8 +440,43 @@ class _Group:
     nominal: np.ndarray
     levels: np.ndarray
     values: np.ndarray
+    inertia: float
+    gravity: float
     torque_peak: float | None
     coeffs: RunCoefficients
+
+    def coefficients(self, values: np.ndarray, opts: StudyOptions) -> RunCoefficients:
+        """Forward-dynamics coefficients of runs with any parameter values (rows)."""
+        return _coefficients(self.section, self.case, opts, values, self.inertia, self.gravity,
+                             self.torque_peak)  # fmt: skip
+
+
+def _coefficients(
+    section: Section,
+    case: Case,
+    opts: StudyOptions,
+    values: np.ndarray,
+    inertia: float,
+    gravity: float,
+    torque_peak: float | None,
+) -> RunCoefficients:
+    """Coefficients of runs (rows of ``values``) driven by the nominal arm's torque."""
+    run_inertia, run_gravity = _arm_terms(section, case, opts, values)
+    return run_coefficients(case.trajectory, inertia, gravity, run_inertia, run_gravity,
+                            values[:, -1], opts.torque_error, torque_peak)  # fmt: skip
+
+
+def _arm_terms(
+    section: Section, case: Case, opts: StudyOptions, values: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """M11' [kg·m²] and G' [N·m] of runs with these parameter values (rows: dims, l, δ)."""
+    n_dim = len(section.dimension_names())
+    props = section.formula(*values[:, :n_dim].T)
+    i_y, _ = in_plane_moments(props, opts.in_plane_axis)
+    l_run = values[:, n_dim]
+    rho, m_p, g = opts.density, case.payload_mass, case.gravity
+    return (joint_inertia(props[0], i_y, l_run, rho, m_p),
+            gravity_coefficient(props[0], l_run, rho, m_p, g))  # fmt: skip
 
 
 def _prepare(name: str, section: Section, case_name: str, case: Case, opts: StudyOptions) -> _Group:
@@ -458,30 +493,13 @@ def _prepare(name: str, section: Section, case_name: str, case: Case, opts: Stud
     values = nominal * (1 + fractions)
     values[:, -1] = fractions[:, -1]  # the torque error is itself a fraction
 
-    n_dim = len(dim_names)
-    props = section.formula(*values[:, :n_dim].T)
-    i_y, _ = in_plane_moments(props, opts.in_plane_axis)
-    l_run = values[:, n_dim]
-    rho, m_p, g = opts.density, case.payload_mass, case.gravity
-    run_inertia = joint_inertia(props[0], i_y, l_run, rho, m_p)
-    run_gravity = gravity_coefficient(props[0], l_run, rho, m_p, g)
-    inertia, gravity = float(run_inertia[-1]), float(run_gravity[-1])
-    trajectory = case.trajectory
+    inertia, gravity = (float(x[0]) for x in _arm_terms(section, case, opts, values[-1:]))
     # max|τ_nom| is needed only when the torque error is a fraction of it.
-    torque_peak = peak_torque(trajectory, inertia, gravity) if opts.torque_error == "peak" else None
-    coeffs = run_coefficients(
-        trajectory,
-        inertia,
-        gravity,
-        run_inertia,
-        run_gravity,
-        values[:, -1],
-        opts.torque_error,
-        torque_peak,
-    )
-    return _Group(
-        name, case_name, section, case, names, nominal, levels, values[:-1], torque_peak, coeffs
-    )
+    torque_peak = (peak_torque(case.trajectory, inertia, gravity)
+                   if opts.torque_error == "peak" else None)  # fmt: skip
+    coeffs = _coefficients(section, case, opts, values, inertia, gravity, torque_peak)
+    return _Group(name, case_name, section, case, names, nominal, levels, values[:-1], inertia,
+                  gravity, torque_peak, coeffs)  # fmt: skip
 
 
 def _integrate(groups: list[_Group], solver: SolverOptions) -> list[np.ndarray]:

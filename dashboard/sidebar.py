@@ -62,10 +62,6 @@ def _set_density() -> None:
         P.set_value(P.DENSITY, crosslink.MATERIALS[material])
 
 
-def _error_slot(container: Any) -> Any:
-    return container.empty()
-
-
 def _case_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
     box.caption("Load one of the paper's cases (Table 3):")
     cols = box.columns(4)
@@ -79,16 +75,16 @@ def _case_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
             help=f"Load the paper's case {k}",
         )
     values = {"T": P.number(box, P.MOTION_TIME)}
-    slots["T"] = _error_slot(box)
+    slots["T"] = box.empty()
     values["payload"] = P.number(box, P.PAYLOAD)
-    slots["payload"] = _error_slot(box)
+    slots["payload"] = box.empty()
     values["gravity_on"] = box.toggle(
         "Gravity on (vertical plane of motion)", value=True, key="gravity_on", bind="query-params"
     )
     values["g"] = P.number(box, P.GRAVITY, disabled=not values["gravity_on"])
-    slots["g"] = _error_slot(box)
+    slots["g"] = box.empty()
     values["theta"] = P.number(box, P.THETA)
-    slots["theta"] = _error_slot(box)
+    slots["theta"] = box.empty()
     return values
 
 
@@ -97,16 +93,16 @@ def _tolerance_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
     for lo, hi in P.TOLERANCES.values():
         values[lo.key] = P.number(box, lo)
         values[hi.key] = P.number(box, hi)
-        slots[hi.key] = _error_slot(box)
+        slots[hi.key] = box.empty()
     values["sigma"] = P.number(box, P.SIGMA_LEVEL)
     values["wc"] = P.number(box, P.WORST_CASE_LEVEL)
-    slots["wc"] = _error_slot(box)
+    slots["wc"] = box.empty()
     return values
 
 
 def _convention_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
     values: dict[str, Any] = {"l": P.number(box, P.LINK_LENGTH)}
-    slots["l"] = _error_slot(box)
+    slots["l"] = box.empty()
     box.selectbox(
         "Material (sets the density)",
         ["custom", *crosslink.MATERIALS],
@@ -156,7 +152,7 @@ def _section_inputs(container: Any, slots: dict[str, Any]) -> tuple[dict[str, An
         help="Re-solve one dimension of each section so that all six keep "
         "the common area as you move a slider.",
     )
-    area = P.number(container, P.AREA, disabled=not equal) if equal else P.AREA.default
+    area = P.number(container, P.AREA) if equal else P.AREA.default
     values: dict[str, Any] = {}
     for name in crosslink.PAPER_SECTIONS:
         label = name.replace("_", " ")
@@ -166,8 +162,8 @@ def _section_inputs(container: Any, slots: dict[str, Any]) -> tuple[dict[str, An
                 slots[p.key] = box.empty()  # the solved value is shown here
                 continue
             values[p.key] = P.number(box, p)
-            slots[p.key] = _error_slot(box)
-        slots[name] = _error_slot(box)
+            slots[p.key] = box.empty()
+        slots[name] = box.empty()
     return values, equal, area
 
 

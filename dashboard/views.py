@@ -9,6 +9,9 @@ import streamlit as st
 
 import crosslink
 from crosslink.export import runs_csv, study_csv
+from crosslink.figures import bar_figure
+
+from .sidebar import Inputs
 
 MM, MM2 = 1e3, 1e6
 
@@ -55,28 +58,30 @@ def export_study(
 
 def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:
     """Buttons for the study table and every run's end point (computed on click)."""
+    files = (
+        ("⬇ Results table (CSV)", study_csv, "", "study"),
+        ("⬇ Every run's end point (CSV)", runs_csv, "-runs", "runs"),
+    )
+    for column, (label, write, suffix, command) in zip(st.columns(2), files, strict=True):
+        column.download_button(
+            label, data=lambda write=write: write(make()), file_name=f"{stem}{suffix}.csv",
+            mime="text/csv", key=f"dl_{stem}{suffix}",
+            help=f"The same file `crosslink {command}` writes for these settings.",
+        )  # fmt: skip
+
+
+def inertia_bars(names: object, ti: object, length: object, key: str) -> None:
+    """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L."""
     left, right = st.columns(2)
-    left.download_button(
-        "⬇ Results table (CSV)",
-        data=lambda: study_csv(make()),
-        file_name=f"{stem}.csv",
-        mime="text/csv",
-        key=f"dl_{stem}",
-        help="The same file `crosslink study` writes for these settings.",
-    )
-    right.download_button(
-        "⬇ Every run's end point (CSV)",
-        data=lambda: runs_csv(make()),
-        file_name=f"{stem}-runs.csv",
-        mime="text/csv",
-        key=f"dl_{stem}_runs",
-        help="The same file `crosslink runs` writes for these settings.",
-    )
+    left.plotly_chart(bar_figure(names, ti, "Sum of inertias TI", "TI [kg·m²]",
+                                 lower_is_better=False), key=f"fig_{key}_ti")  # fmt: skip
+    right.plotly_chart(bar_figure(names, length, "Vector length L (lower: less sensitive)",
+                                  "L"), key=f"fig_{key}_l")  # fmt: skip
 
 
-def need_valid_inputs(inputs: object) -> bool:
+def need_valid_inputs(inputs: Inputs) -> bool:
     """Say what to fix when the sidebar's case or options are invalid."""
-    if getattr(inputs, "ready", False):
+    if inputs.ready:
         return True
     st.info(
         "Fix the setting marked in the sidebar to see results; the other pages and the "

@@ -5,7 +5,7 @@ import dataclasses
 import streamlit as st
 
 from crosslink.export import table_csv
-from crosslink.figures import bar_figure, sensitivity_figure
+from crosslink.figures import sensitivity_figure
 from dashboard import compute, legacy, sidebar, views
 from dashboard.sidebar import Inputs
 
@@ -46,15 +46,7 @@ if views.need_valid_inputs(inputs):
         },
     )
     names = list(table["section"])
-    col1, col2 = st.columns(2)
-    col1.plotly_chart(
-        bar_figure(names, table["TI"], "Sum of inertias TI", "TI [kg·m²]", lower_is_better=False),
-        key="fig_sens_ti",
-    )
-    col2.plotly_chart(
-        bar_figure(names, table["L"], "Vector length L (lower: less sensitive)", "L"),
-        key="fig_sens_l",
-    )
+    views.inertia_bars(names, table["TI"], table["L"], key="sensitivity")
     st.plotly_chart(sensitivity_figure(table), key="fig_coefficients")
     st.download_button(
         "⬇ Sensitivity table (CSV)",

@@ -221,7 +221,7 @@ def test_linear_jacobian_matches_central_differences():
     opts = StudyOptions()
     group = _prepare("hr", SECTION, "1", crosslink.PAPER_CASES[1], opts)
     mean, sigma = _distribution(group, opts)
-    jac = _jacobian(group, mean, sigma, opts)
+    jac = _jacobian(group, mean, opts)
     for k in range(len(mean)):
         h = sigma[k] * 1e-3
         plus, minus = mean.copy(), mean.copy()
