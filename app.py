@@ -9,7 +9,7 @@ import crosslink
 from crosslink.export import study_csv
 from crosslink.figures import case_bars_figure, sections_figure
 from crosslink.paper import check_findings
-from dashboard import compute, legacy, sidebar, views
+from dashboard import compute, legacy, sidebar, style, views
 
 st.set_page_config(
     page_title="crosslink", page_icon=":material/precision_manufacturing:", layout="wide"
@@ -32,7 +32,7 @@ def overview() -> None:
         "the sections and the case."
     )
     sections = dict(crosslink.PAPER_SECTIONS)
-    st.plotly_chart(sections_figure(sections), key="fig_sections")
+    style.chart(st, sections_figure(sections), "fig_sections")
     st.caption(
         f"All six have (nearly) the same area, π·(20 mm)² = {crosslink.PAPER_AREA * 1e6:.1f}"
         " mm²; the hollow trapezoid's Table 2 values give 0.1 % less."
@@ -67,7 +67,8 @@ def overview() -> None:
         example = next(r for r in result.results if r.case_name == case)
         st.warning(f"**Case {case}:** {example.validity.warning}", icon="⚠️")
 
-    st.plotly_chart(
+    style.chart(
+        st,
         case_bars_figure(
             table,
             "mpd",
@@ -75,9 +76,10 @@ def overview() -> None:
             scale=1e3,
             title="Most Probable Distance per section (outlined: least)",
         ),
-        key="fig_mpd_cases",
+        "fig_mpd_cases",
     )
-    st.plotly_chart(
+    style.chart(
+        st,
         case_bars_figure(
             table,
             "area",
@@ -85,7 +87,7 @@ def overview() -> None:
             scale=1e6,
             title="Ellipse area per section (outlined: least)",
         ),
-        key="fig_area_cases",
+        "fig_area_cases",
     )
     first = table[table["case"] == table["case"].iloc[0]]
     views.inertia_bars(first["section"], first["TI"], first["L"], key="overview")

@@ -2,12 +2,13 @@
 
 Starts ``streamlit run app.py`` (the README's command) on a free port, opens Explore in
 Debian's Chromium and measures:
-  * cold: from launching the server process to the first chart drawn;
+  * cold: from launching the server process to the first chart drawn, in a browser that is
+    already running (with an empty cache, as a new visitor's);
   * uncached: >= 20 slider moves to new values, each timed from the key release to the
     end-effector chart showing new data, and to the script run having finished;
   * cached: >= 20 moves back and forth between two values already computed.
 
-    python benchmarks/bench_browser.py [--moves 20]
+    python benchmarks/bench_browser.py [--moves 20] [--query overlay=true]
 
 Prints figures (p50, p95) and asserts nothing about time.
 """
@@ -68,17 +69,19 @@ def move(page, key: str) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--moves", type=int, default=20)
+    parser.add_argument("--query", default="", help="query string of Explore, e.g. overlay=true")
     args = parser.parse_args()
     port = free_port()
-    launched = time.perf_counter()
-    server = start_server(port)
-    try:
-        wait_healthy(port, server)
-        healthy = time.perf_counter() - launched
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-            page = browser.new_page(viewport={"width": 1400, "height": 1600})
-            page.goto(f"http://127.0.0.1:{port}/explore")
+    with sync_playwright() as p:
+        # The browser is already running, as a student's is; the cold time is the server's.
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport={"width": 1400, "height": 1600})
+        launched = time.perf_counter()
+        server = start_server(port)
+        try:
+            wait_healthy(port, server)
+            healthy = time.perf_counter() - launched
+            page.goto(f"http://127.0.0.1:{port}/explore?{args.query}")
             page.wait_for_function(f"() => ({SIGNATURE})() !== null", polling="raf",
                                    timeout=120_000)  # fmt: skip
             cold = time.perf_counter() - launched
@@ -87,12 +90,12 @@ def main() -> None:
             uncached = [move(page, "ArrowLeft") for _ in range(args.moves)]
             cached = [move(page, "ArrowRight" if k % 2 == 0 else "ArrowLeft")
                       for k in range(args.moves)]  # fmt: skip
+        finally:
             browser.close()
-    finally:
-        stop(server)
+            stop(server)
 
     print(f"server healthy after      : {healthy:6.2f} s")
-    print(f"cold: launch → first chart: {cold:6.2f} s")
+    print(f"cold: launch → first chart: {cold:6.2f} s  (view: /explore?{args.query})")
     for label, pairs in (("uncached", uncached), ("cached", cached)):
         for what, times in (("chart drawn", [d for d, _ in pairs]),
                             ("run finished", [f for _, f in pairs])):  # fmt: skip

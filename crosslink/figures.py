@@ -43,6 +43,8 @@ COLOURS = {
     "hollow_trapezoid": "#CC79A7",
 }
 BEST = "#F0E442"
+#: Outlines and markers that must read on a light and on a dark background.
+NEUTRAL = "#7F7F7F"
 
 
 def _colour(name: str, section: Section | None = None) -> str:
@@ -87,7 +89,7 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
                     y=pts[:, 1],
                     fill="toself",
                     fillcolor=fill,
-                    line={"color": "#333333", "width": 1},
+                    line={"color": NEUTRAL, "width": 1},
                     mode="lines",
                     hoverinfo="skip",
                     showlegend=False,
@@ -100,7 +102,7 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
                 x=[0],
                 y=[0],
                 mode="markers",
-                marker={"symbol": "cross", "color": "black"},
+                marker={"symbol": "cross", "color": NEUTRAL},
                 name="centroid",
                 showlegend=k == 0,
                 hovertemplate="centroid",
@@ -152,7 +154,7 @@ def bar_figure(
             y=vals,
             marker_color=colours,
             marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
-            marker_line_color="black",
+            marker_line_color=NEUTRAL,
             text=[f"{v:.4g}" for v in vals],
             textposition="outside",
             hovertemplate="%{x}: %{y:.6g}<extra></extra>",
@@ -167,6 +169,7 @@ def bar_figure(
             arrowhead=2,
             ay=-40,
             yshift=14,
+            arrowcolor=NEUTRAL,
         )
     fig.update_layout(
         title=title,
@@ -203,7 +206,7 @@ def case_bars_figure(
                 y=vals,
                 marker_color=[_colour(n) for n in sub["section"]],
                 marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
-                marker_line_color="black",
+                marker_line_color=NEUTRAL,
                 showlegend=False,
                 name=f"case {c}",
                 hovertemplate="%{x}: %{y:.6g}<extra>case " + str(c) + "</extra>",
@@ -308,7 +311,7 @@ def end_effector_figure(
         data.append({
             "type": "scatter", "x": [mpp[0]], "y": [mpp[1]], "mode": "markers",
             "name": f"{label}: MPP", "legendgroup": label, "showlegend": shown,
-            "marker": {"symbol": "x", "size": 11, "color": "black"},
+            "marker": {"symbol": "x", "size": 11, "color": NEUTRAL},
             "hovertemplate": f"MPP<br>MPD {r.measures.mpd * MM:.4g} mm<extra>{label}</extra>",
             **axes,
         })  # fmt: skip
@@ -341,7 +344,7 @@ def sensitivity_figure(table: pd.DataFrame) -> go.Figure:
             y=table["L"],
             name="L",
             mode="markers",
-            marker={"symbol": "diamond", "size": 12, "color": "black"},
+            marker={"symbol": "diamond", "size": 12, "color": NEUTRAL},
         )
     )
     fig.update_layout(

@@ -1,9 +1,13 @@
-"""The dashboard's inputs: one declaration each, in the units people read.
+"""The dashboard's settings: one declaration each, in the units people read.
 
-Every numeric input is a slider (bound to a URL query parameter, so a link reproduces the
-settings) with a number box beside it for exact values; the two stay in sync through
-callbacks. Values are converted to SI only in :mod:`dashboard.sidebar`, exactly (through
-``decimal``), so 31.42 mm becomes the same float as 0.03142 m typed at the command line.
+A session keeps every setting's value in one dictionary (:func:`store`), read from the URL's
+query parameters on its first run and written back to them (:func:`sync_url`) on every run,
+so a link reproduces the settings. The widgets only show and change those values: a numeric
+setting is a slider, or a number box to type an exact value. Because the values do not
+live in the widgets, the sidebar draws only the groups that are open, which keeps a rerun
+(and the browser's work for it) small. Values are converted to SI only in
+:mod:`dashboard.sidebar`, exactly (through ``decimal``), so 31.42 mm becomes the same float
+as 0.03142 m typed at the command line.
 """
 
 from __future__ import annotations
@@ -37,50 +41,185 @@ def to_si(value: float, factor: int) -> float:
     return float(Decimal(repr(float(value))) / factor)
 
 
-def _sync(source: str, target: str) -> None:
-    st.session_state[target] = st.session_state[source]
+@dataclasses.dataclass(frozen=True)
+class Choice:
+    """A choice among named options (a radio or a select box), kept in the URL by name."""
+
+    key: str
+    label: str
+    options: tuple[str, ...]
+    default: str
+    labels: dict[str, str] | None = None
+    widget: str = "radio"
+    horizontal: bool = False
+    help: str | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class Flag:
+    """An on/off switch, kept in the URL as ``true`` / ``false``."""
+
+    key: str
+    label: str
+    default: bool
+    help: str | None = None
+
+
+Setting = Param | Choice | Flag
+
+#: Where a session keeps its settings (URL key → value, in display units).
+STORE = "crosslink_settings"
+#: The first run's notices about a link's settings that were not taken.
+NOTICES = "crosslink_url_notices"
+#: URL keys bound by widgets of the pages themselves (Streamlit keeps those).
+PAGE_KEYS = frozenset({"overlay", "equal_axes", "sens_length", "samples", "seed", "epsilon"})
+
+
+def parse(setting: Setting, text: str) -> float | str | bool:
+    """A setting's value from its URL text; ValueError naming the valid values if invalid."""
+    if isinstance(setting, Param):
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not setting.low <= value <= setting.high:  # also rejects nan and ±inf
+            raise ValueError(f"a number from {setting.low:g} to {setting.high:g}")
+        return value
+    if isinstance(setting, Choice):
+        if text not in setting.options:
+            raise ValueError("one of " + ", ".join(setting.options))
+        return text
+    if text.lower() not in ("true", "false"):
+        raise ValueError("true or false")
+    return text.lower() == "true"
+
+
+def url_text(value: float | str | bool) -> str:
+    """How a value reads in the URL (``2.5``, ``45``, ``true``, ``aluminium``)."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, float):
+        text = repr(value)
+        return text[:-2] if text.endswith(".0") else text
+    return str(value)
+
+
+def settings_from_url(raw: dict[str, str]) -> tuple[dict[str, Any], list[str]]:
+    """Every setting's value (defaults where the link has none) and notices for the rest.
+
+    A link's text that is not a valid value, and a key that is not a setting, are not taken;
+    each gets one notice naming the key, the text and what would be valid.
+    """
+    values: dict[str, Any] = {key: s.default for key, s in SETTINGS.items()}
+    notes = []
+    for key, text in raw.items():
+        if key in PAGE_KEYS:
+            continue
+        setting = SETTINGS.get(key)
+        if setting is None:
+            notes.append(f"`{key}` is not a setting of this app")
+            continue
+        try:
+            values[key] = parse(setting, text)
+        except ValueError as err:
+            notes.append(
+                f"`{key}={text}` is not valid here (expected {err}); using "
+                f"{url_text(setting.default)}"
+            )
+    return values, notes
+
+
+def store() -> dict[str, Any]:
+    """Return the session's settings, read from the URL on the session's first run.
+
+    The settings live here, not in the widgets: a widget that is not drawn (its group is
+    collapsed) loses its own state, but its value stays here and in the URL.
+    """
+    state = st.session_state
+    if STORE not in state:
+        raw = st.query_params.to_dict()
+        state[STORE], state[NOTICES] = settings_from_url(raw)
+        for key in raw:
+            if key not in SETTINGS and key not in PAGE_KEYS:
+                del st.query_params[key]  # unknown: drop it so the notice is shown once
+    return state[STORE]
+
+
+def sync_url(values: dict[str, Any]) -> None:
+    """Write every setting that differs from its default into the URL; drop the others."""
+    params = st.query_params
+    for key, setting in SETTINGS.items():
+        if values[key] == setting.default:
+            if key in params:
+                del params[key]
+        elif params.get(key) != (text := url_text(values[key])):
+            params[key] = text
+
+
+def set_value(key: str, value: float | str | bool) -> None:
+    """Set a setting (from a callback); its widgets follow on the next draw."""
+    store()[key] = value
+
+
+def _commit(widget_key: str, key: str) -> None:
+    store()[key] = st.session_state[widget_key]
+
+
+def _prime(widget_key: str, value: Any) -> None:
+    """Give a widget the stored value before it is drawn (only when they differ)."""
+    if widget_key not in st.session_state or st.session_state[widget_key] != value:
+        st.session_state[widget_key] = value
 
 
 def number(container: Any, p: Param, disabled: bool = False) -> float:
-    """A slider bound to the URL plus an exact number box; returns the value."""
-    exact = f"{p.key}__exact"
-    left, right = container.columns([5, 3], vertical_alignment="bottom")
-    value = left.slider(
-        p.label,
-        p.low,
-        p.high,
-        p.default,
-        p.step,
-        format=p.fmt,
-        key=p.key,
-        help=p.help,
-        on_change=_sync,
-        args=(p.key, exact),
-        bind="query-params",
-        disabled=disabled,
-    )
-    # Set every run: on a page switch Streamlit re-creates the (unbound) box, which would
-    # otherwise show its minimum instead of the slider's value.
-    st.session_state[exact] = value
-    right.number_input(
-        f"{p.label} (exact)",
-        p.low,
-        p.high,
-        step=p.step,
-        format=p.fmt,
-        key=exact,
-        label_visibility="collapsed",
-        on_change=_sync,
-        args=(exact, p.key),
-        disabled=disabled,
-    )
+    """A slider, or a number box for an exact value (see :data:`EXACT`); returns the value.
+
+    One widget per setting at a time: two synced widgets race (a click that reaches the
+    server before the other widget's update came back would send its stale value).
+    """
+    value = store()[p.key]
+    if store()[EXACT.key]:
+        key = f"{p.key}__exact"
+        _prime(key, value)
+        container.number_input(
+            p.label, p.low, p.high, step=p.step, format=p.fmt, key=key, help=p.help,
+            on_change=_commit, args=(key, p.key), disabled=disabled,
+        )  # fmt: skip
+    else:
+        _prime(p.key, value)
+        container.slider(
+            p.label, p.low, p.high, step=p.step, format=p.fmt, key=p.key, help=p.help,
+            on_change=_commit, args=(p.key, p.key), disabled=disabled,
+        )  # fmt: skip
     return float(value)
 
 
-def set_value(p: Param, value: float) -> None:
-    """Set an input (both widgets) from a callback."""
-    st.session_state[p.key] = value
-    st.session_state[f"{p.key}__exact"] = value
+def choice(container: Any, c: Choice, on_change: Any = None) -> str:
+    """A radio or select box showing the stored choice; returns it."""
+    value = store()[c.key]
+    _prime(c.key, value)
+
+    def commit() -> None:
+        _commit(c.key, c.key)
+        if on_change is not None:
+            on_change(st.session_state[c.key])
+
+    kwargs = {"key": c.key, "on_change": commit, "help": c.help}
+    if c.labels is not None:
+        kwargs["format_func"] = c.labels.get
+    if c.widget == "selectbox":
+        container.selectbox(c.label, c.options, **kwargs)
+    else:
+        container.radio(c.label, c.options, horizontal=c.horizontal, **kwargs)
+    return value
+
+
+def flag(container: Any, f: Flag) -> bool:
+    """A toggle showing the stored switch; returns it."""
+    value = store()[f.key]
+    _prime(f.key, value)
+    container.toggle(f.label, key=f.key, help=f.help, on_change=_commit, args=(f.key, f.key))
+    return bool(value)
 
 
 # -- the case ----------------------------------------------------------------------------
@@ -194,3 +333,66 @@ def dimension_params(name: str) -> dict[str, Param]:
 def degrees_to_radians(value: float) -> float:
     """θ [deg] → [rad] (60° gives exactly math.pi / 3)."""
     return math.radians(value)
+
+
+# -- choices and switches ------------------------------------------------------------------
+EXACT = Flag(
+    "exact",
+    "Type exact values",
+    False,
+    help="Show number boxes instead of sliders, to type a value to its last digit.",
+)
+GRAVITY_ON = Flag("gravity_on", "Gravity on (vertical plane of motion)", True)
+EQUAL_AREA = Flag(
+    "equal",
+    "Keep equal area",
+    False,
+    help="Re-solve one dimension of each section so that all six keep the common area as "
+    "you move a slider.",
+)
+MATERIAL = Choice(
+    "material",
+    "Material (sets the density)",
+    ("custom", *crosslink.MATERIALS),
+    next(iter(crosslink.MATERIALS)),
+    widget="selectbox",
+)
+TORQUE = Choice(
+    "torque",
+    "Torque error is a fraction of",
+    ("relative", "peak"),
+    "relative",
+    labels={
+        "relative": "the instantaneous torque τ_nom(t)",
+        "peak": "the peak torque max|τ_nom| (pull-out)",
+    },
+)
+COVARIANCE = Choice(
+    "cov",
+    "Covariance",
+    ("sample", "population"),
+    "sample",
+    labels={"sample": "sample (N − 1)", "population": "population (N)"},
+    horizontal=True,
+)
+AXIS = Choice(
+    "axis",
+    "Section direction in the plane of motion",
+    ("height", "width"),
+    "height",
+    horizontal=True,
+    help="Default: the height (b of a rectangle, h of a trapezoid) bends in the plane.",
+)
+SOLVER = Choice("solver", "Solver", tuple(SOLVERS), next(iter(SOLVERS)), widget="selectbox")
+
+#: Every setting by its URL key, in the order the sidebar shows them.
+SETTINGS: dict[str, Setting] = {
+    s.key: s
+    for s in (
+        EXACT, MOTION_TIME, PAYLOAD, GRAVITY_ON, GRAVITY, THETA,
+        *(p for pair in TOLERANCES.values() for p in pair), SIGMA_LEVEL, WORST_CASE_LEVEL,
+        LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,
+        EQUAL_AREA, AREA,
+        *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),
+    )
+}  # fmt: skip

@@ -1,15 +1,20 @@
 """The sidebar: every setting of a study, shown on every page, turned into core objects.
 
-:func:`render` draws the inputs (grouped in expanders), converts them to SI, builds the
-sections, the case and the :class:`crosslink.StudyOptions`, and shows any
-:class:`crosslink.CrosslinkError` right under the input that caused it. A bad section only
-removes that section; a bad case or option stops the study until it is fixed, and says so.
+:func:`render` first builds the sections, the case and the :class:`crosslink.StudyOptions`
+from the session's stored settings (:func:`dashboard.params.store`, in display units,
+converted to SI here), so every :class:`crosslink.CrosslinkError` is known before anything
+is drawn. It then draws the settings in groups; only an open group draws its inputs, which
+keeps each rerun small (a collapsed group costs one element, not a dozen). An error is shown
+right under the input that caused it when its group is open, and right under the group's
+header when it is collapsed. A bad section only removes that section; a bad case or option
+stops the study until it is fixed, and says so.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from typing import Any
 
 import streamlit as st
@@ -17,6 +22,7 @@ import streamlit as st
 import crosslink
 
 from . import params as P
+from . import style
 
 
 @dataclasses.dataclass(frozen=True)
@@ -32,7 +38,7 @@ class Inputs:
     options : crosslink.StudyOptions or None
         The options, or None if one of them is invalid.
     errors : dict
-        Input key → message, for every input that is invalid.
+        Setting key (or section name) → message, for every input that is invalid.
     """
 
     sections: dict[str, crosslink.Section]
@@ -46,218 +52,17 @@ class Inputs:
         return self.case is not None and self.options is not None and bool(self.sections)
 
 
-def _load_case(number: int) -> None:
-    case = crosslink.PAPER_CASES[number]
-    P.set_value(P.MOTION_TIME, case.motion_time)
-    P.set_value(P.PAYLOAD, case.payload_mass)
-    st.session_state["gravity_on"] = case.gravity > 0
-    if case.gravity > 0:
-        P.set_value(P.GRAVITY, case.gravity)
-    P.set_value(P.THETA, round(math.degrees(case.theta_final), 6))
+def _message(p: P.Param, value: float, err: Exception) -> str:
+    return f"**{p.label} = {value:g}** — {err}"
 
 
-def _set_density() -> None:
-    material = st.session_state["material"]
-    if material in crosslink.MATERIALS:
-        P.set_value(P.DENSITY, crosslink.MATERIALS[material])
-
-
-def _case_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
-    box.caption("Load one of the paper's cases (Table 3):")
-    cols = box.columns(4)
-    for k, col in enumerate(cols, start=1):
-        col.button(
-            str(k),
-            key=f"load_case_{k}",
-            on_click=_load_case,
-            args=(k,),
-            width="stretch",
-            help=f"Load the paper's case {k}",
-        )
-    values = {"T": P.number(box, P.MOTION_TIME)}
-    slots["T"] = box.empty()
-    values["payload"] = P.number(box, P.PAYLOAD)
-    slots["payload"] = box.empty()
-    values["gravity_on"] = box.toggle(
-        "Gravity on (vertical plane of motion)", value=True, key="gravity_on", bind="query-params"
-    )
-    values["g"] = P.number(box, P.GRAVITY, disabled=not values["gravity_on"])
-    slots["g"] = box.empty()
-    values["theta"] = P.number(box, P.THETA)
-    slots["theta"] = box.empty()
-    return values
-
-
-def _tolerance_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
-    values: dict[str, Any] = {}
-    for lo, hi in P.TOLERANCES.values():
-        values[lo.key] = P.number(box, lo)
-        values[hi.key] = P.number(box, hi)
-        slots[hi.key] = box.empty()
-    values["sigma"] = P.number(box, P.SIGMA_LEVEL)
-    values["wc"] = P.number(box, P.WORST_CASE_LEVEL)
-    slots["wc"] = box.empty()
-    return values
-
-
-def _convention_inputs(box: Any, slots: dict[str, Any]) -> dict[str, Any]:
-    values: dict[str, Any] = {"l": P.number(box, P.LINK_LENGTH)}
-    slots["l"] = box.empty()
-    box.selectbox(
-        "Material (sets the density)",
-        ["custom", *crosslink.MATERIALS],
-        index=1,
-        key="material",
-        on_change=_set_density,
-        bind="query-params",
-    )
-    values["rho"] = P.number(box, P.DENSITY)
-    values["torque"] = box.radio(
-        "Torque error is a fraction of",
-        ["relative", "peak"],
-        key="torque",
-        format_func={
-            "relative": "the instantaneous torque τ_nom(t)",
-            "peak": "the peak torque max|τ_nom| (pull-out)",
-        }.get,
-        bind="query-params",
-    )
-    values["cov"] = box.radio(
-        "Covariance",
-        ["sample", "population"],
-        key="cov",
-        horizontal=True,
-        format_func={"sample": "sample (N − 1)", "population": "population (N)"}.get,
-        bind="query-params",
-    )
-    values["axis"] = box.radio(
-        "Section direction in the plane of motion",
-        ["height", "width"],
-        key="axis",
-        horizontal=True,
-        bind="query-params",
-        help="Default: the height (b of a rectangle, h of a trapezoid) bends in the plane.",
-    )
-    values["s"] = P.number(box, P.ELLIPSE_SCALE)
-    values["solver"] = box.selectbox("Solver", list(P.SOLVERS), key="solver", bind="query-params")
-    return values
-
-
-def _section_inputs(container: Any, slots: dict[str, Any]) -> tuple[dict[str, Any], bool, float]:
-    equal = container.toggle(
-        "Keep equal area",
-        value=False,
-        key="equal",
-        bind="query-params",
-        help="Re-solve one dimension of each section so that all six keep "
-        "the common area as you move a slider.",
-    )
-    area = P.number(container, P.AREA) if equal else P.AREA.default
-    values: dict[str, Any] = {}
-    for name in crosslink.PAPER_SECTIONS:
-        label = name.replace("_", " ")
-        box = container.expander(f"{label} [mm]")
-        for dim, p in P.dimension_params(name).items():
-            if equal and dim == P.FREE[name]:
-                slots[p.key] = box.empty()  # the solved value is shown here
-                continue
-            values[p.key] = P.number(box, p)
-            slots[p.key] = box.empty()
-        slots[name] = box.empty()
-    return values, equal, area
-
-
-def _build_sections(
-    values: dict[str, Any],
-    equal: bool,
-    area_mm2: float,
-    errors: dict[str, str],
-    slots: dict[str, Any],
-) -> dict[str, crosslink.Section]:
-    sections = {}
-    for name, paper in crosslink.PAPER_SECTIONS.items():
-        dims = P.dimension_params(name)
-        given = {d: P.to_si(values[p.key], 1000) for d, p in dims.items() if p.key in values}
-        try:
-            if equal:
-                free = P.FREE[name]
-                start = paper.replace(**given)
-                section = crosslink.solve_equal_area(start, P.to_si(area_mm2, 10**6), free)
-                slots[dims[free].key].info(
-                    f"{free} = {getattr(section, free) * 1e3:.3f} mm (solved for equal area)"
-                )
-            else:
-                section = paper.replace(**given)
-            sections[name] = section
-        except crosslink.CrosslinkError as err:
-            bad = next(
-                (
-                    p
-                    for d, p in dims.items()
-                    if getattr(err, "parameter", "") == f"{name}.{d}" and p.key in values
-                ),
-                None,
-            )
-            if bad is None:
-                errors[name] = str(err)
-            else:
-                errors[bad.key] = f"**{bad.label} = {values[bad.key]:g}** — {err}"
-    return sections
-
-
-#: URL keys bound by widgets outside the sidebar (on the pages).
-PAGE_KEYS = {"overlay", "equal_axes", "sens_length", "samples", "seed", "epsilon"}
-
-
-def _matches(text: str, value: Any) -> bool:
-    """Whether a widget took the URL's text as its value."""
-    if isinstance(value, bool):
-        return text.lower() == str(value).lower()
-    if isinstance(value, float):
-        try:
-            x = float(text)
-        except ValueError:
-            return False
-        return abs(x - value) <= 1e-9 * max(1.0, abs(value))
-    return text == str(value)
-
-
-def url_notices(raw: dict[str, str], accepted: dict[str, Any]) -> list[str]:
-    """Describe the link's settings that the inputs did not take (they keep defaults)."""
-    notes = []
-    for key, text in raw.items():
-        if key in PAGE_KEYS:
-            continue
-        if key not in accepted:
-            notes.append(f"`{key}` is not a setting of this app")
-        elif accepted[key] is not None and not _matches(text, accepted[key]):
-            notes.append(f"`{key}={text}` is not a valid value here; using {accepted[key]}")
-    return notes
-
-
-def render() -> Inputs:
-    """Draw the sidebar and return the sections, case and options it describes."""
-    raw = st.query_params.to_dict()  # before the widgets drop invalid values from the URL
-    sb = st.sidebar
-    slots: dict[str, Any] = {}
-    sb.header("Settings")
-    sb.caption("Every setting is kept in the page's address: copy it to share these settings.")
-    notice = sb.empty()
-    case_values = _case_inputs(sb.expander("Case: motion, payload, gravity", expanded=True), slots)
-    tol_values = _tolerance_inputs(sb.expander("Tolerances [% of nominal]"), slots)
-    conv_values = _convention_inputs(sb.expander("Conventions the paper leaves open"), slots)
-    sb.subheader("Sections")
-    dim_values, equal, area = _section_inputs(sb, slots)
-
-    errors: dict[str, str] = {}
-    case = None
+def _case(v: dict[str, Any], errors: dict[str, str]) -> crosslink.Case | None:
     try:
-        gravity = case_values["g"] if case_values["gravity_on"] else 0.0
-        case = crosslink.Case(
-            motion_time=case_values["T"],
-            payload_mass=case_values["payload"],
-            gravity=gravity,
-            theta_final=P.degrees_to_radians(case_values["theta"]),
+        return crosslink.Case(
+            motion_time=v["T"],
+            payload_mass=v["payload"],
+            gravity=v["g"] if v["gravity_on"] else 0.0,
+            theta_final=P.degrees_to_radians(v["theta"]),
         )
     except crosslink.InvalidParameterError as err:
         where = {
@@ -266,52 +71,197 @@ def render() -> Inputs:
             "gravity": P.GRAVITY,
             "theta_final": P.THETA,
         }.get(err.parameter, P.MOTION_TIME)
-        errors[where.key] = f"**{where.label} = {case_values[where.key]:g}** — {err}"
+        errors[where.key] = _message(where, v[where.key], err)
+        return None
 
-    options = None
+
+def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOptions | None:
     bands = {}
     for name, (lo, hi) in P.TOLERANCES.items():
         try:
-            bands[name] = crosslink.Band(
-                P.to_si(tol_values[lo.key], 100), P.to_si(tol_values[hi.key], 100)
-            )
+            bands[name] = crosslink.Band(P.to_si(v[lo.key], 100), P.to_si(v[hi.key], 100))
         except crosslink.InvalidParameterError as err:
             errors[hi.key] = f"{lo.label.split(':')[0]} band: {err}"
-    if len(bands) == len(P.TOLERANCES):
+    if len(bands) < len(P.TOLERANCES):
+        return None
+    try:
+        tolerances = crosslink.Tolerances(**bands, sigma_level=v["sigma"], worst_case_level=v["wc"])
+        return crosslink.StudyOptions(
+            link_length=v["l"],
+            density=v["rho"],
+            in_plane_axis=v["axis"],
+            tolerances=tolerances,
+            torque_error=v["torque"],
+            covariance=v["cov"],
+            ellipse_scale=v["s"],
+            solver=P.SOLVERS[v["solver"]],
+        )
+    except crosslink.InvalidParameterError as err:
+        where = P.LINK_LENGTH if err.parameter == "link_length" else P.WORST_CASE_LEVEL
+        errors[where.key] = _message(where, v[where.key], err)
+        return None
+
+
+def _sections(
+    v: dict[str, Any], errors: dict[str, str], solved: dict[str, str]
+) -> dict[str, crosslink.Section]:
+    sections = {}
+    for name, paper in crosslink.PAPER_SECTIONS.items():
+        dims = P.dimension_params(name)
+        free = P.FREE[name] if v["equal"] else None
+        given = {d: P.to_si(v[p.key], 1000) for d, p in dims.items() if d != free}
         try:
-            tolerances = crosslink.Tolerances(
-                **bands, sigma_level=tol_values["sigma"], worst_case_level=tol_values["wc"]
-            )
-            options = crosslink.StudyOptions(
-                link_length=conv_values["l"],
-                density=conv_values["rho"],
-                in_plane_axis=conv_values["axis"],
-                tolerances=tolerances,
-                torque_error=conv_values["torque"],
-                covariance=conv_values["cov"],
-                ellipse_scale=conv_values["s"],
-                solver=P.SOLVERS[conv_values["solver"]],
-            )
-        except crosslink.InvalidParameterError as err:
-            where = P.LINK_LENGTH if err.parameter == "link_length" else P.WORST_CASE_LEVEL
-            value = conv_values["l"] if where is P.LINK_LENGTH else tol_values["wc"]
-            errors[where.key] = f"**{where.label} = {value:g}** — {err}"
+            section = paper.replace(**given)
+            if free is not None:
+                section = crosslink.solve_equal_area(section, P.to_si(v["area"], 10**6), free)
+                solved[name] = (
+                    f"{free} = {getattr(section, free) * 1e3:.3f} mm (solved for equal area)"
+                )
+            sections[name] = section
+        except crosslink.CrosslinkError as err:
+            dim = getattr(err, "parameter", "").removeprefix(f"{name}.")
+            if dim in dims and dim != free:
+                errors[dims[dim].key] = _message(dims[dim], v[dims[dim].key], err)
+            else:
+                errors[name] = str(err)
+    return sections
 
-    sections = _build_sections(dim_values, equal, area, errors, slots)
-    for key, message in errors.items():
-        slots[key].error(message, icon="⚠️")
 
-    accepted: dict[str, Any] = {**case_values, **tol_values, **conv_values, **dim_values}
-    accepted.update(equal=equal, material=st.session_state.get("material"))
-    if equal:
-        accepted["area"] = area
-    for name in crosslink.PAPER_SECTIONS:  # a solved dimension has no input to take a value
-        accepted.setdefault(P.dimension_params(name)[P.FREE[name]].key, None)
-    notes = url_notices(raw, accepted)
-    for key in raw:
-        if key not in accepted and key not in PAGE_KEYS:
-            del st.query_params[key]  # unknown: drop it so the notice is shown once
+def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
+    """The core objects the settings describe, and the text of each solved dimension."""
+    errors: dict[str, str] = {}
+    solved: dict[str, str] = {}
+    case = _case(values, errors)
+    options = _options(values, errors)
+    sections = _sections(values, errors, solved)
+    return Inputs(sections, case, options, errors), solved
+
+
+# -- drawing -----------------------------------------------------------------------------
+def _show_error(box: Any, errors: dict[str, str], key: str) -> None:
+    if key in errors:
+        box.error(errors[key], icon="⚠️")
+
+
+def _load_case(number: int) -> None:
+    case = crosslink.PAPER_CASES[number]
+    P.set_value("T", case.motion_time)
+    P.set_value("payload", case.payload_mass)
+    P.set_value("gravity_on", case.gravity > 0)
+    if case.gravity > 0:
+        P.set_value("g", case.gravity)
+    P.set_value("theta", round(math.degrees(case.theta_final), 6))
+
+
+def _set_density(material: str) -> None:
+    if material in crosslink.MATERIALS:
+        P.set_value("rho", crosslink.MATERIALS[material])
+
+
+def _case_inputs(box: Any, errors: dict[str, str]) -> None:
+    box.caption("Load one of the paper's cases (Table 3):")
+    for k, col in enumerate(box.columns(4), start=1):
+        col.button(
+            str(k),
+            key=f"load_case_{k}",
+            on_click=_load_case,
+            args=(k,),
+            width="stretch",
+            help=f"Load the paper's case {k}",
+        )
+    for p in (P.MOTION_TIME, P.PAYLOAD):
+        P.number(box, p)
+        _show_error(box, errors, p.key)
+    gravity_on = P.flag(box, P.GRAVITY_ON)
+    P.number(box, P.GRAVITY, disabled=not gravity_on)
+    _show_error(box, errors, P.GRAVITY.key)
+    P.number(box, P.THETA)
+    _show_error(box, errors, P.THETA.key)
+
+
+def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:
+    for lo, hi in P.TOLERANCES.values():
+        P.number(box, lo)
+        P.number(box, hi)
+        _show_error(box, errors, hi.key)
+    P.number(box, P.SIGMA_LEVEL)
+    P.number(box, P.WORST_CASE_LEVEL)
+    _show_error(box, errors, P.WORST_CASE_LEVEL.key)
+
+
+def _convention_inputs(box: Any, errors: dict[str, str]) -> None:
+    P.number(box, P.LINK_LENGTH)
+    _show_error(box, errors, P.LINK_LENGTH.key)
+    P.choice(box, P.MATERIAL, on_change=_set_density)
+    P.number(box, P.DENSITY)
+    for c in (P.TORQUE, P.COVARIANCE, P.AXIS):
+        P.choice(box, c)
+    P.number(box, P.ELLIPSE_SCALE)
+    P.choice(box, P.SOLVER)
+
+
+def _section_inputs(name: str, solved: dict[str, str]) -> Callable[[Any, dict[str, str]], None]:
+    def draw(box: Any, errors: dict[str, str]) -> None:
+        for dim, p in P.dimension_params(name).items():
+            if name in solved and dim == P.FREE[name]:
+                box.info(solved[name])
+                continue
+            P.number(box, p)
+            _show_error(box, errors, p.key)
+        _show_error(box, errors, name)
+
+    return draw
+
+
+#: The case group's keys (the other groups' keys follow from their parameters).
+_CASE_KEYS = ("T", "payload", "g", "theta")
+
+
+def _group(
+    sb: Any,
+    key: str,
+    label: str,
+    expanded: bool,
+    owns: tuple[str, ...],
+    errors: dict[str, str],
+    draw: Callable[[Any, dict[str, str]], None],
+) -> None:
+    """An expander that draws its inputs only while it is open."""
+    bad = [k for k in owns if k in errors]
+    box = sb.expander(label, expanded=expanded, key=f"open_{key}", on_change="rerun")
+    if box.open:
+        draw(box, errors)
+    else:
+        for k in bad:
+            sb.error(f"{errors[k]} (open “{label}” to change it)", icon="⚠️")
+
+
+def render() -> Inputs:
+    """Draw the sidebar and return the sections, case and options it describes."""
+    values = P.store()
+    inputs, solved = build(values)
+    errors = inputs.errors
+    style.inject()
+    sb = st.sidebar
+    sb.header("Settings")
+    sb.caption("Every setting is kept in the page's address: copy it to share these settings.")
+    P.flag(sb, P.EXACT)
+    notes = st.session_state.pop(P.NOTICES, None)
     if notes:
-        notice.warning("Some settings in this link were ignored and keep their defaults: "
-                       + "; ".join(notes) + ".", icon="🔗")  # fmt: skip
-    return Inputs(sections, case, options, errors)
+        sb.warning("Some settings in this link were ignored and keep their defaults: "
+                   + "; ".join(notes) + ".", icon="🔗")  # fmt: skip
+    tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), "sigma", "wc")
+    _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)
+    _group(sb, "tolerances", "Tolerances [% of nominal]", False, tolerance_keys, errors,
+           _tolerance_inputs)  # fmt: skip
+    _group(sb, "conventions", "Conventions the paper leaves open", False, ("l",), errors,
+           _convention_inputs)  # fmt: skip
+    sb.subheader("Sections")
+    if P.flag(sb, P.EQUAL_AREA):
+        P.number(sb, P.AREA)
+    for name in crosslink.PAPER_SECTIONS:
+        owns = (*(p.key for p in P.dimension_params(name).values()), name)
+        _group(sb, f"sec_{P.PREFIX[name]}", f"{name.replace('_', ' ')} [mm]", False, owns,
+               errors, _section_inputs(name, solved))  # fmt: skip
+    P.sync_url(values)
+    return inputs

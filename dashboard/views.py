@@ -11,6 +11,7 @@ import crosslink
 from crosslink.export import runs_csv, study_csv
 from crosslink.figures import bar_figure
 
+from . import style
 from .sidebar import Inputs
 
 MM, MM2 = 1e3, 1e6
@@ -73,10 +74,10 @@ def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> No
 def inertia_bars(names: object, ti: object, length: object, key: str) -> None:
     """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L."""
     left, right = st.columns(2)
-    left.plotly_chart(bar_figure(names, ti, "Sum of inertias TI", "TI [kg·m²]",
-                                 lower_is_better=False), key=f"fig_{key}_ti")  # fmt: skip
-    right.plotly_chart(bar_figure(names, length, "Vector length L (lower: less sensitive)",
-                                  "L"), key=f"fig_{key}_l")  # fmt: skip
+    style.chart(left, bar_figure(names, ti, "Sum of inertias TI", "TI [kg·m²]",
+                                 lower_is_better=False), f"fig_{key}_ti")  # fmt: skip
+    style.chart(right, bar_figure(names, length, "Vector length L (lower: less sensitive)",
+                                  "L"), f"fig_{key}_l")  # fmt: skip
 
 
 def need_valid_inputs(inputs: Inputs) -> bool:

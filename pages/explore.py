@@ -3,7 +3,7 @@
 import streamlit as st
 
 from crosslink.figures import bar_figure
-from dashboard import compute, legacy, sidebar, views
+from dashboard import compute, legacy, sidebar, style, views
 from dashboard.sidebar import Inputs
 
 legacy.leave()
@@ -31,11 +31,12 @@ if views.need_valid_inputs(inputs):
         bind="query-params",
         help="Turn off to stretch the tiny minor axis of the ellipse across the plot.",
     )
-    st.plotly_chart(
+    style.chart(
+        st,
         compute.end_effector(
             tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
         ),
-        key="fig_end_effector",
+        "fig_end_effector",
     )
 
     names = [r.section_name for r in result.results]
@@ -47,11 +48,13 @@ if views.need_valid_inputs(inputs):
     col1.caption(f"best: **{best_mpd}**")
     col2.metric("Least ellipse area", f"{min(area) * 1e6:.4g} mm²")
     col2.caption(f"best: **{names[area.index(min(area))].replace('_', ' ')}**")
-    col1.plotly_chart(
-        bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3), key="fig_mpd"
+    style.chart(
+        col1, bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3), "fig_mpd"
     )
-    col2.plotly_chart(
-        bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6), key="fig_area"
+    style.chart(
+        col2,
+        bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6),
+        "fig_area",
     )
 
     st.subheader("Results")

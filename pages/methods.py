@@ -6,7 +6,7 @@ import streamlit as st
 from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
-from dashboard import compute, legacy, sidebar, views
+from dashboard import compute, legacy, sidebar, style, views
 from dashboard.sidebar import Inputs
 
 legacy.leave()
@@ -48,7 +48,7 @@ if views.need_valid_inputs(inputs):
         for r in results:
             if r.warning:
                 st.warning(f"**{r.method}:** {r.warning}", icon="⚠️")
-        st.plotly_chart(methods_figure(results), key="fig_methods")
+        style.chart(st, methods_figure(results), "fig_methods")
         table = pd.DataFrame([r.row() for r in results])
         shown = pd.DataFrame({
             "method": table["method"], "runs": table["n_runs"],
@@ -95,6 +95,6 @@ if views.need_valid_inputs(inputs):
     bar.empty()
     if rows:
         conv = pd.DataFrame(rows)
-        st.plotly_chart(convergence_figure(conv), key="fig_convergence")
+        style.chart(st, convergence_figure(conv), "fig_convergence")
         st.download_button("⬇ Convergence (CSV)", data=table_csv(conv),
                            file_name="crosslink-convergence.csv", mime="text/csv")  # fmt: skip

@@ -3,7 +3,7 @@
 import streamlit as st
 
 from crosslink.figures import arm_animation, motion_figure
-from dashboard import compute, legacy, sidebar, views
+from dashboard import compute, legacy, sidebar, style, views
 from dashboard.sidebar import Inputs
 
 legacy.leave()
@@ -25,6 +25,6 @@ if views.need_valid_inputs(inputs):
         history = views.computed(
             lambda: compute.history(name, inputs.sections[name], inputs.case, inputs.options)
         )
-    st.plotly_chart(motion_figure(history), key="fig_motion")
+    style.chart(st, motion_figure(history), "fig_motion")
     st.subheader("Animation")
-    st.plotly_chart(arm_animation(history), key="fig_animation")
+    style.chart(st, arm_animation(history), "fig_animation")

@@ -6,7 +6,7 @@ import streamlit as st
 
 from crosslink.export import table_csv
 from crosslink.figures import sensitivity_figure
-from dashboard import compute, legacy, sidebar, views
+from dashboard import compute, legacy, sidebar, style, views
 from dashboard.sidebar import Inputs
 
 legacy.leave()
@@ -47,7 +47,7 @@ if views.need_valid_inputs(inputs):
     )
     names = list(table["section"])
     views.inertia_bars(names, table["TI"], table["L"], key="sensitivity")
-    st.plotly_chart(sensitivity_figure(table), key="fig_coefficients")
+    style.chart(st, sensitivity_figure(table), "fig_coefficients")
     st.download_button(
         "⬇ Sensitivity table (CSV)",
         data=table_csv(table),

@@ -11,6 +11,7 @@ import crosslink
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
 from dashboard import views
+from dashboard.params import PREFIX
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/motion.py", "pages/methods.py"]
@@ -24,11 +25,20 @@ def fresh(query: dict[str, str] | None = None) -> AppTest:
     return at.run()
 
 
-def explore(query: dict[str, str] | None = None) -> AppTest:
-    """The Explore page on its own (AppTest's switch_page drops URL-bound values)."""
+#: Every sidebar group (only the case group is open by default).
+GROUPS = ("case", "tolerances", "conventions", *(f"sec_{p}" for p in PREFIX.values()))
+
+
+def explore(query: dict[str, str] | None = None, open_groups: tuple[str, ...] = ()) -> AppTest:
+    """The Explore page on its own (AppTest's switch_page drops URL-bound values).
+
+    ``open_groups`` are sidebar groups to open first (a closed group draws no inputs).
+    """
     at = AppTest.from_file(str(ROOT / "pages" / "explore.py"), default_timeout=TIMEOUT)
     for k, v in (query or {}).items():
         at.query_params[k] = v
+    for group in open_groups:
+        at.session_state[f"open_{group}"] = True
     return at.run()
 
 
@@ -73,16 +83,20 @@ def test_moving_a_slider_changes_the_numbers_shown():
     assert len(table) == 6
 
 
-def test_exact_number_box_and_slider_stay_in_sync():
+def test_exact_values_switch_swaps_sliders_for_number_boxes_keeping_the_values():
     at = explore()
-    at.number_input(key="T__exact").set_value(1.25).run()
-    assert at.slider(key="T").value == pytest.approx(1.25)
     at.slider(key="T").set_value(0.75).run()
+    at.toggle(key="exact").set_value(True).run()
+    assert "T" not in {s.key for s in at.slider}
     assert at.number_input(key="T__exact").value == pytest.approx(0.75)
+    at.number_input(key="T__exact").set_value(1.25).run()
+    at.toggle(key="exact").set_value(False).run()
+    assert at.slider(key="T").value == pytest.approx(1.25)
+    assert at.query_params["T"] == "1.25"
 
 
 def test_an_invalid_section_shows_an_error_at_its_input_and_the_rest_works():
-    at = explore()
+    at = explore(open_groups=("sec_st",))
     at.slider(key="st_b").set_value(70.0).run()  # short side longer than the long side
     no_trouble(at)
     errors = [e.value for e in at.sidebar.error]
@@ -103,7 +117,7 @@ def test_an_invalid_section_shows_an_error_at_its_input_and_the_rest_works():
     ],
 )
 def test_an_invalid_case_or_option_stops_the_study_with_a_clear_message(key, value, needle):
-    at = explore()
+    at = explore(open_groups=GROUPS)
     at.slider(key=key).set_value(value).run()
     no_trouble(at)
     assert any(needle in e.value for e in at.sidebar.error)
@@ -117,7 +131,7 @@ def test_an_invalid_case_or_option_stops_the_study_with_a_clear_message(key, val
 
 
 def test_keep_equal_area_solves_one_dimension_per_section():
-    at = explore()
+    at = explore(open_groups=("sec_sr",))
     at.toggle(key="equal").set_value(True).run()
     at.slider(key="sr_a").set_value(50.0).run()
     no_trouble(at)
@@ -126,7 +140,8 @@ def test_keep_equal_area_solves_one_dimension_per_section():
 
 
 def test_url_parameters_set_the_inputs():
-    at = explore({"payload": "2.5", "theta": "45", "equal_axes": "false", "axis": "width"})
+    at = explore({"payload": "2.5", "theta": "45", "equal_axes": "false", "axis": "width"},
+                 open_groups=("conventions",))  # fmt: skip
     no_trouble(at)
     assert at.slider(key="payload").value == pytest.approx(2.5)
     assert at.slider(key="theta").value == pytest.approx(45.0)
@@ -249,7 +264,7 @@ def test_malformed_url_parameters_are_reported_once_and_dropped():
     ],
 )
 def test_bad_values_in_the_url_never_reach_the_core(query, key, default):
-    at = explore(query)
+    at = explore(query, open_groups=GROUPS)
     no_trouble(at)
     assert at.slider(key=key).value == pytest.approx(default)
     assert at.get("plotly_chart")

@@ -119,3 +119,27 @@ def test_an_invalid_input_shows_an_error_and_the_page_keeps_working(page, server
     expect(error).to_have_count(1)
     expect(error).to_contain_text("solid_trapezoid.b = 0.07 is invalid")
     expect(page.locator('[data-testid="stException"]')).to_have_count(0)
+
+
+def test_settings_in_collapsed_groups_stay_in_the_url_across_pages(page, server):
+    open_page(page, f"{server}/explore?l=0.6&sc_r=21", charts=3)
+    expect(page.get_by_role("slider", name="Link length l [m]")).to_have_count(0)  # collapsed
+    page.locator('[data-testid="stSidebarNavLink"]').filter(has_text="Sensitivity").click()
+    expect(page.locator(CHART)).to_have_count(3, timeout=60_000)
+    settle(page)
+    assert "l=0.6" in page.url and "sc_r=21" in page.url
+    page.get_by_text("Conventions the paper leaves open").click()
+    expect(page.get_by_role("slider", name="Link length l [m]")).to_have_value("0.6")
+
+
+def test_chart_text_follows_the_dark_theme(browser, server):
+    context = browser.new_context(viewport={"width": 1400, "height": 1600}, color_scheme="dark")
+    try:
+        page = context.new_page()
+        open_page(page, f"{server}/explore", charts=3)
+        fill = page.evaluate("""() => getComputedStyle(
+            document.querySelector('[data-testid="stPlotlyChart"] .gtitle')).fill""")
+        assert fill == "rgb(245, 245, 245)"  # textColor of [theme.dark]
+        page.screenshot(path=ARTIFACTS / "explore-dark.png")
+    finally:
+        context.close()
