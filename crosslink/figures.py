@@ -126,7 +126,7 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
         )
     fig.update_layout(
         height=380 * rows,
-        margin={"t": 110, "b": 20},
+        margin={"t": 110, "b": 60},
         title="The cross sections, to scale (centroid at the origin)",
     )
     return fig
