@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 from playwright.sync_api import Page, expect
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from .conftest import ARTIFACTS, ROOT
 
@@ -73,10 +74,16 @@ def test_moving_a_slider_updates_the_chart_and_the_mpd(page, server):
 
 def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
     open_page(page, f"{server}/explore?payload=2.5&l=0.6&hc_t=8", charts=3)
-    with page.expect_download() as download:
-        page.get_by_test_id("stDownloadButton").get_by_role(
-            "button", name="Results table (CSV)"
-        ).click()
+    button = page.get_by_test_id("stDownloadButton").get_by_role(
+        "button", name="Results table (CSV)"
+    )
+    try:
+        with page.expect_download() as download:
+            button.click()
+    except PlaywrightTimeout:  # seen once on a fresh clone: the click met a rerun; click again
+        settle(page)
+        with page.expect_download() as download:
+            button.click()
     path = tmp_path / "dashboard.csv"
     download.value.save_as(path)
     cli = subprocess.run(
