@@ -177,8 +177,9 @@ def number(container: Any, p: Param, disabled: bool = False) -> float:
     One widget per setting at a time: two synced widgets race (a click that reaches the
     server before the other widget's update came back would send its stale value).
     """
-    value = store()[p.key]
-    if store()[EXACT.key]:
+    values = store()
+    value = values[p.key]
+    if values[EXACT.key]:
         key = f"{p.key}__exact"
         _prime(key, value)
         container.number_input(

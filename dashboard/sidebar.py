@@ -214,7 +214,7 @@ def _section_inputs(name: str, solved: dict[str, str]) -> Callable[[Any, dict[st
 
 
 #: The case group's keys (the other groups' keys follow from their parameters).
-_CASE_KEYS = ("T", "payload", "g", "theta")
+_CASE_KEYS = tuple(p.key for p in (P.MOTION_TIME, P.PAYLOAD, P.GRAVITY, P.THETA))
 
 
 def _group(
