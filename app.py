@@ -18,117 +18,117 @@ st.set_page_config(
 
 def overview() -> None:
     """The paper's study at a glance, under the conventions set in the sidebar."""
-    inputs = sidebar.render()
-    st.title("crosslink: which cross section reaches its target best?")
-    st.markdown(
-        "A one-link arm moves from 0 to θf along a quintic, driven **open loop** by the torque "
-        "that inverse dynamics computes for the nominal arm. Its link's dimensions, its length "
-        "and the motor torque are only known within tolerances, so the arm misses. The "
-        "**worst-case technique** of Naveen & Rout (2017) runs every combination of the "
-        "parameters at μ ± 3σ and measures how far the mean end point (**MPP**) lands from the "
-        "target (**MPD**) and how wide the runs scatter (**3σ performance ellipse**). This page "
-        "shows the paper's study — its six sections (Table 2) in its four cases (Table 3) — "
-        "under the tolerances and conventions set in the sidebar. **Explore** lets you change "
-        "the sections and the case."
-    )
-    sections = dict(crosslink.PAPER_SECTIONS)
-    style.chart(st, sections_figure(sections), "fig_sections")
-    st.caption(
-        f"All six have (nearly) the same area, π·(20 mm)² = {crosslink.PAPER_AREA * 1e6:.1f}"
-        " mm²; the hollow trapezoid's Table 2 values give 0.1 % less."
-    )
+    with sidebar.settings() as inputs:
+        st.title("crosslink: which cross section reaches its target best?")
+        st.markdown(
+            "A one-link arm moves from 0 to θf along a quintic, driven **open loop** by the torque "
+            "that inverse dynamics computes for the nominal arm. Its link's dimensions, its length "
+            "and the motor torque are only known within tolerances, so the arm misses. The "
+            "**worst-case technique** of Naveen & Rout (2017) runs every combination of the "
+            "parameters at μ ± 3σ and measures how far the mean end point (**MPP**) lands from the "
+            "target (**MPD**) and how wide the runs scatter (**3σ performance ellipse**). This "
+            "page shows the paper's study — its six sections (Table 2) in its four cases (Table 3) "
+            "— under the tolerances and conventions set in the sidebar. **Explore** lets you "
+            "change the sections and the case."
+        )
+        sections = dict(crosslink.PAPER_SECTIONS)
+        style.chart(st, sections_figure(sections), "fig_sections")
+        st.caption(
+            f"All six have (nearly) the same area, π·(20 mm)² = {crosslink.PAPER_AREA * 1e6:.1f}"
+            " mm²; the hollow trapezoid's Table 2 values give 0.1 % less."
+        )
 
-    st.subheader("The four cases (Table 3)")
-    st.dataframe(
-        pd.DataFrame(
-            [
-                {
-                    "case": k,
-                    "motion time T [s]": c.motion_time,
-                    "payload [kg]": c.payload_mass,
-                    "gravity [m/s²]": c.gravity,
-                    "θ: 0 → θf [deg]": round(math.degrees(c.theta_final), 3),
-                }
-                for k, c in crosslink.PAPER_CASES.items()
-            ]
-        ),
-        hide_index=True,
-        key="cases_table",
-    )
+        st.subheader("The four cases (Table 3)")
+        st.dataframe(
+            pd.DataFrame(
+                [
+                    {
+                        "case": k,
+                        "motion time T [s]": c.motion_time,
+                        "payload [kg]": c.payload_mass,
+                        "gravity [m/s²]": c.gravity,
+                        "θ: 0 → θf [deg]": round(math.degrees(c.theta_final), 3),
+                    }
+                    for k, c in crosslink.PAPER_CASES.items()
+                ]
+            ),
+            hide_index=True,
+            key="cases_table",
+        )
 
-    if inputs.options is None:
-        st.info("Fix the tolerance or convention marked in the sidebar to see the study.")
-        return
-    with st.spinner("Running the paper's study (672 runs)…"):
-        result = views.computed(lambda: compute.paper_study(inputs.options))
-    table = result.to_dataframe()
-    warned = sorted({r.case_name for r in result.results if r.validity.warning})
-    for case in warned:
-        example = next(r for r in result.results if r.case_name == case)
-        st.warning(f"**Case {case}:** {example.validity.warning}", icon="⚠️")
+        if inputs.options is None:
+            st.info("Fix the tolerance or convention marked in the sidebar to see the study.")
+            return
+        with st.spinner("Running the paper's study (672 runs)…"):
+            result = views.computed(lambda: compute.paper_study(inputs.options))
+        table = result.to_dataframe()
+        warned = sorted({r.case_name for r in result.results if r.validity.warning})
+        for case in warned:
+            example = next(r for r in result.results if r.case_name == case)
+            st.warning(f"**Case {case}:** {example.validity.warning}", icon="⚠️")
 
-    style.chart(
-        st,
-        case_bars_figure(
-            table,
-            "mpd",
-            "MPD [mm]",
-            scale=1e3,
-            title="Most Probable Distance per section (outlined: least)",
-        ),
-        "fig_mpd_cases",
-    )
-    style.chart(
-        st,
-        case_bars_figure(
-            table,
-            "area",
-            "area [mm²]",
-            scale=1e6,
-            title="Ellipse area per section (outlined: least)",
-        ),
-        "fig_area_cases",
-    )
-    first = table[table["case"] == table["case"].iloc[0]]
-    views.inertia_bars(first["section"], first["TI"], first["L"], key="overview")
+        style.chart(
+            st,
+            case_bars_figure(
+                table,
+                "mpd",
+                "MPD [mm]",
+                scale=1e3,
+                title="Most Probable Distance per section (outlined: least)",
+            ),
+            "fig_mpd_cases",
+        )
+        style.chart(
+            st,
+            case_bars_figure(
+                table,
+                "area",
+                "area [mm²]",
+                scale=1e6,
+                title="Ellipse area per section (outlined: least)",
+            ),
+            "fig_area_cases",
+        )
+        first = table[table["case"] == table["case"].iloc[0]]
+        views.inertia_bars(first["section"], first["TI"], first["L"], key="overview")
 
-    st.subheader("The paper's findings, under the current conventions")
-    findings = check_findings(result)
-    verdict = {True: "✅ reproduced", False: "❌ not reproduced", None: "– not evaluated"}
-    st.dataframe(
-        pd.DataFrame(
-            [
-                {
-                    "": f.key,
-                    "the paper states": f.claim,
-                    "our result": verdict[f.reproduced],
-                    "our numbers": f.evidence,
-                }
-                for f in findings
-            ]
-        ),
-        hide_index=True,
-        key="findings",
-        column_config={
-            "the paper states": st.column_config.TextColumn(width="large"),
-            "our numbers": st.column_config.TextColumn(width="large"),
-        },
-    )
-    held = sum(f.reproduced is True for f in findings)
-    st.caption(
-        f"{held} of {len(findings)} findings reproduced. We report what our model gives "
-        "and do not tune toward the paper; change the conventions in the sidebar to see "
-        "which verdicts depend on them."
-    )
-    st.download_button(
-        "⬇ Download the whole study (CSV)",
-        data=study_csv(result),
-        file_name="crosslink-paper-study.csv",
-        mime="text/csv",
-        key="dl_overview",
-        help="One row per section × case: MPP, MPD, covariance, ellipse, TI, K, L, warning — "
-        "the same file `crosslink study` writes with these conventions.",
-    )
+        st.subheader("The paper's findings, under the current conventions")
+        findings = check_findings(result)
+        verdict = {True: "✅ reproduced", False: "❌ not reproduced", None: "– not evaluated"}
+        st.dataframe(
+            pd.DataFrame(
+                [
+                    {
+                        "": f.key,
+                        "the paper states": f.claim,
+                        "our result": verdict[f.reproduced],
+                        "our numbers": f.evidence,
+                    }
+                    for f in findings
+                ]
+            ),
+            hide_index=True,
+            key="findings",
+            column_config={
+                "the paper states": st.column_config.TextColumn(width="large"),
+                "our numbers": st.column_config.TextColumn(width="large"),
+            },
+        )
+        held = sum(f.reproduced is True for f in findings)
+        st.caption(
+            f"{held} of {len(findings)} findings reproduced. We report what our model gives "
+            "and do not tune toward the paper; change the conventions in the sidebar to see "
+            "which verdicts depend on them."
+        )
+        st.download_button(
+            "⬇ Download the whole study (CSV)",
+            data=study_csv(result),
+            file_name="crosslink-paper-study.csv",
+            mime="text/csv",
+            key="dl_overview",
+            help="One row per section × case: MPP, MPD, covariance, ellipse, TI, K, L, warning — "
+            "the same file `crosslink study` writes with these conventions.",
+        )
 
 
 pages = [

@@ -34,9 +34,10 @@ from tests.browser.conftest import (  # noqa: E402
     wait_healthy,
 )
 
-#: The end-effector chart's first data, or null while it is not drawn.
+#: The end-effector chart's first data (it is the page's first chart), or null while it is
+#: not drawn.
 SIGNATURE = """() => {
-  const el = document.querySelector('[data-testid="stPlotlyChart"] .js-plotly-plot');
+  const el = document.querySelector(".js-plotly-plot");
   if (!el || !el._fullData) return null;
   return JSON.stringify(Array.from(el._fullData[0].x).slice(0, 4));
 }"""

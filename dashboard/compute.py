@@ -10,14 +10,14 @@ which showed up in the load benchmark.
 
 from __future__ import annotations
 
-import plotly.graph_objects as go
 import streamlit as st
 
 import crosslink
-from crosslink.figures import end_effector_figure
+from crosslink.figures import bar_figure, end_effector_figure
 from crosslink.presets import case_label
 from crosslink.propagation import MethodResult, propagate
 from crosslink.sections import SECTION_TYPES
+from dashboard import style
 
 #: Hash crosslink's frozen parameter objects by their exact repr.
 HASH = {cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions)}
@@ -61,10 +61,32 @@ def end_effector(
     options: crosslink.StudyOptions,
     overlay: bool,
     equal_axes: bool,
-) -> go.Figure:
-    """The end-effector figure of Explore (building six subplots costs ~50 ms: cache it)."""
+) -> str:
+    """The end-effector figure of Explore as Plotly JSON.
+
+    Building the six subplots costs ~50 ms, so it is cached; as JSON text, because a cached
+    ``go.Figure`` costs ~10 ms a rerun to unpickle and validate again, and its JSON is what
+    the browser needs anyway.
+    """
     result = study(dict(sections), case, options)
-    return end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)
+    return style.figure_json(
+        end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)
+    )
+
+
+@st.cache_data(max_entries=256, show_spinner=False)
+def bars(
+    names: tuple[str, ...],
+    values: tuple[float, ...],
+    title: str,
+    axis_title: str,
+    lower_is_better: bool = True,
+    scale: float = 1.0,
+) -> str:
+    """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached (it costs ~8 ms to build)."""
+    return style.figure_json(
+        bar_figure(names, values, title, axis_title, lower_is_better=lower_is_better, scale=scale)
+    )
 
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)

@@ -1,6 +1,6 @@
 """The sidebar: every setting of a study, shown on every page, turned into core objects.
 
-:func:`render` first builds the sections, the case and the :class:`crosslink.StudyOptions`
+:func:`settings` first builds the sections, the case and the :class:`crosslink.StudyOptions`
 from the session's stored settings (:func:`dashboard.params.store`, in display units,
 converted to SI here), so every :class:`crosslink.CrosslinkError` is known before anything
 is drawn. It then draws the settings in groups; only an open group draws its inputs, which
@@ -12,9 +12,10 @@ stops the study until it is fixed, and says so.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import streamlit as st
@@ -236,13 +237,27 @@ def _group(
             sb.error(f"{errors[k]} (open “{label}” to change it)", icon="⚠️")
 
 
-def render() -> Inputs:
-    """Draw the sidebar and return the sections, case and options it describes."""
+@contextlib.contextmanager
+def settings() -> Iterator[Inputs]:
+    """The sidebar's inputs, for a page drawn inside the ``with`` block; then the sidebar.
+
+    The sidebar keeps its place at the top of the sidebar, but its elements are sent after
+    the page's: the browser applies a rerun's elements in the order they arrive, so the
+    page's charts update before the ~40 unchanged sidebar elements are applied again. The
+    sidebar is drawn even when the page stops early or fails.
+    """
     values = P.store()
     inputs, solved = build(values)
-    errors = inputs.errors
     style.inject()
-    sb = st.sidebar
+    box = st.sidebar.container()
+    try:
+        yield inputs
+    finally:
+        _draw(box, values, inputs, solved)
+
+
+def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str]) -> None:
+    errors = inputs.errors
     sb.header("Settings")
     sb.caption("Every setting is kept in the page's address: copy it to share these settings.")
     P.flag(sb, P.EXACT)
@@ -264,4 +279,3 @@ def render() -> Inputs:
         _group(sb, f"sec_{P.PREFIX[name]}", f"{name.replace('_', ' ')} [mm]", False, owns,
                errors, _section_inputs(name, solved))  # fmt: skip
     P.sync_url(values)
-    return inputs

@@ -9,9 +9,8 @@ import streamlit as st
 
 import crosslink
 from crosslink.export import runs_csv, study_csv
-from crosslink.figures import bar_figure
 
-from . import style
+from . import compute, style
 from .sidebar import Inputs
 
 MM, MM2 = 1e3, 1e6
@@ -74,10 +73,13 @@ def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> No
 def inertia_bars(names: object, ti: object, length: object, key: str) -> None:
     """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L."""
     left, right = st.columns(2)
-    style.chart(left, bar_figure(names, ti, "Sum of inertias TI", "TI [kg·m²]",
-                                 lower_is_better=False), f"fig_{key}_ti")  # fmt: skip
-    style.chart(right, bar_figure(names, length, "Vector length L (lower: less sensitive)",
-                                  "L"), f"fig_{key}_l")  # fmt: skip
+    names = tuple(names)
+    ti_bars = compute.bars(names, tuple(map(float, ti)), "Sum of inertias TI", "TI [kg·m²]",
+                           lower_is_better=False)  # fmt: skip
+    l_bars = compute.bars(names, tuple(map(float, length)),
+                          "Vector length L (lower: less sensitive)", "L")  # fmt: skip
+    style.chart(left, ti_bars, f"fig_{key}_ti")
+    style.chart(right, l_bars, f"fig_{key}_l")
 
 
 def need_valid_inputs(inputs: Inputs) -> bool:

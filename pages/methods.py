@@ -7,94 +7,93 @@ from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
 from dashboard import compute, legacy, sidebar, style, views
-from dashboard.sidebar import Inputs
 
 legacy.leave()
-inputs: Inputs = sidebar.render()
-
 #: Most samples one request may ask for on the shared server.
 MAX_UI_SAMPLES = 100_000
 
-st.title("Methods")
-st.markdown(
-    "The paper runs the 2ⁿ worst-case corners because it calls Monte Carlo *computationally "
-    "intensive*. Here every method works on the same arm, bands and conventions. Each "
-    "parameter is normal, centred in its band, with σ = half-width / σ-level. For a response "
-    "that is linear in the parameters the worst-case corners at ±3σ give **3² = 9 times** the "
-    "covariance of the statistical methods (3 times the ellipse's axes, 9 times its area), and "
-    "their MPD — a second-order effect — is about 9 times the statistical mean shift."
-)
+with sidebar.settings() as inputs:
+    st.title("Methods")
+    st.markdown(
+        "The paper runs the 2ⁿ worst-case corners because it calls Monte Carlo *computationally "
+        "intensive*. Here every method works on the same arm, bands and conventions. Each "
+        "parameter is normal, centred in its band, with σ = half-width / σ-level. For a response "
+        "that is linear in the parameters the worst-case corners at ±3σ give **3² = 9 times** the "
+        "covariance of the statistical methods (3 times the ellipse's axes, 9 times its area), and "
+        "their MPD — a second-order effect — is about 9 times the statistical mean shift."
+    )
 
-if views.need_valid_inputs(inputs):
-    names = list(inputs.sections)
-    left, mid, right = st.columns(3)
-    name = left.selectbox("Section", names, key="methods_section",
-                          format_func=lambda n: n.replace("_", " "))  # fmt: skip
-    samples = mid.select_slider("Monte Carlo / Sobol' samples N",
-                                options=[2**k for k in range(8, 17)] + [MAX_UI_SAMPLES],
-                                value=4096, key="samples", bind="query-params")  # fmt: skip
-    seed = right.number_input("Seed", 0, 2**31 - 1, 1, key="seed", bind="query-params")
-    methods = st.multiselect("Methods", list(METHODS), default=list(METHODS), key="methods")
-    section, case, options = inputs.sections[name], inputs.case, inputs.options
+    if views.need_valid_inputs(inputs):
+        names = list(inputs.sections)
+        left, mid, right = st.columns(3)
+        name = left.selectbox("Section", names, key="methods_section",
+                              format_func=lambda n: n.replace("_", " "))  # fmt: skip
+        samples = mid.select_slider("Monte Carlo / Sobol' samples N",
+                                    options=[2**k for k in range(8, 17)] + [MAX_UI_SAMPLES],
+                                    value=4096, key="samples", bind="query-params")  # fmt: skip
+        seed = right.number_input("Seed", 0, 2**31 - 1, 1, key="seed", bind="query-params")
+        methods = st.multiselect("Methods", list(METHODS), default=list(METHODS), key="methods")
+        section, case, options = inputs.sections[name], inputs.case, inputs.options
 
-    results = []
-    bar = st.progress(0.0, text="Propagating…")
-    for k, method in enumerate(methods):
-        results.append(views.computed(lambda m=method: compute.method_result(
-            name, section, case, options, m, samples, int(seed))))  # fmt: skip
-        bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
-    bar.empty()
-    if results:
-        for r in results:
-            if r.warning:
-                st.warning(f"**{r.method}:** {r.warning}", icon="⚠️")
-        style.chart(st, methods_figure(results), "fig_methods")
-        table = pd.DataFrame([r.row() for r in results])
-        shown = pd.DataFrame({
-            "method": table["method"], "runs": table["n_runs"],
-            "MPD [mm]": table["mpd"] * 1e3,
-            "± SE of MPP [mm]": table["mpp_std_error"].astype(float) * 1e3,
-            "semi-major [mm]": table["semi_major"] * 1e3,
-            "semi-minor [mm]": table["semi_minor"] * 1e3, "area [mm²]": table["area"] * 1e6,
-            "time [s]": table["seconds"],
-        })  # fmt: skip
-        st.dataframe(shown, hide_index=True, key="methods_table",
-                     column_config={c: st.column_config.NumberColumn(format="%.4g")
-                                    for c in shown.columns if "[" in c})  # fmt: skip
-        by_method = {r.method: r for r in results}
-        sample = by_method.get("monte-carlo") or by_method.get("sobol")
-        if sample is not None:
-            st.subheader("What the samples say")
-            col1, col2 = st.columns(2)
-            if "worst-case" in by_method:
-                inside = fraction_inside(sample.points, by_method["worst-case"].measures)
-                col1.metric(f"{sample.method} points inside the worst-case ellipse",
-                            "–" if inside is None else f"{inside:.2%}")  # fmt: skip
-            eps_mm = col2.number_input("Distance ε from the target [mm]", 0.001, 1000.0, 1.0,
-                                       key="epsilon", bind="query-params")  # fmt: skip
-            p, lo, hi = probability_within(sample.points, sample.measures.target, eps_mm / 1e3)
-            col2.metric(f"P(|end − target| ≤ {eps_mm:g} mm)", f"{p:.2%}",
-                        help=f"95 % Wilson interval {lo:.2%} – {hi:.2%}, "
-                             f"from {sample.n_runs:,} {sample.method} samples")  # fmt: skip
-            col2.caption(f"95 % confidence interval: {lo:.2%} – {hi:.2%}")
-        st.download_button("⬇ Methods table (CSV)", data=table_csv(table),
-                           file_name="crosslink-methods.csv", mime="text/csv",
-                           help="The same columns as `crosslink study --method ...`.")  # fmt: skip
+        results = []
+        bar = st.progress(0.0, text="Propagating…")
+        for k, method in enumerate(methods):
+            results.append(views.computed(lambda m=method: compute.method_result(
+                name, section, case, options, m, samples, int(seed))))  # fmt: skip
+            bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
+        bar.empty()
+        if results:
+            for r in results:
+                if r.warning:
+                    st.warning(f"**{r.method}:** {r.warning}", icon="⚠️")
+            style.chart(st, methods_figure(results), "fig_methods")
+            table = pd.DataFrame([r.row() for r in results])
+            shown = pd.DataFrame({
+                "method": table["method"], "runs": table["n_runs"],
+                "MPD [mm]": table["mpd"] * 1e3,
+                "± SE of MPP [mm]": table["mpp_std_error"].astype(float) * 1e3,
+                "semi-major [mm]": table["semi_major"] * 1e3,
+                "semi-minor [mm]": table["semi_minor"] * 1e3, "area [mm²]": table["area"] * 1e6,
+                "time [s]": table["seconds"],
+            })  # fmt: skip
+            st.dataframe(shown, hide_index=True, key="methods_table",
+                         column_config={c: st.column_config.NumberColumn(format="%.4g")
+                                        for c in shown.columns if "[" in c})  # fmt: skip
+            by_method = {r.method: r for r in results}
+            sample = by_method.get("monte-carlo") or by_method.get("sobol")
+            if sample is not None:
+                st.subheader("What the samples say")
+                col1, col2 = st.columns(2)
+                if "worst-case" in by_method:
+                    inside = fraction_inside(sample.points, by_method["worst-case"].measures)
+                    col1.metric(f"{sample.method} points inside the worst-case ellipse",
+                                "–" if inside is None else f"{inside:.2%}")  # fmt: skip
+                eps_mm = col2.number_input("Distance ε from the target [mm]", 0.001, 1000.0, 1.0,
+                                           key="epsilon", bind="query-params")  # fmt: skip
+                p, lo, hi = probability_within(sample.points, sample.measures.target, eps_mm / 1e3)
+                col2.metric(f"P(|end − target| ≤ {eps_mm:g} mm)", f"{p:.2%}",
+                            help=f"95 % Wilson interval {lo:.2%} – {hi:.2%}, "
+                                 f"from {sample.n_runs:,} {sample.method} samples")  # fmt: skip
+                col2.caption(f"95 % confidence interval: {lo:.2%} – {hi:.2%}")
+            st.download_button(
+                "⬇ Methods table (CSV)", data=table_csv(table), file_name="crosslink-methods.csv",
+                mime="text/csv", help="The same columns as `crosslink study --method ...`.",
+            )  # fmt: skip
 
-    st.subheader("Monte Carlo convergence")
-    st.caption("The MPD and the ellipse area estimated from N samples, with ±1 standard error. "
-               "An MPD inside its error bar is noise.")  # fmt: skip
-    sizes = [2**k for k in range(8, 17) if 2**k <= samples]
-    rows = []
-    bar = st.progress(0.0, text="Sampling…")
-    for k, n in enumerate(sizes):
-        r = views.computed(lambda n=n: compute.method_result(
-            name, section, case, options, "monte-carlo", n, int(seed)))  # fmt: skip
-        rows.append(convergence_row(r))
-        bar.progress((k + 1) / len(sizes), text=f"N = {n:,}")
-    bar.empty()
-    if rows:
-        conv = pd.DataFrame(rows)
-        style.chart(st, convergence_figure(conv), "fig_convergence")
-        st.download_button("⬇ Convergence (CSV)", data=table_csv(conv),
-                           file_name="crosslink-convergence.csv", mime="text/csv")  # fmt: skip
+        st.subheader("Monte Carlo convergence")
+        st.caption("The MPD and the ellipse area estimated from N samples, with ±1 standard error. "
+                   "An MPD inside its error bar is noise.")  # fmt: skip
+        sizes = [2**k for k in range(8, 17) if 2**k <= samples]
+        rows = []
+        bar = st.progress(0.0, text="Sampling…")
+        for k, n in enumerate(sizes):
+            r = views.computed(lambda n=n: compute.method_result(
+                name, section, case, options, "monte-carlo", n, int(seed)))  # fmt: skip
+            rows.append(convergence_row(r))
+            bar.progress((k + 1) / len(sizes), text=f"N = {n:,}")
+        bar.empty()
+        if rows:
+            conv = pd.DataFrame(rows)
+            style.chart(st, convergence_figure(conv), "fig_convergence")
+            st.download_button("⬇ Convergence (CSV)", data=table_csv(conv),
+                               file_name="crosslink-convergence.csv", mime="text/csv")  # fmt: skip

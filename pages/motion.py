@@ -4,27 +4,25 @@ import streamlit as st
 
 from crosslink.figures import arm_animation, motion_figure
 from dashboard import compute, legacy, sidebar, style, views
-from dashboard.sidebar import Inputs
 
 legacy.leave()
-inputs: Inputs = sidebar.render()
-
-st.title("Motion")
-st.caption(
-    "The joint follows a quintic from 0 to θf with zero velocity and acceleration at both ends. "
-    "The nominal torque comes from inverse dynamics; each worst-case run applies its perturbed "
-    "torque to its perturbed arm **open loop**, so its angle drifts from the plan."
-)
-
-if views.need_valid_inputs(inputs):
-    names = list(inputs.sections)
-    name = st.selectbox(
-        "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
+with sidebar.settings() as inputs:
+    st.title("Motion")
+    st.caption(
+        "The joint follows a quintic from 0 to θf with zero velocity and acceleration at both "
+        "ends. The nominal torque comes from inverse dynamics; each worst-case run applies its "
+        "perturbed torque to its perturbed arm **open loop**, so its angle drifts from the plan."
     )
-    with st.spinner("Integrating the runs' time histories…"):
-        history = views.computed(
-            lambda: compute.history(name, inputs.sections[name], inputs.case, inputs.options)
+
+    if views.need_valid_inputs(inputs):
+        names = list(inputs.sections)
+        name = st.selectbox(
+            "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
         )
-    style.chart(st, motion_figure(history), "fig_motion")
-    st.subheader("Animation")
-    style.chart(st, arm_animation(history), "fig_animation")
+        with st.spinner("Integrating the runs' time histories…"):
+            history = views.computed(
+                lambda: compute.history(name, inputs.sections[name], inputs.case, inputs.options)
+            )
+        style.chart(st, motion_figure(history), "fig_motion")
+        st.subheader("Animation")
+        style.chart(st, arm_animation(history), "fig_animation")

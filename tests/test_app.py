@@ -1,21 +1,34 @@
 """The dashboard, run headless with Streamlit's AppTest (no browser)."""
 
+import base64
 import io
+import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
+import streamlit as st
 from streamlit.testing.v1 import AppTest
 
 import crosslink
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
-from dashboard import views
+from dashboard import compute, livechart, views
 from dashboard.params import PREFIX
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/motion.py", "pages/methods.py"]
 TIMEOUT = 90  # s; the 3 s default flakes on two shared cores
+
+
+def charts(at: AppTest) -> list[dict]:
+    """The Plotly figures on the page, as the browser receives them, in page order."""
+    return [
+        json.loads(json.loads(e.proto.json)["figure"])
+        for e in at.get("bidi_component")
+        if e.proto.component_name == "crosslink_livechart"
+    ]
 
 
 def fresh(query: dict[str, str] | None = None) -> AppTest:
@@ -47,7 +60,7 @@ def test_switching_pages_keeps_the_app_running():
     for page in [*PAGES, PAGES[0]]:
         at.switch_page(page).run()
         no_trouble(at)
-        assert at.get("plotly_chart")
+        assert charts(at)
 
 
 def no_trouble(at: AppTest) -> None:
@@ -58,7 +71,7 @@ def test_overview_runs_with_defaults():
     at = fresh()
     no_trouble(at)
     assert not at.error
-    assert len(at.get("plotly_chart")) == 5  # sections, MPD, area, TI, L
+    assert len(charts(at)) == 5  # sections, MPD, area, TI, L
     findings = at.dataframe[-1].value
     assert list(findings[""]) == list("abcdef")
     assert any("Case 2" in w.value for w in at.warning)  # the validity warning
@@ -69,7 +82,7 @@ def test_every_page_runs_with_defaults(page):
     at = fresh().switch_page(page).run()
     no_trouble(at)
     assert not at.error
-    assert at.get("plotly_chart")
+    assert charts(at)
 
 
 def test_moving_a_slider_changes_the_numbers_shown():
@@ -105,7 +118,7 @@ def test_an_invalid_section_shows_an_error_at_its_input_and_the_rest_works():
     assert "< the long side a = 0.06 m" in errors[0]
     table = at.dataframe[0].value
     assert len(table) == 5 and "solid trapezoid" not in set(table["section"])
-    assert at.get("plotly_chart")
+    assert charts(at)
 
 
 @pytest.mark.parametrize(
@@ -126,7 +139,7 @@ def test_an_invalid_case_or_option_stops_the_study_with_a_clear_message(key, val
     if key == "T":
         overview = fresh({"T": "0"})
         no_trouble(overview)
-        assert len(overview.get("plotly_chart")) == 5
+        assert len(charts(overview)) == 5
         assert any("motion_time = 0" in e.value for e in overview.sidebar.error)
 
 
@@ -163,7 +176,7 @@ def test_motion_page_section_choice():
     at = fresh().switch_page("pages/motion.py").run()
     at.selectbox(key="motion_section").set_value("hollow_trapezoid").run()
     no_trouble(at)
-    assert "hollow trapezoid" in str(at.get("plotly_chart")[0].proto.spec)
+    assert "hollow trapezoid" in str(charts(at)[0])
 
 
 def test_sensitivity_page_table():
@@ -267,7 +280,7 @@ def test_bad_values_in_the_url_never_reach_the_core(query, key, default):
     at = explore(query, open_groups=GROUPS)
     no_trouble(at)
     assert at.slider(key=key).value == pytest.approx(default)
-    assert at.get("plotly_chart")
+    assert charts(at)
 
 
 def test_methods_page_compares_the_methods_and_explains_case_two():
@@ -276,7 +289,7 @@ def test_methods_page_compares_the_methods_and_explains_case_two():
     no_trouble(at)
     table = at.dataframe[0].value
     assert list(table["method"]) == ["worst-case", "monte-carlo", "sobol", "unscented", "linear"]
-    assert len(at.get("plotly_chart")) == 2  # ellipses over the cloud, convergence
+    assert len(charts(at)) == 2  # ellipses over the cloud, convergence
     assert any("sampling noise" in w.value for w in at.warning)
     metrics = {m.label: m.value for m in at.metric}
     assert float(metrics["monte-carlo points inside the worst-case ellipse"].rstrip("%")) > 99
@@ -288,3 +301,52 @@ def test_methods_page_compares_the_methods_and_explains_case_two():
     assert sum("do not spread like an ellipse" in w.value for w in at.warning) >= 3
     at.multiselect(key="methods").set_value(["linear"]).run()
     assert list(at.dataframe[0].value["method"]) == ["linear"]
+
+
+def _values(array: object) -> np.ndarray:
+    """A Plotly JSON array: a list, or plotly.py's typed-array form ``{dtype, bdata}``."""
+    if isinstance(array, dict):
+        return np.frombuffer(base64.b64decode(array["bdata"]), dtype=array["dtype"])
+    return np.asarray(array, dtype=float)
+
+
+def test_the_bars_show_the_numbers_of_the_results_table():
+    at = explore()
+    at.slider(key="payload").set_value(2.0).run()
+    no_trouble(at)
+    table = at.dataframe[0].value
+    _, mpd, area = charts(at)  # end effector, MPD bars, area bars (page order)
+    assert mpd["data"][0]["x"] == list(table["section"])
+    np.testing.assert_allclose(_values(mpd["data"][0]["y"]), table["MPD [mm]"], rtol=1e-12)
+    np.testing.assert_allclose(_values(area["data"][0]["y"]), table["area [mm²]"], rtol=1e-12)
+
+
+def test_charts_update_in_place_with_the_pinned_streamlit():
+    # Explore's speed rests on reusing the plotly.js Streamlit ships (dashboard/livechart.py):
+    # if a Streamlit upgrade renames its chunk or stops it defining window.Plotly, say so here
+    # rather than let every chart fall back to the slower st.plotly_chart unnoticed.
+    assert livechart.available()
+    chunk = Path(st.__file__).parent / "static" / "static" / "js" / livechart.CHUNK
+    assert "window.Plotly=" in chunk.read_text(encoding="utf-8")
+
+
+def test_without_the_plotly_chunk_the_charts_fall_back_to_st_plotly_chart(monkeypatch):
+    live = [[t.get("name") for t in f["data"]] for f in charts(explore())]
+    monkeypatch.setattr(livechart, "CHUNK", None)
+    at = explore()
+    no_trouble(at)
+    assert not charts(at)
+    fallback = [[t.get("name") for t in json.loads(e.proto.spec)["data"]]
+                for e in at.get("plotly_chart")]  # fmt: skip
+    assert fallback == live and len(live) == 3
+
+
+def test_the_sidebar_is_drawn_even_when_the_page_fails(monkeypatch):
+    def broken(*args, **kwargs):
+        raise RuntimeError("a bug in the page")
+
+    monkeypatch.setattr(compute, "study", broken)
+    at = explore()
+    assert len(at.exception) == 1
+    assert "a bug in the page" not in at.exception[0].message  # redacted: no traceback shown
+    assert at.slider(key="payload").value == pytest.approx(5.0)  # the settings still work

@@ -11,7 +11,8 @@ from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from .conftest import ARTIFACTS, ROOT
 
-CHART = '[data-testid="stPlotlyChart"] .js-plotly-plot'
+#: A chart drawn by dashboard.livechart (the <div> Plotly draws into).
+CHART = ".crosslink-chart.js-plotly-plot"
 METRIC = '[data-testid="stMetricValue"]'
 
 
@@ -36,8 +37,23 @@ def no_error_elements(page: Page) -> None:
 
 
 FIRST_CHART_X = """() => {
-  const el = document.querySelector('[data-testid="stPlotlyChart"] .js-plotly-plot');
+  const el = document.querySelector('.crosslink-chart.js-plotly-plot');
   return JSON.stringify(Array.from(el._fullData[0].x).slice(0, 4));
+}"""
+
+
+#: Tick labels and axis titles that stick out of their chart (and would be cut off).
+CLIPPED_TEXT = """() => {
+  const out = [];
+  for (const chart of document.querySelectorAll('.crosslink-chart.js-plotly-plot')) {
+    const box = chart.querySelector('svg.main-svg').getBoundingClientRect();
+    for (const t of chart.querySelectorAll('.xtick text, .ytick text, .xtitle, .ytitle')) {
+      const r = t.getBoundingClientRect();
+      if (r.width && (r.bottom > box.bottom + 1 || r.top < box.top - 1
+                      || r.left < box.left - 1 || r.right > box.right + 1)) out.push(t.textContent);
+    }
+  }
+  return out;
 }"""
 
 
@@ -72,6 +88,43 @@ def test_moving_a_slider_updates_the_chart_and_the_mpd(page, server):
     page.screenshot(path=ARTIFACTS / "explore.png")
 
 
+def test_a_chart_is_updated_in_place_not_drawn_again(page, server):
+    """The speed of a rerun rests on this: the same <div> gets the new data (Plotly.react)."""
+    open_page(page, f"{server}/explore", charts=3)
+    page.evaluate(f"() => {{ document.querySelector('{CHART}').dataset.mark = 'kept'; }}")
+    before = chart_signature(page)
+    page.get_by_role("slider", name="Payload m_p [kg]").focus()
+    page.keyboard.press("ArrowLeft")
+    page.wait_for_function(f"before => ({FIRST_CHART_X})() !== before", arg=before)
+    settle(page)
+    assert page.evaluate(f"() => document.querySelector('{CHART}').dataset.mark") == "kept"
+    no_error_elements(page)
+
+
+def test_a_chart_follows_its_column_when_the_sidebar_closes(browser, server):
+    # Its own context: a closed sidebar is remembered, and the other tests need it open.
+    context = browser.new_context(viewport={"width": 1400, "height": 1600})
+    try:
+        page = context.new_page()
+        open_page(page, f"{server}/explore", charts=3)
+        width = f"() => document.querySelector('{CHART}')._fullLayout.width"
+        before = page.evaluate(width)
+        page.get_by_test_id("stSidebar").hover()
+        page.get_by_test_id("stSidebarCollapseButton").get_by_role("button").click()
+        page.wait_for_function(f"before => ({width})() > before + 100", arg=before)
+    finally:
+        context.close()
+
+
+def test_the_motion_animation_plays(page, server):
+    open_page(page, f"{server}/motion", charts=2)
+    arm = f"() => document.querySelectorAll('{CHART}')[1]._fullData[1].x[1]"  # nominal arm tip
+    start = page.evaluate(arm)
+    page.locator(f"{CHART} .updatemenu-button").filter(has_text="play").click()
+    page.wait_for_function(f"start => Math.abs(({arm})() - start) > 1e-3", arg=start)
+    no_error_elements(page)
+
+
 def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
     open_page(page, f"{server}/explore?payload=2.5&l=0.6&hc_t=8", charts=3)
     button = page.get_by_test_id("stDownloadButton").get_by_role(
@@ -103,6 +156,7 @@ def test_every_page_opens_from_the_sidebar(page, server):
         settle(page)
         expect(page.get_by_role("heading", level=1).first).to_be_visible()
         no_error_elements(page)
+        assert page.evaluate(CLIPPED_TEXT) == [], title
         page.screenshot(path=ARTIFACTS / f"page-{title.lower()}.png")
 
 
@@ -145,7 +199,7 @@ def test_chart_text_follows_the_dark_theme(browser, server):
         page = context.new_page()
         open_page(page, f"{server}/explore", charts=3)
         fill = page.evaluate("""() => getComputedStyle(
-            document.querySelector('[data-testid="stPlotlyChart"] .gtitle')).fill""")
+            document.querySelector('.crosslink-chart .gtitle')).fill""")
         assert fill == "rgb(245, 245, 245)"  # textColor of [theme.dark]
         page.screenshot(path=ARTIFACTS / "explore-dark.png")
     finally:

@@ -203,7 +203,7 @@ def test_replayed_image_serves_the_app(image_root, browser):
         page = browser.new_page()
         try:
             page.goto("http://127.0.0.1:8501/")
-            charts = page.locator('[data-testid="stPlotlyChart"] .js-plotly-plot')
+            charts = page.locator(".crosslink-chart.js-plotly-plot")
             charts.nth(4).wait_for(timeout=60_000)
             assert page.locator('[data-testid="stException"]').count() == 0
         finally:
