@@ -42,6 +42,9 @@ function loadPlotly(chunk) {
     plotly = import(url.href).then(() => {
       if (!window.Plotly) throw new Error("Streamlit's Plotly chunk did not define Plotly");
       return window.Plotly;
+    }).catch((err) => {
+      plotly = null;  // the next chart tries again
+      throw err;
     });
   }
   return plotly;
@@ -57,21 +60,30 @@ export default function ({ parentElement, data }) {
   const figure = JSON.parse(data.figure);
   div.latest = figure;
   div.style.minHeight = (figure.layout.height || 450) + "px";  // no jump while loading
+  const title = figure.layout.title;
+  div.setAttribute("role", "figure");
+  div.setAttribute("aria-label", (title && (title.text || title)) || "chart");
   // Charts are drawn one at a time, in page order, each after the previous one has been
   // painted: the first chart on the page shows its new data without waiting for the rest.
   queue = queue
     .then(() => loadPlotly(data.chunk))
     .then((Plotly) => {
-      // Only the newest figure is drawn if several arrived while the queue was busy.
-      if (div.latest === figure) return Plotly.react(div, { ...figure, config: data.config });
+      // Only the newest figure is drawn if several arrived while the queue was busy, and
+      // none once the chart has left the page.
+      if (div.latest === figure && div.isConnected) {
+        return Plotly.react(div, { ...figure, config: data.config });
+      }
     })
     .catch((err) => {
+      console.error("crosslink chart:", err);
+      if (window.Plotly) window.Plotly.purge(div);  // so the next figure starts afresh
       div.textContent = "The chart could not be drawn: " + err;
       div.setAttribute("role", "alert");
     })
     .then(afterPaint);
   return () => {
-    // Called before every update and when the chart leaves the page: purge only then.
+    // Streamlit runs the latest cleanup when the chart leaves the page (or was torn down
+    // before this module loaded): free Plotly's listeners once the <div> is gone.
     setTimeout(() => {
       if (!div.isConnected && window.Plotly) window.Plotly.purge(div);
     }, 0);

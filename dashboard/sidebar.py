@@ -13,10 +13,11 @@ stops the study until it is fixed, and says so.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import dataclasses
 import math
 from collections.abc import Callable, Iterator
-from typing import Any
+from typing import Any, NoReturn
 
 import streamlit as st
 
@@ -237,6 +238,21 @@ def _group(
             sb.error(f"{errors[k]} (open “{label}” to change it)", icon="⚠️")
 
 
+class StopPage(Exception):
+    """Raised inside :func:`settings` to end the page early; the sidebar is still drawn."""
+
+
+#: Whether this script run is inside :func:`settings` (each run has its own thread).
+_IN_SETTINGS: contextvars.ContextVar[bool] = contextvars.ContextVar("settings", default=False)
+
+
+def stop_page() -> NoReturn:
+    """End the page here: inside :func:`settings` the sidebar is drawn first."""
+    if _IN_SETTINGS.get():
+        raise StopPage
+    st.stop()
+
+
 @contextlib.contextmanager
 def settings() -> Iterator[Inputs]:
     """The sidebar's inputs, for a page drawn inside the ``with`` block; then the sidebar.
@@ -244,16 +260,27 @@ def settings() -> Iterator[Inputs]:
     The sidebar keeps its place at the top of the sidebar, but its elements are sent after
     the page's: the browser applies a rerun's elements in the order they arrive, so the
     page's charts update before the ~40 unchanged sidebar elements are applied again. The
-    sidebar is drawn even when the page stops early or fails.
+    sidebar is drawn when the page ends early (:class:`StopPage`, then the run stops) or
+    fails; it is not when Streamlit itself ends the run (``st.stop()`` or a newer rerun,
+    which are not an ``Exception``), since a stopped run sends nothing more.
     """
     values = P.store()
     inputs, solved = build(values)
     style.inject()
     box = st.sidebar.container()
+    token = _IN_SETTINGS.set(True)
     try:
         yield inputs
-    finally:
+    except StopPage:
         _draw(box, values, inputs, solved)
+        st.stop()
+    except Exception:
+        _draw(box, values, inputs, solved)
+        raise
+    else:
+        _draw(box, values, inputs, solved)
+    finally:
+        _IN_SETTINGS.reset(token)
 
 
 def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str]) -> None:

@@ -11,7 +11,7 @@ import crosslink
 from crosslink.export import runs_csv, study_csv
 
 from . import compute, style
-from .sidebar import Inputs
+from .sidebar import Inputs, stop_page
 
 MM, MM2 = 1e3, 1e6
 
@@ -97,10 +97,11 @@ def need_valid_inputs(inputs: Inputs) -> bool:
 def computed(make: Callable[[], object]) -> object:
     """Run a core computation; show a crosslink error where the results would be, and stop.
 
-    The sidebar is already drawn, so the user can change the input that caused it.
+    The page ends there (:func:`~dashboard.sidebar.stop_page`) and the sidebar is drawn, so
+    the user can change the input that caused it.
     """
     try:
         return make()
     except crosslink.CrosslinkError as err:
         st.error(str(err), icon="⚠️")
-        st.stop()
+        stop_page()

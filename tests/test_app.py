@@ -341,6 +341,18 @@ def test_without_the_plotly_chunk_the_charts_fall_back_to_st_plotly_chart(monkey
     assert fallback == live and len(live) == 3
 
 
+def test_a_core_error_in_a_page_shows_at_the_results_and_keeps_the_sidebar(monkeypatch):
+    def failing(*args, **kwargs):
+        raise crosslink.CrosslinkError("the solver gave up (a test)")
+
+    monkeypatch.setattr(compute, "study", failing)
+    at = explore()
+    assert not at.exception
+    assert any("the solver gave up" in e.value for e in at.main.error)
+    assert at.slider(key="payload").value == pytest.approx(5.0)  # the settings still work
+    assert not charts(at)
+
+
 def test_the_sidebar_is_drawn_even_when_the_page_fails(monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("a bug in the page")

@@ -64,6 +64,9 @@ def chart_signature(page: Page) -> str:
 def test_overview_draws_its_charts(page, server):
     open_page(page, server, charts=5)
     titles = page.locator(f"{CHART} .gtitle").all_text_contents()
+    labels = [page.locator(CHART).nth(k).get_attribute("aria-label") for k in range(5)]
+    assert labels[0] == "The cross sections, to scale (centroid at the origin)"
+    assert all(label and label != "chart" for label in labels)  # every chart is named
     assert any("to scale" in t for t in titles)
     assert any("Most Probable Distance" in t for t in titles)
     assert any("Sum of inertias" in t for t in titles)
