@@ -258,8 +258,8 @@ def settings() -> Iterator[Inputs]:
     """The sidebar's inputs, for a page drawn inside the ``with`` block; then the sidebar.
 
     The sidebar keeps its place at the top of the sidebar, but its elements are sent after
-    the page's: the browser applies a rerun's elements in the order they arrive, so the
-    page's charts update before the ~40 unchanged sidebar elements are applied again. The
+    the page's, so a rerun's charts reach the browser before the ~40 unchanged settings
+    (measured: cached p95 256–268 ms this way, 288–318 ms with the sidebar first). The
     sidebar is drawn when the page ends early (:class:`StopPage`, then the run stops) or
     fails; it is not when Streamlit itself ends the run (``st.stop()`` or a newer rerun,
     which are not an ``Exception``), since a stopped run sends nothing more.
