@@ -65,8 +65,8 @@ def end_effector(
     """The end-effector figure of Explore as Plotly JSON.
 
     Building the six subplots costs ~50 ms, so it is cached; as JSON text, because a cached
-    ``go.Figure`` costs ~10 ms a rerun to unpickle and validate again, and its JSON is what
-    the browser needs anyway.
+    ``go.Figure`` costs ~9 ms a rerun to unpickle (validating every object again) and turn
+    into JSON, and its JSON is what the browser needs anyway.
     """
     result = study(dict(sections), case, options)
     return style.figure_json(
@@ -83,7 +83,7 @@ def bars(
     lower_is_better: bool = True,
     scale: float = 1.0,
 ) -> str:
-    """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached (it costs ~8 ms to build)."""
+    """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached (~5 ms to build)."""
     return style.figure_json(
         bar_figure(names, values, title, axis_title, lower_is_better=lower_is_better, scale=scale)
     )
