@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 from playwright.sync_api import Page, expect
-from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from .conftest import ARTIFACTS, ROOT
 
@@ -133,13 +132,8 @@ def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
     button = page.get_by_test_id("stDownloadButton").get_by_role(
         "button", name="Results table (CSV)"
     )
-    try:
-        with page.expect_download() as download:
-            button.click()
-    except PlaywrightTimeout:  # seen once on a fresh clone: the click met a rerun; click again
-        settle(page)
-        with page.expect_download() as download:
-            button.click()
+    with page.expect_download() as download:  # one click (see dashboard.views.download_buttons)
+        button.click()
     path = tmp_path / "dashboard.csv"
     download.value.save_as(path)
     cli = subprocess.run(
