@@ -59,10 +59,10 @@ def export_study(
 def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:
     """Buttons for the study table and every run's end point (computed on click).
 
-    A click does not rerun the page (``on_click="ignore"``): the rerun a click starts by
-    default re-registers the file's generator while the browser is still asking for it, and
-    about one click in ten then never downloaded and left the button disabled (measured in
-    Chromium: 5 of 50 clicks; none of 40 with this).
+    A click does not rerun the page (``on_click="ignore"``). With the default rerun, which
+    reached the server some 30 ms after the browser's request for the file, about one click
+    in ten never downloaded and left the button disabled (measured in Chromium: 5 of 50
+    clicks; none of 40 with this).
     """
     files = (
         ("⬇ Results table (CSV)", study_csv, "", "study"),
