@@ -28,7 +28,7 @@ import time
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import DOP853, RK23, RK45
 from scipy.optimize import minimize_scalar
 
 from .errors import (
@@ -55,6 +55,13 @@ __all__ = [
 #: Dormand-Prince 5(4), the pair of MATLAB's ``ode45``.
 SOLVER_METHODS = ("DOP853", "RK45", "RK23")
 
+_SOLVER_CLASSES = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23}
+
+#: Highest accepted time limit [s]: a shared server should not hold a core longer.
+MAX_TIME_LIMIT = 600.0
+#: Most accepted solver steps (the default cap is :attr:`SolverOptions.max_steps`).
+MAX_STEPS = 10_000_000
+
 #: What the torque tolerance is a fraction of.
 TORQUE_ERROR_MODELS = ("relative", "peak")
 
@@ -74,14 +81,21 @@ class SolverOptions:
         Absolute tolerance on θ [rad] and dθ/ds [rad] (default 1e-14).
     time_limit : float
         Wall time after which an integration is stopped with a
-        :class:`crosslink.ComputationTimeout` [s] (default 60; at most 3600), so that one
-        huge request cannot hold a shared server.
+        :class:`crosslink.ComputationTimeout` [s] (default 60; at most
+        :data:`MAX_TIME_LIMIT`, 600), so that one huge request cannot hold a shared server.
+    max_steps : int
+        Most solver steps one integration may take before it is stopped with a
+        :class:`crosslink.ComputationTimeout` (default 200 000; 1 to :data:`MAX_STEPS`).
+        The default study takes 39; only a stiff or extreme request reaches it.
+        Memory does not grow with the steps (only the current step is kept), so this
+        bounds the work, not the memory.
     """
 
     method: str = "DOP853"
     rtol: float = 1e-12
     atol: float = 1e-14
     time_limit: float = 60.0
+    max_steps: int = 200_000
 
     def __post_init__(self) -> None:
         check_choice("solver.method", self.method, SOLVER_METHODS)
@@ -91,8 +105,18 @@ class SolverOptions:
                 f"solver.{name}", getattr(self, name), low=low, high=0.1, low_open=False
             )
             object.__setattr__(self, name, value)
-        limit = check_number("solver.time_limit", self.time_limit, low=0.0, high=3600.0, unit="s")
+        limit = check_number(
+            "solver.time_limit", self.time_limit, low=0.0, high=MAX_TIME_LIMIT, unit="s"
+        )
         object.__setattr__(self, "time_limit", limit)
+        steps = self.max_steps
+        if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or not (
+            1 <= steps <= MAX_STEPS
+        ):
+            raise InvalidParameterError(
+                "solver.max_steps", steps, f"an integer from 1 to {MAX_STEPS:,}"
+            )
+        object.__setattr__(self, "max_steps", int(steps))
 
 
 class _OutOfTime(Exception):
@@ -274,23 +298,10 @@ def integrate_batch(
         ):
             raise InvalidParameterError("s_eval", s_eval, "a 1-D array of times in [0, 1]")
         grid = np.union1d(s_eval, [1.0])
-    try:
-        with np.errstate(all="ignore"):
-            sol = solve_ivp(
-                rhs, (0.0, 1.0), np.zeros(2 * n, dtype=dtype), method=solver.method,
-                rtol=solver.rtol,
-                atol=solver.atol, t_eval=grid,
-            )  # fmt: skip
-    except _OutOfTime:
-        raise ComputationTimeout(
-            f"The forward dynamics of {n} runs took longer than the time limit of "
-            f"{solver.time_limit:g} s (solver.time_limit) and was stopped. Shorten the motion "
-            "time, study fewer sections, or raise the limit."
-        ) from None
-    if not sol.success:
-        raise IntegrationError(f"forward dynamics failed: {sol.message}")
-    end = sol.y[:n, -1]
-    history = None if grid is None else sol.y[:n][:, np.searchsorted(grid, s_eval)]
+    with np.errstate(all="ignore"):
+        end, history = _step_through(rhs, np.zeros(2 * n, dtype=dtype), solver, grid, n)
+    if history is not None:
+        history = history[:, np.searchsorted(grid, s_eval)]
     bad = ~np.isfinite(end)
     if history is not None:
         bad |= ~np.all(np.isfinite(history), axis=1)
@@ -299,3 +310,53 @@ def integrate_batch(
             f"forward dynamics produced non-finite angles in {int(bad.sum())} of {n} runs"
         )
     return end, history
+
+
+def _step_through(
+    rhs: Any, y0: np.ndarray, solver: SolverOptions, grid: np.ndarray | None, n: int
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Step a Runge-Kutta solver over s ∈ [0, 1], keeping only what is asked for.
+
+    The steps are those of :func:`scipy.integrate.solve_ivp` with the same method and
+    tolerances (the same solver class, driven the same way), so the end state is the same
+    to the last bit; but no step's state is kept beyond the current one, so memory is
+    O(runs) however many steps the tolerances need. On ``grid`` (sorted, ending at 1) θ
+    is taken from each step's dense output, as ``solve_ivp(t_eval=grid)`` does.
+
+    Raises
+    ------
+    ComputationTimeout
+        Past the time limit or the step cap.
+    IntegrationError
+        If the solver fails.
+    """
+    try:
+        stepper = _SOLVER_CLASSES[solver.method](
+            rhs, 0.0, y0, 1.0, rtol=solver.rtol, atol=solver.atol
+        )
+        history = None if grid is None else np.empty((n, len(grid)), dtype=y0.dtype)
+        done, steps = 0, 0
+        while stepper.status == "running":
+            if steps >= solver.max_steps:
+                raise ComputationTimeout(
+                    f"The forward dynamics of {n} runs needed more than {solver.max_steps:,} "
+                    f"solver steps (solver.max_steps) and was stopped at s = {stepper.t:.3g} "
+                    "of 1. Loosen the solver tolerances (rtol, atol), shorten the motion "
+                    "time, or raise the cap."
+                )
+            message = stepper.step()
+            steps += 1
+            if stepper.status == "failed":
+                raise IntegrationError(f"forward dynamics failed: {message}")
+            if history is not None:
+                upto = int(np.searchsorted(grid, stepper.t, side="right"))
+                if upto > done:
+                    history[:, done:upto] = stepper.dense_output()(grid[done:upto])[:n]
+                    done = upto
+    except _OutOfTime:
+        raise ComputationTimeout(
+            f"The forward dynamics of {n} runs took longer than the time limit of "
+            f"{solver.time_limit:g} s (solver.time_limit) and was stopped. Shorten the motion "
+            "time, loosen the solver tolerances, or raise the limit."
+        ) from None
+    return stepper.y[:n].copy(), history

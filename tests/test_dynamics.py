@@ -183,35 +183,35 @@ def test_a_loose_tolerance_inflates_the_mpd():
     assert abs(lo.measures.mpd - t.measures.mpd) > 0.1 * t.measures.mpd
 
 
-def test_integration_failure_names_the_section_and_case(monkeypatch):
+def _solver_patched(monkeypatch, step):
+    """Replace DOP853 in crosslink's solver table by a subclass whose step() is ``step``."""
     import crosslink.dynamics as dyn
 
-    real = dyn.solve_ivp
+    real = dyn._SOLVER_CLASSES["DOP853"]
+    patched = type("Patched", (real,), {"step": lambda self: step(self, real)})
+    monkeypatch.setitem(dyn._SOLVER_CLASSES, "DOP853", patched)
 
-    def failing(fun, t_span, y0, **kw):
-        sol = real(fun, t_span, y0, **kw)
-        if len(y0) == 2 * 17:  # hollow_circle's 16 runs + nominal, integrated alone
-            sol.success, sol.message = False, "step size fell below the limit"
-        if len(y0) > 2 * 17:  # the whole batch
-            sol.success, sol.message = False, "batch failed"
-        return sol
 
-    monkeypatch.setattr(dyn, "solve_ivp", failing)
+def test_integration_failure_names_the_section_and_case(monkeypatch):
+    def failing(self, real):
+        if len(self.y) >= 2 * 17:  # the whole batch, or hollow_circle's 16 runs + nominal
+            self.status = "failed"
+            return "step size fell below the limit"
+        return real.step(self)
+
+    _solver_patched(monkeypatch, failing)
     with pytest.raises(crosslink.IntegrationError, match=r"hollow_circle in case 2: .*step size"):
         crosslink.run_study(sections=["solid_circle", "hollow_circle"], cases=[2])
 
 
 def test_non_finite_angles_are_an_error_not_a_nan(monkeypatch):
-    import crosslink.dynamics as dyn
+    def poisoned(self, real):
+        message = real.step(self)
+        if self.status == "finished":
+            self.y[0] = np.nan
+        return message
 
-    real = dyn.solve_ivp
-
-    def poisoned(fun, t_span, y0, **kw):
-        sol = real(fun, t_span, y0, **kw)
-        sol.y[0, -1] = np.nan
-        return sol
-
-    monkeypatch.setattr(dyn, "solve_ivp", poisoned)
+    _solver_patched(monkeypatch, poisoned)
     with pytest.raises(crosslink.IntegrationError, match=r"solid_circle in case 1: .*non-finite"):
         crosslink.run_study(sections=["solid_circle"], cases=[1])
 
@@ -229,3 +229,83 @@ def test_history_is_available_for_plots():
     assert end[1] == pytest.approx(np.pi / 6, abs=1e-13)
     with pytest.raises(crosslink.InvalidParameterError, match="s_eval"):
         integrate_batch(coeffs, s_eval=[0.0, 2.0])
+
+
+# -- bounded resources (issue 10, item 1) ----------------------------------------------------
+#: The worst memory case of the issue: RK23 at its tightest tolerances over a 100 s motion,
+#: stopped by the time limit. It peaked at 3.1 GB with solve_ivp keeping every step.
+WORST_MEMORY = ["study", "--solver", "RK23", "--rtol", "1e-13", "--atol", "1e-300",
+                "--motion-time", "100", "--time-limit", "8"]  # fmt: skip
+#: The stated bound of one command's peak resident memory [bytes]; imports alone take ~190 MB.
+PEAK_RSS_BOUND = 500e6
+
+
+def test_the_worst_memory_case_stays_bounded_and_stops_with_a_clear_error():
+    import subprocess
+    import sys
+
+    code = (
+        "import resource, sys\n"
+        "from crosslink.cli import main\n"
+        f"status = main({WORST_MEMORY!r})\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, file=sys.stderr)\n"
+        "sys.exit(status)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=300)  # fmt: skip
+    *lines, peak = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2, proc.stderr
+    assert lines == [
+        "crosslink study: error: The forward dynamics of 696 runs took longer than the time "
+        "limit of 8 s (solver.time_limit) and was stopped. Shorten the motion time, loosen "
+        "the solver tolerances, or raise the limit."
+    ]
+    assert float(peak) < PEAK_RSS_BOUND, f"peak RSS {float(peak) / 1e6:.0f} MB"
+
+
+def test_the_step_cap_stops_an_integration_with_a_clear_error():
+    solver = crosslink.SolverOptions(max_steps=10)
+    with pytest.raises(crosslink.ComputationTimeout, match=r"more than 10 solver steps .*steps"):
+        crosslink.run_study(["solid_circle"], [1], solver=solver)
+    # the default study needs 39 steps, far from the default cap
+    assert crosslink.run_study(["solid_circle"], [1], solver=crosslink.SolverOptions(max_steps=60))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"time_limit": 601.0}, r"solver\.time_limit = 601 .*<= 600 s"),
+        ({"max_steps": 0}, r"solver\.max_steps = 0 .*1 to 10,000,000"),
+        ({"max_steps": 2.5}, r"solver\.max_steps = 2\.5"),
+        ({"max_steps": True}, r"solver\.max_steps = True"),
+    ],
+)
+def test_solver_caps_are_bounded(kwargs, needle):
+    with pytest.raises(crosslink.InvalidParameterError, match=needle):
+        crosslink.SolverOptions(**kwargs)
+
+
+@pytest.mark.parametrize("method", ["DOP853", "RK45", "RK23"])
+def test_stepping_gives_solve_ivps_end_state_to_the_last_bit(method):
+    """The stepper is driven as solve_ivp drives it, so its end state is the same floats."""
+    from scipy.integrate import solve_ivp
+
+    from crosslink.dynamics import integrate_batch, run_coefficients
+    from crosslink.trajectory import normalised_acceleration, normalised_position
+
+    case = crosslink.PAPER_CASES[1]
+    runs = np.array([0.9, 1.0, 1.1])
+    delta = np.array([0, 1e-3, -1e-3])
+    coeffs = run_coefficients(case.trajectory, 1.0, 2.0, runs, 2.0 * runs, delta)
+    solver = crosslink.SolverOptions(method, 1e-9, 1e-12)
+    end, _ = integrate_batch(coeffs, solver)
+
+    def rhs(s, y):
+        n = len(runs)
+        q, qdd = normalised_position(s), normalised_acceleration(s)
+        acc = (coeffs.A * qdd + coeffs.B * np.cos(coeffs.theta_final * q) - coeffs.C * np.cos(y[:n])
+               + coeffs.D)  # fmt: skip
+        return np.concatenate([y[n:], acc])
+
+    ref = solve_ivp(rhs, (0, 1), np.zeros(6), method=method, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(end, ref.y[:3, -1], rtol=1e-15, atol=0)
