@@ -86,6 +86,65 @@ def _extreme_by_case(
     return winners, notes
 
 
+def _ratios(
+    table: dict[str, dict[str, float]], top: str, bottom: str
+) -> dict[str, float] | None:
+    """{section: table[top] / table[bottom]}, or None if any denominator is zero."""
+    if any(table[bottom][s] == 0 for s in SECTIONS):
+        return None
+    return {s: table[top][s] / table[bottom][s] for s in SECTIONS}
+
+
+def _growth_finding(
+    claim: str, mpd: dict[str, dict[str, float]], area: dict[str, dict[str, float]]
+) -> Finding:
+    """Finding (e): how the MPD and the area grow from case 1 to 2 and from 3 to 4.
+
+    A ratio to a zero MPD or area (no spread at all, e.g. when only one parameter is
+    uncertain, every run ends on one arc and the ellipse has no area) is undefined; the
+    finding is then not evaluated and the evidence says which measure was zero.
+    """
+    ratios = {
+        "MPD case 2 / case 1": _ratios(mpd, "2", "1"),
+        "area case 2 / case 1": _ratios(area, "2", "1"),
+        "MPD case 4 / case 3": _ratios(mpd, "4", "3"),
+        "area case 4 / case 3": _ratios(area, "4", "3"),
+    }
+    undefined = [name for name, r in ratios.items() if r is None]
+    if undefined:
+        return Finding(
+            "e",
+            claim,
+            None,
+            "undefined: the ratio " + ", ".join(undefined) + " divides by zero (the MPD or "
+            "the ellipse area is 0 for at least one section in the lower case: the "
+            "tolerances leave no spread to compare).",
+        )
+    r_mpd12, r_area12, r_mpd34, r_area34 = ratios.values()
+    lo, hi = MPD_RATIO_RANGE
+    ok = (
+        all(lo <= r < hi for r in r_mpd12.values())
+        and all(
+            AREA_RATIO_CLAIM / AREA_RATIO_FACTOR <= r <= AREA_RATIO_CLAIM * AREA_RATIO_FACTOR
+            for r in r_area12.values()
+        )
+        and all(abs(r - 1) <= BARELY for r in (*r_mpd34.values(), *r_area34.values()))
+    )
+
+    def span(r: dict[str, float]) -> str:
+        return f"{min(r.values()):.4g} to {max(r.values()):.4g}"
+
+    return Finding(
+        "e",
+        claim,
+        ok,
+        f"case 2 / case 1: MPD x {span(r_mpd12)}, area x {span(r_area12)}; "
+        f"case 4 / case 3: MPD x {span(r_mpd34)}, area x {span(r_area34)} (over the six "
+        f"sections; accepted: MPD x [{lo:g}, {hi:g}), area within a factor "
+        f"{AREA_RATIO_FACTOR:g} of {AREA_RATIO_CLAIM:g}, 'barely' within {BARELY:.0%}).",
+    )
+
+
 def check_findings(result: StudyResult) -> tuple[Finding, ...]:
     """Evaluate the paper's findings (a)-(f) on a study of its six sections and four cases.
 
@@ -171,34 +230,7 @@ def check_findings(result: StudyResult) -> tuple[Finding, ...]:
         )
     findings.append(Finding("d", claims["d"], ok, "; ".join(notes) + " (m)."))
 
-    r_mpd12 = {s: mpd["2"][s] / mpd["1"][s] for s in SECTIONS}
-    r_area12 = {s: area["2"][s] / area["1"][s] for s in SECTIONS}
-    r_mpd34 = {s: mpd["4"][s] / mpd["3"][s] for s in SECTIONS}
-    r_area34 = {s: area["4"][s] / area["3"][s] for s in SECTIONS}
-    lo, hi = MPD_RATIO_RANGE
-    ok = (
-        all(lo <= r < hi for r in r_mpd12.values())
-        and all(
-            AREA_RATIO_CLAIM / AREA_RATIO_FACTOR <= r <= AREA_RATIO_CLAIM * AREA_RATIO_FACTOR
-            for r in r_area12.values()
-        )
-        and all(abs(r - 1) <= BARELY for r in (*r_mpd34.values(), *r_area34.values()))
-    )
-
-    def span(ratios: dict[str, float]) -> str:
-        return f"{min(ratios.values()):.4g} to {max(ratios.values()):.4g}"
-
-    findings.append(
-        Finding(
-            "e",
-            claims["e"],
-            ok,
-            f"case 2 / case 1: MPD x {span(r_mpd12)}, area x {span(r_area12)}; "
-            f"case 4 / case 3: MPD x {span(r_mpd34)}, area x {span(r_area34)} (over the six "
-            f"sections; accepted: MPD x [{lo:g}, {hi:g}), area within a factor "
-            f"{AREA_RATIO_FACTOR:g} of {AREA_RATIO_CLAIM:g}, 'barely' within {BARELY:.0%}).",
-        )
-    )
+    findings.append(_growth_finding(claims["e"], mpd, area))
 
     first = result.results[0].case_name
     sens = {r.section_name: r.sensitivity for r in result.results if r.case_name == first}
