@@ -8,15 +8,17 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from .errors import check_number
+from .errors import InvalidParameterError, check_number
 from .trajectory import MAX_MOTION_TIME, QuinticTrajectory
 
-__all__ = ["MAX_GRAVITY", "MAX_PAYLOAD", "Case"]
+__all__ = ["MAX_GRAVITY", "MAX_NAME_LENGTH", "MAX_PAYLOAD", "Case"]
 
 #: Largest accepted payload [kg].
 MAX_PAYLOAD = 10_000.0
 #: Largest accepted gravitational acceleration [m/s²].
 MAX_GRAVITY = 100.0
+#: Longest accepted case name [characters].
+MAX_NAME_LENGTH = 100
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,12 +36,18 @@ class Case:
         horizontal plane of motion.
     theta_final : float
         Final joint angle θf [rad], in [-2π, 2π] (the motion starts at 0).
+    name : str, optional
+        What tables call this case (at most :data:`MAX_NAME_LENGTH` characters). It is
+        not part of the case's identity: two cases that differ only in name are equal.
+        Default: the paper's case number if the case is one of Table 3, else a label
+        made of its parameters (see :func:`crosslink.presets.case_label`).
     """
 
     motion_time: float = 0.5
     payload_mass: float = 5.0
     gravity: float = 9.81
     theta_final: float = math.pi / 3
+    name: str = dataclasses.field(default="", compare=False)
 
     def __post_init__(self) -> None:
         checks = {
@@ -50,6 +58,10 @@ class Case:
         }
         for name, bounds in checks.items():
             object.__setattr__(self, name, check_number(name, getattr(self, name), **bounds))
+        if not isinstance(self.name, str) or len(self.name) > MAX_NAME_LENGTH:
+            raise InvalidParameterError(
+                "name", self.name, f"a string of at most {MAX_NAME_LENGTH} characters"
+            )
 
     @property
     def trajectory(self) -> QuinticTrajectory:

@@ -113,7 +113,12 @@ def ellipse_measures(
     """
     check_choice("covariance", covariance, COVARIANCE_KINDS)
     scale = check_number("ellipse_scale", scale, low=0.0, high=100.0)
-    p = np.asarray(points, dtype=float)
+    try:
+        p = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            "points", points, "a finite (N, 2) array of end positions [m]"
+        ) from None
     need = 2 if covariance == "sample" else 1
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < need or not np.all(np.isfinite(p)):
         raise InvalidParameterError(
@@ -219,6 +224,10 @@ def measure_columns(m: EllipseMeasures) -> dict[str, Any]:
 
 def ellipse_outline(measures: EllipseMeasures, n: int = 181) -> np.ndarray:
     """Points on the performance ellipse around the MPP, shape ``(n, 2)`` [m]."""
+    if not isinstance(measures, EllipseMeasures):
+        raise InvalidParameterError("measures", measures, "an EllipseMeasures")
+    if isinstance(n, bool) or not isinstance(n, int) or not 2 <= n <= 100_000:
+        raise InvalidParameterError("n", n, "an integer from 2 to 100,000")
     phi = np.linspace(0.0, 2 * np.pi, n)
     c, s = np.cos(measures.orientation), np.sin(measures.orientation)
     u = measures.semi_major * np.cos(phi)

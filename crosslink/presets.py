@@ -64,8 +64,19 @@ MATERIALS: MappingProxyType[str, float] = MappingProxyType(
 
 
 def case_label(case: Case) -> str:
-    """The paper's case number ("1" to "4") if ``case`` is one of Table 3, else "custom"."""
+    """What tables call a case.
+
+    Its :attr:`~crosslink.Case.name` if it has one; else the paper's case number ("1" to
+    "4") if it is one of Table 3; else its parameters in SI, e.g.
+    ``"T=3 m_p=5 g=9.81 θf=1.0472"`` (s, kg, m/s², rad), so a custom case never takes
+    a paper case's number.
+    """
+    if case.name:
+        return case.name
     for number, paper in PAPER_CASES.items():
         if case == paper:
             return str(number)
-    return "custom"
+    return (
+        f"T={case.motion_time:g} m_p={case.payload_mass:g} g={case.gravity:g} "
+        f"θf={case.theta_final:.5g}"
+    )

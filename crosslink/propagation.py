@@ -239,7 +239,7 @@ def propagate(
     options: StudyOptions | None = None,
     unscented: UnscentedParameters = UnscentedParameters(),
     name: str | None = None,
-    case_name: str = "1",
+    case_name: str | None = None,
     **overrides: Any,
 ) -> MethodResult:
     """Propagate the tolerances of one section in one case with one method.
@@ -256,7 +256,8 @@ def propagate(
     options : StudyOptions, optional
     unscented : UnscentedParameters
     name, case_name : str, optional
-        Identifiers used in tables.
+        Identifiers used in tables (default: the section's kind, and the case's label,
+        :func:`crosslink.presets.case_label`).
     **overrides
         Fields of :class:`StudyOptions` to replace.
 
@@ -278,7 +279,10 @@ def propagate(
     start = time.perf_counter()
     opts = _options(options, overrides)
     [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
-    [(_, cas)] = _resolve_cases({case_name: case})
+    if case_name is None:
+        [(case_name, cas)] = _resolve_cases([case])
+    else:
+        [(_, cas)] = _resolve_cases({case_name: case})
     group = _prepare(label, sec, case_name, cas, opts)
     l0, tf = opts.link_length, cas.theta_final
     target = (l0 * math.cos(tf), l0 * math.sin(tf))
@@ -368,7 +372,7 @@ def compare_methods(
     seed: int | np.random.Generator | None = None,
     options: StudyOptions | None = None,
     name: str | None = None,
-    case_name: str = "1",
+    case_name: str | None = None,
     **overrides: Any,
 ) -> pd.DataFrame:
     """One row per method for one section and case (see :meth:`MethodResult.row`)."""
@@ -378,6 +382,28 @@ def compare_methods(
     return pd.DataFrame(rows)
 
 
+def _points(points: Any) -> np.ndarray:
+    """``points`` as a float array of shape (N, 2), N >= 1, all finite; else raise."""
+    try:
+        array = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            "points", points, "an array of shape (N, 2) of end positions [m]"
+        ) from None
+    if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1:
+        raise InvalidParameterError(
+            "points", f"an array of shape {array.shape}", "an array of shape (N, 2), N >= 1 [m]"
+        )
+    bad = ~np.all(np.isfinite(array), axis=1)
+    if bad.any():
+        raise InvalidParameterError(
+            "points",
+            f"{int(bad.sum())} of {len(array)} points not finite",
+            "finite end positions [m]",
+        )
+    return array
+
+
 def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | None:
     """Fraction of ``points`` [m] inside or on the ellipse of ``measures``.
 
@@ -385,8 +411,10 @@ def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | No
     ellipse has no area (e.g. no tolerances, or θf = 0 without gravity): a share of a zero-area
     region says nothing.
     """
+    if not isinstance(measures, EllipseMeasures):
+        raise InvalidParameterError("measures", measures, "an EllipseMeasures")
     c = np.array(measures.covariance)
-    d = np.asarray(points, dtype=float) - measures.mpp
+    d = _points(points) - measures.mpp
     lam, vec = np.linalg.eigh(c)
     if lam[0] <= lam[1] * 1e-20 or lam[1] <= 0:
         return None
@@ -421,11 +449,15 @@ def probability_within(
 
     epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
     confidence = check_number("confidence", confidence, low=0.0, high=1.0, high_open=True)
-    p_points = np.asarray(points, dtype=float)
+    p_points = _points(points)
     n = len(p_points)
-    if n < 1:
-        raise InvalidParameterError("points", n, "at least one point")
-    hits = int((np.hypot(*(p_points - np.asarray(target)).T) <= epsilon).sum())
+    try:
+        centre_xy = np.asarray(target, dtype=float)
+    except (TypeError, ValueError):
+        centre_xy = np.full(3, np.nan)
+    if centre_xy.shape != (2,) or not np.all(np.isfinite(centre_xy)):
+        raise InvalidParameterError("target", target, "two finite coordinates (x, y) [m]")
+    hits = int((np.hypot(*(p_points - centre_xy).T) <= epsilon).sum())
     z = norm.ppf(0.5 + confidence / 2)
     p = hits / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
@@ -445,6 +477,8 @@ def convergence_row(result: MethodResult) -> dict[str, float]:
     InvalidParameterError
         If the result is not from "monte-carlo" or "sobol".
     """
+    if not isinstance(result, MethodResult):
+        raise InvalidParameterError("result", result, "a MethodResult of propagate()")
     if result.mpp_std_error is None:
         raise InvalidParameterError("result.method", result.method, "monte-carlo or sobol")
     n = result.n_runs

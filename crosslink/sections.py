@@ -577,8 +577,10 @@ def solve_equal_area(section: Section, target_area: float, free: str) -> Section
     NoSolutionError
         If no valid value of ``free`` gives the target area.
     """
+    if not isinstance(section, Section):
+        raise InvalidParameterError("section", section, "a Section")
     names = section.dimension_names()
-    if free not in names:
+    if not isinstance(free, str) or free not in names:
         raise InvalidParameterError(
             "free", free, f"a dimension of {section.kind}: " + ", ".join(names)
         )

@@ -22,7 +22,8 @@ import functools
 import numpy as np
 
 from .arm import pseudo_inertia
-from .sections import Section, in_plane_moments
+from .errors import InvalidParameterError, check_choice, check_number
+from .sections import IN_PLANE_AXES, Section, in_plane_moments
 
 __all__ = ["Sensitivity", "inertia_sensitivity"]
 
@@ -55,7 +56,6 @@ class Sensitivity:
     vector_length: float
 
 
-@functools.lru_cache(maxsize=256)
 def inertia_sensitivity(
     section: Section,
     link_length: float,
@@ -85,11 +85,39 @@ def inertia_sensitivity(
     -------
     Sensitivity
 
+    Raises
+    ------
+    InvalidParameterError
+        If an argument is of the wrong type or out of range.
+
     Notes
     -----
-    Results are cached (all arguments are hashable): the cases of a study that share a
-    payload share one computation.
+    Results are cached: the cases of a study that share a payload share one computation.
     """
+    if not isinstance(section, Section):
+        raise InvalidParameterError("section", section, "a Section")
+    if not isinstance(include_length, bool):
+        raise InvalidParameterError("include_length", include_length, "True or False")
+    return _inertia_sensitivity(
+        section,
+        check_number("link_length", link_length, low=0.0, unit="m"),
+        check_number("density", density, low=0.0, unit="kg/m³"),
+        check_number("payload_mass", payload_mass, low=0.0, low_open=False, unit="kg"),
+        check_choice("in_plane_axis", in_plane_axis, IN_PLANE_AXES),
+        include_length,
+    )
+
+
+@functools.lru_cache(maxsize=256)
+def _inertia_sensitivity(
+    section: Section,
+    link_length: float,
+    density: float,
+    payload_mass: float,
+    in_plane_axis: str,
+    include_length: bool,
+) -> Sensitivity:
+    """:func:`inertia_sensitivity` on checked arguments, cached."""
     names = section.dimension_names()
     dims = np.array([getattr(section, n) for n in names], dtype=complex)
 

@@ -380,7 +380,7 @@ def _resolve_sections(sections: Any) -> list[tuple[str, Section]]:
 
 
 def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
-    from .presets import PAPER_CASES
+    from .presets import PAPER_CASES, case_label
 
     if cases is None:
         return [(str(k), v) for k, v in PAPER_CASES.items()]
@@ -389,10 +389,10 @@ def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
     items: list[tuple[str, Any]] = []
     if isinstance(cases, Mapping):
         items = [(str(k), v) for k, v in cases.items()]
-    elif isinstance(cases, Iterable):
-        for i, c in enumerate(cases, start=1):
+    elif isinstance(cases, Iterable) and not isinstance(cases, bytes):
+        for c in cases:
             if isinstance(c, Case):
-                items.append((str(i), c))
+                items.append((case_label(c), c))
                 continue
             key = c
             if isinstance(c, str) and c.strip().isdigit():
@@ -410,8 +410,18 @@ def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
         if not isinstance(c, Case):
             raise InvalidParameterError(f"cases[{name!r}]", c, "a Case")
     names = [n for n, _ in items]
-    if len(set(names)) != len(names) or not items:
-        raise InvalidParameterError("cases", names, "at least one case, each listed once")
+    if not items:
+        raise InvalidParameterError("cases", cases, "at least one case")
+    repeated = next((n for n in names if names.count(n) > 1), None)
+    if repeated is not None:
+        raise InvalidParameterError(
+            "cases",
+            names,
+            "each case listed once",
+            f"Case {repeated!r} is listed {names.count(repeated)} times (a Case equal to one "
+            "of the paper's takes its number). To run one case twice under two names, give "
+            "each a name: Case(..., name='...') or a mapping {name: case}.",
+        )
     return items
 
 

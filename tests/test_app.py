@@ -221,7 +221,9 @@ def test_explore_csv_with_changed_settings_equals_the_cli(capsys):
         "--dim",
         "hollow_circle.t=0.008",
     )
-    assert pd.read_csv(io.StringIO(text))["case"].unique().tolist() == ["custom"]
+    assert pd.read_csv(io.StringIO(text))["case"].unique().tolist() == [
+        "T=0.5 m_p=2.5 g=9.81 θf=1.0472"
+    ]
 
 
 def test_loading_a_paper_case_sets_the_case_inputs():
@@ -254,10 +256,12 @@ def test_a_failing_computation_shows_an_error_not_a_traceback():
 def test_malformed_url_parameters_are_reported_once_and_dropped():
     at = explore({"payload": "abc", "axis": "diagonal", "junk": "1", "sc_r": "500", "T": "2"})
     no_trouble(at)
-    [notice] = [w.value for w in at.sidebar.warning]
-    for part in ("`payload=abc`", "`axis=diagonal`", "`junk` is not a setting", "`sc_r=500`"):
+    [_] = at.sidebar.warning
+    notice = "\n".join(t.value for t in at.sidebar.text)
+    for part in ("payload='abc'", "axis='diagonal'", "1 key is not a setting of this app: junk",
+                 "sc_r='500'"):  # fmt: skip
         assert part in notice
-    assert "`T=2`" not in notice  # a valid value is taken silently
+    assert "T=" not in notice  # a valid value is taken silently
     assert at.slider(key="T").value == pytest.approx(2.0)
     at.slider(key="payload").set_value(3.0).run()
     assert not at.sidebar.warning

@@ -15,6 +15,7 @@ from crosslink.propagation import (
     MAX_SAMPLES,
     UnscentedParameters,
     compare_methods,
+    convergence_row,
     fraction_inside,
     normalise_seed,
     probability_within,
@@ -230,3 +231,35 @@ def test_linear_jacobian_matches_central_differences():
         fd = (_end_positions(group, plus[None], opts)[0]
               - _end_positions(group, minus[None], opts)[0]) / (2 * h)  # fmt: skip
         np.testing.assert_allclose(jac[:, k], fd, rtol=1e-5, atol=1e-9)
+
+
+# -- API hygiene (issue 10, item 7) ----------------------------------------------------------
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: probability_within(np.ones((3, 3)), (0, 0), 1e-3), r"shape \(3, 3\)"),
+        (lambda: probability_within([[np.nan, 0.0], [0, 0]], (0, 0), 1e-3), "1 of 2 points not"),
+        (lambda: probability_within(None, (0, 0), 1e-3), "points"),
+        (lambda: probability_within([[0.0, 0.0]], (0, 0, 0), 1e-3), "target"),
+        (lambda: probability_within([[0.0, 0.0]], (np.nan, 0), 1e-3), "target"),
+        (lambda: fraction_inside(None, None), "measures = None"),
+        (lambda: convergence_row(None), "result = None"),
+    ],
+)
+def test_sample_helpers_raise_crosslink_errors(call, needle):
+    """AttributeError, ValueError, AxisError or a silent p = 0 (NaN points) before."""
+    with pytest.raises(crosslink.CrosslinkError, match=needle):
+        call()
+
+
+def test_fraction_inside_refuses_bad_points():
+    r = propagate(SECTION, crosslink.PAPER_CASES[3], "worst-case")
+    with pytest.raises(crosslink.InvalidParameterError, match="points"):
+        fraction_inside(None, r.measures)
+    assert fraction_inside(r.points, r.measures) == 1.0
+
+
+def test_propagate_names_a_custom_case_by_its_parameters():
+    r = propagate(SECTION, crosslink.Case(motion_time=3.0), "linear")
+    assert r.case_name == "T=3 m_p=5 g=9.81 θf=1.0472"
+    assert propagate(SECTION, crosslink.PAPER_CASES[2], "linear").case_name == "2"

@@ -81,7 +81,7 @@ def test_overrides_replace_options():
 def test_sections_and_cases_in_every_accepted_form():
     custom = {"thin tube": crosslink.HollowCircle(0.018, 0.002)}
     r = crosslink.run_study(custom, crosslink.Case(1.0, 1.0, 0.0))
-    assert r.section_names == ("thin tube",) and r.case_names == ("1",)
+    assert r.section_names == ("thin tube",) and r.case_names == ("T=1 m_p=1 g=0 θf=1.0472",)
     r = crosslink.run_study(crosslink.SolidCircle(0.02), {"slow": crosslink.Case(3.0, 0, 0)})
     assert r.section_names == ("solid_circle",) and r.case_names == ("slow",)
     r = crosslink.run_study("solid_circle", "2")
@@ -98,7 +98,7 @@ def test_sections_and_cases_in_every_accepted_form():
         ({"sections": 42}, "section names"),
         ({"cases": [5]}, "case = 5"),
         ({"cases": [True]}, "case = True"),
-        ({"cases": [1, 1]}, "each listed once"),
+        ({"cases": [1, 1]}, "each case listed once. Case '1' is listed 2 times"),
         ({"cases": 1.5}, "case numbers"),
         ({"link_length": 0}, "link_length = 0"),
         ({"link_length": -0.5}, "link_length"),
@@ -313,3 +313,47 @@ def test_run_history_matches_the_study_end_angles():
     np.testing.assert_allclose(history.run_angles[:, -1], r.end_angles, atol=1e-9)
     np.testing.assert_allclose(history.position[-1], case.theta_final, rtol=1e-14)
     assert history.times[-1] == pytest.approx(case.motion_time)
+
+
+# -- API hygiene (issue 10, item 7) ----------------------------------------------------------
+def test_a_custom_case_never_takes_a_paper_case_number():
+    """`cases=[1, Case(motion_time=3)]` labelled the custom case "2", the paper's T = 2 s."""
+    r = crosslink.run_study(["solid_circle"], [1, crosslink.Case(motion_time=3.0)])
+    assert r.case_names == ("1", "T=3 m_p=5 g=9.81 θf=1.0472")
+    named = crosslink.run_study(["solid_circle"], [crosslink.Case(name="fast"), 1])
+    assert named.case_names == ("fast", "1")
+
+
+def test_a_case_equal_to_a_paper_case_takes_its_number_and_is_not_listed_twice():
+    r = crosslink.run_study(["solid_circle"], [crosslink.Case(), 3])
+    assert r.case_names == ("1", "3")
+    with pytest.raises(crosslink.InvalidParameterError, match="Case '1' is listed 2 times"):
+        crosslink.run_study(["solid_circle"], [crosslink.Case(), 1])
+
+
+def test_a_case_name_is_not_part_of_its_identity():
+    assert crosslink.Case(name="fast") == crosslink.PAPER_CASES[1]
+    assert hash(crosslink.Case(name="fast")) == hash(crosslink.PAPER_CASES[1])
+    with pytest.raises(crosslink.InvalidParameterError, match="name = 3"):
+        crosslink.Case(name=3)
+    with pytest.raises(crosslink.InvalidParameterError, match="at most 100 characters"):
+        crosslink.Case(name="x" * 101)
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: crosslink.solve_equal_area(None, 1e-3, "r"), "section = None"),
+        (lambda: crosslink.solve_equal_area(crosslink.SolidCircle(0.02), 1e-3, ["r"]), "free"),
+        (lambda: crosslink.inertia_sensitivity(None, 0.5, 7850, 5), "section = None"),
+        (lambda: crosslink.inertia_sensitivity(crosslink.SolidCircle(0.02), {}, 7850, 5),
+         "link_length"),
+        (lambda: crosslink.inertia_sensitivity(crosslink.SolidCircle(0.02), 0.5, 7850, -1),
+         "payload_mass"),
+        (lambda: crosslink.ellipse_measures("x", (0, 0)), "points"),
+        (lambda: crosslink.ellipse_outline(None), "measures = None"),
+    ],
+)  # fmt: skip
+def test_public_functions_raise_crosslink_errors_for_bad_arguments(call, needle):
+    with pytest.raises(crosslink.CrosslinkError, match=needle):
+        call()
