@@ -11,9 +11,12 @@ exits with status 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import os
+import shutil
 import sys
+import tempfile
 import zlib
 from collections.abc import Sequence
 
@@ -21,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
-from .dynamics import SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
+from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
 from .metrics import COVARIANCE_KINDS
@@ -184,7 +187,14 @@ def _options_parser() -> argparse.ArgumentParser:
         type=float,
         default=60.0,
         metavar="S",
-        help="stop a computation after S seconds (default 60)",
+        help=f"stop a computation after S seconds (default 60, at most {MAX_TIME_LIMIT:g})",
+    )
+    g.add_argument(
+        "--max-steps",
+        type=int,
+        default=SolverOptions.max_steps,
+        metavar="N",
+        help=f"stop an integration after N solver steps (default {SolverOptions.max_steps:,})",
     )
     g = p.add_argument_group("propagation methods (study only)")
     g.add_argument(
@@ -329,41 +339,105 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         covariance=args.covariance,
         ellipse_scale=args.ellipse_scale,
         include_length_sensitivity=args.include_length,
-        solver=SolverOptions(args.solver, args.rtol, args.atol, args.time_limit),
+        solver=SolverOptions(args.solver, args.rtol, args.atol, args.time_limit, args.max_steps),
     )
+
+
+class _OutputError(Exception):
+    """Standard output cannot be written (closed, or its device is full)."""
+
+
+def _say(text: str) -> None:
+    """Print a line to standard output, or raise :class:`_OutputError` if it cannot be."""
+    if sys.stdout is None:  # started with its descriptor closed (`crosslink ... >&-`)
+        raise _OutputError("standard output is closed")
+    try:
+        print(text)
+    except BrokenPipeError:
+        raise
+    except OSError as err:
+        raise _OutputError(f"cannot write to standard output ({err.strerror})") from None
+
+
+def write_atomically(path: str, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
+
+    A failed write (a full disk, a size limit, an interrupt) leaves an existing file at
+    ``path`` as it was and no partial file behind.
+
+    Raises
+    ------
+    OSError
+        If the folder cannot be written or the write fails.
+    """
+    folder = os.path.dirname(os.path.abspath(path))
+    handle, tmp = tempfile.mkstemp(prefix=".crosslink-", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+            stream.flush()
+            os.fsync(stream.fileno())
+        if os.path.exists(path):  # keep the permissions of the file being replaced
+            shutil.copymode(path, tmp)
+        else:
+            os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _check_out(out: str | None) -> None:
+    """Refuse an --out that cannot be a file before any work is done."""
+    if out is None or out == "-":
+        return
+    valid = "a file path in an existing folder, or '-' for standard output"
+    if not out.strip() or os.path.isdir(out) or "\0" in out:
+        raise InvalidParameterError("--out", out, valid)
+    if not os.path.isdir(os.path.dirname(os.path.abspath(out))):
+        raise InvalidParameterError("--out", out, valid, "Its folder does not exist.")
 
 
 def _write(frame: pd.DataFrame, out: str | None) -> None:
     text = table_csv(frame)
     if out == "-":
-        sys.stdout.write(text)
-    elif out:
+        _say(text.removesuffix("\n"))
+    elif out is not None:
+        _check_out(out)
         try:
-            with open(out, "w", encoding="utf-8", newline="") as handle:
-                handle.write(text)
+            write_atomically(out, text)
         except OSError as err:
             raise InvalidParameterError(
-                "--out", out, f"a writable file path ({err.strerror})"
+                "--out",
+                out,
+                f"a writable file path ({err.strerror or err}); the file was not changed",
             ) from None
-        print(f"wrote {len(frame)} rows to {out}")
+        _say(f"wrote {len(frame)} rows to {out}")
 
 
 def _print_study(result: StudyResult) -> None:
     frame = result.to_dataframe()
     table = frame[list(_TABLE_COLUMNS)].rename(columns=_TABLE_COLUMNS)
-    print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    _say(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     for _, row in frame[frame["warning"] != ""].iterrows():
-        print(f"warning: {row['section']}, case {row['case']}: {row['warning']}")
-    print(f"({sum(r.n_runs for r in result.results)} runs in {result.seconds * 1e3:.1f} ms)")
+        _say(f"warning: {row['section']}, case {row['case']}: {row['warning']}")
+    _say(f"({sum(r.n_runs for r in result.results)} runs in {result.seconds * 1e3:.1f} ms)")
 
 
 def _print_paper(result: StudyResult) -> None:
     findings = check_findings(result)
     for f in findings:
         verdict = {True: "REPRODUCED", False: "NOT REPRODUCED", None: "NOT EVALUATED"}
-        print(f"({f.key}) {verdict[f.reproduced]}: {f.claim}\n    ours: {f.evidence}\n")
+        _say(f"({f.key}) {verdict[f.reproduced]}: {f.claim}\n    ours: {f.evidence}\n")
     held = sum(f.reproduced is True for f in findings)
-    print(f"{held} of {len(findings)} findings reproduced under these conventions.")
+    _say(f"{held} of {len(findings)} findings reproduced under these conventions.")
 
 
 def _row_seed(seed: int | None, *names: str) -> np.random.Generator | None:
@@ -407,16 +481,37 @@ def _print_methods(frame: pd.DataFrame) -> None:
                "mpd": "MPD [m]", "mpp_std_error": "± SE [m]", "semi_major": "semi-major [m]",
                "area": "area [m²]", "seconds": "time [s]"}  # fmt: skip
     table = frame[list(columns)].rename(columns=columns)
-    print(table.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.4g}"))
+    _say(table.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.4g}"))
     for _, row in frame[frame["warning"] != ""].iterrows():
-        print(f"warning: {row['section']}, case {row['case']}, {row['method']}: {row['warning']}")
+        _say(f"warning: {row['section']}, case {row['case']}, {row['method']}: {row['warning']}")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``crosslink`` command; return its exit status (2 for bad input)."""
+    """Run the ``crosslink`` command; return its exit status.
+
+    0 on success; 2 for bad input (one line naming the parameter, its value and the valid
+    range); 1 when standard output cannot be written or is closed early (``| head``, which
+    ends quietly); 130 on Ctrl-C. Every failure is one line on standard error, never a
+    traceback.
+    """
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        _complain("crosslink: interrupted (Ctrl-C); nothing more was written")
+        return 130
+
+
+def _complain(line: str) -> None:
+    """One line on standard error, if it can be written at all."""
+    with contextlib.suppress(OSError, AttributeError, ValueError):
+        print(line, file=sys.stderr)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        _check_out(args.out)
         if args.method:
             if args.command != "study":
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -436,19 +531,40 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.command == "sensitivity":
             frame = result.sensitivity_dataframe()
             if args.out != "-":
-                print(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
+                _say(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
             _write(frame, args.out)
         else:
             _print_paper(result)
             _write(result.to_dataframe(), args.out)
     except CrosslinkError as err:
-        print(f"crosslink {args.command}: error: {err}", file=sys.stderr)
+        _complain(f"crosslink {args.command}: error: {err}")
         return 2
+    except _OutputError as err:
+        _complain(f"crosslink {args.command}: error: {err}")
+        _silence_stdout()
+        return 1
     except BrokenPipeError:  # e.g. `crosslink runs | head`: stop quietly, as Unix tools do
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        _silence_stdout()
+        return 1
+    try:  # what is still buffered fails here, not in the interpreter's shutdown
+        if sys.stdout is not None:
+            sys.stdout.flush()
+    except BrokenPipeError:
+        _silence_stdout()
+        return 1
+    except OSError as err:
+        _complain(f"crosslink {args.command}: error: cannot write to standard output "
+                  f"({err.strerror})")  # fmt: skip
+        _silence_stdout()
         return 1
     return 0
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so the interpreter's last flush cannot fail."""
+    with contextlib.suppress(OSError, AttributeError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -110,8 +110,10 @@ class SolverOptions:
         )
         object.__setattr__(self, "time_limit", limit)
         steps = self.max_steps
-        if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or not (
-            1 <= steps <= MAX_STEPS
+        if (
+            isinstance(steps, bool)
+            or not isinstance(steps, int | np.integer)
+            or not (1 <= steps <= MAX_STEPS)
         ):
             raise InvalidParameterError(
                 "solver.max_steps", steps, f"an integer from 1 to {MAX_STEPS:,}"

@@ -86,9 +86,7 @@ def _extreme_by_case(
     return winners, notes
 
 
-def _ratios(
-    table: dict[str, dict[str, float]], top: str, bottom: str
-) -> dict[str, float] | None:
+def _ratios(table: dict[str, dict[str, float]], top: str, bottom: str) -> dict[str, float] | None:
     """{section: table[top] / table[bottom]}, or None if any denominator is zero."""
     if any(table[bottom][s] == 0 for s in SECTIONS):
         return None

@@ -281,3 +281,90 @@ def test_probability_within_epsilon_in_the_methods_csv(capsys):
     lo, p, hi = (float(mc[c]) for c in ("p_within_low", "p_within", "p_within_high"))
     assert 0 < lo <= p <= hi < 1
     assert df[df["method"] == "linear"].iloc[0]["p_within"] == ""
+
+
+# -- output that cannot be written (issue 10, items 4 and 6) ---------------------------------
+def _limited_write(limit: int):
+    """preexec_fn: files larger than ``limit`` bytes fail with EFBIG (a full disk's twin)."""
+    import resource
+    import signal
+
+    def apply() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return apply
+
+
+def test_a_failed_write_leaves_the_existing_file_as_it_was(tmp_path):
+    """It was opened with "w" and written in place: the old file was gone, half a CSV left."""
+    out = tmp_path / "study.csv"
+    out.write_text("the previous results\n")
+    proc = subprocess.run([sys.executable, "-m", "crosslink", "study", "--out", str(out)],
+                          capture_output=True, text=True, timeout=120,
+                          preexec_fn=_limited_write(4096))  # fmt: skip
+    assert proc.returncode == 2
+    [line] = proc.stderr.splitlines()
+    assert line.startswith(f"crosslink study: error: --out = '{out}' is invalid") and (
+        "the file was not changed" in line
+    )
+    assert out.read_text() == "the previous results\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["study.csv"]  # no temporary file left
+
+
+def test_a_written_file_replaces_the_old_one_whole_and_keeps_its_mode(tmp_path):
+    out = tmp_path / "study.csv"
+    out.write_text("old\n")
+    out.chmod(0o640)
+    assert main(["study", "--cases", "3", "--out", str(out)]) == 0
+    assert out.read_text().startswith("section,case,") and (out.stat().st_mode & 0o777) == 0o640
+
+
+@pytest.mark.parametrize(
+    ("out", "needle"),
+    [("", "--out = ''"), (".", "--out = '.'"), ("/no/such/folder/x.csv", "folder does not")],
+)
+def test_an_out_that_cannot_be_a_file_is_refused_before_any_work(out, needle, capsys):
+    assert main(["study", "--cases", "3", "--out", out]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # nothing was computed or printed first
+    assert needle in captured.err and len(captured.err.splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "args", [["study", "--cases", "3"], ["study", "--cases", "3", "--out", "-"]]
+)
+def test_a_full_stdout_is_one_line_and_status_1(args):
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-m", "crosslink", *args], stdout=full,
+                              stderr=subprocess.PIPE, text=True, timeout=120)  # fmt: skip
+    assert proc.returncode == 1
+    assert proc.stderr.splitlines() == [
+        "crosslink study: error: cannot write to standard output (No space left on device)"
+    ]
+
+
+def test_a_closed_stdout_is_one_line_and_status_1():
+    """`crosslink study >&-` printed nothing and returned 0."""
+    proc = subprocess.run([sys.executable, "-m", "crosslink", "study", "--cases", "3"],
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                          timeout=120, preexec_fn=lambda: __import__("os").close(1))  # fmt: skip
+    assert proc.returncode == 1
+    assert proc.stderr.splitlines() == ["crosslink study: error: standard output is closed"]
+
+
+def test_ctrl_c_during_a_long_run_is_one_line_and_status_130(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "slow.csv"
+    out.write_text("kept\n")
+    proc = subprocess.Popen([sys.executable, "-m", "crosslink", "study", "--motion-time", "60",
+                             "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    time.sleep(3.0)  # imports done, deep in the integration (it takes ~40 s)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err.splitlines() == ["crosslink: interrupted (Ctrl-C); nothing more was written"]
+    assert out.read_text() == "kept\n"
