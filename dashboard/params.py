@@ -34,6 +34,7 @@ class Param:
     step: float
     fmt: str = "%.2f"
     help: str | None = None
+    integer: bool = False
 
 
 def to_si(value: float, factor: int) -> float:
@@ -71,8 +72,12 @@ Setting = Param | Choice | Flag
 STORE = "crosslink_settings"
 #: The first run's notices about a link's settings that were not taken.
 NOTICES = "crosslink_url_notices"
-#: URL keys bound by widgets of the pages themselves (Streamlit keeps those).
-PAGE_KEYS = frozenset({"overlay", "equal_axes", "sens_length", "samples", "seed", "epsilon"})
+#: Longest piece of a link's text quoted in a notice [characters].
+QUOTE_LIMIT = 40
+#: Most notice lines about single keys; the rest are counted.
+MAX_NOTICES = 12
+#: Most unknown keys named in the notice; the rest are counted.
+MAX_UNKNOWN_NAMED = 5
 
 
 def parse(setting: Setting, text: str) -> float | str | bool:
@@ -84,6 +89,8 @@ def parse(setting: Setting, text: str) -> float | str | bool:
             value = math.nan
         if not setting.low <= value <= setting.high:  # also rejects nan and ±inf
             raise ValueError(f"a number from {setting.low:g} to {setting.high:g}")
+        if setting.integer and not value.is_integer():
+            raise ValueError(f"a whole number from {setting.low:g} to {setting.high:g}")
         return value
     if isinstance(setting, Choice):
         if text not in setting.options:
@@ -104,44 +111,93 @@ def url_text(value: float | str | bool) -> str:
     return str(value)
 
 
-def settings_from_url(raw: dict[str, str]) -> tuple[dict[str, Any], list[str]]:
-    """Every setting's value (defaults where the link has none) and notices for the rest.
+def quote(text: str, limit: int = QUOTE_LIMIT) -> str:
+    """A link's text as one short line for a text-only notice.
 
-    A link's text that is not a valid value, and a key that is not a setting, are not taken;
-    each gets one notice naming the key, the text and what would be valid.
+    Control characters (newlines among them) show as escapes, so one value cannot start
+    a new line of the notice, and anything longer than ``limit`` characters is cut.
+    """
+    shown = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return shown if len(shown) <= limit else shown[: limit - 1] + "…"
+
+
+def settings_from_url(
+    raw: dict[str, list[str]],
+) -> tuple[dict[str, Any], list[str], dict[str, str]]:
+    """Read a link: every setting's value, notices for what was not taken, what to keep.
+
+    Parameters
+    ----------
+    raw : dict
+        URL key → every value the link gives it (a key may be repeated).
+
+    Returns
+    -------
+    values : dict
+        Every sidebar setting (its default where the link has none or an invalid one).
+    notes : list of str
+        Plain-text lines: one per key whose text is not valid (naming the key, the text
+        and what would be valid) or that is repeated, at most :data:`MAX_NOTICES`, then
+        one line counting the unknown keys. Text from the link is quoted by :func:`quote`;
+        it is for a text-only element, never for markdown.
+    kept : dict
+        URL key → text for the keys the link should keep (valid, one value each): the
+        sidebar's settings and the pages' own widget keys (:data:`PAGE_SETTINGS`).
     """
     values: dict[str, Any] = {key: s.default for key, s in SETTINGS.items()}
-    notes = []
-    for key, text in raw.items():
-        if key in PAGE_KEYS:
-            continue
-        setting = SETTINGS.get(key)
+    notes: list[str] = []
+    unknown: list[str] = []
+    kept: dict[str, str] = {}
+    for key, texts in raw.items():
+        setting = SETTINGS.get(key) or PAGE_SETTINGS.get(key)
         if setting is None:
-            notes.append(f"`{key}` is not a setting of this app")
+            unknown.append(key)
             continue
+        text = texts[-1] if texts else ""
+        if len(texts) > 1:
+            notes.append(f"{key} is given {len(texts)} times; only the last, "
+                         f"{quote(text)!r}, is read")  # fmt: skip
         try:
-            values[key] = parse(setting, text)
+            value = parse(setting, text)
         except ValueError as err:
-            notes.append(
-                f"`{key}={text}` is not valid here (expected {err}); using "
-                f"{url_text(setting.default)}"
+            notes.append(f"{key}={quote(text)!r} is not valid here (expected {err}); using "
+                         f"{url_text(setting.default)}")  # fmt: skip
+            continue
+        kept[key] = text
+        if key in SETTINGS:
+            values[key] = value
+    if len(notes) > MAX_NOTICES:
+        notes = [*notes[:MAX_NOTICES], f"and {len(notes) - MAX_NOTICES} more such keys"]
+    if unknown:
+        named = ", ".join(quote(k, 20) for k in unknown[:MAX_UNKNOWN_NAMED])
+        more = len(unknown) - MAX_UNKNOWN_NAMED
+        notes.append(
+            (
+                f"{len(unknown)} keys are not settings"
+                if len(unknown) > 1
+                else "1 key is not a setting"
             )
-    return values, notes
+            + f" of this app: {named}"
+            + (f" and {more} more" if more > 0 else "")
+        )
+    return values, notes, kept
 
 
 def store() -> dict[str, Any]:
     """Return the session's settings, read from the URL on the session's first run.
 
     The settings live here, not in the widgets: a widget that is not drawn (its group is
-    collapsed) loses its own state, but its value stays here and in the URL.
+    collapsed) loses its own state, but its value stays here and in the URL. On that first
+    run the link is rewritten, in one message to the browser, to hold only what was taken:
+    unknown keys, invalid values and repeats are dropped, so each notice is shown once.
     """
     state = st.session_state
     if STORE not in state:
-        raw = st.query_params.to_dict()
-        state[STORE], state[NOTICES] = settings_from_url(raw)
-        for key in raw:
-            if key not in SETTINGS and key not in PAGE_KEYS:
-                del st.query_params[key]  # unknown: drop it so the notice is shown once
+        params = st.query_params
+        raw = {key: params.get_all(key) for key in params}
+        state[STORE], state[NOTICES], kept = settings_from_url(raw)
+        if kept != {key: texts[-1] for key, texts in raw.items() if len(texts) == 1}:
+            params.from_dict(kept)
     return state[STORE]
 
 
@@ -397,3 +453,37 @@ SETTINGS: dict[str, Setting] = {
         *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),
     )
 }  # fmt: skip
+
+
+# -- the pages' own widgets (kept in the URL by Streamlit: ``bind="query-params"``) -------
+OVERLAY = Flag("overlay", "Overlay all sections in one plot", False)
+EQUAL_AXES = Flag(
+    "equal_axes",
+    "Equal axis scaling (1 mm = 1 mm)",
+    True,
+    help="Turn off to stretch the tiny minor axis of the ellipse across the plot.",
+)
+SENS_LENGTH = Flag("sens_length", "Include the link length as a parameter", False)
+#: Most samples one request may ask for on the shared server.
+MAX_UI_SAMPLES = 100_000
+SAMPLES = Choice(
+    "samples",
+    "Monte Carlo / Sobol' samples N",
+    (*(str(2**k) for k in range(8, 17)), str(MAX_UI_SAMPLES)),
+    "4096",
+)
+SEED = Param("seed", "Seed", 0, 2**31 - 1, 1, 1, "%d", integer=True)
+EPSILON = Param("epsilon", "Distance ε from the target [mm]", 0.001, 1000.0, 1.0, 0.001, "%.3f")
+
+#: The pages' widget keys that a link may carry, by URL key. Only checked here (for the
+#: notices); Streamlit reads and writes them.
+PAGE_SETTINGS: dict[str, Setting] = {
+    s.key: s for s in (OVERLAY, EQUAL_AXES, SENS_LENGTH, SAMPLES, SEED, EPSILON)
+}
+
+
+def page_flag(container: Any, f: Flag) -> bool:
+    """A page's own toggle, kept in the URL by Streamlit (``bind="query-params"``)."""
+    return bool(
+        container.toggle(f.label, value=f.default, key=f.key, help=f.help, bind="query-params")
+    )

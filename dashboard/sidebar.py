@@ -289,9 +289,10 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
     sb.caption("Every setting is kept in the page's address: copy it to share these settings.")
     P.flag(sb, P.EXACT)
     notes = st.session_state.pop(P.NOTICES, None)
-    if notes:
-        sb.warning("Some settings in this link were ignored and keep their defaults: "
-                   + "; ".join(notes) + ".", icon="🔗")  # fmt: skip
+    if notes:  # the link's own text goes to a text-only element, never into markdown
+        sb.warning("Some settings in this link were not taken; they keep their defaults:",
+                   icon="🔗")  # fmt: skip
+        sb.text("\n".join(f"• {note}" for note in notes))
     tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), "sigma", "wc")
     _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)
     _group(sb, "tolerances", "Tolerances [% of nominal]", False, tolerance_keys, errors,

@@ -3,6 +3,7 @@
 import streamlit as st
 
 from dashboard import compute, legacy, sidebar, style, views
+from dashboard import params as P
 
 legacy.leave()
 with sidebar.settings() as inputs:
@@ -20,16 +21,8 @@ with sidebar.settings() as inputs:
             )
         views.show_warnings(result)
         left, right = st.columns(2)
-        overlay = left.toggle(
-            "Overlay all sections in one plot", value=False, key="overlay", bind="query-params"
-        )
-        equal_axes = right.toggle(
-            "Equal axis scaling (1 mm = 1 mm)",
-            value=True,
-            key="equal_axes",
-            bind="query-params",
-            help="Turn off to stretch the tiny minor axis of the ellipse across the plot.",
-        )
+        overlay = P.page_flag(left, P.OVERLAY)
+        equal_axes = P.page_flag(right, P.EQUAL_AXES)
         style.chart(
             st,
             compute.end_effector(

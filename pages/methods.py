@@ -7,10 +7,9 @@ from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
 from dashboard import compute, legacy, sidebar, style, views
+from dashboard import params as P
 
 legacy.leave()
-#: Most samples one request may ask for on the shared server.
-MAX_UI_SAMPLES = 100_000
 
 with sidebar.settings() as inputs:
     st.title("Methods")
@@ -28,10 +27,12 @@ with sidebar.settings() as inputs:
         left, mid, right = st.columns(3)
         name = left.selectbox("Section", names, key="methods_section",
                               format_func=lambda n: n.replace("_", " "))  # fmt: skip
-        samples = mid.select_slider("Monte Carlo / Sobol' samples N",
-                                    options=[2**k for k in range(8, 17)] + [MAX_UI_SAMPLES],
-                                    value=4096, key="samples", bind="query-params")  # fmt: skip
-        seed = right.number_input("Seed", 0, 2**31 - 1, 1, key="seed", bind="query-params")
+        samples = int(mid.select_slider(P.SAMPLES.label, options=P.SAMPLES.options,
+                                        value=P.SAMPLES.default, key=P.SAMPLES.key,
+                                        bind="query-params"))  # fmt: skip
+        seed = right.number_input(P.SEED.label, int(P.SEED.low), int(P.SEED.high),
+                                  int(P.SEED.default), key=P.SEED.key,
+                                  bind="query-params")  # fmt: skip
         methods = st.multiselect("Methods", list(METHODS), default=list(METHODS), key="methods")
         section, case, options = inputs.sections[name], inputs.case, inputs.options
 
@@ -68,8 +69,9 @@ with sidebar.settings() as inputs:
                     inside = fraction_inside(sample.points, by_method["worst-case"].measures)
                     col1.metric(f"{sample.method} points inside the worst-case ellipse",
                                 "–" if inside is None else f"{inside:.2%}")  # fmt: skip
-                eps_mm = col2.number_input("Distance ε from the target [mm]", 0.001, 1000.0, 1.0,
-                                           key="epsilon", bind="query-params")  # fmt: skip
+                eps_mm = col2.number_input(P.EPSILON.label, P.EPSILON.low, P.EPSILON.high,
+                                           P.EPSILON.default, key=P.EPSILON.key,
+                                           bind="query-params")  # fmt: skip
                 p, lo, hi = probability_within(sample.points, sample.measures.target, eps_mm / 1e3)
                 col2.metric(f"P(|end − target| ≤ {eps_mm:g} mm)", f"{p:.2%}",
                             help=f"95 % Wilson interval {lo:.2%} – {hi:.2%}, "

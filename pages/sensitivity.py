@@ -7,6 +7,7 @@ import streamlit as st
 from crosslink.export import table_csv
 from crosslink.figures import sensitivity_figure
 from dashboard import compute, legacy, sidebar, style, views
+from dashboard import params as P
 
 legacy.leave()
 with sidebar.settings() as inputs:
@@ -22,12 +23,7 @@ with sidebar.settings() as inputs:
     )
 
     if views.need_valid_inputs(inputs):
-        include = st.toggle(
-            "Include the link length as a parameter",
-            value=False,
-            key="sens_length",
-            bind="query-params",
-        )
+        include = P.page_flag(st, P.SENS_LENGTH)
         options = dataclasses.replace(inputs.options, include_length_sensitivity=include)
         result = views.computed(lambda: compute.study(inputs.sections, inputs.case, options))
         table = result.sensitivity_dataframe()

@@ -15,8 +15,8 @@ def keys(widgets) -> set:
 
 # -- pure functions ------------------------------------------------------------------------
 def test_defaults_come_from_the_declarations_and_build_the_paper_study():
-    values, notes = P.settings_from_url({})
-    assert notes == []
+    values, notes, kept = P.settings_from_url({})
+    assert notes == [] and kept == {}
     assert values["payload"] == 5.0 and values["axis"] == "height" and values["gravity_on"]
     inputs, solved = build(values)
     assert inputs.ready and not inputs.errors and not solved
@@ -35,15 +35,15 @@ def test_defaults_come_from_the_declarations_and_build_the_paper_study():
     ],
 )
 def test_an_invalid_url_value_is_named_with_what_would_be_valid(key, text, expected):
-    values, [note] = P.settings_from_url({key: text})
-    assert f"`{key}={text}`" in note and expected in note
-    assert values[key] == P.SETTINGS[key].default
+    values, [note], kept = P.settings_from_url({key: [text]})
+    assert f"{key}={text!r} is not valid here" in note and expected in note
+    assert values[key] == P.SETTINGS[key].default and key not in kept
 
 
 def test_unknown_and_page_keys():
-    values, notes = P.settings_from_url({"junk": "1", "overlay": "true"})
-    assert notes == ["`junk` is not a setting of this app"]  # page keys are not ours to judge
-    assert "overlay" not in values
+    values, notes, kept = P.settings_from_url({"junk": ["1"], "overlay": ["true"]})
+    assert notes == ["1 key is not a setting of this app: junk"]
+    assert "overlay" not in values and kept == {"overlay": "true"}  # Streamlit reads it
 
 
 @given(st.sampled_from(sorted(P.SETTINGS)), st.data())
@@ -113,3 +113,99 @@ def test_no_widget_warns_about_values_set_through_session_state():
     at = explore(open_groups=("case", "tolerances", "conventions", "sec_sc"))
     assert not at.exception
     assert not [w.value for w in at.warning if "Session State" in w.value]
+
+
+# -- a link's text is never markup, and notices are bounded (issue 10, items 3 and 8) --------
+HOSTILE = [
+    "`**bold**`",
+    "x`\n\n[click here](https://evil.example/login)",
+    "![t](https://evil.example/track.png)",
+    "<img src=https://evil.example/t.png><script>alert(1)</script>",
+    "a\r\nb\tc\x00d",
+    "[[x]]",
+    "y" * 100_000,
+]
+
+
+@pytest.mark.parametrize("text", HOSTILE)
+def test_hostile_text_in_a_value_or_a_key_gives_one_bounded_plain_line(text):
+    values, notes, kept = P.settings_from_url({"payload": [text], text: ["1"]})
+    assert len(notes) == 2 and kept == {}
+    for note in notes:
+        assert "\n" not in note and "\r" not in note and "\x00" not in note
+        assert len(note) < 200
+    assert values["payload"] == P.PAYLOAD.default
+
+
+def test_unknown_keys_are_counted_not_all_echoed():
+    raw = {f"junk{i}": ["1"] for i in range(1000)}
+    _, notes, kept = P.settings_from_url(raw)
+    assert notes == [
+        "1000 keys are not settings of this app: junk0, junk1, junk2, junk3, junk4 and 995 more"
+    ]
+    assert kept == {}
+
+
+def test_many_bad_values_are_listed_up_to_a_bound():
+    raw = {p.key: ["bad"] for p in P.SETTINGS.values()}
+    _, notes, _ = P.settings_from_url(raw)
+    assert len(notes) == P.MAX_NOTICES + 1 and notes[-1].startswith("and ")
+    assert sum(len(n) for n in notes) < 2000
+
+
+def test_a_repeated_key_is_noticed_and_its_last_value_read():
+    values, notes, kept = P.settings_from_url({"T": ["abc", "2"]})
+    assert notes == ["T is given 2 times; only the last, '2', is read"]
+    assert values["T"] == 2.0 and kept == {"T": "2"}
+    values, notes, kept = P.settings_from_url({"T": ["2", "abc"]})
+    assert "T is given 2 times" in notes[0] and "T='abc' is not valid here" in notes[1]
+    assert values["T"] == P.MOTION_TIME.default and kept == {}
+
+
+@pytest.mark.parametrize(
+    ("key", "text", "expected"),
+    [
+        ("samples", "7", "one of 256, 512"),
+        ("samples", "1e9", "one of 256"),
+        ("seed", "-1", "a number from 0 to 2.14748e+09"),
+        ("seed", "1.5", "a whole number"),
+        ("epsilon", "x", "a number from 0.001 to 1000"),
+        ("overlay", "maybe", "true or false"),
+        ("equal_axes", "2", "true or false"),
+        ("sens_length", "", "true or false"),
+    ],
+)
+def test_the_pages_widget_keys_get_notices_too(key, text, expected):
+    """They were dropped by Streamlit with no word."""
+    _, [note], kept = P.settings_from_url({key: [text]})
+    assert note.startswith(f"{key}={text!r} is not valid here") and expected in note
+    assert kept == {}
+
+
+def test_valid_page_keys_are_kept_for_streamlit():
+    raw = {"samples": ["1024"], "seed": ["7"], "epsilon": ["0.5"], "overlay": ["true"]}
+    _, notes, kept = P.settings_from_url(raw)
+    assert notes == [] and kept == {k: v[0] for k, v in raw.items()}
+
+
+def _markdown_text(at) -> str:
+    """Everything the page renders as markdown (where a link's text must never go)."""
+    kinds = ("markdown", "warning", "error", "info", "caption", "title", "subheader", "success")
+    return "\n".join(str(e.value) for kind in kinds for e in getattr(at, kind))
+
+
+def test_a_crafted_link_puts_no_markup_into_the_apps_notice():
+    evil = "x`\n\n**bold** [click](https://evil.example/login) ![t](https://evil.example/t.png)"
+    at = explore({"payload": evil, evil: "1"})
+    assert not at.exception
+    assert "click" not in _markdown_text(at) and "evil" not in _markdown_text(at)
+    [plain] = [t.value for t in at.sidebar.text]
+    assert "[click](https://evil" in plain and "\\n" in plain  # plain text, newline escaped
+
+
+def test_a_link_with_a_thousand_unknown_keys_opens_with_a_short_notice():
+    at = explore({f"k{i}": "1" for i in range(999)} | {"T": "2"})  # Streamlit reads <= 1000
+    assert not at.exception
+    [plain] = [t.value for t in at.sidebar.text]
+    assert "999 keys are not settings of this app" in plain and len(plain) < 300
+    assert at.slider(key="T").value == 2.0
