@@ -8,7 +8,7 @@ import pandas as pd
 import crosslink
 from crosslink.export import runs_csv, sensitivity_csv, study_csv, table_csv
 
-FIXED = set(crosslink.PAPER_SECTIONS) | {"1", "2", "3", "4", "custom", "True", "False", ""}
+FIXED = set(crosslink.PAPER_SECTIONS) | {"1", "2", "3", "4", "True", "False", ""}
 
 
 def cells(text: str) -> list[str]:
@@ -26,10 +26,10 @@ def is_number(cell: str) -> bool:
 def test_exports_hold_only_numbers_identifiers_and_plain_text(paper_study):
     for text in (study_csv(paper_study), runs_csv(paper_study), sensitivity_csv(paper_study)):
         rows = list(csv.reader(io.StringIO(text)))
-        for cell in (c for row in rows[1:] for c in row):
+        cells = [c for row in rows[1:] for c in row]
+        for cell in cells:  # a number, an identifier, or text that starts with a letter
             assert is_number(cell) or cell in FIXED or cell[0].isalpha(), cell
-            if not is_number(cell):
-                assert not cell.startswith(("=", "+", "-", "@"))
+        assert any(is_number(c) for c in cells) and any(c in FIXED for c in cells)
 
 
 def test_a_formula_like_name_is_defused():

@@ -43,7 +43,8 @@ def inputs(draw):
         "ellipse_scale": draw(st.floats(0.5, 5)),
     }
     groups = [case, levels, options, bands]
-    if draw(st.integers(0, 9)) < 7:  # poison one input
+    poisoned = draw(st.integers(0, 9)) < 7
+    if poisoned:  # poison one input
         group = draw(st.sampled_from(groups))
         key = draw(st.sampled_from(sorted(group)))
         bad = draw(anything)
@@ -51,22 +52,25 @@ def inputs(draw):
             group[key] = [bad, group[key][1]] if draw(st.booleans()) else [group[key][0], bad]
         else:
             group[key] = bad
-    return case, bands, levels, options
+    return case, bands, levels, options, poisoned
 
 
 @settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(inputs(), st.sampled_from(list(crosslink.PAPER_SECTIONS)))
 def test_any_input_runs_finite_or_raises_a_crosslink_error(raw, section):
-    case_kw, bands_kw, levels_kw, options_kw = raw
+    case_kw, bands_kw, levels_kw, options_kw, poisoned = raw
     try:
         case = crosslink.Case(**case_kw)
         bands = {k: crosslink.Band(*v) for k, v in bands_kw.items()}
         tolerances = crosslink.Tolerances(**bands, **levels_kw)
         options = crosslink.StudyOptions(
-            tolerances=tolerances, solver=crosslink.SolverOptions(time_limit=0.5), **options_kw
+            tolerances=tolerances, solver=crosslink.SolverOptions(time_limit=30.0), **options_kw
         )
         result = crosslink.run_study([section], {"fuzz": case}, options)
     except crosslink.CrosslinkError as err:
+        # Only a poisoned input may be refused: every input drawn from the valid ranges
+        # must run (a check that raised for everything would otherwise pass).
+        assert poisoned, f"a valid input was refused: {err}"
         event(f"rejected: {type(err).__name__}")
         return
     event("ran")
