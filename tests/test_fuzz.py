@@ -68,10 +68,14 @@ def test_any_input_runs_finite_or_raises_a_crosslink_error(raw, section):
         )
         result = crosslink.run_study([section], {"fuzz": case}, options)
     except crosslink.CrosslinkError as err:
+        refused = err
+    else:
+        refused = None
+    if refused is not None:
         # Only a poisoned input may be refused: every input drawn from the valid ranges
         # must run (a check that raised for everything would otherwise pass).
-        assert poisoned, f"a valid input was refused: {err}"
-        event(f"rejected: {type(err).__name__}")
+        assert poisoned, f"a valid input was refused: {refused}"
+        event(f"rejected: {type(refused).__name__}")
         return
     event("ran")
     row = result.to_dataframe().iloc[0]

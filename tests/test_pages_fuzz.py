@@ -57,8 +57,12 @@ def _run(page: str, query: dict[str, str]) -> AppTest:
 
 
 @pytest.mark.parametrize("page", PAGES)
-@settings(max_examples=6, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=6,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 @given(query=links())
 def test_no_setting_in_range_makes_a_page_raise(page, query):  # fmt: skip
     at = _run(page, query)
