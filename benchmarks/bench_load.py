@@ -6,15 +6,26 @@ Starts ``streamlit run app.py`` on a free loopback port and drives N concurrent 
 run the Explore page script for real, exactly as a browser tab would, without 30 browsers
 competing with the server for two cores.
 
-Each session opens Explore with its own payload (``?payload=...``), then makes 10 changes of
-the final-angle slider at random intervals over about two minutes. Every run's "Least MPD"
-metric is compared with the value the core computes for that session's own settings: a
+Two profiles:
+
+``gentle`` (the default): each session opens Explore with its own payload
+(``?payload=...``), then makes 10 changes of the final-angle slider at random intervals over
+about two minutes.
+
+``random``: each session opens Explore and, every 1-3 s, moves a random slider of the case
+group (motion time, payload, gravity, final angle) to a random value on its step within the
+slider's range, for ``--spread`` seconds. Nearly every change misses the cache.
+
+Every run's "Least MPD" metric is compared with the value the core computes for that
+session's own settings (for ``random``, on a sample of the changes, after the load): a
 mismatch would mean a session saw another's state.
 
 Reports: sessions completed, errors, p50/p95 time from a change to the script finishing, the
-server's peak memory (VmHWM), and state leaks. Prints figures; asserts nothing about time.
+server's peak memory (VmHWM), its CPU use in cores (user + system time over the wall time,
+from /proc), and state leaks. Prints figures; asserts nothing about time.
 
-    python benchmarks/bench_load.py [--sessions 30] [--changes 10] [--spread 120]
+    python benchmarks/bench_load.py [--profile gentle|random] [--sessions 30] [--changes 10]
+                                    [--spread 120]
 """
 
 from __future__ import annotations
@@ -38,6 +49,7 @@ from streamlit.proto.WidgetStates_pb2 import WidgetState
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 import crosslink  # noqa: E402
+from dashboard import params as P  # noqa: E402
 from dashboard.params import SOLVERS  # noqa: E402
 from tests.browser.conftest import free_port, start_server, stop, wait_healthy  # noqa: E402
 
@@ -55,11 +67,17 @@ class Session:
     errors: list[str] = field(default_factory=list)
     leaks: int = 0
     completed: bool = False
+    shown: list[tuple[dict[str, float], object]] = field(default_factory=list)
 
 
-def expected_mpd(payload: float, theta_deg: float) -> str:
+#: The case group's sliders the ``random`` profile moves.
+CASE_SLIDERS = (P.MOTION_TIME, P.PAYLOAD, P.GRAVITY, P.THETA)
+
+
+def expected_mpd(payload: float, theta_deg: float, motion_time: float = 0.5,
+                 gravity: float = 9.81) -> str:  # fmt: skip
     """The "Least MPD" metric the page must show for these settings."""
-    case = crosslink.Case(0.5, payload, 9.81, math.radians(theta_deg))
+    case = crosslink.Case(motion_time, payload, gravity, math.radians(theta_deg))
     options = crosslink.StudyOptions(solver=next(iter(SOLVERS.values())))
     result = crosslink.run_study(None, {"custom": case}, options)
     return f"{min(r.measures.mpd for r in result.results) * 1e3:.4g} mm"
@@ -126,6 +144,46 @@ async def student(s: Session, port: int, changes: int, spread: float, rng: rando
         s.errors.append(f"{type(exc).__name__}: {exc}")
 
 
+async def random_student(s: Session, port: int, spread: float, rng: random.Random) -> None:
+    """Every 1-3 s, a random case slider to a random value on its step, for ``spread`` s."""
+    await asyncio.sleep(rng.uniform(0, 10))
+    try:
+        async with websockets.connect(f"ws://127.0.0.1:{port}/_stcore/stream",
+                                      subprotocols=["streamlit"], max_size=None) as ws:  # fmt: skip
+            state = BackMsg().rerun_script
+            state.page_name = "explore"
+            _, found, errors = await run_script(ws, state)
+            s.errors += errors
+            ids = {p.key: found[p.label].id for p in CASE_SLIDERS}
+            values = {p.key: p.default for p in CASE_SLIDERS}
+            end = time.perf_counter() + spread
+            while time.perf_counter() < end:
+                await asyncio.sleep(rng.uniform(1.0, 3.0))
+                p = rng.choice(CASE_SLIDERS)
+                first = 1 if p is P.MOTION_TIME else 0  # T = 0 is not a valid motion
+                k = rng.randint(first, round((p.high - p.low) / p.step))
+                values[p.key] = round(p.low + p.step * k, 6)
+                state.widget_states.widgets.clear()
+                for key, value in values.items():
+                    state.widget_states.widgets.append(
+                        WidgetState(id=ids[key], double_array_value=DoubleArray(data=[value])))
+                seconds, found, errors = await run_script(ws, state)
+                s.run_times.append(seconds)
+                s.errors += errors
+                s.shown.append((dict(values), found.get(MPD_LABEL)))
+            s.completed = True
+    except Exception as exc:  # a benchmark reports failures instead of stopping
+        s.errors.append(f"{type(exc).__name__}: {exc}")
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process so far [s] (/proc/PID/stat, fields 14 and 15)."""
+    import os
+
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def peak_memory_mb(pid: int) -> float:
     for line in Path(f"/proc/{pid}/status").read_text().splitlines():
         if line.startswith("VmHWM:"):
@@ -141,10 +199,27 @@ def percentile(values: list[float], q: float) -> float:
 
 
 async def drive(port: int, sessions: list[Session], changes: int, spread: float,
-                expected: dict) -> None:  # fmt: skip
+                expected: dict, profile: str) -> None:  # fmt: skip
     rng = random.Random(2026)
-    await asyncio.gather(*(student(s, port, changes, spread, random.Random(rng.random()),
-                                   expected) for s in sessions))  # fmt: skip
+    if profile == "random":
+        await asyncio.gather(*(random_student(s, port, spread, random.Random(rng.random()))
+                               for s in sessions))  # fmt: skip
+    else:
+        await asyncio.gather(*(student(s, port, changes, spread, random.Random(rng.random()),
+                                       expected) for s in sessions))  # fmt: skip
+
+
+def random_leaks(sessions: list[Session], sample: int, rng: random.Random) -> tuple[int, int]:
+    """Of a sample of the ``random`` profile's changes, how many showed another's MPD."""
+    shown = [item for s in sessions for item in s.shown]
+    checked = rng.sample(shown, min(sample, len(shown)))
+    leaks = 0
+    for values, metric in checked:
+        if metric is None:  # an error was shown instead (counted among the errors)
+            continue
+        want = expected_mpd(values["payload"], values["theta"], values["T"], values["g"])
+        leaks += metric != want
+    return leaks, len(checked)
 
 
 def main() -> None:
@@ -152,24 +227,33 @@ def main() -> None:
     parser.add_argument("--sessions", type=int, default=30)
     parser.add_argument("--changes", type=int, default=10)
     parser.add_argument("--spread", type=float, default=120.0, help="seconds of activity")
+    parser.add_argument("--profile", choices=["gentle", "random"], default="gentle")
+    parser.add_argument("--check", type=int, default=150,
+                        help="random profile: changes checked for leaks after the load")
     args = parser.parse_args()
 
     sessions = [Session(i, round(0.5 * i, 1)) for i in range(args.sessions)]
-    expected = {(s.payload, 60.0 + k): expected_mpd(s.payload, 60.0 + k)
-                for s in sessions for k in range(1, args.changes + 1)}  # fmt: skip
+    expected = {}
+    if args.profile == "gentle":
+        expected = {(s.payload, 60.0 + k): expected_mpd(s.payload, 60.0 + k)
+                    for s in sessions for k in range(1, args.changes + 1)}  # fmt: skip
     port = free_port()
     server = start_server(port)
     try:
         wait_healthy(port, server)
-        start = time.perf_counter()
-        asyncio.run(drive(port, sessions, args.changes, args.spread, expected))
+        start, cpu0 = time.perf_counter(), cpu_seconds(server.pid)
+        asyncio.run(drive(port, sessions, args.changes, args.spread, expected, args.profile))
         wall = time.perf_counter() - start
+        cores = (cpu_seconds(server.pid) - cpu0) / wall
         peak = peak_memory_mb(server.pid)
     finally:
         stop(server)
+    if args.profile == "random":
+        leaks, checked = random_leaks(sessions, args.check, random.Random(7))
 
     times = [t for s in sessions for t in s.run_times]
     errors = [e for s in sessions for e in s.errors]
+    print(f"profile                   : {args.profile}")
     print(f"sessions completed        : {sum(s.completed for s in sessions)} of {len(sessions)}"
           f" in {wall:.0f} s")  # fmt: skip
     print(f"widget changes            : {len(times)}")
@@ -182,7 +266,11 @@ def main() -> None:
             f"p95 {percentile(times, 0.95) * 1e3:.0f} ms, max {max(times) * 1e3:.0f} ms"
         )
     print(f"server peak memory (VmHWM): {peak:.0f} MB")
-    print(f"runs showing another session's state: {sum(s.leaks for s in sessions)}")
+    print(f"server CPU use            : {cores:.2f} cores on average")
+    if args.profile == "random":
+        print(f"runs showing another session's state: {leaks} of {checked} checked")
+    else:
+        print(f"runs showing another session's state: {sum(s.leaks for s in sessions)}")
 
 
 if __name__ == "__main__":
