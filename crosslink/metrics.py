@@ -82,6 +82,38 @@ class EllipseMeasures:
     n_points: int
 
 
+def check_points(points: Any, minimum: int = 1, why: str = "") -> np.ndarray:
+    """``points`` as a float array of shape (N, 2), N >= ``minimum``, all finite.
+
+    Parameters
+    ----------
+    points : array_like
+        End positions [m].
+    minimum : int
+        Fewest points accepted.
+    why : str
+        Why that many are needed, appended to the message (e.g. " for the sample covariance").
+
+    Raises
+    ------
+    InvalidParameterError
+        If the points cannot be read as such an array, or any is not finite.
+    """
+    valid = f"a finite (N, 2) array of end positions [m] with N >= {minimum}{why}"
+    try:
+        array = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError("points", points, valid) from None
+    if array.ndim != 2 or array.shape[1] != 2 or len(array) < minimum:
+        raise InvalidParameterError("points", f"an array of shape {array.shape}", valid)
+    bad = ~np.all(np.isfinite(array), axis=1)
+    if bad.any():
+        raise InvalidParameterError(
+            "points", f"{int(bad.sum())} of {len(array)} points not finite", valid
+        )
+    return array
+
+
 def ellipse_measures(
     points: np.ndarray,
     target: tuple[float, float] | np.ndarray,
@@ -113,19 +145,8 @@ def ellipse_measures(
     """
     check_choice("covariance", covariance, COVARIANCE_KINDS)
     scale = check_number("ellipse_scale", scale, low=0.0, high=100.0)
-    try:
-        p = np.asarray(points, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(
-            "points", points, "a finite (N, 2) array of end positions [m]"
-        ) from None
     need = 2 if covariance == "sample" else 1
-    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < need or not np.all(np.isfinite(p)):
-        raise InvalidParameterError(
-            "points",
-            f"array of shape {p.shape}",
-            f"a finite (N, 2) array with N >= {need} for the {covariance} covariance",
-        )
+    p = check_points(points, need, f" for the {covariance} covariance")
     n = p.shape[0]
     mpp = p.mean(axis=0)
     centred = p - mpp

@@ -38,7 +38,13 @@ import pandas as pd
 from .case import Case
 from .dynamics import integrate_batch
 from .errors import InvalidParameterError, check_choice, check_number
-from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
+from .metrics import (
+    EllipseMeasures,
+    check_points,
+    ellipse_from_moments,
+    ellipse_measures,
+    measure_columns,
+)
 from .sections import Section
 from .sensitivity import inertia_sensitivity
 from .study import StudyOptions, Validity, _options, _prepare, _resolve_cases, _resolve_sections
@@ -382,28 +388,6 @@ def compare_methods(
     return pd.DataFrame(rows)
 
 
-def _points(points: Any) -> np.ndarray:
-    """``points`` as a float array of shape (N, 2), N >= 1, all finite; else raise."""
-    try:
-        array = np.asarray(points, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(
-            "points", points, "an array of shape (N, 2) of end positions [m]"
-        ) from None
-    if array.ndim != 2 or array.shape[1] != 2 or len(array) < 1:
-        raise InvalidParameterError(
-            "points", f"an array of shape {array.shape}", "an array of shape (N, 2), N >= 1 [m]"
-        )
-    bad = ~np.all(np.isfinite(array), axis=1)
-    if bad.any():
-        raise InvalidParameterError(
-            "points",
-            f"{int(bad.sum())} of {len(array)} points not finite",
-            "finite end positions [m]",
-        )
-    return array
-
-
 def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | None:
     """Fraction of ``points`` [m] inside or on the ellipse of ``measures``.
 
@@ -414,7 +398,7 @@ def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | No
     if not isinstance(measures, EllipseMeasures):
         raise InvalidParameterError("measures", measures, "an EllipseMeasures")
     c = np.array(measures.covariance)
-    d = _points(points) - measures.mpp
+    d = check_points(points) - measures.mpp
     lam, vec = np.linalg.eigh(c)
     if lam[0] <= lam[1] * 1e-20 or lam[1] <= 0:
         return None
@@ -449,7 +433,7 @@ def probability_within(
 
     epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
     confidence = check_number("confidence", confidence, low=0.0, high=1.0, high_open=True)
-    p_points = _points(points)
+    p_points = check_points(points)
     n = len(p_points)
     try:
         centre_xy = np.asarray(target, dtype=float)
