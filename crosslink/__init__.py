@@ -17,6 +17,7 @@ Map of the package
 ``metrics``      MPP, MPD and the performance ellipse
 ``sensitivity``  TI, K, the normalised sensitivities c_i and their length L
 ``study``        :func:`run_study`, its options and its result objects
+``cost``         what a computation will cost before it runs (runs × solver evaluations)
 ``presets``      the paper's Table 2 and Table 3, and named materials
 ``paper``        the paper's stated findings, checked against a study
 ``figures``      Plotly figure builders (needs the ``app`` extra)
@@ -24,6 +25,7 @@ Map of the package
 ``cli``          the ``crosslink`` command
 """
 
+from . import cost
 from .case import Case
 from .dynamics import SolverOptions
 from .errors import (
@@ -55,6 +57,7 @@ from .study import (
     Validity,
     run_history,
     run_study,
+    sensitivity_table,
 )
 from .uncertainty import Band, Tolerances
 
@@ -89,11 +92,13 @@ __all__ = [
     "Tolerances",
     "Validity",
     "__version__",
+    "cost",
     "ellipse_measures",
     "ellipse_outline",
     "inertia_sensitivity",
     "run_history",
     "run_study",
     "section_from_dimensions",
+    "sensitivity_table",
     "solve_equal_area",
 ]

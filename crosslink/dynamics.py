@@ -23,8 +23,11 @@ the whole batch), which is what makes a study take milliseconds.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import dataclasses
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -45,6 +48,7 @@ __all__ = [
     "TORQUE_ERROR_MODELS",
     "RunCoefficients",
     "SolverOptions",
+    "count_evaluations",
     "integrate_batch",
     "nominal_torque",
     "peak_torque",
@@ -314,6 +318,31 @@ def integrate_batch(
     return end, history
 
 
+_EVALUATIONS: contextvars.ContextVar[list[int] | None] = contextvars.ContextVar(
+    "evaluations", default=None
+)
+
+
+@contextlib.contextmanager
+def count_evaluations() -> Iterator[list[int]]:
+    """Count the right-hand-side evaluations of every integration inside the block.
+
+    Yields a list; each :func:`integrate_batch` call in the block (finished or stopped)
+    appends its count (the solver's own ``nfev``). What :mod:`crosslink.cost` estimates, so
+    its estimates can be checked::
+
+        with count_evaluations() as counts:
+            run_study(cases=[1])
+        sum(counts)
+    """
+    counts: list[int] = []
+    token = _EVALUATIONS.set(counts)
+    try:
+        yield counts
+    finally:
+        _EVALUATIONS.reset(token)
+
+
 def _step_through(
     rhs: Any, y0: np.ndarray, solver: SolverOptions, grid: np.ndarray | None, n: int
 ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -332,6 +361,7 @@ def _step_through(
     IntegrationError
         If the solver fails.
     """
+    stepper = None
     try:
         stepper = _SOLVER_CLASSES[solver.method](
             rhs, 0.0, y0, 1.0, rtol=solver.rtol, atol=solver.atol
@@ -361,4 +391,8 @@ def _step_through(
             f"{solver.time_limit:g} s (solver.time_limit) and was stopped. Shorten the motion "
             "time, loosen the solver tolerances, or raise the limit."
         ) from None
+    finally:
+        counts = _EVALUATIONS.get()
+        if counts is not None and stepper is not None:
+            counts.append(stepper.nfev)
     return stepper.y[:n].copy(), history

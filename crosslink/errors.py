@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import pickle
 
 __all__ = [
     "ComputationTimeout",
@@ -48,6 +49,17 @@ class InvalidParameterError(CrosslinkError):
             message += f" {hint}"
         super().__init__(message)
 
+    def __reduce__(self) -> tuple[type, tuple[object, ...]]:
+        # Rebuilt from the constructor's arguments, so the error crosses a process boundary
+        # (the dashboard's worker processes) intact; the default would call it with the
+        # message alone. A value that cannot be pickled travels as its repr.
+        value = self.value
+        try:
+            pickle.dumps(value)
+        except Exception:  # any failure to pickle: fall back to text
+            value = _Shown(_show(value))
+        return (type(self), (self.parameter, value, self.valid, self.hint))
+
 
 class NoSolutionError(CrosslinkError):
     """An equation posed by the user (e.g. equal area) has no valid solution."""
@@ -59,6 +71,13 @@ class IntegrationError(CrosslinkError):
 
 class ComputationTimeout(CrosslinkError):
     """A computation ran past its time limit and was stopped."""
+
+
+class _Shown(str):
+    """Text standing in for an unpicklable value; shown as it was, without quotes."""
+
+    def __repr__(self) -> str:
+        return str(self)
 
 
 def _show(value: object) -> str:

@@ -7,7 +7,9 @@ Streamlit, so a notebook can use them as they are.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import contextlib
+import contextvars
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -30,6 +32,7 @@ __all__ = [
     "motion_figure",
     "sections_figure",
     "sensitivity_figure",
+    "unvalidated",
 ]
 
 MM = 1e3
@@ -45,6 +48,30 @@ COLOURS = {
 BEST = "#F0E442"
 #: Outlines and markers that must read on a light and on a dark background.
 NEUTRAL = "#7F7F7F"
+
+
+#: Whether figures built here are validated by plotly.py (see :func:`unvalidated`).
+_VALIDATE: contextvars.ContextVar[bool] = contextvars.ContextVar("validate", default=True)
+
+
+@contextlib.contextmanager
+def unvalidated() -> Iterator[None]:
+    """Build figures without plotly.py's property validation, inside this block.
+
+    It applies to :func:`end_effector_figure` and :func:`bar_figure`, where validation is
+    most of the cost (~20 of 30 ms for six panels). Their figures and JSON are the same (a
+    test compares them); what is lost is only the check of our own, tested, code. The
+    dashboard's workers use it.
+    """
+    token = _VALIDATE.set(False)
+    try:
+        yield
+    finally:
+        _VALIDATE.reset(token)
+
+
+def _figure(spec: dict[str, Any]) -> go.Figure:
+    return go.Figure(spec, _validate=_VALIDATE.get())
 
 
 def _colour(name: str, section: Section | None = None) -> str:
@@ -148,37 +175,31 @@ def bar_figure(
     vals = np.asarray(values, dtype=float) * scale
     best = _best(vals, lower_is_better) if len(vals) else -1
     colours = [_colour(n) for n in names]
-    fig = go.Figure(
-        go.Bar(
-            x=[_label(n) for n in names],
-            y=vals,
-            marker_color=colours,
-            marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
-            marker_line_color=NEUTRAL,
-            text=[f"{v:.4g}" for v in vals],
-            textposition="outside",
-            hovertemplate="%{x}: %{y:.6g}<extra></extra>",
-        )
-    )
+    bar = {
+        "type": "bar",
+        "x": [_label(n) for n in names],
+        "y": vals,
+        "marker": {
+            "color": colours,
+            "line": {"width": [4 if i == best else 0 for i in range(len(vals))],
+                     "color": NEUTRAL},
+        },
+        "text": [f"{v:.4g}" for v in vals],
+        "textposition": "outside",
+        "hovertemplate": "%{x}: %{y:.6g}<extra></extra>",
+    }  # fmt: skip
+    layout: dict[str, Any] = {
+        "title": {"text": title},
+        "yaxis": {"title": {"text": axis_title}, "rangemode": "tozero"},
+        "height": 380,
+        "margin": {"t": 60, "b": 40},
+    }
     if best >= 0:
-        fig.add_annotation(
-            x=_label(names[best]),
-            y=vals[best],
-            text="best",
-            showarrow=True,
-            arrowhead=2,
-            ay=-40,
-            yshift=14,
-            arrowcolor=NEUTRAL,
-        )
-    fig.update_layout(
-        title=title,
-        yaxis_title=axis_title,
-        height=380,
-        margin={"t": 60, "b": 40},
-        yaxis_rangemode="tozero",
-    )
-    return fig
+        layout["annotations"] = [{
+            "x": _label(names[best]), "y": vals[best], "text": "best", "showarrow": True,
+            "arrowhead": 2, "ay": -40, "yshift": 14, "arrowcolor": NEUTRAL,
+        }]  # fmt: skip
+    return _figure({"data": [bar], "layout": layout})
 
 
 def case_bars_figure(
@@ -322,7 +343,9 @@ def end_effector_figure(
                 "marker": {"symbol": "star", "size": 13, "color": "#D62728"},
                 "hovertemplate": "target<extra></extra>", **axes,
             })  # fmt: skip
-    return go.Figure({"data": data, "layout": layout})
+    if not layout["annotations"]:
+        del layout["annotations"]  # as plotly.py's validation would drop it
+    return _figure({"data": data, "layout": layout})
 
 
 def sensitivity_figure(table: pd.DataFrame) -> go.Figure:

@@ -51,6 +51,7 @@ __all__ = [
     "Validity",
     "run_history",
     "run_study",
+    "sensitivity_table",
 ]
 
 #: Longest accepted link [m].
@@ -316,28 +317,51 @@ class StudyResult:
 
     def sensitivity_dataframe(self) -> pd.DataFrame:
         """TI, K, each c_i and L per section (and payload, which enters K)."""
-        rows, seen = [], set()
-        for r in self.results:
-            key = (r.section_name, r.case.payload_mass)
-            if key in seen:
-                continue
-            seen.add(key)
-            s = r.sensitivity
-            row = {
-                "section": r.section_name,
-                "payload_mass": r.case.payload_mass,
-                "TI": s.total_inertia,
-                "K": s.trace,
-                "eigenvalue_sum": s.eigenvalue_sum,
-            }
-            row.update({f"c_{name}": c for name, c in s.coefficients})
-            row["L"] = s.vector_length
-            rows.append(row)
-        frame = pd.DataFrame(rows)
-        coeffs = [c for c in frame.columns if c.startswith("c_")]
-        ordered = sorted(coeffs, key=lambda c: (c == "c_link_length", coeffs.index(c)))
-        head = ["section", "payload_mass", "TI", "K", "eigenvalue_sum"]
-        return frame[[*head, *ordered, "L"]]
+        return _sensitivity_frame((r.section_name, r.case.payload_mass, r.sensitivity)
+                                  for r in self.results)  # fmt: skip
+
+
+def _sensitivity_frame(entries: Any) -> pd.DataFrame:
+    """The sensitivity table from (section name, payload mass, InertiaSensitivity) rows."""
+    rows, seen = [], set()
+    for section_name, payload_mass, s in entries:
+        key = (section_name, payload_mass)
+        if key in seen:
+            continue
+        seen.add(key)
+        row = {
+            "section": section_name,
+            "payload_mass": payload_mass,
+            "TI": s.total_inertia,
+            "K": s.trace,
+            "eigenvalue_sum": s.eigenvalue_sum,
+        }
+        row.update({f"c_{name}": c for name, c in s.coefficients})
+        row["L"] = s.vector_length
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    coeffs = [c for c in frame.columns if c.startswith("c_")]
+    ordered = sorted(coeffs, key=lambda c: (c == "c_link_length", coeffs.index(c)))
+    head = ["section", "payload_mass", "TI", "K", "eigenvalue_sum"]
+    return frame[[*head, *ordered, "L"]]
+
+
+def sensitivity_table(
+    sections: Any = None, cases: Any = None, options: StudyOptions | None = None, **overrides: Any
+) -> pd.DataFrame:
+    """The table of :meth:`StudyResult.sensitivity_dataframe`, without integrating anything.
+
+    The sensitivity of the inertia matrix depends on the section, the link length, the
+    density and the payload, not on the motion, so no run is needed. Arguments as for
+    :func:`run_study`.
+    """
+    opts = _options(options, overrides)
+    return _sensitivity_frame(
+        (name, case.payload_mass,
+         inertia_sensitivity(section, opts.link_length, opts.density, case.payload_mass,
+                             opts.in_plane_axis, opts.include_length_sensitivity))
+        for _, case in _resolve_cases(cases) for name, section in _resolve_sections(sections)
+    )  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------

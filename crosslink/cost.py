@@ -1,0 +1,231 @@
+"""What a computation will cost before it runs: runs × solver evaluations → seconds.
+
+A shared server (the dashboard) uses this to refuse, before it starts, a request that
+could not finish within its time limit, and to say what would fit instead.
+
+The model
+---------
+One batched integration (:func:`crosslink.dynamics.integrate_batch`) of ``n`` runs that
+takes ``E`` evaluations of the right-hand side costs about
+
+    seconds ≈ E × (EVAL_SECONDS + n × RUN_EVAL_SECONDS)
+
+(the first term is the interpreter's overhead per evaluation, which dominates below a few
+hundred runs; the second the array work). ``E`` is set by how stiff the runs are: in
+normalised time s = t/T each run obeys d²θ/ds² = … − C cos θ with C = T² G'/M', so
+√C is the arm's pendulum frequency times T, and the solver needs ever smaller steps as C
+grows. :func:`evaluations` is an **upper envelope** of E against the largest C of the batch,
+fitted per solver preset to 184 random Explore batches drawn from the whole of the
+dashboard's ranges (motion time 0.05-10 s, payload 0-20 kg, gravity 0-20 m/s², link
+0.01-3 m, density 500-25 000 kg/m³, every tolerance band and σ-level), with a margin of
+about 1.2 over the largest ratio seen; see ``benchmarks/bench_cost.py``, which prints the
+estimate against the measured evaluations and seconds for the slowest corners of every
+page. It is deliberately conservative: it may refuse a request that would just have fitted,
+but one it admits finishes well inside the limit.
+
+Only DOP853 at rtol 1e-12 and RK45 at rtol 1e-6 and 1e-3 (the dashboard's presets) are
+calibrated; other tolerances scale from the nearest calibrated one as rtol^(-1/(order+1)),
+and RK23 from RK45's with its lower order, which is a rough guide only. The seconds are
+those of the machine the constants were measured on (2 shared cores, Python 3.11); they
+are a budget, not a promise, which is why the dashboard keeps its time limit as well.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .case import Case
+from .dynamics import SolverOptions
+from .errors import InvalidParameterError, check_choice
+from .sections import Section
+
+__all__ = [
+    "EVAL_SECONDS",
+    "RUN_EVAL_SECONDS",
+    "Cost",
+    "evaluations",
+    "history_cost",
+    "longest_motion_time",
+    "method_cost",
+    "study_cost",
+]
+
+#: Interpreter overhead of one right-hand-side evaluation of a batch [s] (measured 25-37 µs).
+EVAL_SECONDS = 35e-6
+#: Array work of one run in one evaluation [s] (measured 20-60 ns; 60 ns at 10⁵ runs).
+RUN_EVAL_SECONDS = 60e-9
+#: A complex-step run (the "linear" method's Jacobian) costs about this many real runs.
+COMPLEX_RUN_WEIGHT = 4
+
+#: Envelope E ≤ base + k C^p per calibrated (method, rtol): (base, k, p). Largest ratios
+#: E / C^p seen in the calibration: 25.5 (DOP853), 16.4 (RK45 1e-6), 6.9 (RK45 1e-3).
+_ENVELOPES: dict[tuple[str, float], tuple[float, float, float]] = {
+    ("DOP853", 1e-12): (600.0, 30.0, 0.9),
+    ("RK45", 1e-6): (200.0, 20.0, 0.7),
+    ("RK45", 1e-3): (100.0, 8.0, 0.6),
+}
+#: Order of each pair's propagated solution (the rtol scaling uses order + 1).
+_ORDERS = {"DOP853": 8, "RK45": 5, "RK23": 3}
+
+
+@dataclasses.dataclass(frozen=True)
+class Cost:
+    """The estimated cost of one computation (one or more batched integrations).
+
+    Attributes
+    ----------
+    runs : int
+        Trajectories integrated.
+    evaluations : int
+        Estimated right-hand-side evaluations, summed over the batches (an upper estimate).
+    seconds : float
+        Estimated wall time on the reference machine [s].
+    stiffness : float
+        The largest C = T² G'/M' of any run [–]; √C / 2π is the number of pendulum
+        oscillations the motion spans.
+    """
+
+    runs: int
+    evaluations: int
+    seconds: float
+    stiffness: float
+
+    def __add__(self, other: Cost) -> Cost:
+        return Cost(self.runs + other.runs, self.evaluations + other.evaluations,
+                    self.seconds + other.seconds, max(self.stiffness, other.stiffness))  # fmt: skip
+
+    @staticmethod
+    def of_batch(runs: int, stiffness: float, solver: SolverOptions, weight: float = 1) -> Cost:
+        """The cost of integrating ``runs`` runs whose largest C is ``stiffness``."""
+        e = evaluations(stiffness, solver)
+        seconds = e * (EVAL_SECONDS + weight * runs * RUN_EVAL_SECONDS)
+        return Cost(int(runs), e, seconds, float(stiffness))
+
+
+def evaluations(stiffness: float, solver: SolverOptions | None = None) -> int:
+    """Upper estimate of the right-hand-side evaluations of one batched integration.
+
+    Parameters
+    ----------
+    stiffness : float
+        The batch's largest C = T² G'/M' [–] (≥ 0).
+    solver : SolverOptions, optional
+        Default: ``SolverOptions()``.
+
+    Returns
+    -------
+    int
+    """
+    solver = SolverOptions() if solver is None else solver
+    if not isinstance(solver, SolverOptions):
+        raise InvalidParameterError("solver", solver, "a SolverOptions")
+    c = float(stiffness)
+    if not (math.isfinite(c) and c >= 0):
+        raise InvalidParameterError("stiffness", stiffness, "a finite number >= 0")
+    method = "RK45" if solver.method == "RK23" else solver.method
+    ref = min((key for key in _ENVELOPES if key[0] == method),
+              key=lambda key: abs(math.log(key[1] / solver.rtol)))  # fmt: skip
+    base, k, p = _ENVELOPES[ref]
+    scale = (ref[1] / solver.rtol) ** (1 / (_ORDERS[solver.method] + 1))
+    return math.ceil((base + k * c**p) * scale)
+
+
+def _stiffness(coeffs: Any) -> float:
+    return float(np.max(np.abs(coeffs.C))) if len(coeffs.C) else 0.0
+
+
+def study_cost(sections: Any = None, cases: Any = None, options: Any = None,
+               **overrides: Any) -> Cost:  # fmt: skip
+    """The cost of :func:`crosslink.run_study` with the same arguments (one batch).
+
+    Builds the runs' coefficients (milliseconds) but integrates nothing.
+    """
+    from .study import _options, _prepare, _resolve_cases, _resolve_sections
+
+    opts = _options(options, overrides)
+    groups = [_prepare(name, s, case_name, case, opts)
+              for case_name, case in _resolve_cases(cases)
+              for name, s in _resolve_sections(sections)]  # fmt: skip
+    runs = sum(len(g.coeffs.C) for g in groups)
+    return Cost.of_batch(runs, max(_stiffness(g.coeffs) for g in groups), opts.solver)
+
+
+def history_cost(section: Section, case: Case, options: Any = None, **overrides: Any) -> Cost:
+    """The cost of :func:`crosslink.run_history` (one section, one case)."""
+    return study_cost([section], [case], options, **overrides)
+
+
+def method_cost(section: Section, case: Case, method: str = "monte-carlo",
+                samples: int = 4096, options: Any = None, **overrides: Any) -> Cost:  # fmt: skip
+    """The cost of :func:`crosslink.propagation.propagate` with these arguments.
+
+    Sampled parameters reach beyond the worst-case corners: the stiffness is taken at the
+    corners at ±z σ, z the larger of the worst-case level and the expected extreme of
+    ``samples`` normal draws, Φ⁻¹(1 − 1/(2N)).
+    """
+    from scipy.stats import norm
+
+    from .propagation import METHODS, _distribution
+    from .study import _options, _prepare, _resolve_cases, _resolve_sections
+
+    check_choice("method", method, METHODS)
+    opts = _options(options, overrides)
+    [(name, sec)] = _resolve_sections([section])
+    [(case_name, cas)] = _resolve_cases([case])
+    group = _prepare(name, sec, case_name, cas, opts)
+    n = len(group.names)
+    if method == "worst-case":
+        return Cost.of_batch(2**n, _stiffness(group.coeffs), opts.solver)
+    if method in ("monte-carlo", "sobol"):
+        runs = int(samples)
+        z = max(opts.tolerances.worst_case_level, float(norm.isf(0.5 / max(runs, 2))))
+    else:  # unscented (2n + 1 sigma points) and linear (n complex runs and one real)
+        runs = 2 * n + 1 if method == "unscented" else n + 1
+        z = max(opts.tolerances.worst_case_level, math.sqrt(n))
+    mean, sigma = _distribution(group, opts)
+    values = mean + sigma * z * group.levels
+    values[:, :-1] = np.maximum(values[:, :-1], 1e-3 * np.abs(mean[:-1]))  # stay physical
+    stiffness = max(_stiffness(group.coefficients(values, opts)), _stiffness(group.coeffs))
+    if method == "linear":
+        return Cost.of_batch(n, stiffness, opts.solver, COMPLEX_RUN_WEIGHT) + Cost.of_batch(
+            1, stiffness, opts.solver
+        )
+    return Cost.of_batch(runs, stiffness, opts.solver)
+
+
+def longest_motion_time(cost_of: Callable[[Case], Cost], case: Case, budget: float) -> float | None:
+    """The longest motion time up to ``case``'s own for which ``cost_of`` fits ``budget``.
+
+    Parameters
+    ----------
+    cost_of : callable
+        Case → Cost (e.g. ``lambda c: study_cost(sections, [c], options)``).
+    case : Case
+        The other case parameters are kept.
+    budget : float
+        Seconds allowed [s].
+
+    Returns
+    -------
+    float or None
+        The motion time [s] (to 1 %), or None if not even a 1 % of it fits.
+    """
+
+    def fits(t: float) -> bool:
+        return cost_of(dataclasses.replace(case, motion_time=t)).seconds <= budget
+
+    hi = case.motion_time
+    if fits(hi):
+        return hi
+    lo = hi * 0.01
+    if not fits(lo):
+        return None
+    while hi - lo > 0.01 * lo:  # the cost grows with T: bisect
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if fits(mid) else (lo, mid)
+    return lo

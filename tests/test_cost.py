@@ -1,0 +1,158 @@
+"""The cost model: an upper envelope of the solver's work, known before anything runs."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import crosslink
+import crosslink.dynamics as dynamics
+from crosslink import cost
+from crosslink.propagation import propagate
+from dashboard.params import SOLVERS
+
+PRESETS = list(SOLVERS.values())
+SOLID = crosslink.PAPER_SECTIONS["solid_circle"]
+
+
+@pytest.fixture
+def count_evaluations():
+    """The right-hand-side evaluations of every integration in the test (a list)."""
+    with dynamics.count_evaluations() as counts:
+        yield counts
+
+
+@settings(
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    motion_time=st.floats(0.05, 3.0),
+    payload=st.sampled_from([0.0, 1.0, 5.0, 20.0]),
+    gravity=st.sampled_from([0.0, 9.81, 20.0]),
+    theta_deg=st.floats(-180, 180),
+    length=st.sampled_from([0.05, 0.2, 0.5, 3.0]),
+    density=st.sampled_from([500.0, 2700.0, 7850.0, 25000.0]),
+    band=st.sampled_from([0.001, 0.01, 0.05]),
+    solver=st.sampled_from(PRESETS),
+)
+def test_the_envelope_never_underestimates_the_work(
+    count_evaluations, motion_time, payload, gravity, theta_deg, length, density, band, solver
+):
+    """Across the dashboard's ranges (motion time capped to keep the test short)."""
+    tol = crosslink.Tolerances(crosslink.Band(-band, band), crosslink.Band(-band, band),
+                               crosslink.Band(-2 * band, 2 * band))  # fmt: skip
+    opts = crosslink.StudyOptions(link_length=length, density=density, tolerances=tol,
+                                  solver=dataclasses.replace(solver, time_limit=120))  # fmt: skip
+    case = crosslink.Case(motion_time, payload, gravity, math.radians(theta_deg))
+    estimate = cost.study_cost(None, [case], opts)
+    count_evaluations.clear()
+    result = crosslink.run_study(None, [case], opts)
+    [actual] = count_evaluations
+    assert estimate.evaluations >= actual
+    assert estimate.runs == sum(r.n_runs + 1 for r in result.results)  # + the nominal runs
+
+
+@pytest.mark.parametrize("method", ["worst-case", "monte-carlo", "sobol", "unscented", "linear"])
+def test_method_cost_bounds_each_method(count_evaluations, method):
+    section = crosslink.PAPER_SECTIONS["hollow_rectangle"]
+    case = crosslink.Case(2.0, 1.0, 9.81, 1.0)
+    estimate = cost.method_cost(section, case, method, 512)
+    count_evaluations.clear()
+    result = propagate(section, case, method, 512, seed=1)
+    assert estimate.evaluations >= sum(count_evaluations)
+    n = 5  # a, b, t, the length and the torque
+    runs = {"worst-case": 2**n, "monte-carlo": 512, "sobol": 512, "unscented": 2 * n + 1,
+            "linear": n + 1}[method]  # fmt: skip
+    assert estimate.runs == result.n_runs == runs
+
+
+def test_cost_grows_with_the_motion_time_and_the_runs():
+    case = crosslink.Case(0.5, 5.0, 9.81, 1.0)
+    times = [cost.study_cost(None, [dataclasses.replace(case, motion_time=t)]).seconds
+             for t in (0.5, 1, 2, 4, 8)]  # fmt: skip
+    assert times == sorted(times) and times[0] < times[-1]
+    section = crosslink.PAPER_SECTIONS["solid_circle"]
+    sizes = [cost.method_cost(section, case, "monte-carlo", n).seconds for n in (256, 4096, 65536)]
+    assert sizes == sorted(sizes) and sizes[0] < sizes[-1]
+
+
+def test_the_estimate_in_seconds_follows_the_stated_model():
+    c = cost.Cost.of_batch(1000, 100.0, crosslink.SolverOptions())
+    assert c.evaluations == cost.evaluations(100.0)
+    assert c.seconds == pytest.approx(
+        c.evaluations * (cost.EVAL_SECONDS + 1000 * cost.RUN_EVAL_SECONDS)
+    )
+    total = c + cost.Cost.of_batch(10, 5.0, crosslink.SolverOptions())
+    assert total.runs == 1010 and total.stiffness == 100.0
+
+
+def test_looser_tolerances_cost_less():
+    tight, loose = cost.evaluations(1e4, PRESETS[0]), cost.evaluations(1e4, PRESETS[2])
+    assert loose < tight
+    # Uncalibrated tolerances scale from the nearest calibrated one.
+    assert cost.evaluations(1e4, crosslink.SolverOptions(rtol=1e-10)) < tight
+    assert cost.evaluations(1e4, crosslink.SolverOptions("RK23", 1e-6, 1e-9)) > 0
+
+
+def test_the_longest_motion_time_fits_and_a_little_more_does_not():
+    opts = crosslink.StudyOptions(link_length=0.01, density=500.0)
+    case = crosslink.Case(10.0, 0.0, 20.0, 1.0)
+
+    def cost_of(c):
+        return cost.study_cost(None, [c], opts)
+
+    assert cost_of(case).seconds > 10
+    t = cost.longest_motion_time(cost_of, case, 10.0)
+    assert 0 < t < 10
+    assert cost_of(dataclasses.replace(case, motion_time=t)).seconds <= 10
+    assert cost_of(dataclasses.replace(case, motion_time=t * 1.02)).seconds > 10
+    assert cost.longest_motion_time(cost_of, case, 1e9) == 10.0
+    assert cost.longest_motion_time(cost_of, case, 1e-9) is None
+
+
+@pytest.mark.parametrize(
+    ("call", "parameter"),
+    [
+        (lambda: cost.evaluations(-1.0), "stiffness"),
+        (lambda: cost.evaluations(float("nan")), "stiffness"),
+        (lambda: cost.evaluations(1.0, "DOP853"), "solver"),
+        (lambda: cost.method_cost(SOLID, crosslink.Case(), "bootstrap"), "method"),
+        (lambda: cost.study_cost(["no_such_section"]), "section"),
+        (lambda: cost.study_cost(None, [0]), "case"),
+    ],
+)
+def test_bad_arguments_are_crosslink_errors(call, parameter):
+    with pytest.raises(crosslink.CrosslinkError, match=parameter):
+        call()
+
+
+def test_a_batch_of_no_runs_costs_only_the_base():
+    assert cost.Cost.of_batch(0, 0.0, crosslink.SolverOptions()).runs == 0
+    assert np.isfinite(cost.Cost.of_batch(0, 0.0, crosslink.SolverOptions()).seconds)
+
+
+def test_count_evaluations_counts_what_the_solver_calls(monkeypatch):
+    calls = []
+    step_through = dynamics._step_through
+
+    def counting(rhs, *args):
+        def wrapped(s, y):
+            calls.append(s)
+            return rhs(s, y)
+
+        return step_through(wrapped, *args)
+
+    monkeypatch.setattr(dynamics, "_step_through", counting)
+    with dynamics.count_evaluations() as counts:
+        crosslink.run_study(["solid_circle"], [1, 3])
+        with pytest.raises(crosslink.ComputationTimeout):  # a stopped run is counted too
+            crosslink.run_study(["solid_circle"], [1], solver=crosslink.SolverOptions(max_steps=2))
+    assert len(counts) == 2 and sum(counts) == len(calls)
+    with dynamics.count_evaluations() as outside:
+        pass
+    assert outside == []
