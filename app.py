@@ -59,6 +59,12 @@ def overview() -> None:
         if inputs.options is None:
             st.info("Fix the tolerance or convention marked in the sidebar to see the study.")
             return
+        views.affordable(
+            crosslink.cost.study_cost(None, None, inputs.options),
+            lambda _, o: crosslink.cost.study_cost(None, None, o),
+            crosslink.PAPER_CASES[1],
+            inputs.options,
+        )
         with st.spinner("Running the paper's study (672 runs)…"):
             result = views.computed(lambda: compute.paper_study(inputs.options))
         table = result.to_dataframe()

@@ -21,8 +21,10 @@ session's own settings (for ``random``, on a sample of the changes, after the lo
 mismatch would mean a session saw another's state.
 
 Reports: sessions completed, errors, p50/p95 time from a change to the script finishing, the
-server's peak memory (VmHWM), its CPU use in cores (user + system time over the wall time,
-from /proc), and state leaks. Prints figures; asserts nothing about time.
+server's peak memory (VmHWM; and summed over its worker processes), the CPU use in cores
+(user + system time over the wall time, from /proc) of the server, of its workers and of this
+client (which shares the machine), and state leaks. Prints figures; asserts nothing about
+time.
 
     python benchmarks/bench_load.py [--profile gentle|random] [--sessions 30] [--changes 10]
                                     [--spread 120]
@@ -43,7 +45,6 @@ from pathlib import Path
 import websockets
 from streamlit.proto.BackMsg_pb2 import BackMsg
 from streamlit.proto.Common_pb2 import DoubleArray
-from streamlit.proto.ForwardMsg_pb2 import ForwardMsg
 from streamlit.proto.WidgetStates_pb2 import WidgetState
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -52,6 +53,7 @@ import crosslink  # noqa: E402
 from dashboard import params as P  # noqa: E402
 from dashboard.params import SOLVERS  # noqa: E402
 from tests.browser.conftest import free_port, start_server, stop, wait_healthy  # noqa: E402
+from tests.wsclient import run_script  # noqa: E402
 
 THETA_LABEL = "Final angle θf [deg]"
 MPD_LABEL = "Least MPD"
@@ -81,39 +83,6 @@ def expected_mpd(payload: float, theta_deg: float, motion_time: float = 0.5,
     options = crosslink.StudyOptions(solver=next(iter(SOLVERS.values())))
     result = crosslink.run_study(None, {"custom": case}, options)
     return f"{min(r.measures.mpd for r in result.results) * 1e3:.4g} mm"
-
-
-async def run_script(ws, state) -> tuple[float, dict, list[str]]:
-    """Send one rerun request; wait for the script to finish; return time, elements, errors."""
-    msg = BackMsg()
-    msg.rerun_script.CopyFrom(state)
-    start = time.perf_counter()
-    await ws.send(msg.SerializeToString())
-    found: dict[str, object] = {}
-    errors: list[str] = []
-    while True:
-        fm = ForwardMsg()
-        fm.ParseFromString(await ws.recv())
-        kind = fm.WhichOneof("type")
-        if kind == "delta" and fm.delta.WhichOneof("type") == "new_element":
-            el = fm.delta.new_element
-            which = el.WhichOneof("type")
-            if which == "slider":
-                found[el.slider.label] = el.slider
-            elif which == "metric":
-                found[el.metric.label] = el.metric.body
-            elif which == "exception":
-                errors.append(f"exception: {el.exception.message}")
-            elif which == "alert" and el.alert.format == el.alert.ERROR:
-                errors.append(f"error: {el.alert.body}")
-        elif kind == "page_not_found":
-            errors.append("page not found")
-        elif kind == "script_finished":
-            if fm.script_finished == ForwardMsg.FINISHED_EARLY_FOR_RERUN:
-                continue  # the server reruns at once (e.g. leaving legacy multipage mode)
-            if fm.script_finished == ForwardMsg.FINISHED_WITH_COMPILE_ERROR:
-                errors.append("script compile error")
-            return time.perf_counter() - start, found, errors
 
 
 async def student(s: Session, port: int, changes: int, spread: float, rng: random.Random,
@@ -166,7 +135,8 @@ async def random_student(s: Session, port: int, spread: float, rng: random.Rando
                 state.widget_states.widgets.clear()
                 for key, value in values.items():
                     state.widget_states.widgets.append(
-                        WidgetState(id=ids[key], double_array_value=DoubleArray(data=[value])))
+                        WidgetState(id=ids[key], double_array_value=DoubleArray(data=[value]))
+                    )
                 seconds, found, errors = await run_script(ws, state)
                 s.run_times.append(seconds)
                 s.errors += errors
@@ -176,12 +146,44 @@ async def random_student(s: Session, port: int, spread: float, rng: random.Rando
         s.errors.append(f"{type(exc).__name__}: {exc}")
 
 
+def _stat(pid: int) -> list[str]:
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+
+
 def cpu_seconds(pid: int) -> float:
     """User + system CPU time of a process so far [s] (/proc/PID/stat, fields 14 and 15)."""
     import os
 
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    fields = _stat(pid)
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def process_tree(pid: int) -> list[int]:
+    """``pid`` and all its live descendants (the server's forkserver and workers)."""
+    parents = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                parents[int(entry.name)] = int(_stat(int(entry.name))[1])
+            except (OSError, IndexError, ValueError):
+                continue
+    tree, grew = {pid}, True
+    while grew:
+        new = {p for p, parent in parents.items() if parent in tree} - tree
+        tree |= new
+        grew = bool(new)
+    return sorted(tree)
+
+
+def tree_cpu_seconds(pid: int) -> dict[int, float]:
+    """CPU seconds so far of every process in the tree of ``pid``."""
+    out = {}
+    for p in process_tree(pid):
+        try:
+            out[p] = cpu_seconds(p)
+        except OSError:
+            continue
+    return out
 
 
 def peak_memory_mb(pid: int) -> float:
@@ -228,8 +230,12 @@ def main() -> None:
     parser.add_argument("--changes", type=int, default=10)
     parser.add_argument("--spread", type=float, default=120.0, help="seconds of activity")
     parser.add_argument("--profile", choices=["gentle", "random"], default="gentle")
-    parser.add_argument("--check", type=int, default=150,
-                        help="random profile: changes checked for leaks after the load")
+    parser.add_argument(
+        "--check",
+        type=int,
+        default=150,
+        help="random profile: changes checked for leaks after the load",
+    )
     args = parser.parse_args()
 
     sessions = [Session(i, round(0.5 * i, 1)) for i in range(args.sessions)]
@@ -241,11 +247,17 @@ def main() -> None:
     server = start_server(port)
     try:
         wait_healthy(port, server)
-        start, cpu0 = time.perf_counter(), cpu_seconds(server.pid)
+        start, cpu0 = time.perf_counter(), tree_cpu_seconds(server.pid)
+        client0 = time.process_time()
         asyncio.run(drive(port, sessions, args.changes, args.spread, expected, args.profile))
         wall = time.perf_counter() - start
-        cores = (cpu_seconds(server.pid) - cpu0) / wall
+        client = (time.process_time() - client0) / wall
+        cpu1 = tree_cpu_seconds(server.pid)
+        used = {p: cpu1[p] - cpu0.get(p, 0.0) for p in cpu1}
+        cores = used.get(server.pid, 0.0) / wall
+        worker_cores = sum(v for p, v in used.items() if p != server.pid) / wall
         peak = peak_memory_mb(server.pid)
+        tree_peak = sum(peak_memory_mb(p) for p in process_tree(server.pid))
     finally:
         stop(server)
     if args.profile == "random":
@@ -265,8 +277,11 @@ def main() -> None:
             f"change → script finished  : p50 {statistics.median(times) * 1e3:.0f} ms, "
             f"p95 {percentile(times, 0.95) * 1e3:.0f} ms, max {max(times) * 1e3:.0f} ms"
         )
-    print(f"server peak memory (VmHWM): {peak:.0f} MB")
-    print(f"server CPU use            : {cores:.2f} cores on average")
+    print(f"server peak memory (VmHWM): {peak:.0f} MB; with its workers {tree_peak:.0f} MB")
+    print(
+        f"CPU use, cores on average : server {cores:.2f}, its workers {worker_cores:.2f}, "
+        f"total {cores + worker_cores:.2f}; this benchmark's client {client:.2f}"
+    )
     if args.profile == "random":
         print(f"runs showing another session's state: {leaks} of {checked} checked")
     else:

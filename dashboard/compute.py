@@ -1,7 +1,12 @@
 """Cached wrappers around the core: every argument is a frozen, hashable crosslink object.
 
-Each section is computed on its own, so moving one section's slider recomputes only that
-section; revisiting a setting is served from the cache. The caches are bounded.
+The computations run in the server's worker processes (:mod:`dashboard.workers`), so that
+sessions do not wait for each other's scripts and every core is used; the caches live here,
+in the server process, shared by all sessions and bounded.
+
+A page's sections are integrated in one batch, exactly as ``crosslink study`` does for one
+case: the numbers on screen are the command line's, bit for bit, and six sections cost
+little more than one (the solver's per-step overhead dominates below a few hundred runs).
 
 Cache keys use ``repr`` of the frozen parameter objects: it is exact (floats print so that
 they read back bit for bit) and several times cheaper than Streamlit's default hashing,
@@ -10,68 +15,82 @@ which showed up in the load benchmark.
 
 from __future__ import annotations
 
+import pandas as pd
 import streamlit as st
 
 import crosslink
-from crosslink.figures import bar_figure, end_effector_figure
 from crosslink.presets import case_label
 from crosslink.propagation import MethodResult, propagate
 from crosslink.sections import SECTION_TYPES
-from dashboard import style
+from dashboard import charts, workers
 
 #: Hash crosslink's frozen parameter objects by their exact repr.
 HASH = {cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions)}
 
 
 @st.cache_data(max_entries=600, show_spinner=False, hash_funcs=HASH)
-def section_result(
-    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
+def _study(
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
 ) -> crosslink.StudyResult:
-    """The worst-case study of one section in one case."""
-    return crosslink.run_study({name: section}, {case_label(case): case}, options)
+    return workers.run(crosslink.run_study, dict(sections), {case_label(case): case}, options)
 
 
 def study(
     sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
 ) -> crosslink.StudyResult:
-    """All sections in one case, assembled from the per-section cache."""
-    parts = [section_result(name, s, case, options) for name, s in sections.items()]
-    results = tuple(r for part in parts for r in part.results)
-    return crosslink.StudyResult(options, results, sum(p.seconds for p in parts))
+    """The worst-case study of these sections in one case, in one batch."""
+    return _study(tuple(sections.items()), case, options)
+
+
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
+def _sensitivity_table(
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> pd.DataFrame:
+    return crosslink.sensitivity_table(dict(sections), [case], options)
+
+
+def sensitivity_table(
+    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
+) -> pd.DataFrame:
+    """:func:`crosslink.sensitivity_table` (no integration: milliseconds, in this thread)."""
+    return _sensitivity_table(tuple(sections.items()), case, options)
 
 
 @st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
 def paper_study(options: crosslink.StudyOptions) -> crosslink.StudyResult:
     """The paper's six sections in its four cases, under the given conventions."""
-    return crosslink.run_study(options=options)
-
-
-@st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
-def history(
-    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
-) -> crosslink.RunHistory:
-    """θ(t) of the nominal motion and of every worst-case run."""
-    return crosslink.run_history(section, case, options, n_points=241, name=name)
+    return workers.run(crosslink.run_study, None, None, options)
 
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
-def end_effector(
+def explore_charts(
     sections: tuple[tuple[str, crosslink.Section], ...],
     case: crosslink.Case,
     options: crosslink.StudyOptions,
     overlay: bool,
     equal_axes: bool,
-) -> str:
-    """The end-effector figure of Explore as Plotly JSON.
+) -> tuple[str, str, str]:
+    """Explore's end-effector figure and its MPD and area bars, as Plotly JSON.
 
-    Building the six subplots costs ~50 ms, so it is cached; as JSON text, because a cached
-    ``go.Figure`` costs ~9 ms a rerun to unpickle (validating every object again) and turn
-    into JSON, and its JSON is what the browser needs anyway.
+    Built in a worker (:func:`dashboard.charts.explore_charts`, ~90 ms of plotly.py that
+    would otherwise hold the server's interpreter lock); as JSON text, because a cached
+    ``go.Figure`` costs ~9 ms a rerun to unpickle and turn into JSON, and its JSON is what
+    the browser needs anyway.
     """
     result = study(dict(sections), case, options)
-    return style.figure_json(
-        end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)
-    )
+    return workers.run(charts.explore_charts, result, overlay, equal_axes)
+
+
+@st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
+def motion_charts(
+    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
+) -> tuple[str, str]:
+    """Motion's θ(t) and torque figure and its animation, as Plotly JSON (worker-built)."""
+    return workers.run(charts.motion_charts, section, case, options, name)
 
 
 @st.cache_data(max_entries=256, show_spinner=False)
@@ -83,10 +102,9 @@ def bars(
     lower_is_better: bool = True,
     scale: float = 1.0,
 ) -> str:
-    """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached (~5 ms to build)."""
-    return style.figure_json(
-        bar_figure(names, values, title, axis_title, lower_is_better=lower_is_better, scale=scale)
-    )
+    """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached, built in a worker."""
+    return workers.run(charts.bars_chart, names, values, title, axis_title,
+                       lower_is_better=lower_is_better, scale=scale)  # fmt: skip
 
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
@@ -100,5 +118,5 @@ def method_result(
     seed: int,
 ) -> MethodResult:
     """One propagation method for one section and case (seeded, so cacheable)."""
-    return propagate(section, case, method, samples, seed, options, name=name,
-                     case_name=case_label(case))  # fmt: skip
+    return workers.run(propagate, section, case, method, samples, seed, options, name=name,
+                       case_name=case_label(case))  # fmt: skip

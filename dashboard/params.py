@@ -338,6 +338,10 @@ AREA = Param(
 
 #: Wall-time limit of one computation on the shared server [s].
 TIME_LIMIT = 20.0
+#: Estimated seconds (:mod:`crosslink.cost`) of one computation the server starts [s]:
+#: half the limit, so that a computation admitted on a conservative estimate still
+#: finishes within the limit on a busy machine.
+BUDGET = TIME_LIMIT / 2
 #: Solver presets (label → SolverOptions).
 SOLVERS = {
     "DOP853, rtol 1e-12 (default)": crosslink.SolverOptions(time_limit=TIME_LIMIT),

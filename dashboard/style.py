@@ -17,24 +17,9 @@ import plotly.graph_objects as go
 import streamlit as st
 
 from dashboard import livechart
+from dashboard.charts import TEMPLATE, figure_json
 
-#: Transparent backgrounds, grid lines that read on both themes, the app's font size. It
-#: replaces plotly.py's default template, so what that one gave and we want is set here.
-TEMPLATE = go.layout.Template(
-    layout={
-        "paper_bgcolor": "rgba(0,0,0,0)",
-        "plot_bgcolor": "rgba(0,0,0,0)",
-        "font": {"size": 13},
-        "hovermode": "closest",
-        "modebar": {"bgcolor": "rgba(0,0,0,0)", "color": "rgba(127,127,127,0.7)",
-                    "activecolor": "rgba(127,127,127,1)"},
-        # automargin (as in plotly.py's own template): room for long or rotated tick labels.
-        "xaxis": {"gridcolor": "rgba(127,127,127,0.25)", "zerolinecolor": "rgba(127,127,127,0.6)",
-                  "linecolor": "rgba(127,127,127,0.6)", "automargin": True},
-        "yaxis": {"gridcolor": "rgba(127,127,127,0.25)", "zerolinecolor": "rgba(127,127,127,0.6)",
-                  "linecolor": "rgba(127,127,127,0.6)", "automargin": True},
-    }
-)  # fmt: skip
+__all__ = ["CSS", "TEMPLATE", "chart", "figure_json", "inject"]
 
 #: Chart text in the theme's text colour (hover labels keep Plotly's own contrast).
 CSS = """<style>
@@ -51,12 +36,6 @@ CSS = """<style>
 def inject() -> None:
     """Add the chart style sheet to the page (drawn in no space)."""
     st.html(CSS)
-
-
-def figure_json(figure: go.Figure) -> str:
-    """``figure`` with crosslink's template, as the Plotly JSON the browser draws."""
-    figure.layout.template = TEMPLATE
-    return figure.to_json()
 
 
 def chart(container: Any, figure: go.Figure | str, key: str) -> None:

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from collections.abc import Callable
 
 import pandas as pd
 import streamlit as st
 
 import crosslink
+import crosslink.cost
 from crosslink.export import runs_csv, study_csv
 
 from . import compute, style
+from . import params as P
 from .sidebar import Inputs, stop_page
 
 MM, MM2 = 1e3, 1e6
@@ -45,15 +49,6 @@ def show_warnings(result: crosslink.StudyResult) -> None:
             by_text.setdefault(r.validity.warning, []).append(r.section_name.replace("_", " "))
     for text, names in by_text.items():
         st.warning(f"**{', '.join(names)}** (case {result.results[0].case_name}): {text}", icon="⚠️")
-
-
-def export_study(
-    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
-) -> crosslink.StudyResult:
-    """All sections in one batch, exactly as ``crosslink study`` computes them."""
-    from crosslink.presets import case_label
-
-    return crosslink.run_study(sections, {case_label(case): case}, options)
 
 
 def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:
@@ -98,6 +93,59 @@ def need_valid_inputs(inputs: Inputs) -> bool:
         icon="ℹ️",
     )
     return False
+
+
+def affordable(
+    cost: crosslink.cost.Cost,
+    cost_with: Callable[[crosslink.Case, crosslink.StudyOptions], crosslink.cost.Cost],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+    first_fix: str = "",
+) -> None:
+    """Refuse, before it starts, a computation estimated to take more than the budget.
+
+    The error stands where the results would be and says what would fit: ``first_fix``
+    (the page's own, e.g. fewer samples), the longest motion time that fits, and any solver
+    preset that fits. ``cost_with(case, options)`` estimates the same computation with
+    another case or options. The page ends there; the sidebar is drawn.
+    """
+    if cost.seconds <= P.BUDGET:
+        return
+    fixes = [first_fix] if first_fix else []
+    longest = crosslink.cost.longest_motion_time(lambda c: cost_with(c, options), case, P.BUDGET)
+    if longest is not None:
+        step = P.MOTION_TIME.step
+        t_max = max(step, math.floor(longest / step) * step)
+        fixes.append(f"a motion time of at most {t_max:g} s (Case)")
+    for label, solver in P.SOLVERS.items():
+        if solver != options.solver:
+            other = cost_with(case, dataclasses.replace(options, solver=solver))
+            if other.seconds <= P.BUDGET:
+                fixes.append(f"the solver “{label}” (Conventions; about {other.seconds:.2g} s)")
+                break
+    fixes.append("a longer or heavier link (Conventions, payload), which lowers C")
+    swings = math.sqrt(cost.stiffness) / (2 * math.pi)
+    st.error(
+        f"Not started: these settings would take up to about {cost.seconds:.0f} s to compute "
+        f"({cost.runs:,} runs × ~{cost.evaluations:,} solver evaluations), more than the "
+        f"{P.BUDGET:g} s this shared server gives one computation. The stiffest run has "
+        f"C = T²·G/M = {cost.stiffness:.3g}: in its motion time the arm could swing "
+        f"{swings:.0f} times as a pendulum, and the solver needs many small steps for each. "
+        f"What would fit: {'; or '.join(fixes)}.",
+        icon=":material/timer_off:",
+    )
+    stop_page()
+
+
+def affordable_study(
+    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
+) -> None:
+    """:func:`affordable` for the worst-case study of these sections in this case."""
+
+    def cost_with(c: crosslink.Case, o: crosslink.StudyOptions) -> crosslink.cost.Cost:
+        return crosslink.cost.study_cost(sections, [c], o)
+
+    affordable(cost_with(case, options), cost_with, case, options)
 
 
 def computed(make: Callable[[], object]) -> object:

@@ -15,6 +15,7 @@ with sidebar.settings() as inputs:
     )
 
     if views.need_valid_inputs(inputs):
+        views.affordable_study(inputs.sections, inputs.case, inputs.options)
         with st.spinner("Integrating the worst-case runs…"):
             result = views.computed(
                 lambda: compute.study(inputs.sections, inputs.case, inputs.options)
@@ -23,13 +24,10 @@ with sidebar.settings() as inputs:
         left, right = st.columns(2)
         overlay = P.page_flag(left, P.OVERLAY)
         equal_axes = P.page_flag(right, P.EQUAL_AXES)
-        style.chart(
-            st,
-            compute.end_effector(
-                tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
-            ),
-            "fig_end_effector",
+        end_effector, mpd_bars, area_bars = compute.explore_charts(
+            tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
         )
+        style.chart(st, end_effector, "fig_end_effector")
 
         names = [r.section_name for r in result.results]
         mpd = [r.measures.mpd for r in result.results]
@@ -40,16 +38,8 @@ with sidebar.settings() as inputs:
         col1.caption(f"best: **{best_mpd}**")
         col2.metric("Least ellipse area", f"{min(area) * 1e6:.4g} mm²")
         col2.caption(f"best: **{names[area.index(min(area))].replace('_', ' ')}**")
-        names = tuple(names)
-        style.chart(
-            col1, compute.bars(names, tuple(mpd), "Most Probable Distance", "MPD [mm]", scale=1e3),
-            "fig_mpd",
-        )  # fmt: skip
-        style.chart(
-            col2,
-            compute.bars(names, tuple(area), "Performance-ellipse area", "area [mm²]", scale=1e6),
-            "fig_area",
-        )
+        style.chart(col1, mpd_bars, "fig_mpd")
+        style.chart(col2, area_bars, "fig_area")
 
         st.subheader("Results")
         table = views.results_table(result)
@@ -62,12 +52,9 @@ with sidebar.settings() as inputs:
             },
         )
         st.caption(
-            f"{sum(r.n_runs for r in result.results)} runs. The CSV files are computed in one "
-            "batch exactly as the command line does, so they match `crosslink study` / "
-            "`crosslink runs` byte for byte; the numbers on screen agree with them to about "
-            "1e-12."
+            f"{sum(r.n_runs for r in result.results)} runs, integrated in one batch exactly as "
+            "the command line does: the numbers and the CSV files match `crosslink study` / "
+            "`crosslink runs` for these settings byte for byte."
         )
         sections, case, options = inputs.sections, inputs.case, inputs.options
-        views.download_buttons(
-            lambda: views.export_study(sections, case, options), "crosslink-explore"
-        )
+        views.download_buttons(lambda: compute.study(sections, case, options), "crosslink-explore")

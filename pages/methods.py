@@ -3,6 +3,8 @@
 import pandas as pd
 import streamlit as st
 
+import crosslink
+import crosslink.cost
 from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
@@ -35,6 +37,21 @@ with sidebar.settings() as inputs:
                                   bind="query-params")  # fmt: skip
         methods = st.multiselect("Methods", list(METHODS), default=list(METHODS), key="methods")
         section, case, options = inputs.sections[name], inputs.case, inputs.options
+        # Every method is one computation, and so is each size of the convergence study
+        # below (Monte Carlo, up to the chosen sample count).
+        checked = sorted({*methods, "monte-carlo"})
+
+        def costliest(c: crosslink.Case, o: crosslink.StudyOptions, n: int = samples):
+            """The dearest of the page's computations with this case, options and N."""
+            return max((crosslink.cost.method_cost(section, c, m, n, o) for m in checked),
+                       key=lambda cost: cost.seconds)  # fmt: skip
+
+        cost = costliest(case, options)
+        if cost.seconds > P.BUDGET:
+            fits = [int(n) for n in P.SAMPLES.options
+                    if costliest(case, options, int(n)).seconds <= P.BUDGET]  # fmt: skip
+            views.affordable(cost, costliest, case, options,
+                             f"at most {fits[-1]:,} samples (Samples)" if fits else "")  # fmt: skip
 
         results = []
         bar = st.progress(0.0, text="Propagating…")

@@ -2,7 +2,6 @@
 
 import streamlit as st
 
-from crosslink.figures import arm_animation, motion_figure
 from dashboard import compute, legacy, sidebar, style, views
 
 legacy.leave()
@@ -19,10 +18,13 @@ with sidebar.settings() as inputs:
         name = st.selectbox(
             "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
         )
+        views.affordable_study({name: inputs.sections[name]}, inputs.case, inputs.options)
         with st.spinner("Integrating the runs' time histories…"):
-            history = views.computed(
-                lambda: compute.history(name, inputs.sections[name], inputs.case, inputs.options)
+            motion, animation = views.computed(
+                lambda: compute.motion_charts(
+                    name, inputs.sections[name], inputs.case, inputs.options
+                )
             )
-        style.chart(st, motion_figure(history), "fig_motion")
+        style.chart(st, motion, "fig_motion")
         st.subheader("Animation")
-        style.chart(st, arm_animation(history), "fig_animation")
+        style.chart(st, animation, "fig_animation")

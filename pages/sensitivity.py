@@ -25,8 +25,9 @@ with sidebar.settings() as inputs:
     if views.need_valid_inputs(inputs):
         include = P.page_flag(st, P.SENS_LENGTH)
         options = dataclasses.replace(inputs.options, include_length_sensitivity=include)
-        result = views.computed(lambda: compute.study(inputs.sections, inputs.case, options))
-        table = result.sensitivity_dataframe()
+        table = views.computed(
+            lambda: compute.sensitivity_table(inputs.sections, inputs.case, options)
+        )
         shown = table.drop(columns=["payload_mass"]).assign(
             section=table["section"].str.replace("_", " ")
         )

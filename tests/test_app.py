@@ -14,7 +14,7 @@ from streamlit.testing.v1 import AppTest
 import crosslink
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
-from dashboard import compute, livechart, views
+from dashboard import compute, livechart
 from dashboard.params import PREFIX
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -198,9 +198,16 @@ def cli_csv(capsys, *args: str) -> str:
 def test_explore_csv_equals_the_cli(capsys):
     sections = dict(crosslink.PAPER_SECTIONS)
     case = crosslink.PAPER_CASES[1]
-    result = views.export_study(sections, case, crosslink.StudyOptions())
+    result = compute.study(sections, case, crosslink.StudyOptions())
     assert study_csv(result) == cli_csv(capsys, "study", "--cases", "1")
     assert runs_csv(result) == cli_csv(capsys, "runs", "--cases", "1")
+
+
+def test_explore_numbers_on_screen_are_the_command_lines(capsys):
+    """Explore integrates its sections in one batch, as `crosslink study` does."""
+    sections = dict(crosslink.PAPER_SECTIONS)
+    shown = compute.study(sections, crosslink.PAPER_CASES[3], crosslink.StudyOptions())
+    assert study_csv(shown) == cli_csv(capsys, "study", "--cases", "3")
 
 
 def test_explore_csv_with_changed_settings_equals_the_cli(capsys):
@@ -208,7 +215,7 @@ def test_explore_csv_with_changed_settings_equals_the_cli(capsys):
     sections["hollow_circle"] = crosslink.HollowCircle(0.015, 0.008)
     case = crosslink.Case(0.5, 2.5, 9.81)
     opts = crosslink.StudyOptions(link_length=0.6)
-    text = study_csv(views.export_study(sections, case, opts))
+    text = study_csv(compute.study(sections, case, opts))
     assert text == cli_csv(
         capsys,
         "study",

@@ -1,0 +1,78 @@
+"""The dashboard's charts as Plotly JSON, built where the computation runs.
+
+Building a Plotly figure is slow in Python (plotly.py validates every property: ~50 ms for
+Explore's six panels, ~20 ms a bar chart), and in the server process it holds the
+interpreter lock every session's script needs. So the charts are built by the functions
+here, which run in the worker processes (:mod:`dashboard.workers`) next to the study, and
+the server receives the JSON text the browser draws. No Streamlit here: a worker does not
+import it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import plotly.graph_objects as go
+
+import crosslink
+from crosslink.figures import (
+    arm_animation,
+    bar_figure,
+    end_effector_figure,
+    motion_figure,
+    unvalidated,
+)
+
+__all__ = ["TEMPLATE", "explore_charts", "figure_json", "motion_charts"]
+
+#: Transparent backgrounds, grid lines that read on both themes, the app's font size. It
+#: replaces plotly.py's default template, so what that one gave and we want is set here.
+TEMPLATE = go.layout.Template(
+    layout={
+        "paper_bgcolor": "rgba(0,0,0,0)",
+        "plot_bgcolor": "rgba(0,0,0,0)",
+        "font": {"size": 13},
+        "hovermode": "closest",
+        "modebar": {"bgcolor": "rgba(0,0,0,0)", "color": "rgba(127,127,127,0.7)",
+                    "activecolor": "rgba(127,127,127,1)"},
+        # automargin (as in plotly.py's own template): room for long or rotated tick labels.
+        "xaxis": {"gridcolor": "rgba(127,127,127,0.25)", "zerolinecolor": "rgba(127,127,127,0.6)",
+                  "linecolor": "rgba(127,127,127,0.6)", "automargin": True},
+        "yaxis": {"gridcolor": "rgba(127,127,127,0.25)", "zerolinecolor": "rgba(127,127,127,0.6)",
+                  "linecolor": "rgba(127,127,127,0.6)", "automargin": True},
+    }
+)  # fmt: skip
+
+
+def figure_json(figure: go.Figure) -> str:
+    """``figure`` with crosslink's template, as the Plotly JSON the browser draws."""
+    figure.layout.template = TEMPLATE
+    return figure.to_json()
+
+
+def explore_charts(
+    result: crosslink.StudyResult, overlay: bool, equal_axes: bool
+) -> tuple[str, str, str]:
+    """Explore's end-effector panels and its MPD and area bars, as Plotly JSON."""
+    names = tuple(r.section_name for r in result.results)
+    mpd = tuple(r.measures.mpd for r in result.results)
+    area = tuple(r.measures.area for r in result.results)
+    return (
+        figure_json(end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)),
+        figure_json(bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3)),
+        figure_json(bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6)),
+    )
+
+
+def motion_charts(
+    section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions, name: str
+) -> tuple[str, str]:
+    """Motion's time histories and its animation, as Plotly JSON (computed here too)."""
+    history = crosslink.run_history(section, case, options, n_points=241, name=name)
+    return figure_json(motion_figure(history)), figure_json(arm_animation(history))
+
+
+def bars_chart(*args: Any, **kwargs: Any) -> str:
+    """:func:`crosslink.figures.bar_figure` as Plotly JSON (unvalidated, as above)."""
+    with unvalidated():
+        return figure_json(bar_figure(*args, **kwargs))

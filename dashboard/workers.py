@@ -1,0 +1,122 @@
+"""A pool of worker processes shared by every session of the server.
+
+Streamlit runs each session's script in a thread of one process, so while one script
+integrates, it holds the interpreter lock and every other session waits, and a second core
+idles. The dashboard's computations therefore run here, in ``CROSSLINK_WORKERS`` processes
+(default: one per CPU core), and the script thread only waits for the answer, which lets go
+of the lock. The caches in :mod:`dashboard.compute` stay in the server process, shared by
+all sessions as before; a worker only ever sees one computation at a time, so the core's
+time limit measures the computation itself, not the queue in front of it.
+
+``CROSSLINK_WORKERS=0`` computes in the script thread instead (one process, as before).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+import sys
+import threading
+import time
+import types
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+
+#: Environment variable: number of worker processes (0: compute in the calling thread).
+WORKERS_ENV = "CROSSLINK_WORKERS"
+#: Modules a new worker imports before its first task (the forkserver preloads them once).
+PRELOAD = ["crosslink", "crosslink.propagation", "scipy.stats"]
+
+_lock = threading.Lock()
+_pool: cf.ProcessPoolExecutor | None = None
+
+
+def worker_count() -> int:
+    """How many worker processes to use (``CROSSLINK_WORKERS``, default the CPU count).
+
+    Raises
+    ------
+    ValueError
+        If the variable is set to anything but an integer from 0 to 64.
+    """
+    raw = os.environ.get(WORKERS_ENV, "").strip()
+    if not raw:
+        return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                   else os.cpu_count() or 1)  # fmt: skip
+    if not raw.isdigit() or not 0 <= int(raw) <= 64:
+        raise ValueError(f"{WORKERS_ENV} = {raw!r} is invalid: must be an integer from 0 to 64")
+    return int(raw)
+
+
+def _start(n: int) -> cf.ProcessPoolExecutor:
+    """A pool with all ``n`` workers started, none of which imports the page script.
+
+    forkserver, not fork: the server has threads (Tornado, the scripts), and a forked child
+    of a threaded process may inherit a held lock. But a forkserver (or spawned) child
+    first imports the parent's ``__main__`` from its file, and while a page runs,
+    Streamlit's ``__main__`` *is* the page script: each worker would run the page. So the
+    workers are started with a stand-in ``__main__`` that has no file, all at once here
+    (each submit below finds no idle worker and starts one), never lazily later.
+    """
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(PRELOAD)
+    pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context)
+    main = sys.modules["__main__"]
+    sys.modules["__main__"] = types.ModuleType("__main__")
+    try:
+        started = [pool.submit(time.sleep, 0.5) for _ in range(n)]
+    finally:
+        sys.modules["__main__"] = main
+    cf.wait(started)
+    return pool
+
+
+def _get_pool() -> cf.ProcessPoolExecutor:
+    global _pool
+    with _lock:
+        if _pool is None:
+            _pool = _start(worker_count())
+        return _pool
+
+
+def _discard(broken: cf.ProcessPoolExecutor) -> None:
+    global _pool
+    with _lock:
+        if _pool is broken:
+            _pool = None
+    broken.shutdown(wait=False, cancel_futures=True)
+
+
+def run(fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+    """``fn(*args, **kwargs)`` in a worker process; its exceptions are raised here.
+
+    ``fn`` and its arguments must be picklable (module-level functions, crosslink's frozen
+    parameter objects). If a worker dies (killed, out of memory), the pool is rebuilt and
+    the call tried once more; a second death raises :class:`RuntimeError`.
+    """
+    if worker_count() == 0:
+        return fn(*args, **kwargs)
+    for attempt in (1, 2):
+        pool = _get_pool()
+        try:
+            return pool.submit(fn, *args, **kwargs).result()
+        except cf.process.BrokenProcessPool:
+            _discard(pool)
+            if attempt == 2:
+                raise RuntimeError(
+                    "a worker process of the server stopped twice while computing this "
+                    "request; the server may be short of memory"
+                ) from None
+    raise AssertionError("unreachable")
+
+
+def shutdown() -> None:
+    """Stop the workers (tests; the pool is rebuilt on the next :func:`run`)."""
+    global _pool
+    with _lock:
+        pool, _pool = _pool, None
+    if pool is not None:
+        pool.shutdown(wait=True, cancel_futures=True)

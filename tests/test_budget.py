@@ -1,0 +1,81 @@
+"""Only settings that can finish: refused before they start, with advice that fits the page.
+
+Issue 10, item 5: Methods at 100,000 samples with T = 10 s always hit the time limit, and a
+tiny light link (``?l=0.01&rho=500&payload=0&g=20&T=10``) took Explore 20 s, to end in a
+time-out whose advice the page could not follow.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from streamlit.testing.v1 import AppTest
+
+from dashboard import params as P
+
+ROOT = Path(__file__).resolve().parent.parent
+TIMEOUT = 120
+TINY_LIGHT_LINK = {"l": "0.01", "rho": "500", "payload": "0", "g": "20", "T": "10"}
+
+
+def page(path: str, query: dict[str, str]) -> AppTest:
+    at = AppTest.from_file(str(ROOT / path), default_timeout=TIMEOUT)
+    for k, v in query.items():
+        at.query_params[k] = v
+    return at.run()
+
+
+def refusal(at: AppTest) -> str:
+    assert not at.exception, [e.value for e in at.exception]
+    [error] = [e.value for e in at.error if e.value.startswith("Not started")]
+    return error
+
+
+@pytest.mark.parametrize("path", ["pages/explore.py", "pages/motion.py"])
+def test_a_tiny_light_link_is_refused_and_the_advised_time_runs(path):
+    at = page(path, TINY_LIGHT_LINK)
+    error = refusal(at)
+    assert "time limit" not in error  # refused, not stopped
+    assert f"more than the {P.BUDGET:g} s" in error
+    assert at.sidebar.slider(key="T").value == 10.0  # the sidebar is there, settings kept
+    t_max = float(re.search(r"motion time of at most ([\d.]+) s", error).group(1))
+    assert 0 < t_max < 10
+    assert "RK45" in error  # a looser preset that fits is named
+
+    advised = page(path, {**TINY_LIGHT_LINK, "T": f"{t_max:g}"})
+    assert not advised.exception
+    assert not advised.error, [e.value for e in advised.error]
+
+
+def test_methods_names_the_samples_that_fit_and_they_run():
+    at = page("pages/methods.py", {"T": "10", P.SAMPLES.key: str(P.MAX_UI_SAMPLES)})
+    error = refusal(at)
+    n = int(re.search(r"at most ([\d,]+) samples", error).group(1).replace(",", ""))
+    assert str(n) in P.SAMPLES.options and n < P.MAX_UI_SAMPLES
+
+    fits = page("pages/methods.py", {"T": "10", P.SAMPLES.key: str(n)})
+    assert not fits.exception
+    assert not fits.error, [e.value for e in fits.error]
+    assert len(fits.dataframe) == 1  # the methods table
+
+
+def test_methods_at_the_default_time_keeps_the_largest_sample():
+    at = page("pages/methods.py", {P.SAMPLES.key: str(P.MAX_UI_SAMPLES)})
+    assert not at.exception
+    assert not [e for e in at.error if e.value.startswith("Not started")]
+
+
+def test_the_overview_at_its_slowest_conventions_runs():
+    """The Overview's cases are the paper's (T ≤ 2 s): even the tiny light link fits."""
+    at = page("app.py", {"l": "0.01", "rho": "500"})
+    assert not at.exception
+    assert not at.error, [e.value for e in at.error]
+
+
+def test_sensitivity_needs_no_integration_at_any_motion_time():
+    at = page("pages/sensitivity.py", TINY_LIGHT_LINK)
+    assert not at.exception
+    assert not at.error, [e.value for e in at.error]
+    assert len(at.dataframe) == 1
