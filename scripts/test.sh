@@ -3,22 +3,24 @@
 #   - Python packages: into .venv, from requirements-dev.txt (pinned);
 #   - Chromium for the browser tests: Debian's package (needs root or sudo), because
 #     `playwright install` cannot download browsers here. Without it those tests FAIL.
+#   - nginx for the deployment test (tests/test_deploy.py replays deploy/nginx/ in front of
+#     two crosslink servers): Debian's package. Without it that test FAILS.
 # Usage: bash scripts/test.sh [pytest arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if [ ! -x /usr/bin/chromium ]; then
+if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/sbin/nginx ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      chromium fonts-liberation >/dev/null
+      chromium fonts-liberation nginx >/dev/null
   elif command -v sudo >/dev/null 2>&1; then
     sudo apt-get update -qq
     sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      chromium fonts-liberation >/dev/null
+      chromium fonts-liberation nginx >/dev/null
   else
-    echo "warning: /usr/bin/chromium is missing and cannot be installed without root;" \
-         "the browser tests will fail" >&2
+    echo "warning: /usr/bin/chromium or /usr/sbin/nginx is missing and cannot be installed" \
+         "without root; the browser and deployment tests will fail" >&2
   fi
 fi
 
