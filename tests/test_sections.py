@@ -171,12 +171,16 @@ def test_from_outer_round_trips():
 dims = st.floats(1e-4, 0.5, allow_nan=False)
 
 
+#: The families built from their dimensions alone (a polygon also needs its vertices).
+FAMILIES = sorted(k for k in SECTION_TYPES if k != "polygon")
+
+
 @st.composite
 def sections(draw):
-    kind = draw(st.sampled_from(sorted(SECTION_TYPES)))
+    kind = draw(st.sampled_from(FAMILIES))
     cls = SECTION_TYPES[kind]
     values = {n: draw(dims) for n in cls.dimension_names()}
-    if "h" in values:  # trapezoids: b < a
+    if kind.endswith("trapezoid"):  # b < a
         values["a"], values["b"] = max(values["a"], values["b"]), min(values["a"], values["b"])
         assume(values["b"] < values["a"] * (1 - 1e-9))
     try:
@@ -227,7 +231,7 @@ def test_equal_area_scaling_holds(section, factor):
 
 @settings(max_examples=200, deadline=None)
 @given(
-    st.sampled_from(sorted(SECTION_TYPES)),
+    st.sampled_from(FAMILIES),
     st.lists(
         st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 5), st.none()),
         min_size=4,

@@ -1,4 +1,4 @@
-r"""Link cross sections: geometry, area, centroid and second moments in closed form.
+r"""The paper's six cross sections: closed forms, outlines and validation.
 
 All quantities in SI: m, m², m⁴.
 
@@ -32,84 +32,29 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import numpy as np
-from scipy.optimize import brentq
 
-from .errors import InvalidParameterError, NoSolutionError, check_choice, check_number
+from ..errors import InvalidParameterError, check_number
+from .base import (
+    MAX_DIMENSION,
+    Section,
+    _check_outer,
+    _circle,
+    _rectangle_points,
+    _trapezoid_points,
+)
 
 __all__ = [
-    "IN_PLANE_AXES",
-    "MAX_DIMENSION",
-    "MIN_DIMENSION",
-    "SECTION_TYPES",
     "HollowCircle",
     "HollowRectangle",
     "HollowTrapezoid",
-    "Section",
-    "SectionProperties",
     "SolidCircle",
     "SolidRectangle",
     "SolidTrapezoid",
-    "in_plane_moments",
-    "section_from_dimensions",
-    "solve_equal_area",
 ]
-
-#: Largest accepted section dimension [m]; beyond it the "link" is no longer a beam.
-MAX_DIMENSION = 10.0
-#: Smallest accepted section dimension [m] (a micrometre; below it fourth powers underflow).
-MIN_DIMENSION = 1e-6
-
-#: Choices of which section axis lies in the plane of motion.
-IN_PLANE_AXES = ("height", "width")
-
-
-@dataclasses.dataclass(frozen=True)
-class SectionProperties:
-    r"""Closed-form properties of a cross section.
-
-    Attributes
-    ----------
-    area : float
-        Area :math:`A` [m²].
-    centroid : float
-        Height of the centroid above the base [m].
-    second_moment_height : float
-        :math:`\\int (v-\\bar v)^2 dA` over the height direction [m⁴].
-    second_moment_width : float
-        :math:`\\int w^2 dA` over the width direction [m⁴].
-    """
-
-    area: float
-    centroid: float
-    second_moment_height: float
-    second_moment_width: float
-
-
-def in_plane_moments(props: Any, in_plane_axis: str = "height") -> tuple[Any, Any]:
-    """Return (∫y² dA, ∫z² dA) for the chosen orientation of the section.
-
-    Parameters
-    ----------
-    props : tuple or SectionProperties
-        ``(area, centroid, second_moment_height, second_moment_width)``.
-    in_plane_axis : {"height", "width"}
-        Which section direction lies in the plane of motion (the link's ``y`` axis);
-        the other lies along the joint axis ``z``.
-
-    Returns
-    -------
-    (I_y, I_z) : tuple
-        ∫y² dA and ∫z² dA [m⁴].
-    """
-    check_choice("in_plane_axis", in_plane_axis, IN_PLANE_AXES)
-    if isinstance(props, SectionProperties):
-        props = dataclasses.astuple(props)
-    _, _, i_height, i_width = props
-    return (i_height, i_width) if in_plane_axis == "height" else (i_width, i_height)
 
 
 # --------------------------------------------------------------------------------------
@@ -175,111 +120,6 @@ def _hollow_trapezoid(a: Any, b: Any, h: Any, t: Any) -> tuple[Any, Any, Any, An
 
 
 # --------------------------------------------------------------------------------------
-
-
-@dataclasses.dataclass(frozen=True)
-class Section:
-    """Base class of the six cross sections; frozen and hashable.
-
-    Subclasses declare their dimensions as float fields [m] and a closed form.
-    """
-
-    kind: ClassVar[str]
-    label: ClassVar[str]
-    descriptions: ClassVar[Mapping[str, str]]
-    _formula: ClassVar[Callable[..., tuple[Any, Any, Any, Any]]]
-
-    def __post_init__(self) -> None:
-        for name in self.dimension_names():
-            value = check_number(
-                f"{self.kind}.{name}",
-                getattr(self, name),
-                low=MIN_DIMENSION,
-                high=MAX_DIMENSION,
-                low_open=False,
-                unit="m",
-            )
-            object.__setattr__(self, name, value)
-        self._check_shape()
-
-    def _check_shape(self) -> None:
-        """Raise if the dimensions are individually valid but do not form the shape."""
-
-    # -- dimensions ---------------------------------------------------------------------
-    @classmethod
-    def dimension_names(cls) -> tuple[str, ...]:
-        """Names of the section's dimensions, in order (e.g. ``("r", "t")``)."""
-        return tuple(f.name for f in dataclasses.fields(cls))
-
-    @property
-    def dimensions(self) -> dict[str, float]:
-        """The dimensions as a ``{name: value [m]}`` dictionary."""
-        return {name: getattr(self, name) for name in self.dimension_names()}
-
-    def replace(self, **dimensions: float) -> Section:
-        """Return a copy with some dimensions changed (validated) [m]."""
-        unknown = set(dimensions) - set(self.dimension_names())
-        if unknown:
-            name = sorted(unknown)[0]
-            raise InvalidParameterError(
-                f"{self.kind}.{name}",
-                dimensions[name],
-                "one of the dimensions " + ", ".join(self.dimension_names()),
-            )
-        return dataclasses.replace(self, **dimensions)
-
-    # -- properties ---------------------------------------------------------------------
-    @classmethod
-    def formula(cls, *dimensions: Any) -> tuple[Any, Any, Any, Any]:
-        """Closed form ``(area, centroid, I_height, I_width)`` of raw dimensions.
-
-        Accepts floats, numpy arrays or complex numbers and does no validation.
-        """
-        return cls._formula(*dimensions)
-
-    @property
-    def properties(self) -> SectionProperties:
-        """Area, centroid and second moments (:class:`SectionProperties`)."""
-        values = self.formula(*self.dimensions.values())
-        return SectionProperties(*(float(v) for v in values))
-
-    @property
-    def area(self) -> float:
-        """Area [m²]."""
-        return self.properties.area
-
-    def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:
-        """Outer and inner boundary as ``(k, 2)`` arrays of (w, v) points [m].
-
-        The inner boundary is ``None`` for a solid section. Circles are drawn as
-        ``n_arc``-gons. Points run counter-clockwise and do not repeat the first one.
-        """
-        raise NotImplementedError  # pragma: no cover - every subclass defines it
-
-
-def _check_outer(section: Section, sizes: dict[str, float]) -> None:
-    """Raise if an outer size of a hollow section exceeds MAX_DIMENSION."""
-    for what, size in sizes.items():
-        if size > MAX_DIMENSION:
-            raise InvalidParameterError(
-                f"{section.kind}.t",
-                section.t,
-                f"small enough that the {what} stays <= {MAX_DIMENSION:g} m (it is {size:.4g} m)",
-                "Make the section or its wall smaller.",
-            )
-
-
-def _circle(radius: float, centre: float, n: int) -> np.ndarray:
-    phi = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
-    return np.column_stack([radius * np.cos(phi), centre + radius * np.sin(phi)])
-
-
-def _trapezoid_points(a: float, b: float, h: float, base: float = 0.0) -> np.ndarray:
-    return np.array([[-a / 2, base], [a / 2, base], [b / 2, base + h], [-b / 2, base + h]])
-
-
-def _rectangle_points(a: float, b: float, base: float = 0.0) -> np.ndarray:
-    return _trapezoid_points(a, a, b, base)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -398,6 +238,15 @@ class HollowRectangle(Section):
         return outer, _rectangle_points(self.a, self.b, base=t)[::-1]
 
 
+def _trapezoid_interval(section: Section, name: str) -> tuple[float, float]:
+    """The short side stays below the long one (for the equal-area solver)."""
+    if name == "b":
+        return 0.0, section.a
+    if name == "a":
+        return section.b, MAX_DIMENSION
+    return 0.0, MAX_DIMENSION
+
+
 def _check_trapezoid(kind: str, a: float, b: float) -> None:
     if b >= a:
         raise InvalidParameterError(
@@ -427,6 +276,9 @@ class SolidTrapezoid(Section):
     def _check_shape(self) -> None:
         _check_trapezoid(self.kind, self.a, self.b)
 
+    def free_interval(self, name: str) -> tuple[float, float]:  # noqa: D102
+        return _trapezoid_interval(self, name)
+
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
         return _trapezoid_points(self.a, self.b, self.h), None
 
@@ -453,6 +305,9 @@ class HollowTrapezoid(Section):
         "t": "wall thickness",
     }
     _formula = staticmethod(_hollow_trapezoid)
+
+    def free_interval(self, name: str) -> tuple[float, float]:  # noqa: D102
+        return _trapezoid_interval(self, name)
 
     def _check_shape(self) -> None:
         _check_trapezoid(self.kind, self.a, self.b)
@@ -502,123 +357,3 @@ class HollowTrapezoid(Section):
         ao, bo, ho = _trapezoid_offset(self.a, self.b, self.h, self.t)
         inner = _trapezoid_points(self.a, self.b, self.h, base=self.t)[::-1]
         return _trapezoid_points(ao, bo, ho), inner
-
-
-#: The six section types, by their ``kind``.
-SECTION_TYPES: dict[str, type[Section]] = {
-    cls.kind: cls
-    for cls in (
-        SolidCircle,
-        HollowCircle,
-        SolidRectangle,
-        HollowRectangle,
-        SolidTrapezoid,
-        HollowTrapezoid,
-    )
-}
-
-
-def section_from_dimensions(kind: str, **dimensions: float) -> Section:
-    """Build a section from its kind name and dimensions [m].
-
-    Raises
-    ------
-    InvalidParameterError
-        For an unknown kind, a missing or unknown dimension, or invalid values.
-    """
-    check_choice("section", kind, tuple(SECTION_TYPES))
-    cls = SECTION_TYPES[kind]
-    names = cls.dimension_names()
-    for name in dimensions:
-        if name not in names:
-            raise InvalidParameterError(
-                f"{kind}.{name}", dimensions[name], "one of the dimensions " + ", ".join(names)
-            )
-    for name in names:
-        if name not in dimensions:
-            raise InvalidParameterError(f"{kind}.{name}", None, "given (a finite number > 0 m)")
-    return cls(**dimensions)
-
-
-def _free_interval(section: Section, free: str) -> tuple[float, float]:
-    """Valid open interval of one dimension with the others held [m]."""
-    dims = section.dimensions
-    low, high = 0.0, MAX_DIMENSION
-    if isinstance(section, SolidTrapezoid | HollowTrapezoid):
-        if free == "b":
-            high = dims["a"]
-        elif free == "a":
-            low = dims["b"]
-    return low, high
-
-
-def solve_equal_area(section: Section, target_area: float, free: str) -> Section:
-    """Solve one dimension so that the section has ``target_area`` (the paper's Step 3).
-
-    Parameters
-    ----------
-    section : Section
-        The section; every dimension except ``free`` is kept.
-    target_area : float
-        Area to reach [m²].
-    free : str
-        Name of the dimension to solve for (e.g. ``"t"``).
-
-    Returns
-    -------
-    Section
-        A copy with ``free`` solved. Where several values reach the area (possible for
-        the hollow trapezoid), the one nearest the current value is returned.
-
-    Raises
-    ------
-    InvalidParameterError
-        If ``free`` is not a dimension of the section or ``target_area`` is not > 0.
-    NoSolutionError
-        If no valid value of ``free`` gives the target area.
-    """
-    if not isinstance(section, Section):
-        raise InvalidParameterError("section", section, "a Section")
-    names = section.dimension_names()
-    if not isinstance(free, str) or free not in names:
-        raise InvalidParameterError(
-            "free", free, f"a dimension of {section.kind}: " + ", ".join(names)
-        )
-    target = check_number("target_area", target_area, low=0.0, unit="m²")
-    dims = section.dimensions
-    low, high = _free_interval(section, free)
-
-    def residual(x: float) -> float:
-        values = [x if n == free else dims[n] for n in names]
-        return float(section.formula(*values)[0]) - target
-
-    # The area is monotonic in every dimension except the hollow trapezoid's b and h,
-    # so scan a log-spaced grid over the open interval for sign changes.
-    lo = MIN_DIMENSION if low == 0 else low * (1 + 1e-12)
-    hi = high * (1 - 1e-12)
-    grid = np.geomspace(lo, hi, 400) if low == 0 else np.linspace(lo, hi, 400)
-    values = np.array([residual(x) for x in grid])
-    roots = []
-    for k in np.flatnonzero(np.sign(values[:-1]) != np.sign(values[1:])):
-        roots.append(brentq(residual, grid[k], grid[k + 1], xtol=1e-15, rtol=1e-14))
-    roots += [float(x) for x in grid[values == 0]]
-    if not roots:
-        reach_lo, reach_hi = float(values.min()) + target, float(values.max()) + target
-        others = ", ".join(f"{n} = {dims[n]:g} m" for n in names if n != free)
-        raise NoSolutionError(
-            f"No {section.kind}.{free} in ({low:g}, {high:g}) m gives the area {target:.6g} m²"
-            f" with {others}: the reachable areas are {reach_lo:.6g} to {reach_hi:.6g} m²."
-            f" Change the other dimensions (a thinner wall or smaller sides) or the target."
-        )
-    valid = []
-    for x in sorted(roots, key=lambda x: abs(x - dims[free])):
-        try:
-            valid.append(section.replace(**{free: x}))
-        except InvalidParameterError:
-            continue
-    if not valid:
-        raise NoSolutionError(
-            f"The {section.kind}.{free} that gives the area {target:.6g} m² makes the section "
-            f"invalid (e.g. a wall too large for the shape). Change the other dimensions."
-        )
-    return valid[0]
