@@ -4,8 +4,9 @@ Runs, in one process:
   1. crosslink.run_study() -- every run of every section and case in one solve_ivp call;
   2. a loop of one solve_ivp call per run, on the same physical-time dynamics, at the same
      method and tolerances (DOP853, rtol 1e-12, atol 1e-14);
-and prints both times, their ratio and the largest end-angle difference. Also shows how a
-loose tolerance (MATLAB ode45's defaults: RK45, RelTol 1e-3, AbsTol 1e-6) inflates the MPD.
+and prints both times, their ratio and the largest end-angle difference, and the share of
+the study's time its beam measures (crosslink.beam) take. Also shows how a loose tolerance
+(MATLAB ode45's defaults: RK45, RelTol 1e-3, AbsTol 1e-6) inflates the MPD.
 
     python benchmarks/bench_study.py [--repeat 20]
 
@@ -24,9 +25,12 @@ from scipy.integrate import solve_ivp
 
 import crosslink
 from crosslink.arm import gravity_coefficient, joint_inertia
+from crosslink.beam import _measures as beam_measures_of
+from crosslink.beam import motion_grid
 from crosslink.dynamics import nominal_torque
+from crosslink.materials import material
 from crosslink.sections import in_plane_moments
-from crosslink.sensitivity import inertia_sensitivity
+from crosslink.sensitivity import _inertia_sensitivity
 
 
 def per_run_loop(result: crosslink.StudyResult, rtol: float, atol: float) -> np.ndarray:
@@ -66,7 +70,7 @@ def main() -> None:
     crosslink.run_study()  # warm up imports and caches
     times = []
     for _ in range(args.repeat):
-        inertia_sensitivity.cache_clear()  # time the whole study, not a warm cache
+        _inertia_sensitivity.cache_clear()  # time the whole study, not a warm cache
         start = time.perf_counter()
         result = crosslink.run_study()
         times.append(time.perf_counter() - start)
@@ -91,6 +95,23 @@ def main() -> None:
     print(f"per-run solve_ivp    : {loop * 1e3:8.1f} ms  (one call per run, same method/tolerance)")
     print(f"speed-up             : {loop / batched:8.1f} x")
     print(f"max |Δ end angle|    : {diff:.3e} rad")
+
+    # The beam measures' share of the study: the same measures alone, timed in this run.
+    grid_times = []
+    opts = result.options
+    steel = material(opts.material)
+    for _ in range(args.repeat):
+        start = time.perf_counter()
+        grids: dict = {}
+        for r in result.results:
+            if r.case not in grids:
+                grids[r.case] = motion_grid(r.case)
+            beam_measures_of(r.section, r.case, grids[r.case], opts.link_length, opts.density,
+                             steel, opts.in_plane_axis)  # fmt: skip
+        grid_times.append(time.perf_counter() - start)
+    structural = statistics.median(grid_times)
+    print(f"of which beam measures: median {structural * 1e3:8.2f} ms  "
+          f"({structural / batched:.1%} of the study)")  # fmt: skip
 
     print("\nsolver tolerance and the MPD (solid circle, case 1):")
     for label, opts in (

@@ -8,7 +8,9 @@ All quantities in SI: m, kg, s, rad, N·m.
 
 Map of the package
 ------------------
-``sections``     the six cross sections: area, centroid, second moments, equal-area solver
+``sections``     cross sections: the paper's six, a catalogue library, any polygon
+``materials``    density, Young's modulus and yield strength, with sources
+``beam``         the link as an elastic beam: EI, deflection, stress, first frequency
 ``arm``          pseudo-inertia matrix J, joint inertia M11, gravity torque G1
 ``trajectory``   the quintic joint trajectory
 ``case``         an operating case (motion time, payload, gravity, final angle)
@@ -25,7 +27,8 @@ Map of the package
 ``cli``          the ``crosslink`` command
 """
 
-from . import cost
+from . import beam, cost, materials
+from .beam import BeamMeasures, beam_measures
 from .case import Case
 from .dynamics import SolverOptions
 from .errors import (
@@ -35,16 +38,23 @@ from .errors import (
     InvalidParameterError,
     NoSolutionError,
 )
+from .materials import NAMED_MATERIALS, Material
 from .metrics import EllipseMeasures, ellipse_measures, ellipse_outline
 from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
 from .sections import (
+    Angle,
+    Channel,
     HollowCircle,
     HollowRectangle,
     HollowTrapezoid,
+    IBeam,
+    Polygon,
+    RectangularTube,
     Section,
     SolidCircle,
     SolidRectangle,
     SolidTrapezoid,
+    Tee,
     section_from_dimensions,
     solve_equal_area,
 )
@@ -65,21 +75,29 @@ __version__ = "0.1.0"
 
 __all__ = [
     "MATERIALS",
+    "NAMED_MATERIALS",
     "PAPER_AREA",
     "PAPER_CASES",
     "PAPER_SECTIONS",
+    "Angle",
     "Band",
+    "BeamMeasures",
     "Case",
     "CaseResult",
+    "Channel",
     "ComputationTimeout",
     "CrosslinkError",
     "EllipseMeasures",
     "HollowCircle",
     "HollowRectangle",
     "HollowTrapezoid",
+    "IBeam",
     "IntegrationError",
     "InvalidParameterError",
+    "Material",
     "NoSolutionError",
+    "Polygon",
+    "RectangularTube",
     "RunHistory",
     "Section",
     "Sensitivity",
@@ -89,13 +107,17 @@ __all__ = [
     "SolverOptions",
     "StudyOptions",
     "StudyResult",
+    "Tee",
     "Tolerances",
     "Validity",
     "__version__",
+    "beam",
+    "beam_measures",
     "cost",
     "ellipse_measures",
     "ellipse_outline",
     "inertia_sensitivity",
+    "materials",
     "run_history",
     "run_study",
     "section_from_dimensions",

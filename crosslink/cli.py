@@ -111,7 +111,9 @@ def _options_parser() -> argparse.ArgumentParser:
     g.add_argument(
         "--density", type=float, metavar="KG_M3", help="density [kg/m³] (default 7850, steel)"
     )
-    g.add_argument("--material", choices=list(MATERIALS), help="named material (sets density)")
+    g.add_argument("--material", choices=list(MATERIALS),
+                   help="named material: sets the density, and E and the yield strength of the "
+                        "beam measures (default steel)")  # fmt: skip
     g.add_argument(
         "--in-plane",
         choices=IN_PLANE_AXES,
@@ -340,6 +342,7 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         ellipse_scale=args.ellipse_scale,
         include_length_sensitivity=args.include_length,
         solver=SolverOptions(args.solver, args.rtol, args.atol, args.time_limit, args.max_steps),
+        material=args.material or "steel",
     )
 
 

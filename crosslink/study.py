@@ -20,6 +20,8 @@ import numpy as np
 import pandas as pd
 
 from .arm import gravity_coefficient, joint_inertia
+from .beam import BeamMeasures, motion_grid
+from .beam import _measures as beam_measures_of
 from .case import Case
 from .dynamics import (
     TORQUE_ERROR_MODELS,
@@ -36,6 +38,7 @@ from .errors import (
     check_choice,
     check_number,
 )
+from .materials import Material, material
 from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures, measure_columns
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
 from .sensitivity import Sensitivity, inertia_sensitivity
@@ -93,6 +96,11 @@ class StudyOptions:
     nonlinearity_limit : float
         Warn when more than this fraction of the end positions' variance is not
         explained by a linear model in the parameters (default 0.01).
+    material : str or Material
+        The link's material for its beam measures: Young's modulus and yield strength
+        (default "steel"; see :mod:`crosslink.materials`). The density of the study is
+        ``density``, so the beam and the rigid-body dynamics weigh the same link; the
+        command line's ``--material`` sets both.
     """
 
     link_length: float = 0.5
@@ -105,9 +113,11 @@ class StudyOptions:
     include_length_sensitivity: bool = False
     solver: SolverOptions = SolverOptions()
     nonlinearity_limit: float = 0.01
+    material: str | Material = "steel"
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
+        material(self.material)  # a known name or a Material
         set_(
             self,
             "link_length",
@@ -193,6 +203,8 @@ class CaseResult:
     measures : EllipseMeasures
     sensitivity : Sensitivity
     validity : Validity
+    beam : BeamMeasures
+        The link as a beam in this case (:mod:`crosslink.beam`).
     """
 
     section_name: str
@@ -211,6 +223,7 @@ class CaseResult:
     measures: EllipseMeasures
     sensitivity: Sensitivity
     validity: Validity
+    beam: BeamMeasures
 
     @property
     def n_parameters(self) -> int:
@@ -243,6 +256,14 @@ class CaseResult:
             "K": s.trace,
             "L": s.vector_length,
             "warning": v.warning,
+            "mass": self.beam.mass,
+            "EI": self.beam.bending_stiffness,
+            "static_deflection": self.beam.static_deflection,
+            "worst_static_deflection": self.beam.worst_static_deflection,
+            "peak_root_moment": self.beam.peak_root_moment,
+            "peak_stress": self.beam.peak_stress,
+            "safety_factor": self.beam.safety_factor,
+            "first_frequency": self.beam.first_frequency,
         }
 
     def runs_frame(self) -> pd.DataFrame:
@@ -591,7 +612,10 @@ def _validity(
     return Validity(spread, nonlinearity, warning)
 
 
-def _finish(g: _Group, end_angles: np.ndarray, opts: StudyOptions) -> CaseResult:
+def _finish(
+    g: _Group, end_angles: np.ndarray, opts: StudyOptions, grids: dict[Case, Any] | None = None
+) -> CaseResult:
+    """The result of one group; ``grids`` shares each case's motion grid between sections."""
     l_run = g.values[:, len(g.names) - 2]
     angles, nominal_angle = end_angles[:-1], end_angles[-1]
     positions = np.column_stack([l_run * np.cos(angles), l_run * np.sin(angles)])
@@ -606,6 +630,11 @@ def _finish(g: _Group, end_angles: np.ndarray, opts: StudyOptions) -> CaseResult
         opts.in_plane_axis,
         opts.include_length_sensitivity,
     )
+    grids = {} if grids is None else grids
+    if g.case not in grids:
+        grids[g.case] = motion_grid(g.case)
+    beam = beam_measures_of(g.section, g.case, grids[g.case], l, opts.density,
+                            material(opts.material), opts.in_plane_axis)  # fmt: skip
     for arr in (g.nominal, g.levels, g.values, angles, positions):
         arr.setflags(write=False)
     return CaseResult(
@@ -627,6 +656,7 @@ def _finish(g: _Group, end_angles: np.ndarray, opts: StudyOptions) -> CaseResult
         validity=_validity(
             g.levels, positions, angles, opts.nonlinearity_limit, l, g.case.gravity > 0
         ),
+        beam=beam,
     )
 
 
@@ -680,10 +710,12 @@ def run_study(
         for name, section in section_items
     ]
     ends = _integrate(groups, opts.solver)
-    results = tuple(_finish(g, end, opts) for g, end in zip(groups, ends, strict=True))
+    grids: dict[Case, Any] = {}
+    results = tuple(_finish(g, end, opts, grids) for g, end in zip(groups, ends, strict=True))
     for r in results:
         row = r.row()
         row.pop("max_mahalanobis")  # inf is a legitimate answer for a degenerate ellipse
+        row.pop("safety_factor")  # and so is an unloaded link's
         if not all(np.isfinite(v) for v in row.values() if isinstance(v, float)):
             raise CrosslinkError(  # pragma: no cover - guarded by the checks above
                 f"{r.section_name} in case {r.case_name} produced a non-finite measure"

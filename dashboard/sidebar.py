@@ -97,6 +97,8 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
             covariance=v["cov"],
             ellipse_scale=v["s"],
             solver=P.SOLVERS[v["solver"]],
+            # E and yield strength of the beam measures: the named material's, else steel's
+            material=v["material"] if v["material"] in crosslink.MATERIALS else "steel",
         )
     except crosslink.InvalidParameterError as err:
         where = P.LINK_LENGTH if err.parameter == "link_length" else P.WORST_CASE_LEVEL

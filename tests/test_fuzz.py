@@ -81,5 +81,8 @@ def test_any_input_runs_finite_or_raises_a_crosslink_error(raw, section):
     row = result.to_dataframe().iloc[0]
     for name, value in row.items():
         if isinstance(value, float) and name != "max_mahalanobis":
+            if name == "safety_factor" and row["peak_stress"] == 0:
+                assert value == math.inf  # an unloaded link (no motion, no gravity)
+                continue
             assert math.isfinite(value), (name, value)
     assert result.runs_dataframe()[["end_x", "end_y"]].notna().all().all()

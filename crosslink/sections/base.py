@@ -227,7 +227,9 @@ class Section:
         ``in_plane_axis`` puts in the plane of motion (the height ``v`` or the width ``w``).
         """
         check_choice("in_plane_axis", in_plane_axis, IN_PLANE_AXES)
-        outer, _ = self.boundary()
+        # Circles are drawn as n-gons from the angle 0: any n divisible by 4 has their
+        # extreme points at 90° steps, so 4 is exact and cheapest.
+        outer, _ = self.boundary(n_arc=4)
         if in_plane_axis == "height":
             return float(np.max(np.abs(outer[:, 1] - self.properties.centroid)))
         return float(np.max(np.abs(outer[:, 0] - self.centroid_width)))

@@ -1,0 +1,285 @@
+"""The link as a beam: closed forms, an independent finite-element beam, inverse dynamics."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import crosslink
+from crosslink import beam
+from crosslink.arm import gravity_coefficient, joint_inertia
+from crosslink.dynamics import nominal_torque
+from crosslink.materials import NAMED_MATERIALS, Material, material
+from crosslink.sections import Angle, IBeam, in_plane_moments
+
+CLOSED = 1e-12  # a closed form against the same closed form written otherwise
+FE_REL = 1e-7  # Hermite beams: exact at the nodes in statics (40 elements); in frequency
+# 24 elements converge to ~2e-8 (more elements lose to round-off with a heavy tip mass)
+BLEVINS_REL = 2e-5  # Blevins's table gives λ to 5-6 figures
+
+EI, LINE, L = 2.5e4, 9.87, 0.5  # a steel solid circle of r = 20 mm, 0.5 m long
+
+
+def fe_beam(stiffness, line_mass, length, tip_mass, tip_force, line_load, elements=40):
+    """(tip deflection, first frequency [Hz]) of a clamped-free Euler-Bernoulli beam by FE.
+
+    Hermite cubic elements with consistent mass, a point mass and a point force at the tip,
+    a uniform load per length: written here from the textbook element matrices, sharing no
+    code with crosslink.beam.
+    """
+    h = length / elements
+    hh = h * h
+    k = stiffness / h**3 * np.array([
+        [12, 6 * h, -12, 6 * h],
+        [6 * h, 4 * hh, -6 * h, 2 * hh],
+        [-12, -6 * h, 12, -6 * h],
+        [6 * h, 2 * hh, -6 * h, 4 * hh],
+    ])  # fmt: skip
+    m = line_mass * h / 420 * np.array([
+        [156, 22 * h, 54, -13 * h],
+        [22 * h, 4 * hh, 13 * h, -3 * hh],
+        [54, 13 * h, 156, -22 * h],
+        [-13 * h, -3 * hh, -22 * h, 4 * hh],
+    ])  # fmt: skip
+    f = line_load * np.array([h / 2, h * h / 12, h / 2, -h * h / 12])
+    n = 2 * (elements + 1)
+    K, M, F = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+    for e in range(elements):
+        idx = slice(2 * e, 2 * e + 4)
+        K[idx, idx] += k
+        M[idx, idx] += m
+        F[idx] += f
+    M[-2, -2] += tip_mass
+    F[-2] += tip_force
+    free = slice(2, n)  # clamped at the root: no deflection, no slope
+    u = np.linalg.solve(K[free, free], F[free])
+    omega2 = scipy.linalg.eigh(K[free, free], M[free, free], eigvals_only=True,
+                               subset_by_index=[0, 0])[0]  # fmt: skip
+    return u[-2], math.sqrt(omega2) / (2 * math.pi)
+
+
+# -- deflection ---------------------------------------------------------------------------
+
+
+def test_tip_deflection_closed_forms():
+    p, w = 5.0 * 9.81, LINE * 9.81
+    assert beam.tip_deflection(EI, L, 0.0, 5.0, 9.81) == pytest.approx(
+        p * L**3 / (3 * EI), rel=CLOSED
+    )
+    assert beam.tip_deflection(EI, L, LINE, 0.0, 9.81) == pytest.approx(
+        w * L**4 / (8 * EI), rel=CLOSED
+    )
+    both = beam.tip_deflection(EI, L, LINE, 5.0, 9.81)
+    assert beam.tip_deflection(EI, L, LINE, 5.0, 9.81, math.pi / 3) == pytest.approx(
+        both / 2, rel=CLOSED
+    )
+    assert beam.tip_deflection(EI, L, LINE, 5.0, 0.0) == 0.0
+
+
+def test_tip_deflection_matches_a_finite_element_beam():
+    ours = beam.tip_deflection(EI, L, LINE, 5.0, 9.81)
+    fe, _ = fe_beam(EI, LINE, L, 5.0, 5.0 * 9.81, LINE * 9.81)
+    assert fe == pytest.approx(ours, rel=FE_REL)
+
+
+# -- frequency ----------------------------------------------------------------------------
+
+
+def test_first_frequency_without_tip_mass_is_the_cantilever_root():
+    f = beam.first_frequency(EI, LINE, L, 0.0)
+    assert f == pytest.approx(
+        1.8751040687**2 * math.sqrt(EI / (LINE * L**4)) / (2 * math.pi), rel=1e-10
+    )
+    # continuous as the tip mass vanishes (the root finder, not the shortcut)
+    assert beam.first_frequency(EI, LINE, L, 1e-12) == pytest.approx(f, rel=1e-9)
+
+
+def test_a_heavy_tip_gives_the_spring_mass_frequency():
+    heavy = 1e4 * LINE * L
+    spring = math.sqrt(3 * EI / (heavy * L**3)) / (2 * math.pi)
+    assert beam.first_frequency(EI, LINE, L, heavy) == pytest.approx(spring, rel=1e-4)
+
+
+@pytest.mark.parametrize(("mu", "lam"), [(1.0, 1.24792), (2.0, 1.07620)])
+def test_frequency_equation_roots_match_blevins(mu, lam):
+    """Blevins, Formulas for Natural Frequency and Mode Shape, table 8-8 (first mode)."""
+    f = beam.first_frequency(EI, LINE, L, mu * LINE * L)
+    assert f == pytest.approx(lam**2 * math.sqrt(EI / (LINE * L**4)) / (2 * math.pi),
+                              rel=2 * BLEVINS_REL)  # fmt: skip
+
+
+@pytest.mark.parametrize("tip_mass", [0.0, 0.3, 0.5 * LINE * L, 5.0, 200.0])
+def test_first_frequency_matches_a_finite_element_beam(tip_mass):
+    _, fe = fe_beam(EI, LINE, L, tip_mass, 0.0, 0.0, elements=24)
+    assert fe == pytest.approx(beam.first_frequency(EI, LINE, L, tip_mass), rel=FE_REL)
+
+
+# -- the root moment is the joint torque ---------------------------------------------------
+
+
+@pytest.mark.parametrize("case_id", [1, 2, 3, 4])
+@pytest.mark.parametrize("axis", ["height", "width"])
+def test_root_moment_equals_the_inverse_dynamics_torque_at_every_instant(case_id, axis):
+    case = crosslink.PAPER_CASES[case_id]
+    t = np.linspace(0, case.motion_time, 201)
+    for name, section in crosslink.PAPER_SECTIONS.items():
+        props = section.properties
+        i_y, _ = in_plane_moments(props, axis)
+        inertia = joint_inertia(props.area, i_y, 0.5, 7850.0, case.payload_mass)
+        gravity = gravity_coefficient(props.area, 0.5, 7850.0, case.payload_mass, case.gravity)
+        torque = nominal_torque(case.trajectory, inertia, gravity, t)
+        moment = beam.root_moment(section, case, 0.5, 7850.0, t, axis)
+        assert moment == pytest.approx(torque, rel=1e-12, abs=1e-12 * np.max(np.abs(torque))), name
+
+
+# -- the measures --------------------------------------------------------------------------
+
+
+def test_measures_of_the_paper_six_in_case_1():
+    """Steel, l = 0.5 m, 5 kg payload: the figures issue 11 quoted, from our own formulas."""
+    m = {
+        n: beam.beam_measures(s, crosslink.PAPER_CASES[1])
+        for n, s in crosslink.PAPER_SECTIONS.items()
+    }
+    worst = {n: v.worst_static_deflection for n, v in m.items()}
+    assert min(worst, key=worst.get) == "hollow_rectangle"
+    assert max(worst, key=worst.get) == "solid_trapezoid"
+    assert worst["hollow_rectangle"] == pytest.approx(0.0204e-3, rel=5e-3)
+    assert worst["solid_trapezoid"] == pytest.approx(0.1785e-3, rel=5e-3)
+    freq = {n: v.first_frequency for n, v in m.items()}
+    assert 39 < min(freq.values()) < 40 and 116 < max(freq.values()) < 117
+    for v in m.values():
+        assert v.mass == pytest.approx(7850 * crosslink.PAPER_AREA * 0.5, rel=2e-3)
+        assert v.static_deflection == pytest.approx(v.worst_static_deflection / 2, rel=CLOSED)
+        assert v.safety_factor == pytest.approx(250e6 / v.peak_stress, rel=CLOSED)
+        assert v.quasi_static and v.frequency_ratio == pytest.approx(v.first_frequency * 0.5)
+
+
+def test_peak_stress_is_the_flexure_formula():
+    section = IBeam(0.05, 0.1, 0.008, 0.005)
+    m = beam.beam_measures(section, crosslink.PAPER_CASES[1], 0.5, "aluminium")
+    i = section.properties.second_moment_height
+    assert m.peak_stress == pytest.approx(m.peak_root_moment * 0.05 / i, rel=CLOSED)
+    t = np.linspace(0, 0.5, 4001)
+    moments = beam.root_moment(section, crosslink.PAPER_CASES[1], 0.5, 2700.0, t)
+    assert m.peak_root_moment == pytest.approx(np.max(np.abs(moments)), rel=1e-6)
+
+
+def test_an_unsymmetric_section_bends_with_its_effective_moment():
+    angle = Angle(0.05, 0.04, 0.005)
+    p = angle.properties
+    i_y, i_z, i_yz = p.second_moment_height, p.second_moment_width, angle.product_moment
+    assert beam.bending_stiffness(angle, 2e11) == pytest.approx(
+        2e11 * (i_y - i_yz**2 / i_z), rel=CLOSED)  # fmt: skip
+    assert beam.bending_stiffness(angle, 2e11) < 2e11 * i_y
+    circle = crosslink.SolidCircle(0.02)
+    assert beam.bending_stiffness(circle, 2e11) == pytest.approx(
+        2e11 * math.pi * 0.02**4 / 4, rel=CLOSED
+    )
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(0.5, 4.0), st.floats(0.5, 4.0))
+def test_deflection_and_frequency_scale_with_stiffness_and_length(k_e, k_l):
+    base = beam.tip_deflection(EI, L, LINE, 5.0, 9.81)
+    assert beam.tip_deflection(EI * k_e, L, LINE, 5.0, 9.81) == pytest.approx(base / k_e, rel=1e-12)
+    f = beam.first_frequency(EI, LINE, L, 5.0)
+    assert beam.first_frequency(EI * k_e, LINE, L, 5.0) == pytest.approx(
+        f * math.sqrt(k_e), rel=1e-9
+    )
+    # a longer link is softer and slower
+    assert beam.tip_deflection(EI, L * k_l, LINE, 5.0, 9.81) > base * (k_l >= 1) * 0.999
+    assert (beam.first_frequency(EI, LINE, L * k_l, 5.0) < f) == (k_l > 1)
+
+
+# -- materials and bad input ---------------------------------------------------------------
+
+
+def test_named_materials_keep_the_densities_crosslink_always_used():
+    assert {n: m.density for n, m in NAMED_MATERIALS.items()} == dict(crosslink.MATERIALS)
+    assert material("steel").youngs_modulus == 200e9
+    custom = Material("bronze", 8800.0, 110e9, 200e6)
+    assert material(custom) is custom
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda: material("unobtainium"), r"material = 'unobtainium' is invalid: must be one of"),
+        (lambda: material(None), r"material = None"),
+        (lambda: Material("x", -1.0, 1e9, 1e6), r"material\.density = -1"),
+        (lambda: Material("x", 1000.0, 0.0, 1e6), r"material\.youngs_modulus = 0"),
+        (lambda: Material("x", 1000.0, 1e9, float("nan")), r"material\.yield_strength = nan"),
+        (lambda: Material("", 1000.0, 1e9, 1e6), r"material\.name"),
+        (lambda: beam.beam_measures(None, crosslink.Case()), r"section = None"),
+        (lambda: beam.beam_measures(crosslink.SolidCircle(0.02), 1), r"case = 1"),
+        (lambda: beam.beam_measures(crosslink.SolidCircle(0.02), crosslink.Case(), -0.5),
+         r"link_length = -0\.5"),
+        (lambda: beam.beam_measures(crosslink.SolidCircle(0.02), crosslink.Case(),
+                                    in_plane_axis="diagonal"), r"in_plane_axis = 'diagonal'"),
+        (lambda: beam.beam_measures(crosslink.SolidCircle(0.02), crosslink.Case(), density=0),
+         r"density = 0"),
+        (lambda: beam.bending_stiffness(crosslink.SolidCircle(0.02), -2e11), r"youngs_modulus"),
+    ],
+)  # fmt: skip
+def test_bad_input_names_the_parameter(call, match):
+    with pytest.raises(crosslink.InvalidParameterError, match=match):
+        call()
+
+
+# -- in the study ------------------------------------------------------------------------
+
+BEAM_COLUMNS = ["mass", "EI", "static_deflection", "worst_static_deflection",
+                "peak_root_moment", "peak_stress", "safety_factor", "first_frequency"]  # fmt: skip
+
+
+def test_the_study_table_gains_the_beam_columns_after_todays(paper_study):
+    import pandas as pd
+
+    reference = pd.read_csv(crosslink_reference())
+    frame = paper_study.to_dataframe()
+    assert list(frame.columns) == [*reference.columns, *BEAM_COLUMNS]
+    for r in paper_study.results:
+        alone = beam.beam_measures(r.section, r.case, 0.5, "steel", 7850.0)
+        assert dataclasses.astuple(r.beam) == pytest.approx(dataclasses.astuple(alone), rel=1e-12)
+
+
+def crosslink_reference():
+    from pathlib import Path
+
+    return Path(__file__).resolve().parents[2] / "shared" / "reference" / "paper_study_default.csv"
+
+
+def test_the_material_changes_the_beam_and_nothing_else():
+    steel = crosslink.run_study(cases=[1]).to_dataframe()
+    alu = crosslink.run_study(cases=[1], material="aluminium").to_dataframe()
+    rigid = [c for c in steel.columns if c not in BEAM_COLUMNS]
+    assert alu[rigid].equals(steel[rigid])
+    assert (alu["EI"] / steel["EI"]).tolist() == pytest.approx([68.9 / 200] * 6, rel=1e-12)
+    assert (alu["mass"] == steel["mass"]).all()  # the density is the study's own
+    custom = Material("bronze", 8800.0, 110e9, 200e6)
+    bronze = crosslink.run_study(cases=[1], material=custom).to_dataframe()
+    assert bronze["safety_factor"].tolist() == pytest.approx(
+        (steel["safety_factor"] * 200 / 250).tolist(), rel=1e-12)  # fmt: skip
+    with pytest.raises(crosslink.InvalidParameterError, match="material = 'unobtainium'"):
+        crosslink.StudyOptions(material="unobtainium")
+
+
+def test_the_command_line_material_sets_density_and_stiffness(capsys):
+    import io
+
+    import pandas as pd
+
+    from crosslink.cli import main
+
+    assert main(["study", "--cases", "1", "--material", "aluminium", "--out", "-"]) == 0
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    expected = crosslink.run_study(cases=[1], density=2700.0, material="aluminium").to_dataframe()
+    assert frame["EI"].tolist() == pytest.approx(expected["EI"].tolist(), rel=1e-12)
+    assert frame["mass"].tolist() == pytest.approx(expected["mass"].tolist(), rel=1e-12)
