@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
+from .designfile import load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
@@ -38,7 +39,7 @@ from .propagation import (
     probability_within,
     propagate,
 )
-from .sections import IN_PLANE_AXES, Section, solve_equal_area
+from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
 from .uncertainty import Band, Tolerances
 
@@ -54,6 +55,9 @@ _TABLE_COLUMNS = {
     "area": "area [m²]",
     "TI": "TI [kg·m²]",
     "L": "L",
+    "worst_static_deflection": "deflection [m]",
+    "safety_factor": "SF",
+    "first_frequency": "f1 [Hz]",
 }
 
 
@@ -67,6 +71,12 @@ class _Parser(argparse.ArgumentParser):
 def _options_parser() -> argparse.ArgumentParser:
     p = _Parser(add_help=False)
     g = p.add_argument_group("what to run")
+    g.add_argument(
+        "--design",
+        metavar="FILE.toml",
+        help="a design file: sections (any family or polygon), cases, material, tolerances and "
+        "conventions (see examples/); replaces the options below",
+    )
     g.add_argument(
         "--sections",
         nargs="+",
@@ -236,13 +246,51 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, text in (
-        ("study", "one row per section × case: MPP, MPD, ellipse, TI, K, L, warning"),
+        ("study", "one row per section × case: MPP, MPD, ellipse, TI, K, L, beam measures"),
         ("runs", "every worst-case run's parameters and end position"),
         ("sensitivity", "TI, K, each normalised sensitivity c_i and L per section"),
         ("paper", "run Table 3 and check each of the paper's stated findings"),
     ):
         sub.add_parser(name, parents=[common], help=text, description=text)
+    text = "list the section families, their dimensions and units (for design files)"
+    sub.add_parser("sections", help=text, description=text)
     return parser
+
+
+#: Options a design file replaces (their destinations in the parsed arguments).
+_DESIGNED = ("sections", "cases", "dim", "equal_area", "motion_time", "payload", "gravity",
+             "theta_final", "link_length", "density", "material", "in_plane", "dim_tol",
+             "dim_band", "length_tol", "length_band", "torque_tol", "torque_band",
+             "sigma_level", "worst_case_level", "torque_error", "covariance", "ellipse_scale",
+             "include_length", "solver", "rtol", "atol", "time_limit", "max_steps",
+             "method")  # fmt: skip
+
+
+def _check_design_alone(args: argparse.Namespace) -> None:
+    """Refuse options that a design file replaces: the file says it all."""
+    defaults = _options_parser()
+    for dest in _DESIGNED:
+        if getattr(args, dest) != defaults.get_default(dest):
+            flag = "--" + dest.replace("_", "-")
+            raise InvalidParameterError(
+                flag, getattr(args, dest), "left out with --design",
+                "The design file describes the sections, cases and conventions: put it there "
+                "(see examples/).",
+            )  # fmt: skip
+    if args.command == "paper":
+        raise InvalidParameterError("--design", args.design, "used with study, runs or "
+                                    "sensitivity (paper runs the paper's own Table 3)")  # fmt: skip
+
+
+def _families() -> str:
+    """The section families and their dimensions, one per line."""
+    lines = []
+    for kind, cls in SECTION_TYPES.items():
+        dims = ", ".join(f"{n} ({cls.descriptions[n]}) [m]" for n in cls.dimension_names())
+        extra = "; outer = [[w, v], ...], holes = [[[w, v], ...], ...] [m]"
+        extra = extra if cls is Polygon else ""
+        lines.append(f"{kind:18} {cls.label}: {dims}{extra}")
+    return "\n".join(lines)
 
 
 def _band(args: argparse.Namespace, name: str, default: float) -> Band:
@@ -514,7 +562,15 @@ def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        if args.command == "sections":
+            _say(_families())
+            return _flushed(args)
         _check_out(args.out)
+        if args.design is not None:
+            _check_design_alone(args)
+            design = load_design(args.design)
+            result = run_study(design.sections, design.cases, design.options)
+            return _report(args, result)
         if args.method:
             if args.command != "study":
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -524,21 +580,7 @@ def _main(argv: Sequence[str] | None) -> int:
             _write(frame, args.out)
             return 0
         result = run_study(_sections(args), _cases(args), _study_options(args))
-        if args.command == "study":
-            if args.out != "-":
-                _print_study(result)
-            _write(result.to_dataframe(), args.out)
-        elif args.command == "runs":
-            frame = result.runs_dataframe()
-            _write(frame, args.out or "-")
-        elif args.command == "sensitivity":
-            frame = result.sensitivity_dataframe()
-            if args.out != "-":
-                _say(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
-            _write(frame, args.out)
-        else:
-            _print_paper(result)
-            _write(result.to_dataframe(), args.out)
+        return _report(args, result)
     except CrosslinkError as err:
         _complain(f"crosslink {args.command}: error: {err}")
         return 2
@@ -549,7 +591,30 @@ def _main(argv: Sequence[str] | None) -> int:
     except BrokenPipeError:  # e.g. `crosslink runs | head`: stop quietly, as Unix tools do
         _silence_stdout()
         return 1
-    try:  # what is still buffered fails here, not in the interpreter's shutdown
+
+
+def _report(args: argparse.Namespace, result: StudyResult) -> int:
+    """Print and write what the command asks for; the exit status."""
+    if args.command == "study":
+        if args.out != "-":
+            _print_study(result)
+        _write(result.to_dataframe(), args.out)
+    elif args.command == "runs":
+        _write(result.runs_dataframe(), args.out or "-")
+    elif args.command == "sensitivity":
+        frame = result.sensitivity_dataframe()
+        if args.out != "-":
+            _say(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
+        _write(frame, args.out)
+    else:
+        _print_paper(result)
+        _write(result.to_dataframe(), args.out)
+    return _flushed(args)
+
+
+def _flushed(args: argparse.Namespace) -> int:
+    """0, once what is still buffered is written (it fails here, not at shutdown)."""
+    try:
         if sys.stdout is not None:
             sys.stdout.flush()
     except BrokenPipeError:

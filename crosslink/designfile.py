@@ -1,0 +1,271 @@
+"""Design files: a study's sections, cases, materials, tolerances and conventions in TOML.
+
+Every quantity in SI (m, kg, s, rad, kg/m³, Pa). Every table is optional except at least
+one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one case
+(``cases = [...]`` or a ``[[case]]`` table). The schema, by example (``examples/*.toml``)::
+
+    paper_sections = true          # the paper's six (Table 2), besides your own
+    cases = [1, 3]                 # the paper's cases by number (Table 3)
+
+    [[case]]                       # and cases of your own (repeat the table)
+    name = "slow"                  # optional
+    motion_time = 2.0              # [s]
+    payload_mass = 5.0             # [kg]
+    gravity = 9.81                 # [m/s²]
+    theta_final = 1.0471975511965976   # [rad]
+
+    [sections.ibeam]               # one table per section; NAME is what tables call it
+    family = "i_beam"              # `crosslink sections` lists the families
+    b = 0.05                       # the family's dimensions [m]
+    h = 0.1
+    tf = 0.008
+    tw = 0.005
+    equal_area = "tw"              # optional: re-solve this dimension so that the area is
+    area = 0.0012566370614359172   # `area` [m²] (default the paper's π·0.02² m²)
+
+    [sections.triangle]
+    family = "polygon"
+    outer = [[0.0, 0.0], [0.06, 0.0], [0.03, 0.05]]   # vertices (w, v) [m]
+    holes = [[[0.025, 0.01], [0.035, 0.01], [0.03, 0.02]]]
+    height = 0.05                  # optional: scale the shape to this height [m]
+
+    [options]                      # fields of StudyOptions
+    link_length = 0.5              # [m]
+    material = "aluminium"         # a named material (sets the density unless it is given)
+    in_plane_axis = "height"
+    torque_error = "relative"
+    covariance = "sample"
+    ellipse_scale = 3.0
+    include_length_sensitivity = false
+    nonlinearity_limit = 0.01
+
+    [material]                     # or a material of your own (instead of options.material)
+    name = "bronze"
+    density = 8800.0               # [kg/m³]
+    youngs_modulus = 110e9         # [Pa]
+    yield_strength = 200e6         # [Pa]
+
+    [tolerances]                   # bands as [lower, upper] fractions of nominal
+    dimension = [-0.001, 0.001]
+    length = [-0.001, 0.001]
+    torque = [-0.002, 0.002]
+    sigma_level = 3.0
+    worst_case_level = 3.0
+
+    [solver]
+    method = "DOP853"
+    rtol = 1e-12
+    atol = 1e-14
+    time_limit = 60.0              # [s]
+    max_steps = 200000
+
+A mistake is a :class:`DesignFileError` naming the file, the table, the key, the value and
+what is valid.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from .case import Case
+from .dynamics import SolverOptions
+from .errors import CrosslinkError, InvalidParameterError
+from .materials import NAMED_MATERIALS, Material
+from .presets import PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
+from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
+from .study import StudyOptions
+from .uncertainty import Band, Tolerances
+
+__all__ = ["Design", "DesignFileError", "load_design", "read_design"]
+
+_TOP = {"paper_sections", "cases", "case", "sections", "options", "material", "tolerances",
+        "solver"}  # fmt: skip
+_CASE_KEYS = {"name", "motion_time", "payload_mass", "gravity", "theta_final"}
+_OPTION_KEYS = {"link_length", "density", "material", "in_plane_axis", "torque_error",
+                "covariance", "ellipse_scale", "include_length_sensitivity",
+                "nonlinearity_limit"}  # fmt: skip
+_TOLERANCE_KEYS = {"dimension", "length", "torque", "sigma_level", "worst_case_level"}
+_SOLVER_KEYS = {f.name for f in dataclasses.fields(SolverOptions)}
+_MATERIAL_KEYS = {f.name for f in dataclasses.fields(Material)}
+
+
+class DesignFileError(CrosslinkError):
+    """A design file that cannot be read or describes an invalid study."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Design:
+    """What a design file describes: arguments for :func:`crosslink.run_study`."""
+
+    sections: dict[str, Section]
+    cases: dict[str, Case]
+    options: StudyOptions
+
+
+def load_design(path: str | Path) -> Design:
+    """Read and check a design file.
+
+    Raises
+    ------
+    DesignFileError
+        If the file cannot be read, is not TOML, or describes an invalid study; the
+        message names the file, the table and the key.
+    """
+    where = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise DesignFileError(f"{where}: cannot be read ({err})") from None
+    return read_design(text, where)
+
+
+def read_design(text: str, where: str = "<design>") -> Design:
+    """:func:`load_design` on the text of a file; ``where`` names it in errors."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise DesignFileError(f"{where}: not valid TOML: {err}") from None
+    _keys(where, "the top level", data, _TOP)
+    return Design(_read_sections(where, data), _read_cases(where, data),
+                  _read_options(where, data))  # fmt: skip
+
+
+def _fail(where: str, table: str, detail: str) -> DesignFileError:
+    return DesignFileError(f"{where}: {table}: {detail}")
+
+
+def _keys(where: str, table: str, data: dict[str, Any], valid: set[str]) -> None:
+    if not isinstance(data, dict):
+        raise _fail(where, table, f"must be a table, not {data!r}")
+    unknown = sorted(set(data) - valid)
+    if unknown:
+        raise _fail(where, table, f"unknown key {unknown[0]!r}; valid keys: "
+                    + ", ".join(sorted(valid)))  # fmt: skip
+
+
+def _build(where: str, table: str, make: Any, *args: Any, **kwargs: Any) -> Any:
+    """``make(*args, **kwargs)``, with its error placed in the file."""
+    try:
+        return make(*args, **kwargs)
+    except CrosslinkError as err:
+        raise _fail(where, table, str(err)) from None
+    except TypeError as err:  # e.g. a list where a number belongs
+        raise _fail(where, table, str(err)) from None
+
+
+def _read_sections(where: str, data: dict[str, Any]) -> dict[str, Section]:
+    sections: dict[str, Section] = {}
+    paper = data.get("paper_sections", False)
+    if not isinstance(paper, bool):
+        raise _fail(where, "paper_sections", f"= {paper!r} must be true or false")
+    if paper:
+        sections.update(PAPER_SECTIONS)
+    own = data.get("sections", {})
+    if not isinstance(own, dict):
+        raise _fail(where, "sections", "must be tables [sections.NAME]")
+    for name, spec in own.items():
+        table = f"[sections.{name}]"
+        if name in sections:
+            raise _fail(where, table, f"the name {name!r} is taken by a paper section")
+        if not isinstance(spec, dict):
+            raise _fail(where, table, "must be a table")
+        family = spec.get("family")
+        if family not in SECTION_TYPES:
+            raise _fail(where, table, f"family = {family!r} is invalid: must be one of "
+                        + ", ".join(SECTION_TYPES))  # fmt: skip
+        cls = SECTION_TYPES[family]
+        if cls is Polygon:
+            valid = {"family", "outer", "holes", "height", "equal_area", "area"}
+            _keys(where, table, spec, valid)
+            args = {k: spec[k] for k in ("outer", "holes", "height") if k in spec}
+            if "outer" not in args:
+                raise _fail(where, table, "outer is missing: give the vertices [[w, v], ...]")
+        else:
+            dims = set(cls.dimension_names())
+            _keys(where, table, spec, {"family", "equal_area", "area", *dims})
+            missing = sorted(dims - set(spec))
+            if missing:
+                raise _fail(where, table, f"{missing[0]} is missing: {family} needs "
+                            + ", ".join(cls.dimension_names()) + " [m]")  # fmt: skip
+            args = {k: spec[k] for k in cls.dimension_names()}
+        section = _build(where, table, cls, **args)
+        if "equal_area" in spec:
+            area = spec.get("area", PAPER_AREA)
+            section = _build(where, table, solve_equal_area, section, area, spec["equal_area"])
+        elif "area" in spec:
+            raise _fail(where, table, "area is given without equal_area (the dimension to solve)")
+        sections[name] = section
+    if not sections:
+        raise _fail(where, "sections", "none given: set paper_sections = true or add "
+                    "[sections.NAME] tables")  # fmt: skip
+    return sections
+
+
+def _read_cases(where: str, data: dict[str, Any]) -> dict[str, Case]:
+    from .presets import case_label
+
+    cases: dict[str, Case] = {}
+    numbers = data.get("cases", [])
+    if not isinstance(numbers, list) or not all(
+        isinstance(n, int) and not isinstance(n, bool) and n in PAPER_CASES for n in numbers
+    ):
+        raise _fail(where, "cases", f"= {numbers!r} is invalid: must be a list of the paper's "
+                    f"case numbers {sorted(PAPER_CASES)}")  # fmt: skip
+    for n in numbers:
+        if str(n) in cases:
+            raise _fail(where, "cases", f"case {n} is listed twice")
+        cases[str(n)] = PAPER_CASES[n]
+    own = data.get("case", [])
+    if not isinstance(own, list):
+        raise _fail(where, "[[case]]", "must be an array of tables [[case]]")
+    for k, spec in enumerate(own, start=1):
+        table = f"[[case]] #{k}"
+        _keys(where, table, spec, _CASE_KEYS)
+        case = _build(where, table, Case, **spec)
+        label = case_label(case)
+        if label in cases:
+            raise _fail(where, table, f"it is the same case as {label!r}; give it a name")
+        cases[label] = case
+    if not cases:
+        raise _fail(where, "cases", "none given: set cases = [1, ...] or add [[case]] tables")
+    return cases
+
+
+def _read_options(where: str, data: dict[str, Any]) -> StudyOptions:
+    options = dict(data.get("options", {}))
+    _keys(where, "[options]", options, _OPTION_KEYS)
+    if "material" in data:
+        if "material" in options:
+            raise _fail(where, "[material]", "give either [material] or options.material")
+        spec = data["material"]
+        _keys(where, "[material]", spec, _MATERIAL_KEYS)
+        options["material"] = _build(where, "[material]", Material, **spec)
+    chosen = options.get("material", "steel")
+    if isinstance(chosen, str) and chosen not in NAMED_MATERIALS:
+        raise _fail(where, "[options]", f"material = {chosen!r} is invalid: must be one of "
+                    + ", ".join(NAMED_MATERIALS) + " (or a [material] table)")  # fmt: skip
+    if "density" not in options:
+        mat = chosen if isinstance(chosen, Material) else NAMED_MATERIALS[chosen]
+        options["density"] = mat.density
+    if "tolerances" in data:
+        spec = dict(data["tolerances"])
+        _keys(where, "[tolerances]", spec, _TOLERANCE_KEYS)
+        for band in ("dimension", "length", "torque"):
+            if band in spec:
+                value = spec[band]
+                if not (isinstance(value, list) and len(value) == 2):
+                    raise _fail(where, "[tolerances]", f"{band} = {value!r} is invalid: must "
+                                "be [lower, upper] fractions, e.g. [-0.001, 0.001]")  # fmt: skip
+                spec[band] = _build(where, "[tolerances]", Band, *value)
+        options["tolerances"] = _build(where, "[tolerances]", Tolerances, **spec)
+    if "solver" in data:
+        spec = data["solver"]
+        _keys(where, "[solver]", spec, _SOLVER_KEYS)
+        options["solver"] = _build(where, "[solver]", SolverOptions, **spec)
+    try:
+        return StudyOptions(**options)
+    except InvalidParameterError as err:
+        raise _fail(where, "[options]", str(err)) from None
