@@ -101,14 +101,12 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
     )
     extent = 0.0
     for k, name in enumerate(names):
-        outer, inner = sections[name].outline()
-        centroid = sections[name].properties.centroid
+        outer, holes = sections[name].boundary()
+        centre = (sections[name].centroid_width, sections[name].properties.centroid)
         row, col = divmod(k, columns)
-        for ring, fill in ((outer, _colour(name, sections[name])), (inner, "white")):
-            if ring is None:
-                continue
-            pts = np.vstack([ring, ring[:1]]) * MM
-            pts[:, 1] -= centroid * MM
+        rings = [(outer, _colour(name, sections[name])), *((h, "white") for h in holes)]
+        for ring, fill in rings:
+            pts = (np.vstack([ring, ring[:1]]) - centre) * MM
             extent = max(extent, np.abs(pts).max())
             fig.add_trace(
                 go.Scatter(

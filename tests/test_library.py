@@ -248,3 +248,17 @@ def test_a_study_compares_library_sections_and_a_polygon_with_the_paper():
     alone = crosslink.run_study(None, [1]).to_dataframe().set_index("section")
     together = result.to_dataframe().set_index("section").loc[alone.index]
     assert together["area"].tolist() == pytest.approx(alone["area"].tolist(), rel=1e-9)
+
+
+def test_the_sections_figure_draws_every_hole_about_the_centroid():
+    from crosslink.figures import sections_figure
+
+    holes = [[(0.005, 0.01), (0.015, 0.01), (0.015, 0.02)],
+             [(0.025, 0.01), (0.035, 0.01), (0.035, 0.02)]]  # fmt: skip
+    angle = Angle(0.05, 0.04, 0.005)
+    fig = sections_figure({"poly": Polygon(SQUARE, holes), "angle": angle}, columns=2)
+    rings = [t for t in fig.data if t.fill == "toself"]
+    assert len(rings) == 1 + 2 + 1  # the polygon's outline and both holes, the angle's outline
+    assert [t.fillcolor for t in rings[:3]].count("white") == 2
+    w = np.asarray(rings[3].x) / 1e3
+    assert w.min() == pytest.approx(-angle.b / 2 - angle.centroid_width, rel=1e-12)
