@@ -57,6 +57,7 @@ __all__ = [
     "beam_measures",
     "bending_stiffness",
     "first_frequency",
+    "gravity_sag",
     "root_moment",
     "tip_deflection",
 ]
@@ -113,6 +114,25 @@ def tip_deflection(
     """
     l = length
     return math.cos(angle) * gravity * (tip_mass * l**3 / 3 + line_mass * l**4 / 8) / stiffness
+
+
+def gravity_sag(
+    section: Section, dimensions: Any, length: Any, density: float, modulus: float,
+    payload_mass: float, gravity: float, in_plane_axis: str = "height",
+) -> Any:  # fmt: skip
+    """Tip deflection of links held horizontal under their weight and the payload [m].
+
+    Vectorised over runs: ``dimensions`` holds the section's dimensions (one row per
+    dimension, one column per run) and ``length`` each run's l. At a pose θ the tip moves
+    by this times cos θ, perpendicular to the link, towards the ground (the quasi-static
+    deflection at the end of a rest-to-rest move, where only gravity loads the link).
+    """
+    props = section.formula(*dimensions)
+    i_in, i_out = in_plane_moments(props, in_plane_axis)
+    i_hw = section.offsets(*dimensions)[1]
+    stiffness = modulus * (i_in * i_out - i_hw**2) / i_out
+    l = length
+    return gravity * (payload_mass * l**3 / 3 + density * props[0] * l**4 / 8) / stiffness
 
 
 def first_frequency(stiffness: float, line_mass: float, length: float, tip_mass: float) -> float:

@@ -182,6 +182,12 @@ def _options_parser() -> argparse.ArgumentParser:
         help="ellipse semi-axes S·√λ (default 3)",
     )
     g.add_argument(
+        "--elastic",
+        action="store_true",
+        help="add each run's static tip deflection (its own link, under gravity and the payload "
+        "at rest at the end) to its end position (default: rigid, as the paper)",
+    )
+    g.add_argument(
         "--include-length",
         action="store_true",
         help="include the link length in the sensitivities and L",
@@ -262,7 +268,7 @@ _DESIGNED = ("sections", "cases", "dim", "equal_area", "motion_time", "payload",
              "theta_final", "link_length", "density", "material", "in_plane", "dim_tol",
              "dim_band", "length_tol", "length_band", "torque_tol", "torque_band",
              "sigma_level", "worst_case_level", "torque_error", "covariance", "ellipse_scale",
-             "include_length", "solver", "rtol", "atol", "time_limit", "max_steps",
+             "include_length", "elastic", "solver", "rtol", "atol", "time_limit", "max_steps",
              "method")  # fmt: skip
 
 
@@ -391,6 +397,7 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         include_length_sensitivity=args.include_length,
         solver=SolverOptions(args.solver, args.rtol, args.atol, args.time_limit, args.max_steps),
         material=args.material or "steel",
+        elastic=args.elastic,
     )
 
 

@@ -38,6 +38,7 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     ellipse_scale = 3.0
     include_length_sensitivity = false
     nonlinearity_limit = 0.01
+    elastic = false                # true: end positions include the link's static deflection
 
     [material]                     # or a material of your own (instead of options.material)
     name = "bronze"
@@ -86,7 +87,7 @@ _TOP = {"paper_sections", "cases", "case", "sections", "options", "material", "t
 _CASE_KEYS = {"name", "motion_time", "payload_mass", "gravity", "theta_final"}
 _OPTION_KEYS = {"link_length", "density", "material", "in_plane_axis", "torque_error",
                 "covariance", "ellipse_scale", "include_length_sensitivity",
-                "nonlinearity_limit"}  # fmt: skip
+                "nonlinearity_limit", "elastic"}  # fmt: skip
 _TOLERANCE_KEYS = {"dimension", "length", "torque", "sigma_level", "worst_case_level"}
 _SOLVER_KEYS = {f.name for f in dataclasses.fields(SolverOptions)}
 _MATERIAL_KEYS = {f.name for f in dataclasses.fields(Material)}

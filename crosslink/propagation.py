@@ -47,7 +47,15 @@ from .metrics import (
 )
 from .sections import Section
 from .sensitivity import inertia_sensitivity
-from .study import StudyOptions, Validity, _options, _prepare, _resolve_cases, _resolve_sections
+from .study import (
+    StudyOptions,
+    Validity,
+    _options,
+    _prepare,
+    _resolve_cases,
+    _resolve_sections,
+    elastic_shift,
+)
 from .study import _validity as validity_of
 
 __all__ = [
@@ -224,7 +232,10 @@ def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarra
     _check_samples(values, "model")
     angles, _ = integrate_batch(group.coefficients(values, opts), opts.solver)
     length = values[:, len(group.names) - 2]
-    return np.column_stack([length * np.cos(angles), length * np.sin(angles)]), angles
+    ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
+    if opts.elastic:
+        ends = ends + elastic_shift(group.section, group.case, values, angles, opts)
+    return ends, angles
 
 
 def _noise_warning(m: EllipseMeasures, std_error: float) -> str:
@@ -367,6 +378,8 @@ def _jacobian(group: Any, mean: np.ndarray, opts: StudyOptions) -> np.ndarray:
     angles, _ = integrate_batch(coeffs, opts.solver)
     length = values[:, n - 2]
     ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
+    if opts.elastic:  # the sag's own derivative too (its formula takes complex numbers)
+        ends = ends + elastic_shift(group.section, group.case, values, angles, opts)
     return (ends.imag / h[:, None]).T
 
 

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .arm import gravity_coefficient, joint_inertia
-from .beam import BeamMeasures, motion_grid
+from .beam import BeamMeasures, gravity_sag, motion_grid
 from .beam import _measures as beam_measures_of
 from .case import Case
 from .dynamics import (
@@ -96,6 +96,11 @@ class StudyOptions:
     nonlinearity_limit : float
         Warn when more than this fraction of the end positions' variance is not
         explained by a linear model in the parameters (default 0.01).
+    elastic : bool
+        Add to every run's end position the quasi-static tip deflection of its own
+        (perturbed) link under gravity and the payload at the end of the motion, where the
+        arm is at rest (default False: the paper's rigid link). See
+        :func:`crosslink.beam.gravity_sag`; E is the material's.
     material : str or Material
         The link's material for its beam measures: Young's modulus and yield strength
         (default "steel"; see :mod:`crosslink.materials`). The density of the study is
@@ -114,10 +119,13 @@ class StudyOptions:
     solver: SolverOptions = SolverOptions()
     nonlinearity_limit: float = 0.01
     material: str | Material = "steel"
+    elastic: bool = False
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         material(self.material)  # a known name or a Material
+        if not isinstance(self.elastic, bool):
+            raise InvalidParameterError("elastic", self.elastic, "True or False")
         set_(
             self,
             "link_length",
@@ -612,6 +620,23 @@ def _validity(
     return Validity(spread, nonlinearity, warning)
 
 
+def elastic_shift(
+    section: Section, case: Case, values: np.ndarray, angles: np.ndarray, opts: StudyOptions
+) -> np.ndarray:
+    """How far each run's tip moves when its link bends under its weight and the payload
+    at the end of the motion [m], shape (runs, 2) (:attr:`StudyOptions.elastic`).
+
+    ``values`` are the runs' parameters (rows: dimensions, length, torque error). At θ the
+    tip moves by sag·cos θ along -n, n = (-sin θ, cos θ) the link's normal: towards the
+    ground, perpendicular to the link.
+    """  # noqa: D205
+    n_dim = len(section.dimension_names())
+    sag = gravity_sag(section, values[:, :n_dim].T, values[:, n_dim], opts.density,
+                      material(opts.material).youngs_modulus, case.payload_mass, case.gravity,
+                      opts.in_plane_axis)  # fmt: skip
+    return (sag * np.cos(angles))[:, None] * np.column_stack([np.sin(angles), -np.cos(angles)])
+
+
 def _finish(
     g: _Group, end_angles: np.ndarray, opts: StudyOptions, grids: dict[Case, Any] | None = None
 ) -> CaseResult:
@@ -620,6 +645,15 @@ def _finish(
     angles, nominal_angle = end_angles[:-1], end_angles[-1]
     positions = np.column_stack([l_run * np.cos(angles), l_run * np.sin(angles)])
     l, tf = opts.link_length, g.case.theta_final
+    nominal_end = np.array([l * np.cos(nominal_angle), l * np.sin(nominal_angle)])
+    if opts.elastic:
+        positions = positions + elastic_shift(g.section, g.case, g.values, angles, opts)
+        nominal_end = (
+            nominal_end
+            + elastic_shift(g.section, g.case, g.nominal[None, :], np.array([nominal_angle]), opts)[
+                0
+            ]
+        )
     target = (l * np.cos(tf), l * np.sin(tf))
     measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
     sens = inertia_sensitivity(
@@ -649,7 +683,7 @@ def _finish(
         end_angles=angles,
         end_positions=positions,
         target=(float(target[0]), float(target[1])),
-        nominal_end_position=(float(l * np.cos(nominal_angle)), float(l * np.sin(nominal_angle))),
+        nominal_end_position=(float(nominal_end[0]), float(nominal_end[1])),
         torque_peak=g.torque_peak,
         measures=measures,
         sensitivity=sens,

@@ -239,21 +239,20 @@ BEAM_COLUMNS = ["mass", "EI", "static_deflection", "worst_static_deflection",
                 "peak_root_moment", "peak_stress", "safety_factor", "first_frequency"]  # fmt: skip
 
 
-def test_the_study_table_gains_the_beam_columns_after_todays(paper_study):
-    import pandas as pd
+#: The study CSV's columns before the beam measures (those of the paper's reference study).
+TODAYS_COLUMNS = (
+    "section,case,n_parameters,n_runs,target_x,target_y,mpp_x,mpp_y,dx,dy,mpd,cov_xx,cov_xy,"
+    "cov_yy,lambda_1,lambda_2,semi_major,semi_minor,orientation,area,max_mahalanobis,"
+    "encloses_all,end_angle_spread,nonlinearity,nominal_error,TI,K,L,warning"
+).split(",")
 
-    reference = pd.read_csv(crosslink_reference())
+
+def test_the_study_table_gains_the_beam_columns_after_todays(paper_study):
     frame = paper_study.to_dataframe()
-    assert list(frame.columns) == [*reference.columns, *BEAM_COLUMNS]
+    assert list(frame.columns) == [*TODAYS_COLUMNS, *BEAM_COLUMNS]
     for r in paper_study.results:
         alone = beam.beam_measures(r.section, r.case, 0.5, "steel", 7850.0)
         assert dataclasses.astuple(r.beam) == pytest.approx(dataclasses.astuple(alone), rel=1e-12)
-
-
-def crosslink_reference():
-    from pathlib import Path
-
-    return Path(__file__).resolve().parents[2] / "shared" / "reference" / "paper_study_default.csv"
 
 
 def test_the_material_changes_the_beam_and_nothing_else():
@@ -283,3 +282,73 @@ def test_the_command_line_material_sets_density_and_stiffness(capsys):
     expected = crosslink.run_study(cases=[1], density=2700.0, material="aluminium").to_dataframe()
     assert frame["EI"].tolist() == pytest.approx(expected["EI"].tolist(), rel=1e-12)
     assert frame["mass"].tolist() == pytest.approx(expected["mass"].tolist(), rel=1e-12)
+
+
+# -- the elastic end position ----------------------------------------------------------------
+
+ZERO = crosslink.Tolerances(crosslink.Band(0, 0), crosslink.Band(0, 0), crosslink.Band(0, 0))
+
+
+@pytest.mark.parametrize("name", list(crosslink.PAPER_SECTIONS))
+def test_with_no_tolerance_the_elastic_mpd_is_the_static_deflection(name):
+    """Every run is the nominal link, so the MPP is its deflected tip (issue 11, item 4)."""
+    case = crosslink.PAPER_CASES[1]
+    r = crosslink.run_study([name], [case], tolerances=ZERO, elastic=True).results[0]
+    section = crosslink.PAPER_SECTIONS[name]
+    props = section.properties
+    ei = 200e9 * props.second_moment_height
+    closed = (
+        math.cos(case.theta_final) * 9.81 * (5.0 * 0.5**3 / 3 + 7850 * props.area * 0.5**4 / 8) / ei
+    )
+    assert r.measures.mpd == pytest.approx(closed, rel=1e-6, abs=1e-12)  # + integration error
+    # towards the ground, perpendicular to the link
+    dx, dy = np.subtract(r.measures.mpp, r.target)
+    tf = case.theta_final
+    assert (dx, dy) == pytest.approx(
+        (closed * math.sin(tf), -closed * math.cos(tf)), rel=1e-5, abs=1e-12
+    )
+
+
+def test_without_gravity_the_elastic_link_ends_where_the_rigid_one_does():
+    rigid = crosslink.run_study(None, [3]).to_dataframe()
+    elastic = crosslink.run_study(None, [3], elastic=True).to_dataframe()
+    assert elastic["mpd"].tolist() == pytest.approx(rigid["mpd"].tolist(), rel=1e-12)
+
+
+def test_the_elastic_option_moves_each_run_by_its_own_link():
+    rigid = crosslink.run_study(["solid_trapezoid"], [1]).results[0]
+    elastic = crosslink.run_study(["solid_trapezoid"], [1], elastic=True).results[0]
+    shift = np.linalg.norm(elastic.end_positions - rigid.end_positions, axis=1)
+    assert np.all(shift > 0) and np.ptp(shift) > 0  # each perturbed link sags its own amount
+    assert shift.mean() == pytest.approx(rigid.beam.static_deflection, rel=0.05)
+    with pytest.raises(crosslink.InvalidParameterError, match="elastic = 'yes'"):
+        crosslink.StudyOptions(elastic="yes")
+
+
+def test_the_command_line_and_design_files_take_elastic(capsys):
+    import io
+
+    import pandas as pd
+
+    from crosslink.cli import main
+    from crosslink.designfile import read_design
+
+    assert main(["study", "--cases", "1", "--elastic", "--out", "-"]) == 0
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    expected = crosslink.run_study(cases=[1], elastic=True).to_dataframe()
+    assert frame["mpd"].tolist() == pytest.approx(expected["mpd"].tolist(), rel=1e-15)
+    design = read_design("paper_sections = true\ncases = [1]\n[options]\nelastic = true\n")
+    assert design.options.elastic is True
+
+
+@pytest.mark.parametrize("method", ["monte-carlo", "unscented", "linear"])
+def test_every_propagation_method_sees_the_elastic_link(method):
+    from crosslink.propagation import propagate
+
+    section, case = crosslink.PAPER_SECTIONS["solid_trapezoid"], crosslink.PAPER_CASES[1]
+    rigid = propagate(section, case, method, 2048, seed=3)
+    elastic = propagate(section, case, method, 2048, seed=3, elastic=True)
+    moved = np.subtract(elastic.measures.mpp, rigid.measures.mpp)
+    sag = crosslink.beam_measures(section, case, 0.5, "steel", 7850.0).static_deflection
+    tf = case.theta_final
+    assert moved == pytest.approx((sag * math.sin(tf), -sag * math.cos(tf)), rel=0.02)

@@ -206,19 +206,22 @@ class Section:
         outer, inner = self.outline(n_arc)
         return outer, [] if inner is None else [inner]
 
+    def offsets(self, *dimensions: Any) -> tuple[Any, Any]:
+        """(w̄ [m], product moment [m⁴]) of raw dimensions (arrays welcome), like formula."""
+        if self._offset_formula is None:
+            zero = 0.0 * dimensions[0]
+            return zero, zero
+        return self._offset_formula(*dimensions)
+
     @property
     def centroid_width(self) -> float:
         """Width coordinate of the centroid, w̄ [m] (0 for a shape symmetric about w = 0)."""
-        if self._offset_formula is None:
-            return 0.0
-        return float(self._offset_formula(*self.dimensions.values())[0])
+        return float(self.offsets(*self.dimensions.values())[0])
 
     @property
     def product_moment(self) -> float:
         """Product of inertia ∫(w − w̄)(v − v̄) dA [m⁴] (0 for a symmetric shape)."""
-        if self._offset_formula is None:
-            return 0.0
-        return float(self._offset_formula(*self.dimensions.values())[1])
+        return float(self.offsets(*self.dimensions.values())[1])
 
     def extreme_fibre(self, in_plane_axis: str = "height") -> float:
         """Distance from the centroidal axis to the farthest fibre in the plane [m].

@@ -220,13 +220,10 @@ class Polygon(Section):
         s = height / self.height
         return a * s * s, v_bar * s, i_h * s**4, i_w * s**4
 
-    @property
-    def centroid_width(self) -> float:  # noqa: D102
-        return float(self._centroidal()[4])
-
-    @property
-    def product_moment(self) -> float:  # noqa: D102
-        return float(self._centroidal()[5])
+    def offsets(self, height: Any) -> tuple[Any, Any]:  # type: ignore[override]  # noqa: D102
+        _, _, _, _, w_bar, i_hw = self._centroidal()
+        s = height / self.height
+        return w_bar * s, i_hw * s**4
 
     def boundary(self, n_arc: int = 96) -> tuple[np.ndarray, list[np.ndarray]]:  # noqa: D102
         return np.array(self.outer), [np.array(h) for h in self.holes]
