@@ -12,26 +12,36 @@ inner trapezoid gives the outer boundary.
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from sectionproperties.analysis.section import Section as FESection
 from sectionproperties.pre.geometry import Geometry
 from shapely import Polygon
 
 import crosslink
+from crosslink.sections import Angle, Channel, IBeam, RectangularTube, Tee
+from crosslink.sections import Polygon as CrosslinkPolygon
 
 POLYGON_REL = 1e-9  # FE on polygons is exact to round-off; leave room for meshing order
 N_GON = 2048
 CIRCLE_REL = 2 * (2 * np.pi / N_GON) ** 2 / 3  # > the n-gon's α²/3 shortfall in I
 
 
-def fe_properties(shape) -> tuple[float, float, float, float]:
-    """(area, centroid height above the base, I over height, I over width) by FE."""
+def fe_all(shape) -> tuple[float, float, float, float, float, float]:
+    """(area, w̄, v̄, I over height, I over width, product moment) by FE, in shape's frame."""
     geom = Geometry(shape)
     geom.create_mesh(mesh_sizes=[shape.area / 200])
     sec = FESection(geom)
     sec.calculate_geometric_properties()
-    _, cy = sec.get_c()
-    ixx, iyy, _ = sec.get_ic()
-    return sec.get_area(), cy - shape.bounds[1], ixx, iyy
+    cx, cy = sec.get_c()
+    ixx, iyy, ixy = sec.get_ic()
+    return sec.get_area(), cx, cy, ixx, iyy, ixy
+
+
+def fe_properties(shape) -> tuple[float, float, float, float]:
+    """(area, centroid height above the base, I over height, I over width) by FE."""
+    area, _, cy, ixx, iyy, _ = fe_all(shape)
+    return area, cy - shape.bounds[1], ixx, iyy
 
 
 def outline_polygon(section: crosslink.Section) -> Polygon:
@@ -101,26 +111,10 @@ def test_unusual_proportions_match_finite_elements(section):
 
 # -- the library and any polygon -----------------------------------------------------------
 
-from hypothesis import HealthCheck, given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-
-from crosslink.sections import Angle, Channel, IBeam, RectangularTube, Tee  # noqa: E402
-from crosslink.sections import Polygon as CrosslinkPolygon  # noqa: E402
 
 #: The product of inertia (zero for a symmetric shape, small for many) is compared on the
 #: scale of the second moments: to POLYGON_REL of the larger of them.
 PRODUCT_ABS = POLYGON_REL
-
-
-def fe_all(shape) -> tuple[float, float, float, float, float, float]:
-    """(area, w̄, v̄, I over height, I over width, product moment) by FE, in shape's frame."""
-    geom = Geometry(shape)
-    geom.create_mesh(mesh_sizes=[shape.area / 200])
-    sec = FESection(geom)
-    sec.calculate_geometric_properties()
-    cx, cy = sec.get_c()
-    ixx, iyy, ixy = sec.get_ic()
-    return sec.get_area(), cx, cy, ixx, iyy, ixy
 
 
 def ours_all(section) -> tuple[float, float, float, float, float, float]:
