@@ -2,6 +2,7 @@
 
 import dataclasses
 
+import pandas as pd
 import streamlit as st
 
 from crosslink.export import table_csv
@@ -28,17 +29,27 @@ with sidebar.settings() as inputs:
         table = views.computed(
             lambda: compute.sensitivity_table(inputs.sections, inputs.case, options)
         )
-        shown = table.drop(columns=["payload_mass"]).assign(
-            section=table["section"].str.replace("_", " ")
+        names_shown = {"TI": "TI [kg·m²]", "K": "K = trace J", "eigenvalue_sum": "Σ eigenvalues"}
+        shown = (
+            table.drop(columns=["payload_mass"])
+            .assign(section=table["section"].str.replace("_", " "))
+            .rename(columns=names_shown)
         )
+        # A dimension a section does not have is blank, not "None": those columns as text.
+        for c in shown.columns[1:]:
+            if shown[c].isna().any():
+                shown[c] = [f"{v:.5g}" if pd.notna(v) else "" for v in shown[c]]
         st.dataframe(
             shown,
             hide_index=True,
             key="sensitivity_table",
-            column_config={
-                "TI": st.column_config.NumberColumn("TI [kg·m²]", format="%.5g"),
-                "K": st.column_config.NumberColumn("K [kg·m² + kg]", format="%.5g"),
-            },
+            column_config={c: st.column_config.NumberColumn(format="%.5g")
+                           for c in shown.columns[1:] if shown[c].dtype.kind == "f"},
+        )  # fmt: skip
+        st.caption(
+            "K = trace J adds the link's second moments of mass [kg·m²] and its mass [kg], as "
+            "the paper defines it; c_i = a_i ∂K/∂a_i and L = √Σc_i² carry the same mixed unit. "
+            "The CSV keeps the command line's column names (TI, K, eigenvalue_sum)."
         )
         names = list(table["section"])
         views.inertia_bars(names, table["TI"], table["L"], key="sensitivity")

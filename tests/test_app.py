@@ -187,6 +187,15 @@ def test_sensitivity_page_table():
     assert "c_link_length" in at.dataframe[0].value.columns
 
 
+def test_sensitivity_table_has_no_none_cells_and_units_in_its_names():
+    """Issue 13: a dimension a section lacks printed "None"; names mixed styles."""
+    at = fresh().switch_page("pages/sensitivity.py").run()
+    table = at.dataframe[0].value
+    assert not table.isna().any().any()
+    assert table.loc[table["section"] == "solid circle", "c_t"].item() == ""
+    assert {"TI [kg·m²]", "K = trace J", "Σ eigenvalues"} <= set(table.columns)
+
+
 # -- the CSV files equal the command line's ------------------------------------------------
 
 
