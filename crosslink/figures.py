@@ -168,10 +168,15 @@ def bar_figure(
     axis_title: str,
     lower_is_better: bool = True,
     scale: float = 1.0,
+    mark_best: bool = True,
 ) -> go.Figure:
-    """Bars of one measure across sections, the best one outlined and labelled."""
+    """Bars of one measure across sections, the best one outlined and labelled.
+
+    ``mark_best=False`` for a measure with no better direction (e.g. the sum of inertias
+    TI, which the paper only ranks): then no bar is outlined.
+    """
     vals = np.asarray(values, dtype=float) * scale
-    best = _best(vals, lower_is_better) if len(vals) else -1
+    best = _best(vals, lower_is_better) if len(vals) and mark_best else -1
     colours = [_colour(n) for n in names]
     bar = {
         "type": "bar",

@@ -101,10 +101,12 @@ def bars(
     axis_title: str,
     lower_is_better: bool = True,
     scale: float = 1.0,
+    mark_best: bool = True,
 ) -> str:
     """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached, built in a worker."""
     return workers.run(charts.bars_chart, names, values, title, axis_title,
-                       lower_is_better=lower_is_better, scale=scale)  # fmt: skip
+                       lower_is_better=lower_is_better, scale=scale,
+                       mark_best=mark_best)  # fmt: skip
 
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)

@@ -75,8 +75,9 @@ def inertia_bars(names: object, ti: object, length: object, key: str) -> None:
     """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L."""
     left, right = st.columns(2)
     names = tuple(names)
+    # TI has no better direction: the paper ranks it (finding f) but calls no value best.
     ti_bars = compute.bars(names, tuple(map(float, ti)), "Sum of inertias TI", "TI [kg·m²]",
-                           lower_is_better=False)  # fmt: skip
+                           mark_best=False)  # fmt: skip
     l_bars = compute.bars(names, tuple(map(float, length)),
                           "Vector length L (lower: less sensitive)", "L")  # fmt: skip
     style.chart(left, ti_bars, f"fig_{key}_ti")

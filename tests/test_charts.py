@@ -56,3 +56,12 @@ def test_explore_charts_carry_the_template(result):
         layout = json.loads(text)["layout"]
         assert layout["template"]["layout"]["paper_bgcolor"] == "rgba(0,0,0,0)"
     assert json.loads(mpd)["layout"]["yaxis"]["title"]["text"] == "MPD [mm]"
+
+
+def test_a_measure_without_a_better_direction_marks_no_bar(result):
+    """Issue 13: the TI chart called the highest TI "best" with no reason."""
+    names = [r.section_name for r in result.results]
+    ti = [r.sensitivity.total_inertia for r in result.results]
+    figure = json.loads(charts.bars_chart(names, ti, "TI", "TI [kg·m²]", mark_best=False))
+    assert "annotations" not in figure["layout"]
+    assert set(figure["data"][0]["marker"]["line"]["width"]) == {0}
