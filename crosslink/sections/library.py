@@ -115,17 +115,23 @@ class _Plates(Section):
 
 
 @dataclasses.dataclass(frozen=True)
-class IBeam(_Plates):
+class _Flanged(_Plates):
+    """The four dimensions of the I-beam, the channel and the tee [m]."""
+
+    b: float
+    h: float
+    tf: float
+    tw: float
+
+
+@dataclasses.dataclass(frozen=True)
+class IBeam(_Flanged):
     """I-beam (H-section), symmetric about both axes.
 
     Flange width ``b``, overall height ``h``, flange thickness ``tf`` and web thickness
     ``tw`` [m].
     """
 
-    b: float
-    h: float
-    tf: float
-    tw: float
     kind: ClassVar[str] = "i_beam"
     label: ClassVar[str] = "I-beam"
     descriptions: ClassVar[Mapping[str, str]] = {
@@ -143,17 +149,13 @@ class IBeam(_Plates):
 
 
 @dataclasses.dataclass(frozen=True)
-class Channel(_Plates):
+class Channel(_Flanged):
     """Channel (C-section), the web on the left, open to the right.
 
     Overall flange width ``b``, overall height ``h``, flange thickness ``tf`` and web
     thickness ``tw`` [m].
     """
 
-    b: float
-    h: float
-    tf: float
-    tw: float
     kind: ClassVar[str] = "channel"
     label: ClassVar[str] = "Channel"
     descriptions: ClassVar[Mapping[str, str]] = {
@@ -172,17 +174,13 @@ class Channel(_Plates):
 
 
 @dataclasses.dataclass(frozen=True)
-class Tee(_Plates):
+class Tee(_Flanged):
     """Tee (T-section), the flange on top.
 
     Flange width ``b``, overall height ``h``, flange thickness ``tf`` and stem thickness
     ``tw`` [m].
     """
 
-    b: float
-    h: float
-    tf: float
-    tw: float
     kind: ClassVar[str] = "tee"
     label: ClassVar[str] = "Tee"
     descriptions: ClassVar[Mapping[str, str]] = {
