@@ -30,7 +30,14 @@ from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
 from .metrics import COVARIANCE_KINDS
 from .paper import check_findings
-from .presets import MATERIALS, PAPER_AREA, PAPER_CASES, PAPER_SECTIONS, case_label
+from .presets import (
+    MATERIALS,
+    PAPER_AREA,
+    PAPER_CASES,
+    PAPER_SECTIONS,
+    case_label,
+    example_section,
+)
 from .propagation import (
     MAX_SAMPLES,
     METHODS,
@@ -81,9 +88,11 @@ def _options_parser() -> argparse.ArgumentParser:
         "--sections",
         nargs="+",
         metavar="NAME",
-        choices=list(PAPER_SECTIONS),
+        choices=list(SECTION_TYPES),
         default=list(PAPER_SECTIONS),
-        help="sections of the paper's Table 2 (default: all six)",
+        help="section families (default: the paper's six, at its Table 2 sizes; the others "
+        "start from a catalogue-like size: `crosslink sections` lists them and --dim "
+        "changes them)",
     )
     g.add_argument(
         "--cases",
@@ -295,7 +304,8 @@ def _families() -> str:
         dims = ", ".join(f"{n} ({cls.descriptions[n]}) [m]" for n in cls.dimension_names())
         extra = "; outer = [[w, v], ...], holes = [[[w, v], ...], ...] [m]"
         extra = extra if cls is Polygon else ""
-        lines.append(f"{kind:18} {cls.label}: {dims}{extra}")
+        start = ", ".join(f"{n}={v:g}" for n, v in example_section(kind).dimensions.items())
+        lines.append(f"{kind:18} {cls.label}: {dims}{extra}; --sections starts at {start}")
     return "\n".join(lines)
 
 
@@ -322,7 +332,7 @@ def _once(option: str, values: list) -> None:
 
 def _sections(args: argparse.Namespace) -> dict[str, Section]:
     _once("--sections", args.sections)
-    sections = {name: PAPER_SECTIONS[name] for name in args.sections}
+    sections = {name: example_section(name) for name in args.sections}
     for item in args.dim:
         target, sep, raw = item.partition("=")
         kind, dot, dim = target.partition(".")

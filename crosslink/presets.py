@@ -15,17 +15,27 @@ import math
 from types import MappingProxyType
 
 from .case import Case
+from .errors import check_choice
 from .sections import (
+    SECTION_TYPES,
     HollowCircle,
     HollowRectangle,
     HollowTrapezoid,
+    Polygon,
     Section,
     SolidCircle,
     SolidRectangle,
     SolidTrapezoid,
 )
 
-__all__ = ["MATERIALS", "PAPER_AREA", "PAPER_CASES", "PAPER_SECTIONS", "case_label"]
+__all__ = [
+    "MATERIALS",
+    "PAPER_AREA",
+    "PAPER_CASES",
+    "PAPER_SECTIONS",
+    "case_label",
+    "example_section",
+]
 
 #: The common area of the paper's sections, π (0.02 m)² [m²].
 PAPER_AREA = math.pi * 0.02**2
@@ -80,3 +90,31 @@ def case_label(case: Case) -> str:
         f"T={case.motion_time:g} m_p={case.payload_mass:g} g={case.gravity:g} "
         f"θf={case.theta_final:.5g}"
     )
+
+
+#: The polygon to start from: a triangle with a triangular hole [m].
+EXAMPLE_POLYGON = Polygon(
+    outer=((0.0, 0.0), (0.07, 0.0), (0.035, 0.06)),
+    holes=(((0.025, 0.012), (0.045, 0.012), (0.035, 0.03)),),
+)
+
+
+def example_section(kind: str) -> Section:
+    """A section of the family ``kind`` to start from.
+
+    The paper's Table 2 section for its six families, the family's
+    :attr:`~crosslink.Section.example` for the catalogue ones and
+    :data:`EXAMPLE_POLYGON` for a polygon.
+
+    Raises
+    ------
+    InvalidParameterError
+        If ``kind`` is not a registered family.
+    """
+    check_choice("section", kind, tuple(SECTION_TYPES))
+    if kind in PAPER_SECTIONS:
+        return PAPER_SECTIONS[kind]
+    cls = SECTION_TYPES[kind]
+    if cls is Polygon:
+        return EXAMPLE_POLYGON
+    return cls(**cls.example)

@@ -368,3 +368,24 @@ def test_ctrl_c_during_a_long_run_is_one_line_and_status_130(tmp_path):
     assert proc.returncode == 130
     assert err.splitlines() == ["crosslink: interrupted (Ctrl-C); nothing more was written"]
     assert out.read_text() == "kept\n"
+
+
+def test_any_family_from_its_start_on_the_command_line(capsys):
+    """--sections takes the core's families (not only the paper's six), --dim changes them."""
+    from crosslink.export import study_csv
+    from crosslink.presets import example_section
+
+    args = ["study", "--sections", "i_beam", "polygon", "solid_circle", "--dim",
+            "i_beam.tw=0.006", "--cases", "1", "--out", "-"]  # fmt: skip
+    assert main(args) == 0
+    sections = {k: example_section(k) for k in ("i_beam", "polygon", "solid_circle")}
+    sections["i_beam"] = sections["i_beam"].replace(tw=0.006)
+    assert capsys.readouterr().out == study_csv(crosslink.run_study(sections, [1]))
+
+
+def test_the_families_list_says_where_each_starts(capsys):
+    assert main(["sections"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(crosslink.sections.SECTION_TYPES)
+    assert any(line.startswith("i_beam") and line.endswith(
+        "--sections starts at b=0.05, h=0.1, tf=0.008, tw=0.005") for line in lines)  # fmt: skip

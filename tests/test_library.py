@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import crosslink
 from crosslink.sections import (
@@ -262,3 +264,40 @@ def test_the_sections_figure_draws_every_hole_about_the_centroid():
     assert [t.fillcolor for t in rings[:3]].count("white") == 2
     w = np.asarray(rings[3].x) / 1e3
     assert w.min() == pytest.approx(-angle.b / 2 - angle.centroid_width, rel=1e-12)
+
+
+@pytest.mark.parametrize("kind", sorted(SECTION_TYPES))
+def test_every_family_has_a_start_and_a_dimension_for_equal_area(kind):
+    from crosslink.presets import example_section
+
+    section = example_section(kind)
+    assert section.kind == kind and section.equal_area_dimension in section.dimension_names()
+    solved = crosslink.solve_equal_area(section, crosslink.PAPER_AREA, section.equal_area_dimension)
+    assert solved.area == pytest.approx(crosslink.PAPER_AREA, rel=1e-12)
+    if kind in crosslink.PAPER_SECTIONS:
+        assert section == crosslink.PAPER_SECTIONS[kind]  # the paper's own Table 2
+
+
+def test_example_section_names_a_bad_family():
+    from crosslink.presets import example_section
+
+    with pytest.raises(crosslink.InvalidParameterError, match="section = 'beam' is invalid"):
+        example_section("beam")
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    angles=st.lists(st.floats(0.0, 6.28), min_size=3, max_size=8, unique=True),
+    radii=st.lists(st.floats(0.01, 0.05), min_size=8, max_size=8),
+    height=st.one_of(st.none(), st.floats(0.005, 0.2)),
+)
+def test_a_polygon_rebuilt_from_its_own_vertices_and_height_is_the_same(angles, radii, height):
+    """Regression: rebuilding scaled the vertices again by 1 ± 1 ulp, so a design file
+    written from a polygon read back as a different polygon."""
+    phi = np.sort(angles)
+    outer = np.column_stack([radii[: len(phi)] * np.cos(phi), radii[: len(phi)] * np.sin(phi)])
+    try:
+        first = Polygon(outer=outer.tolist(), height=height)
+    except crosslink.InvalidParameterError:
+        return
+    assert Polygon(outer=first.outer, holes=first.holes, height=first.height) == first

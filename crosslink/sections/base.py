@@ -125,6 +125,12 @@ class Section:
     descriptions: ClassVar[Mapping[str, str]]
     _formula: ClassVar[Callable[..., tuple[Any, Any, Any, Any]]]
     _offset_formula: ClassVar[Callable[..., tuple[Any, Any]] | None] = None
+    #: The dimension that keeps a common area by default (a wall, a web, a side) when
+    #: the dashboard's "keep equal area" or a design file's ``equal_area`` re-solves one.
+    equal_area_dimension: ClassVar[str]
+    #: Dimensions to start from [m]: a catalogue-like size near the paper's area (the
+    #: paper's own six start from its Table 2, :func:`crosslink.presets.example_section`).
+    example: ClassVar[Mapping[str, float]] = {}
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)

@@ -134,6 +134,8 @@ class IBeam(_Flanged):
 
     kind: ClassVar[str] = "i_beam"
     label: ClassVar[str] = "I-beam"
+    equal_area_dimension: ClassVar[str] = "tw"
+    example: ClassVar[Mapping[str, float]] = {"b": 0.05, "h": 0.1, "tf": 0.008, "tw": 0.005}
     descriptions: ClassVar[Mapping[str, str]] = {
         "b": "flange width", "h": "overall height", "tf": "flange thickness",
         "tw": "web thickness",
@@ -158,6 +160,8 @@ class Channel(_Flanged):
 
     kind: ClassVar[str] = "channel"
     label: ClassVar[str] = "Channel"
+    equal_area_dimension: ClassVar[str] = "tw"
+    example: ClassVar[Mapping[str, float]] = {"b": 0.04, "h": 0.08, "tf": 0.007, "tw": 0.006}
     descriptions: ClassVar[Mapping[str, str]] = {
         "b": "flange width (overall)", "h": "overall height", "tf": "flange thickness",
         "tw": "web thickness",
@@ -183,6 +187,8 @@ class Tee(_Flanged):
 
     kind: ClassVar[str] = "tee"
     label: ClassVar[str] = "Tee"
+    equal_area_dimension: ClassVar[str] = "tw"
+    example: ClassVar[Mapping[str, float]] = {"b": 0.06, "h": 0.06, "tf": 0.008, "tw": 0.008}
     descriptions: ClassVar[Mapping[str, str]] = {
         "b": "flange width", "h": "overall height", "tf": "flange thickness",
         "tw": "stem thickness",
@@ -210,6 +216,8 @@ class Angle(_Plates):
     t: float
     kind: ClassVar[str] = "angle"
     label: ClassVar[str] = "Angle"
+    equal_area_dimension: ClassVar[str] = "t"
+    example: ClassVar[Mapping[str, float]] = {"b": 0.05, "h": 0.05, "t": 0.0135}
     descriptions: ClassVar[Mapping[str, str]] = {
         "b": "horizontal leg", "h": "vertical leg", "t": "thickness",
     }  # fmt: skip
@@ -252,6 +260,8 @@ class RectangularTube(_Plates):
     tf: float
     kind: ClassVar[str] = "rectangular_tube"
     label: ClassVar[str] = "Rectangular tube"
+    equal_area_dimension: ClassVar[str] = "tf"
+    example: ClassVar[Mapping[str, float]] = {"b": 0.04, "h": 0.07, "tw": 0.004, "tf": 0.006}
     descriptions: ClassVar[Mapping[str, str]] = {
         "b": "outer width", "h": "outer height", "tw": "side wall thickness",
         "tf": "top and bottom wall thickness",

@@ -129,6 +129,7 @@ class SolidCircle(Section):
     r: float
     kind: ClassVar[str] = "solid_circle"
     label: ClassVar[str] = "Solid circle"
+    equal_area_dimension: ClassVar[str] = "r"
     descriptions: ClassVar[Mapping[str, str]] = {"r": "radius"}
     _formula = staticmethod(_solid_circle)
 
@@ -144,6 +145,7 @@ class HollowCircle(Section):
     t: float
     kind: ClassVar[str] = "hollow_circle"
     label: ClassVar[str] = "Hollow circle"
+    equal_area_dimension: ClassVar[str] = "t"
     descriptions: ClassVar[Mapping[str, str]] = {"r": "inner radius", "t": "wall thickness"}
     _formula = staticmethod(_hollow_circle)
 
@@ -180,6 +182,7 @@ class SolidRectangle(Section):
     b: float
     kind: ClassVar[str] = "solid_rectangle"
     label: ClassVar[str] = "Solid rectangle"
+    equal_area_dimension: ClassVar[str] = "b"
     descriptions: ClassVar[Mapping[str, str]] = {"a": "width", "b": "height"}
     _formula = staticmethod(_solid_rectangle)
 
@@ -199,6 +202,7 @@ class HollowRectangle(Section):
     t: float
     kind: ClassVar[str] = "hollow_rectangle"
     label: ClassVar[str] = "Hollow rectangle"
+    equal_area_dimension: ClassVar[str] = "t"
     descriptions: ClassVar[Mapping[str, str]] = {
         "a": "inner width",
         "b": "inner height",
@@ -266,6 +270,7 @@ class SolidTrapezoid(Section):
     h: float
     kind: ClassVar[str] = "solid_trapezoid"
     label: ClassVar[str] = "Solid trapezoid"
+    equal_area_dimension: ClassVar[str] = "h"
     descriptions: ClassVar[Mapping[str, str]] = {
         "a": "long parallel side",
         "b": "short parallel side",
@@ -298,6 +303,7 @@ class HollowTrapezoid(Section):
     t: float
     kind: ClassVar[str] = "hollow_trapezoid"
     label: ClassVar[str] = "Hollow trapezoid"
+    equal_area_dimension: ClassVar[str] = "t"
     descriptions: ClassVar[Mapping[str, str]] = {
         "a": "inner long parallel side",
         "b": "inner short parallel side",

@@ -160,6 +160,7 @@ class Polygon(Section):
     height: float | None = None
     kind: ClassVar[str] = "polygon"
     label: ClassVar[str] = "Polygon"
+    equal_area_dimension: ClassVar[str] = "height"
     descriptions: ClassVar[Mapping[str, str]] = {"height": "overall height (scales the shape)"}
     _integrals: np.ndarray = dataclasses.field(init=False, repr=False, compare=False)
 
@@ -173,6 +174,10 @@ class Polygon(Section):
         object.__setattr__(self, "height", height)
         super().__post_init__()  # validates height as a dimension
         scale, base = self.height / natural, outer[:, 1].min()
+        if abs(scale - 1.0) <= 8 * np.finfo(float).eps:
+            # Already at its height (up to rounding): keep the vertices as they are, so
+            # that a polygon rebuilt from its own vertices and height is the same polygon.
+            scale = 1.0
         outer = (outer - (0.0, base)) * scale
         holes = [(h - (0.0, base)) * scale for h in holes]
         if _signed_area(outer) < 0:
