@@ -67,7 +67,10 @@ what is valid.
 from __future__ import annotations
 
 import dataclasses
+import json
+import math
 import tomllib
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -80,7 +83,7 @@ from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions
 from .uncertainty import Band, Tolerances
 
-__all__ = ["Design", "DesignFileError", "load_design", "read_design"]
+__all__ = ["Design", "DesignFileError", "load_design", "read_design", "write_design"]
 
 _TOP = {"paper_sections", "cases", "case", "sections", "options", "material", "tolerances",
         "solver"}  # fmt: skip
@@ -270,3 +273,89 @@ def _read_options(where: str, data: dict[str, Any]) -> StudyOptions:
         return StudyOptions(**options)
     except InvalidParameterError as err:
         raise _fail(where, "[options]", str(err)) from None
+
+
+def _toml(value: Any) -> str:
+    """One TOML value: floats exactly (``repr`` reads back bit for bit), strings quoted."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise InvalidParameterError("design value", value, "a finite number")
+        return repr(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)  # a JSON string is a TOML basic string
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml(v) for v in value) + "]"
+    raise TypeError(f"no TOML for {value!r}")  # pragma: no cover - only our own types
+
+
+def _table(header: str, fields: Mapping[str, Any]) -> list[str]:
+    return ["", header, *(f"{key} = {_toml(value)}" for key, value in fields.items())]
+
+
+def write_design(
+    sections: Mapping[str, Section], cases: Mapping[str, Case], options: StudyOptions
+) -> str:
+    """The design file (TOML) of a study: :func:`read_design` gives the same study back.
+
+    Every section is written with its family and its dimensions (a polygon with its
+    vertices), every case as a ``[[case]]`` table named as tables name it, and every
+    option, so ``crosslink study --design FILE`` computes exactly what
+    ``run_study(sections, cases, options)`` does: floats are written by ``repr``, which
+    reads back bit for bit.
+
+    Parameters
+    ----------
+    sections : mapping
+        Name → :class:`~crosslink.Section`.
+    cases : mapping
+        Name → :class:`~crosslink.Case` (the name is what the CSV's ``case`` column says).
+    options : StudyOptions
+
+    Raises
+    ------
+    InvalidParameterError
+        For an empty ``sections`` or ``cases``, or something that is not a section, case
+        or StudyOptions.
+    """
+    if not isinstance(options, StudyOptions):
+        raise InvalidParameterError("options", options, "a StudyOptions")
+    for what, items, cls in (("sections", sections, Section), ("cases", cases, Case)):
+        if not isinstance(items, Mapping) or not items:
+            raise InvalidParameterError(
+                what, items, f"a non-empty mapping of names to {cls.__name__}"
+            )
+        for name, item in items.items():
+            if not isinstance(item, cls):
+                raise InvalidParameterError(f"{what}[{name!r}]", item, f"a {cls.__name__}")
+    lines = ["# A crosslink design (SI units): crosslink study --design THIS_FILE"]
+    for name, section in sections.items():
+        if isinstance(section, Polygon):
+            fields: dict[str, Any] = {"family": section.kind, "outer": section.outer}
+            if section.holes:
+                fields["holes"] = section.holes
+            fields["height"] = section.height
+        else:
+            fields = {"family": section.kind, **section.dimensions}
+        lines += _table(f"[sections.{_toml(name)}]", fields)
+    for name, case in cases.items():
+        fields = {"name": name, **{f.name: getattr(case, f.name) for f in dataclasses.fields(case)
+                                   if f.name != "name"}}  # fmt: skip
+        lines += _table("[[case]]", fields)
+    chosen = options.material
+    plain = {f.name: getattr(options, f.name) for f in dataclasses.fields(options)
+             if f.name not in ("tolerances", "solver", "material")}  # fmt: skip
+    if isinstance(chosen, str):
+        plain["material"] = chosen
+    lines += _table("[options]", plain)
+    if isinstance(chosen, Material):
+        lines += _table("[material]", dataclasses.asdict(chosen))
+    tol = options.tolerances
+    bands = {f.name: getattr(tol, f.name) for f in dataclasses.fields(tol)}
+    lines += _table("[tolerances]", {key: [v.lower, v.upper] if isinstance(v, Band) else v
+                                     for key, v in bands.items()})  # fmt: skip
+    lines += _table("[solver]", dataclasses.asdict(options.solver))
+    return "\n".join(lines) + "\n"
