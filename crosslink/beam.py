@@ -56,6 +56,7 @@ __all__ = [
     "BeamMeasures",
     "beam_measures",
     "bending_stiffness",
+    "deflection_curve",
     "first_frequency",
     "gravity_sag",
     "root_moment",
@@ -114,6 +115,37 @@ def tip_deflection(
     """
     l = length
     return math.cos(angle) * gravity * (tip_mass * l**3 / 3 + line_mass * l**4 / 8) / stiffness
+
+
+def deflection_curve(
+    stiffness: float, length: float, line_mass: float, tip_mass: float, gravity: float,
+    angle: float = 0.0, points: int = 101,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    r"""The static deflection along the link under its weight and the payload [m].
+
+    The cantilever's elastic line,
+    :math:`w(x) = \cos\theta\, g\,\big(m_p x^2 (3l - x)/6
+    + \rho A\, x^2 (6l^2 - 4lx + x^2)/24\big)/EI`, whose end :math:`w(l)` is
+    :func:`tip_deflection`.
+
+    Parameters
+    ----------
+    stiffness, length, line_mass, tip_mass, gravity, angle
+        As for :func:`tip_deflection` [N·m², m, kg/m, kg, m/s², rad].
+    points : int
+        Number of stations from the joint (x = 0) to the tip (x = l), at least 2.
+
+    Returns
+    -------
+    (x, w) : tuple of arrays
+        Stations along the link [m] and the deflection there, transverse to it [m].
+    """
+    if isinstance(points, bool) or not isinstance(points, int) or points < 2:
+        raise InvalidParameterError("points", points, "a whole number >= 2")
+    l = length
+    x = np.linspace(0.0, l, points)
+    w = tip_mass * x**2 * (3 * l - x) / 6 + line_mass * x**2 * (6 * l**2 - 4 * l * x + x**2) / 24
+    return x, math.cos(angle) * gravity * w / stiffness
 
 
 def gravity_sag(

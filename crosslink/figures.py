@@ -17,6 +17,8 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from .beam import deflection_curve
+from .errors import InvalidParameterError
 from .metrics import ellipse_outline
 from .sections import Section
 from .study import CaseResult, RunHistory
@@ -27,6 +29,7 @@ __all__ = [
     "bar_figure",
     "case_bars_figure",
     "convergence_figure",
+    "deflection_figure",
     "end_effector_figure",
     "methods_figure",
     "motion_figure",
@@ -44,6 +47,13 @@ COLOURS = {
     "hollow_rectangle": "#E69F00",
     "solid_trapezoid": "#009E73",
     "hollow_trapezoid": "#CC79A7",
+    # the library's families (Paul Tol's "muted" colours that read on light and dark)
+    "i_beam": "#AA4499",
+    "channel": "#999933",
+    "tee": "#CC6677",
+    "angle": "#44AA99",
+    "rectangular_tube": "#DDCC77",
+    "polygon": "#88CCEE",
 }
 BEST = "#F0E442"
 #: Outlines and markers that must read on a light and on a dark background.
@@ -169,15 +179,17 @@ def bar_figure(
     lower_is_better: bool = True,
     scale: float = 1.0,
     mark_best: bool = True,
+    kinds: Sequence[str] | None = None,
 ) -> go.Figure:
     """Bars of one measure across sections, the best one outlined and labelled.
 
     ``mark_best=False`` for a measure with no better direction (e.g. the sum of inertias
-    TI, which the paper only ranks): then no bar is outlined.
+    TI, which the paper only ranks): then no bar is outlined. ``kinds`` are the sections'
+    families, which give the colours (default: the names, for the paper's six).
     """
     vals = np.asarray(values, dtype=float) * scale
     best = _best(vals, lower_is_better) if len(vals) and mark_best else -1
-    colours = [_colour(n) for n in names]
+    colours = [_colour(n) for n in (names if kinds is None else kinds)]
     bar = {
         "type": "bar",
         "x": [_label(n) for n in names],
@@ -597,3 +609,86 @@ def convergence_figure(table: pd.DataFrame) -> go.Figure:
     fig.update_xaxes(type="log", title_text="samples N")
     fig.update_layout(title="Monte Carlo estimates as N grows", height=400)
     return fig
+
+
+def _nice(value: float) -> float:
+    """The 1-2-5 number at or below ``value`` (> 0)."""
+    decade = 10 ** np.floor(np.log10(value))
+    return float(max(m for m in (1, 2, 5, 10) if m * decade <= value * (1 + 1e-12)) * decade)
+
+
+def deflection_figure(
+    results: Sequence[CaseResult], length: float, pose: str = "worst",
+    exaggeration: float | None = None,
+) -> go.Figure:  # fmt: skip
+    """Each link's static deflected shape beside the rigid link, to one exaggeration [mm].
+
+    Parameters
+    ----------
+    results : sequence of CaseResult
+        One per section, from one case (their ``beam`` measures and the case's payload
+        and gravity give the loads).
+    length : float
+        The link length l [m] (the study's ``link_length``).
+    pose : {"worst", "final"}
+        The arm horizontal (the worst pose of the move) or at its final angle θf.
+    exaggeration : float, optional
+        How many times the deflection is drawn (default: the 1-2-5 factor that draws the
+        largest at about a sixth of the link's length). The title states it.
+
+    Raises
+    ------
+    InvalidParameterError
+        For no results, an unknown pose, or an exaggeration that is not > 0, and when no
+        link deflects (no gravity, or the arm vertical): there is nothing to draw.
+    """
+    if not results:
+        raise InvalidParameterError("results", results, "at least one CaseResult")
+    if pose not in ("worst", "final"):
+        raise InvalidParameterError("pose", pose, "'worst' or 'final'")
+    curves = []
+    for r in results:
+        angle = 0.0 if pose == "worst" else r.case.theta_final
+        x, w = deflection_curve(r.beam.bending_stiffness, length, r.beam.mass / length,
+                                r.case.payload_mass, r.case.gravity, angle)  # fmt: skip
+        curves.append((r, angle, x, w))
+    largest = max(float(np.max(np.abs(w))) for *_, w in curves)
+    if largest == 0:
+        raise InvalidParameterError("results", "no static deflection",
+                                    "a case with gravity and the arm not vertical")  # fmt: skip
+    if exaggeration is None:
+        exaggeration = _nice(length / 6 / largest)
+    elif not (isinstance(exaggeration, int | float) and np.isfinite(exaggeration)
+              and exaggeration > 0):  # fmt: skip
+        raise InvalidParameterError("exaggeration", exaggeration, "a finite number > 0")
+    data: list[dict[str, Any]] = []
+    for k, (r, angle, x, w) in enumerate(curves):
+        along, normal = (
+            np.array([np.cos(angle), np.sin(angle)]),
+            np.array([-np.sin(angle), np.cos(angle)]),
+        )
+        if k == 0 or angle != curves[k - 1][1]:
+            rigid = np.outer([0.0, length], along) * MM
+            data.append({"type": "scatter", "x": rigid[:, 0], "y": rigid[:, 1], "mode": "lines",
+                         "name": "rigid link", "showlegend": k == 0,
+                         "line": {"color": NEUTRAL, "width": 2, "dash": "dash"},
+                         "hoverinfo": "skip"})  # fmt: skip
+        shape = (np.outer(x, along) - np.outer(w * exaggeration, normal)) * MM
+        tip = abs(w[-1]) * MM
+        data.append({
+            "type": "scatter", "x": shape[:, 0], "y": shape[:, 1], "mode": "lines",
+            "name": f"{_label(r.section_name)}: {tip:.3g} mm",
+            "line": {"color": _colour(r.section_name, r.section), "width": 3},
+            "hovertemplate": f"{_label(r.section_name)}<br>tip deflection {tip:.4g} mm "
+                             f"(drawn × {exaggeration:g})<extra></extra>",
+        })  # fmt: skip
+    where = "arm horizontal (the worst pose)" if pose == "worst" else "at the final angle θf"
+    layout = {
+        "title": {"text": f"Static deflection, {where}: drawn × {exaggeration:g}"},
+        "xaxis": {"title": {"text": "x [mm]"}},
+        "yaxis": {"title": {"text": "y [mm]"}, "scaleanchor": "x", "scaleratio": 1},
+        "height": 460,
+        "margin": {"t": 60, "b": 40},
+        "legend": {"orientation": "h", "y": -0.2},
+    }
+    return _figure({"data": data, "layout": layout})

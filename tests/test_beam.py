@@ -352,3 +352,77 @@ def test_every_propagation_method_sees_the_elastic_link(method):
     sag = crosslink.beam_measures(section, case, 0.5, "steel", 7850.0).static_deflection
     tf = case.theta_final
     assert moved == pytest.approx((sag * math.sin(tf), -sag * math.cos(tf)), rel=0.02)
+
+
+# -- the elastic line ----------------------------------------------------------------------
+INTEGRATED_REL = 1e-6  # the elastic line integrated twice on 20 001 stations (trapezoids)
+
+
+@given(tip=st.floats(0.0, 20.0), angle=st.floats(-1.5, 1.5))
+def test_the_elastic_line_is_the_double_integral_of_the_moment(tip, angle):
+    """w'' = M/EI with w(0) = w'(0) = 0, integrated numerically, gives the closed form."""
+    from scipy.integrate import cumulative_trapezoid
+
+    g = 9.81 * math.cos(angle)
+    x = np.linspace(0.0, L, 20_001)
+    moment = tip * g * (L - x) + LINE * g * (L - x) ** 2 / 2
+    slope = cumulative_trapezoid(moment / EI, x, initial=0.0)
+    w = cumulative_trapezoid(slope, x, initial=0.0)
+    xs, ws = beam.deflection_curve(EI, L, LINE, tip, 9.81, angle, points=20_001)
+    assert np.allclose(xs, x, rtol=0, atol=1e-15)
+    assert np.allclose(ws, w, rtol=INTEGRATED_REL, atol=INTEGRATED_REL * abs(w[-1]))
+    assert ws[-1] == pytest.approx(beam.tip_deflection(EI, L, LINE, tip, 9.81, angle),
+                                   rel=CLOSED, abs=1e-300)  # fmt: skip
+
+
+@pytest.mark.parametrize("points", [1, 0, 2.5, True, "10"])
+def test_the_elastic_line_needs_two_stations(points):
+    with pytest.raises(crosslink.InvalidParameterError, match=r"points = .* a whole number >= 2"):
+        beam.deflection_curve(EI, L, LINE, 5.0, 9.81, points=points)
+
+
+def test_the_deflection_figure_draws_every_link_to_one_stated_factor():
+    from crosslink.figures import deflection_figure
+
+    result = crosslink.run_study(None, [1])
+    fig = deflection_figure(result.results, 0.5)
+    worst = max(r.beam.worst_static_deflection for r in result.results)
+    factor = 0.5 / 6 / worst  # the largest drawn at a sixth of the link, rounded down to 1-2-5
+    assert f"drawn × {200:g}" in fig.layout.title.text and factor > 100 and 200 <= factor < 500
+    lines = [d for d in fig.data if d.name != "rigid link"]
+    for r, d in zip(result.results, lines, strict=True):
+        tip = math.hypot(d.x[-1] - 500.0, d.y[-1])  # horizontal link: the tip drops by 200 w
+        assert tip == pytest.approx(200 * r.beam.worst_static_deflection * 1e3, rel=1e-12)
+        assert (
+            d.name
+            == f"{r.section_name.replace('_', ' ')}: {r.beam.worst_static_deflection * 1e3:.3g} mm"
+        )
+    final = deflection_figure(result.results, 0.5, pose="final", exaggeration=1000.0)
+    assert "final angle" in final.layout.title.text and "× 1000" in final.layout.title.text
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "expected"),
+    [
+        ({"pose": "upright"}, "pose = 'upright' is invalid"),
+        ({"exaggeration": 0.0}, "exaggeration = 0 is invalid: must be a finite number > 0"),
+        ({"exaggeration": math.inf}, "exaggeration = inf"),
+    ],
+)
+def test_the_deflection_figure_refuses_bad_input(kwargs, expected):
+    from crosslink.figures import deflection_figure
+
+    result = crosslink.run_study(["solid_circle"], [1])
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        deflection_figure(result.results, 0.5, **kwargs)
+    assert expected in str(err.value)
+
+
+def test_nothing_to_draw_without_gravity():
+    from crosslink.figures import deflection_figure
+
+    result = crosslink.run_study(["solid_circle"], [3])
+    with pytest.raises(crosslink.InvalidParameterError, match="no static deflection"):
+        deflection_figure(result.results, 0.5)
+    with pytest.raises(crosslink.InvalidParameterError, match="at least one CaseResult"):
+        deflection_figure([], 0.5)
