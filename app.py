@@ -148,6 +148,12 @@ pages = [
         icon=":material/straighten:",
         url_path="sensitivity",
     ),
+    st.Page(
+        "pages/stiffness.py",
+        title="Stiffness",
+        icon=":material/architecture:",
+        url_path="stiffness",
+    ),
     st.Page("pages/motion.py", title="Motion", icon=":material/animation:", url_path="motion"),
     st.Page(
         "pages/methods.py",

@@ -18,12 +18,20 @@ import crosslink
 from crosslink.figures import (
     arm_animation,
     bar_figure,
+    deflection_figure,
     end_effector_figure,
     motion_figure,
     unvalidated,
 )
 
-__all__ = ["TEMPLATE", "explore_charts", "figure_json", "motion_charts"]
+__all__ = [
+    "BEAM_BARS",
+    "TEMPLATE",
+    "explore_charts",
+    "figure_json",
+    "motion_charts",
+    "stiffness_charts",
+]
 
 #: Transparent backgrounds, grid lines that read on both themes, the app's font size. It
 #: replaces plotly.py's default template, so what that one gave and we want is set here.
@@ -55,13 +63,54 @@ def explore_charts(
 ) -> tuple[str, str, str]:
     """Explore's end-effector panels and its MPD and area bars, as Plotly JSON."""
     names = tuple(r.section_name for r in result.results)
+    kinds = tuple(r.section.kind for r in result.results)
     mpd = tuple(r.measures.mpd for r in result.results)
     area = tuple(r.measures.area for r in result.results)
     return (
         figure_json(end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)),
-        figure_json(bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3)),
-        figure_json(bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6)),
-    )
+        figure_json(bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3,
+                               kinds=kinds)),
+        figure_json(bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6,
+                               kinds=kinds)),
+    )  # fmt: skip
+
+
+#: The stiffness view's bars: (attribute of BeamMeasures or EllipseMeasures, title, axis
+#: title, scale to display units, lower is better).
+BEAM_BARS = (
+    ("worst_static_deflection", "Static tip deflection, arm horizontal (lower: stiffer)",
+     "deflection [mm]", 1e3, True),
+    ("safety_factor", "Safety factor to yield (higher: stronger)", "yield / peak stress [–]",
+     1.0, False),
+    ("first_frequency", "First natural frequency (higher: stiffer)", "f₁ [Hz]", 1.0, False),
+    ("mass", "Link mass (lower: lighter)", "mass [kg]", 1.0, True),
+    ("mpd", "Most Probable Distance (rigid-body accuracy)", "MPD [mm]", 1e3, True),
+    ("area", "Performance-ellipse area (rigid-body precision)", "area [mm²]", 1e6, True),
+)  # fmt: skip
+
+
+def stiffness_charts(
+    result: crosslink.StudyResult, pose: str, exaggeration: float | None
+) -> tuple[tuple[str, ...], str | None]:
+    """The stiffness view's bars (:data:`BEAM_BARS`) and its deflected shapes, as JSON.
+
+    The deflection figure is None where no link deflects statically (no gravity).
+    """
+    names = tuple(r.section_name for r in result.results)
+    kinds = tuple(r.section.kind for r in result.results)
+    bars = []
+    with unvalidated():
+        for attr, title, axis, scale, lower in BEAM_BARS:
+            values = [getattr(r.beam if hasattr(r.beam, attr) else r.measures, attr)
+                      for r in result.results]  # fmt: skip
+            bars.append(figure_json(bar_figure(names, values, title, axis, lower_is_better=lower,
+                                               scale=scale, kinds=kinds)))  # fmt: skip
+    try:
+        shape = figure_json(deflection_figure(result.results, result.options.link_length, pose,
+                                              exaggeration))  # fmt: skip
+    except crosslink.InvalidParameterError:
+        shape = None
+    return tuple(bars), shape
 
 
 def motion_charts(

@@ -85,6 +85,19 @@ def explore_charts(
     return workers.run(charts.explore_charts, result, overlay, equal_axes)
 
 
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
+def stiffness_charts(
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+    pose: str,
+    exaggeration: float | None,
+) -> tuple[tuple[str, ...], str | None]:
+    """The stiffness view's bars and deflected shapes, as Plotly JSON (worker-built)."""
+    result = study(dict(sections), case, options)
+    return workers.run(charts.stiffness_charts, result, pose, exaggeration)
+
+
 @st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
 def motion_charts(
     name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
@@ -102,11 +115,12 @@ def bars(
     lower_is_better: bool = True,
     scale: float = 1.0,
     mark_best: bool = True,
+    kinds: tuple[str, ...] | None = None,
 ) -> str:
     """:func:`crosslink.figures.bar_figure` as Plotly JSON, cached, built in a worker."""
     return workers.run(charts.bars_chart, names, values, title, axis_title,
                        lower_is_better=lower_is_better, scale=scale,
-                       mark_best=mark_best)  # fmt: skip
+                       mark_best=mark_best, kinds=kinds)  # fmt: skip
 
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)

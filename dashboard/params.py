@@ -20,6 +20,10 @@ from typing import Any
 import streamlit as st
 
 import crosslink
+from crosslink.presets import example_section
+from crosslink.sections import SECTION_TYPES
+
+from . import custom
 
 
 @dataclasses.dataclass(frozen=True)
@@ -66,7 +70,16 @@ class Flag:
     help: str | None = None
 
 
-Setting = Param | Choice | Flag
+@dataclasses.dataclass(frozen=True)
+class Custom:
+    """A section of one's own, kept in the URL as its text (:mod:`dashboard.custom`)."""
+
+    key: str
+    label: str
+    default: str = ""
+
+
+Setting = Param | Choice | Flag | Custom
 
 #: Where a session keeps its settings (URL key → value, in display units).
 STORE = "crosslink_settings"
@@ -95,6 +108,10 @@ def parse(setting: Setting, text: str) -> float | str | bool:
     if isinstance(setting, Choice):
         if text not in setting.options:
             raise ValueError("one of " + ", ".join(setting.options))
+        return text
+    if isinstance(setting, Custom):
+        if text:
+            custom.parse(text)  # a ValueError says what is valid
         return text
     if text.lower() not in ("true", "false"):
         raise ValueError("true or false")
@@ -160,8 +177,9 @@ def settings_from_url(
         try:
             value = parse(setting, text)
         except ValueError as err:
-            notes.append(f"{key}={quote(text)!r} is not valid here (expected {err}); using "
-                         f"{url_text(setting.default)}")  # fmt: skip
+            instead = ("it is left out" if isinstance(setting, Custom)
+                       else f"using {url_text(setting.default)}")  # fmt: skip
+            notes.append(f"{key}={quote(text)!r} is not valid here (expected {err}); {instead}")
             continue
         kept[key] = text
         if key in SETTINGS:
@@ -351,44 +369,43 @@ SOLVERS = {
     ),
 }
 
+
 # -- sections (mm) -------------------------------------------------------------------------
-PREFIX = {
-    "solid_circle": "sc",
-    "hollow_circle": "hc",
-    "solid_rectangle": "sr",
-    "hollow_rectangle": "hr",
-    "solid_trapezoid": "st",
-    "hollow_trapezoid": "ht",
-}
-#: The dimension "keep equal area" solves for, per section.
-FREE = {
-    "solid_circle": "r",
-    "hollow_circle": "t",
-    "solid_rectangle": "b",
-    "hollow_rectangle": "t",
-    "solid_trapezoid": "h",
-    "hollow_trapezoid": "t",
-}
-_RANGES = {
-    "r": (1.0, 100.0),
-    "t": (0.1, 50.0),
-    "a": (1.0, 200.0),
-    "b": (1.0, 200.0),
-    "h": (1.0, 200.0),
-}
+def prefix(kind: str) -> str:
+    """A family's URL prefix: the initials of its name (``hollow_circle`` → ``hc``)."""
+    return "".join(word[0] for word in kind.split("_"))
+
+
+def dimension_range(cls: type[crosslink.Section], dim: str) -> tuple[float, float]:
+    """An input's range [mm], from what the family calls the dimension.
+
+    A thickness 0.1–50 mm, a radius 1–100 mm, any other size 1–200 mm.
+    """
+    text = cls.descriptions[dim]
+    if "thickness" in text:
+        return 0.1, 50.0
+    if "radius" in text:
+        return 1.0, 100.0
+    return 1.0, 200.0
 
 
 def dimension_params(name: str) -> dict[str, Param]:
-    """The inputs of one section's dimensions [mm], defaults from the paper's Table 2."""
-    section = crosslink.PAPER_SECTIONS[name]
+    """The inputs of one paper section's dimensions [mm], defaults from its Table 2."""
+    section = example_section(name)
     params = {}
     for dim, value in section.dimensions.items():
-        low, high = _RANGES[dim]
+        low, high = dimension_range(type(section), dim)
         text = section.descriptions[dim]
         params[dim] = Param(
-            f"{PREFIX[name]}_{dim}", f"{dim}: {text} [mm]", low, high, round(value * 1e3, 2), 0.01
+            f"{prefix(name)}_{dim}", f"{dim}: {text} [mm]", low, high, round(value * 1e3, 2), 0.01
         )
     return params
+
+
+#: The families one may add, in the order the form lists them (catalogue ones first).
+FAMILIES = tuple(SECTION_TYPES)
+#: Sections of one's own, by URL key (:mod:`dashboard.custom`).
+CUSTOM = tuple(Custom(key, f"Your section {k}") for k, key in enumerate(custom.KEYS, 1))
 
 
 def degrees_to_radians(value: float) -> float:
@@ -445,6 +462,13 @@ AXIS = Choice(
     help="Default: the height (b of a rectangle, h of a trapezoid) bends in the plane.",
 )
 SOLVER = Choice("solver", "Solver", tuple(SOLVERS), next(iter(SOLVERS)), widget="selectbox")
+ELASTIC = Flag(
+    "elastic",
+    "Elastic link: end points include its static deflection",
+    False,
+    help="Off (the paper): a rigid link. On: every run's end point also sags by its own "
+    "link's quasi-static deflection under gravity and the payload (Euler–Bernoulli).",
+)
 
 #: Every setting by its URL key, in the order the sidebar shows them.
 SETTINGS: dict[str, Setting] = {
@@ -453,8 +477,9 @@ SETTINGS: dict[str, Setting] = {
         EXACT, MOTION_TIME, PAYLOAD, GRAVITY_ON, GRAVITY, THETA,
         *(p for pair in TOLERANCES.values() for p in pair), SIGMA_LEVEL, WORST_CASE_LEVEL,
         LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,
-        EQUAL_AREA, AREA,
+        ELASTIC, EQUAL_AREA, AREA,
         *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),
+        *CUSTOM,
     )
 }  # fmt: skip
 
@@ -479,10 +504,30 @@ SAMPLES = Choice(
 SEED = Param("seed", "Seed", 0, 2**31 - 1, 1, 1, "%d", integer=True)
 EPSILON = Param("epsilon", "Distance ε from the target [mm]", 0.001, 1000.0, 1.0, 0.001, "%.3f")
 
+POSE = Choice(
+    "pose",
+    "Deflection drawn",
+    ("worst", "final"),
+    "worst",
+    labels={"worst": "arm horizontal (worst pose)", "final": "at the final angle θf"},
+    horizontal=True,
+)
+EXAGGERATION = Param(
+    "exag",
+    "Deflection drawn × [–] (0: automatic)",
+    0.0,
+    1e6,
+    0.0,
+    10.0,
+    "%g",
+    help="How many times every deflection is magnified in the drawing; 0 picks the 1-2-5 "
+    "factor that draws the largest at about a sixth of the link's length.",
+)
+
 #: The pages' widget keys that a link may carry, by URL key. Only checked here (for the
 #: notices); Streamlit reads and writes them.
 PAGE_SETTINGS: dict[str, Setting] = {
-    s.key: s for s in (OVERLAY, EQUAL_AXES, SENS_LENGTH, SAMPLES, SEED, EPSILON)
+    s.key: s for s in (OVERLAY, EQUAL_AXES, SENS_LENGTH, SAMPLES, SEED, EPSILON, POSE, EXAGGERATION)
 }
 
 
@@ -491,3 +536,20 @@ def page_flag(container: Any, f: Flag) -> bool:
     return bool(
         container.toggle(f.label, value=f.default, key=f.key, help=f.help, bind="query-params")
     )
+
+
+def page_choice(container: Any, c: Choice) -> str:
+    """A page's own radio, kept in the URL by Streamlit (``bind="query-params"``)."""
+    kwargs = {} if c.labels is None else {"format_func": c.labels.get}
+    return str(
+        container.radio(c.label, c.options, index=c.options.index(c.default), key=c.key,
+                        horizontal=c.horizontal, help=c.help, bind="query-params", **kwargs)
+    )  # fmt: skip
+
+
+def page_number(container: Any, p: Param) -> float:
+    """A page's own number box, kept in the URL by Streamlit (``bind="query-params"``)."""
+    return float(
+        container.number_input(p.label, p.low, p.high, p.default, step=p.step, format=p.fmt,
+                               key=p.key, help=p.help, bind="query-params")
+    )  # fmt: skip

@@ -22,9 +22,10 @@ from typing import Any, NoReturn
 import streamlit as st
 
 import crosslink
+from crosslink.sections import SECTION_TYPES
 
+from . import custom, style
 from . import params as P
-from . import style
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,6 +100,7 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
             solver=P.SOLVERS[v["solver"]],
             # E and yield strength of the beam measures: the named material's, else steel's
             material=v["material"] if v["material"] in crosslink.MATERIALS else "steel",
+            elastic=v["elastic"],
         )
     except crosslink.InvalidParameterError as err:
         where = P.LINK_LENGTH if err.parameter == "link_length" else P.WORST_CASE_LEVEL
@@ -110,14 +112,15 @@ def _sections(
     v: dict[str, Any], errors: dict[str, str], solved: dict[str, str]
 ) -> dict[str, crosslink.Section]:
     sections = {}
+    area = P.to_si(v["area"], 10**6)
     for name, paper in crosslink.PAPER_SECTIONS.items():
         dims = P.dimension_params(name)
-        free = P.FREE[name] if v["equal"] else None
+        free = paper.equal_area_dimension if v["equal"] else None
         given = {d: P.to_si(v[p.key], 1000) for d, p in dims.items() if d != free}
         try:
             section = paper.replace(**given)
             if free is not None:
-                section = crosslink.solve_equal_area(section, P.to_si(v["area"], 10**6), free)
+                section = crosslink.solve_equal_area(section, area, free)
                 solved[name] = (
                     f"{free} = {getattr(section, free) * 1e3:.3f} mm (solved for equal area)"
                 )
@@ -128,6 +131,25 @@ def _sections(
                 errors[dims[dim].key] = _message(dims[dim], v[dims[dim].key], err)
             else:
                 errors[name] = str(err)
+    for key in custom.KEYS:
+        if not v[key]:
+            continue
+        name, section = custom.parse(v[key])  # the store holds only valid texts
+        if name in crosslink.PAPER_SECTIONS or name in sections:
+            errors[key] = (f"**{style.escape(name)}** is left out: the name is taken by "
+                           "another section. Remove it and add it under another name.")  # fmt: skip
+            continue
+        if v["equal"]:
+            free = section.equal_area_dimension
+            try:
+                section = crosslink.solve_equal_area(section, area, free)
+            except crosslink.CrosslinkError as err:
+                errors[key] = f"**{style.escape(name)}** is left out: {custom.in_mm(err)}"
+                continue
+            solved[key] = (
+                f"{free} = {section.dimensions[free] * 1e3:.3f} mm (solved for equal area)"
+            )
+        sections[name] = section
     return sections
 
 
@@ -202,17 +224,157 @@ def _convention_inputs(box: Any, errors: dict[str, str]) -> None:
         P.choice(box, c)
     P.number(box, P.ELLIPSE_SCALE)
     P.choice(box, P.SOLVER)
+    P.flag(box, P.ELASTIC)
 
 
 def _section_inputs(name: str, solved: dict[str, str]) -> Callable[[Any, dict[str, str]], None]:
     def draw(box: Any, errors: dict[str, str]) -> None:
         for dim, p in P.dimension_params(name).items():
-            if name in solved and dim == P.FREE[name]:
+            if name in solved and dim == crosslink.PAPER_SECTIONS[name].equal_area_dimension:
                 box.info(solved[name])
                 continue
             P.number(box, p)
             _show_error(box, errors, p.key)
         _show_error(box, errors, name)
+
+    return draw
+
+
+# -- sections of one's own ----------------------------------------------------------------
+#: Session-state keys of the "add a section" form and of its last refusal.
+_FAMILY, _NAME, _VERTICES, _UPLOAD = "new_family", "new_name", "new_vertices", "new_upload"
+_FORM_ERROR = "crosslink_custom_error"
+
+
+def _dim_key(family: str, dim: str) -> str:
+    return f"new_{family}_{dim}"
+
+
+def _default_name(label: str, values: dict[str, Any]) -> str:
+    taken = {custom.parse(values[k])[0] for k in custom.KEYS if values[k]}
+    return next(f"{label} {n}" for n in range(1, custom.MAX_CUSTOM + 2)
+                if f"{label} {n}" not in taken)  # fmt: skip
+
+
+def _add() -> None:
+    """The form's submit: add the section (or replace the one of the same name)."""
+    state, values = st.session_state, P.store()
+    state.pop(_FORM_ERROR, None)
+    family = state[_FAMILY]
+    cls = SECTION_TYPES[family]
+    typed = state.get(_NAME) or _default_name(cls.label, values)
+    try:
+        name = custom.check_name(typed)
+    except ValueError as err:
+        state[_FORM_ERROR] = f"Not added: the name must be {err}."
+        return
+    shown = style.escape(name)
+    if name in crosslink.PAPER_SECTIONS:
+        state[_FORM_ERROR] = f"Not added: **{shown}** is the name of a paper section."
+        return
+    try:
+        if cls is crosslink.Polygon:
+            upload = state.get(_UPLOAD)
+            rings = (custom.read_csv(upload.getvalue()) if upload is not None
+                     else custom.read_vertices(state.get(_VERTICES) or ""))  # fmt: skip
+            text = custom.polygon_text(name, rings)
+        else:
+            dims = {d: state[_dim_key(family, d)] for d in cls.dimension_names()}
+            text = custom.text_of(family, name, dims)
+        custom.parse(text)
+    except ValueError as err:
+        state[_FORM_ERROR] = f"**{shown}** not added: it must be {err}."
+        return
+    same = [k for k in custom.KEYS if values[k] and custom.parse(values[k])[0] == name]
+    free = [k for k in custom.KEYS if not values[k]]
+    if not same and not free:
+        state[_FORM_ERROR] = (f"Not added: at most {custom.MAX_CUSTOM} sections of your own; "
+                              "remove one first.")  # fmt: skip
+        return
+    values[(same or free)[0]] = text
+
+
+def _remove(key: str) -> None:
+    P.store()[key] = ""
+    st.session_state.pop(_FORM_ERROR, None)
+
+
+def _edit(key: str) -> None:
+    """Load a section of one's own into the form (adding it again under its name replaces it)."""
+    state = st.session_state
+    name, _ = custom.parse(P.store()[key])
+    family, dims_mm = custom.form_values(P.store()[key])
+    state[_FAMILY], state[_NAME] = family, name
+    if isinstance(dims_mm, list):
+        state[_VERTICES] = custom.vertices_text(dims_mm)
+    else:
+        for dim, value in dims_mm.items():
+            state[_dim_key(family, dim)] = value
+    state.pop(_FORM_ERROR, None)
+
+
+def _summary(name: str, section: crosslink.Section) -> str:
+    if isinstance(section, crosslink.Polygon):
+        outer, holes = section.boundary()
+        dims = (f"{len(outer)} vertices, {len(holes)} hole{'s' * (len(holes) != 1)}, "
+                f"height {section.height * 1e3:.4g} mm")  # fmt: skip
+    else:
+        dims = ", ".join(f"{k} = {v * 1e3:.4g}" for k, v in section.dimensions.items()) + " mm"
+    return (f"**{style.escape(name)}** · {section.label}  \n{style.escape(dims)} · "
+            f"A = {section.area * 1e6:.1f} mm²")  # fmt: skip
+
+
+def _custom_inputs(
+    values: dict[str, Any], solved: dict[str, str]
+) -> Callable[[Any, dict[str, str]], None]:
+    def draw(box: Any, errors: dict[str, str]) -> None:
+        box.caption(
+            "Sections of any family of crosslink's library, or a polygon of your own, compared "
+            "with the paper's six on every page but the Overview (the paper's own study). "
+            "Adding a name again replaces that section."
+        )
+        for key in custom.KEYS:
+            if not values[key]:
+                continue
+            name, section = custom.parse(values[key])
+            box.markdown(_summary(name, section))
+            edit, remove = box.columns(2)
+            edit.button("Edit", key=f"edit_{key}", on_click=_edit, args=(key,),
+                        icon=":material/edit:", width="stretch",
+                        help="Load it into the form below")  # fmt: skip
+            remove.button("Remove", key=f"remove_{key}", on_click=_remove, args=(key,),
+                          icon=":material/delete:", width="stretch")  # fmt: skip
+            if key in solved:
+                box.info(solved[key])
+            _show_error(box, errors, key)
+        family = box.selectbox("Family of a new section", P.FAMILIES, key=_FAMILY,
+                               format_func=lambda k: SECTION_TYPES[k].label)  # fmt: skip
+        cls = SECTION_TYPES[family]
+        example = crosslink.presets.example_section(family)
+        with box.form("add_section", border=False, enter_to_submit=False):
+            st.text_input("Name", key=_NAME, max_chars=custom.MAX_NAME,
+                          placeholder=_default_name(cls.label, values))  # fmt: skip
+            if cls is crosslink.Polygon:
+                outer, holes = example.boundary()
+                st.text_area(
+                    "Vertices w, v [mm]: one per line, in order around the outline; a blank "
+                    "line, then each hole's", value=custom.vertices_text(
+                        [outer * 1e3, *(h * 1e3 for h in holes)]), key=_VERTICES, height=180,
+                )  # fmt: skip
+                st.file_uploader(
+                    "…or a CSV of w, v [mm] rows (optional third column: 0 outline, 1, 2, … "
+                    "holes)", type=["csv", "txt"], key=_UPLOAD,
+                    help="Used instead of the typed vertices while a file is attached.",
+                )  # fmt: skip
+            else:
+                for dim, value in example.dimensions.items():
+                    low, high = P.dimension_range(cls, dim)
+                    st.number_input(f"{dim}: {cls.descriptions[dim]} [mm]", low, high,
+                                    round(value * 1e3, 3), step=0.1, format="%.3f",
+                                    key=_dim_key(family, dim))  # fmt: skip
+            st.form_submit_button("Add section", on_click=_add, icon=":material/add:")
+        if _FORM_ERROR in st.session_state:
+            box.error(st.session_state[_FORM_ERROR], icon="⚠️")
 
     return draw
 
@@ -306,6 +468,9 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
         P.number(sb, P.AREA)
     for name in crosslink.PAPER_SECTIONS:
         owns = (*(p.key for p in P.dimension_params(name).values()), name)
-        _group(sb, f"sec_{P.PREFIX[name]}", f"{name.replace('_', ' ')} [mm]", False, owns,
+        _group(sb, f"sec_{P.prefix(name)}", f"{name.replace('_', ' ')} [mm]", False, owns,
                errors, _section_inputs(name, solved))  # fmt: skip
+    mine = sum(bool(values[key]) for key in custom.KEYS)
+    _group(sb, "custom", f"Your sections ({mine} of {custom.MAX_CUSTOM})", False,
+           (*custom.KEYS, _FORM_ERROR), errors, _custom_inputs(values, solved))  # fmt: skip
     P.sync_url(values)

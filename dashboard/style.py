@@ -11,6 +11,7 @@ rerun.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import plotly.graph_objects as go
@@ -19,7 +20,7 @@ import streamlit as st
 from dashboard import livechart
 from dashboard.charts import TEMPLATE, figure_json
 
-__all__ = ["CSS", "TEMPLATE", "chart", "figure_json", "inject"]
+__all__ = ["CSS", "TEMPLATE", "chart", "escape", "figure_json", "inject"]
 
 #: Chart text in the theme's text colour (hover labels keep Plotly's own contrast).
 CSS = """<style>
@@ -45,3 +46,12 @@ def chart(container: Any, figure: go.Figure | str, key: str) -> None:
     what the cached figures of :mod:`dashboard.compute` are).
     """
     livechart.chart(container, figure if isinstance(figure, str) else figure_json(figure), key)
+
+
+#: What markdown (and Streamlit's ``:icon:`` shortcodes) could read as formatting.
+_MARKUP = re.compile(r"([\\`*_{}\[\]()#+\-.!|<>~$:&])")
+
+
+def escape(text: str) -> str:
+    """A user's text (a section's name) as literal markdown: every markup sign escaped."""
+    return _MARKUP.sub(r"\\\1", text)

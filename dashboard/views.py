@@ -11,6 +11,7 @@ import streamlit as st
 
 import crosslink
 import crosslink.cost
+from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
 
 from . import compute, style
@@ -41,6 +42,18 @@ def results_table(result: crosslink.StudyResult) -> pd.DataFrame:
     )
 
 
+def numbers_table(table: pd.DataFrame, key: str) -> None:
+    """A table whose columns with a unit (``[…]`` in the name) show four significant figures."""
+    st.dataframe(
+        table,
+        hide_index=True,
+        key=key,
+        column_config={
+            c: st.column_config.NumberColumn(format="%.4g") for c in table.columns if "[" in c
+        },
+    )
+
+
 def show_warnings(result: crosslink.StudyResult) -> None:
     """One st.warning per distinct validity warning, naming the sections it concerns."""
     by_text: dict[str, list[str]] = {}
@@ -63,23 +76,41 @@ def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> No
         ("⬇ Results table (CSV)", study_csv, "", "study"),
         ("⬇ Every run's end point (CSV)", runs_csv, "-runs", "runs"),
     )
-    for column, (label, write, suffix, command) in zip(st.columns(2), files, strict=True):
+    columns = st.columns(3)
+    for column, (label, write, suffix, command) in zip(columns, files, strict=False):
         column.download_button(
             label, data=lambda write=write: write(make()), file_name=f"{stem}{suffix}.csv",
             mime="text/csv", key=f"dl_{stem}{suffix}", on_click="ignore",
-            help=f"The same file `crosslink {command}` writes for these settings.",
+            help=f"The same file `crosslink {command} --design {stem}.toml` writes.",
         )  # fmt: skip
+    columns[2].download_button(
+        "⬇ Design file (TOML)", data=lambda: design_text(make()), file_name=f"{stem}.toml",
+        mime="application/toml", key=f"dl_{stem}_design", on_click="ignore",
+        help="These sections, this case and every setting, in SI: `crosslink study --design "
+        f"{stem}.toml` computes this page's results table byte for byte.",
+    )  # fmt: skip
 
 
-def inertia_bars(names: object, ti: object, length: object, key: str) -> None:
-    """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L."""
+def design_text(result: crosslink.StudyResult) -> str:
+    """The design file (TOML) that makes the command line compute ``result`` again."""
+    sections = {r.section_name: r.section for r in result.results}
+    cases = {r.case_name: r.case for r in result.results}
+    return write_design(sections, cases, result.options)
+
+
+def inertia_bars(names: object, ti: object, length: object, key: str, kinds: object = None) -> None:
+    """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L.
+
+    ``kinds``, the sections' families, colour the bars (default: by name, the paper's six).
+    """
     left, right = st.columns(2)
     names = tuple(names)
+    kinds = None if kinds is None else tuple(kinds)
     # TI has no better direction: the paper ranks it (finding f) but calls no value best.
     ti_bars = compute.bars(names, tuple(map(float, ti)), "Sum of inertias TI", "TI [kg·m²]",
-                           mark_best=False)  # fmt: skip
+                           mark_best=False, kinds=kinds)  # fmt: skip
     l_bars = compute.bars(names, tuple(map(float, length)),
-                          "Vector length L (lower: less sensitive)", "L")  # fmt: skip
+                          "Vector length L (lower: less sensitive)", "L", kinds=kinds)  # fmt: skip
     style.chart(left, ti_bars, f"fig_{key}_ti")
     style.chart(right, l_bars, f"fig_{key}_l")
 

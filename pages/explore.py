@@ -43,14 +43,7 @@ with sidebar.settings() as inputs:
 
         st.subheader("Results")
         table = views.results_table(result)
-        st.dataframe(
-            table,
-            hide_index=True,
-            key="results_table",
-            column_config={
-                c: st.column_config.NumberColumn(format="%.4g") for c in table.columns if "[" in c
-            },
-        )
+        views.numbers_table(table, "results_table")
         st.caption(
             f"{sum(r.n_runs for r in result.results)} runs, integrated in one batch exactly as "
             "the command line does: the numbers and the CSV files match `crosslink study` / "

@@ -52,7 +52,8 @@ with sidebar.settings() as inputs:
             "The CSV keeps the command line's column names (TI, K, eigenvalue_sum)."
         )
         names = list(table["section"])
-        views.inertia_bars(names, table["TI"], table["L"], key="sensitivity")
+        kinds = [inputs.sections[n].kind for n in names]
+        views.inertia_bars(names, table["TI"], table["L"], key="sensitivity", kinds=kinds)
         style.chart(st, sensitivity_figure(table), "fig_coefficients")
         st.download_button(
             "⬇ Sensitivity table (CSV)",

@@ -15,10 +15,11 @@ import crosslink
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
 from dashboard import compute, livechart
-from dashboard.params import PREFIX
+from dashboard.params import prefix
 
 ROOT = Path(__file__).resolve().parent.parent
-PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/motion.py", "pages/methods.py"]
+PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/stiffness.py", "pages/motion.py",
+         "pages/methods.py"]  # fmt: skip
 TIMEOUT = 90  # s; the 3 s default flakes on two shared cores
 
 
@@ -39,7 +40,10 @@ def fresh(query: dict[str, str] | None = None) -> AppTest:
 
 
 #: Every sidebar group (only the case group is open by default).
-GROUPS = ("case", "tolerances", "conventions", *(f"sec_{p}" for p in PREFIX.values()))
+GROUPS = (
+    "case", "tolerances", "conventions", *(f"sec_{prefix(k)}" for k in crosslink.PAPER_SECTIONS),
+    "custom",
+)  # fmt: skip
 
 
 def explore(query: dict[str, str] | None = None, open_groups: tuple[str, ...] = ()) -> AppTest:

@@ -15,14 +15,19 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from streamlit.testing.v1 import AppTest
 
+from crosslink.presets import example_section
+from crosslink.sections import SECTION_TYPES
+from dashboard import custom
 from dashboard import params as P
 
 ROOT = Path(__file__).resolve().parent.parent
-PAGES = ["app.py", "pages/explore.py", "pages/sensitivity.py", "pages/motion.py",
-         "pages/methods.py"]  # fmt: skip
+PAGES = ["app.py", "pages/explore.py", "pages/sensitivity.py", "pages/stiffness.py",
+         "pages/motion.py", "pages/methods.py"]  # fmt: skip
 TIMEOUT = 120  # s: a slow corner may run up to the dashboard's time limit, per section
 
 BAND_KEYS = [(lo.key, hi.key) for lo, hi in P.TOLERANCES.values()]
+#: A section of one's own of every family, as a link carries it.
+CUSTOM_TEXTS = [custom.section_text(f"my {kind}", example_section(kind)) for kind in SECTION_TYPES]
 
 
 def _value(setting: P.Setting) -> st.SearchStrategy:
@@ -33,6 +38,8 @@ def _value(setting: P.Setting) -> st.SearchStrategy:
         )
     if isinstance(setting, P.Choice):
         return st.sampled_from(setting.options)
+    if isinstance(setting, P.Custom):
+        return st.sampled_from(["", *CUSTOM_TEXTS])
     return st.booleans()
 
 

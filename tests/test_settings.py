@@ -53,6 +53,8 @@ def test_every_valid_value_round_trips_through_its_url_text(key, data):
         value = data.draw(st.floats(setting.low, setting.high))
     elif isinstance(setting, P.Choice):
         value = data.draw(st.sampled_from(setting.options))
+    elif isinstance(setting, P.Custom):
+        value = data.draw(st.sampled_from(["", "i_beam;I;b=50;h=100;tf=8;tw=5"]))
     else:
         value = data.draw(st.booleans())
     assert P.parse(setting, P.url_text(value)) == value

@@ -146,7 +146,8 @@ def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
 
 def test_every_page_opens_from_the_sidebar(page, server):
     open_page(page, server, charts=5)
-    pages = (("Explore", 3), ("Sensitivity", 3), ("Motion", 2), ("Methods", 2), ("Overview", 5))
+    pages = (("Explore", 3), ("Sensitivity", 3), ("Stiffness", 7), ("Motion", 2), ("Methods", 2),
+             ("Overview", 5))  # fmt: skip
     for title, charts in pages:
         page.locator('[data-testid="stSidebarNavLink"]').filter(has_text=title).click()
         expect(page.locator(CHART)).to_have_count(charts, timeout=60_000)
@@ -201,3 +202,75 @@ def test_chart_text_follows_the_dark_theme(browser, server):
         page.screenshot(path=ARTIFACTS / "explore-dark.png")
     finally:
         context.close()
+
+
+def _download(page: Page, name: str, path) -> None:
+    button = page.get_by_test_id("stDownloadButton").get_by_role("button", name=name)
+    with page.expect_download() as download:
+        button.click()
+    download.value.save_as(path)
+
+
+def test_a_section_added_in_the_sidebar_is_compared_everywhere(page, server, tmp_path):
+    """Add an I-beam in the form: Explore and Stiffness show it; the CSV is the CLI's."""
+    open_page(page, f"{server}/explore?payload=2.5", charts=3)
+    sidebar = page.get_by_test_id("stSidebar")
+    sidebar.get_by_text("Your sections (0 of 6)").click()
+    settle(page)
+    sidebar.get_by_label("Name").fill("My I-beam")
+    box = sidebar.get_by_label("tw: web thickness [mm]")
+    box.fill("6")
+    box.press("Tab")
+    sidebar.get_by_role("button", name="Add section").click()
+    expect(sidebar.get_by_text("Your sections (1 of 6)")).to_be_visible(timeout=30_000)
+    settle(page)
+    assert "cs1=i_beam" in page.url  # a teacher's link keeps it
+    table = page.get_by_test_id("stDataFrame")
+    expect(page.locator(CHART)).to_have_count(3)
+    panels = "() => document.querySelector('.crosslink-chart.js-plotly-plot')._fullLayout" \
+             ".annotations.map(a => a.text)"  # fmt: skip
+    assert "My I-beam" in page.evaluate(panels)
+    expect(table).to_be_visible()
+    no_error_elements(page)
+    _download(page, "Design file (TOML)", tmp_path / "design.toml")
+    _download(page, "Results table (CSV)", tmp_path / "dashboard.csv")
+    cli = subprocess.run(
+        [sys.executable, "-m", "crosslink", "study", "--design", str(tmp_path / "design.toml"),
+         "--out", "-"], cwd=ROOT, capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert path_text(tmp_path / "dashboard.csv") == cli.stdout
+    assert "My I-beam" in cli.stdout and "tw = 0.006" in path_text(tmp_path / "design.toml")
+
+    page.locator('[data-testid="stSidebarNavLink"]').filter(has_text="Stiffness").click()
+    expect(page.locator(CHART)).to_have_count(7, timeout=60_000)
+    settle(page)
+    names = "() => document.querySelectorAll('.crosslink-chart.js-plotly-plot')[1]._fullData[0].x"
+    assert "My I-beam" in page.evaluate(names)  # the deflection bars
+    legend = "() => document.querySelector('.crosslink-chart.js-plotly-plot')._fullData" \
+             ".map(d => d.name)"  # fmt: skip
+    assert any(n.startswith("My I-beam: ") for n in page.evaluate(legend))  # the drawn shape
+    no_error_elements(page)
+    page.screenshot(path=ARTIFACTS / "stiffness-custom.png", full_page=True)
+
+
+def path_text(path) -> str:
+    return path.read_text(encoding="utf-8")
+
+
+def test_an_invalid_section_in_the_form_is_refused_and_the_form_keeps_it(page, server):
+    open_page(page, f"{server}/explore", charts=3)
+    sidebar = page.get_by_test_id("stSidebar")
+    sidebar.get_by_text("Your sections (0 of 6)").click()
+    settle(page)
+    for label, value in (("h: overall height [mm]", "60"), ("tf: flange thickness [mm]", "49")):
+        box = sidebar.get_by_label(label)
+        box.fill(value)
+        box.press("Tab")
+    sidebar.get_by_role("button", name="Add section").click()
+    settle(page)
+    expect(sidebar.get_by_test_id("stAlertContentError")).to_contain_text(
+        "i_beam.tf = 49 mm is invalid: must be < 0.5 × h = 30 mm"
+    )
+    expect(box).to_have_value("49.000")  # nothing typed is lost
+    expect(page.locator(CHART)).to_have_count(3)  # the page keeps working
+    assert "cs1" not in page.url

@@ -1,0 +1,302 @@
+"""Sections of one's own on the dashboard: their text, the form, the URL and the CLI."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from streamlit.testing.v1 import AppTest
+
+import crosslink
+from crosslink.designfile import read_design
+from crosslink.export import study_csv
+from crosslink.presets import example_section
+from crosslink.sections import SECTION_TYPES, Polygon
+from dashboard import compute, custom, views
+from dashboard import params as P
+from dashboard.sidebar import build
+from tests.test_app import ROOT, TIMEOUT, cli_csv
+
+IBEAM = "i_beam;I 100;b=50;h=100;tf=8;tw=5"
+TRIANGLE = "polygon;Tri;outer=0 0,70 0,35 60;hole=25 12,45 12,35 30"
+FAMILIES = sorted(SECTION_TYPES)
+
+
+# -- the text of a section ---------------------------------------------------------------
+def test_a_text_gives_the_section_in_metres():
+    name, section = custom.parse(IBEAM)
+    assert name == "I 100" and section == crosslink.IBeam(b=0.05, h=0.1, tf=0.008, tw=0.005)
+    name, poly = custom.parse(TRIANGLE)
+    assert isinstance(poly, Polygon) and poly.area == pytest.approx(
+        0.07 * 0.06 / 2 - 0.02 * 0.018 / 2
+    )
+
+
+@pytest.mark.parametrize("kind", FAMILIES)
+def test_every_family_round_trips_through_its_text(kind):
+    section = example_section(kind)
+    name, again = custom.parse(custom.section_text(f"my {kind}", section))
+    assert name == f"my {kind}"
+    assert again.kind == kind
+    assert again.area == pytest.approx(section.area, rel=1e-12)
+
+
+@given(kind=st.sampled_from([k for k in FAMILIES if k != "polygon"]),
+       factor=st.floats(0.5, 2.0))  # fmt: skip
+def test_millimetres_become_metres_exactly_as_the_sliders_convert(kind, factor):
+    dims = {k: round(v * 1e3 * factor, 3) for k, v in example_section(kind).dimensions.items()}
+    try:
+        _, section = custom.parse(custom.text_of(kind, "x", dims))
+    except ValueError:
+        return  # a scaled shape may break its own rule (e.g. a trapezoid's sides)
+    assert section.dimensions == {k: P.to_si(v, 1000) for k, v in dims.items()}
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("x", "FAMILY;NAME;DIM=VALUE"),
+        ("beam;I;b=1", "a family among i_beam, channel"),
+        ("i_beam;;b=50;h=100;tf=8;tw=5", "a name of 1 to 30 printable characters"),
+        ("i_beam;" + "n" * 31 + ";b=50;h=100;tf=8;tw=5", "a name of 1 to 30"),
+        ("i_beam;I;b=50", "i_beam with each of b, h, tf, tw once, in mm"),
+        ("i_beam;I;b=50;b=50;h=100;tf=8;tw=5", "each of b, h, tf, tw once"),
+        ("i_beam;I;b=50;h=100;tf=8;tw", "DIM=VALUE items after the name, not 'tw'"),
+        ("i_beam;I;b=50;h=100;tf=8;tw=abc", "a number in mm for tw, not 'abc'"),
+        ("i_beam;I;b=50;h=100;tf=8;tw=inf", "a finite number in mm for tw"),
+        ("i_beam;I;b=50;h=60;tf=49;tw=5", "a valid I-beam (i_beam.tf = 49 mm is invalid: must "
+                                          "be < 0.5 × h = 30 mm. Make tf thinner or h larger)"),
+        ("solid_circle;c;r=0", "solid_circle.r = 0 mm is invalid"),
+        ("polygon;P;outer=0 0,10 0", "the outline with 3 to 500 vertices (it has 2)"),
+        ("polygon;P;outer=0 0,10 0,5", "the outline as 'W V' pairs in mm"),
+        ("polygon;P;hole=0 0,1 0,0 1", "one outer=W V,W V,… (mm)"),
+        ("polygon;P;outer=0 0,10 0,5 8;height=3", "one outer=W V,W V,… (mm)"),
+        ("polygon;P;outer=0 0,20 0,0 10,10 12", "a valid Polygon (polygon.outer = 'edges"),
+        ("polygon;P;outer=0 0,10 0,5 8;hole=4 1,6 1,5 30", "a hole strictly inside the outline"),
+        ("i_beam;I;" + "b=1;" * 4000, "at most 12000 characters"),
+    ],
+)  # fmt: skip
+def test_a_bad_text_says_what_would_be_valid(text, expected):
+    with pytest.raises(ValueError, match=r".") as err:
+        custom.parse(text)
+    assert expected in str(err.value)
+
+
+def test_typed_and_uploaded_vertices():
+    typed = "0, 0\n70 0\n35;60\n\n\n25,12\n45,12\n35,30\n"
+    rings = [[(0.0, 0.0), (70.0, 0.0), (35.0, 60.0)], [(25.0, 12.0), (45.0, 12.0), (35.0, 30.0)]]
+    assert custom.read_vertices(typed) == rings
+    assert custom.read_vertices(custom.vertices_text(rings)) == rings
+    assert (
+        custom.read_csv(b"w,v,ring\n0,0,0\n70,0,0\n35,60,0\n25,12,1\n45,12,1\n35,30,1\n") == rings
+    )
+    assert custom.read_csv("\ufeff0,0\n70,0\n35,60\n".encode()) == rings[:1]  # a BOM, no rings
+
+
+@pytest.mark.parametrize(
+    ("read", "data", "expected"),
+    [
+        (custom.read_vertices, "", "no vertices"),
+        (custom.read_vertices, "0, 0\n1, x\n", "line 2: '1, x' is not 'w, v' in mm"),
+        (custom.read_vertices, "0 0 0\n", "line 1"),
+        (custom.read_csv, b"\xff\xfe", "not UTF-8 text"),
+        (custom.read_csv, b"w,v\n0,0\n1,a\n", "row 3: '1,a' is not numbers"),
+        (custom.read_csv, b"0,0,0,0\n", "row 1: expected w, v [mm] and an optional ring number"),
+        (custom.read_csv, b"0,0,0.5\n", "row 1: expected w, v"),
+        (custom.read_csv, b"0,0,1\n1,0,1\n0,1,1\n", "no outline"),
+    ],
+)
+def test_bad_vertices_name_the_line(read, data, expected):
+    with pytest.raises(ValueError, match=r".") as err:
+        read(data)
+    assert expected in str(err.value)
+
+
+# -- in the settings -----------------------------------------------------------------------
+def test_a_link_adds_them_and_an_invalid_one_is_left_out_with_a_notice():
+    raw = {"cs1": [IBEAM], "cs2": ["i_beam;bad;b=50;h=60;tf=49;tw=5"], "cs3": [TRIANGLE]}
+    values, [note], kept = P.settings_from_url(raw)
+    assert note.startswith("cs2='i_beam;bad;b=50;h=60;tf=49;tw=5' is not valid here (expected a "
+                           "valid I-beam")  # fmt: skip
+    assert note.endswith("; it is left out")
+    assert kept == {"cs1": IBEAM, "cs3": TRIANGLE}
+    inputs, _ = build(values)
+    assert list(inputs.sections)[6:] == ["I 100", "Tri"] and not inputs.errors
+
+
+def test_a_taken_name_leaves_the_section_out_and_says_so():
+    values, _, _ = P.settings_from_url({"cs1": [IBEAM], "cs2": [IBEAM.replace("b=50", "b=60")],
+                                        "cs3": ["solid_circle;solid_circle;r=20"]})  # fmt: skip
+    inputs, _ = build(values)
+    assert list(inputs.sections)[6:] == ["I 100"]
+    assert "is left out: the name is taken" in inputs.errors["cs2"]
+    assert "solid\\_circle" in inputs.errors["cs3"]  # escaped for markdown
+
+
+def test_keep_equal_area_solves_ones_own_sections_too():
+    values, _, _ = P.settings_from_url({"cs1": [IBEAM], "equal": ["true"]})
+    inputs, solved = build(values)
+    common = P.to_si(P.AREA.default, 10**6)  # the sidebar's common area, 1256.64 mm²
+    assert inputs.sections["I 100"].area == pytest.approx(common, rel=1e-12)
+    assert solved["cs1"].startswith("tw = ")
+    values, _, _ = P.settings_from_url({"cs1": ["i_beam;I;b=10;h=20;tf=2;tw=1"],
+                                        "equal": ["true"]})  # fmt: skip
+    inputs, _ = build(values)
+    assert "I" not in inputs.sections and "is left out: No i_beam.tw" in inputs.errors["cs1"]
+
+
+# -- the form --------------------------------------------------------------------------------
+def page(query: dict[str, str] | None = None, script: str = "pages/explore.py") -> AppTest:
+    at = AppTest.from_file(str(ROOT / script), default_timeout=TIMEOUT)
+    at.session_state["open_custom"] = True
+    for k, v in (query or {}).items():
+        at.query_params[k] = v
+    return at.run()
+
+
+def add(at: AppTest) -> AppTest:
+    return next(b for b in at.sidebar.button if b.label == "Add section").click().run()
+
+
+def shown(at: AppTest) -> list[str]:
+    return at.dataframe[0].value["section"].tolist()[6:]
+
+
+def test_the_form_adds_replaces_edits_and_removes():
+    at = page()
+    at.sidebar.text_input(key="new_name").input("My beam")
+    at.sidebar.number_input(key="new_i_beam_tw").set_value(6.0)
+    at = add(at)
+    assert not at.exception and shown(at) == ["My beam"]
+    assert at.query_params["cs1"] == "i_beam;My beam;b=50;h=100;tf=8;tw=6"
+    at.sidebar.number_input(key="new_i_beam_tw").set_value(7.0)
+    at = add(at)  # the same name: replaced, not added
+    assert shown(at) == ["My beam"] and at.query_params["cs1"].endswith("tw=7")
+    at.sidebar.selectbox(key="new_family").set_value("polygon").run()
+    at.sidebar.text_input(key="new_name").input("")
+    at = add(at)  # an empty name: the placeholder's
+    assert shown(at) == ["My beam", "Polygon 1"]
+    next(b for b in at.sidebar.button if b.key == "edit_cs1").click().run()
+    assert at.sidebar.selectbox(key="new_family").value == "i_beam"
+    assert at.sidebar.number_input(key="new_i_beam_tw").value == 7.0
+    assert at.sidebar.text_input(key="new_name").value == "My beam"
+    next(b for b in at.sidebar.button if b.key == "remove_cs1").click().run()
+    assert shown(at) == ["Polygon 1"] and "cs1" not in at.query_params
+    assert not at.exception
+
+
+def test_the_form_refuses_a_bad_section_and_keeps_what_was_typed():
+    at = page()
+    at.sidebar.number_input(key="new_i_beam_h").set_value(60.0)
+    at.sidebar.number_input(key="new_i_beam_tf").set_value(49.0)
+    at = add(at)
+    [error] = at.sidebar.error
+    assert "not added: it must be a valid I-beam (i_beam.tf = 49 mm is invalid" in error.value
+    assert at.sidebar.number_input(key="new_i_beam_tf").value == 49.0
+    assert not shown(at) and "cs1" not in at.query_params
+    assert len(at.get("bidi_component")) == 3  # the page's charts still drawn
+
+
+@pytest.mark.parametrize(
+    ("name", "expected"),
+    [("solid_circle", "is the name of a paper section"), ("a;b", "the name must be a name of")],
+)
+def test_the_form_refuses_a_bad_name(name, expected):
+    at = page()
+    at.sidebar.text_input(key="new_name").input(name)
+    at = add(at)
+    assert expected in at.sidebar.error[0].value and not shown(at)
+
+
+def test_the_form_refuses_bad_typed_vertices():
+    at = page()
+    at.sidebar.selectbox(key="new_family").set_value("polygon").run()
+    at.sidebar.text_area(key="new_vertices").input("0, 0\n10, 0\n5, oops\n")
+    at = add(at)
+    assert "line 3: '5, oops' is not 'w, v' in mm" in at.sidebar.error[0].value
+
+
+def test_at_most_six_of_ones_own():
+    query = {key: f"solid_circle;c{k};r=20" for k, key in enumerate(custom.KEYS)}
+    at = page(query)
+    at.sidebar.text_input(key="new_name").input("seventh")
+    at = add(at)
+    assert "at most 6 sections of your own" in at.sidebar.error[0].value
+    assert len(shown(at)) == 6
+
+
+@pytest.mark.parametrize("script", ["pages/explore.py", "pages/stiffness.py",
+                                    "pages/sensitivity.py", "pages/motion.py",
+                                    "pages/methods.py"])  # fmt: skip
+def test_every_page_compares_them(script):
+    at = page({"cs1": IBEAM, "cs2": TRIANGLE}, script)
+    assert not at.exception and not at.error, [e.value for e in (*at.exception, *at.error)]
+    if script in ("pages/motion.py", "pages/methods.py"):
+        assert {"I 100", "Tri"} <= set(at.selectbox[0].options)
+    else:
+        assert {"I 100", "Tri"} <= set(at.dataframe[0].value["section"])
+
+
+# -- the design file and the command line ------------------------------------------------------
+def test_the_page_csv_equals_the_cli_given_the_pages_design_file(capsys, tmp_path):
+    link = {"cs1": [IBEAM], "cs2": [TRIANGLE], "payload": ["2.5"], "elastic": ["true"],
+            "material": ["aluminium"]}  # fmt: skip
+    values, _, _ = P.settings_from_url(link)
+    inputs, _ = build(values)
+    result = compute.study(inputs.sections, inputs.case, inputs.options)
+    design = tmp_path / "design.toml"
+    design.write_text(views.design_text(result), encoding="utf-8")
+    assert read_design(design.read_text()).options == inputs.options
+    assert study_csv(result) == cli_csv(capsys, "study", "--design", str(design))
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    names=st.lists(st.text(st.characters(codec="utf-8", exclude_categories=["Cs"]), min_size=1,
+                           max_size=12), min_size=1, max_size=3, unique=True),
+    kinds=st.lists(st.sampled_from(FAMILIES), min_size=3, max_size=3),
+    covariance=st.sampled_from(["sample", "population"]),
+    modulus=st.floats(1e9, 1e12),
+)  # fmt: skip
+def test_a_design_file_reads_back_as_the_study_it_was_written_from(names, kinds, covariance,
+                                                                      modulus):  # fmt: skip
+    from crosslink.designfile import write_design
+
+    sections = {n: example_section(k) for n, k in zip(names, kinds, strict=False)}
+    cases = {"slow one": crosslink.Case(2.0, 1.0, 9.81, 0.3)}
+    material = crosslink.Material("bronze", 8800.0, modulus, 2e8)
+    solver = crosslink.SolverOptions("RK45", 1e-6, 1e-9, 20.0)
+    options = crosslink.StudyOptions(covariance=covariance, material=material, elastic=True,
+                                     solver=solver)  # fmt: skip
+    design = read_design(write_design(sections, cases, options))
+    assert design.sections == sections and list(design.sections) == list(sections)
+    assert list(design.cases) == ["slow one"] and design.cases["slow one"] == cases["slow one"]
+    assert design.options == options
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (({}, {"1": crosslink.PAPER_CASES[1]}, crosslink.StudyOptions()), "sections = {}"),
+        (({"a": 1}, {"1": crosslink.PAPER_CASES[1]}, crosslink.StudyOptions()),
+         "sections['a'] = 1 is invalid: must be a Section"),
+        (({"a": crosslink.SolidCircle(0.02)}, {}, crosslink.StudyOptions()), "cases = {}"),
+        (({"a": crosslink.SolidCircle(0.02)}, {"1": crosslink.PAPER_CASES[1]}, None),
+         "options = None is invalid: must be a StudyOptions"),
+    ],
+)  # fmt: skip
+def test_write_design_refuses_what_is_not_a_study(args, expected):
+    from crosslink.designfile import write_design
+
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        write_design(*args)
+    assert expected in str(err.value)
+
+
+def test_every_study_option_has_a_key_in_the_design_file():
+    from crosslink.designfile import _OPTION_KEYS
+
+    fields = {f.name for f in dataclasses.fields(crosslink.StudyOptions)}
+    assert fields - {"tolerances", "solver"} == _OPTION_KEYS
