@@ -244,11 +244,16 @@ def test_the_worst_memory_case_stays_bounded_and_stops_with_a_clear_error():
     import subprocess
     import sys
 
+    # The peak of this process's own memory: VmHWM, the high-water mark of its address
+    # space. Not getrusage's ru_maxrss, which Linux carries over from before execve, so it
+    # counted the forking pytest process (620 MB late in a full run, 144 MB alone).
     code = (
-        "import resource, sys\n"
+        "import re, sys\n"
         "from crosslink.cli import main\n"
         f"status = main({WORST_MEMORY!r})\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024, file=sys.stderr)\n"
+        "status_text = open('/proc/self/status').read()\n"
+        "kb = int(re.search(r'VmHWM:\\s*(\\d+) kB', status_text).group(1))\n"
+        "print(kb * 1024, file=sys.stderr)\n"
         "sys.exit(status)\n"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
