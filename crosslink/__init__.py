@@ -12,6 +12,8 @@ Map of the package
 ``materials``    density, Young's modulus and yield strength, with sources
 ``beam``         the link as an elastic beam: EI, deflection, stress, first frequency
 ``arm``          pseudo-inertia matrix J, joint inertia M11, gravity torque G1
+``planar``       planar arms of 1-3 links: M(q), C(q, q̇), G(q), tip, Jacobian (batched)
+``multilink``    their worst-case study, open loop or under PD control
 ``trajectory``   the quintic joint trajectory
 ``case``         an operating case (motion time, payload, gravity, final angle)
 ``dynamics``     nominal torque and the batched open-loop forward dynamics
@@ -27,7 +29,7 @@ Map of the package
 ``cli``          the ``crosslink`` command
 """
 
-from . import beam, cost, materials
+from . import beam, cost, materials, multilink, planar
 from .beam import BeamMeasures, beam_measures
 from .case import Case
 from .dynamics import SolverOptions
@@ -118,6 +120,8 @@ __all__ = [
     "ellipse_outline",
     "inertia_sensitivity",
     "materials",
+    "multilink",
+    "planar",
     "run_history",
     "run_study",
     "section_from_dimensions",

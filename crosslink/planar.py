@@ -43,6 +43,7 @@ state broadcast together.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Sequence
 from typing import Any
 
@@ -64,6 +65,7 @@ __all__ = [
     "jacobian",
     "kinetic_energy",
     "mass_matrix",
+    "normalised_acceleration",
     "potential_energy",
     "tip_position",
     "velocity_torque",
@@ -226,6 +228,14 @@ class ArmParameters:
         """Number of links."""
         return int(self.lengths.shape[-1])
 
+    @functools.cached_property
+    def components(self) -> tuple[list[list[np.ndarray]], list[np.ndarray], list[np.ndarray]]:
+        """μ_jk, ν_j and I_c,j as contiguous arrays over the runs (for the hot path)."""
+        n = self.n
+        mu = [[np.array(self.mu[..., j, k]) for k in range(n)] for j in range(n)]
+        return (mu, [np.array(self.nu[..., j]) for j in range(n)],
+                [np.array(self.inertia[..., j]) for j in range(n)])  # fmt: skip
+
 
 def _absolute(q: Any) -> np.ndarray:
     """φ = T q, the absolute link angles [rad]."""
@@ -237,27 +247,56 @@ def _reverse_cumsum(x: np.ndarray) -> np.ndarray:
     return np.flip(np.cumsum(np.flip(x, axis=-1), axis=-1), axis=-1)
 
 
-def _d_matrix(p: ArmParameters, phi: np.ndarray) -> np.ndarray:
-    diff = phi[..., :, None] - phi[..., None, :]
-    return p.mu * np.cos(diff) + np.eye(p.n) * p.inertia[..., None, :]
+def _pairs(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """cos(φ_j − φ_k) and sin(φ_j − φ_k), shape (..., n, n), from one cos and sin per link."""
+    c, s = np.cos(phi), np.sin(phi)
+    cj, sj, ck, sk = c[..., :, None], s[..., :, None], c[..., None, :], s[..., None, :]
+    return cj * ck + sj * sk, sj * ck - cj * sk
 
 
 def _t_matrix(n: int) -> np.ndarray:
     return np.tril(np.ones((n, n)))
 
 
+def _mass_from(p: ArmParameters, cos_d: np.ndarray) -> np.ndarray:
+    d = p.mu * cos_d + np.eye(p.n) * p.inertia[..., None, :]
+    # Tᵀ D T: sums over j ≥ a and k ≥ b, i.e. reverse cumulative sums along both axes.
+    return _reverse_cumsum(np.swapaxes(_reverse_cumsum(np.swapaxes(d, -1, -2)), -1, -2))
+
+
 def mass_matrix(p: ArmParameters, q: Any) -> np.ndarray:
     """M(q) = Tᵀ D(φ) T [kg·m²], shape (..., n, n)."""
-    t = _t_matrix(p.n)
-    return t.T @ _d_matrix(p, _absolute(q)) @ t
+    return _mass_from(p, _pairs(_absolute(q))[0])
+
+
+def _velocity_from(p: ArmParameters, sin_d: np.ndarray, qd: Any) -> np.ndarray:
+    phid = _absolute(qd)
+    return _reverse_cumsum(np.sum(p.mu * sin_d * (phid**2)[..., None, :], axis=-1))
 
 
 def velocity_torque(p: ArmParameters, q: Any, qd: Any) -> np.ndarray:
     """C(q, q̇) q̇, the Coriolis and centrifugal torques [N·m], shape (..., n)."""
-    phi, phid = _absolute(q), _absolute(qd)
-    diff = phi[..., :, None] - phi[..., None, :]
-    s = np.einsum("...jk,...k->...j", p.mu * np.sin(diff), phid**2)
-    return _reverse_cumsum(s)
+    return _velocity_from(p, _pairs(_absolute(q))[1], qd)
+
+
+def _solve(m: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Solve m x = b for a batch of symmetric 1×1, 2×2 or 3×3 systems (Cramer's rule)."""
+    n = m.shape[-1]
+    if n == 1:
+        return b / m[..., 0]
+    if n == 2:
+        a, c, d = m[..., 0, 0], m[..., 0, 1], m[..., 1, 1]
+        det = a * d - c * c
+        return (
+            np.stack([d * b[..., 0] - c * b[..., 1], a * b[..., 1] - c * b[..., 0]], -1)
+            / (det[..., None])
+        )
+    if n == 3:
+        cof = np.stack([np.cross(m[..., 1, :], m[..., 2, :]), np.cross(m[..., 2, :], m[..., 0, :]),
+                        np.cross(m[..., 0, :], m[..., 1, :])], -2)  # fmt: skip
+        det = np.sum(m[..., 0, :] * cof[..., 0, :], axis=-1)
+        return np.einsum("...ij,...j->...i", cof, b) / det[..., None]
+    return np.linalg.solve(m, b[..., None])[..., 0]  # pragma: no cover - n <= 3
 
 
 def coriolis_matrix(p: ArmParameters, q: Any, qd: Any) -> np.ndarray:
@@ -293,17 +332,89 @@ def gravity_torque(p: ArmParameters, q: Any) -> np.ndarray:
 
 def inverse_dynamics(p: ArmParameters, q: Any, qd: Any, qdd: Any) -> np.ndarray:
     """τ = M q̈ + C q̇ + G [N·m], shape (..., n)."""
-    m = mass_matrix(p, q)
-    return (np.einsum("...jk,...k->...j", m, np.asarray(qdd, dtype=float))
-            + velocity_torque(p, q, qd) + gravity_torque(p, q))  # fmt: skip
+    m, h = _joint_terms(p, np.asarray(q, dtype=float), np.asarray(qd, dtype=float), p.gravity)
+    qdd = np.asarray(qdd, dtype=float)
+    return _stack([sum(m[a][b] * qdd[..., b] for b in range(p.n)) - h[a] for a in range(p.n)])
 
 
 def forward_dynamics(p: ArmParameters, q: Any, qd: Any, tau: Any) -> np.ndarray:
     """q̈ = M⁻¹ (τ − C q̇ − G) [rad/s²], shape (..., n) (one solve per run)."""
-    rhs = np.asarray(tau, dtype=float) - velocity_torque(p, q, qd) - gravity_torque(p, q)
-    m = mass_matrix(p, q)
-    m, rhs = np.broadcast_arrays(m, rhs[..., None])
-    return np.linalg.solve(m, rhs)[..., 0]
+    phi = _absolute(q)
+    cos_d, sin_d = _pairs(phi)
+    rhs = (np.asarray(tau, dtype=float) - _velocity_from(p, sin_d, qd)
+           - _reverse_cumsum(p.gravity * p.nu * np.cos(phi)))  # fmt: skip
+    m = _mass_from(p, cos_d)
+    shape = np.broadcast_shapes(m.shape[:-2], rhs.shape[:-1])
+    return _solve(np.broadcast_to(m, (*shape, p.n, p.n)), np.broadcast_to(rhs, (*shape, p.n)))
+
+
+def _joint_terms(
+    p: ArmParameters, q: np.ndarray, qd: np.ndarray, gravity: float
+) -> tuple[list[list[Any]], list[Any]]:
+    """M(q) and h = −(C q̇ + G) entry by entry, on contiguous arrays over the runs.
+
+    ``gravity`` scales G (T² g in normalised time). A study evaluates this hundreds of times
+    on thousands of runs, where (runs, n, n) arrays with n ≤ 3 spend their time striding.
+    """
+    n = p.n
+    mu, nu, inertia = p.components
+    phi, w = [q[..., 0]], [qd[..., 0]]
+    for j in range(1, n):
+        phi.append(phi[-1] + q[..., j])
+        w.append(w[-1] + qd[..., j])
+    c, s = [np.cos(x) for x in phi], [np.sin(x) for x in phi]
+    d = [[mu[j][j] + inertia[j] if j == k else None for k in range(n)] for j in range(n)]
+    # f_j, the generalised force on φ_j: −Σ_k μ_jk sin(φ_j − φ_k) φ̇_k² − g ν_j cos φ_j
+    f = [-gravity * nu[j] * c[j] for j in range(n)]
+    for j in range(n):
+        for k in range(j + 1, n):
+            cd = c[j] * c[k] + s[j] * s[k]
+            sd = s[j] * c[k] - c[j] * s[k]  # sin(φ_j − φ_k)
+            d[j][k] = d[k][j] = mu[j][k] * cd
+            f[j] = f[j] - mu[j][k] * sd * w[k] ** 2
+            f[k] = f[k] + mu[j][k] * sd * w[j] ** 2
+    # joint space: M = Tᵀ D T (sums over j ≥ a, k ≥ b), h = Tᵀ f
+    row = [[sum(d[j][k] for k in range(b, n)) for b in range(n)] for j in range(n)]
+    m = [[sum(row[j][b] for j in range(a, n)) for b in range(n)] for a in range(n)]
+    return m, [sum(f[j] for j in range(a, n)) for a in range(n)]
+
+
+def _solve_entries(m: list[list[Any]], b: list[Any]) -> list[Any]:
+    """Solve M x = b, M symmetric 1×1, 2×2 or 3×3 given entry by entry (Cramer's rule)."""
+    if len(b) == 1:
+        return [b[0] / m[0][0]]
+    if len(b) == 2:
+        det = m[0][0] * m[1][1] - m[0][1] ** 2
+        return [(m[1][1] * b[0] - m[0][1] * b[1]) / det, (m[0][0] * b[1] - m[0][1] * b[0]) / det]
+    c00 = m[1][1] * m[2][2] - m[1][2] ** 2
+    c01 = m[0][2] * m[1][2] - m[0][1] * m[2][2]
+    c02 = m[0][1] * m[1][2] - m[0][2] * m[1][1]
+    c11 = m[0][0] * m[2][2] - m[0][2] ** 2
+    c12 = m[0][1] * m[0][2] - m[0][0] * m[1][2]
+    c22 = m[0][0] * m[1][1] - m[0][1] ** 2
+    det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02
+    return [(c00 * b[0] + c01 * b[1] + c02 * b[2]) / det,
+            (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
+            (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det]  # fmt: skip
+
+
+def _stack(entries: list[Any]) -> np.ndarray:
+    return np.stack(np.broadcast_arrays(*entries), axis=-1)
+
+
+def normalised_acceleration(
+    p: ArmParameters, q: Any, dq: Any, tau: Any, motion_time: float
+) -> np.ndarray:
+    """d²q/ds² in normalised time s = t/T [rad], shape (..., n).
+
+    ``dq`` is dq/ds; the equations become q'' = M⁻¹(T²(τ − G) − C(q, q')q') (a test checks
+    that q'' = T² q̈ of :func:`forward_dynamics`).
+    """
+    t2 = motion_time**2
+    tau = np.asarray(tau, dtype=float)
+    m, h = _joint_terms(p, np.asarray(q, dtype=float), np.asarray(dq, dtype=float),
+                        t2 * p.gravity)  # fmt: skip
+    return _stack(_solve_entries(m, [h[a] + t2 * tau[..., a] for a in range(p.n)]))
 
 
 def kinetic_energy(p: ArmParameters, q: Any, qd: Any) -> np.ndarray:

@@ -178,3 +178,28 @@ def test_a_bad_arm_is_named():
         with pytest.raises(crosslink.InvalidParameterError) as err:
             make()
         assert expected in str(err.value)
+
+
+@pytest.mark.parametrize("batch", [(), (4,), (2, 3)])
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_every_function_keeps_the_batch_shape(batch, n):
+    """Regression: one arm's inverse dynamics came back as (1, n), not (n,)."""
+    kinds = ["i_beam", "tee", "polygon"][:n]
+    arm = planar.PlanarArm(tuple(planar.Link(example_section(k)) for k in kinds), 1.0)
+    p = arm.parameters()
+    rng = np.random.default_rng(0)
+    q, qd, qdd = rng.normal(size=(3, *batch, n))
+    for f, args, shape in [
+        (planar.mass_matrix, (q,), (*batch, n, n)),
+        (planar.coriolis_matrix, (q, qd), (*batch, n, n)),
+        (planar.velocity_torque, (q, qd), (*batch, n)),
+        (planar.gravity_torque, (q,), (*batch, n)),
+        (planar.inverse_dynamics, (q, qd, qdd), (*batch, n)),
+        (planar.forward_dynamics, (q, qd, qdd), (*batch, n)),
+        (planar.kinetic_energy, (q, qd), batch),
+        (planar.potential_energy, (q,), batch),
+    ]:
+        assert np.shape(f(p, *args)) == shape, f.__name__
+    assert planar.normalised_acceleration(p, q, qd, qdd, 0.5).shape == (*batch, n)
+    assert planar.tip_position(p.lengths, q).shape == (*batch, 2)
+    assert planar.jacobian(p.lengths, q).shape == (*batch, 2, n)

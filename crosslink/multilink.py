@@ -1,0 +1,505 @@
+r"""The worst-case study of a planar arm of one to three links, open loop or under PD control.
+
+All quantities in SI: m, kg, s, rad, N·m.
+
+Every joint follows its own quintic from rest to rest (:class:`JointMotion`), all finishing
+at T. Inverse dynamics of the nominal arm (:mod:`crosslink.planar`) gives the nominal joint
+torques τ_nom(t). Each run perturbs every link's dimensions and length and every joint's
+torque to a corner of its tolerance band (all 2^n combinations, as the paper's worst-case
+technique does for one link) and drives the perturbed arm:
+
+* ``open-loop`` (the paper): τ_j = (1 + δ_j) τ_nom,j(t) (``torque_error="relative"``) or
+  τ_nom,j + δ_j max|τ_nom,j| (``"peak"``);
+* ``pd``: the actuator delivers the same error on the command
+  u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇), with τ_ff = τ_nom (feed-forward, the default) or
+  0, and gains from a stated closed-loop bandwidth ω and damping ζ, shaped by the nominal
+  arm's mass matrix at the start: K_p = ω² M(q₀), K_d = 2 ζ ω M(q₀) (so that every mode of
+  the linearised loop at q₀ has ω and ζ; diagonal gains ω² M_jj would leave a stretched arm,
+  whose M is nearly singular, a mode many times faster than ω).
+
+The uncertain parameters are named, never positional: ``link1.r``, ``link1.length``,
+``joint1.torque``, … Every run of a study is integrated in one batch, in normalised time
+s = t/T (q'' = M⁻¹(T²(τ − G) − C(q, q')q'), one linear solve per run and step), with the same
+Runge–Kutta stepping and limits as the one-link study. A one-link arm starting at 0 in open
+loop is the paper's arm, and is computed by :func:`crosslink.run_study` itself, so its
+numbers are the one-link study's to the last bit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from . import planar
+from .case import Case
+from .dynamics import SolverOptions, _OutOfTime, _step_through
+from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
+from .metrics import EllipseMeasures, ellipse_measures
+from .sections import Section, in_plane_moments
+from .study import StudyOptions, Validity, _validity, run_study
+from .trajectory import (
+    MAX_MOTION_TIME,
+    normalised_acceleration,
+    normalised_position,
+    normalised_velocity,
+)
+from .uncertainty import worst_case_levels
+
+__all__ = [
+    "CONTROL_KINDS",
+    "ArmResult",
+    "Control",
+    "JointMotion",
+    "compare_link_sections",
+    "elbow_angles",
+    "parameter_names",
+    "run_arm_study",
+]
+
+#: How the joints are driven.
+CONTROL_KINDS = ("open-loop", "pd")
+#: Grid of the peak-torque search over s ∈ [0, 1] (then refined by a parabola).
+PEAK_GRID = 2049
+
+
+@dataclasses.dataclass(frozen=True)
+class JointMotion:
+    """Rest-to-rest quintics of every joint, all finishing at ``motion_time``.
+
+    Parameters
+    ----------
+    targets : sequence of float
+        Final joint angles q_f [rad], one per joint, each in [−2π, 2π].
+    motion_time : float
+        T [s], in (0, 100].
+    start : sequence of float, optional
+        Initial joint angles [rad] (default all 0, the paper's start).
+    name : str
+        What tables call it.
+    """
+
+    targets: tuple[float, ...]
+    motion_time: float = 0.5
+    start: tuple[float, ...] | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        targets = _angles("motion.targets", self.targets)
+        start = (0.0,) * len(targets) if self.start is None else _angles("motion.start",
+                                                                          self.start)  # fmt: skip
+        if len(start) != len(targets):
+            raise InvalidParameterError("motion.start", self.start,
+                                        f"{len(targets)} angles, one per target")  # fmt: skip
+        object.__setattr__(self, "targets", targets)
+        object.__setattr__(self, "start", start)
+        time_ = check_number("motion.motion_time", self.motion_time, low=0.0,
+                             high=MAX_MOTION_TIME, unit="s")  # fmt: skip
+        object.__setattr__(self, "motion_time", time_)
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.targets)
+
+    def at(self, s: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇, q̈) of the planned motion at normalised times s = t/T [rad, rad/s, rad/s²].
+
+        Shapes (..., n) for s of shape (...).
+        """
+        s = np.asarray(s, dtype=float)[..., None]
+        q0, delta, t = np.array(self.start), np.subtract(self.targets, self.start), self.motion_time
+        return (q0 + delta * normalised_position(s), delta * normalised_velocity(s) / t,
+                delta * normalised_acceleration(s) / t**2)  # fmt: skip
+
+
+def _angles(name: str, values: Any) -> tuple[float, ...]:
+    try:
+        items = tuple(values)
+    except TypeError:
+        raise InvalidParameterError(name, values, "a sequence of angles [rad]") from None
+    if not 1 <= len(items) <= planar.MAX_LINKS:
+        raise InvalidParameterError(name, values, f"1 to {planar.MAX_LINKS} angles [rad]")
+    return tuple(
+        check_number(f"{name}[{k}]", v, low=-2 * math.pi, high=2 * math.pi, low_open=False,
+                     unit="rad")
+        for k, v in enumerate(items, 1)
+    )  # fmt: skip
+
+
+def elbow_angles(
+    lengths: tuple[float, float], x: float, y: float, elbow: str = "up"
+) -> tuple[float, float]:
+    """Joint angles (q1, q2) [rad] that put a two-link arm's tip at (x, y) [m].
+
+    Parameters
+    ----------
+    lengths : (l1, l2)
+        Link lengths [m].
+    x, y : float
+        Tip target [m].
+    elbow : {"up", "down"}
+        "up": q2 < 0 (the elbow above the line from the base to the tip for a target to
+        the right); "down": q2 > 0.
+
+    Raises
+    ------
+    InvalidParameterError
+        If the point is out of reach (or at the base with unequal links).
+    """
+    check_choice("elbow", elbow, ("up", "down"))
+    l1, l2 = (check_number(f"lengths[{k}]", v, low=0.0, unit="m") for k, v in
+              enumerate(lengths, 1))  # fmt: skip
+    x, y = check_number("x", x, unit="m"), check_number("y", y, unit="m")
+    r2 = x * x + y * y
+    c2 = (r2 - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if not -1.0 <= c2 <= 1.0 or r2 == 0.0:
+        reach = f"from {abs(l1 - l2):g} to {l1 + l2:g} m from the base (not at it)"
+        raise InvalidParameterError("tip target", (x, y), f"a point {reach}")
+    q2 = math.acos(c2) * (1 if elbow == "down" else -1)
+    q1 = math.atan2(y, x) - math.atan2(l2 * math.sin(q2), l1 + l2 * math.cos(q2))
+    return q1, q2
+
+
+@dataclasses.dataclass(frozen=True)
+class Control:
+    """How the joints are driven.
+
+    Parameters
+    ----------
+    kind : {"open-loop", "pd"}
+        "open-loop" (the paper, default) or "pd": joint PD on the planned motion.
+    bandwidth : float
+        ω of the PD loop [rad/s], in (0, 10⁴] (default 2π·5 Hz).
+    damping : float
+        ζ [–], in (0, 10] (default 1, critically damped).
+    feedforward : bool
+        Add the nominal torque to the PD command (default True).
+    """
+
+    kind: str = "open-loop"
+    bandwidth: float = 2 * math.pi * 5
+    damping: float = 1.0
+    feedforward: bool = True
+
+    def __post_init__(self) -> None:
+        check_choice("control.kind", self.kind, CONTROL_KINDS)
+        object.__setattr__(self, "bandwidth", check_number(
+            "control.bandwidth", self.bandwidth, low=0.0, high=1e4, unit="rad/s"))  # fmt: skip
+        object.__setattr__(self, "damping", check_number("control.damping", self.damping,
+                                                         low=0.0, high=10.0))  # fmt: skip
+        if not isinstance(self.feedforward, bool):
+            raise InvalidParameterError("control.feedforward", self.feedforward, "True or False")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ArmResult:
+    """A worst-case study of one arm and motion.
+
+    Attributes
+    ----------
+    arm : PlanarArm
+    motion : JointMotion
+    control : Control
+    parameter_names : tuple of str
+        ``link1.<dimension>``, …, ``link1.length``, … then ``joint1.torque``, …
+    nominal_values : numpy.ndarray, shape (p,)
+        [m for dimensions and lengths; 0 for the torque errors].
+    levels : numpy.ndarray, shape (N, p)
+        Coded levels ±1 of each run.
+    parameter_values : numpy.ndarray, shape (N, p)
+        Each run's values [m; the torque errors as fractions].
+    end_joint_angles : numpy.ndarray, shape (N, n)
+        q(T) of each run [rad].
+    end_positions : numpy.ndarray, shape (N, 2)
+        Each run's tip at T [m].
+    target : (float, float)
+        The nominal arm's tip at the targets [m].
+    measures : EllipseMeasures
+        MPP, MPD, covariance, ellipse and area of the tip.
+    validity : Validity
+        Whether the ellipse describes the spread.
+    gains : (numpy.ndarray, numpy.ndarray) or None
+        K_p [N·m/rad] and K_d [N·m·s/rad], n×n, under PD; None in open loop.
+    """
+
+    arm: planar.PlanarArm
+    motion: JointMotion
+    control: Control
+    parameter_names: tuple[str, ...]
+    nominal_values: np.ndarray
+    levels: np.ndarray
+    parameter_values: np.ndarray
+    end_joint_angles: np.ndarray
+    end_positions: np.ndarray
+    target: tuple[float, float]
+    measures: EllipseMeasures
+    validity: Validity
+    gains: tuple[np.ndarray, np.ndarray] | None
+    seconds: float
+
+    @property
+    def axis_ratio(self) -> float:
+        """Minor over major semi-axis of the ellipse [–] (0: a line, 1: a circle)."""
+        m = self.measures
+        return m.semi_minor / m.semi_major if m.semi_major > 0 else math.nan
+
+
+def parameter_names(arm: planar.PlanarArm) -> tuple[str, ...]:
+    """The uncertain parameters of an arm, by name (see :class:`ArmResult`)."""
+    names = [f"link{k}.{d}" for k, link in enumerate(arm.links, 1)
+             for d in link.section.dimension_names()]  # fmt: skip
+    names += [f"link{k}.length" for k in range(1, arm.n + 1)]
+    names += [f"joint{k}.torque" for k in range(1, arm.n + 1)]
+    return tuple(names)
+
+
+def _nominal(arm: planar.PlanarArm) -> np.ndarray:
+    dims = [v for link in arm.links for v in link.section.dimensions.values()]
+    return np.array([*dims, *(link.length for link in arm.links), *([0.0] * arm.n)])
+
+
+def _run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParameters:
+    """Each run's dynamic parameters from its values (rows: runs)."""
+    masses, lengths, inertias = [], [], []
+    col = 0
+    n_dims = [len(link.section.dimension_names()) for link in arm.links]
+    length_col = sum(n_dims)
+    for k, link in enumerate(arm.links):
+        dims = values[:, col : col + n_dims[k]].T
+        col += n_dims[k]
+        props = link.section.formula(*dims)
+        i_y, _ = in_plane_moments(props, link.in_plane_axis)
+        l = values[:, length_col + k]
+        m = link.density * props[0] * l
+        masses.append(m)
+        lengths.append(l)
+        inertias.append(m * l**2 / 12 + link.density * l * i_y)
+    columns = (np.column_stack(x) for x in (masses, lengths, inertias))
+    return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)
+
+
+def _peak_torques(p: planar.ArmParameters, motion: JointMotion) -> np.ndarray:
+    """The peak over the motion of |τ_nom,j| per joint [N·m] (a grid and a parabola)."""
+    s = np.linspace(0.0, 1.0, PEAK_GRID)
+    tau = np.abs(planar.inverse_dynamics(p, *motion.at(s)))
+    peaks = []
+    for j in range(tau.shape[1]):
+        k = int(np.argmax(tau[:, j]))
+        if 0 < k < len(s) - 1:
+            a, b, c = tau[k - 1, j], tau[k, j], tau[k + 1, j]
+            curvature = a - 2 * b + c
+            peaks.append(b - (a - c) ** 2 / (8 * curvature) if curvature < 0 else b)
+        else:
+            peaks.append(tau[k, j])
+    return np.array(peaks)
+
+
+def run_arm_study(
+    arm: planar.PlanarArm,
+    motion: JointMotion,
+    options: StudyOptions | None = None,
+    control: Control | None = None,
+) -> ArmResult:
+    """The worst-case study of one arm and motion.
+
+    Parameters
+    ----------
+    arm : PlanarArm
+    motion : JointMotion
+        One target per joint.
+    options : StudyOptions, optional
+        Its tolerances, torque-error model, covariance, ellipse size, solver and
+        non-linearity limit apply; its link length, density, material and in-plane axis
+        are each :class:`~crosslink.planar.Link`'s own.
+    control : Control, optional
+        Default open loop (the paper).
+
+    Returns
+    -------
+    ArmResult
+
+    Raises
+    ------
+    InvalidParameterError
+        For a motion whose joints do not match the arm's, or more than
+        :data:`~crosslink.uncertainty.MAX_WORST_CASE_PARAMETERS` parameters.
+    ComputationTimeout, IntegrationError
+        As for :func:`crosslink.run_study`.
+    """
+    started = time.perf_counter()
+    opts = StudyOptions() if options is None else options
+    ctrl = Control() if control is None else control
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if not isinstance(motion, JointMotion) or motion.n != arm.n:
+        raise InvalidParameterError("motion", motion, f"a JointMotion with {arm.n} targets")
+    if not isinstance(opts, StudyOptions):
+        raise InvalidParameterError("options", opts, "a StudyOptions")
+    if not isinstance(ctrl, Control):
+        raise InvalidParameterError("control", ctrl, "a Control")
+    names = parameter_names(arm)
+    if arm.n == 1 and ctrl.kind == "open-loop" and motion.start == (0.0,):
+        return _one_link(arm, motion, opts, ctrl, names, started)
+    tol = opts.tolerances
+    levels = worst_case_levels(len(names))
+    n_torque, n_length = arm.n, arm.n
+    bands = ([tol.dimension] * (len(names) - n_length - n_torque) + [tol.length] * n_length
+             + [tol.torque] * n_torque)  # fmt: skip
+    low = np.array([tol.corner_fractions(b)[0] for b in bands])
+    high = np.array([tol.corner_fractions(b)[1] for b in bands])
+    fractions = np.vstack([np.where(levels < 0, low, high), np.zeros(len(names))])
+    nominal = _nominal(arm)
+    values = nominal * (1 + fractions)
+    values[:, -n_torque:] = fractions[:, -n_torque:]
+    runs = _run_parameters(arm, values)  # the last run is the nominal arm
+    p_nom = arm.parameters()
+    gains = _gains(p_nom, motion, ctrl)
+    peaks = _peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
+    end = _integrate(runs, p_nom, motion, values[:, -n_torque:], opts, ctrl, gains, peaks)
+    q_end, nominal_q = end[:-1], end[-1]
+    positions = planar.tip_position(runs.lengths[:-1], q_end)
+    target = planar.tip_position(p_nom.lengths, np.array(motion.targets))
+    measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
+    reach = float(p_nom.lengths.sum())
+    tip_angles = np.arctan2(positions[:, 1], positions[:, 0])
+    unstable = ctrl.kind == "open-loop" and arm.gravity > 0
+    validity = _validity(levels, positions, tip_angles, opts.nonlinearity_limit, reach, unstable)
+    del nominal_q
+    for arr in (nominal, levels, values, q_end, positions):
+        arr.setflags(write=False)
+    return ArmResult(
+        arm=arm, motion=motion, control=ctrl, parameter_names=names, nominal_values=nominal,
+        levels=levels, parameter_values=values[:-1], end_joint_angles=q_end,
+        end_positions=positions, target=(float(target[0]), float(target[1])),
+        measures=measures, validity=validity, gains=gains,
+        seconds=time.perf_counter() - started,
+    )  # fmt: skip
+
+
+def _gains(
+    p: planar.ArmParameters, motion: JointMotion, ctrl: Control
+) -> tuple[np.ndarray, np.ndarray] | None:
+    if ctrl.kind == "open-loop":
+        return None
+    inertia = planar.mass_matrix(p, np.array(motion.start))
+    return ctrl.bandwidth**2 * inertia, 2 * ctrl.damping * ctrl.bandwidth * inertia
+
+
+def _integrate(
+    runs: planar.ArmParameters,
+    p_nom: planar.ArmParameters,
+    motion: JointMotion,
+    errors: np.ndarray,
+    opts: StudyOptions,
+    ctrl: Control,
+    gains: tuple[np.ndarray, np.ndarray] | None,
+    peaks: np.ndarray | None,
+) -> np.ndarray:
+    """q(T) of every run, integrated in one batch in normalised time [rad], shape (N, n)."""
+    n_runs, n = errors.shape
+    t_motion = motion.motion_time
+    solver: SolverOptions = opts.solver
+    deadline = time.perf_counter() + solver.time_limit
+    start = np.array(motion.start)
+    scale = 1.0 + errors if peaks is None else None
+    offset = None if peaks is None else errors * peaks
+
+    def actuator(command: np.ndarray) -> np.ndarray:
+        return command * scale if offset is None else command + offset
+
+    def rhs(s: float, y: np.ndarray) -> np.ndarray:
+        if time.perf_counter() > deadline:
+            raise _OutOfTime
+        q = y[: n_runs * n].reshape(n_runs, n)
+        dq = y[n_runs * n :].reshape(n_runs, n)  # d/ds
+        q_d, qd_d, qdd_d = motion.at(s)
+        tau_nom = planar.inverse_dynamics(p_nom, q_d, qd_d, qdd_d)
+        if gains is None:
+            command = np.broadcast_to(tau_nom, (n_runs, n))
+        else:
+            kp, kd = gains
+            error, rate = q_d - q, qd_d - dq / t_motion
+            command = (tau_nom if ctrl.feedforward else 0.0) + error @ kp.T + rate @ kd.T
+        ddq = planar.normalised_acceleration(runs, q, dq, actuator(command), t_motion)
+        return np.concatenate([dq.ravel(), ddq.ravel()])
+
+    y0 = np.concatenate([np.tile(start, n_runs), np.zeros(n_runs * n)])
+    with np.errstate(all="ignore"):
+        end, _ = _step_through(rhs, y0, solver, None, n_runs * n)
+    end = end.reshape(n_runs, n)
+    bad = ~np.all(np.isfinite(end), axis=1)
+    if np.any(bad):
+        raise IntegrationError(
+            f"forward dynamics produced non-finite angles in {int(bad.sum())} of {n_runs} runs"
+        )
+    return end
+
+
+def _one_link(
+    arm: planar.PlanarArm, motion: JointMotion, opts: StudyOptions, ctrl: Control,
+    names: tuple[str, ...], started: float,
+) -> ArmResult:  # fmt: skip
+    """The paper's arm: computed by :func:`run_study`, its parameters renamed."""
+    link = arm.links[0]
+    case = Case(motion_time=motion.motion_time, payload_mass=arm.payload_mass,
+                gravity=arm.gravity, theta_final=motion.targets[0])  # fmt: skip
+    one = dataclasses.replace(opts, link_length=link.length, density=link.density,
+                              in_plane_axis=link.in_plane_axis, material=link.material)  # fmt: skip
+    r = run_study({"link1": link.section}, {"1": case}, one).results[0]
+    return ArmResult(
+        arm=arm, motion=motion, control=ctrl, parameter_names=names,
+        nominal_values=r.nominal_values, levels=r.levels, parameter_values=r.parameter_values,
+        end_joint_angles=r.end_angles[:, None], end_positions=r.end_positions,
+        target=r.target, measures=r.measures, validity=r.validity, gains=None,
+        seconds=time.perf_counter() - started,
+    )  # fmt: skip
+
+
+def compare_link_sections(
+    arm: planar.PlanarArm,
+    link: int,
+    sections: dict[str, Section],
+    motion: JointMotion,
+    options: StudyOptions | None = None,
+    control: Control | None = None,
+) -> pd.DataFrame:
+    """The worst-case study with each of ``sections`` on link ``link``, the others fixed.
+
+    What the paper's six-section comparison means for an arm of several links.
+
+    Parameters
+    ----------
+    arm : PlanarArm
+        The arm; link ``link`` (1-based) takes each section in turn.
+    link : int
+        Which link, 1 to n.
+    sections : dict
+        Name → Section.
+    motion, options, control
+        As for :func:`run_arm_study`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per section: ``section, n_links, n_runs, mpd, area, semi_major,
+        semi_minor, axis_ratio, warning`` (m, m², –).
+    """
+    if isinstance(link, bool) or not isinstance(link, int) or not 1 <= link <= arm.n:
+        raise InvalidParameterError("link", link, f"a link number from 1 to {arm.n}")
+    if not isinstance(sections, dict) or not sections:
+        raise InvalidParameterError("sections", sections, "a non-empty dict of names to Sections")
+    rows = []
+    for name, section in sections.items():
+        links = list(arm.links)
+        links[link - 1] = dataclasses.replace(links[link - 1], section=section)
+        r = run_arm_study(dataclasses.replace(arm, links=tuple(links)), motion, options, control)
+        m = r.measures
+        rows.append({"section": name, "n_links": arm.n, "n_runs": len(r.levels), "mpd": m.mpd,
+                     "area": m.area, "semi_major": m.semi_major, "semi_minor": m.semi_minor,
+                     "axis_ratio": r.axis_ratio, "warning": r.validity.warning})  # fmt: skip
+    return pd.DataFrame(rows)
