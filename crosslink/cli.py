@@ -24,11 +24,12 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
-from .designfile import load_design
+from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
 from .metrics import COVARIANCE_KINDS
+from .multilink import arm_table, compare_link_sections, run_arm_study
 from .paper import check_findings
 from .presets import (
     MATERIALS,
@@ -586,6 +587,8 @@ def _main(argv: Sequence[str] | None) -> int:
         if args.design is not None:
             _check_design_alone(args)
             design = load_design(args.design)
+            if design.arm is not None:
+                return _report_arm(args, design)
             result = run_study(design.sections, design.cases, design.options)
             return _report(args, result)
         if args.method:
@@ -626,6 +629,42 @@ def _report(args: argparse.Namespace, result: StudyResult) -> int:
     else:
         _print_paper(result)
         _write(result.to_dataframe(), args.out)
+    return _flushed(args)
+
+
+def _report_arm(args: argparse.Namespace, design: Design) -> int:
+    """`study` and `runs` of an arm design (:mod:`crosslink.multilink`)."""
+    spec = design.arm
+    assert spec is not None
+    if args.command not in ("study", "runs"):
+        raise InvalidParameterError(
+            "--design", args.design, "used with study or runs for an [arm] design",
+            "The inertia sensitivity is per section: `crosslink sensitivity --design` of a "
+            "file with the sections and no [arm] gives it for each.",
+        )  # fmt: skip
+    if spec.compare_link is None:
+        name = "+".join(link.section.kind for link in spec.arm.links)
+        results = {name: run_arm_study(spec.arm, spec.motion, design.options, spec.control)}
+    else:
+        results = compare_link_sections(spec.arm, spec.compare_link, spec.compare, spec.motion,
+                                        design.options, spec.control)  # fmt: skip
+    if args.command == "runs":
+        _write(pd.concat([r.runs_dataframe(n) for n, r in results.items()], ignore_index=True),
+               args.out or "-")  # fmt: skip
+        return _flushed(args)
+    table = arm_table(results)
+    if args.out != "-":
+        shown = table[["arm", "n_runs", "mpd", "semi_major", "semi_minor", "axis_ratio", "area"]]
+        _say(shown.rename(columns={"mpd": "MPD [m]", "semi_major": "a [m]", "semi_minor": "b [m]",
+                                   "axis_ratio": "b/a", "area": "area [m²]"})
+             .to_string(index=False, float_format=lambda x: f"{x:.4g}"))  # fmt: skip
+        for name, r in results.items():
+            if r.validity.warning:
+                _say(f"warning: {name}: {r.validity.warning}")
+        seconds = sum(r.seconds for r in results.values())
+        runs = sum(len(r.levels) for r in results.values())
+        _say(f"({runs} runs of a {spec.arm.n}-link arm, {spec.control.kind}, in {seconds:.2f} s)")
+    _write(table, args.out)
     return _flushed(args)
 
 

@@ -60,6 +60,40 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     time_limit = 60.0              # [s]
     max_steps = 200000
 
+An arm of one to three links (:mod:`crosslink.multilink`) replaces the cases with an
+``[arm]`` table; its links name sections of the file (or the paper's), and the study's
+tolerances, solver and conventions come from ``[options]``, ``[tolerances]`` and
+``[solver]`` as above (link length, density, material and orientation are per link)::
+
+    [arm]
+    payload_mass = 5.0             # [kg], at the last link's tip
+    gravity = 9.81                 # [m/s²], along -y of the plane
+    compare_link = 1               # optional: each [sections.NAME] (and the paper's six
+                                   # with paper_sections = true) on link 1 in turn
+
+    [[arm.links]]                  # base first, one table per link
+    section = "hollow_trapezoid"   # a [sections.NAME] or a paper section
+    length = 0.5                   # [m]
+    material = "steel"             # optional, as options.material; density optional
+    in_plane_axis = "height"       # optional
+
+    [[arm.links]]
+    section = "tube"
+    length = 0.4
+
+    [arm.motion]
+    targets = [1.0471975511965976, 0.5235987755982988]   # final joint angles [rad]
+    motion_time = 0.5              # [s]
+    start = [0.0, 0.0]             # optional [rad]
+    # tip = [0.6, 0.5]             # two links: a tip target [m] instead of targets,
+    # elbow = "up"                 #   with the elbow up (q2 < 0) or down
+
+    [arm.control]                  # optional; default open loop (the paper)
+    kind = "pd"
+    bandwidth = 31.41592653589793  # ω [rad/s]: K_p = ω² M(q0), K_d = 2ζω M(q0)
+    damping = 1.0                  # ζ
+    feedforward = true             # add the nominal torque to the PD command
+
 A mistake is a :class:`DesignFileError` naming the file, the table, the key, the value and
 what is valid.
 """
@@ -78,15 +112,30 @@ from .case import Case
 from .dynamics import SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .materials import NAMED_MATERIALS, Material
+from .multilink import Control, JointMotion, elbow_angles
+from .planar import Link, PlanarArm
 from .presets import PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions
 from .uncertainty import Band, Tolerances
 
-__all__ = ["Design", "DesignFileError", "load_design", "read_design", "write_design"]
+__all__ = [
+    "ArmDesign",
+    "Design",
+    "DesignFileError",
+    "load_design",
+    "read_design",
+    "write_design",
+]
 
 _TOP = {"paper_sections", "cases", "case", "sections", "options", "material", "tolerances",
-        "solver"}  # fmt: skip
+        "solver", "arm"}  # fmt: skip
+_ARM_KEYS = {"payload_mass", "gravity", "compare_link", "links", "motion", "control"}
+_LINK_KEYS = {"section", "length", "material", "density", "in_plane_axis"}
+_MOTION_KEYS = {"targets", "tip", "elbow", "motion_time", "start", "name"}
+_CONTROL_KEYS = {"kind", "bandwidth", "damping", "feedforward"}
+#: StudyOptions fields that an arm gives per link, not in [options].
+_PER_LINK = {"link_length", "density", "material", "in_plane_axis"}
 _CASE_KEYS = {"name", "motion_time", "payload_mass", "gravity", "theta_final"}
 _OPTION_KEYS = {"link_length", "density", "material", "in_plane_axis", "torque_error",
                 "covariance", "ellipse_scale", "include_length_sensitivity",
@@ -101,12 +150,28 @@ class DesignFileError(CrosslinkError):
 
 
 @dataclasses.dataclass(frozen=True)
+class ArmDesign:
+    """An ``[arm]`` table: arguments for :func:`crosslink.multilink.run_arm_study`.
+
+    ``compare`` holds the sections that link ``compare_link`` takes in turn (every named
+    section of the file), or is empty for one study of the arm as given.
+    """
+
+    arm: PlanarArm
+    motion: JointMotion
+    control: Control
+    compare_link: int | None
+    compare: dict[str, Section]
+
+
+@dataclasses.dataclass(frozen=True)
 class Design:
-    """What a design file describes: arguments for :func:`crosslink.run_study`."""
+    """What a design file describes: arguments for :func:`crosslink.run_study`, or an arm."""
 
     sections: dict[str, Section]
     cases: dict[str, Case]
     options: StudyOptions
+    arm: ArmDesign | None = None
 
 
 def load_design(path: str | Path) -> Design:
@@ -133,8 +198,74 @@ def read_design(text: str, where: str = "<design>") -> Design:
     except tomllib.TOMLDecodeError as err:
         raise DesignFileError(f"{where}: not valid TOML: {err}") from None
     _keys(where, "the top level", data, _TOP)
+    if "arm" in data:
+        return _read_arm_design(where, data)
     return Design(_read_sections(where, data), _read_cases(where, data),
                   _read_options(where, data))  # fmt: skip
+
+
+def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
+    """A design whose ``[arm]`` table describes a planar arm of one to three links."""
+    for key in ("cases", "case"):
+        if key in data:
+            raise _fail(where, key, "is left out with [arm]: the arm's [arm.motion] is its case")
+    for key in _PER_LINK & set(data.get("options", {})):
+        raise _fail(where, "[options]", f"{key} is given per link in [[arm.links]], not here")
+    spec = data["arm"]
+    _keys(where, "[arm]", spec, _ARM_KEYS)
+    sections = _read_sections(where, data) if (data.get("sections") or
+                                               data.get("paper_sections")) else {}  # fmt: skip
+    known = {**PAPER_SECTIONS, **sections}
+    links = spec.get("links")
+    if not isinstance(links, list) or not links:
+        raise _fail(where, "[[arm.links]]", "none given: add one [[arm.links]] table per link, "
+                    "base first (1 to 3)")  # fmt: skip
+    built = []
+    for k, link in enumerate(links, start=1):
+        table = f"[[arm.links]] #{k}"
+        _keys(where, table, link, _LINK_KEYS)
+        name = link.get("section")
+        if name not in known:
+            raise _fail(where, table, f"section = {name!r} is invalid: must be a [sections.NAME] "
+                        "of this file or a paper section: " + ", ".join(known))  # fmt: skip
+        args = {key: v for key, v in link.items() if key != "section"}
+        built.append(_build(where, table, Link, known[name], **args))
+    arm_args = {key: spec[key] for key in ("payload_mass", "gravity") if key in spec}
+    arm = _build(where, "[arm]", PlanarArm, tuple(built), **arm_args)
+    motion_spec = dict(spec.get("motion", {}))
+    _keys(where, "[arm.motion]", motion_spec, _MOTION_KEYS)
+    if "tip" in motion_spec:
+        if "targets" in motion_spec or arm.n != 2:
+            raise _fail(where, "[arm.motion]", "tip = [x, y] is for a two-link arm, instead of "
+                        "targets")  # fmt: skip
+        tip = motion_spec.pop("tip")
+        elbow = motion_spec.pop("elbow", "up")
+        if not (isinstance(tip, list) and len(tip) == 2):
+            raise _fail(where, "[arm.motion]", f"tip = {tip!r} is invalid: must be [x, y] [m]")
+        lengths = (arm.links[0].length, arm.links[1].length)
+        motion_spec["targets"] = _build(where, "[arm.motion]", elbow_angles, lengths, *tip, elbow)
+    elif "elbow" in motion_spec:
+        raise _fail(where, "[arm.motion]", "elbow is given without tip")
+    if "targets" not in motion_spec:
+        raise _fail(where, "[arm.motion]", f"targets is missing: give {arm.n} joint angles "
+                    "[rad] (or, for two links, tip = [x, y] [m])")  # fmt: skip
+    motion = _build(where, "[arm.motion]", JointMotion, **motion_spec)
+    if motion.n != arm.n:
+        raise _fail(where, "[arm.motion]", f"targets has {motion.n} angles for {arm.n} links")
+    control_spec = spec.get("control", {})
+    _keys(where, "[arm.control]", control_spec, _CONTROL_KEYS)
+    control = _build(where, "[arm.control]", Control, **control_spec)
+    compare_link = spec.get("compare_link")
+    if compare_link is not None:
+        if isinstance(compare_link, bool) or compare_link not in range(1, arm.n + 1):
+            raise _fail(where, "[arm]", f"compare_link = {compare_link!r} is invalid: must be a "
+                        f"link number from 1 to {arm.n}")  # fmt: skip
+        if not sections:
+            raise _fail(where, "[arm]", "compare_link needs sections to compare: set "
+                        "paper_sections = true or add [sections.NAME] tables")  # fmt: skip
+    options = _read_options(where, {k: v for k, v in data.items() if k != "arm"})
+    compare = sections if compare_link is not None else {}
+    return Design(sections, {}, options, ArmDesign(arm, motion, control, compare_link, compare))
 
 
 def _fail(where: str, table: str, detail: str) -> DesignFileError:

@@ -39,7 +39,7 @@ from . import planar
 from .case import Case
 from .dynamics import SolverOptions, _OutOfTime, _step_through
 from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
-from .metrics import EllipseMeasures, ellipse_measures
+from .metrics import EllipseMeasures, ellipse_measures, measure_columns
 from .sections import Section, in_plane_moments
 from .study import StudyOptions, Validity, _validity, run_study
 from .trajectory import (
@@ -55,6 +55,7 @@ __all__ = [
     "ArmResult",
     "Control",
     "JointMotion",
+    "arm_table",
     "compare_link_sections",
     "elbow_angles",
     "parameter_names",
@@ -247,6 +248,44 @@ class ArmResult:
         """Minor over major semi-axis of the ellipse [–] (0: a line, 1: a circle)."""
         m = self.measures
         return m.semi_minor / m.semi_major if m.semi_major > 0 else math.nan
+
+    def row(self, name: str = "") -> dict[str, Any]:
+        """One row of :func:`arm_table` (SI units): the arm, the control, the measures."""
+        n = self.arm.n
+        ctrl = self.control
+        out: dict[str, Any] = {"arm": name, "n_links": n}
+        for k, link in enumerate(self.arm.links, 1):
+            out[f"link{k}_section"] = link.section.kind
+            out[f"link{k}_length"] = link.length
+        out.update({"payload_mass": self.arm.payload_mass, "gravity": self.arm.gravity,
+                    "motion_time": self.motion.motion_time})  # fmt: skip
+        out.update({f"target_q{k}": q for k, q in enumerate(self.motion.targets, 1)})
+        out.update({"control": ctrl.kind, "feedforward": ctrl.kind == "open-loop"
+                    or ctrl.feedforward})  # fmt: skip
+        pd_on = self.gains is not None
+        out.update({"bandwidth": ctrl.bandwidth if pd_on else math.nan,
+                    "damping": ctrl.damping if pd_on else math.nan})  # fmt: skip
+        for label, k_matrix in zip(("kp", "kd"), self.gains or (None, None), strict=True):
+            for i in range(n):
+                for j in range(n):
+                    out[f"{label}_{i + 1}{j + 1}"] = (
+                        math.nan if k_matrix is None else k_matrix[i, j]
+                    )
+        out.update({"n_parameters": len(self.parameter_names), "n_runs": len(self.levels)})
+        out.update(measure_columns(self.measures))
+        out.update({"axis_ratio": self.axis_ratio, "nonlinearity": self.validity.nonlinearity,
+                    "warning": self.validity.warning})  # fmt: skip
+        return out
+
+    def runs_dataframe(self, name: str = "") -> pd.DataFrame:
+        """Every run: its parameters by name, its end joint angles [rad] and tip [m]."""
+        frame = pd.DataFrame(self.parameter_values, columns=list(self.parameter_names))
+        for k in range(self.arm.n):
+            frame[f"q{k + 1}"] = self.end_joint_angles[:, k]
+        frame["x"], frame["y"] = self.end_positions[:, 0], self.end_positions[:, 1]
+        frame.insert(0, "run", np.arange(1, len(frame) + 1))
+        frame.insert(0, "arm", name)
+        return frame
 
 
 def parameter_names(arm: planar.PlanarArm) -> tuple[str, ...]:
@@ -467,7 +506,7 @@ def compare_link_sections(
     motion: JointMotion,
     options: StudyOptions | None = None,
     control: Control | None = None,
-) -> pd.DataFrame:
+) -> dict[str, ArmResult]:
     """The worst-case study with each of ``sections`` on link ``link``, the others fixed.
 
     What the paper's six-section comparison means for an arm of several links.
@@ -485,21 +524,22 @@ def compare_link_sections(
 
     Returns
     -------
-    pandas.DataFrame
-        One row per section: ``section, n_links, n_runs, mpd, area, semi_major,
-        semi_minor, axis_ratio, warning`` (m, m², –).
+    dict
+        Section name → :class:`ArmResult` (:func:`arm_table` makes them a table).
     """
     if isinstance(link, bool) or not isinstance(link, int) or not 1 <= link <= arm.n:
         raise InvalidParameterError("link", link, f"a link number from 1 to {arm.n}")
     if not isinstance(sections, dict) or not sections:
         raise InvalidParameterError("sections", sections, "a non-empty dict of names to Sections")
-    rows = []
+    results = {}
     for name, section in sections.items():
         links = list(arm.links)
         links[link - 1] = dataclasses.replace(links[link - 1], section=section)
-        r = run_arm_study(dataclasses.replace(arm, links=tuple(links)), motion, options, control)
-        m = r.measures
-        rows.append({"section": name, "n_links": arm.n, "n_runs": len(r.levels), "mpd": m.mpd,
-                     "area": m.area, "semi_major": m.semi_major, "semi_minor": m.semi_minor,
-                     "axis_ratio": r.axis_ratio, "warning": r.validity.warning})  # fmt: skip
-    return pd.DataFrame(rows)
+        results[name] = run_arm_study(dataclasses.replace(arm, links=tuple(links)), motion,
+                                      options, control)  # fmt: skip
+    return results
+
+
+def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:
+    """One row per named result (:meth:`ArmResult.row`)."""
+    return pd.DataFrame([r.row(name) for name, r in results.items()])

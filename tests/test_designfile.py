@@ -31,7 +31,7 @@ def test_there_are_examples_and_each_one_loads():
     assert len(EXAMPLES) >= 2
     for path in EXAMPLES:
         design = load_design(path)
-        assert design.sections and design.cases
+        assert design.sections and (design.cases or design.arm is not None)
 
 
 def test_the_catalogue_example_compares_library_shapes_and_a_polygon_with_the_paper(capsys):
@@ -170,3 +170,107 @@ def test_crosslink_sections_lists_every_family(capsys):
     for kind, cls in SECTION_TYPES.items():
         line = next(x for x in out.splitlines() if x.startswith(kind + " "))
         assert all(f"{n} (" in line for n in cls.dimension_names())
+
+
+# -- arms ----------------------------------------------------------------------------------
+ARM = """
+[sections.tube]
+family = "rectangular_tube"
+b = 0.04
+h = 0.07
+tw = 0.004
+tf = 0.006
+[arm]
+payload_mass = 2.0
+[[arm.links]]
+section = "hollow_circle"
+length = 0.5
+[[arm.links]]
+section = "tube"
+length = 0.4
+material = "aluminium"
+[arm.motion]
+targets = [1.0, 0.5]
+motion_time = 0.5
+"""
+
+
+def test_an_arm_design_is_the_api_study_of_that_arm(capsys, tmp_path):
+    from crosslink import multilink, planar
+
+    design = read_design(ARM)
+    arm = planar.PlanarArm((planar.Link(crosslink.PAPER_SECTIONS["hollow_circle"], 0.5),
+                            planar.Link(design.sections["tube"], 0.4, "aluminium")), 2.0)  # fmt: skip
+    assert design.arm.arm == arm and design.arm.compare_link is None
+    assert design.arm.arm.links[1].density == 2700.0
+    path = tmp_path / "arm.toml"
+    path.write_text(ARM)
+    assert main(["study", "--design", str(path), "--out", "-"]) == 0
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out), keep_default_na=False)
+    expected = multilink.run_arm_study(arm, multilink.JointMotion((1.0, 0.5), 0.5))
+    assert frame["arm"].tolist() == ["hollow_circle+rectangular_tube"]
+    assert frame["mpd"].item() == expected.measures.mpd
+    assert frame["axis_ratio"].item() == pytest.approx(expected.axis_ratio, rel=1e-15)
+    assert {"control", "kp_11", "kd_22", "feedforward", "link2_length"} <= set(frame.columns)
+    assert main(["runs", "--design", str(path), "--out", "-"]) == 0
+    runs = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert len(runs) == 2**10 and {"link2.tf", "joint2.torque", "q2", "x", "y"} <= set(runs.columns)
+
+
+def test_the_two_link_example_compares_the_papers_six_on_link_1(capsys):
+    path = ROOT / "examples" / "two_link_arm.toml"
+    design = load_design(path)
+    assert design.arm.compare_link == 1 and design.arm.control.kind == "pd"
+    assert list(design.arm.compare) == [*crosslink.PAPER_SECTIONS, "tube"]
+
+
+def test_a_tip_target_chooses_the_joint_angles():
+    from crosslink import multilink
+
+    text = ARM.replace("targets = [1.0, 0.5]", 'tip = [0.5, 0.5]\nelbow = "down"')
+    design = read_design(text)
+    q = design.arm.motion.targets
+    assert q == multilink.elbow_angles((0.5, 0.4), 0.5, 0.5, "down") and q[1] > 0
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (("[sections.tube]", "cases = [1]\n[sections.tube]"), "cases: is left out with \\[arm\\]"),
+        (("[arm]", "[options]\nlink_length = 0.3\n[arm]"), "link_length is given per link"),
+        (('section = "tube"', 'section = "box"'), r"#2: section = 'box' is invalid: must be a"),
+        (("length = 0.4", "length = 0.0"), r"#2: link.length = 0 is invalid"),
+        (("length = 0.4", "colour = 1"), r"#2: unknown key 'colour'"),
+        (("targets = [1.0, 0.5]", "targets = [1.0]"), "targets has 1 angles for 2 links"),
+        (("targets = [1.0, 0.5]", ""), "targets is missing: give 2 joint angles"),
+        (("targets = [1.0, 0.5]", "tip = [3.0, 0.0]"), r"tip target = \(3.0, 0.0\) is invalid"),
+        (("targets = [1.0, 0.5]", "tip = [0.5]"), r"tip = \[0.5\] is invalid: must be \[x, y\]"),
+        (("targets = [1.0, 0.5]", "targets = [1.0, 0.5]\ntip = [0.5, 0.5]"), "instead of targets"),
+        (("targets = [1.0, 0.5]", 'targets = [1.0, 0.5]\nelbow = "up"'), "elbow is given without"),
+        (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nkind = 'lqr'"),
+         "control.kind = 'lqr' is invalid"),
+        (("payload_mass = 2.0", "payload_mass = 2.0\ncompare_link = 3"),
+         "compare_link = 3 is invalid: must be a link number from 1 to 2"),
+        (("payload_mass = 2.0", "payload_mass = -2.0"), "arm.payload_mass = -2"),
+    ],
+)  # fmt: skip
+def test_every_arm_mistake_names_the_table_and_the_key(change, match):
+    old, new = change
+    assert old in ARM
+    with pytest.raises(DesignFileError, match=match):
+        read_design(ARM.replace(old, new, 1), "arm.toml")
+
+
+def test_an_arm_needs_links():
+    with pytest.raises(DesignFileError, match=r"\[\[arm.links\]\]: none given: add one"):
+        read_design("[arm]\npayload_mass = 1.0\n[arm.motion]\ntargets = [1.0]\n")
+
+
+def test_compare_link_needs_sections_and_sensitivity_refuses_an_arm(tmp_path, capsys):
+    bare = ARM.replace('section = "tube"', 'section = "solid_circle"').split("[arm]")[1]
+    with pytest.raises(DesignFileError, match="compare_link needs sections to compare"):
+        read_design("[arm]" + bare.replace("payload_mass = 2.0", "compare_link = 1"))
+    path = tmp_path / "arm.toml"
+    path.write_text(ARM)
+    assert main(["sensitivity", "--design", str(path)]) == 2
+    assert "must be used with study or runs for an [arm] design" in capsys.readouterr().err

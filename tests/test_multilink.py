@@ -95,9 +95,11 @@ def test_pd_makes_case_2_meaningful():
 def test_the_minor_axis_grows_with_a_second_link():
     """The paper's expectation: with several links the ellipse broadens along its minor axis."""
     motion1, motion2 = ml.JointMotion((math.pi / 3,), 0.5), ml.JointMotion((math.pi / 3, 0.0), 0.5)
-    one = ml.compare_link_sections(arm_of("solid_circle"), 1, SIX, motion1)
-    two = ml.compare_link_sections(arm_of("solid_circle", "solid_circle"), 1, SIX, motion2)
-    assert list(one["section"]) == list(SIX) and set(two["n_links"]) == {2}
+    one = ml.arm_table(ml.compare_link_sections(arm_of("solid_circle"), 1, SIX, motion1))
+    two = ml.arm_table(ml.compare_link_sections(arm_of("solid_circle", "solid_circle"), 1, SIX,
+                                                motion2))  # fmt: skip
+    assert list(one["arm"]) == list(SIX) and set(two["n_links"]) == {2}
+    assert list(two["link1_section"]) == list(SIX) and set(two["link2_section"]) == {"solid_circle"}
     assert np.all(two["axis_ratio"].to_numpy() > 1.3 * one["axis_ratio"].to_numpy())
 
 
