@@ -39,7 +39,7 @@ from . import planar
 from .case import Case
 from .dynamics import SolverOptions, _OutOfTime, _step_through
 from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
-from .metrics import EllipseMeasures, ellipse_measures, measure_columns
+from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
 from .sections import Section, in_plane_moments
 from .study import StudyOptions, Validity, _validity, run_study
 from .trajectory import (
@@ -48,10 +48,12 @@ from .trajectory import (
     normalised_position,
     normalised_velocity,
 )
-from .uncertainty import worst_case_levels
+from .uncertainty import Band, worst_case_levels
 
 __all__ = [
     "CONTROL_KINDS",
+    "METHODS",
+    "ArmMethodResult",
     "ArmResult",
     "Control",
     "JointMotion",
@@ -59,6 +61,7 @@ __all__ = [
     "compare_link_sections",
     "elbow_angles",
     "parameter_names",
+    "propagate_arm",
     "run_arm_study",
 ]
 
@@ -384,40 +387,62 @@ def run_arm_study(
     names = parameter_names(arm)
     if arm.n == 1 and ctrl.kind == "open-loop" and motion.start == (0.0,):
         return _one_link(arm, motion, opts, ctrl, names, started)
-    tol = opts.tolerances
     levels = worst_case_levels(len(names))
-    n_torque, n_length = arm.n, arm.n
-    bands = ([tol.dimension] * (len(names) - n_length - n_torque) + [tol.length] * n_length
-             + [tol.torque] * n_torque)  # fmt: skip
-    low = np.array([tol.corner_fractions(b)[0] for b in bands])
-    high = np.array([tol.corner_fractions(b)[1] for b in bands])
-    fractions = np.vstack([np.where(levels < 0, low, high), np.zeros(len(names))])
+    low, high = (np.array(x) for x in zip(*(opts.tolerances.corner_fractions(b)
+                                             for b in _bands(arm, opts)), strict=True))  # fmt: skip
     nominal = _nominal(arm)
-    values = nominal * (1 + fractions)
-    values[:, -n_torque:] = fractions[:, -n_torque:]
-    runs = _run_parameters(arm, values)  # the last run is the nominal arm
-    p_nom = arm.parameters()
-    gains = _gains(p_nom, motion, ctrl)
-    peaks = _peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
-    end = _integrate(runs, p_nom, motion, values[:, -n_torque:], opts, ctrl, gains, peaks)
-    q_end, nominal_q = end[:-1], end[-1]
-    positions = planar.tip_position(runs.lengths[:-1], q_end)
-    target = planar.tip_position(p_nom.lengths, np.array(motion.targets))
+    values = _values(arm, nominal, np.where(levels < 0, low, high))
+    q_end, positions = _ends(arm, motion, opts, ctrl, values)
+    target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
     measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
-    reach = float(p_nom.lengths.sum())
-    tip_angles = np.arctan2(positions[:, 1], positions[:, 0])
-    unstable = ctrl.kind == "open-loop" and arm.gravity > 0
-    validity = _validity(levels, positions, tip_angles, opts.nonlinearity_limit, reach, unstable)
-    del nominal_q
+    validity = _judge(arm, ctrl, levels, positions, opts)
     for arr in (nominal, levels, values, q_end, positions):
         arr.setflags(write=False)
     return ArmResult(
         arm=arm, motion=motion, control=ctrl, parameter_names=names, nominal_values=nominal,
-        levels=levels, parameter_values=values[:-1], end_joint_angles=q_end,
+        levels=levels, parameter_values=values, end_joint_angles=q_end,
         end_positions=positions, target=(float(target[0]), float(target[1])),
-        measures=measures, validity=validity, gains=gains,
+        measures=measures, validity=validity, gains=_gains(arm.parameters(), motion, ctrl),
         seconds=time.perf_counter() - started,
     )  # fmt: skip
+
+
+def _bands(arm: planar.PlanarArm, opts: StudyOptions) -> list[Band]:
+    """Each parameter's band, in the order of :func:`parameter_names`."""
+    tol = opts.tolerances
+    n_dims = sum(len(link.section.dimension_names()) for link in arm.links)
+    return [tol.dimension] * n_dims + [tol.length] * arm.n + [tol.torque] * arm.n
+
+
+def _values(arm: planar.PlanarArm, nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+    """Runs' parameter values from fractions of nominal (the torque errors as they are)."""
+    values = nominal * (1 + fractions)
+    values[:, -arm.n :] = fractions[:, -arm.n :]
+    return values
+
+
+def _ends(
+    arm: planar.PlanarArm, motion: JointMotion, opts: StudyOptions, ctrl: Control,
+    values: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """q(T) [rad] and the tip [m] of runs with these parameter values (rows)."""
+    runs = _run_parameters(arm, values)
+    p_nom = arm.parameters()
+    peaks = _peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
+    q_end = _integrate(runs, p_nom, motion, values[:, -arm.n :], opts, ctrl,
+                       _gains(p_nom, motion, ctrl), peaks)  # fmt: skip
+    return q_end, planar.tip_position(runs.lengths, q_end)
+
+
+def _judge(
+    arm: planar.PlanarArm, ctrl: Control, levels: np.ndarray, positions: np.ndarray,
+    opts: StudyOptions,
+) -> Validity:  # fmt: skip
+    """Whether the ellipse describes the runs (the one-link study's test, on the tip)."""
+    reach = float(sum(link.length for link in arm.links))
+    tip_angles = np.arctan2(positions[:, 1], positions[:, 0])
+    unstable = ctrl.kind == "open-loop" and arm.gravity > 0
+    return _validity(levels, positions, tip_angles, opts.nonlinearity_limit, reach, unstable)
 
 
 def _gains(
@@ -467,7 +492,8 @@ def _integrate(
         ddq = planar.normalised_acceleration(runs, q, dq, actuator(command), t_motion)
         return np.concatenate([dq.ravel(), ddq.ravel()])
 
-    y0 = np.concatenate([np.tile(start, n_runs), np.zeros(n_runs * n)])
+    dtype = np.result_type(runs.mu, errors, float)  # complex for a complex-step derivative
+    y0 = np.concatenate([np.tile(start, n_runs), np.zeros(n_runs * n)]).astype(dtype)
     with np.errstate(all="ignore"):
         end, _ = _step_through(rhs, y0, solver, None, n_runs * n)
     end = end.reshape(n_runs, n)
@@ -543,3 +569,171 @@ def compare_link_sections(
 def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:
     """One row per named result (:meth:`ArmResult.row`)."""
     return pd.DataFrame([r.row(name) for name, r in results.items()])
+
+
+#: Methods of :func:`propagate_arm` (as :data:`crosslink.propagation.METHODS`).
+METHODS = ("worst-case", "monte-carlo", "sobol", "unscented", "linear")
+#: Step of the complex-step derivative, relative to each parameter [–].
+_STEP = 1e-20
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ArmMethodResult:
+    """What one propagation method says about one arm and motion.
+
+    Attributes
+    ----------
+    method : str
+    measures : EllipseMeasures
+        Of the tip (from the propagated moments for "unscented" and "linear").
+    mpp_std_error : float or None
+        Standard error of the MPP [m]: √(trace C / N) for Monte Carlo; for Sobol', from
+        the spread of :data:`~crosslink.propagation.SOBOL_REPLICATES` scrambled replicates
+        (randomised quasi-Monte Carlo), which the plain bound overstates by far.
+    n_runs : int
+        Forward-dynamics runs.
+    seconds : float
+    points : numpy.ndarray or None
+        The runs' tips [m], shape (n_runs, 2) (None for "linear").
+    validity : Validity or None
+    warning : str
+    """
+
+    method: str
+    measures: EllipseMeasures
+    mpp_std_error: float | None
+    n_runs: int
+    seconds: float
+    points: np.ndarray | None
+    validity: Validity | None
+    warning: str
+
+
+def _check_values(values: np.ndarray, n: int) -> None:
+    bad = np.any(values[:, :-n].real <= 0, axis=1) | np.any(values[:, -n:].real <= -1, axis=1)
+    if np.any(bad):
+        raise InvalidParameterError(
+            "tolerances", f"{int(bad.sum())} of {len(values)} samples",
+            "narrow enough that every sampled dimension and length stays > 0 and each torque "
+            "error > -100 % (a normal model of such a wide band is not physical)",
+            "Narrow the bands or raise sigma_level.",
+        )  # fmt: skip
+
+
+def propagate_arm(
+    arm: planar.PlanarArm,
+    motion: JointMotion,
+    method: str = "monte-carlo",
+    samples: int = 4096,
+    seed: int | np.random.Generator | None = None,
+    options: StudyOptions | None = None,
+    control: Control | None = None,
+) -> ArmMethodResult:
+    """Propagate an arm's tolerances with one method (:mod:`crosslink.propagation`'s).
+
+    Every parameter is normal, its mean at the centre of its band and σ = half-width /
+    ``sigma_level``. "worst-case" is :func:`run_arm_study`; "monte-carlo" N normal samples;
+    "sobol" N scrambled Sobol' points through the normal quantile, as
+    :data:`~crosslink.propagation.SOBOL_REPLICATES` scramblings (N a multiple of it, a power of two
+    best); "unscented" the 2p + 1 sigma points (α = 1, β = 2, κ = 0); "linear" f(μ) and
+    J Σ Jᵀ with J exact by the complex step through the batched dynamics.
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown method, a bad sample count or seed, or bands so wide that a sample
+        is not physical; and as :func:`run_arm_study`.
+    """
+    from scipy.stats import norm, qmc
+
+    from .propagation import (
+        MAX_SAMPLES,
+        SOBOL_REPLICATES,
+        _noise_warning,
+        _replicate_error,
+        normalise_seed,
+    )
+
+    check_choice("method", method, METHODS)
+    started = time.perf_counter()
+    opts = StudyOptions() if options is None else options
+    ctrl = Control() if control is None else control
+    if method == "worst-case":
+        r = run_arm_study(arm, motion, opts, ctrl)
+        return ArmMethodResult(method, r.measures, None, len(r.levels), r.seconds,
+                               r.end_positions, r.validity, r.validity.warning)  # fmt: skip
+    if method in ("monte-carlo", "sobol") and (
+        isinstance(samples, bool) or not isinstance(samples, int | np.integer)
+        or not 2 <= samples <= MAX_SAMPLES
+        or (method == "sobol" and samples % SOBOL_REPLICATES)
+    ):  # fmt: skip
+        valid = f"an integer from 2 to {MAX_SAMPLES:,}"
+        if method == "sobol":
+            valid = f"a multiple of {SOBOL_REPLICATES} up to {MAX_SAMPLES:,} (a power of two best)"
+        raise InvalidParameterError("samples", samples, valid)
+    rng = normalise_seed(seed)
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if not isinstance(motion, JointMotion) or motion.n != arm.n:
+        raise InvalidParameterError("motion", motion, f"a JointMotion with {arm.n} targets")
+    nominal = _nominal(arm)
+    bands = _bands(arm, opts)
+    tol = opts.tolerances
+    centre = np.array([b.centre for b in bands])
+    sigma_f = np.array([tol.sigma(b) for b in bands])
+    scale = nominal.copy()
+    scale[-arm.n :] = 1.0
+    mean = nominal + scale * centre
+    mean[-arm.n :] = centre[-arm.n :]
+    sigma = scale * sigma_f
+    p = len(mean)
+    target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
+    std_error, points, z = None, None, None
+    if method in ("monte-carlo", "sobol"):
+        if method == "monte-carlo":
+            z = rng.standard_normal((samples, p))
+        else:
+            per = samples // SOBOL_REPLICATES
+            import warnings
+
+            with warnings.catch_warnings():  # scipy warns when N is not a power of two
+                warnings.simplefilter("ignore", UserWarning)
+                z = np.vstack([norm.ppf(qmc.Sobol(d=p, scramble=True, seed=rng).random(per))
+                               for _ in range(SOBOL_REPLICATES)])  # fmt: skip
+        values = mean + sigma * z
+        _check_values(values, arm.n)
+        _, points = _ends(arm, motion, opts, ctrl, values)
+        measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
+        if method == "monte-carlo":
+            c = measures.covariance
+            std_error = math.sqrt((c[0][0] + c[1][1]) / samples)
+        else:
+            std_error = _replicate_error(points, SOBOL_REPLICATES)
+    elif method == "unscented":
+        offsets = math.sqrt(p) * np.diag(sigma)  # α = 1, κ = 0: λ = 0, points at μ ± √p σ
+        values = np.vstack([mean, mean + offsets, mean - offsets])
+        z = np.vstack([np.zeros(p), np.eye(p), -np.eye(p)])
+        _check_values(values, arm.n)
+        _, points = _ends(arm, motion, opts, ctrl, values)
+        wm = np.full(2 * p + 1, 1 / (2 * p))
+        wm[0] = 0.0
+        wc = wm.copy()
+        wc[0] = 2.0  # 1 − α² + β
+        mpp = wm @ points
+        d = points - mpp
+        measures = ellipse_from_moments(mpp, (wc[:, None] * d).T @ d, target, opts.ellipse_scale)
+    else:  # linear
+        h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
+        values = np.tile(mean.astype(complex), (p + 1, 1))
+        values[np.arange(p), np.arange(p)] += 1j * h
+        _, tips = _ends(arm, motion, opts, ctrl, values)
+        jac = (tips[:p].imag / h[:, None]).T
+        cov = jac @ np.diag(sigma**2) @ jac.T
+        measures = ellipse_from_moments(tips[p].real, cov, target, opts.ellipse_scale)
+    validity = None if points is None else _judge(arm, ctrl, z, points, opts)
+    notes = [] if validity is None or not validity.warning else [validity.warning]
+    if std_error is not None and (noise := _noise_warning(measures, std_error, len(points))):
+        notes.append(noise)
+    n_runs = p + 1 if method == "linear" else len(points)
+    return ArmMethodResult(method, measures, std_error, n_runs, time.perf_counter() - started,
+                           points, validity, " ".join(notes))  # fmt: skip

@@ -205,9 +205,7 @@ class ArmParameters:
 
         Leading axes (runs) broadcast; ``payload_mass`` [kg] broadcasts against them.
         """
-        m = np.asarray(masses, dtype=float)
-        l = np.asarray(lengths, dtype=float)
-        i_c = np.asarray(inertias, dtype=float)
+        m, l, i_c = _arr(masses), _arr(lengths), _arr(inertias)
         m, l, i_c = np.broadcast_arrays(m, l, i_c)
         n = m.shape[-1]
         m_p = np.asarray(payload_mass, dtype=float)[..., None]
@@ -237,9 +235,15 @@ class ArmParameters:
                 [np.array(self.inertia[..., j]) for j in range(n)])  # fmt: skip
 
 
+def _arr(x: Any) -> np.ndarray:
+    """``x`` as a float array, or a complex one (complex steps pass through the dynamics)."""
+    a = np.asarray(x)
+    return a if a.dtype.kind in "fc" else a.astype(float)
+
+
 def _absolute(q: Any) -> np.ndarray:
     """φ = T q, the absolute link angles [rad]."""
-    return np.cumsum(np.asarray(q, dtype=float), axis=-1)
+    return np.cumsum(_arr(q), axis=-1)
 
 
 def _reverse_cumsum(x: np.ndarray) -> np.ndarray:
@@ -332,8 +336,8 @@ def gravity_torque(p: ArmParameters, q: Any) -> np.ndarray:
 
 def inverse_dynamics(p: ArmParameters, q: Any, qd: Any, qdd: Any) -> np.ndarray:
     """τ = M q̈ + C q̇ + G [N·m], shape (..., n)."""
-    m, h = _joint_terms(p, np.asarray(q, dtype=float), np.asarray(qd, dtype=float), p.gravity)
-    qdd = np.asarray(qdd, dtype=float)
+    m, h = _joint_terms(p, _arr(q), _arr(qd), p.gravity)
+    qdd = _arr(qdd)
     return _stack([sum(m[a][b] * qdd[..., b] for b in range(p.n)) - h[a] for a in range(p.n)])
 
 
@@ -411,9 +415,8 @@ def normalised_acceleration(
     that q'' = T² q̈ of :func:`forward_dynamics`).
     """
     t2 = motion_time**2
-    tau = np.asarray(tau, dtype=float)
-    m, h = _joint_terms(p, np.asarray(q, dtype=float), np.asarray(dq, dtype=float),
-                        t2 * p.gravity)  # fmt: skip
+    tau = _arr(tau)
+    m, h = _joint_terms(p, _arr(q), _arr(dq), t2 * p.gravity)
     return _stack(_solve_entries(m, [h[a] + t2 * tau[..., a] for a in range(p.n)]))
 
 
@@ -431,12 +434,12 @@ def potential_energy(p: ArmParameters, q: Any) -> np.ndarray:
 def tip_position(lengths: Any, q: Any) -> np.ndarray:
     """The tip (x, y) [m], shape (..., 2)."""
     phi = _absolute(q)
-    l = np.asarray(lengths, dtype=float)
+    l = _arr(lengths)
     return np.stack([np.sum(l * np.cos(phi), axis=-1), np.sum(l * np.sin(phi), axis=-1)], -1)
 
 
 def jacobian(lengths: Any, q: Any) -> np.ndarray:
     """∂(tip)/∂q [m/rad], shape (..., 2, n)."""
     phi = _absolute(q)
-    l = np.asarray(lengths, dtype=float)
+    l = _arr(lengths)
     return np.stack([_reverse_cumsum(-l * np.sin(phi)), _reverse_cumsum(l * np.cos(phi))], -2)

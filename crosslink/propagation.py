@@ -9,7 +9,8 @@ normal with its mean at the centre of its band and σ = half-width / ``sigma_lev
 * ``"worst-case"`` -- the paper's 2^n corners at μ ± ``worst_case_level`` σ;
 * ``"monte-carlo"`` -- N pseudo-random normal samples (``numpy.random.Generator``);
 * ``"sobol"`` -- N scrambled Sobol' points (:class:`scipy.stats.qmc.Sobol`) mapped through
-  the normal quantile; use a power of two for N;
+  the normal quantile, as :data:`SOBOL_REPLICATES` independent scramblings of N/8 points
+  whose spread gives the error (randomised QMC); N a multiple of 8, a power of two best;
 * ``"unscented"`` -- the 2n + 1 sigma points of the scaled unscented transform
   (E. A. Wan and R. van der Merwe, "The unscented Kalman filter for nonlinear estimation",
   IEEE AS-SPCC 2000, doi:10.1109/ASSPCC.2000.882463) with α = 1, β = 2, κ = 0 by default:
@@ -135,8 +136,9 @@ class MethodResult:
         MPP, MPD, covariance and ellipse (for "unscented" and "linear" computed from the
         propagated moments; their Mahalanobis fields are None).
     mpp_std_error : float or None
-        Standard error of the MPP, √(trace C / N) [m], for "monte-carlo" and "sobol"
-        (for Sobol' points this is the plain Monte Carlo bound, an overestimate).
+        Standard error of the MPP [m]: √(trace C / N) for "monte-carlo"; for "sobol", from
+        the spread of :data:`SOBOL_REPLICATES` independently scrambled replicates of N/8
+        points (randomised QMC), which the plain bound overstates by far.
     n_runs : int
         Model runs (forward-dynamics integrations).
     seconds : float
@@ -238,13 +240,27 @@ def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarra
     return ends, angles
 
 
-def _noise_warning(m: EllipseMeasures, std_error: float) -> str:
+def _noise_warning(m: EllipseMeasures, std_error: float, samples: int) -> str:
     """A warning when the MPD is within two standard errors of the MPP."""
     if m.mpd < 2 * std_error:
         return (f"The MPD ({m.mpd:.3g} m) is smaller than twice the standard error of the MPP "
-                f"({std_error:.3g} m): it is sampling noise, not a property of the arm. Use "
-                f"more samples.")  # fmt: skip
+                f"({std_error:.3g} m): at {samples:,} samples it cannot be told from sampling "
+                "noise. The unscented transform, which does not sample, estimates it without "
+                "that noise.")  # fmt: skip
     return ""
+
+
+#: Independent scramblings of a Sobol' sample, whose spread gives its error (randomised
+#: quasi-Monte Carlo; A. B. Owen, "Scrambling Sobol' and Niederreiter-Xing points",
+#: J. Complexity 14 (1998) 466-489).
+SOBOL_REPLICATES = 8
+
+
+def _replicate_error(points: np.ndarray, replicates: int) -> float:
+    """Standard error of the mean of ``points`` [m] from the spread of its replicates."""
+    means = points.reshape(replicates, -1, 2).mean(axis=1)
+    spread = float(np.sum((means - means.mean(axis=0)) ** 2))
+    return math.sqrt(spread / (replicates * (replicates - 1)))
 
 
 def propagate(
@@ -288,8 +304,13 @@ def propagate(
     if method in ("monte-carlo", "sobol") and (
         isinstance(samples, bool) or not isinstance(samples, int | np.integer)
         or not 2 <= samples <= MAX_SAMPLES
+        or (method == "sobol" and samples % SOBOL_REPLICATES)
     ):  # fmt: skip
-        raise InvalidParameterError("samples", samples, f"an integer from 2 to {MAX_SAMPLES:,}")
+        valid = f"an integer from 2 to {MAX_SAMPLES:,}"
+        if method == "sobol":
+            valid = (f"a multiple of {SOBOL_REPLICATES} up to {MAX_SAMPLES:,} (its independent "
+                     "scramblings; a power of two best)")  # fmt: skip
+        raise InvalidParameterError("samples", samples, valid)
     if not isinstance(unscented, UnscentedParameters):
         raise InvalidParameterError("unscented", unscented, "an UnscentedParameters")
     rng = normalise_seed(seed)
@@ -315,14 +336,18 @@ def propagate(
         if method == "monte-carlo":
             z = rng.standard_normal((samples, n))
         else:
+            per = samples // SOBOL_REPLICATES
             with warnings.catch_warnings():  # scipy warns when N is not a power of two
                 warnings.simplefilter("ignore", UserWarning)
-                u = qmc.Sobol(d=n, scramble=True, seed=rng).random(samples)
-            z = norm.ppf(u)
+                z = np.vstack([norm.ppf(qmc.Sobol(d=n, scramble=True, seed=rng).random(per))
+                               for _ in range(SOBOL_REPLICATES)])  # fmt: skip
         points, angles = _ends(group, mean + sigma * z, opts)
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
-        std_error = float(math.sqrt((measures.covariance[0][0] + measures.covariance[1][1])
-                                    / samples))  # fmt: skip
+        if method == "monte-carlo":
+            std_error = float(math.sqrt((measures.covariance[0][0] + measures.covariance[1][1])
+                                        / samples))  # fmt: skip
+        else:
+            std_error = _replicate_error(points, SOBOL_REPLICATES)
     elif method == "unscented":
         a, b, k = unscented.alpha, unscented.beta, unscented.kappa
         lam = a * a * (n + k) - n
@@ -348,7 +373,7 @@ def propagate(
         validity = validity_of(z, points, angles, opts.nonlinearity_limit, l0, cas.gravity > 0)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None:
-        warnings_.append(_noise_warning(measures, std_error))
+        warnings_.append(_noise_warning(measures, std_error, len(points)))
     n_runs = n + 1 if method == "linear" else len(points)
     return MethodResult(
         method=method,

@@ -148,3 +148,54 @@ def test_bad_input_is_named(call, expected):
     with pytest.raises(crosslink.InvalidParameterError) as err:
         call()
     assert expected in str(err.value)
+
+
+# -- the other propagation methods ---------------------------------------------------------
+TWO = arm_of("hollow_rectangle", "i_beam")
+MOTION = ml.JointMotion((1.0, 0.5), 0.5)
+
+
+def test_the_methods_agree_on_a_nearly_linear_arm():
+    """Statistical methods estimate J Σ Jᵀ; the worst case k² J Σ Jᵀ (k = 3), see propagation."""
+    got = {m: ml.propagate_arm(TWO, MOTION, m, 2048, 7) for m in ml.METHODS}
+    linear = np.array(got["linear"].measures.covariance)
+    for m in ("monte-carlo", "sobol", "unscented"):
+        cov = np.array(got[m].measures.covariance)
+        tolerance = 0.1 if m == "monte-carlo" else 0.02  # MC: 2048 samples, ~3 % per entry
+        assert np.allclose(cov, linear, rtol=tolerance, atol=tolerance * np.abs(linear).max()), m
+    worst = np.array(got["worst-case"].measures.covariance)
+    n = got["worst-case"].n_runs
+    scale = 0.05 * 9 * np.abs(linear).max()
+    assert np.allclose(worst, 9 * linear * n / (n - 1), rtol=0.05, atol=scale)
+    p = len(ml.parameter_names(TWO))  # 3 + 4 dimensions, 2 lengths, 2 torques
+    assert p == 11 and got["linear"].n_runs == p + 1 and got["unscented"].n_runs == 2 * p + 1
+
+
+def test_the_sobol_error_is_the_spread_of_its_scramblings():
+    """Randomised QMC: over independent seeds, the MPP scatters as the reported error says."""
+    results = [ml.propagate_arm(TWO, MOTION, "sobol", 512, seed) for seed in range(12)]
+    mpps = np.array([r.measures.mpp for r in results])
+    observed = math.sqrt(np.sum(np.var(mpps, axis=0, ddof=1)))
+    reported = float(np.mean([r.mpp_std_error for r in results]))
+    assert 0.4 < observed / reported < 2.5
+    mc = ml.propagate_arm(TWO, MOTION, "monte-carlo", 512, 0)
+    assert mc.mpp_std_error > 5 * reported  # the plain bound overstates a QMC error by far
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "expected"),
+    [
+        ({"method": "kriging"}, "method = 'kriging' is invalid"),
+        ({"method": "monte-carlo", "samples": 1}, "samples = 1 is invalid: must be an integer"),
+        ({"method": "sobol", "samples": 100}, "samples = 100 is invalid: must be a multiple of 8"),
+        ({"method": "monte-carlo", "seed": -1}, "seed = -1 is invalid"),
+        ({"method": "monte-carlo", "options": crosslink.StudyOptions(
+            tolerances=crosslink.Tolerances(length=crosslink.Band(-0.9, 0.9), sigma_level=0.5,
+                                            worst_case_level=0.5))},
+         "samples' is invalid: must be narrow enough that every sampled dimension"),
+    ],
+)  # fmt: skip
+def test_propagate_arm_refuses_bad_input(kwargs, expected):
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        ml.propagate_arm(TWO, MOTION, **kwargs)
+    assert expected in str(err.value)

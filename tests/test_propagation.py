@@ -263,3 +263,26 @@ def test_propagate_names_a_custom_case_by_its_parameters():
     r = propagate(SECTION, crosslink.Case(motion_time=3.0), "linear")
     assert r.case_name == "T=3 m_p=5 g=9.81 θf=1.0472"
     assert propagate(SECTION, crosslink.PAPER_CASES[2], "linear").case_name == "2"
+
+
+def test_sobol_error_comes_from_independent_scramblings():
+    """Issue 13: the plain bound √(trace C / N) called Sobol's MPD (4.8e-6 m at N = 4096)
+    sampling noise, while 7 unscented runs give the same MPD. Its error now comes from the
+    spread of 8 independently scrambled replicates (randomised QMC)."""
+    section, case = crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[1]
+    sobol = propagate(section, case, "sobol", 4096, seed=1)
+    unscented = propagate(section, case, "unscented")
+    mc = propagate(section, case, "monte-carlo", 4096, seed=1)
+    assert sobol.warning == ""  # no longer called noise
+    assert sobol.measures.mpd == pytest.approx(unscented.measures.mpd, rel=0.02)
+    assert sobol.mpp_std_error < mc.mpp_std_error / 20
+    mpps = np.array([propagate(section, case, "sobol", 512, seed=k).measures.mpp
+                     for k in range(12)])  # fmt: skip
+    observed = float(np.sqrt(np.sum(np.var(mpps, axis=0, ddof=1))))
+    reported = propagate(section, case, "sobol", 512, seed=0).mpp_std_error
+    assert 0.3 < observed / reported < 3.0
+
+
+def test_sobol_needs_a_multiple_of_its_replicates():
+    with pytest.raises(crosslink.InvalidParameterError, match=r"samples = 100 .*multiple of 8"):
+        propagate(SECTION, crosslink.PAPER_CASES[1], "sobol", 100)
