@@ -71,7 +71,7 @@ def overview() -> None:
         warned = sorted({r.case_name for r in result.results if r.validity.warning})
         for case in warned:
             example = next(r for r in result.results if r.case_name == case)
-            st.warning(f"**Case {case}:** {example.validity.warning}", icon="⚠️")
+            st.warning(f"**Case {case}:** {example.validity.warning}", icon=":material/warning:")
 
         style.chart(
             st,
@@ -100,7 +100,8 @@ def overview() -> None:
 
         st.subheader("The paper's findings, under the current conventions")
         findings = check_findings(result)
-        verdict = {True: "✅ reproduced", False: "❌ not reproduced", None: "– not evaluated"}
+        # Words, not ✅/❌: those print as empty boxes where no emoji font is installed.
+        verdict = {True: "reproduced", False: "not reproduced", None: "not evaluated"}
         st.dataframe(
             pd.DataFrame(
                 [
@@ -127,11 +128,12 @@ def overview() -> None:
             "which verdicts depend on them."
         )
         st.download_button(
-            "⬇ Download the whole study (CSV)",
+            "Download the whole study (CSV)",
             data=study_csv(result),
             file_name="crosslink-paper-study.csv",
             mime="text/csv",
             key="dl_overview",
+            icon=":material/download:",
             help="One row per section × case: MPP, MPD, covariance, ellipse, TI, K, L, warning — "
             "the same file `crosslink study` writes with these conventions.",
         )

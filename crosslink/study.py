@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -52,6 +52,7 @@ __all__ = [
     "StudyOptions",
     "StudyResult",
     "Validity",
+    "combined_warning",
     "run_history",
     "run_study",
     "sensitivity_table",
@@ -605,19 +606,42 @@ def _validity(
     spread = float(angles.max() - angles.min())
     warning = ""
     if nonlinearity > limit:
-        warning = (
-            f"The end positions do not spread like an ellipse: {nonlinearity:.1%} of their "
-            f"variance is not explained by a linear response to the parameters, and the end "
-            f"angles span {spread:.3g} rad. "
-            + (
-                "The open-loop arm amplifies small errors here (gravity makes it unstable), "
-                if gravity
-                else "The tolerances are too wide for a linear response, "
-            )
-            + "so the 3σ ellipse, its area and the MPD describe the spread poorly; read them "
-            "as indicative only."
-        )
+        warning = _warning_text(f"{nonlinearity:.1%}", f"{spread:.3g}", gravity)
     return Validity(spread, nonlinearity, warning)
+
+
+def _warning_text(nonlinearity: str, spread: str, gravity: bool, subject: str = "") -> str:
+    return (
+        f"The end positions{subject} do not spread like an ellipse: {nonlinearity} of their "
+        f"variance is not explained by a linear response to the parameters, and the end "
+        f"angles span {spread} rad. "
+        + (
+            "The open-loop arm amplifies small errors here (gravity makes it unstable), "
+            if gravity
+            else "The tolerances are too wide for a linear response, "
+        )
+        + "so the 3σ ellipse, its area and the MPD describe the spread poorly; read them "
+        "as indicative only."
+    )
+
+
+def combined_warning(results: Sequence[CaseResult]) -> str:
+    """One validity warning for every result that has one ("" if none does).
+
+    For a page that shows several sections in one case: their non-linearity as a range and
+    the largest end-angle spread, instead of one near-identical warning per section.
+    """
+    warned = [r for r in results if r.validity.warning]
+    if not warned:
+        return ""
+    if len(warned) == 1:
+        return warned[0].validity.warning
+    low = min(r.validity.nonlinearity for r in warned)
+    high = max(r.validity.nonlinearity for r in warned)
+    spread = max(r.validity.end_angle_spread for r in warned)
+    share = f"{low:.1%}" if f"{low:.1%}" == f"{high:.1%}" else f"{low:.1%} to {high:.1%}"
+    return _warning_text(share, f"up to {spread:.3g}", any(r.case.gravity > 0 for r in warned),
+                         f" of each of these {len(warned)} sections")  # fmt: skip
 
 
 def elastic_shift(

@@ -42,12 +42,15 @@ class Inputs:
         The options, or None if one of them is invalid.
     errors : dict
         Setting key (or section name) → message, for every input that is invalid.
+    custom : dict
+        URL key → text of every section of one's own in the settings (valid or not).
     """
 
     sections: dict[str, crosslink.Section]
     case: crosslink.Case | None
     options: crosslink.StudyOptions | None
     errors: dict[str, str]
+    custom: dict[str, str] = dataclasses.field(default_factory=dict)
 
     @property
     def ready(self) -> bool:
@@ -160,13 +163,14 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     case = _case(values, errors)
     options = _options(values, errors)
     sections = _sections(values, errors, solved)
-    return Inputs(sections, case, options, errors), solved
+    mine = {key: values[key] for key in custom.KEYS if values[key]}
+    return Inputs(sections, case, options, errors, mine), solved
 
 
 # -- drawing -----------------------------------------------------------------------------
 def _show_error(box: Any, errors: dict[str, str], key: str) -> None:
     if key in errors:
-        box.error(errors[key], icon="⚠️")
+        box.error(errors[key], icon=":material/warning:")
 
 
 def _load_case(number: int) -> None:
@@ -374,7 +378,7 @@ def _custom_inputs(
                                     key=_dim_key(family, dim))  # fmt: skip
             st.form_submit_button("Add section", on_click=_add, icon=":material/add:")
         if _FORM_ERROR in st.session_state:
-            box.error(st.session_state[_FORM_ERROR], icon="⚠️")
+            box.error(st.session_state[_FORM_ERROR], icon=":material/warning:")
 
     return draw
 
@@ -399,7 +403,7 @@ def _group(
         draw(box, errors)
     else:
         for k in bad:
-            sb.error(f"{errors[k]} (open “{label}” to change it)", icon="⚠️")
+            sb.error(f"{errors[k]} (open “{label}” to change it)", icon=":material/warning:")
 
 
 class StopPage(Exception):
@@ -455,7 +459,7 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
     notes = st.session_state.pop(P.NOTICES, None)
     if notes:  # the link's own text goes to a text-only element, never into markdown
         sb.warning("Some settings in this link were not taken; they keep their defaults:",
-                   icon="🔗")  # fmt: skip
+                   icon=":material/link:")  # fmt: skip
         sb.text("\n".join(f"• {note}" for note in notes))
     tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), "sigma", "wc")
     _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)

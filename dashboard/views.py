@@ -13,8 +13,9 @@ import crosslink
 import crosslink.cost
 from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
+from crosslink.study import combined_warning
 
-from . import compute, style
+from . import compute, custom, style
 from . import params as P
 from .sidebar import Inputs, stop_page
 
@@ -55,13 +56,17 @@ def numbers_table(table: pd.DataFrame, key: str) -> None:
 
 
 def show_warnings(result: crosslink.StudyResult) -> None:
-    """One st.warning per distinct validity warning, naming the sections it concerns."""
-    by_text: dict[str, list[str]] = {}
-    for r in result.results:
-        if r.validity.warning:
-            by_text.setdefault(r.validity.warning, []).append(r.section_name.replace("_", " "))
-    for text, names in by_text.items():
-        st.warning(f"**{', '.join(names)}** (case {result.results[0].case_name}): {text}", icon="⚠️")
+    """One st.warning for every section whose ellipse does not describe its runs.
+
+    Issue 13: in case 2 six near-identical warnings (one per section) filled the first
+    screen and pushed the chart below the fold.
+    """
+    text = combined_warning(result.results)
+    if text:
+        names = [style.escape(r.section_name.replace("_", " ")) for r in result.results
+                 if r.validity.warning]  # fmt: skip
+        case = style.escape(result.results[0].case_name)
+        st.warning(f"**{', '.join(names)}** (case {case}): {text}", icon=":material/warning:")
 
 
 def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:
@@ -73,18 +78,20 @@ def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> No
     clicks; none of 40 with this).
     """
     files = (
-        ("⬇ Results table (CSV)", study_csv, "", "study"),
-        ("⬇ Every run's end point (CSV)", runs_csv, "-runs", "runs"),
+        ("Results table (CSV)", study_csv, "", "study"),
+        ("Every run's end point (CSV)", runs_csv, "-runs", "runs"),
     )
     columns = st.columns(3)
     for column, (label, write, suffix, command) in zip(columns, files, strict=False):
         column.download_button(
             label, data=lambda write=write: write(make()), file_name=f"{stem}{suffix}.csv",
             mime="text/csv", key=f"dl_{stem}{suffix}", on_click="ignore",
+            icon=":material/download:",
             help=f"The same file `crosslink {command} --design {stem}.toml` writes.",
         )  # fmt: skip
     columns[2].download_button(
-        "⬇ Design file (TOML)", data=lambda: design_text(make()), file_name=f"{stem}.toml",
+        "Design file (TOML)", data=lambda: design_text(make()), file_name=f"{stem}.toml",
+        icon=":material/download:",
         mime="application/toml", key=f"dl_{stem}_design", on_click="ignore",
         help="These sections, this case and every setting, in SI: `crosslink study --design "
         f"{stem}.toml` computes this page's results table byte for byte.",
@@ -116,13 +123,29 @@ def inertia_bars(names: object, ti: object, length: object, key: str, kinds: obj
 
 
 def need_valid_inputs(inputs: Inputs) -> bool:
-    """Say what to fix when the sidebar's case or options are invalid."""
+    """Say what to fix when the sidebar's case or options are invalid.
+
+    A section left out for a bad input is said here too, above the results, so the page
+    does not quietly draw one panel fewer (issue 13: the error sat below the fold of the
+    sidebar, which a phone hides).
+    """
+    left_out = [name.replace("_", " ") for name in crosslink.PAPER_SECTIONS
+                if name not in inputs.sections]  # fmt: skip
+    left_out += [custom.parse(key_text)[0] for key, key_text in inputs.custom.items()
+                 if key in inputs.errors]  # fmt: skip
+    if left_out:
+        st.warning(
+            f"**{style.escape(', '.join(left_out))}** left out: an input of "
+            f"{'it' if len(left_out) == 1 else 'each'} is invalid. The sidebar (on a phone, open "
+            "it from the top left) says which and why; every other section is shown.",
+            icon=":material/warning:",
+        )
     if inputs.ready:
         return True
     st.info(
         "Fix the setting marked in the sidebar to see results; the other pages and the "
         "Overview keep working.",
-        icon="ℹ️",
+        icon=":material/info:",
     )
     return False
 
@@ -189,5 +212,5 @@ def computed(make: Callable[[], object]) -> object:
     try:
         return make()
     except crosslink.CrosslinkError as err:
-        st.error(str(err), icon="⚠️")
+        st.error(str(err), icon=":material/warning:")
         stop_page()

@@ -63,7 +63,7 @@ with sidebar.settings() as inputs:
         if results:
             for r in results:
                 if r.warning:
-                    st.warning(f"**{r.method}:** {r.warning}", icon="⚠️")
+                    st.warning(f"**{r.method}:** {r.warning}", icon=":material/warning:")
             style.chart(st, methods_figure(results), "fig_methods")
             table = pd.DataFrame([r.row() for r in results])
             shown = pd.DataFrame({
@@ -95,7 +95,8 @@ with sidebar.settings() as inputs:
                                  f"from {sample.n_runs:,} {sample.method} samples")  # fmt: skip
                 col2.caption(f"95 % confidence interval: {lo:.2%} – {hi:.2%}")
             st.download_button(
-                "⬇ Methods table (CSV)", data=table_csv(table), file_name="crosslink-methods.csv",
+                "Methods table (CSV)", icon=":material/download:", data=table_csv(table),
+                file_name="crosslink-methods.csv",
                 mime="text/csv", help="The same columns as `crosslink study --method ...`.",
             )  # fmt: skip
 
@@ -114,5 +115,6 @@ with sidebar.settings() as inputs:
         if rows:
             conv = pd.DataFrame(rows)
             style.chart(st, convergence_figure(conv), "fig_convergence")
-            st.download_button("⬇ Convergence (CSV)", data=table_csv(conv),
-                               file_name="crosslink-convergence.csv", mime="text/csv")  # fmt: skip
+            st.download_button("Convergence (CSV)", icon=":material/download:",
+                               data=table_csv(conv), file_name="crosslink-convergence.csv",
+                               mime="text/csv")  # fmt: skip

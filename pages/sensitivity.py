@@ -56,7 +56,8 @@ with sidebar.settings() as inputs:
         views.inertia_bars(names, table["TI"], table["L"], key="sensitivity", kinds=kinds)
         style.chart(st, sensitivity_figure(table), "fig_coefficients")
         st.download_button(
-            "⬇ Sensitivity table (CSV)",
+            "Sensitivity table (CSV)",
+            icon=":material/download:",
             data=table_csv(table),
             file_name="crosslink-sensitivity.csv",
             mime="text/csv",

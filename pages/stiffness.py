@@ -40,7 +40,7 @@ with sidebar.settings() as inputs:
                 "No static deflection to draw: without gravity (or with the arm vertical) "
                 "nothing loads the link at rest. The inertial loads of the motion are in the "
                 "peak root moment and the safety factor below.",
-                icon="ℹ️",
+                icon=":material/info:",
             )
         else:
             style.chart(st, shape, "fig_deflection")
@@ -86,7 +86,7 @@ with sidebar.settings() as inputs:
                 f"**{', '.join(slow)}**: f₁·T below 10 (lowest {ratio:.3g}), so the move excites "
                 "the link's vibration and the static reading of its deflection understates it; "
                 "a flexible-link model is needed there.",
-                icon="⚠️",
+                icon=":material/warning:",
             )
         else:
             st.caption(

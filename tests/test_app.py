@@ -3,6 +3,7 @@
 import base64
 import io
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ import crosslink
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
 from dashboard import compute, livechart
-from dashboard.params import prefix
+from dashboard.params import prefix, settings_from_url
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGES = ["pages/explore.py", "pages/sensitivity.py", "pages/stiffness.py", "pages/motion.py",
@@ -125,26 +126,28 @@ def test_an_invalid_section_shows_an_error_at_its_input_and_the_rest_works():
     assert charts(at)
 
 
-@pytest.mark.parametrize(
-    ("key", "value", "needle"),
-    [
-        ("T", 0.0, "motion_time = 0 is invalid"),
-        ("l", 0.0, "link_length = 0 is invalid"),
-        ("dim_lo", 0.5, "Dimensions band"),
-    ],
-)
-def test_an_invalid_case_or_option_stops_the_study_with_a_clear_message(key, value, needle):
+def test_an_invalid_option_stops_the_study_with_a_clear_message():
     at = explore(open_groups=GROUPS)
-    at.slider(key=key).set_value(value).run()
+    at.slider(key="dim_lo").set_value(0.5).run()
     no_trouble(at)
-    assert any(needle in e.value for e in at.sidebar.error)
+    assert any("Dimensions band" in e.value for e in at.sidebar.error)
     assert any("Fix the setting" in i.value for i in at.info)
-    # the Overview keeps working with a bad case (it runs the paper's own cases)
-    if key == "T":
-        overview = fresh({"T": "0"})
-        no_trouble(overview)
-        assert len(charts(overview)) == 5
-        assert any("motion_time = 0" in e.value for e in overview.sidebar.error)
+    # the Overview says the same and stops its study too (it uses the tolerances)
+    overview = fresh({"dim_lo": "0.5"})
+    no_trouble(overview)
+    assert any("Dimensions band" in e.value for e in overview.sidebar.error)
+
+
+@pytest.mark.parametrize(("key", "low"), [("T", 0.05), ("l", 0.01)])
+def test_the_sliders_offer_no_zero_motion_time_or_link_length(key, low):
+    """Issue 13: Motion time and Link length started at 0, which is always an error."""
+    at = explore(open_groups=GROUPS)
+    assert at.slider(key=key).min == low
+    at.slider(key=key).set_value(low).run()
+    no_trouble(at)
+    assert not at.sidebar.error and charts(at)
+    _, [note], _ = settings_from_url({key: ["0"]})
+    assert f"{key}='0' is not valid here (expected a number from {low:g} to" in note
 
 
 def test_keep_equal_area_solves_one_dimension_per_section():
@@ -386,3 +389,58 @@ def test_the_sidebar_is_drawn_even_when_the_page_fails(monkeypatch):
     assert len(at.exception) == 1
     assert "a bug in the page" not in at.exception[0].message  # redacted: no traceback shown
     assert at.slider(key="payload").value == pytest.approx(5.0)  # the settings still work
+
+
+#: Characters that need an emoji font (which a classroom's machines may lack: they print as
+#: empty boxes): pictographs, dingbats such as ✅ ❌ ⚠, arrows such as ⬇.
+EMOJI = re.compile("[\U0001f000-\U0001faff\u2600-\u27bf\u2b00-\u2bff\ufe0f]")
+
+
+@pytest.mark.parametrize(
+    ("page", "query"),
+    [("app.py", {}), ("pages/explore.py", {"T": "2"}), ("pages/stiffness.py", {"l": "0.6"}),
+     ("pages/sensitivity.py", {}), ("pages/methods.py", {"T": "2", "samples": "256"}),
+     ("pages/motion.py", {}), ("pages/explore.py", {"payload": "abc", "hc_t": "12"})],
+)  # fmt: skip
+def test_no_page_needs_an_emoji_font(page, query):
+    """Issue 13: ✅/❌ and other emoji showed as empty boxes where no emoji font is installed."""
+    at = AppTest.from_file(str(ROOT / page), default_timeout=TIMEOUT)
+    for k, v in query.items():
+        at.query_params[k] = v
+    at.run()
+    no_trouble(at)
+    texts = []
+    for kind in ("markdown", "caption", "title", "header", "subheader", "warning", "error",
+                 "info", "button", "metric", "text", "toggle", "radio", "selectbox"):  # fmt: skip
+        for element in at.get(kind):
+            texts.append(str(element.proto))
+    for frame in at.dataframe:
+        texts.append(frame.value.to_string())
+    found = {c for t in texts for c in EMOJI.findall(t)}
+    assert not found, found
+
+
+def test_case_2_on_explore_is_one_warning_not_six():
+    """Issue 13: six near-identical validity warnings pushed the chart below the fold."""
+    at = explore({"T": "2"})
+    no_trouble(at)
+    [warning] = at.warning
+    assert warning.value.startswith("**solid circle, hollow circle, solid rectangle, hollow "
+                                    "rectangle, solid trapezoid, hollow trapezoid** (case 2): "
+                                    "The end positions of each of these 6 sections")  # fmt: skip
+    result = compute.study(dict(crosslink.PAPER_SECTIONS), crosslink.PAPER_CASES[2],
+                           crosslink.StudyOptions())  # fmt: skip
+    shares = [r.validity.nonlinearity for r in result.results]
+    assert f"{min(shares):.1%} to {max(shares):.1%} of their variance" in warning.value
+    spread = max(r.validity.end_angle_spread for r in result.results)
+    assert f"span up to {spread:.3g} rad" in warning.value
+
+
+def test_a_left_out_section_is_said_above_the_results():
+    """Issue 13: with a bad input the main area quietly drew five panels."""
+    at = explore({"st_b": "70", "cs1": "i_beam;I;b=50;h=100;tf=8;tw=5",
+                  "cs2": "solid_circle;solid_circle;r=20"})  # fmt: skip
+    no_trouble(at)
+    [warning] = [w.value for w in at.warning if "left out" in w.value]
+    assert warning.startswith("**solid trapezoid, solid\\_circle** left out: an input of each")
+    assert len(at.dataframe[0].value) == 6  # five of the paper's and the I-beam

@@ -357,3 +357,15 @@ def test_a_case_name_is_not_part_of_its_identity():
 def test_public_functions_raise_crosslink_errors_for_bad_arguments(call, needle):
     with pytest.raises(crosslink.CrosslinkError, match=needle):
         call()
+
+
+def test_one_warning_for_several_sections():
+    from crosslink.study import combined_warning
+
+    assert combined_warning(crosslink.run_study(None, [1]).results) == ""
+    [one] = crosslink.run_study(["hollow_circle"], [2]).results
+    assert combined_warning([one]) == one.validity.warning != ""
+    both = crosslink.run_study(["hollow_circle", "solid_circle"], [2]).results
+    text = combined_warning(both)
+    assert text.startswith("The end positions of each of these 2 sections do not spread")
+    assert "gravity makes it unstable" in text
