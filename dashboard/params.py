@@ -298,14 +298,16 @@ def flag(container: Any, f: Flag) -> bool:
 
 
 # -- the case ----------------------------------------------------------------------------
+#: Shortest motion time and link length the sliders offer (0 is never valid) [s, m].
+MIN_MOTION_TIME, MIN_LINK_LENGTH = 0.05, 0.01
 MOTION_TIME = Param(
     "T",
     "Motion time T [s]",
-    0.0,
+    MIN_MOTION_TIME,
     10.0,
     0.5,
     0.05,
-    help="Time of the quintic move from 0 to θf. 0 is not a valid time.",
+    help="Time of the quintic move from 0 to θf.",
 )
 PAYLOAD = Param("payload", "Payload m_p [kg]", 0.0, 20.0, 5.0, 0.1)
 GRAVITY = Param("g", "Gravity g [m/s²]", 0.0, 20.0, 9.81, 0.01)
@@ -342,7 +344,7 @@ WORST_CASE_LEVEL = Param("wc", "Worst-case corners at μ ± K σ, K [–]", 0.5,
 LINK_LENGTH = Param(
     "l",
     "Link length l [m]",
-    0.0,
+    MIN_LINK_LENGTH,
     3.0,
     0.5,
     0.01,

@@ -28,7 +28,7 @@ def test_defaults_come_from_the_declarations_and_build_the_paper_study():
     [
         ("payload", "abc", "a number from 0 to 20"),
         ("payload", "nan", "a number from 0 to 20"),
-        ("T", "-inf", "a number from 0 to 10"),
+        ("T", "-inf", "a number from 0.05 to 10"),
         ("theta", "181", "a number from -180 to 180"),
         ("axis", "diagonal", "one of height, width"),
         ("gravity_on", "yes", "true or false"),
