@@ -39,6 +39,25 @@ __all__ = [
 ]
 
 MM = 1e3
+#: A horizontal legend at the bottom of the figure, below the x-axis titles (placed in the
+#: figure's own frame, not the plot's, so it cannot print over them).
+BOTTOM_LEGEND = {"orientation": "h", "yref": "container", "y": 0.0, "yanchor": "bottom",
+                 "x": 0.0, "xanchor": "left"}  # fmt: skip
+
+
+def grid_meta(n: int, columns: int, row_height: int, gap: int, min_width: int = 300,
+              h_space: float = 0.06) -> dict[str, Any]:  # fmt: skip
+    """``layout.meta`` that lets the dashboard re-grid small multiples to their column.
+
+    The dashboard's chart (``dashboard/livechart.py``) gives the figure as many columns as
+    fit at ``min_width`` px each (at most ``columns``), rows of ``row_height`` px of plot
+    with ``gap`` px between them, and re-places the first ``n`` annotations (the panels'
+    titles) on their panels. Elsewhere (a notebook) the figure is drawn as built.
+    """
+    return {"grid": {"n": n, "columns": columns, "row_height": row_height, "gap": gap,
+                     "min_width": min_width, "h_space": h_space}}  # fmt: skip
+
+
 #: One colour per section kind (colour-blind-safe Okabe-Ito palette).
 COLOURS = {
     "solid_circle": "#0072B2",
@@ -101,7 +120,8 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
     for name in names:
         s = sections[name]
         dims = ", ".join(f"{k} = {v * MM:.3g}" for k, v in s.dimensions.items())
-        titles.append(f"{_label(name)}<br><sub>{dims} mm · A = {s.area * MM**2:.1f} mm²</sub>")
+        titles.append(f"{_label(name)}<br><sub>{dims} mm</sub><br>"
+                      f"<sub>A = {s.area * MM**2:.1f} mm²</sub>")  # fmt: skip
     fig = make_subplots(
         rows=rows,
         cols=columns,
@@ -161,8 +181,9 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
         )
     fig.update_layout(
         height=380 * rows,
-        margin={"t": 110, "b": 60},
+        margin={"t": 160, "b": 60},
         title="The cross sections, to scale (centroid at the origin)",
+        meta=grid_meta(len(names), columns, row_height=240, gap=140, min_width=260),
     )
     return fig
 
@@ -257,7 +278,8 @@ def case_bars_figure(
     fig.update_layout(
         title=title or f"{axis_title} per section (outlined: lowest)",
         height=420,
-        margin={"t": 70, "b": 20},
+        margin={"t": 90, "b": 20},
+        meta=grid_meta(len(cases), len(cases), row_height=210, gap=190, min_width=230),
     )
     return fig
 
@@ -302,7 +324,7 @@ def end_effector_figure(
         "title": {"text": "End points of the worst-case runs, MPP and performance ellipse"},
         "height": 560 if overlay else 400 * max(1, -(-len(results) // columns)),
         "margin": {"t": 70, "b": 20},
-        "legend": {"orientation": "h", "y": -0.12},
+        "legend": BOTTOM_LEGEND,
         "annotations": [],
     }
     for k, cell in enumerate(cells):
@@ -332,7 +354,8 @@ def end_effector_figure(
         shown = overlay or k == 0
         data.append({
             "type": "scatter", "x": pts[:, 0], "y": pts[:, 1], "mode": "markers",
-            "name": f"{label}: runs", "legendgroup": label, "showlegend": shown,
+            "name": label if overlay else f"{label}: runs", "legendgroup": label,
+            "showlegend": shown,
             "marker": {"color": colour, "size": 6, "opacity": 0.75},
             "customdata": np.arange(1, len(pts) + 1),
             "hovertemplate": "run %{customdata}<br>x %{x:.4g} mm<br>y %{y:.4g} mm<extra>"
@@ -341,13 +364,16 @@ def end_effector_figure(
         data.append({
             "type": "scatter", "x": ell[:, 0], "y": ell[:, 1], "mode": "lines",
             "name": f"{label}: {r.measures.scale:g}σ ellipse", "legendgroup": label,
-            "showlegend": shown, "line": {"color": colour, "width": 2}, "hoverinfo": "skip",
+            "showlegend": not overlay and shown, "line": {"color": colour, "width": 2},
+            "hoverinfo": "skip",
             **axes,
         })  # fmt: skip
         data.append({
             "type": "scatter", "x": [mpp[0]], "y": [mpp[1]], "mode": "markers",
-            "name": f"{label}: MPP", "legendgroup": label, "showlegend": shown,
-            "marker": {"symbol": "x", "size": 11, "color": NEUTRAL},
+            "name": f"{label}: MPP", "legendgroup": label, "showlegend": not overlay and shown,
+            # in the overlay each section's MPP in its own colour, outlined to stand out
+            "marker": {"symbol": "x", "size": 11, "color": colour if overlay else NEUTRAL,
+                       "line": {"width": 1, "color": NEUTRAL}},
             "hovertemplate": f"MPP<br>MPD {r.measures.mpd * MM:.4g} mm<extra>{label}</extra>",
             **axes,
         })  # fmt: skip
@@ -360,6 +386,8 @@ def end_effector_figure(
             })  # fmt: skip
     if not layout["annotations"]:
         del layout["annotations"]  # as plotly.py's validation would drop it
+    if not overlay:
+        layout["meta"] = grid_meta(n_panels, columns, row_height=300, gap=120)
     return _figure({"data": data, "layout": layout})
 
 
@@ -450,11 +478,13 @@ def motion_figure(history: RunHistory) -> go.Figure:
         row=2,
         col=2,
     )
-    fig.update_xaxes(title_text="time [s]", row=2)
+    fig.update_xaxes(title_text="time [s]")
     fig.update_layout(
-        height=560,
+        height=620,
         title=f"Motion of the {_label(history.section_name)} link",
-        legend={"orientation": "h", "y": -0.15},
+        legend=BOTTOM_LEGEND,
+        margin={"t": 90, "b": 90},
+        meta=grid_meta(4, 2, row_height=170, gap=110, min_width=320, h_space=0.1),
     )
     return fig
 
@@ -589,7 +619,7 @@ def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figu
         "xaxis": {"title": {"text": "x − target [mm]"}},
         "yaxis": {"title": {"text": "y − target [mm]"}, "scaleanchor": "x", "scaleratio": 1},
         "height": 560,
-        "legend": {"orientation": "h", "y": -0.15},
+        "legend": BOTTOM_LEGEND,
     }
     return go.Figure({"data": data, "layout": layout})
 
@@ -607,7 +637,10 @@ def convergence_figure(table: pd.DataFrame) -> go.Figure:
                              error_y={"type": "data", "array": table["area_error"] * MM**2},
                              name="area ± SE"), row=1, col=2)  # fmt: skip
     fig.update_xaxes(type="log", title_text="samples N")
-    fig.update_layout(title="Monte Carlo estimates as N grows", height=400)
+    fig.update_layout(title="Monte Carlo estimates as N grows", height=400,
+                      margin={"t": 90, "b": 60},
+                      meta=grid_meta(2, 2, row_height=250, gap=110, min_width=320,
+                                     h_space=0.12))  # fmt: skip
     return fig
 
 
@@ -689,6 +722,6 @@ def deflection_figure(
         "yaxis": {"title": {"text": "y [mm]"}, "scaleanchor": "x", "scaleratio": 1},
         "height": 460,
         "margin": {"t": 60, "b": 40},
-        "legend": {"orientation": "h", "y": -0.2},
+        "legend": BOTTOM_LEGEND,
     }
     return _figure({"data": data, "layout": layout})

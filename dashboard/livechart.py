@@ -50,6 +50,78 @@ function loadPlotly(chunk) {
   return plotly;
 }
 
+// -- fitting a figure to its column (issue 13: titles cut, panels squeezed on a phone) ----
+// Plotly neither wraps titles nor re-grids small multiples. A figure whose layout.meta has
+// a `grid` ({n, columns, min_width, row_height, gap, h_space}) gets as many columns as fit
+// (min_width px each) and as many rows as that needs; every title wider than its room is
+// broken at spaces into lines.
+const CHAR = 0.56;  // average glyph width in em of the sans-serif font Plotly uses
+function wrap(text, room, size) {
+  if (typeof text !== "string" || text.includes("<")) return text;
+  const fit = Math.max(8, Math.floor(room / (CHAR * size)));
+  if (text.length <= fit) return text;
+  const lines = [];
+  let line = "";
+  for (const word of text.split(" ")) {
+    if (line && (line + " " + word).length > fit) { lines.push(line); line = word; }
+    else line = line ? line + " " + word : word;
+  }
+  lines.push(line);
+  return lines.join("<br>");
+}
+function regrid(layout, g, width) {
+  const columns = Math.max(1, Math.min(g.columns, Math.floor(width / g.min_width)));
+  const rows = Math.ceil(g.n / columns);
+  const margin = layout.margin || {};
+  const top = margin.t === undefined ? 80 : margin.t;
+  const bottom = margin.b === undefined ? 80 : margin.b;
+  const plot = rows * g.row_height + (rows - 1) * g.gap;
+  layout.height = plot + top + bottom;
+  const hs = columns > 1 ? g.h_space : 0;
+  const w = (1 - (columns - 1) * hs) / columns;
+  const cells = [];
+  for (let k = 0; k < g.n; k++) {
+    const row = Math.floor(k / columns), col = k % columns;
+    const x0 = col * (w + hs), y1 = 1 - row * (g.row_height + g.gap) / plot;
+    const cell = { x: [Math.max(0, x0), Math.min(1, x0 + w)],
+                   y: [Math.max(0, y1 - g.row_height / plot), Math.min(1, y1)] };
+    cells.push(cell);
+    const s = k === 0 ? "" : String(k + 1);
+    if (layout["xaxis" + s]) layout["xaxis" + s].domain = cell.x;
+    if (layout["yaxis" + s]) layout["yaxis" + s].domain = cell.y;
+  }
+  (layout.annotations || []).slice(0, g.n).forEach((a, k) => {
+    a.x = (cells[k].x[0] + cells[k].x[1]) / 2;
+    a.y = cells[k].y[1];
+    a.xref = "paper"; a.yref = "paper"; a.xanchor = "center"; a.yanchor = "bottom";
+  });
+  return columns;
+}
+function fitted(figure, width) {
+  if (!width) return figure;
+  const layout = JSON.parse(JSON.stringify(figure.layout));
+  const title = layout.title;
+  if (title && title.text) {
+    const size = (title.font && title.font.size) || 17;
+    title.text = wrap(title.text, width - 40, size);
+    const extra = (title.text.split("<br>").length - 1) * Math.ceil(1.3 * size);
+    if (extra) {  // room for the title's further lines, above the plot
+      layout.margin = { ...(layout.margin || {}) };
+      layout.margin.t = (layout.margin.t === undefined ? 80 : layout.margin.t) + extra;
+      layout.height = (layout.height || 450) + extra;
+    }
+  }
+  const g = layout.meta && layout.meta.grid;
+  const columns = g ? regrid(layout, g, width) : 1;
+  if (g) {
+    const room = width / columns - 20;
+    (layout.annotations || []).slice(0, g.n).forEach((a) => {
+      a.text = wrap(a.text, room, (a.font && a.font.size) || 14);
+    });
+  }
+  return { ...figure, layout };
+}
+
 export default function ({ parentElement, data }) {
   let div = parentElement.querySelector(".crosslink-chart");
   if (!div) {
@@ -71,7 +143,8 @@ export default function ({ parentElement, data }) {
       // Only the newest figure is drawn if several arrived while the queue was busy, and
       // none once the chart has left the page.
       if (div.latest === figure && div.isConnected) {
-        return Plotly.react(div, { ...figure, config: data.config });
+        div.fitWidth = parentElement.clientWidth;
+        return Plotly.react(div, { ...fitted(figure, div.fitWidth), config: data.config });
       }
     })
     .catch((err) => {
@@ -81,11 +154,26 @@ export default function ({ parentElement, data }) {
       div.setAttribute("role", "alert");
     })
     .then(afterPaint);
+  if (!div.resizer && window.ResizeObserver) {
+    // Re-fit when the column changes width enough (a rotated phone, a closed sidebar);
+    // Plotly's own `responsive` keeps following the width in between.
+    div.resizer = new ResizeObserver(() => {
+      const width = parentElement.clientWidth;
+      if (window.Plotly && div.latest && Math.abs(width - (div.fitWidth || 0)) > 40) {
+        div.fitWidth = width;
+        window.Plotly.react(div, { ...fitted(div.latest, width), config: data.config });
+      }
+    });
+    div.resizer.observe(parentElement);
+  }
   return () => {
     // Streamlit runs the latest cleanup when the chart leaves the page (or was torn down
     // before this module loaded): free Plotly's listeners once the <div> is gone.
     setTimeout(() => {
-      if (!div.isConnected && window.Plotly) window.Plotly.purge(div);
+      if (!div.isConnected) {
+        if (div.resizer) div.resizer.disconnect();
+        if (window.Plotly) window.Plotly.purge(div);
+      }
     }, 0);
   };
 }

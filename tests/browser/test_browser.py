@@ -6,6 +6,7 @@ import re
 import subprocess
 import sys
 
+import pytest
 from playwright.sync_api import Page, expect
 
 from .conftest import ARTIFACTS, ROOT
@@ -274,3 +275,62 @@ def test_an_invalid_section_in_the_form_is_refused_and_the_form_keeps_it(page, s
     expect(box).to_have_value("49.000")  # nothing typed is lost
     expect(page.locator(CHART)).to_have_count(3)  # the page keeps working
     assert "cs1" not in page.url
+
+
+#: Text of a chart that is cut off by its figure or prints over another text of it, and
+#: charts wider than their column (issue 13: figures squeezed on a phone).
+LAYOUT_TROUBLE = """() => {
+  const out = [];
+  const sel = '.gtitle, .annotation-text, [class^="x"][class$="title"], '
+            + '[class^="y"][class$="title"], .legendtext, .slider-label';
+  const charts = Array.from(document.querySelectorAll('.crosslink-chart.js-plotly-plot'));
+  charts.forEach((chart, k) => {
+    const svg = chart.querySelector('svg.main-svg').getBoundingClientRect();
+    const host = chart.parentElement.getBoundingClientRect();
+    if (svg.right > host.right + 1 || svg.left < host.left - 1) {
+      const wide = Math.round(svg.width), room = Math.round(host.width);
+      out.push(`chart ${k}: ${wide} px wide in a ${room} px column`);
+    }
+    const items = Array.from(chart.querySelectorAll(sel))
+      .filter((t) => t.getBoundingClientRect().width > 0);
+    for (const t of items) {
+      const r = t.getBoundingClientRect();
+      if (r.left < svg.left - 1 || r.right > svg.right + 1 || r.top < svg.top - 1
+          || r.bottom > svg.bottom + 1) out.push(`chart ${k}: '${t.textContent}' cut off`);
+    }
+    for (let i = 0; i < items.length; i++) {
+      for (let j = i + 1; j < items.length; j++) {
+        const a = items[i].getBoundingClientRect(), b = items[j].getBoundingClientRect();
+        const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
+        const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
+        if (w > 2 && h > 2) {
+          out.push(`chart ${k}: '${items[i].textContent}' over '${items[j].textContent}'`);
+        }
+      }
+    }
+  });
+  return out;
+}"""
+
+#: Every page, with what makes its charts busiest (a custom section, the overlay, PD-less
+#: case 2's warnings, many samples).
+LAYOUT_PAGES = [
+    ("", 5), ("explore?cs1=i_beam%3BI%3Bb%3D50%3Bh%3D100%3Btf%3D8%3Btw%3D5", 3),
+    ("explore?overlay=true&T=2", 3), ("sensitivity", 3), ("stiffness", 7), ("motion", 2),
+    ("methods?samples=1024", 2),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("width", [390, 1024, 1920])
+def test_every_chart_fits_its_column_at_every_width(browser, server, width):
+    """A phone, a laptop and a projector: no chart text cut off or printed over another."""
+    context = browser.new_context(viewport={"width": width, "height": 1000})
+    try:
+        page = context.new_page()
+        for path, charts in LAYOUT_PAGES:
+            open_page(page, f"{server}/{path}", charts=charts)
+            page.wait_for_timeout(500)  # the last chart's fit after its first draw
+            assert page.evaluate(LAYOUT_TROUBLE) == [], (width, path)
+        page.screenshot(path=ARTIFACTS / f"layout-{width}.png")
+    finally:
+        context.close()
