@@ -141,7 +141,7 @@ def _options_parser() -> argparse.ArgumentParser:
         help="section direction in the plane of motion (default height)",
     )
 
-    g = p.add_argument_group("tolerances (fractions of nominal: 0.001 = 0.1 %%)")
+    g = p.add_argument_group("tolerances (fractions of nominal: 0.001 = 0.1 %)")
     for name, default in (("dim", 0.001), ("length", 0.001), ("torque", 0.002)):
         g.add_argument(
             f"--{name}-tol",

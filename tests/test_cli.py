@@ -389,3 +389,11 @@ def test_the_families_list_says_where_each_starts(capsys):
     assert len(lines) == len(crosslink.sections.SECTION_TYPES)
     assert any(line.startswith("i_beam") and line.endswith(
         "--sections starts at b=0.05, h=0.1, tf=0.008, tw=0.005") for line in lines)  # fmt: skip
+
+
+def test_help_prints_percent_signs_once(capsys):
+    """Issue 13: an argument group's title is not %-formatted, so it printed '0.1 %%'."""
+    with pytest.raises(SystemExit):
+        main(["study", "--help"])
+    out = capsys.readouterr().out
+    assert "0.001 = 0.1 %)" in out and "%%" not in out
