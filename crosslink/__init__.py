@@ -19,6 +19,7 @@ Map of the package
 ``dynamics``     nominal torque and the batched open-loop forward dynamics
 ``uncertainty``  tolerance bands and the 2^n worst-case design
 ``metrics``      MPP, MPD and the performance ellipse
+``propagation``  Monte Carlo, Sobol', unscented and first-order propagation
 ``sensitivity``  TI, K, the normalised sensitivities c_i and their length L
 ``study``        :func:`run_study`, its options and its result objects
 ``cost``         what a computation will cost before it runs (runs × solver evaluations)
@@ -29,7 +30,7 @@ Map of the package
 ``cli``          the ``crosslink`` command
 """
 
-from . import beam, cost, materials, multilink, planar
+from . import beam, cost, materials, multilink, planar, propagation
 from .beam import BeamMeasures, beam_measures
 from .case import Case
 from .dynamics import SolverOptions
@@ -122,6 +123,7 @@ __all__ = [
     "materials",
     "multilink",
     "planar",
+    "propagation",
     "run_history",
     "run_study",
     "section_from_dimensions",

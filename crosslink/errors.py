@@ -80,10 +80,18 @@ class _Shown(str):
         return str(self)
 
 
+#: Longest value shown in a message [characters]; a longer repr is cut (a study result or
+#: a 500-vertex polygon would fill a screen, and the message is meant as one line).
+SHOWN_LIMIT = 120
+
+
 def _show(value: object) -> str:
     if isinstance(value, float):
         return repr(value) if not math.isfinite(value) else f"{value:.6g}"
-    return repr(value)
+    text = repr(value)
+    if len(text) > SHOWN_LIMIT:
+        text = f"{text[: SHOWN_LIMIT - 20]}… ({type(value).__name__}, cut)"
+    return text
 
 
 def check_number(

@@ -108,12 +108,52 @@ def _colour(name: str, section: Section | None = None) -> str:
     return COLOURS.get(kind, COLOURS.get(name, "#555555"))
 
 
+def _sequence_of(name: str, value: Any, kind: type, what: str) -> list[Any]:
+    """``value`` as a non-empty list of ``kind``; InvalidParameterError saying what is wanted.
+
+    Figure builders are called from notebooks with whatever is at hand: a StudyResult where
+    its ``results`` belong, a section where a mapping of them does.
+    """
+    hint = ""
+    if hasattr(value, "results") and kind is CaseResult:
+        hint = "Pass result.results (the CaseResult objects of a StudyResult)."
+    shown = f"a {type(value).__name__}"  # not its repr: a StudyResult's runs fill a screen
+    if isinstance(value, str | bytes | Mapping) or not isinstance(value, Sequence | tuple):
+        raise InvalidParameterError(name, shown, what, hint)
+    items = list(value)
+    if not items:
+        raise InvalidParameterError(name, f"an empty {type(value).__name__}", what)
+    wrong = next((v for v in items if not isinstance(v, kind)), None)
+    if wrong is not None:
+        raise InvalidParameterError(name, f"{shown} holding a {type(wrong).__name__}", what)
+    return items
+
+
+def _table_with(name: str, table: Any, columns: Sequence[str]) -> pd.DataFrame:
+    """``table`` if it is a DataFrame with ``columns``; else InvalidParameterError."""
+    if not isinstance(table, pd.DataFrame):
+        raise InvalidParameterError(name, type(table).__name__, "a pandas DataFrame with "
+                                    "columns " + ", ".join(columns))  # fmt: skip
+    missing = [c for c in columns if c not in table.columns]
+    if missing:
+        raise InvalidParameterError(name, f"a table without {', '.join(missing)}",
+                                    "a table with columns " + ", ".join(columns))  # fmt: skip
+    return table
+
+
 def _label(name: str) -> str:
     return name.replace("_", " ")
 
 
 def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Figure:
     """The sections drawn to one scale [mm], each titled with its dimensions and area."""
+    if (
+        not isinstance(sections, Mapping)
+        or not sections
+        or not all(isinstance(v, Section) for v in sections.values())
+    ):
+        raise InvalidParameterError("sections", sections, "a non-empty mapping of names to "
+                                    "Sections, e.g. crosslink.PAPER_SECTIONS")  # fmt: skip
     names = list(sections)
     rows = -(-len(names) // columns)
     titles = []
@@ -208,7 +248,14 @@ def bar_figure(
     TI, which the paper only ranks): then no bar is outlined. ``kinds`` are the sections'
     families, which give the colours (default: the names, for the paper's six).
     """
-    vals = np.asarray(values, dtype=float) * scale
+    names = list(names)
+    try:
+        vals = np.asarray(values, dtype=float).reshape(-1) * scale
+    except (TypeError, ValueError):
+        raise InvalidParameterError("values", values, "numbers, one per name") from None
+    if len(vals) != len(names) or (kinds is not None and len(kinds) != len(names)):
+        raise InvalidParameterError("values", f"{len(vals)} values for {len(names)} names",
+                                    "one value (and kind) per name")  # fmt: skip
     best = _best(vals, lower_is_better) if len(vals) and mark_best else -1
     colours = [_colour(n) for n in (names if kinds is None else kinds)]
     bar = {
@@ -246,6 +293,7 @@ def case_bars_figure(
     ``table`` is a study table (``StudyResult.to_dataframe()``) with columns ``section``,
     ``case`` and ``measure``; the best (lowest) section of each case is outlined.
     """
+    _table_with("table", table, ["section", "case", measure])
     cases = list(dict.fromkeys(table["case"]))
     fig = make_subplots(
         rows=1,
@@ -318,6 +366,7 @@ def end_effector_figure(
     The figure is built as one dictionary (the dashboard redraws it on every change, and
     Plotly's incremental ``add_trace``/``update_layout`` cost ~50 ms for six panels).
     """
+    results = _sequence_of("results", results, CaseResult, "a sequence of CaseResult objects")
     n_panels = 1 if overlay else len(results)
     cells = _grid(n_panels, 1 if overlay else columns, 0.06, 0.2)
     layout: dict[str, Any] = {
@@ -393,6 +442,7 @@ def end_effector_figure(
 
 def sensitivity_figure(table: pd.DataFrame) -> go.Figure:
     """Grouped bars of the normalised sensitivities c_i, one group per section."""
+    _table_with("table", table, ["section", "L"])
     coeffs = [c for c in table.columns if c.startswith("c_")]
     fig = go.Figure()
     for c in coeffs:
@@ -424,6 +474,8 @@ def sensitivity_figure(table: pd.DataFrame) -> go.Figure:
 
 def motion_figure(history: RunHistory) -> go.Figure:
     """θ, θ̇, θ̈ and τ_nom of the quintic, with the worst-case runs' θ(t) as a band."""
+    if not isinstance(history, RunHistory):
+        raise InvalidParameterError("history", history, "a RunHistory (crosslink.run_history)")
     t = history.times
     fig = make_subplots(
         rows=2,
@@ -491,6 +543,8 @@ def motion_figure(history: RunHistory) -> go.Figure:
 
 def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
     """Plotly animation of the nominal arm and the worst-case arms moving to the target [m]."""
+    if not isinstance(history, RunHistory):
+        raise InvalidParameterError("history", history, "a RunHistory (crosslink.run_history)")
     idx = np.linspace(0, len(history.times) - 1, frames).round().astype(int)
     l = history.link_length
 
@@ -588,6 +642,10 @@ def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figu
     ``results`` are :class:`crosslink.propagation.MethodResult` objects of one section and
     case. Sample clouds are downsampled to ``max_points`` and drawn with WebGL.
     """
+    from .propagation import MethodResult
+
+    wanted = "a sequence of MethodResult objects (crosslink.propagation)"
+    results = _sequence_of("results", results, MethodResult, wanted)
     colours = {"worst-case": "#D55E00", "monte-carlo": "#0072B2", "sobol": "#56B4E9",
                "unscented": "#009E73", "linear": "#CC79A7"}  # fmt: skip
     data: list[dict[str, Any]] = []
@@ -629,6 +687,7 @@ def convergence_figure(table: pd.DataFrame) -> go.Figure:
 
     ``table`` has columns ``samples``, ``mpd``, ``mpd_error``, ``area``, ``area_error``.
     """
+    _table_with("table", table, ["samples", "mpd", "mpd_error", "area", "area_error"])
     fig = make_subplots(rows=1, cols=2, subplot_titles=["MPD [mm]", "ellipse area [mm²]"])
     fig.add_trace(go.Scatter(x=table["samples"], y=table["mpd"] * MM, mode="lines+markers",
                              error_y={"type": "data", "array": table["mpd_error"] * MM},
@@ -675,8 +734,7 @@ def deflection_figure(
         For no results, an unknown pose, or an exaggeration that is not > 0, and when no
         link deflects (no gravity, or the arm vertical): there is nothing to draw.
     """
-    if not results:
-        raise InvalidParameterError("results", results, "at least one CaseResult")
+    results = _sequence_of("results", results, CaseResult, "at least one CaseResult")
     if pose not in ("worst", "final"):
         raise InvalidParameterError("pose", pose, "'worst' or 'final'")
     curves = []

@@ -1,0 +1,49 @@
+"""Figure builders given the wrong object say what they want (issue 13: notebook use)."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+import crosslink
+from crosslink import figures
+
+STUDY = crosslink.run_study(["solid_circle"], [1])
+
+
+@pytest.mark.parametrize(
+    ("call", "expected"),
+    [
+        (lambda: figures.end_effector_figure(STUDY),
+         "results = 'a StudyResult' is invalid: must be a sequence of CaseResult objects. "
+         "Pass result.results"),
+        (lambda: figures.end_effector_figure([]), "results = 'an empty list' is invalid"),
+        (lambda: figures.end_effector_figure([1]), "'a list holding a int' is invalid"),
+        (lambda: figures.deflection_figure(STUDY, 0.5), "Pass result.results"),
+        (lambda: figures.sections_figure(crosslink.PAPER_SECTIONS["solid_circle"]),
+         "must be a non-empty mapping of names to Sections"),
+        (lambda: figures.sections_figure({"a": 1}), "mapping of names to Sections"),
+        (lambda: figures.bar_figure(["a", "b"], [1.0], "t", "y"),
+         "values = '1 values for 2 names' is invalid: must be one value"),
+        (lambda: figures.bar_figure(["a"], ["x"], "t", "y"), "values = ['x'] is invalid"),
+        (lambda: figures.case_bars_figure(STUDY.to_dataframe(), "wobble", "y"),
+         "table = 'a table without wobble' is invalid"),
+        (lambda: figures.case_bars_figure(STUDY, "mpd", "y"),
+         "table = 'StudyResult' is invalid: must be a pandas DataFrame"),
+        (lambda: figures.sensitivity_figure(pd.DataFrame({"x": [1]})),
+         "a table without section, L"),
+        (lambda: figures.motion_figure(STUDY), "history = "),
+        (lambda: figures.arm_animation("run"), "must be a RunHistory"),
+        (lambda: figures.methods_figure(STUDY.results), "must be a sequence of MethodResult"),
+        (lambda: figures.convergence_figure(pd.DataFrame()), "a table without samples, mpd"),
+    ],
+)  # fmt: skip
+def test_a_wrong_object_is_named_with_what_is_wanted(call, expected):
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        call()
+    assert expected in str(err.value)
+    assert len(str(err.value)) < 400  # one readable line, not the object's repr
+
+
+def test_propagation_comes_with_import_crosslink():
+    assert crosslink.propagation.propagate is not None
