@@ -9,7 +9,7 @@ import dataclasses
 import math
 
 from .errors import InvalidParameterError, check_number
-from .trajectory import MAX_MOTION_TIME, QuinticTrajectory
+from .trajectory import MAX_MOTION_TIME, MIN_MOTION_TIME, QuinticTrajectory
 
 __all__ = ["MAX_GRAVITY", "MAX_NAME_LENGTH", "MAX_PAYLOAD", "Case"]
 
@@ -51,7 +51,9 @@ class Case:
 
     def __post_init__(self) -> None:
         checks = {
-            "motion_time": dict(low=0.0, high=MAX_MOTION_TIME, unit="s"),
+            "motion_time": dict(
+                low=MIN_MOTION_TIME, low_open=False, high=MAX_MOTION_TIME, unit="s"
+            ),
             "payload_mass": dict(low=0.0, high=MAX_PAYLOAD, low_open=False, unit="kg"),
             "gravity": dict(low=0.0, high=MAX_GRAVITY, low_open=False, unit="m/s²"),
             "theta_final": dict(low=-2 * math.pi, high=2 * math.pi, low_open=False, unit="rad"),

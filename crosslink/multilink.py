@@ -44,6 +44,7 @@ from .sections import Section, in_plane_moments
 from .study import StudyOptions, Validity, _validity, run_study
 from .trajectory import (
     MAX_MOTION_TIME,
+    MIN_MOTION_TIME,
     normalised_acceleration,
     normalised_position,
     normalised_velocity,
@@ -101,8 +102,8 @@ class JointMotion:
                                         f"{len(targets)} angles, one per target")  # fmt: skip
         object.__setattr__(self, "targets", targets)
         object.__setattr__(self, "start", start)
-        time_ = check_number("motion.motion_time", self.motion_time, low=0.0,
-                             high=MAX_MOTION_TIME, unit="s")  # fmt: skip
+        time_ = check_number("motion.motion_time", self.motion_time, low=MIN_MOTION_TIME,
+                             low_open=False, high=MAX_MOTION_TIME, unit="s")  # fmt: skip
         object.__setattr__(self, "motion_time", time_)
 
     @property

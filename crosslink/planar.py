@@ -52,6 +52,7 @@ import numpy as np
 from .errors import InvalidParameterError, check_choice, check_number
 from .materials import Material, material
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
+from .study import MAX_DENSITY, MIN_DENSITY, MIN_LINK_LENGTH
 
 __all__ = [
     "MAX_LINKS",
@@ -105,11 +106,13 @@ class Link:
         if not isinstance(self.section, Section):
             raise InvalidParameterError("link.section", self.section, "a Section")
         object.__setattr__(self, "length", check_number(
-            "link.length", self.length, low=0.0, high=MAX_LINK_LENGTH, unit="m"))  # fmt: skip
+            "link.length", self.length, low=MIN_LINK_LENGTH, low_open=False,
+            high=MAX_LINK_LENGTH, unit="m"))  # fmt: skip
         mat = material(self.material)
         rho = mat.density if self.density is None else self.density
-        object.__setattr__(self, "density", check_number("link.density", rho, low=0.0,
-                                                         unit="kg/m³"))  # fmt: skip
+        object.__setattr__(self, "density", check_number(
+            "link.density", rho, low=MIN_DENSITY, low_open=False, high=MAX_DENSITY,
+            unit="kg/m³"))  # fmt: skip
         check_choice("link.in_plane_axis", self.in_plane_axis, IN_PLANE_AXES)
 
     @property

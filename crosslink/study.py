@@ -60,6 +60,12 @@ __all__ = [
 
 #: Longest accepted link [m].
 MAX_LINK_LENGTH = 100.0
+#: Shortest accepted link [m] (as a section dimension, a micrometre): below it l⁴ in the
+#: beam measures underflows to 0 (a fuzz test found l = 3e-257 m, a ZeroDivisionError).
+MIN_LINK_LENGTH = 1e-6
+#: Lightest accepted density [kg/m³] (an aerogel is ~1): below it a link's mass and ρA l⁴
+#: underflow in the beam measures in the same way.
+MIN_DENSITY = 1e-3
 #: Densest accepted material [kg/m³] (osmium is 22 590).
 MAX_DENSITY = 50_000.0
 
@@ -130,12 +136,26 @@ class StudyOptions:
         set_(
             self,
             "link_length",
-            check_number("link_length", self.link_length, low=0.0, high=MAX_LINK_LENGTH, unit="m"),
+            check_number(
+                "link_length",
+                self.link_length,
+                low=MIN_LINK_LENGTH,
+                low_open=False,
+                high=MAX_LINK_LENGTH,
+                unit="m",
+            ),
         )
         set_(
             self,
             "density",
-            check_number("density", self.density, low=0.0, high=MAX_DENSITY, unit="kg/m³"),
+            check_number(
+                "density",
+                self.density,
+                low=MIN_DENSITY,
+                low_open=False,
+                high=MAX_DENSITY,
+                unit="kg/m³",
+            ),
         )
         check_choice("in_plane_axis", self.in_plane_axis, IN_PLANE_AXES)
         check_choice("torque_error", self.torque_error, TORQUE_ERROR_MODELS)

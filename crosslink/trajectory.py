@@ -16,10 +16,13 @@ import numpy as np
 
 from .errors import check_number
 
-__all__ = ["MAX_MOTION_TIME", "QuinticTrajectory"]
+__all__ = ["MAX_MOTION_TIME", "MIN_MOTION_TIME", "QuinticTrajectory"]
 
 #: Longest accepted motion time [s].
 MAX_MOTION_TIME = 100.0
+#: Shortest accepted motion time [s]: below it θf / T² overflows or, with θf = 0, is 0/0
+#: (a fuzz test found T = 6e-242 s, whose T² is 0).
+MIN_MOTION_TIME = 1e-6
 
 #: Peak of |q''(s)| = |60 s - 180 s² + 120 s³| on [0, 1], at s = (3 ± √3)/6.
 PEAK_NORMALISED_ACCELERATION = 10 / math.sqrt(3)
@@ -67,7 +70,12 @@ class QuinticTrajectory:
             unit="rad",
         )
         time = check_number(
-            "motion_time", self.motion_time, low=0.0, high=MAX_MOTION_TIME, unit="s"
+            "motion_time",
+            self.motion_time,
+            low=MIN_MOTION_TIME,
+            high=MAX_MOTION_TIME,
+            low_open=False,
+            unit="s",
         )
         object.__setattr__(self, "theta_final", theta)
         object.__setattr__(self, "motion_time", time)

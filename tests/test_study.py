@@ -369,3 +369,24 @@ def test_one_warning_for_several_sections():
     text = combined_warning(both)
     assert text.startswith("The end positions of each of these 2 sections do not spread")
     assert "gravity makes it unstable" in text
+
+
+def test_a_vanishing_motion_time_is_refused_not_divided_by():
+    """Regression (a fuzz test): T = 6e-242 s passed the check, T² was 0 and the beam
+    measures divided 0 by 0 (ZeroDivisionError, a traceback)."""
+    with pytest.raises(
+        crosslink.InvalidParameterError, match=r"motion_time = 6\.18471e-242 .*>= 1e-06 s"
+    ):
+        crosslink.Case(motion_time=6.1847067586715225e-242, payload_mass=0.0, gravity=0.0,
+                       theta_final=0.0)  # fmt: skip
+    assert crosslink.run_study(["solid_circle"], {"short": crosslink.Case(motion_time=1e-6)})
+
+
+@pytest.mark.parametrize(("field", "value"), [("link_length", 2.9716848835969812e-257),
+                                              ("density", 1e-300)])  # fmt: skip
+def test_a_vanishing_link_or_density_is_refused_not_divided_by(field, value):
+    """Regression (a fuzz test): l = 3e-257 m passed, l⁴ was 0 in the beam measures."""
+    with pytest.raises(crosslink.InvalidParameterError, match=rf"{field} = .* is invalid: must"):
+        crosslink.StudyOptions(**{field: value})
+    smallest = {"link_length": 1e-6, "density": 1e-3}[field]
+    assert crosslink.run_study(["solid_circle"], [3], **{field: smallest})
