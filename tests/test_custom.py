@@ -300,3 +300,14 @@ def test_every_study_option_has_a_key_in_the_design_file():
 
     fields = {f.name for f in dataclasses.fields(crosslink.StudyOptions)}
     assert fields - {"tolerances", "solver"} == _OPTION_KEYS
+
+
+@pytest.mark.parametrize("name", ["\x7f", 'q"uote', "back\\slash", "tab\there", "é ü 中", "a\nb"])
+def test_any_section_name_survives_a_design_file(name):
+    """Regression (Hypothesis): a name with DEL (U+007F) wrote a file TOML cannot read."""
+    from crosslink.designfile import write_design
+
+    sections = {name: crosslink.SolidCircle(0.02)}
+    design = read_design(write_design(sections, {"1": crosslink.PAPER_CASES[1]},
+                                      crosslink.StudyOptions()))  # fmt: skip
+    assert list(design.sections) == [name]
