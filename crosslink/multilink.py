@@ -40,6 +40,18 @@ from .case import Case
 from .dynamics import SolverOptions, _OutOfTime, _step_through
 from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
 from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
+from .propagation import (
+    MAX_SAMPLES,
+    METHODS,
+    SOBOL_REPLICATES,
+    UnscentedParameters,
+    _noise_warning,
+    normalise_seed,
+    sample_error,
+    standard_draws,
+    unscented_design,
+    weighted_moments,
+)
 from .sections import Section, in_plane_moments
 from .study import StudyOptions, Validity, _validity, run_study
 from .trajectory import (
@@ -572,8 +584,6 @@ def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:
     return pd.DataFrame([r.row(name) for name, r in results.items()])
 
 
-#: Methods of :func:`propagate_arm` (as :data:`crosslink.propagation.METHODS`).
-METHODS = ("worst-case", "monte-carlo", "sobol", "unscented", "linear")
 #: Step of the complex-step derivative, relative to each parameter [–].
 _STEP = 1e-20
 
@@ -645,16 +655,6 @@ def propagate_arm(
         For an unknown method, a bad sample count or seed, or bands so wide that a sample
         is not physical; and as :func:`run_arm_study`.
     """
-    from scipy.stats import norm, qmc
-
-    from .propagation import (
-        MAX_SAMPLES,
-        SOBOL_REPLICATES,
-        _noise_warning,
-        _replicate_error,
-        normalise_seed,
-    )
-
     check_choice("method", method, METHODS)
     started = time.perf_counter()
     opts = StudyOptions() if options is None else options
@@ -691,38 +691,18 @@ def propagate_arm(
     target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
     std_error, points, z = None, None, None
     if method in ("monte-carlo", "sobol"):
-        if method == "monte-carlo":
-            z = rng.standard_normal((samples, p))
-        else:
-            per = samples // SOBOL_REPLICATES
-            import warnings
-
-            with warnings.catch_warnings():  # scipy warns when N is not a power of two
-                warnings.simplefilter("ignore", UserWarning)
-                z = np.vstack([norm.ppf(qmc.Sobol(d=p, scramble=True, seed=rng).random(per))
-                               for _ in range(SOBOL_REPLICATES)])  # fmt: skip
+        z = standard_draws(method, samples, p, rng)
         values = mean + sigma * z
         _check_values(values, arm.n)
         _, points = _ends(arm, motion, opts, ctrl, values)
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
-        if method == "monte-carlo":
-            c = measures.covariance
-            std_error = math.sqrt((c[0][0] + c[1][1]) / samples)
-        else:
-            std_error = _replicate_error(points, SOBOL_REPLICATES)
+        std_error = sample_error(method, points, measures)
     elif method == "unscented":
-        offsets = math.sqrt(p) * np.diag(sigma)  # α = 1, κ = 0: λ = 0, points at μ ± √p σ
-        values = np.vstack([mean, mean + offsets, mean - offsets])
-        z = np.vstack([np.zeros(p), np.eye(p), -np.eye(p)])
+        values, z, wm, wc = unscented_design(mean, sigma, UnscentedParameters())
         _check_values(values, arm.n)
         _, points = _ends(arm, motion, opts, ctrl, values)
-        wm = np.full(2 * p + 1, 1 / (2 * p))
-        wm[0] = 0.0
-        wc = wm.copy()
-        wc[0] = 2.0  # 1 − α² + β
-        mpp = wm @ points
-        d = points - mpp
-        measures = ellipse_from_moments(mpp, (wc[:, None] * d).T @ d, target, opts.ellipse_scale)
+        mpp, cov = weighted_moments(points, wm, wc)
+        measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
         h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
         values = np.tile(mean.astype(complex), (p + 1, 1))

@@ -62,6 +62,7 @@ from .study import _validity as validity_of
 __all__ = [
     "MAX_SAMPLES",
     "METHODS",
+    "SOBOL_REPLICATES",
     "MethodResult",
     "UnscentedParameters",
     "compare_methods",
@@ -70,6 +71,10 @@ __all__ = [
     "normalise_seed",
     "probability_within",
     "propagate",
+    "sample_error",
+    "standard_draws",
+    "unscented_design",
+    "weighted_moments",
 ]
 
 #: The propagation methods, by name.
@@ -263,6 +268,58 @@ def _replicate_error(points: np.ndarray, replicates: int) -> float:
     return math.sqrt(spread / (replicates * (replicates - 1)))
 
 
+def standard_draws(method: str, samples: int, n: int, rng: np.random.Generator) -> np.ndarray:
+    """Standard normal draws z, shape (samples, n), of "monte-carlo" or "sobol".
+
+    Sobol' points come as :data:`SOBOL_REPLICATES` independently scrambled replicates of
+    ``samples / SOBOL_REPLICATES`` points each, one after the other (their spread is the
+    error, :func:`sample_error`). Shared by every model (one link and arms).
+    """
+    from scipy.stats import norm, qmc  # ~0.4 s to import: only when sampling
+
+    if method == "monte-carlo":
+        return rng.standard_normal((samples, n))
+    per = samples // SOBOL_REPLICATES
+    with warnings.catch_warnings():  # scipy warns when N is not a power of two
+        warnings.simplefilter("ignore", UserWarning)
+        return np.vstack([norm.ppf(qmc.Sobol(d=n, scramble=True, seed=rng).random(per))
+                          for _ in range(SOBOL_REPLICATES)])  # fmt: skip
+
+
+def sample_error(method: str, points: np.ndarray, measures: EllipseMeasures) -> float:
+    """Standard error of the MPP [m] of :func:`standard_draws`' points."""
+    if method == "monte-carlo":
+        c = measures.covariance
+        return float(math.sqrt((c[0][0] + c[1][1]) / len(points)))
+    return _replicate_error(points, SOBOL_REPLICATES)
+
+
+def unscented_design(
+    mean: np.ndarray, sigma: np.ndarray, unscented: UnscentedParameters
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Sigma points (values), their coded levels z, and the mean and covariance weights."""
+    n = len(mean)
+    a, b, k = unscented.alpha, unscented.beta, unscented.kappa
+    lam = a * a * (n + k) - n
+    offsets = math.sqrt(n + lam) * np.diag(sigma)
+    values = np.vstack([mean, mean + offsets, mean - offsets])
+    z = np.vstack([np.zeros(n), np.eye(n), -np.eye(n)])
+    wm = np.full(2 * n + 1, 1 / (2 * (n + lam)))
+    wc = wm.copy()
+    wm[0] = lam / (n + lam)
+    wc[0] = wm[0] + 1 - a * a + b
+    return values, z, wm, wc
+
+
+def weighted_moments(
+    points: np.ndarray, wm: np.ndarray, wc: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The unscented transform's mean and covariance of ``points`` [m, m²]."""
+    mpp = wm @ points
+    d = points - mpp
+    return mpp, (wc[:, None] * d).T @ d
+
+
 def propagate(
     section: Section,
     case: Case,
@@ -298,8 +355,6 @@ def propagate(
     -------
     MethodResult
     """
-    from scipy.stats import norm, qmc  # ~0.4 s to import: only when sampling
-
     check_choice("method", method, METHODS)
     if method in ("monte-carlo", "sobol") and (
         isinstance(samples, bool) or not isinstance(samples, int | np.integer)
@@ -333,35 +388,14 @@ def propagate(
         points, angles = _ends(group, group.values, opts)
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
     elif method in ("monte-carlo", "sobol"):
-        if method == "monte-carlo":
-            z = rng.standard_normal((samples, n))
-        else:
-            per = samples // SOBOL_REPLICATES
-            with warnings.catch_warnings():  # scipy warns when N is not a power of two
-                warnings.simplefilter("ignore", UserWarning)
-                z = np.vstack([norm.ppf(qmc.Sobol(d=n, scramble=True, seed=rng).random(per))
-                               for _ in range(SOBOL_REPLICATES)])  # fmt: skip
+        z = standard_draws(method, samples, n, rng)
         points, angles = _ends(group, mean + sigma * z, opts)
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
-        if method == "monte-carlo":
-            std_error = float(math.sqrt((measures.covariance[0][0] + measures.covariance[1][1])
-                                        / samples))  # fmt: skip
-        else:
-            std_error = _replicate_error(points, SOBOL_REPLICATES)
+        std_error = sample_error(method, points, measures)
     elif method == "unscented":
-        a, b, k = unscented.alpha, unscented.beta, unscented.kappa
-        lam = a * a * (n + k) - n
-        offsets = math.sqrt(n + lam) * np.diag(sigma)
-        values = np.vstack([mean, mean + offsets, mean - offsets])
-        z = np.vstack([np.zeros(n), np.eye(n), -np.eye(n)])
-        wm = np.full(2 * n + 1, 1 / (2 * (n + lam)))
-        wc = wm.copy()
-        wm[0] = lam / (n + lam)
-        wc[0] = wm[0] + 1 - a * a + b
+        values, z, wm, wc = unscented_design(mean, sigma, unscented)
         points, angles = _ends(group, values, opts)
-        mpp = wm @ points
-        d = points - mpp
-        cov = (wc[:, None] * d).T @ d
+        mpp, cov = weighted_moments(points, wm, wc)
         measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
         jac = _jacobian(group, mean, opts)
