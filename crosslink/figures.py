@@ -141,6 +141,12 @@ def _table_with(name: str, table: Any, columns: Sequence[str]) -> pd.DataFrame:
     return table
 
 
+def _winding(ring: np.ndarray) -> float:
+    """Twice the signed area of a ring (> 0 counter-clockwise)."""
+    w, v = ring[:, 0], ring[:, 1]
+    return float(np.sum(w * np.roll(v, -1) - np.roll(w, -1) * v))
+
+
 def _label(name: str) -> str:
     return name.replace("_", " ")
 
@@ -174,24 +180,29 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
         outer, holes = sections[name].boundary()
         centre = (sections[name].centroid_width, sections[name].properties.centroid)
         row, col = divmod(k, columns)
-        rings = [(outer, _colour(name, sections[name])), *((h, "white") for h in holes)]
-        for ring, fill in rings:
-            pts = (np.vstack([ring, ring[:1]]) - centre) * MM
-            extent = max(extent, np.abs(pts).max())
-            fig.add_trace(
-                go.Scatter(
-                    x=pts[:, 0],
-                    y=pts[:, 1],
-                    fill="toself",
-                    fillcolor=fill,
-                    line={"color": NEUTRAL, "width": 1},
-                    mode="lines",
-                    hoverinfo="skip",
-                    showlegend=False,
-                ),
-                row=row + 1,
-                col=col + 1,
-            )
+        # One path: the outline, then each hole wound the other way round, so that the
+        # fill (SVG's nonzero rule) leaves the holes open and the page shows through them,
+        # in the dark theme too (they were painted white).
+        parts = [outer if _winding(outer) > 0 else outer[::-1]]
+        parts += [h if _winding(h) < 0 else h[::-1] for h in holes]
+        gap = np.array([[np.nan, np.nan]])
+        pts = np.vstack([np.vstack([(np.vstack([r, r[:1]]) - centre) * MM, gap])
+                         for r in parts])[:-1]  # fmt: skip
+        extent = max(extent, float(np.nanmax(np.abs(pts))))
+        fig.add_trace(
+            go.Scatter(
+                x=pts[:, 0],
+                y=pts[:, 1],
+                fill="toself",
+                fillcolor=_colour(name, sections[name]),
+                line={"color": NEUTRAL, "width": 1},
+                mode="lines",
+                hoverinfo="skip",
+                showlegend=False,
+            ),
+            row=row + 1,
+            col=col + 1,
+        )
         fig.add_trace(
             go.Scatter(
                 x=[0],
@@ -695,7 +706,11 @@ def convergence_figure(table: pd.DataFrame) -> go.Figure:
     fig.add_trace(go.Scatter(x=table["samples"], y=table["area"] * MM**2, mode="lines+markers",
                              error_y={"type": "data", "array": table["area_error"] * MM**2},
                              name="area ± SE"), row=1, col=2)  # fmt: skip
-    fig.update_xaxes(type="log", title_text="samples N")
+    # Ticks at the sample counts themselves: Plotly's own log ticks label every digit
+    # ("3 4 5 6 7 8 9 1000 2 3 4"; issue 13).
+    counts = [int(n) for n in table["samples"]]
+    fig.update_xaxes(type="log", title_text="samples N", tickmode="array", tickvals=counts,
+                     ticktext=[f"{n:,}" for n in counts])  # fmt: skip
     fig.update_layout(title="Monte Carlo estimates as N grows", height=400,
                       margin={"t": 90, "b": 60},
                       meta=grid_meta(2, 2, row_height=250, gap=110, min_width=320,

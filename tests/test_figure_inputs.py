@@ -47,3 +47,12 @@ def test_a_wrong_object_is_named_with_what_is_wanted(call, expected):
 
 def test_propagation_comes_with_import_crosslink():
     assert crosslink.propagation.propagate is not None
+
+
+def test_the_convergence_axis_is_labelled_at_the_sample_counts():
+    """Issue 13: Plotly's log ticks read '3 4 5 6 7 8 9 1000 2 3 4'."""
+    table = pd.DataFrame({"samples": [256, 1024, 4096], "mpd": [1e-5] * 3, "mpd_error": [1e-6] * 3,
+                          "area": [1e-5] * 3, "area_error": [1e-6] * 3})  # fmt: skip
+    fig = figures.convergence_figure(table)
+    assert list(fig.layout.xaxis.tickvals) == [256, 1024, 4096]
+    assert list(fig.layout.xaxis2.ticktext) == ["256", "1,024", "4,096"]

@@ -259,10 +259,19 @@ def test_the_sections_figure_draws_every_hole_about_the_centroid():
              [(0.025, 0.01), (0.035, 0.01), (0.035, 0.02)]]  # fmt: skip
     angle = Angle(0.05, 0.04, 0.005)
     fig = sections_figure({"poly": Polygon(SQUARE, holes), "angle": angle}, columns=2)
-    rings = [t for t in fig.data if t.fill == "toself"]
-    assert len(rings) == 1 + 2 + 1  # the polygon's outline and both holes, the angle's outline
-    assert [t.fillcolor for t in rings[:3]].count("white") == 2
-    w = np.asarray(rings[3].x) / 1e3
+    shapes = [t for t in fig.data if t.fill == "toself"]
+    assert len(shapes) == 2  # one path per section: its outline and its holes
+    x, y = (np.asarray(shapes[0][c], dtype=float) for c in "xy")
+    breaks = np.flatnonzero(np.isnan(x))
+    assert len(breaks) == 2  # the polygon's outline, then both holes
+    rings = [np.column_stack([a, b]) for a, b in zip(np.split(x, breaks), np.split(y, breaks),
+                                                     strict=True)]  # fmt: skip
+    rings = [r[~np.isnan(r[:, 0])] for r in rings]
+    signs = [np.sign(np.sum(r[:, 0] * np.roll(r[:, 1], -1) - np.roll(r[:, 0], -1) * r[:, 1]))
+             for r in rings]  # fmt: skip
+    assert signs == [1, -1, -1]  # holes wound against the outline: the fill leaves them open
+    assert "white" not in {t.fillcolor for t in shapes}  # (they were painted white)
+    w = np.asarray(shapes[1].x) / 1e3
     assert w.min() == pytest.approx(-angle.b / 2 - angle.centroid_width, rel=1e-12)
 
 

@@ -334,3 +334,27 @@ def test_every_chart_fits_its_column_at_every_width(browser, server, width):
         page.screenshot(path=ARTIFACTS / f"layout-{width}.png")
     finally:
         context.close()
+
+
+def test_the_holes_of_hollow_sections_show_the_page_in_the_dark_theme(browser, server):
+    """Issue 13: the holes were painted white, a white disc on a dark projector."""
+    context = browser.new_context(viewport={"width": 1440, "height": 1000}, color_scheme="dark")
+    try:
+        page = context.new_page()
+        open_page(page, server, charts=5)
+        chart = page.locator(CHART).first
+        # the hollow circle's centre (its hole, at the centroid), in the second panel
+        centre = chart.evaluate("""(el) => {
+          const xa = el._fullLayout.xaxis2, ya = el._fullLayout.yaxis2;
+          const box = el.getBoundingClientRect();
+          return [box.left + xa._offset + xa.l2p(0) + 8, box.top + ya._offset + ya.l2p(0) + 8];
+        }""")
+        shot = page.screenshot(clip={"x": centre[0], "y": centre[1], "width": 2, "height": 2})
+        from io import BytesIO
+
+        from PIL import Image
+
+        red, green, blue, *_ = Image.open(BytesIO(shot)).convert("RGB").getpixel((0, 0))
+        assert red + green + blue < 150, (red, green, blue)  # the dark page, not white
+    finally:
+        context.close()
