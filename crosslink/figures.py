@@ -552,16 +552,25 @@ def motion_figure(history: RunHistory) -> go.Figure:
     return fig
 
 
-def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
-    """Plotly animation of the nominal arm and the worst-case arms moving to the target [m]."""
+def arm_animation(history: RunHistory, frames: int = 40, exaggeration: float = 1.0) -> go.Figure:
+    """Plotly animation of the nominal arm and the worst-case arms moving to the target [m].
+
+    ``exaggeration`` magnifies each run's angle from the nominal arm's, θ_nom + k (θ − θ_nom),
+    so that runs a few milliradians apart (case 1) can be told from the nominal arm; the
+    title states it.
+    """
     if not isinstance(history, RunHistory):
         raise InvalidParameterError("history", history, "a RunHistory (crosslink.run_history)")
+    if isinstance(exaggeration, bool) or not isinstance(exaggeration, int | float) or not (
+        1 <= exaggeration <= 1e4
+    ):  # fmt: skip
+        raise InvalidParameterError("exaggeration", exaggeration, "a number from 1 to 10,000")
     idx = np.linspace(0, len(history.times) - 1, frames).round().astype(int)
     l = history.link_length
 
     def arm(k: int) -> list[go.Scatter]:
         th = history.position[k]
-        ends = history.run_angles[:, k]
+        ends = th + exaggeration * (history.run_angles[:, k] - th)
         xs = np.column_stack([np.zeros_like(ends), l * np.cos(ends), np.full_like(ends, np.nan)])
         ys = np.column_stack([np.zeros_like(ends), l * np.sin(ends), np.full_like(ends, np.nan)])
         return [
@@ -595,8 +604,9 @@ def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
         frames=[go.Frame(data=arm(k), name=f"{history.times[k]:.3f}", traces=[0, 1]) for k in idx],
     )
     r = 1.15 * l
+    drawn = "" if exaggeration == 1 else f"; the runs' deviations drawn × {exaggeration:g}"
     fig.update_layout(
-        title="The arm moving to its target (open loop)",
+        title=f"The arm moving to its target (open loop{drawn})",
         height=520,
         xaxis={"range": [-r, r], "title": "x [m]"},
         yaxis={"range": [-r, r], "title": "y [m]", "scaleanchor": "x", "scaleratio": 1},
@@ -608,7 +618,7 @@ def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
                 "y": 1.12,
                 "buttons": [
                     {
-                        "label": "▶ play",
+                        "label": "play",
                         "method": "animate",
                         "args": [
                             None,
@@ -620,7 +630,7 @@ def arm_animation(history: RunHistory, frames: int = 40) -> go.Figure:
                         ],
                     },
                     {
-                        "label": "❚❚ pause",
+                        "label": "pause",
                         "method": "animate",
                         "args": [[None], {"mode": "immediate", "frame": {"duration": 0}}],
                     },

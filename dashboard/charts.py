@@ -114,11 +114,13 @@ def stiffness_charts(
 
 
 def motion_charts(
-    section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions, name: str
-) -> tuple[str, str]:
+    section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions, name: str,
+    exaggeration: float = 1.0,
+) -> tuple[str, str]:  # fmt: skip
     """Motion's time histories and its animation, as Plotly JSON (computed here too)."""
     history = crosslink.run_history(section, case, options, n_points=241, name=name)
-    return figure_json(motion_figure(history)), figure_json(arm_animation(history))
+    return (figure_json(motion_figure(history)),
+            figure_json(arm_animation(history, exaggeration=exaggeration)))  # fmt: skip
 
 
 def bars_chart(*args: Any, **kwargs: Any) -> str:

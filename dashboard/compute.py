@@ -100,10 +100,11 @@ def stiffness_charts(
 
 @st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
 def motion_charts(
-    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
-) -> tuple[str, str]:
+    name: str, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions,
+    exaggeration: float = 1.0,
+) -> tuple[str, str]:  # fmt: skip
     """Motion's θ(t) and torque figure and its animation, as Plotly JSON (worker-built)."""
-    return workers.run(charts.motion_charts, section, case, options, name)
+    return workers.run(charts.motion_charts, section, case, options, name, exaggeration)
 
 
 @st.cache_data(max_entries=256, show_spinner=False)

@@ -526,6 +526,18 @@ EXAGGERATION = Param(
     "factor that draws the largest at about a sixth of the link's length.",
 )
 
+DEVIATION = Param(
+    "dev",
+    "Runs' deviation drawn × [–]",
+    1.0,
+    1e4,
+    1.0,
+    1.0,
+    "%g",
+    help="Magnifies each worst-case run's angle from the nominal arm's in the animation, so "
+    "runs a few milliradians apart can be told apart; 1 draws them as they are.",
+)
+
 #: The pages' widget keys that a link may carry, by URL key. Only checked here (for the
 #: notices); Streamlit reads and writes them.
 PAGE_SETTINGS: dict[str, Setting] = {

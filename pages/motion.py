@@ -3,6 +3,7 @@
 import streamlit as st
 
 from dashboard import compute, legacy, sidebar, style, views
+from dashboard import params as P
 
 legacy.leave()
 with sidebar.settings() as inputs:
@@ -19,10 +20,11 @@ with sidebar.settings() as inputs:
             "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
         )
         views.affordable_study({name: inputs.sections[name]}, inputs.case, inputs.options)
+        deviation = P.page_number(st, P.DEVIATION)
         with st.spinner("Integrating the runs' time histories…"):
             motion, animation = views.computed(
                 lambda: compute.motion_charts(
-                    name, inputs.sections[name], inputs.case, inputs.options
+                    name, inputs.sections[name], inputs.case, inputs.options, deviation
                 )
             )
         style.chart(st, motion, "fig_motion")

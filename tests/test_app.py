@@ -416,6 +416,7 @@ def test_no_page_needs_an_emoji_font(page, query):
             texts.append(str(element.proto))
     for frame in at.dataframe:
         texts.append(frame.value.to_string())
+    texts += [json.dumps(figure, ensure_ascii=False) for figure in charts(at)]  # ▶ ❚❚ once
     found = {c for t in texts for c in EMOJI.findall(t)}
     assert not found, found
 

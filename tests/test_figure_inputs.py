@@ -56,3 +56,20 @@ def test_the_convergence_axis_is_labelled_at_the_sample_counts():
     fig = figures.convergence_figure(table)
     assert list(fig.layout.xaxis.tickvals) == [256, 1024, 4096]
     assert list(fig.layout.xaxis2.ticktext) == ["256", "1,024", "4,096"]
+
+
+def test_the_animation_magnifies_each_runs_deviation_by_a_stated_factor():
+    """Issue 13: in case 1 the worst-case arms could not be told from the nominal one."""
+    import numpy as np
+
+    history = crosslink.run_history(crosslink.PAPER_SECTIONS["solid_circle"],
+                                    crosslink.PAPER_CASES[1], n_points=41)  # fmt: skip
+    plain = figures.arm_animation(history, frames=5)
+    big = figures.arm_animation(history, frames=5, exaggeration=50)
+    assert "× 50" in big.layout.title.text and "×" not in plain.layout.title.text
+    k = len(history.times) - 1
+    nominal, run = history.position[k], history.run_angles[0, k]
+    drawn = np.arctan2(big.frames[-1].data[0].y[1], big.frames[-1].data[0].x[1])
+    assert drawn == pytest.approx(nominal + 50 * (run - nominal), abs=1e-12)
+    with pytest.raises(crosslink.InvalidParameterError, match=r"exaggeration = 0\.5"):
+        figures.arm_animation(history, exaggeration=0.5)
