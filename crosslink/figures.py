@@ -33,6 +33,7 @@ __all__ = [
     "end_effector_figure",
     "methods_figure",
     "motion_figure",
+    "mpp_figure",
     "sections_figure",
     "sensitivity_figure",
     "unvalidated",
@@ -807,4 +808,44 @@ def deflection_figure(
         "margin": {"t": 60, "b": 40},
         "legend": BOTTOM_LEGEND,
     }
+    return _figure({"data": data, "layout": layout})
+
+
+def mpp_figure(results: Sequence[CaseResult]) -> go.Figure:
+    """A close-up of the target: every section's MPP and its MPD, at their own scale [µm].
+
+    On the end-point panels the MPD (tens of µm) hides under the target's marker, the
+    ellipses being about 500 times larger; here each MPP is drawn relative to the target
+    with a line of length MPD from the target, labelled with it, one colour per section.
+    """
+    results = _sequence_of("results", results, CaseResult, "a sequence of CaseResult objects")
+    um = 1e6
+    data: list[dict[str, Any]] = []
+    reach = 0.0
+    for r in results:
+        label, colour = _label(r.section_name), _colour(r.section_name, r.section)
+        dx, dy = r.measures.dx * um, r.measures.dy * um
+        reach = max(reach, abs(dx), abs(dy))
+        data.append({
+            "type": "scatter", "x": [0.0, dx], "y": [0.0, dy], "mode": "lines+markers",
+            "name": f"{label}: MPD {r.measures.mpd * um:.4g} µm", "legendgroup": label,
+            "line": {"color": colour, "width": 2},
+            "marker": {"symbol": ["circle-open", "x"], "size": [1, 12], "color": colour,
+                       "line": {"width": 1, "color": NEUTRAL}},
+            "hovertemplate": f"{label}<br>MPP − target: (%{{x:.4g}}, %{{y:.4g}}) µm<br>MPD "
+                             f"{r.measures.mpd * um:.4g} µm<extra></extra>",
+        })  # fmt: skip
+    data.append({"type": "scatter", "x": [0], "y": [0], "mode": "markers", "name": "target",
+                 "marker": {"symbol": "star", "size": 14, "color": "#D62728"},
+                 "hovertemplate": "target<extra></extra>"})  # fmt: skip
+    lim = 1.15 * reach if reach > 0 else 1.0
+    layout = {
+        "title": {"text": "Close-up of the target: each section's MPP and its MPD"},
+        "xaxis": {"title": {"text": "MPP x − target [µm]"}, "range": [-lim, lim]},
+        "yaxis": {"title": {"text": "MPP y − target [µm]"}, "range": [-lim, lim],
+                  "scaleanchor": "x", "scaleratio": 1},
+        "height": 480,
+        "margin": {"t": 70, "b": 40},
+        "legend": BOTTOM_LEGEND,
+    }  # fmt: skip
     return _figure({"data": data, "layout": layout})

@@ -21,6 +21,7 @@ from crosslink.figures import (
     deflection_figure,
     end_effector_figure,
     motion_figure,
+    mpp_figure,
     unvalidated,
 )
 
@@ -60,14 +61,15 @@ def figure_json(figure: go.Figure) -> str:
 
 def explore_charts(
     result: crosslink.StudyResult, overlay: bool, equal_axes: bool
-) -> tuple[str, str, str]:
-    """Explore's end-effector panels and its MPD and area bars, as Plotly JSON."""
+) -> tuple[str, str, str, str]:
+    """Explore's end-effector panels, its MPP close-up and its MPD and area bars (JSON)."""
     names = tuple(r.section_name for r in result.results)
     kinds = tuple(r.section.kind for r in result.results)
     mpd = tuple(r.measures.mpd for r in result.results)
     area = tuple(r.measures.area for r in result.results)
     return (
         figure_json(end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)),
+        figure_json(mpp_figure(result.results)),
         figure_json(bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3,
                                kinds=kinds)),
         figure_json(bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6,

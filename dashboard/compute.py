@@ -73,8 +73,8 @@ def explore_charts(
     options: crosslink.StudyOptions,
     overlay: bool,
     equal_axes: bool,
-) -> tuple[str, str, str]:
-    """Explore's end-effector figure and its MPD and area bars, as Plotly JSON.
+) -> tuple[str, str, str, str]:
+    """Explore's end-effector figure, its MPP close-up and its MPD and area bars (JSON).
 
     Built in a worker (:func:`dashboard.charts.explore_charts`, ~90 ms of plotly.py that
     would otherwise hold the server's interpreter lock); as JSON text, because a cached

@@ -24,10 +24,16 @@ with sidebar.settings() as inputs:
         left, right = st.columns(2)
         overlay = P.page_flag(left, P.OVERLAY)
         equal_axes = P.page_flag(right, P.EQUAL_AXES)
-        end_effector, mpd_bars, area_bars = compute.explore_charts(
+        end_effector, close_up, mpd_bars, area_bars = compute.explore_charts(
             tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
         )
         style.chart(st, end_effector, "fig_end_effector")
+        st.caption(
+            "The MPD is tens of micrometres and the ellipses tens of millimetres: on the panels "
+            "above, each MPP (×) sits under the target's star. The close-up below draws them at "
+            "their own scale."
+        )
+        style.chart(st, close_up, "fig_mpp")
 
         names = [r.section_name for r in result.results]
         mpd = [r.measures.mpd for r in result.results]

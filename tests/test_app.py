@@ -342,7 +342,7 @@ def test_the_bars_show_the_numbers_of_the_results_table():
     at.slider(key="payload").set_value(2.0).run()
     no_trouble(at)
     table = at.dataframe[0].value
-    _, mpd, area = charts(at)  # end effector, MPD bars, area bars (page order)
+    _, _, mpd, area = charts(at)  # end effector, close-up, MPD bars, area bars (page order)
     assert mpd["data"][0]["x"] == list(table["section"])
     np.testing.assert_allclose(_values(mpd["data"][0]["y"]), table["MPD [mm]"], rtol=1e-12)
     np.testing.assert_allclose(_values(area["data"][0]["y"]), table["area [mm²]"], rtol=1e-12)
@@ -365,7 +365,7 @@ def test_without_the_plotly_chunk_the_charts_fall_back_to_st_plotly_chart(monkey
     assert not charts(at)
     fallback = [[t.get("name") for t in json.loads(e.proto.spec)["data"]]
                 for e in at.get("plotly_chart")]  # fmt: skip
-    assert fallback == live and len(live) == 3
+    assert fallback == live and len(live) == 4
 
 
 def test_a_core_error_in_a_page_shows_at_the_results_and_keeps_the_sidebar(monkeypatch):

@@ -51,8 +51,8 @@ def test_validation_is_back_on_after_the_block():
 
 
 def test_explore_charts_carry_the_template(result):
-    panels, mpd, area = charts.explore_charts(result, overlay=False, equal_axes=True)
-    for text in (panels, mpd, area):
+    panels, close_up, mpd, area = charts.explore_charts(result, overlay=False, equal_axes=True)
+    for text in (panels, close_up, mpd, area):
         layout = json.loads(text)["layout"]
         assert layout["template"]["layout"]["paper_bgcolor"] == "rgba(0,0,0,0)"
     assert json.loads(mpd)["layout"]["yaxis"]["title"]["text"] == "MPD [mm]"

@@ -196,7 +196,7 @@ def test_the_form_refuses_a_bad_section_and_keeps_what_was_typed():
     assert "not added: it must be a valid I-beam (i_beam.tf = 49 mm is invalid" in error.value
     assert at.sidebar.number_input(key="new_i_beam_tf").value == 49.0
     assert not shown(at) and "cs1" not in at.query_params
-    assert len(at.get("bidi_component")) == 3  # the page's charts still drawn
+    assert len(at.get("bidi_component")) == 4  # the page's charts still drawn
 
 
 @pytest.mark.parametrize(

@@ -73,3 +73,17 @@ def test_the_animation_magnifies_each_runs_deviation_by_a_stated_factor():
     assert drawn == pytest.approx(nominal + 50 * (run - nominal), abs=1e-12)
     with pytest.raises(crosslink.InvalidParameterError, match=r"exaggeration = 0\.5"):
         figures.arm_animation(history, exaggeration=0.5)
+
+
+def test_the_close_up_draws_every_mpd_at_its_own_scale():
+    """Issue 13: on Explore the MPP hid under the target's marker (MPD ≈ ellipse / 500)."""
+    result = crosslink.run_study(None, [1])
+    fig = figures.mpp_figure(result.results)
+    lines = [d for d in fig.data if d.name != "target"]
+    assert len(lines) == 6
+    for r, d in zip(result.results, lines, strict=True):
+        assert d.x[1] == pytest.approx(r.measures.dx * 1e6, rel=1e-12)
+        assert d.y[1] == pytest.approx(r.measures.dy * 1e6, rel=1e-12)
+        assert f"MPD {r.measures.mpd * 1e6:.4g} µm" in d.name
+    reach = max(max(abs(r.measures.dx), abs(r.measures.dy)) for r in result.results) * 1e6
+    assert fig.layout.xaxis.range[1] == pytest.approx(1.15 * reach)  # µm, not the ellipse's mm

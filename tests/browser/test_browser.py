@@ -76,7 +76,7 @@ def test_overview_draws_its_charts(page, server):
 
 
 def test_moving_a_slider_updates_the_chart_and_the_mpd(page, server):
-    open_page(page, f"{server}/explore", charts=3)
+    open_page(page, f"{server}/explore", charts=4)
     mpd_before = page.locator(METRIC).first.inner_text()
     chart_before = chart_signature(page)
     slider = page.get_by_role("slider", name="Payload m_p [kg]")
@@ -93,7 +93,7 @@ def test_moving_a_slider_updates_the_chart_and_the_mpd(page, server):
 
 def test_a_chart_is_updated_in_place_not_drawn_again(page, server):
     """The speed of a rerun rests on this: the same <div> gets the new data (Plotly.react)."""
-    open_page(page, f"{server}/explore", charts=3)
+    open_page(page, f"{server}/explore", charts=4)
     page.evaluate(f"() => {{ document.querySelector('{CHART}').dataset.mark = 'kept'; }}")
     before = chart_signature(page)
     page.get_by_role("slider", name="Payload m_p [kg]").focus()
@@ -109,7 +109,7 @@ def test_a_chart_follows_its_column_when_the_sidebar_closes(browser, server):
     context = browser.new_context(viewport={"width": 1400, "height": 1600})
     try:
         page = context.new_page()
-        open_page(page, f"{server}/explore", charts=3)
+        open_page(page, f"{server}/explore", charts=4)
         width = f"() => document.querySelector('{CHART}')._fullLayout.width"
         before = page.evaluate(width)
         page.get_by_test_id("stSidebar").hover()
@@ -129,7 +129,7 @@ def test_the_motion_animation_plays(page, server):
 
 
 def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
-    open_page(page, f"{server}/explore?payload=2.5&l=0.6&hc_t=8", charts=3)
+    open_page(page, f"{server}/explore?payload=2.5&l=0.6&hc_t=8", charts=4)
     button = page.get_by_test_id("stDownloadButton").get_by_role(
         "button", name="Results table (CSV)"
     )
@@ -147,7 +147,7 @@ def test_downloaded_csv_equals_the_cli(page, server, tmp_path):
 
 def test_every_page_opens_from_the_sidebar(page, server):
     open_page(page, server, charts=5)
-    pages = (("Explore", 3), ("Sensitivity", 3), ("Stiffness", 7), ("Motion", 2), ("Methods", 2),
+    pages = (("Explore", 4), ("Sensitivity", 3), ("Stiffness", 7), ("Motion", 2), ("Methods", 2),
              ("Overview", 5))  # fmt: skip
     for title, charts in pages:
         page.locator('[data-testid="stSidebarNavLink"]').filter(has_text=title).click()
@@ -161,7 +161,7 @@ def test_every_page_opens_from_the_sidebar(page, server):
 
 def test_a_link_with_query_parameters_restores_the_settings(page, server):
     url = f"{server}/explore?payload=2.5&theta=45&T=1&equal_axes=false"
-    open_page(page, url, charts=3)
+    open_page(page, url, charts=4)
     expect(page.get_by_role("slider", name="Payload m_p [kg]")).to_have_value("2.5")
     expect(page.get_by_role("slider", name="Final angle θf [deg]")).to_have_value("45")
     expect(page.get_by_role("slider", name="Motion time T [s]")).to_have_value("1")
@@ -174,7 +174,7 @@ def test_a_link_with_query_parameters_restores_the_settings(page, server):
 
 
 def test_an_invalid_input_shows_an_error_and_the_page_keeps_working(page, server):
-    open_page(page, f"{server}/explore?st_b=70", charts=3)
+    open_page(page, f"{server}/explore?st_b=70", charts=4)
     error = page.locator('[data-testid="stSidebar"] [data-testid="stAlertContentError"]')
     expect(error).to_have_count(1)
     expect(error).to_contain_text("solid_trapezoid.b = 0.07 is invalid")
@@ -182,7 +182,7 @@ def test_an_invalid_input_shows_an_error_and_the_page_keeps_working(page, server
 
 
 def test_settings_in_collapsed_groups_stay_in_the_url_across_pages(page, server):
-    open_page(page, f"{server}/explore?l=0.6&sc_r=21", charts=3)
+    open_page(page, f"{server}/explore?l=0.6&sc_r=21", charts=4)
     expect(page.get_by_role("slider", name="Link length l [m]")).to_have_count(0)  # collapsed
     page.locator('[data-testid="stSidebarNavLink"]').filter(has_text="Sensitivity").click()
     expect(page.locator(CHART)).to_have_count(3, timeout=60_000)
@@ -196,7 +196,7 @@ def test_chart_text_follows_the_dark_theme(browser, server):
     context = browser.new_context(viewport={"width": 1400, "height": 1600}, color_scheme="dark")
     try:
         page = context.new_page()
-        open_page(page, f"{server}/explore", charts=3)
+        open_page(page, f"{server}/explore", charts=4)
         fill = page.evaluate("""() => getComputedStyle(
             document.querySelector('.crosslink-chart .gtitle')).fill""")
         assert fill == "rgb(245, 245, 245)"  # textColor of [theme.dark]
@@ -214,7 +214,7 @@ def _download(page: Page, name: str, path) -> None:
 
 def test_a_section_added_in_the_sidebar_is_compared_everywhere(page, server, tmp_path):
     """Add an I-beam in the form: Explore and Stiffness show it; the CSV is the CLI's."""
-    open_page(page, f"{server}/explore?payload=2.5", charts=3)
+    open_page(page, f"{server}/explore?payload=2.5", charts=4)
     sidebar = page.get_by_test_id("stSidebar")
     sidebar.get_by_text("Your sections (0 of 6)").click()
     settle(page)
@@ -227,7 +227,7 @@ def test_a_section_added_in_the_sidebar_is_compared_everywhere(page, server, tmp
     settle(page)
     assert "cs1=i_beam" in page.url  # a teacher's link keeps it
     table = page.get_by_test_id("stDataFrame")
-    expect(page.locator(CHART)).to_have_count(3)
+    expect(page.locator(CHART)).to_have_count(4)
     panels = "() => document.querySelector('.crosslink-chart.js-plotly-plot')._fullLayout" \
              ".annotations.map(a => a.text)"  # fmt: skip
     assert "My I-beam" in page.evaluate(panels)
@@ -259,7 +259,7 @@ def path_text(path) -> str:
 
 
 def test_an_invalid_section_in_the_form_is_refused_and_the_form_keeps_it(page, server):
-    open_page(page, f"{server}/explore", charts=3)
+    open_page(page, f"{server}/explore", charts=4)
     sidebar = page.get_by_test_id("stSidebar")
     sidebar.get_by_text("Your sections (0 of 6)").click()
     settle(page)
@@ -273,7 +273,7 @@ def test_an_invalid_section_in_the_form_is_refused_and_the_form_keeps_it(page, s
         "i_beam.tf = 49 mm is invalid: must be < 0.5 × h = 30 mm"
     )
     expect(box).to_have_value("49.000")  # nothing typed is lost
-    expect(page.locator(CHART)).to_have_count(3)  # the page keeps working
+    expect(page.locator(CHART)).to_have_count(4)  # the page keeps working
     assert "cs1" not in page.url
 
 
@@ -315,8 +315,8 @@ LAYOUT_TROUBLE = """() => {
 #: Every page, with what makes its charts busiest (a custom section, the overlay, PD-less
 #: case 2's warnings, many samples).
 LAYOUT_PAGES = [
-    ("", 5), ("explore?cs1=i_beam%3BI%3Bb%3D50%3Bh%3D100%3Btf%3D8%3Btw%3D5", 3),
-    ("explore?overlay=true&T=2", 3), ("sensitivity", 3), ("stiffness", 7), ("motion", 2),
+    ("", 5), ("explore?cs1=i_beam%3BI%3Bb%3D50%3Bh%3D100%3Btf%3D8%3Btw%3D5", 4),
+    ("explore?overlay=true&T=2", 4), ("sensitivity", 3), ("stiffness", 7), ("motion", 2),
     ("methods?samples=1024", 2),
 ]  # fmt: skip
 
