@@ -41,11 +41,10 @@ from .dynamics import SolverOptions, _OutOfTime, _step_through
 from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
 from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
 from .propagation import (
-    MAX_SAMPLES,
     METHODS,
-    SOBOL_REPLICATES,
     UnscentedParameters,
     _noise_warning,
+    check_samples,
     normalise_seed,
     sample_error,
     standard_draws,
@@ -663,15 +662,7 @@ def propagate_arm(
         r = run_arm_study(arm, motion, opts, ctrl)
         return ArmMethodResult(method, r.measures, None, len(r.levels), r.seconds,
                                r.end_positions, r.validity, r.validity.warning)  # fmt: skip
-    if method in ("monte-carlo", "sobol") and (
-        isinstance(samples, bool) or not isinstance(samples, int | np.integer)
-        or not 2 <= samples <= MAX_SAMPLES
-        or (method == "sobol" and samples % SOBOL_REPLICATES)
-    ):  # fmt: skip
-        valid = f"an integer from 2 to {MAX_SAMPLES:,}"
-        if method == "sobol":
-            valid = f"a multiple of {SOBOL_REPLICATES} up to {MAX_SAMPLES:,} (a power of two best)"
-        raise InvalidParameterError("samples", samples, valid)
+    check_samples(method, samples)
     rng = normalise_seed(seed)
     if not isinstance(arm, planar.PlanarArm):
         raise InvalidParameterError("arm", arm, "a PlanarArm")

@@ -65,6 +65,7 @@ __all__ = [
     "SOBOL_REPLICATES",
     "MethodResult",
     "UnscentedParameters",
+    "check_samples",
     "compare_methods",
     "convergence_row",
     "fraction_inside",
@@ -268,6 +269,27 @@ def _replicate_error(points: np.ndarray, replicates: int) -> float:
     return math.sqrt(spread / (replicates * (replicates - 1)))
 
 
+def check_samples(method: str, samples: Any) -> None:
+    """Raise unless ``samples`` is a valid sample count for ``method`` (sampling ones only).
+
+    Raises
+    ------
+    InvalidParameterError
+        For a count outside 2 to :data:`MAX_SAMPLES`, or a Sobol' count that is not a
+        multiple of :data:`SOBOL_REPLICATES`.
+    """
+    if method in ("monte-carlo", "sobol") and (
+        isinstance(samples, bool) or not isinstance(samples, int | np.integer)
+        or not 2 <= samples <= MAX_SAMPLES
+        or (method == "sobol" and samples % SOBOL_REPLICATES)
+    ):  # fmt: skip
+        valid = f"an integer from 2 to {MAX_SAMPLES:,}"
+        if method == "sobol":
+            valid = (f"a multiple of {SOBOL_REPLICATES} up to {MAX_SAMPLES:,} (its independent "
+                     "scramblings; a power of two best)")  # fmt: skip
+        raise InvalidParameterError("samples", samples, valid)
+
+
 def standard_draws(method: str, samples: int, n: int, rng: np.random.Generator) -> np.ndarray:
     """Standard normal draws z, shape (samples, n), of "monte-carlo" or "sobol".
 
@@ -356,16 +378,7 @@ def propagate(
     MethodResult
     """
     check_choice("method", method, METHODS)
-    if method in ("monte-carlo", "sobol") and (
-        isinstance(samples, bool) or not isinstance(samples, int | np.integer)
-        or not 2 <= samples <= MAX_SAMPLES
-        or (method == "sobol" and samples % SOBOL_REPLICATES)
-    ):  # fmt: skip
-        valid = f"an integer from 2 to {MAX_SAMPLES:,}"
-        if method == "sobol":
-            valid = (f"a multiple of {SOBOL_REPLICATES} up to {MAX_SAMPLES:,} (its independent "
-                     "scramblings; a power of two best)")  # fmt: skip
-        raise InvalidParameterError("samples", samples, valid)
+    check_samples(method, samples)
     if not isinstance(unscented, UnscentedParameters):
         raise InvalidParameterError("unscented", unscented, "an UnscentedParameters")
     rng = normalise_seed(seed)
