@@ -157,6 +157,19 @@ def _options_parser() -> argparse.ArgumentParser:
             help="asymmetric band as two signed fractions, e.g. -0.001 0.002",
         )
     g.add_argument(
+        "--youngs-tol",
+        type=float,
+        metavar="FRAC",
+        help="Young's modulus E: symmetric band ±FRAC (default none: E certain; needs --elastic)",
+    )
+    g.add_argument(
+        "--youngs-band",
+        type=float,
+        nargs=2,
+        metavar=("LOWER", "UPPER"),
+        help="Young's modulus E: asymmetric band as two signed fractions (needs --elastic)",
+    )
+    g.add_argument(
         "--sigma-level",
         type=float,
         default=3.0,
@@ -310,7 +323,7 @@ def _families() -> str:
     return "\n".join(lines)
 
 
-def _band(args: argparse.Namespace, name: str, default: float) -> Band:
+def _band(args: argparse.Namespace, name: str, default: float | None) -> Band | None:
     tol, band = getattr(args, f"{name}_tol"), getattr(args, f"{name}_band")
     if tol is not None and band is not None:
         raise InvalidParameterError(f"--{name}-tol", tol, f"given alone (not with --{name}-band)")
@@ -319,6 +332,8 @@ def _band(args: argparse.Namespace, name: str, default: float) -> Band:
             return Band(*band)
         except InvalidParameterError as err:
             raise InvalidParameterError(f"--{name}-band", tuple(band), err.valid) from err
+    if tol is None and default is None:
+        return None
     try:
         return Band.symmetric(default if tol is None else tol)
     except InvalidParameterError as err:
@@ -394,6 +409,7 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         dimension=_band(args, "dim", 0.001),
         length=_band(args, "length", 0.001),
         torque=_band(args, "torque", 0.002),
+        youngs_modulus=_band(args, "youngs", None),
         sigma_level=args.sigma_level,
         worst_case_level=args.worst_case_level,
     )

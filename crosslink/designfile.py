@@ -50,6 +50,7 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     dimension = [-0.001, 0.001]
     length = [-0.001, 0.001]
     torque = [-0.002, 0.002]
+    # youngs_modulus = [-0.05, 0.05]  E uncertain (default certain; needs options.elastic)
     sigma_level = 3.0
     worst_case_level = 3.0
 
@@ -140,7 +141,8 @@ _CASE_KEYS = {"name", "motion_time", "payload_mass", "gravity", "theta_final"}
 _OPTION_KEYS = {"link_length", "density", "material", "in_plane_axis", "torque_error",
                 "covariance", "ellipse_scale", "include_length_sensitivity",
                 "nonlinearity_limit", "elastic"}  # fmt: skip
-_TOLERANCE_KEYS = {"dimension", "length", "torque", "sigma_level", "worst_case_level"}
+_TOLERANCE_KEYS = {"dimension", "length", "torque", "youngs_modulus", "sigma_level",
+                   "worst_case_level"}  # fmt: skip
 _SOLVER_KEYS = {f.name for f in dataclasses.fields(SolverOptions)}
 _MATERIAL_KEYS = {f.name for f in dataclasses.fields(Material)}
 
@@ -388,7 +390,7 @@ def _read_options(where: str, data: dict[str, Any]) -> StudyOptions:
     if "tolerances" in data:
         spec = dict(data["tolerances"])
         _keys(where, "[tolerances]", spec, _TOLERANCE_KEYS)
-        for band in ("dimension", "length", "torque"):
+        for band in ("dimension", "length", "torque", "youngs_modulus"):
             if band in spec:
                 value = spec[band]
                 if not (isinstance(value, list) and len(value) == 2):
@@ -489,6 +491,6 @@ def write_design(
     tol = options.tolerances
     bands = {f.name: getattr(tol, f.name) for f in dataclasses.fields(tol)}
     lines += _table("[tolerances]", {key: [v.lower, v.upper] if isinstance(v, Band) else v
-                                     for key, v in bands.items()})  # fmt: skip
+                                     for key, v in bands.items() if v is not None})  # fmt: skip
     lines += _table("[solver]", dataclasses.asdict(options.solver))
     return "\n".join(lines) + "\n"

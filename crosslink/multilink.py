@@ -396,6 +396,12 @@ def run_arm_study(
         raise InvalidParameterError("options", opts, "a StudyOptions")
     if not isinstance(ctrl, Control):
         raise InvalidParameterError("control", ctrl, "a Control")
+    if opts.elastic:
+        raise InvalidParameterError(
+            "elastic", True, "False for an arm (its links are rigid)",
+            "The elastic end position is the one-link study's: run_study, or crosslink study "
+            "without [arm].",
+        )  # fmt: skip
     names = parameter_names(arm)
     if arm.n == 1 and ctrl.kind == "open-loop" and motion.start == (0.0,):
         return _one_link(arm, motion, opts, ctrl, names, started)

@@ -49,6 +49,7 @@ from .metrics import (
 from .sections import Section
 from .sensitivity import inertia_sensitivity
 from .study import (
+    LENGTH,
     StudyOptions,
     Validity,
     _options,
@@ -206,10 +207,8 @@ class MethodResult:
 def _distribution(group: Any, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
     """Mean and σ of each parameter [m; the torque error as a fraction]."""
     tol = opts.tolerances
-    n_dim = len(group.names) - 2
-    bands = [tol.dimension] * n_dim + [tol.length, tol.torque]
-    centre = np.array([b.centre for b in bands])
-    sigma = np.array([tol.sigma(b) for b in bands])
+    centre = np.array([b.centre for b in group.bands])
+    sigma = np.array([tol.sigma(b) for b in group.bands])
     scale = group.nominal.copy()
     scale[-1] = 1.0  # the torque error is itself a fraction
     mean = group.nominal + scale * centre
@@ -239,7 +238,7 @@ def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarra
     """End positions [m] and end angles [rad] of runs with these parameter values."""
     _check_samples(values, "model")
     angles, _ = integrate_batch(group.coefficients(values, opts), opts.solver)
-    length = values[:, len(group.names) - 2]
+    length = values[:, group.names.index(LENGTH)]
     ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
     if opts.elastic:
         ends = ends + elastic_shift(group.section, group.case, values, angles, opts)
@@ -448,7 +447,7 @@ def _jacobian(group: Any, mean: np.ndarray, opts: StudyOptions) -> np.ndarray:
     values[np.arange(n), np.arange(n)] += 1j * h
     coeffs = group.coefficients(values, opts)
     angles, _ = integrate_batch(coeffs, opts.solver)
-    length = values[:, n - 2]
+    length = values[:, group.names.index(LENGTH)]
     ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
     if opts.elastic:  # the sag's own derivative too (its formula takes complex numbers)
         ends = ends + elastic_shift(group.section, group.case, values, angles, opts)

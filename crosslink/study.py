@@ -42,7 +42,7 @@ from .materials import Material, material
 from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures, measure_columns
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
 from .sensitivity import Sensitivity, inertia_sensitivity
-from .uncertainty import Tolerances, worst_case_levels
+from .uncertainty import Band, Tolerances, worst_case_levels
 
 __all__ = [
     "MAX_DENSITY",
@@ -53,6 +53,7 @@ __all__ = [
     "StudyResult",
     "Validity",
     "combined_warning",
+    "parameter_names",
     "run_history",
     "run_study",
     "sensitivity_table",
@@ -71,6 +72,9 @@ MAX_DENSITY = 50_000.0
 
 LENGTH = "link_length"
 TORQUE = "torque_error"
+#: The name of the link's Young's modulus E [Pa] among the uncertain parameters, when
+#: :attr:`Tolerances.youngs_modulus <crosslink.Tolerances>` gives it a band.
+YOUNGS = "youngs_modulus"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -177,6 +181,14 @@ class StudyOptions:
         for name, cls in (("tolerances", Tolerances), ("solver", SolverOptions)):
             if not isinstance(getattr(self, name), cls):
                 raise InvalidParameterError(name, getattr(self, name), f"a {cls.__name__}")
+        if self.tolerances.youngs_modulus is not None and not self.elastic:
+            raise InvalidParameterError(
+                "tolerances.youngs_modulus",
+                self.tolerances.youngs_modulus,
+                "None unless elastic is on",
+                "E moves the tip only through the link's deflection: turn on the elastic "
+                "end position (elastic=True, --elastic) or leave E certain.",
+            )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -361,8 +373,10 @@ class StudyResult:
         frames = [r.runs_frame() for r in self.results]
         dims: list[str] = []
         for r in self.results:
-            dims += [n for n in r.parameter_names[:-2] if n not in dims]
-        order = ["section", "case", "run", *dims, LENGTH, TORQUE, "end_angle", "end_x", "end_y"]
+            dims += [n for n in r.parameter_names if n not in (*dims, LENGTH, YOUNGS, TORQUE)]
+        young = [YOUNGS] if any(YOUNGS in r.parameter_names for r in self.results) else []
+        order = ["section", "case", "run", *dims, LENGTH, *young, TORQUE, "end_angle", "end_x",
+                 "end_y"]  # fmt: skip
         return pd.concat(frames, ignore_index=True).reindex(columns=order)
 
     def sensitivity_dataframe(self) -> pd.DataFrame:
@@ -521,6 +535,7 @@ class _Group:
     section: Section
     case: Case
     names: tuple[str, ...]
+    bands: tuple[Band, ...]
     nominal: np.ndarray
     levels: np.ndarray
     values: np.ndarray
@@ -563,13 +578,34 @@ def _arm_terms(
             gravity_coefficient(props[0], l_run, rho, m_p, g))  # fmt: skip
 
 
+def parameter_names(section: Section, tolerances: Tolerances) -> tuple[str, ...]:
+    """The uncertain parameters of a one-link study, in the order of its runs' columns.
+
+    The section's dimensions, :data:`LENGTH`, :data:`YOUNGS` when E has a band, and
+    :data:`TORQUE` last.
+    """
+    young = (YOUNGS,) if tolerances.youngs_modulus is not None else ()
+    return (*section.dimension_names(), LENGTH, *young, TORQUE)
+
+
+def _layout(
+    section: Section, opts: StudyOptions
+) -> tuple[tuple[str, ...], np.ndarray, tuple[Band, ...]]:
+    """Names, nominal values [SI; the torque error 0] and bands of the uncertain parameters."""
+    tol = opts.tolerances
+    names = parameter_names(section, tol)
+    nominal = [*section.dimensions.values(), opts.link_length]
+    bands = [tol.dimension] * len(section.dimension_names()) + [tol.length]
+    if tol.youngs_modulus is not None:
+        nominal.append(material(opts.material).youngs_modulus)
+        bands.append(tol.youngs_modulus)
+    return names, np.array([*nominal, 0.0]), (*bands, tol.torque)
+
+
 def _prepare(name: str, section: Section, case_name: str, case: Case, opts: StudyOptions) -> _Group:
     tol = opts.tolerances
-    dim_names = section.dimension_names()
-    names = (*dim_names, LENGTH, TORQUE)
-    nominal = np.array([*section.dimensions.values(), opts.link_length, 0.0])
+    names, nominal, bands = _layout(section, opts)
     levels = worst_case_levels(len(names))
-    bands = [tol.dimension] * len(dim_names) + [tol.length, tol.torque]
     low = np.array([tol.corner_fractions(b)[0] for b in bands])
     high = np.array([tol.corner_fractions(b)[1] for b in bands])
     fractions = np.where(levels < 0, low, high)
@@ -582,8 +618,8 @@ def _prepare(name: str, section: Section, case_name: str, case: Case, opts: Stud
     torque_peak = (peak_torque(case.trajectory, inertia, gravity)
                    if opts.torque_error == "peak" else None)  # fmt: skip
     coeffs = _coefficients(section, case, opts, values, inertia, gravity, torque_peak)
-    return _Group(name, case_name, section, case, names, nominal, levels, values[:-1], inertia,
-                  gravity, torque_peak, coeffs)  # fmt: skip
+    return _Group(name, case_name, section, case, names, bands, nominal, levels, values[:-1],
+                  inertia, gravity, torque_peak, coeffs)  # fmt: skip
 
 
 def _integrate(groups: list[_Group], solver: SolverOptions) -> list[np.ndarray]:
@@ -670,14 +706,16 @@ def elastic_shift(
     """How far each run's tip moves when its link bends under its weight and the payload
     at the end of the motion [m], shape (runs, 2) (:attr:`StudyOptions.elastic`).
 
-    ``values`` are the runs' parameters (rows: dimensions, length, torque error). At θ the
-    tip moves by sag·cos θ along -n, n = (-sin θ, cos θ) the link's normal: towards the
-    ground, perpendicular to the link.
+    ``values`` are the runs' parameters (rows; columns as :func:`parameter_names`): E is
+    each run's own where it has a band, else the material's. At θ the tip moves by
+    sag·cos θ along -n, n = (-sin θ, cos θ) the link's normal: towards the ground,
+    perpendicular to the link.
     """  # noqa: D205
     n_dim = len(section.dimension_names())
-    sag = gravity_sag(section, values[:, :n_dim].T, values[:, n_dim], opts.density,
-                      material(opts.material).youngs_modulus, case.payload_mass, case.gravity,
-                      opts.in_plane_axis)  # fmt: skip
+    modulus = (values[:, n_dim + 1] if opts.tolerances.youngs_modulus is not None
+               else material(opts.material).youngs_modulus)  # fmt: skip
+    sag = gravity_sag(section, values[:, :n_dim].T, values[:, n_dim], opts.density, modulus,
+                      case.payload_mass, case.gravity, opts.in_plane_axis)  # fmt: skip
     return (sag * np.cos(angles))[:, None] * np.column_stack([np.sin(angles), -np.cos(angles)])
 
 
@@ -685,7 +723,7 @@ def _finish(
     g: _Group, end_angles: np.ndarray, opts: StudyOptions, grids: dict[Case, Any] | None = None
 ) -> CaseResult:
     """The result of one group; ``grids`` shares each case's motion grid between sections."""
-    l_run = g.values[:, len(g.names) - 2]
+    l_run = g.values[:, g.names.index(LENGTH)]
     angles, nominal_angle = end_angles[:-1], end_angles[-1]
     positions = np.column_stack([l_run * np.cos(angles), l_run * np.sin(angles)])
     l, tf = opts.link_length, g.case.theta_final

@@ -83,6 +83,11 @@ class Tolerances:
     torque : Band
         Band of the joint torque error (default ±0.2 %); see ``torque_error`` in
         :class:`crosslink.StudyOptions` for what it is a fraction of.
+    youngs_modulus : Band or None
+        Band of the link's Young's modulus E (default None: E is certain, the paper's
+        parameters and runs). E moves the tip only through the link's deflection, so a band
+        needs ``elastic=True`` in :class:`crosslink.StudyOptions`; it then adds one uncertain
+        parameter, ``youngs_modulus``, and doubles the worst-case runs.
     sigma_level : float
         How many standard deviations the band's half-width spans (default 3).
     worst_case_level : float
@@ -94,15 +99,22 @@ class Tolerances:
     torque: Band = Band(-0.002, 0.002)
     sigma_level: float = 3.0
     worst_case_level: float = 3.0
+    youngs_modulus: Band | None = None
 
     def __post_init__(self) -> None:
         for name in ("dimension", "length", "torque"):
             if not isinstance(getattr(self, name), Band):
                 raise InvalidParameterError(f"tolerances.{name}", getattr(self, name), "a Band")
+        if self.youngs_modulus is not None and not isinstance(self.youngs_modulus, Band):
+            raise InvalidParameterError(
+                "tolerances.youngs_modulus", self.youngs_modulus, "a Band or None (E certain)"
+            )
         for name in ("sigma_level", "worst_case_level"):
             value = check_number(name, getattr(self, name), low=0.0, high=10.0)
             object.__setattr__(self, name, value)
-        for name in ("dimension", "length", "torque"):
+        for name in ("dimension", "length", "torque", "youngs_modulus"):
+            if getattr(self, name) is None:
+                continue
             low, high = self.corner_fractions(getattr(self, name))
             if low <= -1 or high >= 1:
                 raise InvalidParameterError(

@@ -328,6 +328,17 @@ TOLERANCES = {
         Param("tq_hi", "Torque: upper deviation [%]", -10.0, 10.0, 0.2, 0.01),
     ),
 }
+YOUNGS_TOL = Param(
+    "E_tol",
+    "Young's modulus E: ± [%] (0: certain)",
+    0.0,
+    20.0,
+    0.0,
+    0.1,
+    help="A band on the link's E makes it an uncertain parameter (it doubles the runs). "
+    "E moves the end point only through the link's deflection, so it needs the elastic "
+    "link (Conventions). Default 0: E is certain, as in the paper.",
+)
 SIGMA_LEVEL = Param(
     "sigma",
     "Band half-width = K σ, K [–]",
@@ -477,7 +488,8 @@ SETTINGS: dict[str, Setting] = {
     s.key: s
     for s in (
         EXACT, MOTION_TIME, PAYLOAD, GRAVITY_ON, GRAVITY, THETA,
-        *(p for pair in TOLERANCES.values() for p in pair), SIGMA_LEVEL, WORST_CASE_LEVEL,
+        *(p for pair in TOLERANCES.values() for p in pair), YOUNGS_TOL, SIGMA_LEVEL,
+        WORST_CASE_LEVEL,
         LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,
         ELASTIC, EQUAL_AREA, AREA,
         *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),

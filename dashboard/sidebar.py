@@ -90,6 +90,8 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
             errors[hi.key] = f"{lo.label.split(':')[0]} band: {err}"
     if len(bands) < len(P.TOLERANCES):
         return None
+    if v[P.YOUNGS_TOL.key] > 0:
+        bands["youngs_modulus"] = crosslink.Band.symmetric(P.to_si(v[P.YOUNGS_TOL.key], 100))
     try:
         tolerances = crosslink.Tolerances(**bands, sigma_level=v["sigma"], worst_case_level=v["wc"])
         return crosslink.StudyOptions(
@@ -106,8 +108,15 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
             elastic=v["elastic"],
         )
     except crosslink.InvalidParameterError as err:
-        where = P.LINK_LENGTH if err.parameter == "link_length" else P.WORST_CASE_LEVEL
-        errors[where.key] = _message(where, v[where.key], err)
+        where = {"link_length": P.LINK_LENGTH, "tolerances.youngs_modulus": P.YOUNGS_TOL}.get(
+            err.parameter, P.WORST_CASE_LEVEL
+        )
+        errors[where.key] = (
+            f"**{where.label} = {v[where.key]:g}** — E moves the end point only through the "
+            "link's deflection: turn on the elastic link under Conventions, or set 0."
+            if where is P.YOUNGS_TOL
+            else _message(where, v[where.key], err)
+        )
         return None
 
 
@@ -214,6 +223,8 @@ def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:
         P.number(box, lo)
         P.number(box, hi)
         _show_error(box, errors, hi.key)
+    P.number(box, P.YOUNGS_TOL)
+    _show_error(box, errors, P.YOUNGS_TOL.key)
     P.number(box, P.SIGMA_LEVEL)
     P.number(box, P.WORST_CASE_LEVEL)
     _show_error(box, errors, P.WORST_CASE_LEVEL.key)
@@ -461,7 +472,8 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
         sb.warning("Some settings in this link were not taken; they keep their defaults:",
                    icon=":material/link:")  # fmt: skip
         sb.text("\n".join(f"• {note}" for note in notes))
-    tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), "sigma", "wc")
+    tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), P.YOUNGS_TOL.key,
+                      "sigma", "wc")  # fmt: skip
     _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)
     _group(sb, "tolerances", "Tolerances [% of nominal]", False, tolerance_keys, errors,
            _tolerance_inputs)  # fmt: skip

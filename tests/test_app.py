@@ -445,3 +445,17 @@ def test_a_left_out_section_is_said_above_the_results():
     [warning] = [w.value for w in at.warning if "left out" in w.value]
     assert warning.startswith("**solid trapezoid, solid\\_circle** left out: an input of each")
     assert len(at.dataframe[0].value) == 6  # five of the paper's and the I-beam
+
+
+def test_an_e_band_needs_the_elastic_link_and_then_adds_a_parameter():
+    """Issue 11, item 2: E uncertain from the sidebar, with its error at its own input."""
+    at = explore({"E_tol": "5"}, open_groups=("tolerances",))
+    no_trouble(at)
+    errors = [e.value for e in at.sidebar.error]
+    assert len(errors) == 1 and "Young's modulus E" in errors[0] and "elastic" in errors[0]
+    at = explore({"E_tol": "5", "elastic": "true"})
+    no_trouble(at)
+    assert not at.sidebar.error
+    table = at.dataframe[0].value
+    plain = explore({"elastic": "true"}).dataframe[0].value
+    assert (table["runs"] == 2 * plain["runs"]).all()

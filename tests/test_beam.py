@@ -426,3 +426,127 @@ def test_nothing_to_draw_without_gravity():
         deflection_figure(result.results, 0.5)
     with pytest.raises(crosslink.InvalidParameterError, match="at least one CaseResult"):
         deflection_figure([], 0.5)
+
+
+# -- Young's modulus as an uncertain parameter (issue 11, item 2) ------------------------------
+
+E_BAND = crosslink.Band(-0.05, 0.05)
+ONLY_E = dataclasses.replace(ZERO, youngs_modulus=E_BAND)
+
+
+def _closed_sag(section, modulus, case=crosslink.PAPER_CASES[1]):
+    """The circle's tip deflection under payload and self-weight, written out [m]."""
+    props = section.properties
+    w = 7850 * props.area * 9.81
+    return (5.0 * 9.81 * 0.5**3 / 3 + w * 0.5**4 / 8) / (modulus * props.second_moment_height)
+
+
+def test_by_default_e_is_certain_and_the_parameters_are_the_papers():
+    assert crosslink.Tolerances().youngs_modulus is None
+    r = crosslink.run_study(["hollow_trapezoid"], [1], elastic=True).results[0]
+    assert r.parameter_names == ("a", "b", "h", "t", "link_length", "torque_error")
+
+
+def test_an_e_band_adds_one_parameter_before_the_torque():
+    r = crosslink.run_study(["solid_circle"], [1], elastic=True, tolerances=ONLY_E).results[0]
+    assert r.parameter_names == ("r", "link_length", "youngs_modulus", "torque_error")
+    assert r.n_runs == 16
+    e = r.parameter_values[:, 2]
+    assert sorted(set(e)) == pytest.approx([200e9 * 0.95, 200e9 * 1.05], rel=1e-15)
+    assert r.runs_frame()["youngs_modulus"].tolist() == e.tolist()
+    assert (
+        "youngs_modulus"
+        in crosslink.run_study(
+            ["solid_circle", "hollow_trapezoid"], [1], elastic=True, tolerances=ONLY_E
+        )
+        .runs_dataframe()
+        .columns
+    )
+
+
+def test_with_only_e_uncertain_each_run_sags_by_its_own_modulus():
+    """Every other band is zero, so each run is the nominal rigid tip plus its own sag."""
+    case = crosslink.PAPER_CASES[1]
+    section = crosslink.PAPER_SECTIONS["solid_circle"]
+    r = crosslink.run_study([section], [case], elastic=True, tolerances=ONLY_E).results[0]
+    tf = case.theta_final
+    rigid_tip = np.array([0.5 * math.cos(tf), 0.5 * math.sin(tf)])
+    normal_down = np.array([math.sin(tf), -math.cos(tf)])
+    for modulus, end in zip(r.parameter_values[:, 2], r.end_positions, strict=True):
+        sag = _closed_sag(section, modulus) * math.cos(tf)
+        assert end == pytest.approx(rigid_tip + sag * normal_down, rel=1e-9, abs=1e-12)
+    # the stiffer half ends nearer the target
+    stiff = r.parameter_values[:, 2] > 200e9
+    miss = np.linalg.norm(r.end_positions - rigid_tip, axis=1)
+    assert np.all(miss[stiff] < miss[~stiff].min())
+
+
+@pytest.mark.parametrize("method", ["monte-carlo", "sobol", "unscented", "linear"])
+def test_every_propagation_method_spreads_the_tip_by_e(method):
+    """With only E uncertain the tip spreads along the link's normal by σ_E ∂sag/∂E."""
+    from crosslink.propagation import propagate
+
+    case = crosslink.PAPER_CASES[1]
+    section = crosslink.PAPER_SECTIONS["solid_circle"]
+    res = propagate(section, case, method, 4096, seed=5, elastic=True, tolerances=ONLY_E)
+    assert res.n_parameters == 4
+    sag = _closed_sag(section, 200e9) * math.cos(case.theta_final)
+    sigma_e = 0.05 / 3  # the band is 3σ
+    # sag ∝ 1/E: to first order σ_sag = sag σ_E/E; the second-order term is ~σ_E² ≈ 3e-4
+    small, large = sorted(res.measures.eigenvalues)
+    assert math.sqrt(large) == pytest.approx(sag * sigma_e, rel=0.03 if method == "monte-carlo"
+                                             else 2e-3)  # fmt: skip
+    assert small < 1e-6 * large
+
+
+def test_an_e_band_needs_the_elastic_end_position():
+    with pytest.raises(crosslink.InvalidParameterError, match=r"tolerances\.youngs_modulus") as err:
+        crosslink.StudyOptions(tolerances=ONLY_E)
+    assert "elastic" in str(err.value)
+    with pytest.raises(crosslink.InvalidParameterError, match=r"tolerances\.youngs_modulus"):
+        crosslink.Tolerances(youngs_modulus=0.05)
+    with pytest.raises(crosslink.InvalidParameterError, match="worst_case_level"):
+        crosslink.Tolerances(youngs_modulus=crosslink.Band(-0.5, 0.5), sigma_level=1.0)
+
+
+def test_the_command_line_and_design_files_take_an_e_band(capsys, tmp_path):
+    import io
+
+    import pandas as pd
+
+    from crosslink.cli import main
+    from crosslink.designfile import DesignFileError, read_design, write_design
+
+    args = ["study", "--sections", "solid_circle", "--cases", "1", "--out", "-"]
+    assert main([*args, "--elastic", "--youngs-tol", "0.05"]) == 0
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert frame["n_parameters"].tolist() == [4] and frame["n_runs"].tolist() == [16]
+    assert main([*args, "--elastic", "--youngs-band", "-0.02", "0.05"]) == 0
+    capsys.readouterr()
+    assert main([*args, "--youngs-tol", "0.05"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "tolerances.youngs_modulus" in err
+    assert main([*args, "--elastic", "--youngs-tol", "0.05", "--youngs-band", "0", "0"]) == 2
+    assert "--youngs-tol" in capsys.readouterr().err
+
+    text = ("paper_sections = true\ncases = [1]\n[options]\nelastic = true\n"
+            "[tolerances]\nyoungs_modulus = [-0.05, 0.05]\n")  # fmt: skip
+    design = read_design(text)
+    assert design.options.tolerances.youngs_modulus == E_BAND
+    again = read_design(write_design(design.sections, design.cases, design.options))
+    assert again.options == design.options
+    plain = read_design("paper_sections = true\ncases = [1]\n")
+    assert "youngs_modulus = [" not in write_design(plain.sections, plain.cases, plain.options)
+    with pytest.raises(DesignFileError, match=r"\[tolerances\]: youngs_modulus = 0.05"):
+        read_design("paper_sections = true\ncases = [1]\n[tolerances]\nyoungs_modulus = 0.05\n")
+
+
+def test_an_arm_refuses_the_elastic_end_position():
+    from crosslink import multilink, planar
+
+    link = planar.Link(crosslink.PAPER_SECTIONS["solid_circle"], 0.5)
+    arm = planar.PlanarArm((link, link), payload_mass=5.0, gravity=9.81)
+    motion = multilink.JointMotion((0.5, 0.5), 1.0)
+    with pytest.raises(crosslink.InvalidParameterError, match="elastic") as err:
+        multilink.run_arm_study(arm, motion, crosslink.StudyOptions(elastic=True))
+    assert "rigid" in str(err.value)
