@@ -167,7 +167,7 @@ def test_a_link_with_query_parameters_restores_the_settings(page, server):
     expect(page.get_by_role("slider", name="Motion time T [s]")).to_have_value("1")
     mpd_shared = page.locator(METRIC).first.inner_text()
     page.reload()
-    expect(page.locator(CHART)).to_have_count(3, timeout=60_000)
+    expect(page.locator(CHART)).to_have_count(4, timeout=60_000)
     settle(page)
     expect(page.locator(METRIC).first).to_have_text(mpd_shared)
     assert re.search(r"payload=2\.5", page.url)
