@@ -126,6 +126,7 @@ __all__ = [
     "DesignFileError",
     "load_design",
     "read_design",
+    "write_arm_design",
     "write_design",
 ]
 
@@ -467,6 +468,16 @@ def write_design(
             if not isinstance(item, cls):
                 raise InvalidParameterError(f"{what}[{name!r}]", item, f"a {cls.__name__}")
     lines = ["# A crosslink design (SI units): crosslink study --design THIS_FILE"]
+    lines += _section_tables(sections)
+    for name, case in cases.items():
+        fields = {"name": name, **{f.name: getattr(case, f.name) for f in dataclasses.fields(case)
+                                   if f.name != "name"}}  # fmt: skip
+        lines += _table("[[case]]", fields)
+    return "\n".join(lines + _option_tables(options)) + "\n"
+
+
+def _section_tables(sections: Mapping[str, Section]) -> list[str]:
+    lines: list[str] = []
     for name, section in sections.items():
         if isinstance(section, Polygon):
             fields: dict[str, Any] = {"family": section.kind, "outer": section.outer}
@@ -476,21 +487,98 @@ def write_design(
         else:
             fields = {"family": section.kind, **section.dimensions}
         lines += _table(f"[sections.{_toml(name)}]", fields)
-    for name, case in cases.items():
-        fields = {"name": name, **{f.name: getattr(case, f.name) for f in dataclasses.fields(case)
-                                   if f.name != "name"}}  # fmt: skip
-        lines += _table("[[case]]", fields)
+    return lines
+
+
+def _option_tables(options: StudyOptions, per_link: bool = False) -> list[str]:
+    """[options], [material], [tolerances] and [solver]; an arm's without the per-link ones."""
+    lines: list[str] = []
     chosen = options.material
+    skip = {"tolerances", "solver", "material", *(_PER_LINK if per_link else ())}
     plain = {f.name: getattr(options, f.name) for f in dataclasses.fields(options)
-             if f.name not in ("tolerances", "solver", "material")}  # fmt: skip
-    if isinstance(chosen, str):
+             if f.name not in skip}  # fmt: skip
+    if isinstance(chosen, str) and not per_link:
         plain["material"] = chosen
     lines += _table("[options]", plain)
-    if isinstance(chosen, Material):
+    if isinstance(chosen, Material) and not per_link:
         lines += _table("[material]", dataclasses.asdict(chosen))
     tol = options.tolerances
     bands = {f.name: getattr(tol, f.name) for f in dataclasses.fields(tol)}
     lines += _table("[tolerances]", {key: [v.lower, v.upper] if isinstance(v, Band) else v
                                      for key, v in bands.items() if v is not None})  # fmt: skip
     lines += _table("[solver]", dataclasses.asdict(options.solver))
-    return "\n".join(lines) + "\n"
+    return lines
+
+
+def write_arm_design(
+    arm: PlanarArm,
+    motion: JointMotion,
+    options: StudyOptions,
+    control: Control | None = None,
+    compare: Mapping[str, Section] | None = None,
+    compare_link: int = 1,
+) -> str:
+    """The design file (TOML) of an arm's study: :func:`read_design` gives it back.
+
+    With ``compare`` (name → section), each of them on link ``compare_link`` in turn
+    (:func:`crosslink.multilink.compare_link_sections`); without, the one arm. Every
+    link's section is written as a ``[sections.NAME]`` table (the compared one's name
+    where it is one of them, else ``linkK``), so ``crosslink study --design FILE``
+    computes what the API does, bit for bit.
+
+    Raises
+    ------
+    InvalidParameterError
+        For something that is not an arm, motion, options or control, a link whose
+        material is not a named one, a ``compare_link`` not in 1 to n, or (with
+        ``compare``) another link whose section is not one of the compared.
+    """
+    ctrl = Control() if control is None else control
+    for name, value, cls in (
+        ("arm", arm, PlanarArm),
+        ("motion", motion, JointMotion),
+        ("options", options, StudyOptions),
+        ("control", ctrl, Control),
+    ):
+        if not isinstance(value, cls):
+            raise InvalidParameterError(name, value, f"a {cls.__name__}")  # fmt: skip
+    compare = dict(compare or {})
+    if compare and (isinstance(compare_link, bool) or compare_link not in range(1, arm.n + 1)):
+        raise InvalidParameterError("compare_link", compare_link, f"a link from 1 to {arm.n}")
+    sections = dict(compare)
+    link_names = []
+    for k, link in enumerate(arm.links, 1):
+        if not isinstance(link.material, str):
+            raise InvalidParameterError(
+                f"link {k}: material",
+                link.material,
+                "a named material (" + ", ".join(NAMED_MATERIALS) + ")",
+            )
+        name = next((n for n, sec in sections.items() if sec == link.section), None)
+        if compare and k == compare_link:
+            name = name or next(iter(compare))  # its section is replaced in turn anyway
+        elif compare and name is None:
+            # the file's sections are what link `compare_link` takes in turn: one more
+            # would be compared too
+            raise InvalidParameterError(
+                f"link {k}: section", link.section.kind,
+                "one of the compared sections (a file's [sections.NAME] are all compared)",
+            )  # fmt: skip
+        name = name or f"link{k}"
+        sections.setdefault(name, link.section)
+        link_names.append(name)
+    lines = ["# A crosslink arm design (SI units): crosslink study --design THIS_FILE"]
+    lines += _section_tables(sections)
+    head: dict[str, Any] = {"payload_mass": arm.payload_mass, "gravity": arm.gravity}
+    if compare:
+        head["compare_link"] = compare_link
+    lines += _table("[arm]", head)
+    for name, link in zip(link_names, arm.links, strict=True):
+        lines += _table("[[arm.links]]", {"section": name, "length": link.length,
+                                          "material": link.material, "density": link.density,
+                                          "in_plane_axis": link.in_plane_axis})  # fmt: skip
+    lines += _table("[arm.motion]", {"targets": list(motion.targets),
+                                     "motion_time": motion.motion_time,
+                                     "start": list(motion.start)})  # fmt: skip
+    lines += _table("[arm.control]", dataclasses.asdict(ctrl))
+    return "\n".join(lines + _option_tables(options, per_link=True)) + "\n"

@@ -20,12 +20,15 @@ from plotly.subplots import make_subplots
 from .beam import deflection_curve
 from .errors import InvalidParameterError
 from .metrics import ellipse_outline
+from .multilink import ArmHistory, ArmMethodResult, ArmResult
+from .planar import tip_position as planar_tip
 from .sections import Section
 from .study import CaseResult, RunHistory
 
 __all__ = [
     "COLOURS",
     "arm_animation",
+    "arm_motion_figure",
     "bar_figure",
     "case_bars_figure",
     "convergence_figure",
@@ -34,6 +37,7 @@ __all__ = [
     "methods_figure",
     "motion_figure",
     "mpp_figure",
+    "planar_arm_animation",
     "sections_figure",
     "sensitivity_figure",
     "unvalidated",
@@ -109,15 +113,22 @@ def _colour(name: str, section: Section | None = None) -> str:
     return COLOURS.get(kind, COLOURS.get(name, "#555555"))
 
 
-def _sequence_of(name: str, value: Any, kind: type, what: str) -> list[Any]:
+#: Results with a tip's runs and measures: a one-link study's, or an arm's.
+TIP_RESULTS = (CaseResult, ArmResult)
+_TIP_WANTED = "a sequence of CaseResult or ArmResult objects"
+
+
+def _sequence_of(name: str, value: Any, kind: type | tuple[type, ...], what: str) -> list[Any]:
     """``value`` as a non-empty list of ``kind``; InvalidParameterError saying what is wanted.
 
     Figure builders are called from notebooks with whatever is at hand: a StudyResult where
     its ``results`` belong, a section where a mapping of them does.
     """
     hint = ""
-    if hasattr(value, "results") and kind is CaseResult:
+    if hasattr(value, "results") and kind in (CaseResult, TIP_RESULTS):
         hint = "Pass result.results (the CaseResult objects of a StudyResult)."
+    elif isinstance(value, Mapping) and kind is TIP_RESULTS:
+        hint = "Pass list(results.values()) (the ArmResult objects of compare_link_sections)."
     shown = f"a {type(value).__name__}"  # not its repr: a StudyResult's runs fill a screen
     if isinstance(value, str | bytes | Mapping) or not isinstance(value, Sequence | tuple):
         raise InvalidParameterError(name, shown, what, hint)
@@ -378,7 +389,7 @@ def end_effector_figure(
     The figure is built as one dictionary (the dashboard redraws it on every change, and
     Plotly's incremental ``add_trace``/``update_layout`` cost ~50 ms for six panels).
     """
-    results = _sequence_of("results", results, CaseResult, "a sequence of CaseResult objects")
+    results = _sequence_of("results", results, TIP_RESULTS, _TIP_WANTED)
     n_panels = 1 if overlay else len(results)
     cells = _grid(n_panels, 1 if overlay else columns, 0.06, 0.2)
     layout: dict[str, Any] = {
@@ -553,6 +564,129 @@ def motion_figure(history: RunHistory) -> go.Figure:
     return fig
 
 
+def arm_motion_figure(history: ArmHistory) -> go.Figure:
+    """Each joint's planned angle with the worst-case runs' band, and the nominal torques."""
+    if not isinstance(history, ArmHistory):
+        raise InvalidParameterError("history", history,
+                                    "an ArmHistory (crosslink.multilink.arm_history)")  # fmt: skip
+    t, n = history.times, history.arm.n
+    panels = n + 1
+    columns = 2
+    rows = -(-panels // columns)
+    titles = [f"joint {j + 1} angle q{j + 1} [deg]" for j in range(n)] + ["nominal torques [N·m]"]
+    fig = make_subplots(rows=rows, cols=columns, vertical_spacing=0.5 / rows,
+                        horizontal_spacing=0.1, subplot_titles=titles)  # fmt: skip
+    deg = np.degrees
+    for j in range(n):
+        row, col = j // columns + 1, j % columns + 1
+        lo = deg(history.run_angles[:, j].min(axis=0))
+        hi = deg(history.run_angles[:, j].max(axis=0))
+        fig.add_trace(go.Scatter(
+            x=np.concatenate([t, t[::-1]]), y=np.concatenate([hi, lo[::-1]]), fill="toself",
+            fillcolor="rgba(213,94,0,0.45)", line={"width": 0}, name="worst-case runs (band)",
+            legendgroup="runs", showlegend=j == 0, hoverinfo="skip",
+        ), row=row, col=col)  # fmt: skip
+        fig.add_trace(go.Scatter(
+            x=t, y=deg(history.planned[:, j]), name="planned (nominal arm)", legendgroup="plan",
+            showlegend=j == 0, line={"color": "#0072B2"},
+        ), row=row, col=col)  # fmt: skip
+    row, col = n // columns + 1, n % columns + 1
+    for j, colour in zip(range(n), ("#009E73", "#CC79A7", "#E69F00"), strict=False):
+        fig.add_trace(go.Scatter(x=t, y=history.torque[:, j], name=f"τ{j + 1}",
+                                 line={"color": colour}), row=row, col=col)  # fmt: skip
+    fig.update_xaxes(title_text="time [s]")
+    ctrl = "open loop" if history.control.kind == "open-loop" else "under PD control"
+    fig.update_layout(
+        height=330 * rows,
+        title=f"Motion of the {n}-link arm ({ctrl})",
+        legend=BOTTOM_LEGEND,
+        margin={"t": 90, "b": 90},
+        meta=grid_meta(panels, columns, row_height=170, gap=110, min_width=320, h_space=0.1),
+    )
+    return fig
+
+
+def _chain(lengths: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x, y [m] of base, joints and tip of arms (rows), NaN-separated for one trace."""
+    angles = np.cumsum(q, axis=-1)
+    x = np.cumsum(lengths * np.cos(angles), axis=-1)
+    y = np.cumsum(lengths * np.sin(angles), axis=-1)
+    zero, gap = np.zeros((len(x), 1)), np.full((len(x), 1), np.nan)
+    return np.hstack([zero, x, gap]).ravel(), np.hstack([zero, y, gap]).ravel()
+
+
+def planar_arm_animation(
+    history: ArmHistory, frames: int = 40, exaggeration: float = 1.0
+) -> go.Figure:
+    """Plotly animation of the nominal arm and every worst-case arm, all links [m].
+
+    ``exaggeration`` magnifies each run's joint angles from the plan, q_d + k (q − q_d), as
+    :func:`arm_animation` does for one link; the title states it.
+    """
+    if not isinstance(history, ArmHistory):
+        raise InvalidParameterError("history", history,
+                                    "an ArmHistory (crosslink.multilink.arm_history)")  # fmt: skip
+    if isinstance(exaggeration, bool) or not isinstance(exaggeration, int | float) or not (
+        1 <= exaggeration <= 1e4
+    ):  # fmt: skip
+        raise InvalidParameterError("exaggeration", exaggeration, "a number from 1 to 10,000")
+    idx = np.linspace(0, len(history.times) - 1, frames).round().astype(int)
+    nominal_lengths = np.array([[link.length for link in history.arm.links]])
+
+    def arms(k: int) -> list[dict[str, Any]]:
+        plan = history.planned[k]
+        q = plan + exaggeration * (history.run_angles[:, :, k] - plan)
+        xs, ys = _chain(history.run_lengths, q)
+        nx, ny = _chain(nominal_lengths, plan[None, :])
+        return [
+            {"type": "scatter", "x": xs, "y": ys, "mode": "lines", "name": "worst-case runs",
+             "line": {"color": "rgba(213,94,0,0.35)", "width": 2}},
+            {"type": "scatter", "x": nx[:-1], "y": ny[:-1], "mode": "lines+markers",
+             "name": "nominal arm", "line": {"color": "#0072B2", "width": 6},
+             "marker": {"size": 10}},
+        ]  # fmt: skip
+
+    reach = 1.15 * float(nominal_lengths.sum())
+    tip = planar_tip(nominal_lengths[0], np.array(history.motion.targets))
+    target = {
+        "type": "scatter",
+        "x": [tip[0]],
+        "y": [tip[1]],
+        "mode": "markers",
+        "name": "target",
+        "marker": {"symbol": "star", "size": 16, "color": "#D62728"},
+    }
+    drawn = "" if exaggeration == 1 else f"; the runs' deviations drawn × {exaggeration:g}"
+    ctrl = "open loop" if history.control.kind == "open-loop" else "under PD control"
+    labels = [f"{history.times[k]:.3f}" for k in idx]
+    layout = {
+        "title": {"text": f"The {history.arm.n}-link arm moving to its target ({ctrl}{drawn})"},
+        "height": 520,
+        "xaxis": {"range": [-reach, reach], "title": {"text": "x [m]"}},
+        "yaxis": {"range": [-reach, reach], "title": {"text": "y [m]"}, "scaleanchor": "x",
+                  "scaleratio": 1},
+        "updatemenus": [{
+            "type": "buttons", "showactive": False, "x": 0.05, "y": 1.12,
+            "buttons": [
+                {"label": "play", "method": "animate",
+                 "args": [None, {"frame": {"duration": 60, "redraw": False}, "fromcurrent": True,
+                                 "transition": {"duration": 0}}]},
+                {"label": "pause", "method": "animate",
+                 "args": [[None], {"mode": "immediate", "frame": {"duration": 0}}]},
+            ],
+        }],
+        "sliders": [{
+            "currentvalue": {"prefix": "t = ", "suffix": " s"},
+            "steps": [{"label": f"{history.times[k]:.2f}", "method": "animate",
+                       "args": [[label], {"mode": "immediate", "frame": {"duration": 0}}]}
+                      for k, label in zip(idx, labels, strict=True)],
+        }],
+    }  # fmt: skip
+    frames_ = [{"data": arms(k), "name": label, "traces": [0, 1]}
+               for k, label in zip(idx, labels, strict=True)]  # fmt: skip
+    return _figure({"data": [*arms(idx[0]), target], "layout": layout, "frames": frames_})
+
+
 def arm_animation(history: RunHistory, frames: int = 40, exaggeration: float = 1.0) -> go.Figure:
     """Plotly animation of the nominal arm and the worst-case arms moving to the target [m].
 
@@ -666,8 +800,8 @@ def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figu
     """
     from .propagation import MethodResult
 
-    wanted = "a sequence of MethodResult objects (crosslink.propagation)"
-    results = _sequence_of("results", results, MethodResult, wanted)
+    wanted = "a sequence of MethodResult (or ArmMethodResult) objects"
+    results = _sequence_of("results", results, (MethodResult, ArmMethodResult), wanted)
     colours = {"worst-case": "#D55E00", "monte-carlo": "#0072B2", "sobol": "#56B4E9",
                "unscented": "#009E73", "linear": "#CC79A7"}  # fmt: skip
     data: list[dict[str, Any]] = []
@@ -818,7 +952,7 @@ def mpp_figure(results: Sequence[CaseResult]) -> go.Figure:
     ellipses being about 500 times larger; here each MPP is drawn relative to the target
     with a line of length MPD from the target, labelled with it, one colour per section.
     """
-    results = _sequence_of("results", results, CaseResult, "a sequence of CaseResult objects")
+    results = _sequence_of("results", results, TIP_RESULTS, _TIP_WANTED)
     um = 1e6
     data: list[dict[str, Any]] = []
     reach = 0.0

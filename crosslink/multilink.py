@@ -65,10 +65,12 @@ from .uncertainty import Band, worst_case_levels
 __all__ = [
     "CONTROL_KINDS",
     "METHODS",
+    "ArmHistory",
     "ArmMethodResult",
     "ArmResult",
     "Control",
     "JointMotion",
+    "arm_history",
     "arm_table",
     "compare_link_sections",
     "elbow_angles",
@@ -241,6 +243,11 @@ class ArmResult:
         Whether the ellipse describes the spread.
     gains : (numpy.ndarray, numpy.ndarray) or None
         K_p [N·m/rad] and K_d [N·m·s/rad], n×n, under PD; None in open loop.
+    label : str
+        What tables and figures call it (:func:`compare_link_sections` sets the section's
+        name; default the links' families joined by "+").
+    compared_link : int
+        The link whose section is compared (1-based; default 1).
     """
 
     arm: planar.PlanarArm
@@ -257,6 +264,18 @@ class ArmResult:
     validity: Validity
     gains: tuple[np.ndarray, np.ndarray] | None
     seconds: float
+    label: str = ""
+    compared_link: int = 1
+
+    @property
+    def section_name(self) -> str:
+        """:attr:`label`, or the links' section families joined by "+"."""
+        return self.label or "+".join(link.section.kind for link in self.arm.links)
+
+    @property
+    def section(self) -> Section:
+        """The compared link's section (what a figure colours the result by)."""
+        return self.arm.links[self.compared_link - 1].section
 
     @property
     def axis_ratio(self) -> float:
@@ -386,6 +405,14 @@ def run_arm_study(
         As for :func:`crosslink.run_study`.
     """
     started = time.perf_counter()
+    opts, ctrl = _checked(arm, motion, options, control)
+    if _is_papers(arm, motion, ctrl):
+        return _one_link(arm, motion, opts, ctrl, parameter_names(arm), started)
+    return _studies([arm], motion, opts, ctrl, started)[0]
+
+
+def _checked(arm: Any, motion: Any, options: Any, control: Any) -> tuple[StudyOptions, Control]:
+    """The options and control (defaults for None), once every argument is checked."""
     opts = StudyOptions() if options is None else options
     ctrl = Control() if control is None else control
     if not isinstance(arm, planar.PlanarArm):
@@ -402,27 +429,86 @@ def run_arm_study(
             "The elastic end position is the one-link study's: run_study, or crosslink study "
             "without [arm].",
         )  # fmt: skip
-    names = parameter_names(arm)
-    if arm.n == 1 and ctrl.kind == "open-loop" and motion.start == (0.0,):
-        return _one_link(arm, motion, opts, ctrl, names, started)
-    levels = worst_case_levels(len(names))
+    return opts, ctrl
+
+
+def _is_papers(arm: planar.PlanarArm, motion: JointMotion, ctrl: Control) -> bool:
+    """One link from 0 in open loop: computed by :func:`crosslink.run_study` itself."""
+    return arm.n == 1 and ctrl.kind == "open-loop" and motion.start == (0.0,)
+
+
+_FIELDS = ("mu", "nu", "inertia", "lengths")
+
+
+def _concat(parts: list[planar.ArmParameters]) -> planar.ArmParameters:
+    """Batches of arm parameters (leading axis: runs) as one batch."""
+    return planar.ArmParameters(**{f: np.concatenate([getattr(p, f) for p in parts])
+                                   for f in _FIELDS}, gravity=parts[0].gravity)  # fmt: skip
+
+
+def _repeat(p: planar.ArmParameters, k: int) -> planar.ArmParameters:
+    """One arm's parameters as a batch of ``k`` identical runs."""
+    return planar.ArmParameters(**{f: np.broadcast_to(getattr(p, f), (k, *getattr(p, f).shape))
+                                   for f in _FIELDS}, gravity=p.gravity)  # fmt: skip
+
+
+def _studies(
+    arms: list[planar.PlanarArm], motion: JointMotion, opts: StudyOptions, ctrl: Control,
+    started: float,
+) -> list[ArmResult]:  # fmt: skip
+    """The worst-case studies of arms of the same case, integrated in one batch.
+
+    Each run is driven by its own arm's nominal torque (and gains), so a run's motion is
+    what it is in a study of its arm alone; the batch shares only the solver's steps.
+    """
+    designs = [_corners(a, opts) for a in arms]
+    run_params = [_run_parameters(a, d[2]) for a, d in zip(arms, designs, strict=True)]
+    sizes = [len(d[2]) for d in designs]
+    nominals = [a.parameters() for a in arms]
+    n = arms[0].n
+    errors = np.vstack([d[2][:, -n:] for d in designs])
+    gains = [_gains(p, motion, ctrl) for p in nominals]
+    peaks = ([_peak_torques(p, motion) for p in nominals] if opts.torque_error == "peak"
+             else None)  # fmt: skip
+    if len(arms) == 1:
+        runs, p_nom = run_params[0], nominals[0]
+        gain, peak = gains[0], None if peaks is None else peaks[0]
+    else:
+        runs = _concat(run_params)
+        p_nom = _concat([_repeat(p, k) for p, k in zip(nominals, sizes, strict=True)])
+        gain = None if gains[0] is None else tuple(
+            np.concatenate([np.broadcast_to(g[i], (k, n, n)) for g, k in zip(gains, sizes,
+                                                                              strict=True)])
+            for i in (0, 1))  # fmt: skip
+        peak = None if peaks is None else np.repeat(np.array(peaks), sizes, axis=0)
+    q_all = _integrate(runs, p_nom, motion, errors, opts, ctrl, gain, peak)
+    results = []
+    for arm, (levels, nominal, values), params, q_end, own_gains in zip(
+        arms, designs, run_params, np.split(q_all, np.cumsum(sizes)[:-1]), gains, strict=True
+    ):
+        positions = planar.tip_position(params.lengths, q_end)
+        target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
+        measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
+        validity = _judge(arm, ctrl, levels, positions, opts)
+        for arr in (nominal, levels, values, q_end, positions):
+            arr.setflags(write=False)
+        results.append(ArmResult(
+            arm=arm, motion=motion, control=ctrl, parameter_names=parameter_names(arm),
+            nominal_values=nominal, levels=levels, parameter_values=values,
+            end_joint_angles=q_end, end_positions=positions,
+            target=(float(target[0]), float(target[1])), measures=measures, validity=validity,
+            gains=own_gains, seconds=time.perf_counter() - started,
+        ))  # fmt: skip
+    return results
+
+
+def _corners(arm: planar.PlanarArm, opts: StudyOptions) -> tuple[np.ndarray, ...]:
+    """The worst-case design: coded levels, nominal values and every run's values."""
+    levels = worst_case_levels(len(parameter_names(arm)))
     low, high = (np.array(x) for x in zip(*(opts.tolerances.corner_fractions(b)
                                              for b in _bands(arm, opts)), strict=True))  # fmt: skip
     nominal = _nominal(arm)
-    values = _values(arm, nominal, np.where(levels < 0, low, high))
-    q_end, positions = _ends(arm, motion, opts, ctrl, values)
-    target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
-    measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
-    validity = _judge(arm, ctrl, levels, positions, opts)
-    for arr in (nominal, levels, values, q_end, positions):
-        arr.setflags(write=False)
-    return ArmResult(
-        arm=arm, motion=motion, control=ctrl, parameter_names=names, nominal_values=nominal,
-        levels=levels, parameter_values=values, end_joint_angles=q_end,
-        end_positions=positions, target=(float(target[0]), float(target[1])),
-        measures=measures, validity=validity, gains=_gains(arm.parameters(), motion, ctrl),
-        seconds=time.perf_counter() - started,
-    )  # fmt: skip
+    return levels, nominal, _values(arm, nominal, np.where(levels < 0, low, high))
 
 
 def _bands(arm: planar.PlanarArm, opts: StudyOptions) -> list[Band]:
@@ -481,8 +567,13 @@ def _integrate(
     ctrl: Control,
     gains: tuple[np.ndarray, np.ndarray] | None,
     peaks: np.ndarray | None,
-) -> np.ndarray:
-    """q(T) of every run, integrated in one batch in normalised time [rad], shape (N, n)."""
+    grid: np.ndarray | None = None,
+) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """q(T) of every run, integrated in one batch in normalised time [rad], shape (N, n).
+
+    With ``grid`` (sorted normalised times ending at 1), also q at those times, shape
+    (N, n, len(grid)).
+    """
     n_runs, n = errors.shape
     t_motion = motion.motion_time
     solver: SolverOptions = opts.solver
@@ -494,6 +585,13 @@ def _integrate(
     def actuator(command: np.ndarray) -> np.ndarray:
         return command * scale if offset is None else command + offset
 
+    def feedback(error: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """K_p e + K_d ė, with one gain matrix for all runs or one per run."""
+        kp, kd = gains
+        if kp.ndim == 2:
+            return error @ kp.T + rate @ kd.T
+        return np.einsum("rjk,rk->rj", kp, error) + np.einsum("rjk,rk->rj", kd, rate)
+
     def rhs(s: float, y: np.ndarray) -> np.ndarray:
         if time.perf_counter() > deadline:
             raise _OutOfTime
@@ -504,23 +602,91 @@ def _integrate(
         if gains is None:
             command = np.broadcast_to(tau_nom, (n_runs, n))
         else:
-            kp, kd = gains
             error, rate = q_d - q, qd_d - dq / t_motion
-            command = (tau_nom if ctrl.feedforward else 0.0) + error @ kp.T + rate @ kd.T
+            command = (tau_nom if ctrl.feedforward else 0.0) + feedback(error, rate)
         ddq = planar.normalised_acceleration(runs, q, dq, actuator(command), t_motion)
         return np.concatenate([dq.ravel(), ddq.ravel()])
 
     dtype = np.result_type(runs.mu, errors, float)  # complex for a complex-step derivative
     y0 = np.concatenate([np.tile(start, n_runs), np.zeros(n_runs * n)]).astype(dtype)
     with np.errstate(all="ignore"):
-        end, _ = _step_through(rhs, y0, solver, None, n_runs * n)
+        end, history = _step_through(rhs, y0, solver, grid, n_runs * n)
     end = end.reshape(n_runs, n)
     bad = ~np.all(np.isfinite(end), axis=1)
+    if history is not None:
+        history = history.reshape(n_runs, n, -1)
+        bad |= ~np.all(np.isfinite(history), axis=(1, 2))
     if np.any(bad):
         raise IntegrationError(
             f"forward dynamics produced non-finite angles in {int(bad.sum())} of {n_runs} runs"
         )
-    return end
+    return end if history is None else (end, history)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ArmHistory:
+    """Time histories of an arm's worst-case runs, for plots and animations.
+
+    Attributes
+    ----------
+    arm : PlanarArm
+    motion : JointMotion
+    control : Control
+    times : numpy.ndarray, shape (k,)
+        Sample times [s].
+    planned : numpy.ndarray, shape (k, n)
+        The planned joint angles q_d(t) [rad] (the nominal arm follows them exactly).
+    torque : numpy.ndarray, shape (k, n)
+        The nominal joint torques τ_nom(t) [N·m].
+    run_angles : numpy.ndarray, shape (N, n, k)
+        Each run's q(t) [rad].
+    run_lengths : numpy.ndarray, shape (N, n)
+        Each run's link lengths [m].
+    """
+
+    arm: planar.PlanarArm
+    motion: JointMotion
+    control: Control
+    times: np.ndarray
+    planned: np.ndarray
+    torque: np.ndarray
+    run_angles: np.ndarray
+    run_lengths: np.ndarray
+
+
+def arm_history(
+    arm: planar.PlanarArm,
+    motion: JointMotion,
+    options: StudyOptions | None = None,
+    control: Control | None = None,
+    n_points: int = 201,
+) -> ArmHistory:
+    """Integrate an arm's worst-case runs and return q(t) of each (:class:`ArmHistory`).
+
+    The runs are :func:`run_arm_study`'s, in its order, integrated in one batch with the
+    same stepping, so q(T) is its ``end_joint_angles`` (a test); for the paper's arm (one
+    link from 0, open loop), which the study computes with :func:`crosslink.run_study`'s
+    own equation, to the solver's tolerance.
+
+    Raises
+    ------
+    InvalidParameterError
+        For ``n_points`` outside 2 to 5000, and as :func:`run_arm_study`.
+    """
+    if isinstance(n_points, bool) or not isinstance(n_points, int) or not 2 <= n_points <= 5000:
+        raise InvalidParameterError("n_points", n_points, "an integer from 2 to 5000")
+    opts, ctrl = _checked(arm, motion, options, control)
+    _, _, values = _corners(arm, opts)
+    runs = _run_parameters(arm, values)
+    p_nom = arm.parameters()
+    peaks = _peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
+    s = np.linspace(0.0, 1.0, n_points)
+    _, history = _integrate(runs, p_nom, motion, values[:, -arm.n :], opts, ctrl,
+                            _gains(p_nom, motion, ctrl), peaks, grid=s)  # fmt: skip
+    q_d, qd_d, qdd_d = motion.at(s)
+    return ArmHistory(arm=arm, motion=motion, control=ctrl, times=s * motion.motion_time,
+                      planned=q_d, torque=planar.inverse_dynamics(p_nom, q_d, qd_d, qdd_d),
+                      run_angles=history, run_lengths=np.asarray(runs.lengths))  # fmt: skip
 
 
 def _one_link(
@@ -575,13 +741,21 @@ def compare_link_sections(
         raise InvalidParameterError("link", link, f"a link number from 1 to {arm.n}")
     if not isinstance(sections, dict) or not sections:
         raise InvalidParameterError("sections", sections, "a non-empty dict of names to Sections")
-    results = {}
+    started = time.perf_counter()
+    opts, ctrl = _checked(arm, motion, options, control)
+    arms = []
     for name, section in sections.items():
+        if not isinstance(section, Section):
+            raise InvalidParameterError(f"sections[{name!r}]", section, "a Section")
         links = list(arm.links)
         links[link - 1] = dataclasses.replace(links[link - 1], section=section)
-        results[name] = run_arm_study(dataclasses.replace(arm, links=tuple(links)), motion,
-                                      options, control)  # fmt: skip
-    return results
+        arms.append(dataclasses.replace(arm, links=tuple(links)))
+    if _is_papers(arm, motion, ctrl):  # each as the one-link study computes it
+        studies = [run_arm_study(a, motion, opts, ctrl) for a in arms]
+    else:
+        studies = _studies(arms, motion, opts, ctrl, started)
+    return {name: dataclasses.replace(r, label=name, compared_link=link)
+            for name, r in zip(sections, studies, strict=True)}  # fmt: skip
 
 
 def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:
@@ -624,6 +798,20 @@ class ArmMethodResult:
     validity: Validity | None
     warning: str
 
+    def row(self) -> dict[str, Any]:
+        """One table row: method, runs, the tip's measures, the MPP's error, time, warning."""
+        v = self.validity
+        return {
+            "method": self.method,
+            "n_runs": self.n_runs,
+            **measure_columns(self.measures),
+            "mpp_std_error": self.mpp_std_error,
+            "end_angle_spread": None if v is None else v.end_angle_spread,
+            "nonlinearity": None if v is None else v.nonlinearity,
+            "seconds": self.seconds,
+            "warning": self.warning,
+        }
+
 
 def _check_values(values: np.ndarray, n: int) -> None:
     bad = np.any(values[:, :-n].real <= 0, axis=1) | np.any(values[:, -n:].real <= -1, axis=1)
@@ -662,18 +850,13 @@ def propagate_arm(
     """
     check_choice("method", method, METHODS)
     started = time.perf_counter()
-    opts = StudyOptions() if options is None else options
-    ctrl = Control() if control is None else control
+    opts, ctrl = _checked(arm, motion, options, control)
     if method == "worst-case":
         r = run_arm_study(arm, motion, opts, ctrl)
         return ArmMethodResult(method, r.measures, None, len(r.levels), r.seconds,
                                r.end_positions, r.validity, r.validity.warning)  # fmt: skip
     check_samples(method, samples)
     rng = normalise_seed(seed)
-    if not isinstance(arm, planar.PlanarArm):
-        raise InvalidParameterError("arm", arm, "a PlanarArm")
-    if not isinstance(motion, JointMotion) or motion.n != arm.n:
-        raise InvalidParameterError("motion", motion, f"a JointMotion with {arm.n} targets")
     nominal = _nominal(arm)
     bands = _bands(arm, opts)
     tol = opts.tolerances

@@ -545,8 +545,12 @@ def convergence_row(result: MethodResult) -> dict[str, float]:
     InvalidParameterError
         If the result is not from "monte-carlo" or "sobol".
     """
-    if not isinstance(result, MethodResult):
-        raise InvalidParameterError("result", result, "a MethodResult of propagate()")
+    from .multilink import ArmMethodResult  # imports this module
+
+    if not isinstance(result, MethodResult | ArmMethodResult):
+        raise InvalidParameterError(
+            "result", result, "a MethodResult of propagate() or an ArmMethodResult"
+        )
     if result.mpp_std_error is None:
         raise InvalidParameterError("result.method", result.method, "monte-carlo or sobol")
     n = result.n_runs

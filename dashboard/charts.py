@@ -15,23 +15,28 @@ from typing import Any
 import plotly.graph_objects as go
 
 import crosslink
+from crosslink import multilink
 from crosslink.figures import (
     arm_animation,
+    arm_motion_figure,
     bar_figure,
     deflection_figure,
     end_effector_figure,
     motion_figure,
     mpp_figure,
+    planar_arm_animation,
     unvalidated,
 )
 
 __all__ = [
     "BEAM_BARS",
     "TEMPLATE",
+    "arm_motion_charts",
     "explore_charts",
     "figure_json",
     "motion_charts",
     "stiffness_charts",
+    "tip_charts",
 ]
 
 #: Transparent backgrounds, grid lines that read on both themes, the app's font size. It
@@ -63,13 +68,19 @@ def explore_charts(
     result: crosslink.StudyResult, overlay: bool, equal_axes: bool
 ) -> tuple[str, str, str, str]:
     """Explore's end-effector panels, its MPP close-up and its MPD and area bars (JSON)."""
-    names = tuple(r.section_name for r in result.results)
-    kinds = tuple(r.section.kind for r in result.results)
-    mpd = tuple(r.measures.mpd for r in result.results)
-    area = tuple(r.measures.area for r in result.results)
+    return tip_charts(result.results, overlay, equal_axes)
+
+
+def tip_charts(results: Any, overlay: bool, equal_axes: bool) -> tuple[str, str, str, str]:
+    """:func:`explore_charts` of any tip results (one link's CaseResults or ArmResults)."""
+    results = list(results)
+    names = tuple(r.section_name for r in results)
+    kinds = tuple(r.section.kind for r in results)
+    mpd = tuple(r.measures.mpd for r in results)
+    area = tuple(r.measures.area for r in results)
     return (
-        figure_json(end_effector_figure(result.results, overlay=overlay, equal_axes=equal_axes)),
-        figure_json(mpp_figure(result.results)),
+        figure_json(end_effector_figure(results, overlay=overlay, equal_axes=equal_axes)),
+        figure_json(mpp_figure(results)),
         figure_json(bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3,
                                kinds=kinds)),
         figure_json(bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6,
@@ -123,6 +134,19 @@ def motion_charts(
     history = crosslink.run_history(section, case, options, n_points=241, name=name)
     return (figure_json(motion_figure(history)),
             figure_json(arm_animation(history, exaggeration=exaggeration)))  # fmt: skip
+
+
+def arm_motion_charts(
+    arm: Any, section: crosslink.Section, case: crosslink.Case,
+    options: crosslink.StudyOptions, exaggeration: float = 1.0,
+) -> tuple[str, str]:  # fmt: skip
+    """Motion's charts for an arm (:class:`dashboard.arms.ArmInputs`) with ``section`` on
+    link 1: each joint's angle and the torques, and the animation of all its links.
+    """  # noqa: D205
+    history = multilink.arm_history(arm.arm(section, case, options), arm.motion(case), options,
+                                    arm.control, n_points=241)  # fmt: skip
+    return (figure_json(arm_motion_figure(history)),
+            figure_json(planar_arm_animation(history, exaggeration=exaggeration)))  # fmt: skip
 
 
 def bars_chart(*args: Any, **kwargs: Any) -> str:

@@ -19,13 +19,15 @@ import pandas as pd
 import streamlit as st
 
 import crosslink
+from crosslink import multilink
 from crosslink.presets import case_label
 from crosslink.propagation import MethodResult, propagate
 from crosslink.sections import SECTION_TYPES
-from dashboard import charts, workers
+from dashboard import arms, charts, workers
 
 #: Hash crosslink's frozen parameter objects by their exact repr.
-HASH = {cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions)}
+HASH = {cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions,
+                              arms.ArmInputs)}  # fmt: skip
 
 
 @st.cache_data(max_entries=600, show_spinner=False, hash_funcs=HASH)
@@ -137,3 +139,63 @@ def method_result(
     """One propagation method for one section and case (seeded, so cacheable)."""
     return workers.run(propagate, section, case, method, samples, seed, options, name=name,
                        case_name=case_label(case))  # fmt: skip
+
+
+# -- an arm of several links, or under feedback (:mod:`dashboard.arms`) ------------------
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
+def _arm_study(
+    arm: arms.ArmInputs,
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> dict[str, multilink.ArmResult]:
+    return workers.run(arms.compare, arm, dict(sections), case, options)
+
+
+def arm_study(
+    arm: arms.ArmInputs,
+    sections: dict[str, crosslink.Section],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> dict[str, multilink.ArmResult]:
+    """The arm with each section on link 1, the others fixed (section name → result)."""
+    return _arm_study(arm, tuple(sections.items()), case, options)
+
+
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
+def arm_explore_charts(
+    arm: arms.ArmInputs,
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+    overlay: bool,
+    equal_axes: bool,
+) -> tuple[str, str, str, str]:
+    """:func:`explore_charts` of the arm's comparison (JSON, built in a worker)."""
+    results = arm_study(arm, dict(sections), case, options)
+    return workers.run(charts.tip_charts, list(results.values()), overlay, equal_axes)
+
+
+@st.cache_data(max_entries=64, show_spinner=False, hash_funcs=HASH)
+def arm_motion_charts(
+    arm: arms.ArmInputs, section: crosslink.Section, case: crosslink.Case,
+    options: crosslink.StudyOptions, exaggeration: float = 1.0,
+) -> tuple[str, str]:  # fmt: skip
+    """Motion's charts for the arm with ``section`` on link 1 (JSON, worker-built)."""
+    return workers.run(charts.arm_motion_charts, arm, section, case, options, exaggeration)
+
+
+@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
+def arm_method_result(
+    arm: arms.ArmInputs,
+    section: crosslink.Section,
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+    method: str,
+    samples: int,
+    seed: int,
+) -> multilink.ArmMethodResult:
+    """One propagation method for the arm with ``section`` on link 1 (seeded: cacheable)."""
+    return workers.run(multilink.propagate_arm, arm.arm(section, case, options),
+                       arm.motion(case), method, samples, seed, options,
+                       arm.control)  # fmt: skip

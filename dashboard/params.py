@@ -313,6 +313,47 @@ PAYLOAD = Param("payload", "Payload m_p [kg]", 0.0, 20.0, 5.0, 0.1)
 GRAVITY = Param("g", "Gravity g [m/s²]", 0.0, 20.0, 9.81, 0.01)
 THETA = Param("theta", "Final angle θf [deg]", -180.0, 180.0, 60.0, 1.0, "%.0f")
 
+# -- the arm: links beyond the first, and control ------------------------------------------
+LINKS = Choice(
+    "links",
+    "Number of links",
+    ("1", "2", "3"),
+    "1",
+    horizontal=True,
+    help="1: the paper's arm. With 2 or 3, link 1 takes each section in turn (the others "
+    "fixed, as set below): what the six-section comparison means for a longer arm.",
+)
+#: The links after the first: section (one of the paper's six, with its sidebar
+#: dimensions), length and the joint's final angle relative to the link before it.
+LINK_SECTIONS = {
+    k: Choice(f"l{k}_sec", f"Link {k}: section", tuple(crosslink.PAPER_SECTIONS), "solid_circle",
+              labels={n: n.replace("_", " ") for n in crosslink.PAPER_SECTIONS},
+              widget="selectbox")
+    for k in (2, 3)
+}  # fmt: skip
+LINK_LENGTHS = {
+    k: Param(f"l{k}_len", f"Link {k}: length [m]", MIN_LINK_LENGTH, 2.0, default, 0.01)
+    for k, default in ((2, 0.4), (3, 0.3))
+}
+JOINT_TARGETS = {
+    k: Param(f"q{k}", f"Joint {k}: final angle [deg] (from link {k - 1})", -180.0, 180.0,
+             30.0, 1.0, "%.0f")
+    for k in (2, 3)
+}  # fmt: skip
+CONTROL = Choice(
+    "control",
+    "Control",
+    ("open-loop", "pd"),
+    "open-loop",
+    labels={"open-loop": "open loop (the paper)", "pd": "PD on the planned motion"},
+    help="PD: u = τ_ff + Kp (q_d − q) + Kd (q̇_d − q̇), Kp = ω² M(q₀), Kd = 2ζω M(q₀), ζ = 1.",
+)
+BANDWIDTH = Param("bw", "PD bandwidth ω/2π [Hz]", 0.5, 20.0, 5.0, 0.1, "%.1f")
+FEEDFORWARD = Flag("ff", "PD: feed-forward the nominal torque", True)
+#: Every key of the arm group.
+ARM_KEYS = ("links", *(s.key for d in (LINK_SECTIONS, LINK_LENGTHS, JOINT_TARGETS)
+                       for s in d.values()), "control", "bw", "ff")  # fmt: skip
+
 # -- tolerances (% of nominal) -----------------------------------------------------------
 TOLERANCES = {
     "dimension": (
@@ -487,7 +528,9 @@ ELASTIC = Flag(
 SETTINGS: dict[str, Setting] = {
     s.key: s
     for s in (
-        EXACT, MOTION_TIME, PAYLOAD, GRAVITY_ON, GRAVITY, THETA,
+        EXACT, MOTION_TIME, PAYLOAD, GRAVITY_ON, GRAVITY, THETA, LINKS,
+        *(d[k] for k in (2, 3) for d in (LINK_SECTIONS, LINK_LENGTHS, JOINT_TARGETS)),
+        CONTROL, BANDWIDTH, FEEDFORWARD,
         *(p for pair in TOLERANCES.values() for p in pair), YOUNGS_TOL, SIGMA_LEVEL,
         WORST_CASE_LEVEL,
         LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,

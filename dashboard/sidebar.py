@@ -22,10 +22,12 @@ from typing import Any, NoReturn
 import streamlit as st
 
 import crosslink
+from crosslink import multilink, planar
 from crosslink.sections import SECTION_TYPES
 
 from . import custom, style
 from . import params as P
+from .arms import ArmInputs
 
 
 @dataclasses.dataclass(frozen=True)
@@ -44,6 +46,8 @@ class Inputs:
         Setting key (or section name) → message, for every input that is invalid.
     custom : dict
         URL key → text of every section of one's own in the settings (valid or not).
+    arm : ArmInputs or None
+        The arm when it is not the paper's (more links, or feedback); None for the paper's.
     """
 
     sections: dict[str, crosslink.Section]
@@ -51,11 +55,13 @@ class Inputs:
     options: crosslink.StudyOptions | None
     errors: dict[str, str]
     custom: dict[str, str] = dataclasses.field(default_factory=dict)
+    arm: ArmInputs | None = None
 
     @property
     def ready(self) -> bool:
-        """Whether a study can run (valid case and options, at least one section)."""
-        return self.case is not None and self.options is not None and bool(self.sections)
+        """Whether a study can run (valid case, options and arm, at least one section)."""
+        return (self.case is not None and self.options is not None and bool(self.sections)
+                and not any(key in self.errors for key in P.ARM_KEYS))  # fmt: skip
 
 
 def _message(p: P.Param, value: float, err: Exception) -> str:
@@ -165,6 +171,44 @@ def _sections(
     return sections
 
 
+def _arm(
+    v: dict[str, Any],
+    errors: dict[str, str],
+    sections: dict[str, crosslink.Section],
+    options: crosslink.StudyOptions | None,
+) -> ArmInputs | None:
+    """The arm, or None for the paper's (one link, open loop); errors at their inputs."""
+    n = int(v[P.LINKS.key])
+    if n == 1 and v[P.CONTROL.key] == "open-loop":
+        return None
+    if options is not None and options.elastic:
+        errors[P.LINKS.key] = ("**An arm's links are rigid**: the elastic end position is the "
+                               "one-link study's. Turn off the elastic link (Conventions), or "
+                               "go back to one link in open loop.")  # fmt: skip
+        return None
+    others = []
+    for k in range(2, n + 1):
+        name = v[P.LINK_SECTIONS[k].key]
+        if name not in sections:
+            errors[P.LINK_SECTIONS[k].key] = (
+                f"**Link {k}: {name.replace('_', ' ')}** is left out (an input of it is "
+                "invalid): fix it under its section, or choose another.")  # fmt: skip
+            continue
+        if options is not None:  # else the sidebar says what to fix in the options
+            others.append(planar.Link(sections[name], v[P.LINK_LENGTHS[k].key],
+                                      options.material, options.density,
+                                      options.in_plane_axis))  # fmt: skip
+    targets = (
+        P.degrees_to_radians(v[P.THETA.key]),
+        *(P.degrees_to_radians(v[P.JOINT_TARGETS[k].key]) for k in range(2, n + 1)),
+    )
+    control = multilink.Control(v[P.CONTROL.key], 2 * math.pi * v[P.BANDWIDTH.key],
+                                feedforward=v[P.FEEDFORWARD.key])  # fmt: skip
+    if len(others) < n - 1:
+        return None
+    return ArmInputs(tuple(others), targets, control)
+
+
 def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     """The core objects the settings describe, and the text of each solved dimension."""
     errors: dict[str, str] = {}
@@ -172,8 +216,9 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     case = _case(values, errors)
     options = _options(values, errors)
     sections = _sections(values, errors, solved)
+    arm = _arm(values, errors, sections, options)
     mine = {key: values[key] for key in custom.KEYS if values[key]}
-    return Inputs(sections, case, options, errors, mine), solved
+    return Inputs(sections, case, options, errors, mine, arm), solved
 
 
 # -- drawing -----------------------------------------------------------------------------
@@ -216,6 +261,23 @@ def _case_inputs(box: Any, errors: dict[str, str]) -> None:
     _show_error(box, errors, P.GRAVITY.key)
     P.number(box, P.THETA)
     _show_error(box, errors, P.THETA.key)
+
+
+def _arm_inputs(box: Any, errors: dict[str, str]) -> None:
+    n = int(P.choice(box, P.LINKS))
+    _show_error(box, errors, P.LINKS.key)
+    if n > 1:
+        box.caption("Link 1 takes each section in turn, with the Conventions' length; joint 1 "
+                    "goes to the Case's final angle θf.")  # fmt: skip
+    for k in range(2, n + 1):
+        P.choice(box, P.LINK_SECTIONS[k])
+        _show_error(box, errors, P.LINK_SECTIONS[k].key)
+        P.number(box, P.LINK_LENGTHS[k])
+        P.number(box, P.JOINT_TARGETS[k])
+    control = P.choice(box, P.CONTROL)
+    if control == "pd":
+        P.number(box, P.BANDWIDTH)
+        P.flag(box, P.FEEDFORWARD)
 
 
 def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:
@@ -475,6 +537,8 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
     tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), P.YOUNGS_TOL.key,
                       "sigma", "wc")  # fmt: skip
     _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)
+    # a fixed label: Streamlit closes an expander whose label changes
+    _group(sb, "arm", "Arm: links and control", False, P.ARM_KEYS, errors, _arm_inputs)
     _group(sb, "tolerances", "Tolerances [% of nominal]", False, tolerance_keys, errors,
            _tolerance_inputs)  # fmt: skip
     _group(sb, "conventions", "Conventions the paper leaves open", False, ("l",), errors,

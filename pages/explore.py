@@ -2,8 +2,53 @@
 
 import streamlit as st
 
-from dashboard import compute, legacy, sidebar, style, views
+from dashboard import armviews, compute, legacy, sidebar, style, views
 from dashboard import params as P
+
+
+def one_link(inputs: sidebar.Inputs) -> None:
+    """The paper's one-link arm: every section in one batch, as `crosslink study`."""
+    views.affordable_study(inputs.sections, inputs.case, inputs.options)
+    with st.spinner("Integrating the worst-case runs…"):
+        result = views.computed(lambda: compute.study(inputs.sections, inputs.case, inputs.options))
+    views.show_warnings(result)
+    left, right = st.columns(2)
+    overlay = P.page_flag(left, P.OVERLAY)
+    equal_axes = P.page_flag(right, P.EQUAL_AXES)
+    end_effector, close_up, mpd_bars, area_bars = compute.explore_charts(
+        tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
+    )
+    style.chart(st, end_effector, "fig_end_effector")
+    st.caption(
+        "The MPD is tens of micrometres and the ellipses tens of millimetres: on the panels "
+        "above, each MPP (×) sits under the target's star. The close-up below draws them at "
+        "their own scale."
+    )
+    style.chart(st, close_up, "fig_mpp")
+
+    names = [r.section_name for r in result.results]
+    mpd = [r.measures.mpd for r in result.results]
+    area = [r.measures.area for r in result.results]
+    best_mpd = names[mpd.index(min(mpd))].replace("_", " ")
+    col1, col2 = st.columns(2)
+    col1.metric("Least MPD", f"{min(mpd) * 1e3:.4g} mm", help=f"{best_mpd}")
+    col1.caption(f"best: **{best_mpd}**")
+    col2.metric("Least ellipse area", f"{min(area) * 1e6:.4g} mm²")
+    col2.caption(f"best: **{names[area.index(min(area))].replace('_', ' ')}**")
+    style.chart(col1, mpd_bars, "fig_mpd")
+    style.chart(col2, area_bars, "fig_area")
+
+    st.subheader("Results")
+    table = views.results_table(result)
+    views.numbers_table(table, "results_table")
+    st.caption(
+        f"{sum(r.n_runs for r in result.results)} runs, integrated in one batch exactly as "
+        "the command line does: the numbers and the CSV files match `crosslink study` / "
+        "`crosslink runs` for these settings byte for byte."
+    )
+    sections, case, options = inputs.sections, inputs.case, inputs.options
+    views.download_buttons(lambda: compute.study(sections, case, options), "crosslink-explore")
+
 
 legacy.leave()
 with sidebar.settings() as inputs:
@@ -15,45 +60,7 @@ with sidebar.settings() as inputs:
     )
 
     if views.need_valid_inputs(inputs):
-        views.affordable_study(inputs.sections, inputs.case, inputs.options)
-        with st.spinner("Integrating the worst-case runs…"):
-            result = views.computed(
-                lambda: compute.study(inputs.sections, inputs.case, inputs.options)
-            )
-        views.show_warnings(result)
-        left, right = st.columns(2)
-        overlay = P.page_flag(left, P.OVERLAY)
-        equal_axes = P.page_flag(right, P.EQUAL_AXES)
-        end_effector, close_up, mpd_bars, area_bars = compute.explore_charts(
-            tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
-        )
-        style.chart(st, end_effector, "fig_end_effector")
-        st.caption(
-            "The MPD is tens of micrometres and the ellipses tens of millimetres: on the panels "
-            "above, each MPP (×) sits under the target's star. The close-up below draws them at "
-            "their own scale."
-        )
-        style.chart(st, close_up, "fig_mpp")
-
-        names = [r.section_name for r in result.results]
-        mpd = [r.measures.mpd for r in result.results]
-        area = [r.measures.area for r in result.results]
-        best_mpd = names[mpd.index(min(mpd))].replace("_", " ")
-        col1, col2 = st.columns(2)
-        col1.metric("Least MPD", f"{min(mpd) * 1e3:.4g} mm", help=f"{best_mpd}")
-        col1.caption(f"best: **{best_mpd}**")
-        col2.metric("Least ellipse area", f"{min(area) * 1e6:.4g} mm²")
-        col2.caption(f"best: **{names[area.index(min(area))].replace('_', ' ')}**")
-        style.chart(col1, mpd_bars, "fig_mpd")
-        style.chart(col2, area_bars, "fig_area")
-
-        st.subheader("Results")
-        table = views.results_table(result)
-        views.numbers_table(table, "results_table")
-        st.caption(
-            f"{sum(r.n_runs for r in result.results)} runs, integrated in one batch exactly as "
-            "the command line does: the numbers and the CSV files match `crosslink study` / "
-            "`crosslink runs` for these settings byte for byte."
-        )
-        sections, case, options = inputs.sections, inputs.case, inputs.options
-        views.download_buttons(lambda: compute.study(sections, case, options), "crosslink-explore")
+        if inputs.arm is not None:
+            armviews.explore(inputs)
+        else:
+            one_link(inputs)

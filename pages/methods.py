@@ -8,7 +8,7 @@ import crosslink.cost
 from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
-from dashboard import compute, legacy, sidebar, style, views
+from dashboard import armviews, compute, legacy, sidebar, style, views
 from dashboard import params as P
 
 legacy.leave()
@@ -25,9 +25,13 @@ with sidebar.settings() as inputs:
     )
 
     if views.need_valid_inputs(inputs):
+        arm = inputs.arm
+        if arm is not None:
+            st.markdown(armviews.describe(arm))
         names = list(inputs.sections)
         left, mid, right = st.columns(3)
-        name = left.selectbox("Section", names, key="methods_section",
+        name = left.selectbox("Section" if arm is None else "Section on link 1", names,
+                              key="methods_section",
                               format_func=lambda n: n.replace("_", " "))  # fmt: skip
         samples = int(mid.select_slider(P.SAMPLES.label, options=P.SAMPLES.options,
                                         value=P.SAMPLES.default, key=P.SAMPLES.key,
@@ -46,20 +50,24 @@ with sidebar.settings() as inputs:
             return max((crosslink.cost.method_cost(section, c, m, n, o) for m in checked),
                        key=lambda cost: cost.seconds)  # fmt: skip
 
-        cost = costliest(case, options)
-        if cost.seconds > P.BUDGET:
+        # an arm has no cost estimate yet: its time limit stops it (TIME_LIMIT)
+        cost = costliest(case, options) if arm is None else None
+        if cost is not None and cost.seconds > P.BUDGET:
             fits = [int(n) for n in P.SAMPLES.options
                     if costliest(case, options, int(n)).seconds <= P.BUDGET]  # fmt: skip
             views.affordable(cost, costliest, case, options,
                              f"at most {fits[-1]:,} samples (Samples)" if fits else "")  # fmt: skip
 
-        results = []
-        bar = st.progress(0.0, text="Propagating…")
-        for k, method in enumerate(methods):
-            results.append(views.computed(lambda m=method: compute.method_result(
-                name, section, case, options, m, samples, int(seed))))  # fmt: skip
-            bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
-        bar.empty()
+        if arm is not None:
+            results = armviews.method_results(inputs, name, methods, samples, int(seed))
+        else:
+            results = []
+            bar = st.progress(0.0, text="Propagating…")
+            for k, method in enumerate(methods):
+                results.append(views.computed(lambda m=method: compute.method_result(
+                    name, section, case, options, m, samples, int(seed))))  # fmt: skip
+                bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
+            bar.empty()
         if results:
             for r in results:
                 if r.warning:
@@ -107,8 +115,9 @@ with sidebar.settings() as inputs:
         rows = []
         bar = st.progress(0.0, text="Sampling…")
         for k, n in enumerate(sizes):
-            r = views.computed(lambda n=n: compute.method_result(
-                name, section, case, options, "monte-carlo", n, int(seed)))  # fmt: skip
+            r = (armviews.convergence_result(inputs, name, n, int(seed)) if arm is not None
+                 else views.computed(lambda n=n: compute.method_result(
+                     name, section, case, options, "monte-carlo", n, int(seed))))  # fmt: skip
             rows.append(convergence_row(r))
             bar.progress((k + 1) / len(sizes), text=f"N = {n:,}")
         bar.empty()

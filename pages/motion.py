@@ -2,31 +2,35 @@
 
 import streamlit as st
 
-from dashboard import compute, legacy, sidebar, style, views
+from dashboard import armviews, compute, legacy, sidebar, style, views
 from dashboard import params as P
 
 legacy.leave()
 with sidebar.settings() as inputs:
     st.title("Motion")
     st.caption(
-        "The joint follows a quintic from 0 to θf with zero velocity and acceleration at both "
-        "ends. The nominal torque comes from inverse dynamics; each worst-case run applies its "
-        "perturbed torque to its perturbed arm **open loop**, so its angle drifts from the plan."
+        "Each joint follows a quintic from 0 to its final angle with zero velocity and "
+        "acceleration at both ends. The nominal torque comes from inverse dynamics; each "
+        "worst-case run applies its perturbed torque to its perturbed arm (**open loop**, unless "
+        "PD control is chosen under *Arm*), so its angles drift from the plan."
     )
 
     if views.need_valid_inputs(inputs):
-        names = list(inputs.sections)
-        name = st.selectbox(
-            "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
-        )
-        views.affordable_study({name: inputs.sections[name]}, inputs.case, inputs.options)
-        deviation = P.page_number(st, P.DEVIATION)
-        with st.spinner("Integrating the runs' time histories…"):
-            motion, animation = views.computed(
-                lambda: compute.motion_charts(
-                    name, inputs.sections[name], inputs.case, inputs.options, deviation
-                )
+        if inputs.arm is not None:
+            armviews.motion(inputs)
+        else:
+            names = list(inputs.sections)
+            name = st.selectbox(
+                "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
             )
-        style.chart(st, motion, "fig_motion")
-        st.subheader("Animation")
-        style.chart(st, animation, "fig_animation")
+            views.affordable_study({name: inputs.sections[name]}, inputs.case, inputs.options)
+            deviation = P.page_number(st, P.DEVIATION)
+            with st.spinner("Integrating the runs' time histories…"):
+                motion, animation = views.computed(
+                    lambda: compute.motion_charts(
+                        name, inputs.sections[name], inputs.case, inputs.options, deviation
+                    )
+                )
+            style.chart(st, motion, "fig_motion")
+            st.subheader("Animation")
+            style.chart(st, animation, "fig_animation")

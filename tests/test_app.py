@@ -459,3 +459,85 @@ def test_an_e_band_needs_the_elastic_link_and_then_adds_a_parameter():
     table = at.dataframe[0].value
     plain = explore({"elastic": "true"}).dataframe[0].value
     assert (table["runs"] == 2 * plain["runs"]).all()
+
+
+# -- arms of two and three links, or under feedback (issue 12, item 7) -------------------------
+def page(name: str, query: dict[str, str], open_groups: tuple[str, ...] = ()) -> AppTest:
+    at = AppTest.from_file(str(ROOT / "pages" / f"{name}.py"), default_timeout=TIMEOUT)
+    for k, v in query.items():
+        at.query_params[k] = v
+    for group in open_groups:
+        at.session_state[f"open_{group}"] = True
+    return at.run()
+
+
+@pytest.mark.parametrize(("name", "n_charts"), [("explore", 4), ("motion", 2), ("methods", 2)])
+def test_two_links_draw_explore_motion_and_methods(name, n_charts):
+    query = {"links": "2", "samples": "1024"} if name == "methods" else {"links": "2"}
+    at = page(name, query)
+    no_trouble(at)
+    assert len(charts(at)) == n_charts
+    assert any("**2-link arm**" in m.value for m in at.markdown)
+    if name == "explore":
+        table = at.dataframe[0].value
+        assert table["section on link 1"].tolist() == [
+            n.replace("_", " ") for n in crosslink.PAPER_SECTIONS]  # fmt: skip
+        assert (table["minor / major [–]"] > 0).all()
+    if name == "motion":
+        assert "2-link arm" in charts(at)[1]["layout"]["title"]["text"]
+
+
+def test_the_one_link_arm_looks_as_it_does_today():
+    at = explore()
+    assert not any("-link arm**" in m.value or "one-link arm**" in m.value for m in at.markdown)
+    assert "section" in at.dataframe[0].value.columns
+
+
+def test_three_links_and_pd_from_the_url():
+    query = {"links": "3", "l2_sec": "hollow_circle", "l3_len": "0.25", "q3": "-20",
+             "control": "pd", "bw": "8"}  # fmt: skip
+    at = page("explore", query, open_groups=("arm",))
+    no_trouble(at)
+    text = next(m.value for m in at.markdown if "-link arm**" in m.value)
+    assert "**3-link arm**" in text and "link 2: hollow circle, 0.4 m" in text
+    assert "link 3: solid circle, 0.25 m, joint 3 to -20°" in text and "8 Hz" in text
+    assert at.sidebar.selectbox(key="l2_sec").value == "hollow_circle"
+    for k, v in query.items():
+        assert at.query_params[k] == v
+    one_pd = page("explore", {"control": "pd"})
+    assert any("one-link arm**, driven **PD control**" in m.value for m in one_pd.markdown)
+
+
+def test_an_arm_refuses_the_elastic_link_at_its_input():
+    at = page("explore", {"links": "2", "elastic": "true"}, open_groups=("arm",))
+    no_trouble(at)
+    errors = [e.value for e in at.sidebar.error]
+    assert len(errors) == 1 and "An arm's links are rigid" in errors[0]
+    assert any("Fix the setting" in i.value for i in at.info)
+    assert not charts(at)
+
+
+def test_a_left_out_section_on_link_two_is_said_at_its_input():
+    at = page("explore", {"links": "2", "l2_sec": "solid_trapezoid", "st_b": "70"},
+              open_groups=("arm",))  # fmt: skip
+    no_trouble(at)
+    errors = [e.value for e in at.sidebar.error]
+    assert any("Link 2: solid trapezoid** is left out" in e for e in errors)
+    assert not charts(at)
+
+
+def test_the_arms_csv_equals_the_command_line_on_its_design_file(capsys, tmp_path):
+    from crosslink.export import table_csv
+    from crosslink.multilink import arm_table
+    from dashboard import armviews, sidebar
+    from dashboard.params import SETTINGS
+
+    values = {key: s.default for key, s in SETTINGS.items()}
+    values.update({"links": "2", "l2_sec": "hollow_rectangle", "control": "pd", "T": 2.0,
+                   "payload": 2.5})  # fmt: skip
+    inputs, _ = sidebar.build(values)
+    assert inputs.ready and inputs.arm is not None
+    results = compute.arm_study(inputs.arm, inputs.sections, inputs.case, inputs.options)
+    path = tmp_path / "crosslink-arm.toml"
+    path.write_text(armviews.design_text(inputs))
+    assert table_csv(arm_table(results)) == cli_csv(capsys, "study", "--design", str(path))

@@ -15,8 +15,8 @@ STUDY = crosslink.run_study(["solid_circle"], [1])
     ("call", "expected"),
     [
         (lambda: figures.end_effector_figure(STUDY),
-         "results = 'a StudyResult' is invalid: must be a sequence of CaseResult objects. "
-         "Pass result.results"),
+         "results = 'a StudyResult' is invalid: must be a sequence of CaseResult or ArmResult "
+         "objects. Pass result.results"),
         (lambda: figures.end_effector_figure([]), "results = 'an empty list' is invalid"),
         (lambda: figures.end_effector_figure([1]), "'a list holding a int' is invalid"),
         (lambda: figures.deflection_figure(STUDY, 0.5), "Pass result.results"),

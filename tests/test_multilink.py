@@ -189,6 +189,8 @@ def test_the_sobol_error_is_the_spread_of_its_scramblings():
         ({"method": "monte-carlo", "samples": 1}, "samples = 1 is invalid: must be an integer"),
         ({"method": "sobol", "samples": 100}, "samples = 100 is invalid: must be a multiple of 8"),
         ({"method": "monte-carlo", "seed": -1}, "seed = -1 is invalid"),
+        ({"method": "unscented", "options": crosslink.StudyOptions(elastic=True)},
+         "elastic = True is invalid"),
         ({"method": "monte-carlo", "options": crosslink.StudyOptions(
             tolerances=crosslink.Tolerances(length=crosslink.Band(-0.9, 0.9), sigma_level=0.5,
                                             worst_case_level=0.5))},
@@ -198,4 +200,182 @@ def test_the_sobol_error_is_the_spread_of_its_scramblings():
 def test_propagate_arm_refuses_bad_input(kwargs, expected):
     with pytest.raises(crosslink.InvalidParameterError) as err:
         ml.propagate_arm(TWO, MOTION, **kwargs)
+    assert expected in str(err.value)
+
+
+# -- a comparison in one batch, time histories, figures and design files ----------------------
+COMPARED = {k: SIX[k] for k in ("solid_circle", "hollow_rectangle", "hollow_trapezoid")}
+BATCH_ABS = 1e-9  # m: the same runs, with the solver's steps shared by the whole batch
+
+
+@pytest.mark.parametrize(
+    ("control", "torque_error"),
+    [(ml.Control(), "relative"), (ml.Control("pd", bandwidth=20.0), "relative"),
+     (ml.Control(), "peak")],
+)  # fmt: skip
+def test_a_comparison_is_each_arm_alone_in_one_batch(control, torque_error):
+    """Each run is driven by its own arm's nominal torque and gains, not the first arm's."""
+    arm = arm_of("solid_circle", "i_beam")
+    opts = crosslink.StudyOptions(torque_error=torque_error)
+    together = ml.compare_link_sections(arm, 1, COMPARED, MOTION, opts, control)
+    assert list(together) == list(COMPARED)
+    for name, section in COMPARED.items():
+        own = planar.PlanarArm((planar.Link(section, 0.5), arm.links[1]), 5.0, 9.81)
+        alone = ml.run_arm_study(own, MOTION, opts, control)
+        got = together[name]
+        assert got.section_name == name and got.section == section and got.compared_link == 1
+        assert np.max(np.abs(got.end_positions - alone.end_positions)) <= BATCH_ABS
+        assert got.parameter_names == alone.parameter_names
+        if control.kind == "pd":
+            assert np.array_equal(got.gains[0], alone.gains[0])
+    # the sections differ, so a run driven by another arm's torque would show
+    mpd = [r.measures.mpd for r in together.values()]
+    assert len(set(mpd)) == len(mpd)
+
+
+def test_a_comparison_names_a_bad_section():
+    with pytest.raises(crosslink.InvalidParameterError, match=r"sections\['x'\]"):
+        ml.compare_link_sections(TWO, 1, {"x": 3}, MOTION)
+    with pytest.raises(crosslink.InvalidParameterError, match="elastic"):
+        ml.compare_link_sections(TWO, 1, COMPARED, MOTION, crosslink.StudyOptions(elastic=True))
+
+
+@pytest.mark.parametrize(
+    ("arm", "motion", "control"),
+    [(TWO, MOTION, ml.Control()), (arm_of("tee"), ml.JointMotion((1.0,), 0.5), ml.Control("pd"))],
+)  # fmt: skip
+def test_a_history_ends_where_the_study_does(arm, motion, control):
+    study = ml.run_arm_study(arm, motion, control=control)
+    history = ml.arm_history(arm, motion, control=control, n_points=31)
+    assert history.run_angles.shape == (len(study.levels), arm.n, 31)
+    assert np.array_equal(history.run_angles[:, :, -1], study.end_joint_angles)
+    assert history.times[-1] == motion.motion_time
+    assert history.planned[-1] == pytest.approx(motion.targets, abs=1e-15)
+    tip = planar.tip_position(history.run_lengths, history.run_angles[:, :, -1])
+    assert np.array_equal(tip, study.end_positions)
+
+
+def test_the_papers_arm_has_a_history_too():
+    """One link from 0 in open loop: the study is run_study's, the history the batch's."""
+    arm, motion = arm_of("hollow_trapezoid"), ml.JointMotion((math.pi / 3,), 0.5)
+    study = ml.run_arm_study(arm, motion)
+    history = ml.arm_history(arm, motion, n_points=11)
+    assert np.max(np.abs(history.run_angles[:, 0, -1] - study.end_joint_angles[:, 0])) <= ANGLE_ABS
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "expected"),
+    [({"n_points": 1}, "n_points = 1 is invalid"), ({"n_points": True}, "n_points = True"),
+     ({"motion": ml.JointMotion((1.0,), 0.5)}, "motion = "),
+     ({"options": crosslink.StudyOptions(elastic=True)}, "elastic = True is invalid")],
+)  # fmt: skip
+def test_a_history_refuses_bad_input(kwargs, expected):
+    args = {"arm": TWO, "motion": MOTION, **kwargs}
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        ml.arm_history(**args)
+    assert expected in str(err.value)
+
+
+def test_the_animation_draws_every_link_of_every_run():
+    from crosslink.figures import arm_motion_figure, planar_arm_animation
+
+    arm = arm_of("solid_circle", "i_beam", "tee", length=0.3)
+    motion = ml.JointMotion((0.8, 0.4, -0.3), 0.5)
+    history = ml.arm_history(arm, motion, n_points=21)
+    study = ml.run_arm_study(arm, motion)
+    fig = planar_arm_animation(history, frames=5)
+    last = fig.frames[-1].data
+    xs, ys = np.array(last[0].x, dtype=float), np.array(last[0].y, dtype=float)
+    runs = len(study.levels)
+    chains = np.column_stack([xs, ys]).reshape(runs, arm.n + 2, 2)  # base, joints, tip, gap
+    assert np.allclose(chains[:, 0], 0.0) and np.all(np.isnan(chains[:, -1]))
+    assert np.allclose(chains[:, -2], study.end_positions, atol=1e-15, rtol=0)
+    nominal = np.column_stack([last[1].x, last[1].y])
+    assert nominal[-1] == pytest.approx(study.target, abs=1e-15)  # the plan ends on the target
+    assert "3-link arm" in fig.layout.title.text
+    magnified = planar_arm_animation(history, frames=5, exaggeration=100)
+    assert "× 100" in magnified.layout.title.text
+    panels = arm_motion_figure(history)
+    assert [a.text for a in panels.layout.annotations][:3] == [
+        f"joint {j} angle q{j} [deg]" for j in (1, 2, 3)]  # fmt: skip
+    with pytest.raises(crosslink.InvalidParameterError, match=r"exaggeration = 0\.5"):
+        planar_arm_animation(history, exaggeration=0.5)
+    with pytest.raises(crosslink.InvalidParameterError, match="an ArmHistory"):
+        arm_motion_figure(study)
+
+
+def test_the_tip_figures_take_an_arms_results():
+    from crosslink.figures import end_effector_figure, mpp_figure
+
+    results = ml.compare_link_sections(TWO, 1, COMPARED, MOTION)
+    panels = end_effector_figure(list(results.values()))
+    assert [a.text for a in panels.layout.annotations] == [
+        n.replace("_", " ") for n in COMPARED]  # fmt: skip
+    assert len(mpp_figure(list(results.values())).data) == len(COMPARED) + 1
+    with pytest.raises(crosslink.InvalidParameterError, match=r"list\(results.values\(\)\)"):
+        end_effector_figure(results)
+
+
+def test_an_arms_method_result_reads_as_a_table_row():
+    from crosslink.figures import methods_figure
+    from crosslink.propagation import convergence_row
+
+    mc = ml.propagate_arm(TWO, MOTION, "monte-carlo", 256, 3)
+    row = mc.row()
+    assert row["method"] == "monte-carlo" and row["n_runs"] == 256
+    assert row["mpd"] == mc.measures.mpd and row["mpp_std_error"] == mc.mpp_std_error
+    assert convergence_row(mc)["samples"] == 256
+    linear = ml.propagate_arm(TWO, MOTION, "linear")
+    assert linear.row()["nonlinearity"] is None
+    assert len(methods_figure([mc, linear]).data) == 1 + 2 * 2 + 1
+    with pytest.raises(crosslink.InvalidParameterError, match=r"result\.method"):
+        convergence_row(linear)
+
+
+def test_an_arm_design_file_gives_the_same_study_on_the_command_line(tmp_path, capsys):
+    from crosslink.cli import main
+    from crosslink.designfile import read_design, write_arm_design
+    from crosslink.export import table_csv
+
+    arm = arm_of("solid_circle", "solid_rectangle")
+    arm = planar.PlanarArm((arm.links[0], planar.Link(SIX["solid_rectangle"], 0.4, "aluminium")),
+                           5.0, 9.81)  # fmt: skip
+    control = ml.Control("pd", bandwidth=25.0, feedforward=False)
+    opts = crosslink.StudyOptions(
+        covariance="population", tolerances=crosslink.Tolerances(torque=crosslink.Band(0, 0.004))
+    )
+    text = write_arm_design(arm, MOTION, opts, control, SIX)
+    design = read_design(text)
+    assert design.arm.arm == arm and design.arm.motion == MOTION and design.arm.control == control
+    assert design.arm.compare_link == 1 and list(design.arm.compare) == list(SIX)
+    assert design.options == opts
+    path = tmp_path / "arm.toml"
+    path.write_text(text)
+    assert main(["study", "--design", str(path), "--out", "-"]) == 0
+    expected = table_csv(ml.arm_table(ml.compare_link_sections(arm, 1, SIX, MOTION, opts, control)))
+    assert capsys.readouterr().out == expected
+    # one arm, no comparison: its sections are named by the links
+    alone = read_design(write_arm_design(arm, MOTION, opts))
+    assert alone.arm.arm == arm and alone.arm.compare_link is None
+
+
+@pytest.mark.parametrize(
+    ("call", "expected"),
+    [
+        (lambda w: w(TWO, MOTION, crosslink.StudyOptions(), compare=SIX, compare_link=3),
+         "compare_link = 3 is invalid"),
+        (lambda w: w(TWO, MOTION, crosslink.StudyOptions(), compare=COMPARED),
+         "link 2: section = 'i_beam' is invalid: must be one of the compared sections"),
+        (lambda w: w(planar.PlanarArm((planar.Link(SIX["solid_circle"], 0.5,
+                                                   crosslink.Material("x", 1e3, 1e9, 1e6)),)),
+                     ml.JointMotion((1.0,), 0.5), crosslink.StudyOptions()),
+         "link 1: material = "),
+        (lambda w: w(TWO, (1.0, 0.5), crosslink.StudyOptions()), "motion = (1.0, 0.5)"),
+    ],
+)  # fmt: skip
+def test_an_arm_design_file_refuses_what_it_cannot_write(call, expected):
+    from crosslink.designfile import write_arm_design
+
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        call(write_arm_design)
     assert expected in str(err.value)

@@ -313,11 +313,12 @@ LAYOUT_TROUBLE = """() => {
 }"""
 
 #: Every page, with what makes its charts busiest (a custom section, the overlay, PD-less
-#: case 2's warnings, many samples).
+#: case 2's warnings, many samples, arms of two and three links).
 LAYOUT_PAGES = [
     ("", 5), ("explore?cs1=i_beam%3BI%3Bb%3D50%3Bh%3D100%3Btf%3D8%3Btw%3D5", 4),
     ("explore?overlay=true&T=2", 4), ("sensitivity", 3), ("stiffness", 7), ("motion", 2),
-    ("methods?samples=1024", 2),
+    ("methods?samples=1024", 2), ("explore?links=2", 4), ("motion?links=3", 2),
+    ("methods?links=2&samples=1024", 2),
 ]  # fmt: skip
 
 
@@ -358,3 +359,46 @@ def test_the_holes_of_hollow_sections_show_the_page_in_the_dark_theme(browser, s
         assert red + green + blue < 150, (red, green, blue)  # the dark page, not white
     finally:
         context.close()
+
+
+def test_two_links_chosen_in_the_sidebar_draw_the_two_link_pages(page, server, tmp_path):
+    """Issue 12, item 7: the arm group's 'Number of links', then Explore, a slider, Motion."""
+    open_page(page, f"{server}/explore", charts=4)
+    sidebar = page.get_by_test_id("stSidebar")
+    sidebar.get_by_text("Arm: links and control").click()
+    settle(page)
+    sidebar.get_by_role("radiogroup", name="Number of links").get_by_text("2").click()
+    expect(page.get_by_text("2-link arm", exact=False).first).to_be_visible(timeout=60_000)
+    expect(page.locator(CHART)).to_have_count(4, timeout=60_000)
+    settle(page)
+    assert "links=2" in page.url
+    table = page.get_by_test_id("stDataFrame")
+    expect(table).to_be_visible()
+    no_error_elements(page)
+    before = chart_signature(page)
+    slider = sidebar.get_by_role("slider", name="Link 2: length [m]")
+    slider.focus()
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function(f"before => ({FIRST_CHART_X})() !== before", arg=before,
+                           timeout=60_000)  # fmt: skip
+    settle(page)
+    assert "l2_len=0.41" in page.url
+    _download(page, "Design file (TOML)", tmp_path / "arm.toml")
+    _download(page, "Results table (CSV)", tmp_path / "arm.csv")
+    cli = subprocess.run(
+        [sys.executable, "-m", "crosslink", "study", "--design", str(tmp_path / "arm.toml"),
+         "--out", "-"], cwd=ROOT, capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert path_text(tmp_path / "arm.csv") == cli.stdout
+    page.screenshot(path=ARTIFACTS / "explore-two-links.png", full_page=True)
+
+    page.locator('[data-testid="stSidebarNavLink"]').filter(has_text="Motion").click()
+    expect(page.locator(CHART)).to_have_count(2, timeout=60_000)
+    settle(page)
+    title = "() => document.querySelectorAll('.crosslink-chart.js-plotly-plot')[1]._fullLayout" \
+            ".title.text"  # fmt: skip
+    assert "2-link arm" in page.evaluate(title)
+    nominal = "() => document.querySelectorAll('.crosslink-chart.js-plotly-plot')[1]._fullData[1]"
+    assert page.evaluate(f"() => ({nominal})().x.length") == 3  # base, elbow, tip
+    no_error_elements(page)
+    page.screenshot(path=ARTIFACTS / "motion-two-links.png", full_page=True)

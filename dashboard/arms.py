@@ -1,0 +1,54 @@
+"""An arm of several links (or under feedback) on the dashboard: what the sidebar describes.
+
+No Streamlit here: the worker processes (:mod:`dashboard.workers`) receive these objects.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import crosslink
+from crosslink import multilink, planar
+
+
+@dataclasses.dataclass(frozen=True)
+class ArmInputs:
+    """An arm other than the paper's: the links after the first, the targets, the control.
+
+    Link 1 takes each compared section in turn, with the Conventions' length, material,
+    density and orientation (those of the paper's link); the case gives the motion time,
+    the payload, gravity and link 1's final angle.
+    """
+
+    others: tuple[planar.Link, ...]
+    targets: tuple[float, ...]
+    control: multilink.Control
+
+    @property
+    def n(self) -> int:
+        """Number of links."""
+        return 1 + len(self.others)
+
+    def arm(
+        self, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
+    ) -> planar.PlanarArm:
+        """The arm with ``section`` on link 1."""
+        first = planar.Link(section, options.link_length, options.material, options.density,
+                            options.in_plane_axis)  # fmt: skip
+        return planar.PlanarArm((first, *self.others), case.payload_mass, case.gravity)
+
+    def motion(self, case: crosslink.Case) -> multilink.JointMotion:
+        """Every joint from 0 to its target in the case's motion time."""
+        return multilink.JointMotion(self.targets, case.motion_time)
+
+
+def compare(
+    arm: ArmInputs,
+    sections: dict[str, crosslink.Section],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> dict[str, multilink.ArmResult]:
+    """Link 1 with each section, the others fixed, in one batch (section name → result)."""
+    first = next(iter(sections.values()))
+    return multilink.compare_link_sections(arm.arm(first, case, options), 1, dict(sections),
+                                           arm.motion(case), options, arm.control)  # fmt: skip
