@@ -11,7 +11,8 @@ payload, gravity, q: (0, 0) → (π/3, π/6) in 0.5 s, open loop; 12 uncertain p
 
 and prints both times, their ratio and the largest end-angle difference on the sampled
 runs. The same for PD control and for three links (18 parameters exceed the 2^16 cap, so
-three solid circles: 9 parameters, 512 runs).
+three solid circles: 9 parameters, 512 runs). Last, the six-section comparison on link 1
+(link 2 a solid circle): compare_link_sections' one batch against one study per section.
 
     python benchmarks/bench_arm.py [--repeat 5] [--sample 64]
 
@@ -110,6 +111,39 @@ def bench(label: str, arm: planar.PlanarArm, motion: ml.JointMotion, control: ml
           f" minor/major axis {result.axis_ratio:.4f}")  # fmt: skip
 
 
+def bench_compare(arm: planar.PlanarArm, motion: ml.JointMotion, control: ml.Control,
+                  repeat: int) -> None:  # fmt: skip
+    """The paper's six on link 1: one batch against one run_arm_study per section."""
+    six = dict(crosslink.PAPER_SECTIONS)
+
+    def separately() -> dict[str, ml.ArmResult]:
+        out = {}
+        for name, section in six.items():
+            own = planar.PlanarArm((planar.Link(section, 0.5), *arm.links[1:]), arm.payload_mass,
+                                   arm.gravity)  # fmt: skip
+            out[name] = ml.run_arm_study(own, motion, control=control)
+        return out
+
+    timed = {}
+    for label, make in (("one batch", lambda: ml.compare_link_sections(arm, 1, six, motion,
+                                                                        control=control)),
+                        ("one study per section", separately)):  # fmt: skip
+        times = []
+        for _ in range(repeat):
+            start = time.perf_counter()
+            result = make()
+            times.append(time.perf_counter() - start)
+        timed[label] = (statistics.median(times), result)
+    (batch, together), (alone, apart) = timed["one batch"], timed["one study per section"]
+    worst = max(float(np.max(np.abs(together[n].end_positions - apart[n].end_positions)))
+                for n in six)  # fmt: skip
+    runs = sum(len(r.levels) for r in together.values())
+    print(f"six sections on link 1 ({control.kind}): {runs} runs")
+    print(f"  one batch          {batch:8.3f} s   (median of {repeat})")
+    print(f"  one study each     {alone:8.3f} s")
+    print(f"  ratio              {alone / batch:8.1f} x;  largest tip difference {worst:.2e} m")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
@@ -128,6 +162,10 @@ def main() -> None:
     three = planar.PlanarArm(tuple(planar.Link(sc, 0.4) for _ in range(3)), 2.0, 9.81)
     bench("three solid circles, open loop", three, ml.JointMotion((0.8, 0.4, -0.3), 0.5),
           ml.Control(), args.repeat, args.sample)  # fmt: skip
+    pair = planar.PlanarArm((planar.Link(ht, 0.5), planar.Link(sc, 0.4)), 5.0, 9.81)
+    for control in (ml.Control(), ml.Control("pd")):
+        bench_compare(pair, ml.JointMotion((math.pi / 3, math.pi / 6), 0.5), control,
+                      args.repeat)  # fmt: skip
 
 
 if __name__ == "__main__":
