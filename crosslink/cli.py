@@ -29,7 +29,13 @@ from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, Solve
 from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
 from .metrics import COVARIANCE_KINDS
-from .multilink import arm_table, compare_link_sections, run_arm_study
+from .multilink import (
+    arm_sensitivity_table,
+    arm_table,
+    compare_link_sections,
+    compared_arms,
+    run_arm_study,
+)
 from .paper import check_findings
 from .presets import (
     MATERIALS,
@@ -649,15 +655,23 @@ def _report(args: argparse.Namespace, result: StudyResult) -> int:
 
 
 def _report_arm(args: argparse.Namespace, design: Design) -> int:
-    """`study` and `runs` of an arm design (:mod:`crosslink.multilink`)."""
+    """`study`, `runs` and `sensitivity` of an arm design (:mod:`crosslink.multilink`)."""
     spec = design.arm
     assert spec is not None
-    if args.command not in ("study", "runs"):
+    if args.command not in ("study", "runs", "sensitivity"):
         raise InvalidParameterError(
-            "--design", args.design, "used with study or runs for an [arm] design",
-            "The inertia sensitivity is per section: `crosslink sensitivity --design` of a "
-            "file with the sections and no [arm] gives it for each.",
+            "--design", args.design, "used with study, runs or sensitivity for an [arm] design",
+            "`crosslink paper` runs the paper's own one-link study.",
         )  # fmt: skip
+    if args.command == "sensitivity":  # per link; no integration
+        name = "+".join(link.section.kind for link in spec.arm.links)
+        arms = ({name: spec.arm} if spec.compare_link is None
+                else compared_arms(spec.arm, spec.compare_link, spec.compare))  # fmt: skip
+        frame = arm_sensitivity_table(arms, design.options.include_length_sensitivity)
+        if args.out != "-":
+            _say(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
+        _write(frame, args.out)
+        return _flushed(args)
     if spec.compare_link is None:
         name = "+".join(link.section.kind for link in spec.arm.links)
         results = {name: run_arm_study(spec.arm, spec.motion, design.options, spec.control)}

@@ -52,6 +52,7 @@ from .propagation import (
     weighted_moments,
 )
 from .sections import Section, in_plane_moments
+from .sensitivity import Sensitivity, inertia_sensitivity
 from .study import StudyOptions, Validity, _validity, run_study
 from .trajectory import (
     MAX_MOTION_TIME,
@@ -71,9 +72,12 @@ __all__ = [
     "Control",
     "JointMotion",
     "arm_history",
+    "arm_sensitivity_table",
     "arm_table",
     "compare_link_sections",
+    "compared_arms",
     "elbow_angles",
+    "link_sensitivity",
     "parameter_names",
     "propagate_arm",
     "run_arm_study",
@@ -307,8 +311,11 @@ class ArmResult:
                     )
         out.update({"n_parameters": len(self.parameter_names), "n_runs": len(self.levels)})
         out.update(measure_columns(self.measures))
-        out.update({"axis_ratio": self.axis_ratio, "nonlinearity": self.validity.nonlinearity,
-                    "warning": self.validity.warning})  # fmt: skip
+        out.update({"axis_ratio": self.axis_ratio, "nonlinearity": self.validity.nonlinearity})
+        for k, sens in enumerate(link_sensitivity(self.arm), 1):
+            out.update({f"link{k}_TI": sens.total_inertia, f"link{k}_K": sens.trace,
+                        f"link{k}_L": sens.vector_length})  # fmt: skip
+        out["warning"] = self.validity.warning
         return out
 
     def runs_dataframe(self, name: str = "") -> pd.DataFrame:
@@ -737,25 +744,92 @@ def compare_link_sections(
     dict
         Section name → :class:`ArmResult` (:func:`arm_table` makes them a table).
     """
-    if isinstance(link, bool) or not isinstance(link, int) or not 1 <= link <= arm.n:
-        raise InvalidParameterError("link", link, f"a link number from 1 to {arm.n}")
-    if not isinstance(sections, dict) or not sections:
-        raise InvalidParameterError("sections", sections, "a non-empty dict of names to Sections")
     started = time.perf_counter()
     opts, ctrl = _checked(arm, motion, options, control)
-    arms = []
-    for name, section in sections.items():
-        if not isinstance(section, Section):
-            raise InvalidParameterError(f"sections[{name!r}]", section, "a Section")
-        links = list(arm.links)
-        links[link - 1] = dataclasses.replace(links[link - 1], section=section)
-        arms.append(dataclasses.replace(arm, links=tuple(links)))
+    arms = list(compared_arms(arm, link, sections).values())
     if _is_papers(arm, motion, ctrl):  # each as the one-link study computes it
         studies = [run_arm_study(a, motion, opts, ctrl) for a in arms]
     else:
         studies = _studies(arms, motion, opts, ctrl, started)
     return {name: dataclasses.replace(r, label=name, compared_link=link)
             for name, r in zip(sections, studies, strict=True)}  # fmt: skip
+
+
+def link_sensitivity(
+    arm: planar.PlanarArm, include_length: bool = False
+) -> tuple[Sensitivity, ...]:
+    """The paper's inertia sensitivity (TI, K, c_i, L) of each link, base first.
+
+    Each link's own pseudo-inertia matrix (the paper's Eq. 2-3, with its own length, density
+    and orientation); the payload, a point mass at the last link's tip, counts in the last
+    link's J₄₄, as the one-link study counts it, and in no other link's.
+    """
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    last = arm.n
+    return tuple(
+        inertia_sensitivity(
+            link.section,
+            link.length,
+            link.density,
+            arm.payload_mass if k == last else 0.0,
+            link.in_plane_axis,
+            include_length,
+        )
+        for k, link in enumerate(arm.links, 1)
+    )
+
+
+def arm_sensitivity_table(arms: dict[str, planar.PlanarArm], include_length: bool = False
+                          ) -> pd.DataFrame:  # fmt: skip
+    """One row per arm and link: TI, K, Σ eigenvalues, each c_i and L (:func:`link_sensitivity`).
+
+    ``arms`` is name → arm (:func:`compared_arms` gives a comparison's); a dimension a
+    link's family does not have is empty (NaN). No integration: milliseconds.
+    """
+    if not isinstance(arms, dict) or not arms:
+        raise InvalidParameterError("arms", arms, "a non-empty dict of names to PlanarArms")
+    rows = []
+    for name, arm in arms.items():
+        for k, (link, sens) in enumerate(zip(arm.links, link_sensitivity(arm, include_length),
+                                             strict=True), 1):  # fmt: skip
+            rows.append({"arm": name, "link": k, "section": link.section.kind,
+                         "payload_mass": arm.payload_mass if k == arm.n else 0.0,
+                         "TI": sens.total_inertia, "K": sens.trace,
+                         "eigenvalue_sum": sens.eigenvalue_sum,
+                         **{f"c_{d}": c for d, c in sens.coefficients},
+                         "L": sens.vector_length})  # fmt: skip
+    frame = pd.DataFrame(rows)
+    coeffs = [c for c in frame.columns if c.startswith("c_")]
+    coeffs = sorted(coeffs, key=lambda c: (c == "c_link_length", coeffs.index(c)))
+    head = ["arm", "link", "section", "payload_mass", "TI", "K", "eigenvalue_sum"]
+    return frame[[*head, *coeffs, "L"]]
+
+
+def compared_arms(
+    arm: planar.PlanarArm, link: int, sections: dict[str, Section]
+) -> dict[str, planar.PlanarArm]:
+    """The arm with each of ``sections`` on link ``link`` (1-based), the others as they are.
+
+    Raises
+    ------
+    InvalidParameterError
+        For a link not in 1 to n, or ``sections`` not a non-empty dict of Sections.
+    """
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if isinstance(link, bool) or not isinstance(link, int) or not 1 <= link <= arm.n:
+        raise InvalidParameterError("link", link, f"a link number from 1 to {arm.n}")
+    if not isinstance(sections, dict) or not sections:
+        raise InvalidParameterError("sections", sections, "a non-empty dict of names to Sections")
+    arms = {}
+    for name, section in sections.items():
+        if not isinstance(section, Section):
+            raise InvalidParameterError(f"sections[{name!r}]", section, "a Section")
+        links = list(arm.links)
+        links[link - 1] = dataclasses.replace(links[link - 1], section=section)
+        arms[name] = dataclasses.replace(arm, links=tuple(links))
+    return arms
 
 
 def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import pandas as pd
+
 import crosslink
 from crosslink import multilink, planar
 
@@ -52,3 +54,15 @@ def compare(
     first = next(iter(sections.values()))
     return multilink.compare_link_sections(arm.arm(first, case, options), 1, dict(sections),
                                            arm.motion(case), options, arm.control)  # fmt: skip
+
+
+def sensitivity_table(
+    arm: ArmInputs,
+    sections: dict[str, crosslink.Section],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> pd.DataFrame:
+    """Each link's inertia sensitivity, for the arm with each section on link 1."""
+    first = next(iter(sections.values()))
+    arms = multilink.compared_arms(arm.arm(first, case, options), 1, dict(sections))
+    return multilink.arm_sensitivity_table(arms, options.include_length_sensitivity)

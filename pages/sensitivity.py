@@ -7,7 +7,7 @@ import streamlit as st
 
 from crosslink.export import table_csv
 from crosslink.figures import sensitivity_figure
-from dashboard import compute, legacy, sidebar, style, views
+from dashboard import arms, compute, legacy, sidebar, style, views
 from dashboard import params as P
 
 legacy.leave()
@@ -63,3 +63,34 @@ with sidebar.settings() as inputs:
             mime="text/csv",
             help="The same file `crosslink sensitivity` writes.",
         )
+        if inputs.arm is not None:
+            arm = inputs.arm
+            st.subheader(f"Each link of the {arm.n}-link arm")
+            st.caption(
+                "The same measures for every link of the arm (*Arm* in the sidebar), with each "
+                "section on link 1 in turn: each link's own J, with its own length and density; "
+                "the payload counts in the last link's J₄₄ only."
+            )
+            links = arms.sensitivity_table(arm, inputs.sections, inputs.case, options)
+            per_link = (
+                links.drop(columns=["payload_mass"])
+                .assign(
+                    arm=links["arm"].str.replace("_", " "),
+                    section=links["section"].str.replace("_", " "),
+                )
+                .rename(columns={"arm": "section on link 1", **names_shown})
+            )
+            for c in per_link.columns[3:]:
+                if per_link[c].isna().any():
+                    per_link[c] = [f"{v:.5g}" if pd.notna(v) else "" for v in per_link[c]]
+            st.dataframe(per_link, hide_index=True, key="arm_sensitivity_table",
+                         column_config={c: st.column_config.NumberColumn(format="%.5g")
+                                        for c in per_link.columns[3:]
+                                        if per_link[c].dtype.kind == "f"})  # fmt: skip
+            st.download_button(
+                "Per-link sensitivity (CSV)", icon=":material/download:",
+                data=table_csv(links), file_name="crosslink-arm-sensitivity.csv",
+                mime="text/csv", key="dl_arm_sensitivity",
+                help="The same file `crosslink sensitivity --design` of the arm's design file "
+                "(Explore) writes.",
+            )  # fmt: skip

@@ -541,3 +541,14 @@ def test_the_arms_csv_equals_the_command_line_on_its_design_file(capsys, tmp_pat
     path = tmp_path / "crosslink-arm.toml"
     path.write_text(armviews.design_text(inputs))
     assert table_csv(arm_table(results)) == cli_csv(capsys, "study", "--design", str(path))
+
+
+def test_the_sensitivity_page_gives_each_link_of_the_arm():
+    at = page("sensitivity", {"links": "2", "l2_sec": "hollow_circle"})
+    no_trouble(at)
+    tables = [d.value for d in at.dataframe]
+    assert len(tables) == 2
+    per_link = tables[1]
+    assert len(per_link) == 2 * 6 and per_link["link"].tolist() == [1, 2] * 6
+    assert set(per_link[per_link["link"] == 2]["section"]) == {"hollow circle"}
+    assert "" in per_link["c_t"].tolist()  # a solid circle on link 1 has no wall

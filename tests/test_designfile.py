@@ -266,11 +266,13 @@ def test_an_arm_needs_links():
         read_design("[arm]\npayload_mass = 1.0\n[arm.motion]\ntargets = [1.0]\n")
 
 
-def test_compare_link_needs_sections_and_sensitivity_refuses_an_arm(tmp_path, capsys):
+def test_compare_link_needs_sections_and_paper_refuses_an_arm(tmp_path, capsys):
     bare = ARM.replace('section = "tube"', 'section = "solid_circle"').split("[arm]")[1]
     with pytest.raises(DesignFileError, match="compare_link needs sections to compare"):
         read_design("[arm]" + bare.replace("payload_mass = 2.0", "compare_link = 1"))
     path = tmp_path / "arm.toml"
     path.write_text(ARM)
-    assert main(["sensitivity", "--design", str(path)]) == 2
-    assert "must be used with study or runs for an [arm] design" in capsys.readouterr().err
+    assert main(["paper", "--design", str(path)]) == 2
+    assert "must be used with study, runs or sensitivity for an [arm] design" in (
+        capsys.readouterr().err
+    )

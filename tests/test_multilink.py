@@ -379,3 +379,52 @@ def test_an_arm_design_file_refuses_what_it_cannot_write(call, expected):
     with pytest.raises(crosslink.InvalidParameterError) as err:
         call(write_arm_design)
     assert expected in str(err.value)
+
+
+# -- the inertia sensitivity per link (issue 12, item 5) ---------------------------------------
+def test_each_links_sensitivity_is_the_one_link_measure_of_that_link():
+    """Link k's own J; the payload counts in the last link's only, as the one-link study."""
+    arm = planar.PlanarArm((planar.Link(SIX["hollow_trapezoid"], 0.5),
+                            planar.Link(example_section("i_beam"), 0.4, "aluminium")),
+                           5.0, 9.81)  # fmt: skip
+    first, second = ml.link_sensitivity(arm)
+    alone = crosslink.inertia_sensitivity(SIX["hollow_trapezoid"], 0.5, 7850.0, 0.0)
+    assert first == alone
+    loaded = crosslink.inertia_sensitivity(arm.links[1].section, 0.4, 2700.0, 5.0)
+    assert second == loaded
+    # the paper's arm: its study's own sensitivity
+    one = planar.PlanarArm((planar.Link(SIX["solid_rectangle"], 0.5),), 5.0, 9.81)
+    paper = crosslink.run_study(["solid_rectangle"], [1]).results[0].sensitivity
+    assert ml.link_sensitivity(one) == (paper,)
+    row = ml.run_arm_study(arm, MOTION).row("x")
+    assert (row["link1_TI"], row["link2_L"]) == (first.total_inertia, second.vector_length)
+    assert list(row)[-1] == "warning"
+
+
+def test_the_sensitivity_command_takes_an_arm_design(capsys):
+    import io
+
+    import pandas as pd
+
+    from crosslink.cli import main
+
+    assert main(["sensitivity", "--design", "examples/two_link_arm.toml", "--out", "-"]) == 0
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert len(frame) == 7 * 2 and frame["link"].tolist() == [1, 2] * 7
+    assert frame.columns[:7].tolist() == ["arm", "link", "section", "payload_mass", "TI", "K",
+                                          "eigenvalue_sum"]  # fmt: skip
+    assert frame.columns[-1] == "L"
+    circle = frame[(frame["arm"] == "solid_circle") & (frame["link"] == 1)].iloc[0]
+    assert np.isnan(circle["c_t"]) and circle["c_r"] > 0 and circle["payload_mass"] == 0
+    assert (frame[frame["link"] == 2]["payload_mass"] == 5.0).all()
+    tube = frame[frame["link"] == 2].drop_duplicates("TI")
+    assert len(tube) == 1  # link 2 is the same tube in every arm
+
+
+def test_the_sensitivity_table_refuses_bad_input():
+    with pytest.raises(crosslink.InvalidParameterError, match=r"arms = \{\} is invalid"):
+        ml.arm_sensitivity_table({})
+    with pytest.raises(crosslink.InvalidParameterError, match="arm = 3 is invalid"):
+        ml.link_sensitivity(3)
+    with pytest.raises(crosslink.InvalidParameterError, match="link = 3 is invalid"):
+        ml.compared_arms(TWO, 3, COMPARED)
