@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import math
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
@@ -65,7 +66,9 @@ def grid_meta(n: int, columns: int, row_height: int, gap: int, min_width: int = 
 
 #: One colour per section kind (colour-blind-safe Okabe-Ito palette).
 COLOURS = {
-    "solid_circle": "#0072B2",
+    # Okabe-Ito's blue #0072B2 made lighter: 3.6:1 on the dark theme's #0E1117 was too dim
+    # for the lines drawn in it (issue 13); #1F7FD0 reads at 4.2:1 on white, 4.5:1 on dark
+    "solid_circle": "#1F7FD0",
     "hollow_circle": "#56B4E9",
     "solid_rectangle": "#D55E00",
     "hollow_rectangle": "#E69F00",
@@ -110,7 +113,7 @@ def _figure(spec: dict[str, Any]) -> go.Figure:
 
 def _colour(name: str, section: Section | None = None) -> str:
     kind = section.kind if section is not None else name
-    return COLOURS.get(kind, COLOURS.get(name, "#555555"))
+    return COLOURS.get(kind, COLOURS.get(name, "#7F7F7F"))
 
 
 #: Results with a tip's runs and measures: a one-link study's, or an arm's.
@@ -251,6 +254,10 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
     return fig
 
 
+#: Bars whose values all lie within this fraction of the best are drawn relative to it.
+RELATIVE_BELOW = 0.10
+
+
 def _best(values: Sequence[float], lower_is_better: bool) -> int:
     return int(np.argmin(values) if lower_is_better else np.argmax(values))
 
@@ -264,12 +271,19 @@ def bar_figure(
     scale: float = 1.0,
     mark_best: bool = True,
     kinds: Sequence[str] | None = None,
+    relative: bool | None = None,
 ) -> go.Figure:
     """Bars of one measure across sections, the best one outlined and labelled.
 
     ``mark_best=False`` for a measure with no better direction (e.g. the sum of inertias
     TI, which the paper only ranks): then no bar is outlined. ``kinds`` are the sections'
     families, which give the colours (default: the names, for the paper's six).
+
+    ``relative``: draw each bar as how much worse than the best it is [%], so differences
+    of a fraction of a percent can be read (the MPDs of the paper's six differ by 0.2-3 %,
+    which bars from zero cannot show); each bar's label keeps its value, and the title and
+    axis say so. Default (None): relative when every value is positive and all lie within
+    :data:`RELATIVE_BELOW` of the best.
     """
     names = list(names)
     try:
@@ -280,30 +294,51 @@ def bar_figure(
         raise InvalidParameterError("values", f"{len(vals)} values for {len(names)} names",
                                     "one value (and kind) per name")  # fmt: skip
     best = _best(vals, lower_is_better) if len(vals) and mark_best else -1
+    if relative is None:
+        spread = float(np.max(np.abs(vals - vals[best]))) if best >= 0 else math.inf
+        relative = (best >= 0 and len(vals) > 1 and bool(np.all(vals > 0))
+                    and spread < RELATIVE_BELOW * vals[best])  # fmt: skip
+    elif relative and (best < 0 or not np.all(vals > 0)):
+        raise InvalidParameterError("relative", relative, "False unless there is a best bar "
+                                    "(mark_best) and every value is positive")  # fmt: skip
     colours = [_colour(n) for n in (names if kinds is None else kinds)]
+    if relative:
+        worse = np.abs(vals / vals[best] - 1) * 100
+        heights = worse
+        labels = [f"{v:.4g}" if i == best else f"{v:.4g}<br>+{w:.2g} %"
+                  for i, (v, w) in enumerate(zip(vals, worse, strict=True))]  # fmt: skip
+        name = axis_title.split(" [")[0]
+        y_title = f"{name}: {'above' if lower_is_better else 'below'} the best [%]"
+        title = f"{title} (relative to the best: {worse.max():.2g} % apart)"
+        hover = "%{x}: %{customdata:.6g}, %{y:.3g} % from the best<extra></extra>"
+    else:
+        heights, labels = vals, [f"{v:.4g}" for v in vals]
+        y_title, hover = axis_title, "%{x}: %{y:.6g}<extra></extra>"
     bar = {
         "type": "bar",
         "x": [_label(n) for n in names],
-        "y": vals,
+        "y": heights,
+        "customdata": vals,
         "marker": {
             "color": colours,
             "line": {"width": [4 if i == best else 0 for i in range(len(vals))],
                      "color": NEUTRAL},
         },
-        "text": [f"{v:.4g}" for v in vals],
+        "text": labels,
         "textposition": "outside",
-        "hovertemplate": "%{x}: %{y:.6g}<extra></extra>",
+        "hovertemplate": hover,
     }  # fmt: skip
     layout: dict[str, Any] = {
         "title": {"text": title},
-        "yaxis": {"title": {"text": axis_title}, "rangemode": "tozero"},
+        "yaxis": {"title": {"text": y_title}, "rangemode": "tozero"},
         "height": 380,
         "margin": {"t": 60, "b": 40},
     }
     if best >= 0:
         layout["annotations"] = [{
-            "x": _label(names[best]), "y": vals[best], "text": "best", "showarrow": True,
-            "arrowhead": 2, "ay": -40, "yshift": 14, "arrowcolor": NEUTRAL,
+            "x": _label(names[best]), "y": heights[best], "text": "best", "showarrow": True,
+            "arrowhead": 2, "ay": -40, "yshift": 14 if not relative else 30,
+            "arrowcolor": NEUTRAL,
         }]  # fmt: skip
     return _figure({"data": [bar], "layout": layout})
 
@@ -426,7 +461,8 @@ def end_effector_figure(
         shown = overlay or k == 0
         data.append({
             "type": "scatter", "x": pts[:, 0], "y": pts[:, 1], "mode": "markers",
-            "name": label if overlay else f"{label}: runs", "legendgroup": label,
+            # small multiples: one legend for every panel (each titled by its section)
+            "name": label if overlay else "worst-case runs", "legendgroup": label,
             "showlegend": shown,
             "marker": {"color": colour, "size": 6, "opacity": 0.75},
             "customdata": np.arange(1, len(pts) + 1),
@@ -435,14 +471,15 @@ def end_effector_figure(
         })  # fmt: skip
         data.append({
             "type": "scatter", "x": ell[:, 0], "y": ell[:, 1], "mode": "lines",
-            "name": f"{label}: {r.measures.scale:g}σ ellipse", "legendgroup": label,
+            "name": f"{r.measures.scale:g}σ ellipse", "legendgroup": label,
             "showlegend": not overlay and shown, "line": {"color": colour, "width": 2},
             "hoverinfo": "skip",
             **axes,
         })  # fmt: skip
         data.append({
             "type": "scatter", "x": [mpp[0]], "y": [mpp[1]], "mode": "markers",
-            "name": f"{label}: MPP", "legendgroup": label, "showlegend": not overlay and shown,
+            "name": "MPP (mean end point)", "legendgroup": label,
+            "showlegend": not overlay and shown,
             # in the overlay each section's MPP in its own colour, outlined to stand out
             "marker": {"symbol": "x", "size": 11, "color": colour if overlay else NEUTRAL,
                        "line": {"width": 1, "color": NEUTRAL}},
@@ -528,20 +565,20 @@ def motion_figure(history: RunHistory) -> go.Figure:
         col=1,
     )
     fig.add_trace(
-        go.Scatter(x=t, y=deg(history.position), name="nominal θ", line={"color": "#0072B2"}),
+        go.Scatter(x=t, y=deg(history.position), name="nominal θ", line={"color": "#1F7FD0"}),
         row=1,
         col=1,
     )
     fig.add_trace(
         go.Scatter(
-            x=t, y=deg(history.velocity), name="θ̇", showlegend=False, line={"color": "#0072B2"}
+            x=t, y=deg(history.velocity), name="θ̇", showlegend=False, line={"color": "#1F7FD0"}
         ),
         row=1,
         col=2,
     )
     fig.add_trace(
         go.Scatter(
-            x=t, y=deg(history.acceleration), name="θ̈", showlegend=False, line={"color": "#0072B2"}
+            x=t, y=deg(history.acceleration), name="θ̈", showlegend=False, line={"color": "#1F7FD0"}
         ),
         row=2,
         col=1,
@@ -588,7 +625,7 @@ def arm_motion_figure(history: ArmHistory) -> go.Figure:
         ), row=row, col=col)  # fmt: skip
         fig.add_trace(go.Scatter(
             x=t, y=deg(history.planned[:, j]), name="planned (nominal arm)", legendgroup="plan",
-            showlegend=j == 0, line={"color": "#0072B2"},
+            showlegend=j == 0, line={"color": "#1F7FD0"},
         ), row=row, col=col)  # fmt: skip
     row, col = n // columns + 1, n % columns + 1
     for j, colour in zip(range(n), ("#009E73", "#CC79A7", "#E69F00"), strict=False):
@@ -642,7 +679,7 @@ def planar_arm_animation(
             {"type": "scatter", "x": xs, "y": ys, "mode": "lines", "name": "worst-case runs",
              "line": {"color": "rgba(213,94,0,0.35)", "width": 2}},
             {"type": "scatter", "x": nx[:-1], "y": ny[:-1], "mode": "lines+markers",
-             "name": "nominal arm", "line": {"color": "#0072B2", "width": 6},
+             "name": "nominal arm", "line": {"color": "#1F7FD0", "width": 6},
              "marker": {"size": 10}},
         ]  # fmt: skip
 
@@ -721,7 +758,7 @@ def arm_animation(history: RunHistory, frames: int = 40, exaggeration: float = 1
                 y=[0, l * np.sin(th)],
                 mode="lines+markers",
                 name="nominal arm",
-                line={"color": "#0072B2", "width": 6},
+                line={"color": "#1F7FD0", "width": 6},
                 marker={"size": [12, 9]},
             ),
         ]
@@ -802,7 +839,7 @@ def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figu
 
     wanted = "a sequence of MethodResult (or ArmMethodResult) objects"
     results = _sequence_of("results", results, (MethodResult, ArmMethodResult), wanted)
-    colours = {"worst-case": "#D55E00", "monte-carlo": "#0072B2", "sobol": "#56B4E9",
+    colours = {"worst-case": "#D55E00", "monte-carlo": "#1F7FD0", "sobol": "#56B4E9",
                "unscented": "#009E73", "linear": "#CC79A7"}  # fmt: skip
     data: list[dict[str, Any]] = []
     target = np.array(results[0].measures.target) if results else np.zeros(2)
@@ -817,7 +854,7 @@ def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figu
     for r in results:
         ell = (ellipse_outline(r.measures) - target) * MM
         mpp = (np.array(r.measures.mpp) - target) * MM
-        colour = colours.get(r.method, "#555555")
+        colour = colours.get(r.method, "#7F7F7F")
         data.append({"type": "scatter", "x": ell[:, 0], "y": ell[:, 1], "mode": "lines",
                      "name": f"{r.method}: {r.measures.scale:g}σ ellipse",
                      "line": {"color": colour, "width": 2.5}, "hoverinfo": "skip"})  # fmt: skip

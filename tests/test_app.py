@@ -344,8 +344,16 @@ def test_the_bars_show_the_numbers_of_the_results_table():
     table = at.dataframe[0].value
     _, _, mpd, area = charts(at)  # end effector, close-up, MPD bars, area bars (page order)
     assert mpd["data"][0]["x"] == list(table["section"])
-    np.testing.assert_allclose(_values(mpd["data"][0]["y"]), table["MPD [mm]"], rtol=1e-12)
+    # MPDs within 10 % of the best: bars relative to it, and said so; areas 19 % apart here
+    # (payload 2 kg): from zero, as before
+    shown = table["MPD [mm]"].to_numpy()
+    np.testing.assert_allclose(_values(mpd["data"][0]["customdata"]), shown, rtol=1e-12)
+    np.testing.assert_allclose(_values(mpd["data"][0]["y"]), (shown / shown.min() - 1) * 100,
+                               rtol=1e-9, atol=1e-12)  # fmt: skip
+    assert "relative to the best" in mpd["layout"]["title"]["text"]
+    assert mpd["layout"]["yaxis"]["title"]["text"] == "MPD: above the best [%]"
     np.testing.assert_allclose(_values(area["data"][0]["y"]), table["area [mm²]"], rtol=1e-12)
+    assert "relative" not in area["layout"]["title"]["text"]
 
 
 def test_charts_update_in_place_with_the_pinned_streamlit():

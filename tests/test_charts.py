@@ -37,7 +37,7 @@ def test_unvalidated_bars_equal_the_validated(result, lower_is_better):
                                               scale=1e3))  # fmt: skip
     assert fast == checked
     [bar] = checked["data"]
-    assert bar["text"][0] == f"{values[0] * 1e3:.4g}"
+    assert bar["text"][0].split("<br>")[0] == f"{values[0] * 1e3:.4g}"
     best = min(range(6), key=values.__getitem__) if lower_is_better else max(
         range(6), key=values.__getitem__)  # fmt: skip
     assert checked["layout"]["annotations"][0]["x"] == names[best].replace("_", " ")
@@ -55,7 +55,7 @@ def test_explore_charts_carry_the_template(result):
     for text in (panels, close_up, mpd, area):
         layout = json.loads(text)["layout"]
         assert layout["template"]["layout"]["paper_bgcolor"] == "rgba(0,0,0,0)"
-    assert json.loads(mpd)["layout"]["yaxis"]["title"]["text"] == "MPD [mm]"
+    assert json.loads(mpd)["layout"]["yaxis"]["title"]["text"] == "MPD: above the best [%]"
 
 
 def test_a_measure_without_a_better_direction_marks_no_bar(result):

@@ -87,3 +87,53 @@ def test_the_close_up_draws_every_mpd_at_its_own_scale():
         assert f"MPD {r.measures.mpd * 1e6:.4g} µm" in d.name
     reach = max(max(abs(r.measures.dx), abs(r.measures.dy)) for r in result.results) * 1e6
     assert fig.layout.xaxis.range[1] == pytest.approx(1.15 * reach)  # µm, not the ellipse's mm
+
+
+def test_bars_of_near_equal_values_are_drawn_relative_to_the_best():
+    """Issue 13: MPDs 0.2-3 % apart showed as six equal bars from zero."""
+    close = figures.bar_figure(["a", "b", "c"], [2.0, 2.004, 2.06], "MPD", "MPD [mm]")
+    bar = close.data[0]
+    assert list(bar.y) == pytest.approx([0.0, 0.2, 3.0], abs=1e-12)
+    assert list(bar.customdata) == [2.0, 2.004, 2.06]
+    assert bar.text[1] == "2.004<br>+0.2 %"
+    assert close.layout.yaxis.title.text == "MPD: above the best [%]"
+    assert "relative to the best: 3 % apart" in close.layout.title.text
+    higher = figures.bar_figure(["a", "b"], [50.0, 49.0], "f", "f₁ [Hz]", lower_is_better=False)
+    assert list(higher.data[0].y) == pytest.approx([0.0, 2.0])
+    assert higher.layout.yaxis.title.text == "f₁: below the best [%]"
+    # far apart, or forced off, or without a best: from zero, as before
+    for fig in (
+        figures.bar_figure(["a", "b"], [1.0, 2.0], "t", "d [mm]"),
+        figures.bar_figure(["a", "b"], [1.0, 1.01], "t", "d [mm]", relative=False),
+        figures.bar_figure(["a", "b"], [1.0, 1.01], "t", "TI", mark_best=False),
+    ):
+        assert list(fig.data[0].y) == list(fig.data[0].customdata)
+    with pytest.raises(crosslink.InvalidParameterError, match="relative = True is invalid"):
+        figures.bar_figure(["a", "b"], [1.0, -1.0], "t", "y", relative=True)
+
+
+def _contrast(colour: str, background: str) -> float:
+    """WCAG 2 contrast ratio of two sRGB colours."""
+
+    def luminance(hex_colour: str) -> float:
+        rgb = [int(hex_colour.lstrip("#")[i : i + 2], 16) / 255 for i in (0, 2, 4)]
+        lin = [c / 12.92 if c <= 0.03928 else ((c + 0.055) / 1.055) ** 2.4 for c in rgb]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+    high, low = sorted((luminance(colour), luminance(background)), reverse=True)
+    return (high + 0.05) / (low + 0.05)
+
+
+#: The page backgrounds of Streamlit's light and dark themes.
+BACKGROUNDS = ("#FFFFFF", "#0E1117")
+
+
+def test_the_blue_lines_read_on_both_themes():
+    """Issue 13: the dark-blue trace (nominal arm, planned motion) was dim on the dark theme."""
+    history = crosslink.run_history(crosslink.PAPER_SECTIONS["solid_circle"],
+                                    crosslink.PAPER_CASES[1], n_points=5)  # fmt: skip
+    nominal = figures.motion_figure(history).data[1].line.color
+    arm = figures.arm_animation(history, frames=2).data[1].line.color
+    for colour in {nominal, arm, figures.COLOURS["solid_circle"]}:
+        for background in BACKGROUNDS:
+            assert _contrast(colour, background) >= 4.0, (colour, background)
