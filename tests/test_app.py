@@ -541,7 +541,7 @@ def test_the_arms_csv_equals_the_command_line_on_its_design_file(capsys, tmp_pat
     from dashboard.params import SETTINGS
 
     values = {key: s.default for key, s in SETTINGS.items()}
-    values.update({"links": "2", "l2_sec": "hollow_rectangle", "control": "pd", "T": 2.0,
+    values.update({"links": "2", "l2_sec": "hollow_rectangle", "control": "pd", "T": 0.6,
                    "payload": 2.5})  # fmt: skip
     inputs, _ = sidebar.build(values)
     assert inputs.ready and inputs.arm is not None
