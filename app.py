@@ -1,6 +1,7 @@
 """crosslink's dashboard: the Overview page and the navigation (run: streamlit run app.py)."""
 
 import math
+from typing import cast
 
 import pandas as pd
 import streamlit as st
@@ -66,7 +67,10 @@ def overview() -> None:
             inputs.options,
         )
         with st.spinner("Running the paper's study (672 runs)…"):
-            result = views.computed(lambda: compute.paper_study(inputs.options))
+            # not None (returned above), which pyright does not carry into a lambda
+            result = views.computed(
+                lambda: compute.paper_study(cast(crosslink.StudyOptions, inputs.options))
+            )
         table = result.to_dataframe()
         warned = sorted({r.case_name for r in result.results if r.validity.warning})
         for case in warned:

@@ -40,7 +40,7 @@ def pseudo_inertia(
     area: float,
     i_y: float,
     i_z: float,
-    link_length: float,
+    link_length: float | complex,  # complex in a complex-step derivative (sensitivity)
     density: float,
     payload_mass: float,
 ) -> np.ndarray:

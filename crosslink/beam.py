@@ -40,10 +40,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import brentq
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    # scipy has no annotations; inferred from its code, brentq would take numpy float64
+    # tolerances only and return float | tuple (the tuple for full_output=True).
+    def brentq(
+        f: Callable[[float], float], a: float, b: float, *, xtol: float, rtol: float
+    ) -> float:
+        """scipy.optimize.brentq as called here (full_output=False): the root."""
+        ...
+else:
+    from scipy.optimize import brentq
 
 from .arm import gravity_coefficient, joint_inertia
 from .case import Case
@@ -149,15 +161,16 @@ def deflection_curve(
 
 
 def gravity_sag(
-    section: Section, dimensions: Any, length: Any, density: float, modulus: float,
+    section: Section, dimensions: Any, length: Any, density: float, modulus: Any,
     payload_mass: float, gravity: float, in_plane_axis: str = "height",
 ) -> Any:  # fmt: skip
     """Tip deflection of links held horizontal under their weight and the payload [m].
 
     Vectorised over runs: ``dimensions`` holds the section's dimensions (one row per
-    dimension, one column per run) and ``length`` each run's l. At a pose θ the tip moves
-    by this times cos θ, perpendicular to the link, towards the ground (the quasi-static
-    deflection at the end of a rest-to-rest move, where only gravity loads the link).
+    dimension, one column per run), ``length`` each run's l and ``modulus`` each run's E
+    or one for all. At a pose θ the tip moves by this times cos θ, perpendicular to the
+    link, towards the ground (the quasi-static deflection at the end of a rest-to-rest
+    move, where only gravity loads the link).
     """
     props = section.formula(*dimensions)
     i_in, i_out = in_plane_moments(props, in_plane_axis)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 from .errors import InvalidParameterError, check_number
 from .trajectory import MAX_MOTION_TIME, MIN_MOTION_TIME, QuinticTrajectory
@@ -50,7 +51,7 @@ class Case:
     name: str = dataclasses.field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        checks = {
+        checks: dict[str, dict[str, Any]] = {
             "motion_time": dict(
                 low=MIN_MOTION_TIME, low_open=False, high=MAX_MOTION_TIME, unit="s"
             ),

@@ -19,6 +19,7 @@ import sys
 import tempfile
 import zlib
 from collections.abc import Sequence
+from typing import cast, overload
 
 import numpy as np
 import pandas as pd
@@ -82,7 +83,7 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def _options_parser() -> argparse.ArgumentParser:
+def _options_parser() -> _Parser:
     p = _Parser(add_help=False)
     g = p.add_argument_group("what to run")
     g.add_argument(
@@ -329,6 +330,10 @@ def _families() -> str:
     return "\n".join(lines)
 
 
+@overload
+def _band(args: argparse.Namespace, name: str, default: float) -> Band: ...
+@overload
+def _band(args: argparse.Namespace, name: str, default: None) -> Band | None: ...
 def _band(args: argparse.Namespace, name: str, default: float | None) -> Band | None:
     tol, band = getattr(args, f"{name}_tol"), getattr(args, f"{name}_band")
     if tol is not None and band is not None:
@@ -341,7 +346,7 @@ def _band(args: argparse.Namespace, name: str, default: float | None) -> Band | 
     if tol is None and default is None:
         return None
     try:
-        return Band.symmetric(default if tol is None else tol)
+        return Band.symmetric(cast(float, default if tol is None else tol))  # not both None
     except InvalidParameterError as err:
         raise InvalidParameterError(f"--{name}-tol", tol, err.valid) from err
 
@@ -515,7 +520,7 @@ def _write(frame: pd.DataFrame, out: str | None) -> None:
 
 def _print_study(result: StudyResult) -> None:
     frame = result.to_dataframe()
-    table = frame[list(_TABLE_COLUMNS)].rename(columns=_TABLE_COLUMNS)
+    table = cast(pd.DataFrame, frame[list(_TABLE_COLUMNS)]).rename(columns=_TABLE_COLUMNS)
     _say(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     for _, row in frame[frame["warning"] != ""].iterrows():
         _say(f"warning: {row['section']}, case {row['case']}: {row['warning']}")
@@ -557,10 +562,11 @@ def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
             for r in results:
                 row = r.row()
                 sampled = r.mpp_std_error is not None
-                row["inside_worst_case"] = (fraction_inside(r.points, worst.measures)
+                points = cast(np.ndarray, r.points)  # not None when sampled (None: "linear")
+                row["inside_worst_case"] = (fraction_inside(points, worst.measures)
                                             if sampled and worst is not None else None)  # fmt: skip
                 if args.epsilon is not None:
-                    p, lo, hi = (probability_within(r.points, r.measures.target, args.epsilon)
+                    p, lo, hi = (probability_within(points, r.measures.target, args.epsilon)
                                  if sampled else (None, None, None))  # fmt: skip
                     row.update(p_within=p, p_within_low=lo, p_within_high=hi)
                 rows.append(row)
@@ -571,7 +577,7 @@ def _print_methods(frame: pd.DataFrame) -> None:
     columns = {"method": "method", "section": "section", "case": "case", "n_runs": "runs",
                "mpd": "MPD [m]", "mpp_std_error": "± SE [m]", "semi_major": "semi-major [m]",
                "area": "area [m²]", "seconds": "time [s]"}  # fmt: skip
-    table = frame[list(columns)].rename(columns=columns)
+    table = cast(pd.DataFrame, frame[list(columns)]).rename(columns=columns)
     _say(table.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.4g}"))
     for _, row in frame[frame["warning"] != ""].iterrows():
         _say(f"warning: {row['section']}, case {row['case']}, {row['method']}: {row['warning']}")
@@ -684,7 +690,8 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         return _flushed(args)
     table = arm_table(results)
     if args.out != "-":
-        shown = table[["arm", "n_runs", "mpd", "semi_major", "semi_minor", "axis_ratio", "area"]]
+        shown = cast(pd.DataFrame, table[["arm", "n_runs", "mpd", "semi_major", "semi_minor",
+                                          "axis_ratio", "area"]])  # fmt: skip
         _say(shown.rename(columns={"mpd": "MPD [m]", "semi_major": "a [m]", "semi_minor": "b [m]",
                                    "axis_ratio": "b/a", "area": "area [m²]"})
              .to_string(index=False, float_format=lambda x: f"{x:.4g}"))  # fmt: skip

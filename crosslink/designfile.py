@@ -107,7 +107,7 @@ import math
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from .case import Case
 from .dynamics import SolverOptions
@@ -577,8 +577,9 @@ def write_arm_design(
         lines += _table("[[arm.links]]", {"section": name, "length": link.length,
                                           "material": link.material, "density": link.density,
                                           "in_plane_axis": link.in_plane_axis})  # fmt: skip
+    start = cast("tuple[float, ...]", motion.start)  # never None after JointMotion's checks
     lines += _table("[arm.motion]", {"targets": list(motion.targets),
                                      "motion_time": motion.motion_time,
-                                     "start": list(motion.start)})  # fmt: skip
+                                     "start": list(start)})  # fmt: skip
     lines += _table("[arm.control]", dataclasses.asdict(ctrl))
     return "\n".join(lines + _option_tables(options, per_link=True)) + "\n"

@@ -307,6 +307,8 @@ def integrate_batch(
     with np.errstate(all="ignore"):
         end, history = _step_through(rhs, np.zeros(2 * n, dtype=dtype), solver, grid, n)
     if history is not None:
+        assert grid is not None  # a history is kept only on a grid: s_eval was given
+        assert s_eval is not None
         history = history[:, np.searchsorted(grid, s_eval)]
     bad = ~np.isfinite(end)
     if history is not None:
@@ -381,6 +383,7 @@ def _step_through(
             if stepper.status == "failed":
                 raise IntegrationError(f"forward dynamics failed: {message}")
             if history is not None:
+                assert grid is not None  # a history is kept only on a grid
                 upto = int(np.searchsorted(grid, stepper.t, side="right"))
                 if upto > done:
                     history[:, done:upto] = stepper.dense_output()(grid[done:upto])[:n]
@@ -395,4 +398,5 @@ def _step_through(
         counts = _EVALUATIONS.get()
         if counts is not None and stepper is not None:
             counts.append(stepper.nfev)
+    assert stepper is not None  # made in the try, or it raised
     return stepper.y[:n].copy(), history

@@ -11,7 +11,7 @@ import contextlib
 import contextvars
 import math
 from collections.abc import Iterator, Mapping, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pandas as pd
@@ -258,7 +258,7 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
 RELATIVE_BELOW = 0.10
 
 
-def _best(values: Sequence[float], lower_is_better: bool) -> int:
+def _best(values: np.ndarray, lower_is_better: bool) -> int:
     return int(np.argmin(values) if lower_is_better else np.argmax(values))
 
 
@@ -360,7 +360,7 @@ def case_bars_figure(
         horizontal_spacing=0.06,
     )
     for k, c in enumerate(cases):
-        sub = table[table["case"] == c]
+        sub = cast(pd.DataFrame, table[table["case"] == c])
         vals = sub[measure].to_numpy(dtype=float) * scale
         best = _best(vals, True)
         fig.add_trace(

@@ -30,9 +30,10 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from typing import Any
+from typing import Any, cast, overload
 
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
 
 from . import planar
@@ -134,7 +135,8 @@ class JointMotion:
         Shapes (..., n) for s of shape (...).
         """
         s = np.asarray(s, dtype=float)[..., None]
-        q0, delta, t = np.array(self.start), np.subtract(self.targets, self.start), self.motion_time
+        start = cast("tuple[float, ...]", self.start)  # never None after __post_init__
+        q0, delta, t = np.array(start), np.subtract(self.targets, start), self.motion_time
         return (q0 + delta * normalised_position(s), delta * normalised_velocity(s) / t,
                 delta * normalised_acceleration(s) / t**2)  # fmt: skip
 
@@ -360,7 +362,8 @@ def _run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmPara
         lengths.append(l)
         inertias.append(m * l**2 / 12 + link.density * l * i_y)
     columns = (np.column_stack(x) for x in (masses, lengths, inertias))
-    return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)
+    # three columns (masses, lengths, inertias): pyright cannot count a generator's items
+    return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)  # pyright: ignore[reportCallIssue]
 
 
 def _peak_torques(p: planar.ArmParameters, motion: JointMotion) -> np.ndarray:
@@ -483,10 +486,11 @@ def _studies(
     else:
         runs = _concat(run_params)
         p_nom = _concat([_repeat(p, k) for p, k in zip(nominals, sizes, strict=True)])
-        gain = None if gains[0] is None else tuple(
-            np.concatenate([np.broadcast_to(g[i], (k, n, n)) for g, k in zip(gains, sizes,
+        own = cast("list[tuple[np.ndarray, np.ndarray]]", gains)  # one control: all or none
+        gain = None if gains[0] is None else cast("tuple[np.ndarray, np.ndarray]", tuple(
+            np.concatenate([np.broadcast_to(g[i], (k, n, n)) for g, k in zip(own, sizes,
                                                                               strict=True)])
-            for i in (0, 1))  # fmt: skip
+            for i in (0, 1)))  # fmt: skip
         peak = None if peaks is None else np.repeat(np.array(peaks), sizes, axis=0)
     q_all = _integrate(runs, p_nom, motion, errors, opts, ctrl, gain, peak)
     results = []
@@ -565,6 +569,18 @@ def _gains(
     return ctrl.bandwidth**2 * inertia, 2 * ctrl.damping * ctrl.bandwidth * inertia
 
 
+@overload
+def _integrate(
+    runs: planar.ArmParameters, p_nom: planar.ArmParameters, motion: JointMotion,
+    errors: np.ndarray, opts: StudyOptions, ctrl: Control,
+    gains: tuple[np.ndarray, np.ndarray] | None, peaks: np.ndarray | None, grid: None = None,
+) -> np.ndarray: ...  # fmt: skip
+@overload
+def _integrate(
+    runs: planar.ArmParameters, p_nom: planar.ArmParameters, motion: JointMotion,
+    errors: np.ndarray, opts: StudyOptions, ctrl: Control,
+    gains: tuple[np.ndarray, np.ndarray] | None, peaks: np.ndarray | None, grid: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]: ...  # fmt: skip
 def _integrate(
     runs: planar.ArmParameters,
     p_nom: planar.ArmParameters,
@@ -594,7 +610,7 @@ def _integrate(
 
     def feedback(error: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """K_p e + K_d ė, with one gain matrix for all runs or one per run."""
-        kp, kd = gains
+        kp, kd = cast("tuple[np.ndarray, np.ndarray]", gains)  # called only with gains
         if kp.ndim == 2:
             return error @ kp.T + rate @ kd.T
         return np.einsum("rjk,rk->rj", kp, error) + np.einsum("rjk,rk->rj", kd, rate)
@@ -771,7 +787,7 @@ def link_sensitivity(
         inertia_sensitivity(
             link.section,
             link.length,
-            link.density,
+            cast(float, link.density),
             arm.payload_mass if k == last else 0.0,
             link.in_plane_axis,
             include_length,
@@ -803,7 +819,7 @@ def arm_sensitivity_table(arms: dict[str, planar.PlanarArm], include_length: boo
     coeffs = [c for c in frame.columns if c.startswith("c_")]
     coeffs = sorted(coeffs, key=lambda c: (c == "c_link_length", coeffs.index(c)))
     head = ["arm", "link", "section", "payload_mass", "TI", "K", "eigenvalue_sum"]
-    return frame[[*head, *coeffs, "L"]]
+    return cast(pd.DataFrame, frame[[*head, *coeffs, "L"]])
 
 
 def compared_arms(
@@ -887,7 +903,7 @@ class ArmMethodResult:
         }
 
 
-def _check_values(values: np.ndarray, n: int) -> None:
+def _check_values(values: npt.NDArray[np.inexact], n: int) -> None:
     bad = np.any(values[:, :-n].real <= 0, axis=1) | np.any(values[:, -n:].real <= -1, axis=1)
     if np.any(bad):
         raise InvalidParameterError(
@@ -961,14 +977,18 @@ def propagate_arm(
         h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
         values = np.tile(mean.astype(complex), (p + 1, 1))
         values[np.arange(p), np.arange(p)] += 1j * h
+        tips: npt.NDArray[np.inexact]
         _, tips = _ends(arm, motion, opts, ctrl, values)
         jac = (tips[:p].imag / h[:, None]).T
         cov = jac @ np.diag(sigma**2) @ jac.T
         measures = ellipse_from_moments(tips[p].real, cov, target, opts.ellipse_scale)
-    validity = None if points is None else _judge(arm, ctrl, z, points, opts)
+    # z and points: both None ("linear") or neither
+    validity = None if points is None else _judge(arm, ctrl, cast(np.ndarray, z), points, opts)
     notes = [] if validity is None or not validity.warning else [validity.warning]
-    if std_error is not None and (noise := _noise_warning(measures, std_error, len(points))):
+    if std_error is not None and (
+        noise := _noise_warning(measures, std_error, len(cast(np.ndarray, points)))
+    ):
         notes.append(noise)
-    n_runs = p + 1 if method == "linear" else len(points)
+    n_runs = p + 1 if method == "linear" else len(cast(np.ndarray, points))
     return ArmMethodResult(method, measures, std_error, n_runs, time.perf_counter() - started,
                            points, validity, " ".join(notes))  # fmt: skip

@@ -9,6 +9,8 @@ reproduced" and the evidence says by how much.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import ValuesView
+from typing import cast
 
 from .study import StudyResult
 
@@ -58,7 +60,7 @@ def _metric(result: StudyResult, name: str) -> dict[str, dict[str, float]]:
     """{case: {section: value}} for a measure of the result table."""
     frame = result.to_dataframe()
     return {
-        c: dict(zip(g["section"], g[name], strict=True))
+        cast(str, c): dict(zip(g["section"], g[name], strict=True))
         for c, g in frame.groupby("case", sort=False)
     }
 
@@ -118,7 +120,7 @@ def _growth_finding(
             "the ellipse area is 0 for at least one section in the lower case: the "
             "tolerances leave no spread to compare).",
         )
-    r_mpd12, r_area12, r_mpd34, r_area34 = ratios.values()
+    r_mpd12, r_area12, r_mpd34, r_area34 = cast(ValuesView[dict[str, float]], ratios.values())
     lo, hi = MPD_RATIO_RANGE
     ok = (
         all(lo <= r < hi for r in r_mpd12.values())

@@ -45,7 +45,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -118,13 +118,15 @@ class Link:
     @property
     def mass(self) -> float:
         """The link's mass m = ρ A l [kg]."""
-        return float(self.density * self.section.area * self.length)
+        return float(cast(float, self.density) * self.section.area * self.length)
 
     @property
     def rotary_inertia(self) -> float:
         """I_c = m l²/12 + ρ l ∫y²dA, about its centre of mass and the joint axis [kg·m²]."""
         i_y, _ = in_plane_moments(self.section.properties, self.in_plane_axis)
-        return float(self.mass * self.length**2 / 12 + self.density * self.length * i_y)
+        return float(
+            self.mass * self.length**2 / 12 + cast(float, self.density) * self.length * i_y
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -370,7 +372,9 @@ def _joint_terms(
         phi.append(phi[-1] + q[..., j])
         w.append(w[-1] + qd[..., j])
     c, s = [np.cos(x) for x in phi], [np.sin(x) for x in phi]
-    d = [[mu[j][j] + inertia[j] if j == k else None for k in range(n)] for j in range(n)]
+    d: list[list[Any]] = [
+        [mu[j][j] + inertia[j] if j == k else None for k in range(n)] for j in range(n)
+    ]
     # f_j, the generalised force on φ_j: −Σ_k μ_jk sin(φ_j − φ_k) φ̇_k² − g ν_j cos φ_j
     f = [-gravity * nu[j] * c[j] for j in range(n)]
     for j in range(n):

@@ -31,9 +31,10 @@ import dataclasses
 import math
 import time
 import warnings
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
 
 from .case import Case
@@ -59,6 +60,9 @@ from .study import (
     elastic_shift,
 )
 from .study import _validity as validity_of
+
+if TYPE_CHECKING:
+    from .multilink import ArmMethodResult  # which imports this module
 
 __all__ = [
     "MAX_SAMPLES",
@@ -216,7 +220,7 @@ def _distribution(group: Any, opts: StudyOptions) -> tuple[np.ndarray, np.ndarra
     return mean, scale * sigma
 
 
-def _check_samples(values: np.ndarray, method: str) -> None:
+def _check_samples(values: npt.NDArray[np.inexact], method: str) -> None:
     """Raise if a sample has a non-positive dimension or length, or reverses the torque."""
     bad = np.any(values[:, :-1].real <= 0, axis=1) | (values[:, -1].real <= -1)
     if np.any(bad):
@@ -303,7 +307,9 @@ def standard_draws(method: str, samples: int, n: int, rng: np.random.Generator) 
     per = samples // SOBOL_REPLICATES
     with warnings.catch_warnings():  # scipy warns when N is not a power of two
         warnings.simplefilter("ignore", UserWarning)
-        return np.vstack([norm.ppf(qmc.Sobol(d=n, scramble=True, seed=rng).random(per))
+        # scipy >= 1.15 names Sobol's `seed` `rng`, and keeps `seed` as an alias: the
+        # signature pyright reads has only `rng`.
+        return np.vstack([norm.ppf(qmc.Sobol(d=n, scramble=True, seed=rng).random(per))  # pyright: ignore[reportCallIssue]
                           for _ in range(SOBOL_REPLICATES)])  # fmt: skip
 
 
@@ -416,11 +422,13 @@ def propagate(
         measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
     validity = None
     if points is not None:
+        assert z is not None  # every method with points has their draws and end angles
+        assert angles is not None
         validity = validity_of(z, points, angles, opts.nonlinearity_limit, l0, cas.gravity > 0)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
-    if std_error is not None:
-        warnings_.append(_noise_warning(measures, std_error, len(points)))
-    n_runs = n + 1 if method == "linear" else len(points)
+    if std_error is not None:  # a sampling method's: it has points
+        warnings_.append(_noise_warning(measures, std_error, len(cast(np.ndarray, points))))
+    n_runs = n + 1 if method == "linear" else len(cast(np.ndarray, points))
     return MethodResult(
         method=method,
         section_name=label,
@@ -448,7 +456,9 @@ def _jacobian(group: Any, mean: np.ndarray, opts: StudyOptions) -> np.ndarray:
     coeffs = group.coefficients(values, opts)
     angles, _ = integrate_batch(coeffs, opts.solver)
     length = values[:, group.names.index(LENGTH)]
-    ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
+    ends: npt.NDArray[np.inexact] = np.column_stack(
+        [length * np.cos(angles), length * np.sin(angles)]
+    )
     if opts.elastic:  # the sag's own derivative too (its formula takes complex numbers)
         ends = ends + elastic_shift(group.section, group.case, values, angles, opts)
     return (ends.imag / h[:, None]).T
@@ -526,14 +536,14 @@ def probability_within(
     if centre_xy.shape != (2,) or not np.all(np.isfinite(centre_xy)):
         raise InvalidParameterError("target", target, "two finite coordinates (x, y) [m]")
     hits = int((np.hypot(*(p_points - centre_xy).T) <= epsilon).sum())
-    z = norm.ppf(0.5 + confidence / 2)
+    z = cast(float, norm.ppf(0.5 + confidence / 2))
     p = hits / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     return p, max(0.0, centre - half), min(1.0, centre + half)
 
 
-def convergence_row(result: MethodResult) -> dict[str, float]:
+def convergence_row(result: MethodResult | ArmMethodResult) -> dict[str, float]:
     """One point of a convergence plot: N, the MPD and the area with their standard errors.
 
     The MPD's error bar is the MPP's standard error; the area's is area/√N, the first-order

@@ -20,6 +20,7 @@ import dataclasses
 import functools
 
 import numpy as np
+import numpy.typing as npt
 
 from .arm import pseudo_inertia
 from .errors import InvalidParameterError, check_choice, check_number
@@ -119,7 +120,7 @@ def _inertia_sensitivity(
 ) -> Sensitivity:
     """:func:`inertia_sensitivity` on checked arguments, cached."""
     names = section.dimension_names()
-    dims = np.array([getattr(section, n) for n in names], dtype=complex)
+    dims: npt.NDArray[np.complex128] = np.array([getattr(section, n) for n in names], dtype=complex)
 
     def trace_j(d: np.ndarray, l: complex) -> complex:
         props = section.formula(*d)

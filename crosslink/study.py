@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pandas as pd
@@ -407,7 +407,7 @@ def _sensitivity_frame(entries: Any) -> pd.DataFrame:
     coeffs = [c for c in frame.columns if c.startswith("c_")]
     ordered = sorted(coeffs, key=lambda c: (c == "c_link_length", coeffs.index(c)))
     head = ["section", "payload_mass", "TI", "K", "eigenvalue_sum"]
-    return frame[[*head, *ordered, "L"]]
+    return cast(pd.DataFrame, frame[[*head, *ordered, "L"]])
 
 
 def sensitivity_table(
@@ -910,6 +910,7 @@ def run_history(
     group = _prepare(label, sec, case_name, case, opts)
     s = np.linspace(0.0, 1.0, n_points)
     _, history = integrate_batch(group.coeffs, opts.solver, s_eval=s)
+    assert history is not None  # asked for with s_eval
     traj = case.trajectory
     t = s * case.motion_time
     props = sec.properties

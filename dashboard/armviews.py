@@ -14,7 +14,7 @@ import streamlit as st
 
 from crosslink.designfile import write_arm_design
 from crosslink.export import table_csv
-from crosslink.multilink import arm_table
+from crosslink.multilink import ArmMethodResult, arm_table
 
 from . import compute, style, views
 from . import params as P
@@ -152,6 +152,9 @@ def motion(inputs: Inputs) -> None:
 def method_results(inputs: Inputs, name: str, methods: list, samples: int, seed: int) -> list:
     """Each method's result for the arm with section ``name`` on link 1, with progress."""
     arm, case, options = inputs.arm, inputs.case, inputs.options
+    assert arm is not None
+    assert case is not None
+    assert options is not None
     section = inputs.sections[name]
     results = []
     bar = st.progress(0.0, text="Propagating…")
@@ -163,8 +166,11 @@ def method_results(inputs: Inputs, name: str, methods: list, samples: int, seed:
     return results
 
 
-def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> object:
+def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> ArmMethodResult:
     """Monte Carlo with ``samples`` samples for the arm (one point of the convergence)."""
+    arm, case, options = inputs.arm, inputs.case, inputs.options
+    assert arm is not None
+    assert case is not None
+    assert options is not None
     return views.computed(lambda: compute.arm_method_result(
-        inputs.arm, inputs.sections[name], inputs.case, inputs.options, "monte-carlo",
-        samples, seed))  # fmt: skip
+        arm, inputs.sections[name], case, options, "monte-carlo", samples, seed))  # fmt: skip

@@ -10,7 +10,7 @@ import it.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import plotly.graph_objects as go
 
@@ -61,7 +61,7 @@ TEMPLATE = go.layout.Template(
 def figure_json(figure: go.Figure) -> str:
     """``figure`` with crosslink's template, as the Plotly JSON the browser draws."""
     figure.layout.template = TEMPLATE
-    return figure.to_json()
+    return cast(str, figure.to_json())  # a str without a file to write
 
 
 def explore_charts(

@@ -15,6 +15,9 @@ which showed up in the load benchmark.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import pandas as pd
 import streamlit as st
 
@@ -26,8 +29,9 @@ from crosslink.sections import SECTION_TYPES
 from dashboard import arms, charts, workers
 
 #: Hash crosslink's frozen parameter objects by their exact repr.
-HASH = {cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions,
-                              arms.ArmInputs)}  # fmt: skip
+HASH: dict[str | type[Any], Callable[[Any], Any]] = {  # as st.cache_data's hash_funcs
+    cls: repr for cls in (*SECTION_TYPES.values(), crosslink.Case, crosslink.StudyOptions,
+                          arms.ArmInputs)}  # fmt: skip
 
 
 @st.cache_data(max_entries=600, show_spinner=False, hash_funcs=HASH)

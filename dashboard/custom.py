@@ -18,6 +18,7 @@ import io
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from decimal import Decimal, InvalidOperation
+from typing import cast
 
 import crosslink
 from crosslink.sections import MAX_VERTICES, SECTION_TYPES, Polygon, Section
@@ -120,8 +121,9 @@ def in_mm(err: crosslink.CrosslinkError) -> str:
     parameter = getattr(err, "parameter", None)
     value = getattr(err, "value", None)
     if isinstance(value, float) and parameter is not None and not parameter.startswith("polygon"):
-        hint = f" {err.hint}" if err.hint else ""
-        return f"{parameter} = {value * 1e3:g} mm is invalid: must be {_valid_mm(err.valid)}.{hint}"
+        bad = cast(crosslink.InvalidParameterError, err)  # the one error with a parameter
+        hint = f" {bad.hint}" if bad.hint else ""
+        return f"{parameter} = {value * 1e3:g} mm is invalid: must be {_valid_mm(bad.valid)}.{hint}"
     return str(err)
 
 
@@ -142,10 +144,10 @@ def text_of(family: str, name: str, dimensions_mm: Mapping[str, float]) -> str:
     return f"{family};{name};{items}"
 
 
-def polygon_text(name: str, rings_mm: Sequence[Sequence[tuple[float, float]]]) -> str:
+def polygon_text(name: str, rings_mm: Sequence[Iterable[tuple[float, float]]]) -> str:
     """The text of a polygon: the first ring is the outline, the others holes [mm]."""
 
-    def ring(points: Sequence[tuple[float, float]]) -> str:
+    def ring(points: Iterable[tuple[float, float]]) -> str:
         return ",".join(f"{_number(w)} {_number(v)}" for w, v in points)
 
     holes = "".join(f";hole={ring(r)}" for r in rings_mm[1:])
@@ -221,7 +223,7 @@ def read_csv(data: bytes) -> list[list[tuple[float, float]]]:
     return [rings[k] for k in sorted(rings)]
 
 
-def vertices_text(rings_mm: Iterable[Sequence[tuple[float, float]]]) -> str:
+def vertices_text(rings_mm: Iterable[Iterable[tuple[float, float]]]) -> str:
     """Rings as the form's text (the inverse of :func:`read_vertices`)."""
     return "\n\n".join("\n".join(f"{_number(w)}, {_number(v)}" for w, v in ring)
                        for ring in rings_mm)  # fmt: skip

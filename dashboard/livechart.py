@@ -179,7 +179,8 @@ export default function ({ parentElement, data }) {
 }
 """
 
-_COMPONENT = st.components.v2.component("crosslink_livechart", js=JS, isolate_styles=False)
+# streamlit imports components.v2 itself; pyright knows only the submodules imported here
+_COMPONENT = st.components.v2.component("crosslink_livechart", js=JS, isolate_styles=False)  # pyright: ignore[reportAttributeAccessIssue]
 
 #: Plotly's options for every chart: follows its column's width (a browser test checks it
 #: when the sidebar closes), no Plotly logo.

@@ -17,7 +17,7 @@ import contextvars
 import dataclasses
 import math
 from collections.abc import Callable, Iterator
-from typing import Any, NoReturn
+from typing import Any, NoReturn, cast
 
 import streamlit as st
 
@@ -394,7 +394,7 @@ def _summary(name: str, section: crosslink.Section) -> str:
     if isinstance(section, crosslink.Polygon):
         outer, holes = section.boundary()
         dims = (f"{len(outer)} vertices, {len(holes)} hole{'s' * (len(holes) != 1)}, "
-                f"height {section.height * 1e3:.4g} mm")  # fmt: skip
+                f"height {cast(float, section.height) * 1e3:.4g} mm")  # fmt: skip
     else:
         dims = ", ".join(f"{k} = {v * 1e3:.4g}" for k, v in section.dimensions.items()) + " mm"
     return (f"**{style.escape(name)}** · {section.label}  \n{style.escape(dims)} · "

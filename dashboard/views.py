@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+from typing import TypeVar
 
 import pandas as pd
 import streamlit as st
@@ -20,6 +21,8 @@ from . import params as P
 from .sidebar import Inputs, stop_page
 
 MM, MM2 = 1e3, 1e6
+
+T = TypeVar("T")
 
 
 def results_table(result: crosslink.StudyResult) -> pd.DataFrame:
@@ -105,7 +108,10 @@ def design_text(result: crosslink.StudyResult) -> str:
     return write_design(sections, cases, result.options)
 
 
-def inertia_bars(names: object, ti: object, length: object, key: str, kinds: object = None) -> None:
+def inertia_bars(
+    names: Iterable[str], ti: Iterable[float], length: Iterable[float], key: str,
+    kinds: Iterable[str] | None = None,
+) -> None:  # fmt: skip
     """Side-by-side bars of the sum of inertias TI and the sensitivity vector length L.
 
     ``kinds``, the sections' families, colour the bars (default: by name, the paper's six).
@@ -203,7 +209,7 @@ def affordable_study(
     affordable(cost_with(case, options), cost_with, case, options)
 
 
-def computed(make: Callable[[], object]) -> object:
+def computed(make: Callable[[], T]) -> T:
     """Run a core computation; show a crosslink error where the results would be, and stop.
 
     The page ends there (:func:`~dashboard.sidebar.stop_page`) and the sidebar is drawn, so

@@ -8,15 +8,18 @@ from dashboard import params as P
 
 def one_link(inputs: sidebar.Inputs) -> None:
     """The paper's one-link arm: every section in one batch, as `crosslink study`."""
-    views.affordable_study(inputs.sections, inputs.case, inputs.options)
+    sections, case, options = inputs.sections, inputs.case, inputs.options
+    assert case is not None  # valid: views.need_valid_inputs
+    assert options is not None
+    views.affordable_study(sections, case, options)
     with st.spinner("Integrating the worst-case runs…"):
-        result = views.computed(lambda: compute.study(inputs.sections, inputs.case, inputs.options))
+        result = views.computed(lambda: compute.study(sections, case, options))
     views.show_warnings(result)
     left, right = st.columns(2)
     overlay = P.page_flag(left, P.OVERLAY)
     equal_axes = P.page_flag(right, P.EQUAL_AXES)
     end_effector, close_up, mpd_bars, area_bars = compute.explore_charts(
-        tuple(inputs.sections.items()), inputs.case, inputs.options, overlay, equal_axes
+        tuple(sections.items()), case, options, overlay, equal_axes
     )
     style.chart(st, end_effector, "fig_end_effector")
     st.caption(
@@ -46,7 +49,6 @@ def one_link(inputs: sidebar.Inputs) -> None:
         "the command line does: the numbers and the CSV files match `crosslink study` / "
         "`crosslink runs` for these settings byte for byte."
     )
-    sections, case, options = inputs.sections, inputs.case, inputs.options
     views.download_buttons(lambda: compute.study(sections, case, options), "crosslink-explore")
 
 

@@ -1,5 +1,7 @@
 """Methods: what the worst case, Monte Carlo, Sobol', unscented and first order each say."""
 
+from typing import cast
+
 import pandas as pd
 import streamlit as st
 
@@ -40,7 +42,10 @@ with sidebar.settings() as inputs:
                                   int(P.SEED.default), key=P.SEED.key,
                                   bind="query-params")  # fmt: skip
         methods = st.multiselect("Methods", list(METHODS), default=list(METHODS), key="methods")
-        section, case, options = inputs.sections[name], inputs.case, inputs.options
+        # valid (views.need_valid_inputs); cast, as no assert reaches the lambdas below
+        section = inputs.sections[name]
+        case = cast(crosslink.Case, inputs.case)
+        options = cast(crosslink.StudyOptions, inputs.options)
         # Every method is one computation, and so is each size of the convergence study
         # below (Monte Carlo, up to the chosen sample count).
         checked = sorted({*methods, "monte-carlo"})

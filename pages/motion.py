@@ -1,7 +1,10 @@
 """Motion: the quintic trajectory, its torque, and the worst-case runs drifting open loop."""
 
+from typing import cast
+
 import streamlit as st
 
+import crosslink
 from dashboard import armviews, compute, legacy, sidebar, style, views
 from dashboard import params as P
 
@@ -23,12 +26,15 @@ with sidebar.settings() as inputs:
             name = st.selectbox(
                 "Section", names, key="motion_section", format_func=lambda n: n.replace("_", " ")
             )
-            views.affordable_study({name: inputs.sections[name]}, inputs.case, inputs.options)
+            # valid (views.need_valid_inputs); cast, as no assert reaches the lambda below
+            case = cast(crosslink.Case, inputs.case)
+            options = cast(crosslink.StudyOptions, inputs.options)
+            views.affordable_study({name: inputs.sections[name]}, case, options)
             deviation = P.page_number(st, P.DEVIATION)
             with st.spinner("Integrating the runs' time histories…"):
                 motion, animation = views.computed(
                     lambda: compute.motion_charts(
-                        name, inputs.sections[name], inputs.case, inputs.options, deviation
+                        name, inputs.sections[name], case, options, deviation
                     )
                 )
             style.chart(st, motion, "fig_motion")

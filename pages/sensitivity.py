@@ -1,10 +1,12 @@
 """Sensitivity: how strongly the inertia matrix reacts to each section dimension."""
 
 import dataclasses
+from typing import cast
 
 import pandas as pd
 import streamlit as st
 
+import crosslink
 from crosslink.export import table_csv
 from crosslink.figures import sensitivity_figure
 from dashboard import arms, compute, legacy, sidebar, style, views
@@ -24,11 +26,13 @@ with sidebar.settings() as inputs:
     )
 
     if views.need_valid_inputs(inputs):
+        # valid (views.need_valid_inputs); cast, as no assert reaches the lambda below
+        case = cast(crosslink.Case, inputs.case)
         include = P.page_flag(st, P.SENS_LENGTH)
-        options = dataclasses.replace(inputs.options, include_length_sensitivity=include)
-        table = views.computed(
-            lambda: compute.sensitivity_table(inputs.sections, inputs.case, options)
+        options = dataclasses.replace(
+            cast(crosslink.StudyOptions, inputs.options), include_length_sensitivity=include
         )
+        table = views.computed(lambda: compute.sensitivity_table(inputs.sections, case, options))
         names_shown = {"TI": "TI [kg·m²]", "K": "K = trace J", "eigenvalue_sum": "Σ eigenvalues"}
         shown = (
             table.drop(columns=["payload_mass"])
@@ -37,7 +41,7 @@ with sidebar.settings() as inputs:
         )
         # A dimension a section does not have is blank, not "None": those columns as text.
         for c in shown.columns[1:]:
-            if shown[c].isna().any():
+            if cast(pd.Series, shown[c]).isna().any():
                 shown[c] = [f"{v:.5g}" if pd.notna(v) else "" for v in shown[c]]
         st.dataframe(
             shown,
@@ -71,7 +75,7 @@ with sidebar.settings() as inputs:
                 "section on link 1 in turn: each link's own J, with its own length and density; "
                 "the payload counts in the last link's J₄₄ only."
             )
-            links = arms.sensitivity_table(arm, inputs.sections, inputs.case, options)
+            links = arms.sensitivity_table(arm, inputs.sections, case, options)
             per_link = (
                 links.drop(columns=["payload_mass"])
                 .assign(
@@ -81,7 +85,7 @@ with sidebar.settings() as inputs:
                 .rename(columns={"arm": "section on link 1", **names_shown})
             )
             for c in per_link.columns[3:]:
-                if per_link[c].isna().any():
+                if cast(pd.Series, per_link[c]).isna().any():
                     per_link[c] = [f"{v:.5g}" if pd.notna(v) else "" for v in per_link[c]]
             st.dataframe(per_link, hide_index=True, key="arm_sensitivity_table",
                          column_config={c: st.column_config.NumberColumn(format="%.5g")

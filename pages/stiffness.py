@@ -1,10 +1,12 @@
 """Stiffness and strength: the link as an elastic beam, beside its rigid-body accuracy."""
 
 import math
+from typing import cast
 
 import pandas as pd
 import streamlit as st
 
+import crosslink
 from dashboard import compute, legacy, sidebar, style, views
 from dashboard import params as P
 
@@ -24,7 +26,10 @@ with sidebar.settings() as inputs:
     )
 
     if views.need_valid_inputs(inputs):
-        sections, case, options = inputs.sections, inputs.case, inputs.options
+        # valid (views.need_valid_inputs); cast, as no assert reaches the lambdas below
+        sections = inputs.sections
+        case = cast(crosslink.Case, inputs.case)
+        options = cast(crosslink.StudyOptions, inputs.options)
         views.affordable_study(sections, case, options)
         with st.spinner("Integrating the worst-case runs…"):
             result = views.computed(lambda: compute.study(sections, case, options))

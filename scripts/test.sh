@@ -28,4 +28,5 @@ python3 -m venv .venv
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet -r requirements-dev.txt -e .
 .venv/bin/python -m ruff check .
+.venv/bin/pyright
 .venv/bin/python -m pytest "$@"

@@ -33,10 +33,20 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Mapping
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 import numpy as np
-from scipy.optimize import brentq
+
+if TYPE_CHECKING:
+    # scipy has no annotations; inferred from its code, brentq would take numpy float64
+    # tolerances only and return float | tuple (the tuple for full_output=True).
+    def brentq(
+        f: Callable[[float], float], a: float, b: float, *, xtol: float, rtol: float
+    ) -> float:
+        """scipy.optimize.brentq as called here (full_output=False): the root."""
+        ...
+else:
+    from scipy.optimize import brentq
 
 from ..errors import InvalidParameterError, NoSolutionError, check_choice, check_number
 
@@ -252,7 +262,16 @@ class Section:
         return 0.0, MAX_DIMENSION
 
 
-def _check_outer(section: Section, sizes: dict[str, float]) -> None:
+class _Hollow(Protocol):
+    """A hollow family (its wall thickness ``t``), as :func:`_check_outer` reads it."""
+
+    kind: ClassVar[str]
+
+    @property
+    def t(self) -> float: ...
+
+
+def _check_outer(section: _Hollow, sizes: dict[str, float]) -> None:
     """Raise if an outer size of a hollow section exceeds MAX_DIMENSION."""
     for what, size in sizes.items():
         if size > MAX_DIMENSION:

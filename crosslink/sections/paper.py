@@ -242,7 +242,9 @@ class HollowRectangle(Section):
         return outer, _rectangle_points(self.a, self.b, base=t)[::-1]
 
 
-def _trapezoid_interval(section: Section, name: str) -> tuple[float, float]:
+def _trapezoid_interval(
+    section: SolidTrapezoid | HollowTrapezoid, name: str
+) -> tuple[float, float]:
     """The short side stays below the long one (for the equal-area solver)."""
     if name == "b":
         return 0.0, section.a

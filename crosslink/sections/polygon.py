@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import Any, ClassVar, cast
 
 import numpy as np
 
@@ -173,7 +173,7 @@ class Polygon(Section):
         height = natural if self.height is None else self.height
         object.__setattr__(self, "height", height)
         super().__post_init__()  # validates height as a dimension
-        scale, base = self.height / natural, outer[:, 1].min()
+        scale, base = cast(float, self.height) / natural, outer[:, 1].min()
         if abs(scale - 1.0) <= 8 * np.finfo(float).eps:
             # Already at its height (up to rounding): keep the vertices as they are, so
             # that a polygon rebuilt from its own vertices and height is the same polygon.
