@@ -3,7 +3,8 @@
 All quantities in SI: m, kg, s, rad, N·m; tolerances as fractions (0.001 = 0.1 %).
 
 Subcommands: ``study`` (one row per section × case), ``runs`` (every run),
-``sensitivity`` (TI, K, c_i, L) and ``paper`` (the paper's findings, checked).
+``sensitivity`` (TI, K, c_i, L), ``paper`` (the paper's findings, checked) and ``sobol``
+(which tolerance matters: Sobol' indices or Morris screening).
 Bad input prints one line naming the parameter, its value and the valid range, and
 exits with status 2.
 """
@@ -18,7 +19,7 @@ import shutil
 import sys
 import tempfile
 import zlib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import cast, overload
 
 import numpy as np
@@ -29,6 +30,13 @@ from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
+from .gsa import (
+    MAX_BASE_SAMPLES,
+    check_base_samples,
+    check_trajectories,
+    link_morris,
+    link_sobol,
+)
 from .metrics import COVARIANCE_KINDS
 from .multilink import (
     arm_sensitivity_table,
@@ -288,6 +296,19 @@ def build_parser() -> argparse.ArgumentParser:
         ("paper", "run Table 3 and check each of the paper's stated findings"),
     ):
         sub.add_parser(name, parents=[common], help=text, description=text)
+    text = ("which tolerance matters: Sobol' first-order and total indices (SALib) of the tip's "
+            "distance from the target, its x and y errors and the static deflection, one row "
+            "per section × case × output × parameter")  # fmt: skip
+    sobol = sub.add_parser("sobol", parents=[common], help=text, description=text
+                           + "; --samples is the base sample size N, a power of two from 16 to "
+                           f"{MAX_BASE_SAMPLES:,}: N (D + 2) runs for D parameters")  # fmt: skip
+    sobol.add_argument(
+        "--morris",
+        type=int,
+        metavar="R",
+        help="Morris screening instead (μ* over each tolerance band, R trajectories from 2 to "
+        "1000: R (D + 1) runs), the cheap first look",
+    )
     text = "list the section families, their dimensions and units (for design files)"
     sub.add_parser("sections", help=text, description=text)
     return parser
@@ -314,8 +335,9 @@ def _check_design_alone(args: argparse.Namespace) -> None:
                 "(see examples/).",
             )  # fmt: skip
     if args.command == "paper":
-        raise InvalidParameterError("--design", args.design, "used with study, runs or "
-                                    "sensitivity (paper runs the paper's own Table 3)")  # fmt: skip
+        raise InvalidParameterError("--design", args.design, "used with study, runs, "
+                                    "sensitivity or sobol (paper runs the paper's own "
+                                    "Table 3)")  # fmt: skip
 
 
 def _families() -> str:
@@ -617,8 +639,14 @@ def _main(argv: Sequence[str] | None) -> int:
             design = load_design(args.design)
             if design.arm is not None:
                 return _report_arm(args, design)
+            if args.command == "sobol":
+                return _report_sobol(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
             return _report(args, result)
+        if args.command == "sobol":
+            if args.method:
+                raise InvalidParameterError("--method", args.method, "used with `study` only")
+            return _report_sobol(args, _sections(args), _cases(args), _study_options(args))
         if args.method:
             if args.command != "study":
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -702,6 +730,47 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         runs = sum(len(r.levels) for r in results.values())
         _say(f"({runs} runs of a {spec.arm.n}-link arm, {spec.control.kind}, in {seconds:.2f} s)")
     _write(table, args.out)
+    return _flushed(args)
+
+
+def _report_sobol(
+    args: argparse.Namespace, sections: Mapping[str, Section], cases: Mapping[str, Case],
+    options: StudyOptions,
+) -> int:  # fmt: skip
+    """`crosslink sobol`: Sobol' indices (or Morris screening) per section × case."""
+    normalise_seed(args.seed)  # validate it once
+    if args.morris is not None and args.samples != _options_parser().get_default("samples"):
+        raise InvalidParameterError("--samples", args.samples, "left out with --morris",
+                                    "R trajectories set the runs of a screening.")  # fmt: skip
+    for flag, value, check in (("--samples", args.samples, check_base_samples),
+                               ("--morris", args.morris, check_trajectories)):  # fmt: skip
+        if value is not None and not (flag == "--samples" and args.morris is not None):
+            try:
+                check(value)
+            except InvalidParameterError as err:
+                raise InvalidParameterError(flag, value, err.valid) from None
+    frames, lines = [], []
+    for case_name, case in cases.items():
+        for name, section in sections.items():
+            rng = _row_seed(args.seed, name, case_name, "sobol")
+            if args.morris is not None:
+                screened = link_morris(section, case, args.morris, rng, options, name=name)
+                frame = pd.concat([m.frame() for m in screened.values()], ignore_index=True)
+                frame.insert(0, "case", case_name)
+                frame.insert(0, "section", name)
+                frames.append(frame)
+                lines += [f"{name}, case {case_name}, {out}: by μ* "
+                          + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
+                continue
+            study = link_sobol(section, case, args.samples, rng, options, name=name)
+            frames.append(study.frame())
+            lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
+                         f"{study.seconds:.2f} s):")  # fmt: skip
+            lines += ["  " + s.summary() for s in study.indices.values()]
+    frame = pd.concat(frames, ignore_index=True)
+    if args.out != "-":
+        _say("\n".join(lines))
+    _write(frame, args.out)
     return _flushed(args)
 
 

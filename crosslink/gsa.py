@@ -1,0 +1,483 @@
+r"""Global sensitivity: which tolerance drives the tip's spread (Sobol' indices, Morris).
+
+All quantities in SI: m, kg, s, rad.
+
+The worst-case study says how far the arm misses; this module says *which* tolerance makes
+it miss. Each uncertain parameter is distributed as the propagation methods distribute it
+(:mod:`crosslink.propagation`: normal, centred in its band, σ = half-width / σ-level), and
+the model is the same batched forward dynamics. Through SALib
+(J. Herman and W. Usher, "SALib: an open-source Python library for sensitivity analysis",
+JOSS 2 (2017) 97, doi:10.21105/joss.00097; T. Iwanaga, W. Usher and J. Herman, SESMO 4
+(2022) 18155):
+
+* **Sobol' indices** (I. M. Sobol', Math. Comput. Simul. 55 (2001) 271-280): the first-order
+  index S_i is the share of the output's variance that X_i explains alone, the total index
+  ST_i the share it takes part in, interactions included. Saltelli's scheme on a scrambled
+  Sobol' sequence (``SALib.sample.sobol``) takes N (D + 2) runs for D parameters and N base
+  samples, a power of two; ``SALib.analyze.sobol`` estimates S_i and ST_i (A. Saltelli et
+  al., Comput. Phys. Commun. 181 (2010) 259-270) on all of them. The N base samples come as
+  :data:`REPLICATES` independent scramblings of N / R each (one batch of runs), and the 95 %
+  interval of each index is the spread of its R replicate estimates, t₀.₉₇₅,R−1 s / √R
+  (randomised quasi-Monte Carlo: A. B. Owen, J. Complexity 14 (1998) 466-489; as the Methods
+  page's Sobol' error). SALib's own bootstrap intervals resample the points as if they were
+  independent, which they are not: for the one-link study they came out 4-5 times the
+  indices' actual scatter over seeds (measured: ±0.024 against a standard deviation of 0.005
+  for the torque's first-order index of the distance at N = 4096).
+* **Morris screening** (M. D. Morris, Technometrics 33 (1991) 161-174), a cheap first look:
+  r one-at-a-time trajectories over each parameter's band (uniform between its edges, since
+  the Morris grid's end levels would be ±∞ under a normal), μ* (mean |elementary effect|)
+  ranking the parameters at r (D + 1) runs.
+
+The outputs of the one-link study are the tip's error from the target, as its distance
+``distance`` [m] and its components ``error_x``, ``error_y`` [m], and the link's static tip
+deflection ``deflection`` [m] (arm horizontal, under its weight and the payload; its own
+dimensions, length and E), which the torque cannot move.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .beam import gravity_sag
+from .case import Case
+from .errors import InvalidParameterError, check_choice
+from .materials import material
+from .propagation import _distribution, _ends, normalise_seed
+from .sections import Section
+from .study import (
+    LENGTH,
+    YOUNGS,
+    StudyOptions,
+    _options,
+    _prepare,
+    _resolve_cases,
+    _resolve_sections,
+)
+
+__all__ = [
+    "DISTRIBUTIONS",
+    "MAX_BASE_SAMPLES",
+    "OUTPUTS",
+    "MorrisResult",
+    "SobolIndices",
+    "SobolStudy",
+    "check_base_samples",
+    "check_trajectories",
+    "link_morris",
+    "link_sobol",
+    "morris_screening",
+    "sobol_indices",
+]
+
+#: The outputs of the one-link model, in their order.
+OUTPUTS = ("distance", "error_x", "error_y", "deflection")
+#: The distributions a parameter may have: ("norm", mean, σ) or ("unif", low, high).
+DISTRIBUTIONS = ("norm", "unif")
+#: Most base samples N of a Sobol' analysis (N (D + 2) runs).
+MAX_BASE_SAMPLES = 2**16
+#: Confidence level of the bootstrap intervals.
+CONFIDENCE = 0.95
+#: Bootstrap resamples of SALib's Morris intervals (its Sobol' ones are not used: see above).
+RESAMPLES = 200
+#: Independent scramblings of a Sobol' analysis, whose spread gives the intervals.
+REPLICATES = 8
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SobolIndices:
+    """First-order and total Sobol' indices of one output, with their intervals.
+
+    Attributes
+    ----------
+    output : str
+    names : tuple of str
+        The parameters, in the model's order.
+    first, first_ci : numpy.ndarray
+        S_i and the half-width of its 95 % interval, from :data:`REPLICATES` scramblings [–].
+    total, total_ci : numpy.ndarray
+        ST_i and the half-width of its 95 % interval [–].
+    base_samples : int
+        N; the analysis took N (D + 2) model runs.
+    variance : float
+        The output's variance over the sample [unit of the output, squared].
+    """
+
+    output: str
+    names: tuple[str, ...]
+    first: np.ndarray
+    first_ci: np.ndarray
+    total: np.ndarray
+    total_ci: np.ndarray
+    base_samples: int
+    variance: float
+
+    @property
+    def order(self) -> tuple[str, ...]:
+        """The parameters from the largest total index to the smallest."""
+        return tuple(self.names[k] for k in np.argsort(-self.total, kind="stable"))
+
+    def unranked(self) -> list[tuple[str, str]]:
+        """Neighbours in :attr:`order` whose total-index intervals overlap.
+
+        Their order is not known at this N: more base samples would be needed to rank them.
+        """
+        idx = np.argsort(-self.total, kind="stable")
+        out = []
+        for a, b in itertools.pairwise(idx):
+            if self.total[a] - self.total_ci[a] <= self.total[b] + self.total_ci[b]:
+                out.append((self.names[a], self.names[b]))
+        return out
+
+    def summary(self) -> str:
+        """One paragraph: what drives the output, and which ranks the intervals leave open."""
+        if not self.variance > 0:
+            return f"{self.output}: constant over the sample; no parameter moves it."
+        top = int(np.argmax(self.total))
+        text = (f"{self.output}: {self.names[top]} drives the spread (total index "
+                f"{self.total[top]:.3f} ± {self.total_ci[top]:.3f}, first-order "
+                f"{self.first[top]:.3f} ± {self.first_ci[top]:.3f}).")  # fmt: skip
+        ties = self.unranked()
+        if ties:
+            pairs = "; ".join(f"{a} and {b}" for a, b in ties)
+            text += (f" The intervals are too wide to rank {pairs} at N = {self.base_samples:,}:"
+                     " raise N to tell them apart.")  # fmt: skip
+        else:
+            text += f" Every parameter is ranked at N = {self.base_samples:,}."
+        return text
+
+    def frame(self) -> pd.DataFrame:
+        """One row per parameter: output, parameter, S1, S1_conf, ST, ST_conf, N."""
+        return pd.DataFrame({
+            "output": self.output, "parameter": list(self.names), "S1": self.first,
+            "S1_conf": self.first_ci, "ST": self.total, "ST_conf": self.total_ci,
+            "N": self.base_samples,
+        })  # fmt: skip
+
+
+def _problem(names: Sequence[str], dists: Sequence[Any]) -> dict[str, Any]:
+    names = tuple(names)
+    if not names or len(set(names)) != len(names) or not all(isinstance(n, str) for n in names):
+        raise InvalidParameterError("names", names, "distinct parameter names, at least one")
+    if len(dists) != len(names):
+        raise InvalidParameterError("dists", f"{len(dists)} for {len(names)} names",
+                                    "one distribution per name")  # fmt: skip
+    kinds, bounds = [], []
+    for name, d in zip(names, dists, strict=True):
+        try:
+            kind, a, b = d
+            a, b = float(a), float(b)
+        except (TypeError, ValueError):
+            raise InvalidParameterError(f"dists[{name!r}]", d, "(kind, a, b): ('norm', mean, "
+                                        "σ) or ('unif', low, high)") from None  # fmt: skip
+        check_choice(f"dists[{name!r}] kind", kind, DISTRIBUTIONS)
+        if not (math.isfinite(a) and math.isfinite(b)) or (b <= 0 if kind == "norm" else b <= a):
+            raise InvalidParameterError(f"dists[{name!r}]", d, "finite, with σ > 0 (norm) or "
+                                        "low < high (unif)")  # fmt: skip
+        kinds.append(kind)
+        bounds.append([a, b])
+    return {"num_vars": len(names), "names": list(names), "bounds": bounds, "dists": kinds}
+
+
+def check_base_samples(n: Any) -> int:
+    """N, checked: a power of two from 16 to :data:`MAX_BASE_SAMPLES`; else raise."""
+    low = 2 * REPLICATES
+    if (isinstance(n, bool) or not isinstance(n, int | np.integer)
+            or not low <= n <= MAX_BASE_SAMPLES or n & (n - 1)):  # fmt: skip
+        raise InvalidParameterError(
+            "samples", n, f"a power of two from {low} to {MAX_BASE_SAMPLES:,} (the base samples "
+            f"N of Saltelli's scheme, as {REPLICATES} scramblings of N/{REPLICATES})")  # fmt: skip
+    return int(n)
+
+
+def _outputs(model: Callable[[np.ndarray], Any], x: np.ndarray, k: int | None) -> np.ndarray:
+    y = np.asarray(model(x), dtype=float)
+    y = y[:, None] if y.ndim == 1 else y
+    if y.ndim != 2 or len(y) != len(x) or (k is not None and y.shape[1] != k):
+        raise InvalidParameterError(
+            "model",
+            f"outputs of shape {y.shape} for {len(x)} runs",
+            f"one row per run{'' if k is None else f', {k} outputs'}",
+        )
+    if not np.all(np.isfinite(y)):
+        raise InvalidParameterError("model", f"{int((~np.isfinite(y)).any(axis=1).sum())} "
+                                    "runs with non-finite outputs", "finite outputs")  # fmt: skip
+    return y
+
+
+def sobol_indices(
+    model: Callable[[np.ndarray], Any],
+    names: Sequence[str],
+    dists: Sequence[Any],
+    samples: int = 1024,
+    seed: int | np.random.Generator | None = None,
+    outputs: Sequence[str] = ("y",),
+) -> dict[str, SobolIndices]:
+    """First-order and total Sobol' indices of any vectorised model, through SALib.
+
+    Parameters
+    ----------
+    model : callable
+        ``model(X)``: X has one row per run and one column per parameter; returns the
+        outputs, shape (runs,) or (runs, len(outputs)).
+    names : sequence of str
+    dists : sequence
+        Per parameter ``("norm", mean, σ)`` or ``("unif", low, high)``.
+    samples : int
+        N, a power of two (16 to :data:`MAX_BASE_SAMPLES`): N (D + 2) runs.
+    seed : int or numpy.random.Generator, optional
+        Seeds the scrambling and the bootstrap.
+    outputs : sequence of str
+        The outputs' names.
+
+    Returns
+    -------
+    dict
+        Output name → :class:`SobolIndices`.
+
+    Raises
+    ------
+    InvalidParameterError
+        For a bad N, names, distribution or seed, or a model that returns the wrong shape
+        or non-finite values.
+    """
+    from SALib.analyze import sobol as sobol_analyze  # ~0.5 s to import: only when used
+    from SALib.sample import sobol as sobol_sample
+    from scipy.stats import t as student
+
+    problem = _problem(names, dists)
+    n = check_base_samples(samples)
+    rng = normalise_seed(seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # scipy's power-of-two notice
+        x = np.vstack([sobol_sample.sample(problem, n // REPLICATES, calc_second_order=False,
+                                           seed=rng) for _ in range(REPLICATES)])  # fmt: skip
+    y = _outputs(model, x, len(outputs))
+    d = problem["num_vars"]
+    spread = student.ppf(0.5 + CONFIDENCE / 2, REPLICATES - 1) / math.sqrt(REPLICATES)
+
+    def indices(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # SALib warns of a constant replicate
+            s = sobol_analyze.analyze(
+                problem, values, calc_second_order=False, num_resamples=2, seed=0
+            )  # its bootstrap is unused
+        return np.nan_to_num(np.asarray(s["S1"])), np.nan_to_num(np.asarray(s["ST"]))
+
+    result = {}
+    for j, out in enumerate(outputs):
+        variance = float(np.var(y[:, j]))
+        if variance > 0:
+            first, total = indices(y[:, j])  # all N base samples at once
+            parts = [indices(part) for part in np.split(y[:, j], REPLICATES)]
+            first_ci = spread * np.std([p[0] for p in parts], axis=0, ddof=1)
+            total_ci = spread * np.std([p[1] for p in parts], axis=0, ddof=1)
+        else:  # a constant output: no parameter moves it
+            first = first_ci = total = total_ci = np.zeros(d)
+        result[out] = SobolIndices(out, tuple(problem["names"]), first, first_ci, total,
+                                   total_ci, n, variance)  # fmt: skip
+    return result
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class MorrisResult:
+    """Morris screening of one output: μ* (mean |elementary effect|), its interval, σ.
+
+    Attributes
+    ----------
+    output : str
+    names : tuple of str
+    mu_star, mu_star_ci, sigma : numpy.ndarray
+        [unit of the output]: μ*, the half-width of its 95 % interval, and the spread of
+        the elementary effects (large σ: non-linear or interacting). An elementary effect is
+        SALib's Δy / Δ with Δ a fraction of the parameter's range, so for a linear response
+        μ* is the change of the output across the whole range.
+    trajectories : int
+    """
+
+    output: str
+    names: tuple[str, ...]
+    mu_star: np.ndarray
+    mu_star_ci: np.ndarray
+    sigma: np.ndarray
+    trajectories: int
+
+    @property
+    def order(self) -> tuple[str, ...]:
+        """The parameters from the largest μ* to the smallest."""
+        return tuple(self.names[k] for k in np.argsort(-self.mu_star, kind="stable"))
+
+    def frame(self) -> pd.DataFrame:
+        """One row per parameter: output, parameter, mu_star, mu_star_conf, sigma, r."""
+        return pd.DataFrame({
+            "output": self.output, "parameter": list(self.names), "mu_star": self.mu_star,
+            "mu_star_conf": self.mu_star_ci, "sigma": self.sigma, "r": self.trajectories,
+        })  # fmt: skip
+
+
+def check_trajectories(r: Any) -> int:
+    """Morris's r, checked: an integer from 2 to 1000; else raise."""
+    if isinstance(r, bool) or not isinstance(r, int | np.integer) or not 2 <= r <= 1000:
+        raise InvalidParameterError("trajectories", r, "an integer from 2 to 1000")
+    return int(r)
+
+
+def morris_screening(
+    model: Callable[[np.ndarray], Any],
+    names: Sequence[str],
+    bounds: Sequence[tuple[float, float]],
+    trajectories: int = 20,
+    seed: int | np.random.Generator | None = None,
+    outputs: Sequence[str] = ("y",),
+    levels: int = 4,
+) -> dict[str, MorrisResult]:
+    """Morris screening of any vectorised model over uniform ``bounds``, through SALib.
+
+    ``trajectories`` r (2 to 1000): r (D + 1) runs. Raises as :func:`sobol_indices`.
+    """
+    from SALib.analyze import morris as morris_analyze
+    from SALib.sample import morris as morris_sample
+
+    problem = _problem(names, [("unif", lo, hi) for lo, hi in bounds])
+    check_trajectories(trajectories)
+    rng = normalise_seed(seed)
+    x = morris_sample.sample(problem, int(trajectories), num_levels=levels,
+                             seed=int(rng.integers(2**31)))  # fmt: skip
+    y = _outputs(model, x, len(outputs))
+    result = {}
+    for j, out in enumerate(outputs):
+        m = morris_analyze.analyze(problem, x, y[:, j], num_resamples=RESAMPLES,
+                                   conf_level=CONFIDENCE, num_levels=levels,
+                                   seed=int(rng.integers(2**31)))  # fmt: skip
+        result[out] = MorrisResult(out, tuple(problem["names"]), np.asarray(m["mu_star"]),
+                                   np.asarray(m["mu_star_conf"]), np.asarray(m["sigma"]),
+                                   int(trajectories))  # fmt: skip
+    return result
+
+
+# -- the one-link study's model ----------------------------------------------------------------
+def _link_model(
+    section: Section, case: Case, options: StudyOptions, name: str | None
+) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
+    """The group of the one-link study and its model X → (distance, error x, error y, sag)."""
+    [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
+    [(case_name, cas)] = _resolve_cases([case])
+    group = _prepare(label, sec, case_name, cas, options)
+    l0, tf = options.link_length, cas.theta_final
+    target = np.array([l0 * math.cos(tf), l0 * math.sin(tf)])
+    n_dim = len(sec.dimension_names())
+    young = group.names.index(YOUNGS) if YOUNGS in group.names else None
+
+    def model(x: np.ndarray) -> np.ndarray:
+        ends, _ = _ends(group, x, options)
+        error = ends - target
+        modulus = x[:, young] if young is not None else material(options.material).youngs_modulus
+        length = x[:, group.names.index(LENGTH)]
+        sag = gravity_sag(sec, x[:, :n_dim].T, length, options.density, modulus,
+                          cas.payload_mass, cas.gravity, options.in_plane_axis)  # fmt: skip
+        sag = np.broadcast_to(sag, (len(x),))
+        return np.column_stack([np.hypot(error[:, 0], error[:, 1]), error, sag])
+
+    return group, model
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SobolStudy:
+    """Sobol' indices of the one-link study's outputs (:data:`OUTPUTS`) for one section.
+
+    Attributes
+    ----------
+    section_name, case_name : str
+    indices : dict
+        Output name → :class:`SobolIndices`.
+    runs : int
+        Model runs, N (D + 2).
+    seconds : float
+    """
+
+    section_name: str
+    case_name: str
+    indices: dict[str, SobolIndices]
+    runs: int
+    seconds: float
+
+    def frame(self) -> pd.DataFrame:
+        """One row per output and parameter (the CSV of ``crosslink sobol``)."""
+        frames = [s.frame() for s in self.indices.values()]
+        out = pd.concat(frames, ignore_index=True)
+        out.insert(0, "case", self.case_name)
+        out.insert(0, "section", self.section_name)
+        out["runs"] = self.runs
+        return out
+
+    def summary(self) -> str:
+        """What drives each output, and what the intervals leave unranked."""
+        return "\n".join(s.summary() for s in self.indices.values())
+
+
+def link_sobol(
+    section: Section,
+    case: Case,
+    samples: int = 1024,
+    seed: int | np.random.Generator | None = None,
+    options: StudyOptions | None = None,
+    name: str | None = None,
+    **overrides: Any,
+) -> SobolStudy:
+    """Sobol' indices of the tip error and the deflection of one section in one case.
+
+    The parameters are the worst-case study's (dimensions, link length, E if it has a
+    band, torque error), normal as in :func:`crosslink.propagation.propagate`. ``samples``
+    is N, a power of two: N (D + 2) runs of the batched forward dynamics.
+
+    Raises
+    ------
+    InvalidParameterError
+        As :func:`sobol_indices` and :func:`crosslink.run_study`.
+    ComputationTimeout, IntegrationError
+        As :func:`crosslink.run_study`.
+    """
+    start = time.perf_counter()
+    opts = _options(options, overrides)
+    group, model = _link_model(section, case, opts, name)
+    mean, sigma = _distribution(group, opts)
+    if np.any(sigma <= 0):
+        zero = [n for n, s in zip(group.names, sigma, strict=True) if s <= 0]
+        raise InvalidParameterError("tolerances", f"zero-width bands for {', '.join(zero)}",
+                                    "a band of some width for every parameter (a certain "
+                                    "parameter has no index)")  # fmt: skip
+    dists = [("norm", m, s) for m, s in zip(mean, sigma, strict=True)]
+    indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS)
+    runs = check_base_samples(samples) * (len(group.names) + 2)
+    return SobolStudy(group.section_name, group.case_name, indices, runs,
+                      time.perf_counter() - start)  # fmt: skip
+
+
+def link_morris(
+    section: Section,
+    case: Case,
+    trajectories: int = 20,
+    seed: int | np.random.Generator | None = None,
+    options: StudyOptions | None = None,
+    name: str | None = None,
+    **overrides: Any,
+) -> dict[str, MorrisResult]:
+    """Morris screening of the one-link outputs over each parameter's band (uniform)."""
+    opts = _options(options, overrides)
+    group, model = _link_model(section, case, opts, name)
+    tol = opts.tolerances
+    scale = group.nominal.copy()
+    scale[-1] = 1.0  # the torque error is a fraction itself
+    base = group.nominal.copy()
+    base[-1] = 0.0
+    bounds = [(b0 + s * tol.corner_fractions(band)[0], b0 + s * tol.corner_fractions(band)[1])
+              for b0, s, band in zip(base, scale, group.bands, strict=True)]  # fmt: skip
+    return morris_screening(model, group.names, bounds, trajectories, seed, OUTPUTS)

@@ -1,0 +1,271 @@
+"""Global sensitivity (Sobol' indices, Morris screening) against closed forms (issue 14)."""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import crosslink
+from crosslink import gsa
+
+PI = math.pi
+# The Ishigami function, a = 7, b = 0.1, x_i ~ U(-π, π): T. Ishigami and T. Homma (1990);
+# its indices in closed form (e.g. A. Saltelli et al., Global Sensitivity Analysis: The
+# Primer, Wiley 2008, section 4.6): V = a²/8 + b π⁴/5 + b² π⁸/18 + 1/2.
+A, B = 7.0, 0.1
+V = A**2 / 8 + B * PI**4 / 5 + B**2 * PI**8 / 18 + 0.5
+V1 = 0.5 * (1 + B * PI**4 / 5) ** 2
+V2 = A**2 / 8
+V13 = B**2 * PI**8 * (1 / 18 - 1 / 50)
+ISHIGAMI_S1 = np.array([V1, V2, 0.0]) / V
+ISHIGAMI_ST = np.array([V1 + V13, V2, V13]) / V
+
+
+def ishigami(x: np.ndarray) -> np.ndarray:
+    return np.sin(x[:, 0]) + A * np.sin(x[:, 1]) ** 2 + B * x[:, 2] ** 4 * np.sin(x[:, 0])
+
+
+def test_the_closed_form_of_ishigami():
+    assert list(ISHIGAMI_S1) == pytest.approx([0.3139, 0.4424, 0.0], abs=1e-4)
+    assert list(ISHIGAMI_ST) == pytest.approx([0.5576, 0.4424, 0.2437], abs=1e-4)
+
+
+def test_ishigami_matches_its_closed_form_to_the_interval():
+    """Through the same code path as the arm: within its 95 % interval, as often as that says."""
+    held, results = 0, []
+    for seed in range(8):
+        r = gsa.sobol_indices(ishigami, ["x1", "x2", "x3"], [("unif", -PI, PI)] * 3, 2**12,
+                              seed=seed)["y"]  # fmt: skip
+        results.append(r)
+        held += int(np.sum(np.abs(r.first - ISHIGAMI_S1) <= r.first_ci))
+        held += int(np.sum(np.abs(r.total - ISHIGAMI_ST) <= r.total_ci))
+        # every one within two half-widths (each ~99.8 % for t with 7 degrees of freedom)
+        assert np.all(np.abs(r.first - ISHIGAMI_S1) <= 2 * r.first_ci), seed
+        assert np.all(np.abs(r.total - ISHIGAMI_ST) <= 2 * r.total_ci), seed
+    assert held / (8 * 6) >= 0.8
+    assert all(r.order == ("x1", "x2", "x3") for r in results)
+
+
+# A linear response to independent normals: S_i = ST_i = a_i² σ_i² / Σ a_j² σ_j².
+COEFFS = np.array([3.0, -1.0, 0.5, 0.0])
+SIGMAS = np.array([1.0, 2.0, 3.0, 1.0])
+LINEAR = COEFFS**2 * SIGMAS**2 / np.sum(COEFFS**2 * SIGMAS**2)
+
+
+def linear(x: np.ndarray) -> np.ndarray:
+    return x @ COEFFS + 10.0
+
+
+NAMES = ["a", "b", "c", "d"]
+NORMALS = [("norm", 1.0, s) for s in SIGMAS]
+
+
+def test_a_linear_response_has_its_closed_form_indices():
+    r = gsa.sobol_indices(linear, NAMES, NORMALS, 2**12, seed=3)["y"]
+    assert r.first == pytest.approx(LINEAR, abs=0.01)
+    assert r.total == pytest.approx(LINEAR, abs=0.01)
+    assert np.all(np.abs(r.total - LINEAR) <= r.total_ci + 1e-12)
+    assert r.first[3] == pytest.approx(0, abs=1e-12) and r.total[3] == 0  # d does nothing
+    assert r.order[0] == "a"
+    assert r.variance == pytest.approx(np.sum(COEFFS**2 * SIGMAS**2), rel=0.05)
+
+
+def test_the_intervals_cover_the_truth_as_often_as_they_say():
+    """95 % intervals from 8 scramblings: over seeds, most of them hold the exact index."""
+    held, total = 0, 0
+    for seed in range(16):
+        r = gsa.sobol_indices(linear, NAMES, NORMALS, 2**8, seed=seed)["y"]
+        held += int(np.sum(np.abs(r.total[:3] - LINEAR[:3]) <= r.total_ci[:3]))
+        total += 3
+    assert held / total >= 0.8
+
+
+def test_the_summary_says_what_drives_the_output_and_what_it_cannot_rank():
+    r = gsa.sobol_indices(linear, NAMES, NORMALS, 2**12, seed=3)["y"]
+    assert r.summary().startswith("y: a drives the spread (total index 0.")
+    close = gsa.sobol_indices(lambda x: x[:, 0] + x[:, 1], ["p", "q"],
+                              [("norm", 0, 1), ("norm", 0, 1)], 2**6, seed=1)["y"]  # fmt: skip
+    assert close.unranked() == [close.order]
+    assert "too wide to rank" in close.summary()
+    frame = r.frame()
+    assert frame.columns.tolist() == ["output", "parameter", "S1", "S1_conf", "ST", "ST_conf",
+                                      "N"]  # fmt: skip
+    assert frame["parameter"].tolist() == NAMES
+
+
+def test_the_tip_distance_of_the_hollow_trapezoid_in_case_1():
+    """Issue 14: the indices converge (every half-width ≤ 0.02) at N = 2¹⁴ (at 2¹² the widest
+    is 0.017–0.034 over six seeds, at 2¹³ 0.015–0.020: README), and the torque drives it."""
+    study = gsa.link_sobol(crosslink.PAPER_SECTIONS["hollow_trapezoid"],
+                           crosslink.PAPER_CASES[1], 2**14, seed=2)  # fmt: skip
+    distance = study.indices["distance"]
+    assert distance.names == ("a", "b", "h", "t", "link_length", "torque_error")
+    assert max(distance.first_ci.max(), distance.total_ci.max()) <= 0.02
+    assert distance.order[:2] == ("torque_error", "link_length")
+    assert study.runs == 2**14 * 8
+    # the components are nearly linear in the parameters: S_i ≈ ST_i, Σ S_i ≈ 1
+    for component in ("error_x", "error_y"):
+        s = study.indices[component]
+        assert s.first.sum() == pytest.approx(1.0, abs=0.05)
+        assert s.first == pytest.approx(s.total, abs=0.03)
+    # the torque cannot bend the link: exactly 0 on the deflection
+    deflection = study.indices["deflection"]
+    assert deflection.first[-1] == 0 and deflection.total[-1] == 0
+    assert deflection.order[0] == "link_length"
+    frame = study.frame()
+    assert len(frame) == 4 * 6 and set(frame["output"]) == set(gsa.OUTPUTS)
+
+
+def test_without_gravity_nothing_bends_the_link():
+    study = gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[3],
+                           2**6, seed=1)  # fmt: skip
+    deflection = study.indices["deflection"]
+    assert deflection.variance == 0 and not np.any(deflection.total)
+    assert "constant over the sample" in study.summary()
+
+
+def test_an_e_band_makes_e_a_parameter_of_the_deflection():
+    tolerances = crosslink.Tolerances(youngs_modulus=crosslink.Band(-0.05, 0.05))
+    study = gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[1],
+                           2**10, seed=4, elastic=True, tolerances=tolerances)  # fmt: skip
+    deflection = study.indices["deflection"]
+    assert "youngs_modulus" in deflection.names
+    assert deflection.order[0] == "youngs_modulus"  # ±5 % E against ±0.1 % dimensions
+
+
+def test_morris_ranks_a_linear_response_by_its_effects():
+    bounds = [(0.0, 1.0), (0.0, 2.0), (0.0, 3.0), (0.0, 1.0)]
+    m = gsa.morris_screening(linear, NAMES, bounds, trajectories=10, seed=5)["y"]
+    # each elementary effect of a linear response is a_i (high − low), exactly
+    widths = np.array([hi - lo for lo, hi in bounds])
+    assert m.mu_star == pytest.approx(np.abs(COEFFS) * widths, rel=1e-9, abs=1e-12)
+    assert m.sigma == pytest.approx(0.0, abs=1e-9)
+    assert m.order[0] == "a"
+    screened = gsa.link_morris(crosslink.PAPER_SECTIONS["hollow_trapezoid"],
+                               crosslink.PAPER_CASES[1], trajectories=10, seed=6)  # fmt: skip
+    assert set(screened["error_x"].order[:2]) == {"torque_error", "link_length"}
+    assert screened["distance"].frame()["r"].tolist() == [10] * 6
+
+
+@pytest.mark.parametrize(
+    ("call", "expected"),
+    [
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 100), "samples = 100 is invalid: "
+         "must be a power of two from 16"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 8), "samples = 8 is invalid"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, True), "samples = True is invalid"),
+        (lambda: gsa.sobol_indices(linear, ["a", "a"], NORMALS[:2], 64), "names = ('a', 'a')"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS[:3], 64), "dists = '3 for 4 names'"),
+        (lambda: gsa.sobol_indices(linear, NAMES, [("beta", 1, 2)] * 4, 64), "kind = 'beta'"),
+        (lambda: gsa.sobol_indices(linear, NAMES, [("norm", 1, 0)] * 4, 64),
+         "dists['a'] = ('norm', 1, 0) is invalid: must be finite, with σ > 0"),
+        (lambda: gsa.sobol_indices(linear, NAMES, [("unif", 1)] * 4, 64), "dists['a'] = "),
+        (lambda: gsa.sobol_indices(lambda x: x[:5], NAMES, NORMALS, 64),
+         "model = 'outputs of shape (5, 4) for 384 runs'"),
+        (lambda: gsa.sobol_indices(lambda x: np.full(len(x), np.nan), NAMES, NORMALS, 64),
+         "model = '384 runs with non-finite outputs'"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, seed=-1), "seed = -1"),
+        (lambda: gsa.morris_screening(linear, NAMES, [(0, 1)] * 4, trajectories=1),
+         "trajectories = 1 is invalid"),
+        (lambda: gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"],
+                                crosslink.PAPER_CASES[1], 64,
+                                tolerances=crosslink.Tolerances(crosslink.Band(0, 0))),
+         "zero-width bands for r"),
+    ],
+)  # fmt: skip
+def test_bad_input_is_named(call, expected):
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        call()
+    assert expected in str(err.value)
+
+
+# -- crosslink sobol ------------------------------------------------------------------------
+def test_the_sobol_command_writes_the_api_s_indices(tmp_path, capsys):
+    """One row per section × case × output × parameter, the numbers link_sobol gives."""
+    from crosslink.cli import _row_seed, main
+    from crosslink.presets import example_section
+
+    out = tmp_path / "sobol.csv"
+    args = ["sobol", "--sections", "hollow_trapezoid", "solid_circle", "--cases", "1", "3",
+            "--samples", "64", "--seed", "5", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    said = capsys.readouterr().out
+    assert "torque_error drives the spread" in said and "wrote 72 rows" in said
+    frame = pd.read_csv(out, dtype={"case": str})
+    assert list(frame.columns) == ["section", "case", "output", "parameter", "S1", "S1_conf",
+                                   "ST", "ST_conf", "N", "runs"]  # fmt: skip
+    # hollow trapezoid: a, b, h, t, length, torque (6); solid circle: r, length, torque (3)
+    assert len(frame) == 2 * 4 * (6 + 3)
+    for (name, case), rows in frame.groupby(["section", "case"], sort=False):
+        section, paper_case = example_section(name), crosslink.PAPER_CASES[int(case)]
+        rng = _row_seed(5, name, case, "sobol")
+        expected = gsa.link_sobol(section, paper_case, 64, rng, name=name).frame()
+        assert rows["ST"].to_numpy() == pytest.approx(expected["ST"].to_numpy(), rel=1e-12)
+        assert rows["S1"].to_numpy() == pytest.approx(expected["S1"].to_numpy(), rel=1e-12)
+        assert set(rows["runs"]) == {64 * (rows["parameter"].nunique() + 2)}
+    # a row's numbers do not depend on which other sections are on the command line
+    alone = tmp_path / "alone.csv"
+    assert main(["sobol", "--sections", "solid_circle", "--cases", "3", "--samples", "64",
+                 "--seed", "5", "--out", str(alone)]) == 0  # fmt: skip
+    mine = frame[(frame["section"] == "solid_circle") & (frame["case"] == "3")]
+    assert pd.read_csv(alone)["ST"].to_numpy() == pytest.approx(mine["ST"].to_numpy(), rel=1e-15)
+
+
+def test_the_sobol_command_screens_with_morris(capsys):
+    from crosslink.cli import main
+
+    assert main(["sobol", "--sections", "solid_circle", "--cases", "1", "--morris", "4",
+                 "--seed", "1", "--out", "-"]) == 0  # fmt: skip
+    text = capsys.readouterr().out
+    frame = pd.read_csv(io.StringIO(text))
+    assert list(frame.columns) == ["section", "case", "output", "parameter", "mu_star",
+                                   "mu_star_conf", "sigma", "r"]  # fmt: skip
+    assert len(frame) == 4 * 3 and set(frame["r"]) == {4}
+    assert not text.startswith("solid_circle, case")  # only the CSV on stdout with --out -
+
+
+def test_the_sobol_command_runs_a_design_file(tmp_path):
+    from crosslink.cli import main
+
+    out = tmp_path / "d.csv"
+    design = str(Path(__file__).parents[1] / "examples" / "aluminium_arm.toml")
+    assert main(["sobol", "--design", design, "--samples", "16", "--seed", "0",
+                 "--out", str(out)]) == 0  # fmt: skip
+    frame = pd.read_csv(out)
+    assert set(frame["section"]) == {"tube_60x40", "round_tube"} and set(frame["case"]) == {"pick"}
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--samples", "1000"], "--samples = 1000 is invalid: must be a power of two from 16"),
+        (["--samples", "8"], "--samples = 8 is invalid"),
+        (["--morris", "1"], "--morris = 1 is invalid: must be an integer from 2 to 1000"),
+        (["--morris", "4", "--samples", "64"], "--samples = 64 is invalid: must be left out "
+                                                "with --morris"),
+        (["--method", "sobol"], "must be used with `study` only"),
+        (["--dim-tol", "0"], "zero-width bands for r"),
+        (["--seed", "-1"], "seed = -1 is invalid"),
+        (["--design", "examples/two_link_arm.toml", "--sections", "solid_circle"],
+         "must be left out with --design"),
+    ],
+)  # fmt: skip
+def test_bad_sobol_input_exits_2_with_one_line(args, needle, capsys):
+    from crosslink.cli import main
+
+    assert main(["sobol", "--sections", "solid_circle", "--cases", "1", *args]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_an_arm_design_is_refused_by_sobol(capsys):
+    from crosslink.cli import main
+
+    design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
+    assert main(["sobol", "--design", design]) == 2
+    assert "used with study, runs or sensitivity for an [arm] design" in capsys.readouterr().err
