@@ -45,6 +45,7 @@ from .multilink import (
     compared_arms,
     run_arm_study,
 )
+from .optimise import BOUND_FACTORS, OBJECTIVES, DesignConstraints, optimise_section
 from .paper import check_findings
 from .presets import (
     MATERIALS,
@@ -309,6 +310,35 @@ def build_parser() -> argparse.ArgumentParser:
         help="Morris screening instead (μ* over each tolerance band, R trajectories from 2 to "
         "1000: R (D + 1) runs), the cheap first look",
     )
+    text = ("which dimensions are best: minimise an objective over one family's dimensions "
+            "(differential evolution) at the paper's equal area or under a mass budget, with "
+            "strength and stiffness limits; one row per family × case, beside the paper's "
+            "six")  # fmt: skip
+    opt = sub.add_parser("optimise", parents=[common], help=text, description=text)
+    g = opt.add_argument_group("design optimisation")
+    g.add_argument("--family", nargs="+", required=True, metavar="FAMILY",
+                   choices=[k for k, c in SECTION_TYPES.items() if c is not Polygon],
+                   help="section families to optimise (any of `crosslink sections` but "
+                        "polygon)")  # fmt: skip
+    g.add_argument("--objective", choices=OBJECTIVES, default="mpd",
+                   help="minimise the worst-case MPD (default), the area, the worst static "
+                        "deflection, the mass or the miss 1 - P(|e| <= --epsilon)")  # fmt: skip
+    g.add_argument("--area", metavar="M2",
+                   help="equal area [m²] held exactly by re-solving the family's wall/web/side "
+                        "(default the paper's π·0.02²; 'free' leaves it free)")  # fmt: skip
+    g.add_argument("--max-mass", type=float, metavar="KG", help="the link's mass at most [kg]")
+    g.add_argument("--min-safety-factor", type=float, metavar="S",
+                   help="yield / peak root stress at least S")  # fmt: skip
+    g.add_argument("--min-frequency", type=float, metavar="HZ",
+                   help="first bending frequency with the payload at least [Hz]")  # fmt: skip
+    g.add_argument("--bound", action="append", default=[], metavar="FAMILY.NAME=LOW,HIGH",
+                   help="a dimension's bounds [m], e.g. hollow_circle.t=0.002,0.01 "
+                        f"(repeatable; default {BOUND_FACTORS[0]:g}-{BOUND_FACTORS[1]:g}x the "
+                        "family's start size)")  # fmt: skip
+    g.add_argument("--generations", type=int, default=40, metavar="G",
+                   help="differential evolution's generations (default 40)")  # fmt: skip
+    g.add_argument("--population", type=int, default=12, metavar="P",
+                   help="members per free dimension (default 12)")  # fmt: skip
     text = "list the section families, their dimensions and units (for design files)"
     sub.add_parser("sections", help=text, description=text)
     return parser
@@ -643,6 +673,8 @@ def _main(argv: Sequence[str] | None) -> int:
                 return _report_sobol(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
             return _report(args, result)
+        if args.command == "optimise":
+            return _report_optimise(args)
         if args.command == "sobol":
             if args.method:
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -730,6 +762,79 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         runs = sum(len(r.levels) for r in results.values())
         _say(f"({runs} runs of a {spec.arm.n}-link arm, {spec.control.kind}, in {seconds:.2f} s)")
     _write(table, args.out)
+    return _flushed(args)
+
+
+def _report_optimise(args: argparse.Namespace) -> int:
+    """`crosslink optimise`: the best dimensions per family × case."""
+    if args.design is not None:
+        raise InvalidParameterError("--design", args.design, "used with study, runs, "
+                                    "sensitivity or sobol (optimise takes its "
+                                    "options)")  # fmt: skip
+    for flag, value in (
+        ("--method", args.method),
+        ("--sections", args.sections != list(PAPER_SECTIONS) or None),
+        ("--dim", args.dim),
+        ("--equal-area", args.equal_area),
+    ):
+        if value:  # fmt: skip
+            raise InvalidParameterError(flag, getattr(args, flag[2:].replace("-", "_")),
+                                        "left out with optimise (--family names the "
+                                        "families)")  # fmt: skip
+    area: float | None = PAPER_AREA
+    if args.area is not None:
+        try:
+            area = None if args.area == "free" else float(args.area)
+        except ValueError:
+            raise InvalidParameterError("--area", args.area, "an area > 0 m² or 'free'") from None
+    families = list(dict.fromkeys(args.family))
+    bounds: dict[str, dict[str, tuple[float, float]]] = {f: {} for f in families}
+    for item in args.bound:
+        key, sep, pair = item.partition("=")
+        family, dot, name = key.strip().partition(".")
+        low, comma, high = pair.partition(",")
+        try:
+            if not (sep and comma and dot):
+                raise ValueError
+            values = (float(low), float(high))
+        except ValueError:
+            raise InvalidParameterError("--bound", item, "FAMILY.NAME=LOW,HIGH in metres, e.g. "
+                                        "hollow_circle.t=0.002,0.01") from None  # fmt: skip
+        if family not in bounds:
+            raise InvalidParameterError("--bound", item, "for a family of --family: "
+                                        + ", ".join(families))  # fmt: skip
+        if name not in SECTION_TYPES[family].dimension_names():
+            names = SECTION_TYPES[family].dimension_names()
+            raise InvalidParameterError("--bound", item, f"a dimension of {family}: "
+                                        + ", ".join(names))  # fmt: skip
+        bounds[family][name] = values
+    constraints = {}
+    for family in families:
+        try:
+            constraints[family] = DesignConstraints(area, args.max_mass, args.min_safety_factor,
+                                                    args.min_frequency, bounds[family])  # fmt: skip
+        except InvalidParameterError as err:
+            flag = err.parameter.split(".")[0]
+            flag = "--bound" if flag == "bounds" else "--" + flag.replace("_", "-")
+            raise InvalidParameterError(flag, err.value, err.valid) from None
+    options = _study_options(args)
+    seed = 0 if args.seed is None else args.seed
+    normalise_seed(seed)
+    rows, lines = [], []
+    for case_name, case in _cases(args).items():
+        for family in families:
+            r = optimise_section(family, case, args.objective, constraints[family], options,
+                                 epsilon=args.epsilon, samples=args.samples, seed=seed,
+                                 generations=args.generations,
+                                 population=args.population)  # fmt: skip
+            rows.append({"case": case_name, **r.row()})
+            lines.append(f"case {case_name}, {r.summary()}")
+    frame = pd.DataFrame(rows)
+    dims = [c for c in frame.columns if c.startswith("dim_")]
+    frame = cast(pd.DataFrame, frame[[c for c in frame.columns if c not in dims] + dims])
+    if args.out != "-":
+        _say("\n".join(lines))
+    _write(frame, args.out)
     return _flushed(args)
 
 
