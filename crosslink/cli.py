@@ -25,6 +25,7 @@ from typing import cast, overload
 import numpy as np
 import pandas as pd
 
+from .allocate import allocate_tolerances
 from .case import Case
 from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
@@ -339,6 +340,23 @@ def build_parser() -> argparse.ArgumentParser:
                    help="differential evolution's generations (default 40)")  # fmt: skip
     g.add_argument("--population", type=int, default=12, metavar="P",
                    help="members per free dimension (default 12)")  # fmt: skip
+    text = ("how loose may each tolerance be: the widest bands, by the reciprocal cost "
+            "Σ c_i/t_i, with P(|end - target| <= --epsilon) >= --target, confirmed by a Monte "
+            "Carlo; one row per section × case × parameter, beside the options' own "
+            "bands")  # fmt: skip
+    alloc = sub.add_parser("allocate", parents=[common], help=text, description=text)
+    g = alloc.add_argument_group("tolerance allocation")
+    g.add_argument("--target", type=float, default=0.9973, metavar="P",
+                   help="the probability to meet (default 0.9973)")  # fmt: skip
+    g.add_argument("--weight", action="append", default=[], metavar="PARAMETER=C",
+                   help="cost weight c_i of a parameter, e.g. torque_error=4 (repeatable; "
+                        "default 1 each)")  # fmt: skip
+    g.add_argument("--min-tol", type=float, default=1e-5, metavar="FRAC",
+                   help="narrowest allocated half-width (default 1e-5)")  # fmt: skip
+    g.add_argument("--max-tol", type=float, default=0.05, metavar="FRAC",
+                   help="widest allocated half-width (default 0.05)")  # fmt: skip
+    g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
+                   help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
     text = "list the section families, their dimensions and units (for design files)"
     sub.add_parser("sections", help=text, description=text)
     return parser
@@ -675,6 +693,14 @@ def _main(argv: Sequence[str] | None) -> int:
             return _report(args, result)
         if args.command == "optimise":
             return _report_optimise(args)
+        if args.command == "allocate":
+            if args.design is not None:
+                design = load_design(args.design)
+                if design.arm is not None:
+                    raise InvalidParameterError("--design", args.design, "a one-link design "
+                                                "for allocate")  # fmt: skip
+                return _report_allocate(args, design.sections, design.cases, design.options)
+            return _report_allocate(args, _sections(args), _cases(args), _study_options(args))
         if args.command == "sobol":
             if args.method:
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -832,6 +858,54 @@ def _report_optimise(args: argparse.Namespace) -> int:
     frame = pd.DataFrame(rows)
     dims = [c for c in frame.columns if c.startswith("dim_")]
     frame = cast(pd.DataFrame, frame[[c for c in frame.columns if c not in dims] + dims])
+    if args.out != "-":
+        _say("\n".join(lines))
+    _write(frame, args.out)
+    return _flushed(args)
+
+
+def _report_allocate(
+    args: argparse.Namespace, sections: Mapping[str, Section], cases: Mapping[str, Case],
+    options: StudyOptions,
+) -> int:  # fmt: skip
+    """`crosslink allocate`: the widest tolerances per section × case."""
+    if args.method:
+        raise InvalidParameterError("--method", args.method, "used with `study` only")
+    if args.epsilon is None:
+        raise InvalidParameterError("--epsilon", None, "an accuracy radius > 0 m for allocate")
+    weights = {}
+    for item in args.weight:
+        key, sep, value = item.partition("=")
+        try:
+            if not sep:
+                raise ValueError
+            weights[key.strip()] = float(value)
+        except ValueError:
+            raise InvalidParameterError("--weight", item, "PARAMETER=C, e.g. "
+                                        "torque_error=4") from None  # fmt: skip
+    seed = 0 if args.seed is None else args.seed
+    normalise_seed(seed)
+    flags = {"epsilon": "--epsilon", "target": "--target", "min_tolerance": "--min-tol",
+             "max_tolerance": "--max-tol", "samples": "--confirm-samples"}  # fmt: skip
+    frames, lines = [], []
+    for case_name, case in cases.items():
+        for name, section in sections.items():
+            try:
+                a = allocate_tolerances(section, case, args.epsilon, args.target, options,
+                                        weights=weights, min_tolerance=args.min_tol,
+                                        max_tolerance=args.max_tol,
+                                        samples=args.confirm_samples,
+                                        seed=_row_seed(seed, name, case_name, "allocate"),
+                                        name=name)  # fmt: skip
+            except InvalidParameterError as err:
+                head = err.parameter.split(".")[0]
+                if head in flags or head == "weights":
+                    flag = "--weight" if head == "weights" else flags[head]
+                    raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
+                raise
+            frames.append(a.frame())
+            lines.append(a.summary())
+    frame = pd.concat(frames, ignore_index=True)
     if args.out != "-":
         _say("\n".join(lines))
     _write(frame, args.out)

@@ -189,8 +189,12 @@ class OptimumResult:
         else:
             best = float(self.paper.set_index("section").loc[self.paper_best, "value"])
             assert self.improvement is not None
-            text += (f" The paper's best, {self.paper_best}, has {best:.6g}: the optimum is "
-                     f"{self.improvement:.1%} lower.")  # fmt: skip
+            if self.improvement >= 0:
+                text += (f" The paper's best, {self.paper_best}, has {best:.6g}: the optimum is "
+                         f"{self.improvement:.1%} lower.")  # fmt: skip
+            else:
+                text += (f" The paper's best, {self.paper_best}, has {best:.6g}: this family "
+                         f"stays {-self.improvement:.1%} above it within its bounds.")  # fmt: skip
         return text
 
     def row(self) -> dict[str, Any]:

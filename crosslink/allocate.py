@@ -1,0 +1,306 @@
+"""Tolerance allocation: the widest tolerances that still meet an accuracy requirement.
+
+The designer's third question (issue 14; the paper's references Rout & Mittal and Wu & Rao
+pose it): how loose may each tolerance be while the arm still reaches its target?
+
+Method
+------
+Each uncertain parameter i (every section dimension on its own, the link length, E where
+it has a band, the torque error) gets a symmetric half-width t_i, a fraction of its
+nominal value, read as the study reads a band (normal, σ_i = t_i x_i / σ-level). The cost
+is the reciprocal model Σ c_i / t_i (Chase & Greenwood; weights c_i as inputs, default 1):
+a tolerance twice as tight costs twice as much. The requirement is
+P(|e| ≤ ε) ≥ p (e: the tip's miss of the target, ε a radius, p e.g. 0.9973).
+
+1. Linearise the tip at the nominal design (the complex-step Jacobian J of the first-order
+   method), so that e ~ N(0, J diag(σ²) Jᵀ) and P(|e| ≤ ε) is a one-dimensional integral
+   over the ellipse's two principal variances, evaluated by Gauss–Legendre quadrature.
+2. Minimise the cost over log t_i within [``min_tolerance``, ``max_tolerance``] under that
+   requirement (SciPy's SLSQP).
+3. **Confirm** with a Monte Carlo of the full non-linear model at the allocated bands
+   (10⁵ samples by default) and its Wilson interval. If the estimate falls below p, scale
+   every t_i down together (bisection on the same samples) until it meets p, and say so.
+
+The paper's bands (or the ``options``' own) are the reference: the result states how many
+times wider each tolerance may be, and the probability those bands give on the same samples.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from .case import Case
+from .errors import InvalidParameterError, NoSolutionError, check_number
+from .propagation import _distribution, _jacobian, normalise_seed, probability_within
+from .sections import Section
+from .study import StudyOptions, _options
+
+__all__ = ["MAX_CONFIRM_SAMPLES", "Allocation", "allocate_tolerances", "probability_linear"]
+
+#: Most samples of the confirming Monte Carlo.
+MAX_CONFIRM_SAMPLES = 1_000_000
+#: Gauss–Legendre nodes of the linear model's probability.
+_NODES = 96
+#: Beyond this many standard deviations φ(z) < 1e-17: the quadrature stops there.
+_TAIL = 9.0
+#: Bisection steps of the confirming scale-down.
+_SCALE_STEPS = 8
+
+
+def probability_linear(cov: np.ndarray, epsilon: float) -> float:
+    """P(|e| ≤ ε) for e ~ N(0, cov) in the plane [–].
+
+    With λ₁ ≥ λ₂ the principal variances and e = (√λ₁ z₁, √λ₂ z₂),
+    P = ∫ φ(z₁) erf(√((ε² − λ₁ z₁²) / (2 λ₂))) dz₁ over |z₁| ≤ ε/√λ₁, written with
+    z₁ = (ε/√λ₁) sin u so that the integrand is smooth (or over |z₁| ≤ 9 when the circle
+    reaches past it), by Gauss–Legendre quadrature.
+    """
+    from scipy.special import erf
+
+    lam = np.sort(np.clip(np.linalg.eigvalsh(np.asarray(cov, dtype=float)), 0.0, None))[::-1]
+    r = float(epsilon) ** 2
+    if lam[0] <= 0:
+        return 1.0
+    if lam[1] <= lam[0] * 1e-14:  # a line: the larger direction alone
+        return float(erf(math.sqrt(r / (2 * lam[0]))))
+    a = math.sqrt(r / lam[0])
+    x, w = np.polynomial.legendre.leggauss(_NODES)
+    if a > _TAIL:  # the circle reaches past where φ(z₁) is nil: no edge to resolve
+        z = _TAIL * x
+        inner = erf(np.sqrt(np.clip(r - lam[0] * z**2, 0.0, None) / (2 * lam[1])))
+        weight = w * _TAIL
+    else:
+        u = x * math.pi / 2
+        z = a * np.sin(u)
+        inner = erf(math.sqrt(r / (2 * lam[1])) * np.cos(u))
+        weight = w * math.pi / 2 * a * np.cos(u)
+    density = np.exp(-0.5 * z**2) / math.sqrt(2 * math.pi)
+    return float(np.clip(np.sum(weight * density * inner), 0.0, 1.0))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Allocation:
+    """Allocated tolerances, their cost and their confirmation.
+
+    Attributes
+    ----------
+    section_name, case_name : str
+    names : tuple of str
+        The parameters, in the study's order.
+    tolerances : numpy.ndarray
+        Allocated half-widths t_i [fractions of nominal; the torque's of the torque].
+    reference : numpy.ndarray
+        The reference half-widths (the options' bands: the paper's ±0.1 %, ±0.2 %) [–].
+    weights : numpy.ndarray
+        The cost weights c_i [–].
+    cost, reference_cost : float
+        Σ c_i / t_i of the allocation and of the reference [–].
+    epsilon, target : float
+        The requirement: P(|e| ≤ ε [m]) ≥ target.
+    p_linear : float
+        The linear model's P at the allocation [–].
+    p, p_low, p_high : float
+        The confirming Monte Carlo's P and its 95 % Wilson interval [–].
+    p_reference : float
+        The same samples' P with the reference bands [–].
+    samples : int
+    scale : float
+        The common factor the confirmation applied to the linear allocation (1: none).
+    seconds : float
+    """
+
+    section_name: str
+    case_name: str
+    names: tuple[str, ...]
+    tolerances: np.ndarray
+    reference: np.ndarray
+    weights: np.ndarray
+    cost: float
+    reference_cost: float
+    epsilon: float
+    target: float
+    p_linear: float
+    p: float
+    p_low: float
+    p_high: float
+    p_reference: float
+    samples: int
+    scale: float
+    seconds: float
+
+    @property
+    def widening(self) -> np.ndarray:
+        """t_i / reference_i: how many times wider each tolerance may be [–]."""
+        return self.tolerances / self.reference
+
+    def frame(self) -> pd.DataFrame:
+        """One row per parameter (the CSV of ``crosslink allocate``)."""
+        return pd.DataFrame({
+            "section": self.section_name, "case": self.case_name, "parameter": list(self.names),
+            "tolerance": self.tolerances, "reference": self.reference,
+            "widening": self.widening, "weight": self.weights, "epsilon": self.epsilon,
+            "target": self.target, "p": self.p, "p_low": self.p_low, "p_high": self.p_high,
+            "p_reference": self.p_reference, "p_linear": self.p_linear,
+            "cost": self.cost, "reference_cost": self.reference_cost,
+            "samples": self.samples, "scale": self.scale,
+        })  # fmt: skip
+
+    def summary(self) -> str:
+        """A paragraph: the bands, the confirmation, and what each widening buys."""
+        bands = ", ".join(f"{n} ±{t:.3%} ({w:.3g}x)" for n, t, w in
+                          zip(self.names, self.tolerances, self.widening, strict=True))  # fmt: skip
+        met = "meets" if self.p >= self.target else "does NOT meet"
+        text = (f"{self.section_name}, case {self.case_name}: {bands}. Monte Carlo "
+                f"({self.samples:,} samples): P(|e| <= {self.epsilon * 1e3:g} mm) = "
+                f"{self.p:.5f} [{self.p_low:.5f}, {self.p_high:.5f}], {met} the target "
+                f"{self.target:g} (the reference bands: {self.p_reference:.5f}). Cost "
+                f"{self.cost:.4g} vs {self.reference_cost:.4g}.")  # fmt: skip
+        if self.scale < 1:
+            text += (f" The linear model's allocation was scaled by {self.scale:.4f} to meet "
+                     "the target in the full model.")  # fmt: skip
+        return text
+
+
+def _check_weights(weights: Mapping[str, float] | None, names: tuple[str, ...]) -> np.ndarray:
+    out = np.ones(len(names))
+    if weights is None:
+        return out
+    if not isinstance(weights, Mapping):
+        raise InvalidParameterError("weights", weights, "a mapping {parameter: weight}")
+    for key, value in weights.items():
+        if key not in names:
+            raise InvalidParameterError(f"weights.{key}", value, "a weight of one of the "
+                                        "parameters " + ", ".join(names))  # fmt: skip
+        out[names.index(key)] = check_number(f"weights.{key}", value, low=0.0)
+    return out
+
+
+def allocate_tolerances(
+    section: Section,
+    case: Case,
+    epsilon: float,
+    target: float = 0.9973,
+    options: StudyOptions | None = None,
+    *,
+    weights: Mapping[str, float] | None = None,
+    min_tolerance: float = 1e-5,
+    max_tolerance: float = 0.05,
+    samples: int = 100_000,
+    seed: int | np.random.Generator | None = 0,
+    name: str | None = None,
+) -> Allocation:
+    """The widest tolerances, by Σ c_i / t_i, such that P(|e| ≤ ε) ≥ ``target``.
+
+    Parameters
+    ----------
+    section, case
+        The link and the move.
+    epsilon : float
+        The accuracy radius ε [m].
+    target : float
+        The probability to meet, in (0, 1) (default 0.9973, a "3σ" share).
+    options : StudyOptions, optional
+        Conventions; its bands are the reference and its σ-level reads every band.
+    weights : mapping, optional
+        c_i by parameter name (default 1 each).
+    min_tolerance, max_tolerance : float
+        Bounds of every allocated half-width [fractions] (default 1e-5 and 0.05).
+    samples : int
+        The confirming Monte Carlo's samples (1000 to :data:`MAX_CONFIRM_SAMPLES`).
+    seed : int, Generator or None
+        Of the confirming samples (default 0: the result repeats).
+    name : str, optional
+        The section's name in the tables.
+
+    Raises
+    ------
+    InvalidParameterError
+        For a bad argument (named, with its valid range).
+    NoSolutionError
+        If even ``min_tolerance`` everywhere cannot meet the target.
+    """
+    from scipy.optimize import minimize
+
+    from .gsa import _link_model
+
+    started = time.perf_counter()
+    eps = check_number("epsilon", epsilon, low=0.0, unit="m")
+    p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
+    t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
+    t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
+    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not (
+            1000 <= samples <= MAX_CONFIRM_SAMPLES):  # fmt: skip
+        raise InvalidParameterError("samples", samples,
+                                    f"an integer from 1000 to {MAX_CONFIRM_SAMPLES:,}")  # fmt: skip
+    rng = normalise_seed(seed)
+    opts = _options(options, {})
+    group, model = _link_model(section, case, opts, name)
+    names = tuple(group.names)
+    c = _check_weights(weights, names)
+    mean, sigma_ref = _distribution(group, opts)
+    reference = np.array([(b.upper - b.lower) / 2 for b in group.bands])
+    if np.any(reference <= 0):
+        raise InvalidParameterError("tolerances", "a zero-width band", "a band of some width "
+                                    "for every parameter (the reference to compare "
+                                    "with)")  # fmt: skip
+    unit = np.where(reference > 0, sigma_ref / reference, 0.0)  # σ_i per unit of t_i
+    jac = _jacobian(group, mean, opts)
+
+    def p_lin(t: np.ndarray) -> float:
+        s = unit * t
+        return probability_linear(jac @ np.diag(s**2) @ jac.T, eps)
+
+    if p_lin(np.full(len(names), t_min)) < p_target:
+        raise NoSolutionError(
+            f"even ±{t_min:g} on every parameter gives P(|e| <= {eps:g} m) = "
+            f"{p_lin(np.full(len(names), t_min)):.4f} < {p_target:g} (linear model): "
+            "widen epsilon, lower the target or the minimum tolerance"
+        )
+    x0 = np.log(np.clip(reference, t_min, t_max))
+    bounds = [(math.log(t_min), math.log(t_max))] * len(names)
+    # the requirement in log-odds, so that SLSQP sees a well-scaled, smooth function
+    goal = math.log(p_target / (1 - p_target))
+
+    def margin(x: np.ndarray) -> float:
+        p = min(max(p_lin(np.exp(x)), 1e-300), 1 - 1e-16)
+        return math.log(p / (1 - p)) - goal
+
+    res = minimize(lambda x: float(np.sum(c * np.exp(-x))), x0, method="SLSQP", bounds=bounds,
+                   constraints=[{"type": "ineq", "fun": margin}],
+                   options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
+    t = np.exp(np.clip(res.x, *bounds[0]))
+    if margin(np.log(t)) < -1e-6:  # SLSQP stopped short: scale down onto the requirement
+        lo, hi = 0.0, 1.0
+        for _ in range(60):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if p_lin(np.maximum(t * mid, t_min)) >= p_target else (lo, mid)
+        t = np.maximum(t * lo, t_min)
+
+    z = rng.standard_normal((int(samples), len(names)))
+
+    def p_mc(tol: np.ndarray) -> tuple[float, float, float]:
+        x = mean + z * (unit * tol)
+        out = model(x)
+        return probability_within(out[:, 1:3], (0.0, 0.0), eps)
+
+    p, lo_p, hi_p = p_mc(t)
+    scale = 1.0
+    if p < p_target:  # the full model misses more than the linear one: scale down together
+        lo, hi = (0.8, 1.0) if p_mc(np.maximum(t * 0.8, t_min))[0] >= p_target else (0.0, 0.8)
+        for _ in range(_SCALE_STEPS):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if p_mc(np.maximum(t * mid, t_min))[0] >= p_target else (lo, mid)
+        scale = lo
+        t = np.maximum(t * scale, t_min)
+        p, lo_p, hi_p = p_mc(t)
+    p_ref = p_mc(reference)[0]
+    return Allocation(group.section_name, group.case_name, names, t, reference, c,
+                      float(np.sum(c / t)), float(np.sum(c / reference)), eps, p_target,
+                      p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
+                      time.perf_counter() - started)  # fmt: skip

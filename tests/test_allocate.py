@@ -1,0 +1,176 @@
+"""Tolerance allocation (issue 14 item 3): the probability model, the allocation, errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import crosslink
+from crosslink import allocate as al
+from crosslink.cli import main
+from crosslink.errors import InvalidParameterError, NoSolutionError
+from crosslink.gsa import link_sobol
+
+SECTION = crosslink.PAPER_SECTIONS["hollow_trapezoid"]
+CASE = crosslink.PAPER_CASES[1]
+# the quadrature against closed forms: 96 Gauss–Legendre nodes of a smooth integrand
+QUADRATURE = 1e-12
+
+
+def test_the_probability_of_an_isotropic_error_is_rayleigh_s():
+    """Closed form: |e| of N(0, λ I) is Rayleigh, P(|e| ≤ ε) = 1 − exp(−ε² / 2λ)."""
+    for lam, eps in ((2e-6, 3e-3), (1e-6, 1e-4), (1.0, 8.0), (1e-8, 1e-2)):
+        expected = 1 - math.exp(-(eps**2) / (2 * lam))
+        assert al.probability_linear(np.diag([lam, lam]), eps) == pytest.approx(
+            expected, abs=QUADRATURE
+        )
+
+
+def test_a_degenerate_error_is_one_dimensional():
+    """A line: P(|√λ z| ≤ ε) = erf(ε / √(2λ)); and no spread at all is always inside."""
+    assert al.probability_linear(np.diag([1e-6, 0.0]), 1e-3) == pytest.approx(
+        math.erf(1 / math.sqrt(2)), abs=QUADRATURE
+    )
+    assert al.probability_linear(np.zeros((2, 2)), 1e-9) == 1.0
+
+
+def test_the_probability_of_a_correlated_error_matches_sampling():
+    rng = np.random.default_rng(0)
+    cov = np.array([[4e-6, 1.5e-6], [1.5e-6, 1e-6]])
+    points = rng.multivariate_normal([0, 0], cov, size=1_000_000)
+    for eps in (5e-4, 2e-3, 5e-3):
+        p = (np.hypot(*points.T) <= eps).mean()
+        se = math.sqrt(p * (1 - p) / len(points))
+        assert al.probability_linear(cov, eps) == pytest.approx(p, abs=4 * se + 1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(1e-8, 1e-2), st.floats(0.0, 1.0), st.floats(-0.99, 0.99), st.floats(1e-5, 1.0))
+def test_the_probability_is_a_probability_and_grows_with_epsilon(lam1, ratio, rho, eps):
+    lam2 = lam1 * ratio
+    off = rho * math.sqrt(lam1 * lam2)
+    cov = np.array([[lam1, off], [off, lam2]])
+    p = al.probability_linear(cov, eps)
+    assert 0.0 <= p <= 1.0
+    assert al.probability_linear(cov, eps * 1.5) >= p - 1e-12
+    assert al.probability_linear(cov * 2, eps) <= p + 1e-12
+
+
+def test_the_quadrature_has_no_seam_where_it_changes_form():
+    """Either side of ε / √λ₁ = 9, the two forms of the integral agree."""
+    cov = np.diag([1.0, 0.3])
+    below, above = al.probability_linear(cov, 9.0 - 1e-9), al.probability_linear(cov, 9.0 + 1e-9)
+    assert below == pytest.approx(above, abs=1e-12)
+
+
+def test_an_allocation_meets_its_target_and_widens_what_does_not_matter():
+    """Issue 14: the confirming Monte Carlo meets P ≥ target (its interval reported), and a
+    parameter of small total index is widened beyond the paper's ±0.1 %."""
+    a = al.allocate_tolerances(SECTION, CASE, epsilon=6e-3, target=0.9973, samples=40_000,
+                               seed=1)  # fmt: skip
+    assert a.p >= a.target and a.p_low <= a.p <= a.p_high
+    assert a.p_high - a.p_low < 2e-3
+    total = link_sobol(SECTION, CASE, 1024, seed=0).indices["distance"].total
+    small = [n for n, s in zip(a.names, total, strict=True) if s < 0.01]
+    assert small  # b and h hardly move the tip
+    for name in small:
+        assert a.tolerances[a.names.index(name)] > 0.001
+    # wider where it is cheap, and cheaper overall than the paper's uniform bands
+    assert a.cost < a.reference_cost
+    # an independent reading of the bands (σ = t x / 3, torque t / 3) and a fresh draw of
+    # the full model agree with the confirmation
+    from crosslink.gsa import _link_model
+
+    nominal = np.array([*SECTION.dimensions.values(), 0.5, 0.0])
+    scale = np.where(nominal > 0, nominal, 1.0)
+    _, model = _link_model(SECTION, CASE, crosslink.StudyOptions(), None)
+    z = np.random.default_rng(99).standard_normal((40_000, len(nominal)))
+    miss = model(nominal + z * a.tolerances * scale / 3)[:, 0]
+    p = (miss <= 6e-3).mean()
+    assert p == pytest.approx(a.p, abs=4 * math.sqrt(2 * p * (1 - p) / len(miss)))
+
+
+def test_a_heavier_weight_widens_its_tolerance():
+    base = al.allocate_tolerances(SECTION, CASE, 6e-3, samples=5000)
+    dear = al.allocate_tolerances(SECTION, CASE, 6e-3, samples=5000, weights={"torque_error": 8})
+    k = base.names.index("torque_error")
+    assert dear.tolerances[k] > base.tolerances[k]
+    assert list(dear.weights) == [1, 1, 1, 1, 1, 8]
+
+
+def test_a_requirement_no_tolerance_can_meet_is_a_clear_error():
+    with pytest.raises(NoSolutionError, match="even ±1e-05 on every parameter"):
+        al.allocate_tolerances(SECTION, CASE, epsilon=1e-9, samples=5000)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"epsilon": 0}, "epsilon = 0 is invalid"),
+        (
+            {"epsilon": 1e-3, "target": 1.0},
+            "target = 1 is invalid: must be a finite number > 0 and < 1",
+        ),
+        ({"epsilon": 1e-3, "samples": 10}, "samples = 10 is invalid"),
+        ({"epsilon": 1e-3, "max_tolerance": 0.9}, "max_tolerance = 0.9"),
+        ({"epsilon": 1e-3, "min_tolerance": 0.1, "max_tolerance": 0.05}, "max_tolerance = 0.05"),
+        ({"epsilon": 1e-3, "weights": {"q": 1}}, "weights.q = 1 is invalid"),
+        ({"epsilon": 1e-3, "weights": {"t": -1}}, "weights.t = -1 is invalid"),
+        ({"epsilon": 1e-3, "weights": [1, 2]}, "weights = [1, 2] is invalid"),
+        ({"epsilon": 1e-3, "seed": -3}, "seed = -3 is invalid"),
+    ],
+)
+def test_bad_input_names_the_parameter(kwargs, needle):
+    with pytest.raises(InvalidParameterError) as info:
+        al.allocate_tolerances(SECTION, CASE, **kwargs)
+    assert needle in str(info.value)
+
+
+def test_a_zero_width_reference_band_is_refused():
+    opts = crosslink.StudyOptions(tolerances=crosslink.Tolerances(dimension=crosslink.Band(0, 0)))
+    with pytest.raises(InvalidParameterError, match="a band of some width"):
+        al.allocate_tolerances(SECTION, CASE, 1e-2, options=opts, samples=5000)
+
+
+# -- crosslink allocate ---------------------------------------------------------------------
+def test_the_allocate_command_writes_one_row_per_parameter(tmp_path, capsys):
+    out = tmp_path / "alloc.csv"
+    assert main(["allocate", "--sections", "hollow_trapezoid", "solid_circle", "--cases", "1",
+                 "--epsilon", "0.006", "--confirm-samples", "5000", "--weight",
+                 "torque_error=2", "--out", str(out)]) == 0  # fmt: skip
+    said = capsys.readouterr().out
+    assert "meets the target 0.9973" in said or "does NOT meet" not in said
+    frame = pd.read_csv(out)
+    assert len(frame) == 6 + 3
+    assert list(frame.columns[:6]) == ["section", "case", "parameter", "tolerance", "reference",
+                                       "widening"]  # fmt: skip
+    assert (frame["p"] >= frame["target"]).all()
+    assert set(frame.loc[frame["parameter"] == "torque_error", "weight"]) == {2.0}
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        ([], "--epsilon = None is invalid: must be an accuracy radius > 0 m"),
+        (["--epsilon", "-1"], "--epsilon = -1"),
+        (["--epsilon", "0.006", "--target", "2"], "--target = 2"),
+        (["--epsilon", "0.006", "--weight", "t"], "--weight = 't' is invalid: must be "
+                                                  "PARAMETER=C"),
+        (["--epsilon", "0.006", "--weight", "q=1"], "--weight = 1 is invalid: must be a weight "
+                                                    "of one of the parameters"),
+        (["--epsilon", "0.006", "--confirm-samples", "5"], "--confirm-samples = 5"),
+        (["--epsilon", "0.006", "--max-tol", "0.7"], "--max-tol = 0.7"),
+        (["--epsilon", "1e-9", "--confirm-samples", "5000"], "even ±1e-05 on every parameter"),
+        (["--epsilon", "0.006", "--method", "sobol"], "--method"),
+        (["--epsilon", "0.006", "--design", "examples/two_link_arm.toml"], "--sections"),
+    ],
+)  # fmt: skip
+def test_bad_allocate_input_exits_2_with_one_line(args, needle, capsys):
+    assert main(["allocate", "--sections", "hollow_trapezoid", "--cases", "1", *args]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1 and "Traceback" not in err
