@@ -3,8 +3,9 @@
 All quantities in SI: m, kg, s, rad, N·m; tolerances as fractions (0.001 = 0.1 %).
 
 Subcommands: ``study`` (one row per section × case), ``runs`` (every run),
-``sensitivity`` (TI, K, c_i, L), ``paper`` (the paper's findings, checked) and ``sobol``
-(which tolerance matters: Sobol' indices or Morris screening).
+``sensitivity`` (TI, K, c_i, L), ``paper`` (the paper's findings, checked), ``sobol``
+(which tolerance matters: Sobol' indices or Morris screening), ``optimise`` (which
+dimensions are best) and ``allocate`` (how loose may each tolerance be).
 Bad input prints one line naming the parameter, its value and the valid range, and
 exits with status 2.
 """
@@ -384,8 +385,8 @@ def _check_design_alone(args: argparse.Namespace) -> None:
             )  # fmt: skip
     if args.command == "paper":
         raise InvalidParameterError("--design", args.design, "used with study, runs, "
-                                    "sensitivity or sobol (paper runs the paper's own "
-                                    "Table 3)")  # fmt: skip
+                                    "sensitivity, sobol or allocate (paper runs the paper's "
+                                    "own Table 3)")  # fmt: skip
 
 
 def _families() -> str:
@@ -795,7 +796,7 @@ def _report_optimise(args: argparse.Namespace) -> int:
     """`crosslink optimise`: the best dimensions per family × case."""
     if args.design is not None:
         raise InvalidParameterError("--design", args.design, "used with study, runs, "
-                                    "sensitivity or sobol (optimise takes its "
+                                    "sensitivity, sobol or allocate (optimise takes its "
                                     "options)")  # fmt: skip
     for flag, value in (
         ("--method", args.method),
