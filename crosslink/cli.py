@@ -67,6 +67,7 @@ from .propagation import (
 )
 from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
+from .sweep import pareto_front, print_progress, sweep_designs
 from .uncertainty import Band, Tolerances
 
 __all__ = ["build_parser", "main"]
@@ -358,6 +359,32 @@ def build_parser() -> argparse.ArgumentParser:
                    help="widest allocated half-width (default 0.05)")  # fmt: skip
     g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
                    help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
+    text = ("a design sweep: many drawn designs of each family × cases × tolerance levels, "
+            "serial or on Dask, with the Pareto front; one row per design × case × "
+            "level")  # fmt: skip
+    sw = sub.add_parser("sweep", parents=[common], help=text, description=text)
+    g = sw.add_argument_group("design sweep")
+    g.add_argument("--family", nargs="+", required=True, metavar="FAMILY",
+                   choices=[k for k, c in SECTION_TYPES.items() if c is not Polygon],
+                   help="section families to sweep (any but polygon)")  # fmt: skip
+    g.add_argument("--designs", type=int, default=1024, metavar="N",
+                   help="designs drawn per family (scrambled Sobol' points in the bounds of "
+                        "optimise; default 1024)")  # fmt: skip
+    g.add_argument("--levels", type=float, nargs="+", default=[1.0], metavar="K",
+                   help="tolerance levels: every band times K (default 1)")  # fmt: skip
+    g.add_argument(
+        "--area",
+        metavar="M2",
+        help="equal area [m²] (default the paper's π·0.02²; 'free' draws freely)",
+    )
+    g.add_argument("--chunk", type=int, default=256, metavar="C",
+                   help="designs per task, each one batched call (default 256)")  # fmt: skip
+    g.add_argument("--scheduler", default="serial", metavar="WHERE",
+                   help="serial (default), local (a Dask LocalCluster of this machine's "
+                        "cores) or a Dask scheduler's address, e.g. tcp://host:8786")  # fmt: skip
+    g.add_argument("--pareto", nargs="+", default=["mass", "deflection", "mpd"],
+                   choices=["area", "mass", "deflection", "mpd"], metavar="MEASURE",
+                   help="measures of the Pareto front (default mass deflection mpd)")  # fmt: skip
     text = "list the section families, their dimensions and units (for design files)"
     sub.add_parser("sections", help=text, description=text)
     return parser
@@ -683,6 +710,10 @@ def _main(argv: Sequence[str] | None) -> int:
             _say(_families())
             return _flushed(args)
         _check_out(args.out)
+        if args.command == "optimise":  # these two take no design file
+            return _report_optimise(args)
+        if args.command == "sweep":
+            return _report_sweep(args)
         if args.design is not None:
             _check_design_alone(args)
             design = load_design(args.design)
@@ -690,17 +721,11 @@ def _main(argv: Sequence[str] | None) -> int:
                 return _report_arm(args, design)
             if args.command == "sobol":
                 return _report_sobol(args, design.sections, design.cases, design.options)
+            if args.command == "allocate":
+                return _report_allocate(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
             return _report(args, result)
-        if args.command == "optimise":
-            return _report_optimise(args)
         if args.command == "allocate":
-            if args.design is not None:
-                design = load_design(args.design)
-                if design.arm is not None:
-                    raise InvalidParameterError("--design", args.design, "a one-link design "
-                                                "for allocate")  # fmt: skip
-                return _report_allocate(args, design.sections, design.cases, design.options)
             return _report_allocate(args, _sections(args), _cases(args), _study_options(args))
         if args.command == "sobol":
             if args.method:
@@ -808,12 +833,7 @@ def _report_optimise(args: argparse.Namespace) -> int:
             raise InvalidParameterError(flag, getattr(args, flag[2:].replace("-", "_")),
                                         "left out with optimise (--family names the "
                                         "families)")  # fmt: skip
-    area: float | None = PAPER_AREA
-    if args.area is not None:
-        try:
-            area = None if args.area == "free" else float(args.area)
-        except ValueError:
-            raise InvalidParameterError("--area", args.area, "an area > 0 m² or 'free'") from None
+    area = _area(args.area)
     families = list(dict.fromkeys(args.family))
     bounds: dict[str, dict[str, tuple[float, float]]] = {f: {} for f in families}
     for item in args.bound:
@@ -861,6 +881,52 @@ def _report_optimise(args: argparse.Namespace) -> int:
     frame = cast(pd.DataFrame, frame[[c for c in frame.columns if c not in dims] + dims])
     if args.out != "-":
         _say("\n".join(lines))
+    _write(frame, args.out)
+    return _flushed(args)
+
+
+def _area(value: str | None) -> float | None:
+    """--area: the paper's by default, a number [m²], or 'free'."""
+    if value is None:
+        return PAPER_AREA
+    try:
+        return None if value == "free" else float(value)
+    except ValueError:
+        raise InvalidParameterError("--area", value, "an area > 0 m² or 'free'") from None
+
+
+def _report_sweep(args: argparse.Namespace) -> int:
+    """`crosslink sweep`: designs × cases × levels, with the Pareto front."""
+    for flag, value in (("--design", args.design), ("--method", args.method),
+                        ("--dim", args.dim), ("--equal-area", args.equal_area)):  # fmt: skip
+        if value:
+            raise InvalidParameterError(flag, value, "left out with sweep (--family names the "
+                                        "families; --area the equal area)")  # fmt: skip
+    if args.sections != list(PAPER_SECTIONS):
+        raise InvalidParameterError("--sections", args.sections, "left out with sweep "
+                                    "(--family names the families)")  # fmt: skip
+    seed = 0 if args.seed is None else args.seed
+    flags = {"designs": "--designs", "chunk": "--chunk", "levels": "--levels",
+             "area": "--area", "scheduler": "--scheduler", "seed": "--seed"}  # fmt: skip
+    try:
+        result = sweep_designs(args.family, args.designs, _cases(args), args.levels,
+                               _study_options(args), area=_area(args.area), seed=seed,
+                               chunk=args.chunk, scheduler=args.scheduler,
+                               progress=print_progress)  # fmt: skip
+    except InvalidParameterError as err:
+        if err.parameter in flags:
+            raise InvalidParameterError(flags[err.parameter], err.value, err.valid) from None
+        raise
+    frame = result.frame
+    frame.insert(4, "pareto", pareto_front(frame, args.pareto))
+    if args.out != "-":
+        skipped = ", ".join(f"{f}: {k}" for f, k in result.skipped.items() if k)
+        _say(f"{len(frame):,} rows ({frame['family'].nunique()} families, "
+             f"{frame.groupby('family')['design'].nunique().sum():,} designs) in "
+             f"{result.chunks} chunks on {result.scheduler}, {result.seconds:.1f} s; "
+             f"{int(np.count_nonzero(frame['pareto'].to_numpy())):,} on the Pareto front of "
+             f"{', '.join(args.pareto)}"
+             + (f"; drawn points that formed no design: {skipped}" if skipped else ""))  # fmt: skip
     _write(frame, args.out)
     return _flushed(args)
 

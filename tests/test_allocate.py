@@ -153,6 +153,29 @@ def test_the_allocate_command_writes_one_row_per_parameter(tmp_path, capsys):
     assert set(frame.loc[frame["parameter"] == "torque_error", "weight"]) == {2.0}
 
 
+def test_the_allocate_command_runs_a_one_link_design_file(tmp_path):
+    from pathlib import Path
+
+    design = str(Path(__file__).parents[1] / "examples" / "aluminium_arm.toml")
+    out = tmp_path / "a.csv"
+    assert main(["allocate", "--design", design, "--epsilon", "0.02", "--confirm-samples",
+                 "2000", "--out", str(out)]) == 0  # fmt: skip
+    frame = pd.read_csv(out)
+    assert set(frame["section"]) == {"tube_60x40", "round_tube"} and set(frame["case"]) == {"pick"}
+    # the design's own bands are the reference: ±0.2 % dimensions, ±0.05 % length, ±0.5 % torque
+    ref = frame.set_index(["section", "parameter"])["reference"]
+    assert ref["round_tube", "t"] == pytest.approx(0.002)
+    assert ref["round_tube", "torque_error"] == pytest.approx(0.005)
+
+
+def test_an_arm_design_is_refused_by_allocate(capsys):
+    from pathlib import Path
+
+    design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
+    assert main(["allocate", "--design", design, "--epsilon", "0.01"]) == 2
+    assert "used with study, runs or sensitivity for an [arm] design" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize(
     ("args", "needle"),
     [

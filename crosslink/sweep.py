@@ -1,0 +1,300 @@
+"""Design sweeps: thousands of designs × cases × tolerance levels, serial or on Dask.
+
+A sweep draws ``designs`` points of each family's dimensions (a scrambled Sobol' sequence
+in the same bounds as :mod:`crosslink.optimise`, at the paper's equal area by default,
+which re-solves the family's wall, web or side), and evaluates every design in every case
+at every tolerance level (each band times the level): the worst-case study's MPD and
+ellipse, and the beam's mass, deflection, safety factor and first frequency.
+
+The work is cut into chunks of ``chunk`` designs; each chunk is one batched call
+(:func:`evaluate_chunk`: all its designs' worst-case runs in one integration). The chunks
+run in this process (``scheduler="serial"``) or as tasks on Dask (``dask.distributed``: a
+``LocalCluster`` of this machine's cores by default, or an existing cluster's scheduler
+address), and come back in the same order. The same chunks give the same numbers either way:
+the CSVs are identical (a test).
+
+:func:`pareto_front` marks the designs that no other design beats on every one of the
+chosen measures (e.g. mass, deflection and MPD), per case and level.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, cast
+
+import numpy as np
+import pandas as pd
+
+from .case import Case
+from .errors import InvalidParameterError, check_choice, check_number
+from .optimise import _Designs, evaluate_designs
+from .presets import PAPER_AREA
+from .sections import SECTION_TYPES, Polygon
+from .study import StudyOptions, _options, _resolve_cases
+from .uncertainty import Band
+
+__all__ = [
+    "MAX_DESIGNS",
+    "SweepResult",
+    "evaluate_chunk",
+    "pareto_front",
+    "sweep_designs",
+]
+
+#: Most designs per family.
+MAX_DESIGNS = 2**20
+#: The measures of a sweep row, after the design's identity.
+_MEASURES = ("area", "mass", "deflection", "safety_factor", "first_frequency", "mpd")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SweepResult:
+    """A sweep's table and how it ran.
+
+    Attributes
+    ----------
+    frame : pandas.DataFrame
+        One row per design × case × level: ``family, design, case, level``, the measures
+        (``area`` [m²], ``mass`` [kg], ``deflection`` [m], ``safety_factor`` [–],
+        ``first_frequency`` [Hz], ``mpd`` [m]) and ``dim_*`` [m].
+    skipped : dict
+        Per family, the drawn points that formed no valid design (or no equal-area one).
+    chunks : int
+    scheduler : str
+        ``"serial"``, or the Dask scheduler's address.
+    seconds : float
+    """
+
+    frame: pd.DataFrame
+    skipped: dict[str, int]
+    chunks: int
+    scheduler: str
+    seconds: float
+
+
+def _draw(family: str, designs: int, area: float | None, seed: int) -> tuple[list[dict], int]:
+    """The valid designs among ``designs`` Sobol' points of the family's bounds."""
+    from scipy.stats import qmc
+
+    from .optimise import DesignConstraints
+
+    space = _Designs(family, DesignConstraints(area=area), "mass")
+    lo = np.array([space.bounds[n][0] for n in space.free])
+    hi = np.array([space.bounds[n][1] for n in space.free])
+    # scipy >= 1.15 names Sobol's `seed` `rng` (read by pyright as absent)
+    sobol = qmc.Sobol(len(space.free), scramble=True, seed=seed)  # pyright: ignore[reportCallIssue]
+    points = sobol.random(designs)
+    out, skipped = [], 0
+    for k, x in enumerate(qmc.scale(points, lo, hi)):
+        sec = space.section(x)
+        if sec is None or space.out_of_bounds(sec) > 0:
+            skipped += 1
+            continue
+        out.append({"family": family, "design": k, **sec.dimensions})
+    return out, skipped
+
+
+def _scaled(options: StudyOptions, level: float) -> StudyOptions:
+    """The options with every band times ``level``."""
+    tol = options.tolerances
+
+    def times(b: Band | None) -> Band | None:
+        return None if b is None else Band(b.lower * level, b.upper * level)
+
+    bands = {f: times(getattr(tol, f)) for f in ("dimension", "length", "torque",
+                                                 "youngs_modulus")}  # fmt: skip
+    return dataclasses.replace(options, tolerances=dataclasses.replace(tol, **bands))
+
+
+def evaluate_chunk(
+    designs: Sequence[Mapping[str, Any]], case_name: str, case: Case, level: float,
+    options: StudyOptions,
+) -> pd.DataFrame:  # fmt: skip
+    """One task of a sweep: the rows of these designs in one case at one tolerance level.
+
+    ``designs`` are ``{"family", "design", <dimensions>}`` mappings [m]; one batched
+    worst-case study for all of them.
+    """
+    sections = {}
+    for d in designs:
+        dims = {k: v for k, v in d.items() if k not in ("family", "design")}
+        sections[f"{d['family']}#{d['design']}"] = SECTION_TYPES[d["family"]](**dims)
+    frame = evaluate_designs(sections, case, _scaled(options, level))
+    frame.insert(0, "level", level)
+    frame.insert(0, "case", case_name)
+    ident = frame.pop("section").str.split("#", n=1, expand=True)
+    frame.insert(0, "design", ident[1].astype(int))
+    frame.insert(0, "family", ident[0])
+    for name in sorted({k for d in designs for k in d} - {"family", "design"}):
+        frame[f"dim_{name}"] = [d.get(name, np.nan) for d in designs]
+    columns = ["family", "design", "case", "level", *_MEASURES,
+               *[c for c in frame.columns if c.startswith("dim_")]]  # fmt: skip
+    return cast(pd.DataFrame, frame[columns])
+
+
+def sweep_designs(
+    families: Sequence[str],
+    designs: int,
+    cases: Any = None,
+    levels: Sequence[float] = (1.0,),
+    options: StudyOptions | None = None,
+    *,
+    area: float | None = PAPER_AREA,
+    seed: int = 0,
+    chunk: int = 256,
+    scheduler: Any = "serial",
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepResult:
+    """Evaluate ``designs`` drawn designs of each family in every case at every level.
+
+    Parameters
+    ----------
+    families : sequence of str
+        Families of :data:`crosslink.SECTION_TYPES` (not ``polygon``).
+    designs : int
+        Points drawn per family (1 to :data:`MAX_DESIGNS`; a power of two keeps the Sobol'
+        sequence balanced).
+    cases : as :func:`crosslink.run_study` (default the paper's four)
+    levels : sequence of float
+        Tolerance levels: every band times each (e.g. 0.5, 1, 2) [–].
+    options : StudyOptions, optional
+    area : float or None
+        Equal area [m²] (default the paper's); None draws the dimensions freely.
+    seed : int
+        Of the Sobol' draw (each family its own stream).
+    chunk : int
+        Designs per task (1 to 65,536).
+    scheduler : "serial", "local", an address, or a ``distributed.Client``
+        Where the chunks run: this process; a new ``LocalCluster`` of this machine's cores;
+        an existing cluster's scheduler (``"tcp://host:8786"``); a client of your own.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each chunk.
+
+    Returns
+    -------
+    SweepResult
+    """
+    started = time.perf_counter()
+    if isinstance(families, str) or not isinstance(families, Sequence) or not families:
+        raise InvalidParameterError("families", families, "a non-empty list of families")
+    for f in families:
+        check_choice("family", f, tuple(SECTION_TYPES))
+        if SECTION_TYPES[f] is Polygon:
+            raise InvalidParameterError("family", f, "a family with dimensions (not polygon)")
+    for name, value, high in (("designs", designs, MAX_DESIGNS), ("chunk", chunk, 65_536)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= high:
+            raise InvalidParameterError(name, value, f"an integer from 1 to {high:,}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InvalidParameterError("seed", seed, "an integer >= 0")
+    if isinstance(levels, str) or not isinstance(levels, Sequence) or not levels:
+        raise InvalidParameterError("levels", levels, "a non-empty list of numbers > 0")
+    levels = [check_number("levels", v, low=0.0, high=100.0) for v in levels]
+    if area is not None:
+        area = check_number("area", area, low=0.0, unit="m²")
+    opts = _options(options, {})
+    case_items = _resolve_cases(cases)
+    drawn, skipped = [], {}
+    for k, family in enumerate(dict.fromkeys(families)):
+        rows, skipped[family] = _draw(family, designs, area, seed + k)
+        drawn += rows
+    tasks = [(drawn[i:i + chunk], name, case, level)
+             for name, case in case_items for level in levels
+             for i in range(0, len(drawn), chunk)]  # fmt: skip
+    frames, address = _run(tasks, opts, scheduler, progress)
+    empty = pd.DataFrame(columns=["family", "design", "case", "level", *_MEASURES])
+    frame = pd.concat(frames, ignore_index=True) if frames else empty
+    return SweepResult(frame, skipped, len(tasks), address, time.perf_counter() - started)
+
+
+def _run(
+    tasks: list[tuple[Any, str, Case, float]], opts: StudyOptions, scheduler: Any,
+    progress: Callable[[int, int], None] | None,
+) -> tuple[list[pd.DataFrame], str]:  # fmt: skip
+    """The chunks' frames, in the order of ``tasks``, and where they ran."""
+    total = len(tasks)
+    if isinstance(scheduler, str) and scheduler == "serial":
+        out = []
+        for k, (chunk, name, case, level) in enumerate(tasks):
+            out.append(evaluate_chunk(chunk, name, case, level, opts))
+            if progress is not None:
+                progress(k + 1, total)
+        return out, "serial"
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise InvalidParameterError(
+            "scheduler",
+            scheduler,
+            "'serial' without Dask installed",
+            "pip install 'crosslink[dask]' for the others.",
+        ) from None
+
+    own_cluster = None
+    if isinstance(scheduler, Client):
+        client = scheduler
+    elif scheduler == "local":
+        # no dashboard: nothing listens on a port the user did not ask for
+        own_cluster = LocalCluster(processes=True, threads_per_worker=1, dashboard_address=None)  # pyright: ignore[reportArgumentType]
+        client = Client(own_cluster)
+    elif isinstance(scheduler, str) and "://" in scheduler:
+        try:
+            client = Client(scheduler, timeout=10)
+        except OSError as err:
+            raise InvalidParameterError("scheduler", scheduler, "the address of a running Dask "
+                                        f"scheduler ({err})") from None  # fmt: skip
+    else:
+        raise InvalidParameterError("scheduler", scheduler, "'serial', 'local', a scheduler "
+                                    "address such as tcp://host:8786, or a "
+                                    "distributed.Client")  # fmt: skip
+    try:
+        futures = [client.submit(evaluate_chunk, c, n, case, lv, opts, pure=False)
+                   for c, n, case, lv in tasks]  # fmt: skip
+        for done, _ in enumerate(as_completed(futures), start=1):
+            if progress is not None:
+                progress(done, total)
+        results = cast("list[pd.DataFrame]", client.gather(futures))
+        address = str(client.scheduler.address) if client.scheduler else "dask"
+    finally:
+        if own_cluster is not None:
+            client.close()
+            own_cluster.close()
+    return list(results), address
+
+
+def pareto_front(
+    frame: pd.DataFrame, measures: Sequence[str] = ("mass", "deflection", "mpd")
+) -> np.ndarray:
+    """Which rows no other row of the same case and level beats on every measure.
+
+    All measures are minimised. A row is dominated when another is no worse on every one
+    and better on at least one. Returns a boolean array in the frame's order.
+    """
+    for m in measures:
+        if m not in frame.columns:
+            raise InvalidParameterError("measures", m, "columns of the frame: "
+                                        + ", ".join(map(str, frame.columns)))  # fmt: skip
+    keep = np.zeros(len(frame), dtype=bool)
+    groups = frame.groupby(["case", "level"], sort=False).indices if len(frame) else {}
+    for idx in groups.values():
+        values = frame.iloc[idx][list(measures)].to_numpy(dtype=float)
+        order = np.lexsort(values.T[::-1])  # by the first measure, then the next
+        front: list[int] = []
+        for k in order:
+            v = values[k]
+            if not any(np.all(values[j] <= v) and np.any(values[j] < v) for j in front):
+                front.append(k)
+        keep[idx[front]] = True
+    return keep
+
+
+def print_progress(done: int, total: int) -> None:
+    """A one-line progress bar on standard error (the command line's)."""
+    width = 30
+    filled = int(width * done / total) if total else width
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} chunks")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()

@@ -1,0 +1,166 @@
+"""Design sweeps (issue 14 item 4): serial and Dask give identical tables; the Pareto front."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import crosslink
+from crosslink import sweep as sw
+from crosslink.cli import main
+from crosslink.errors import InvalidParameterError
+from crosslink.export import table_csv
+from crosslink.sections import SECTION_TYPES
+from crosslink.uncertainty import Band, Tolerances
+
+CASE = crosslink.PAPER_CASES[1]
+SMALL = {"families": ["hollow_circle", "rectangular_tube"], "designs": 16, "cases": [1, 3],
+         "levels": (1.0, 2.0), "chunk": 8}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """Two worker processes, as `--scheduler local` starts on this machine."""
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as c, Client(c) as client:  # fmt: skip
+        yield c, client
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return sw.sweep_designs(**SMALL)
+
+
+def test_dask_and_serial_sweeps_give_identical_csvs(cluster, serial):
+    """Issue 14: the same CSV from this process, a client, and a scheduler's address."""
+    c, client = cluster
+    on_client = sw.sweep_designs(**SMALL, scheduler=client)
+    on_address = sw.sweep_designs(**SMALL, scheduler=c.scheduler_address)
+    assert on_address.scheduler == c.scheduler_address
+    assert table_csv(on_client.frame) == table_csv(serial.frame)
+    assert table_csv(on_address.frame) == table_csv(serial.frame)
+    assert serial.chunks == 2 * 2 * -(-len(serial.frame) // (2 * 2 * 8))
+
+
+def test_the_local_cluster_the_command_line_starts(tmp_path, capsys):
+    args = ["sweep", "--family", "hollow_circle", "--designs", "8", "--cases", "1",
+            "--chunk", "4"]  # fmt: skip
+    assert main([*args, "--scheduler", "local", "--out", str(tmp_path / "d.csv")]) == 0
+    assert main([*args, "--out", str(tmp_path / "s.csv")]) == 0
+    assert (tmp_path / "d.csv").read_bytes() == (tmp_path / "s.csv").read_bytes()
+    captured = capsys.readouterr()
+    assert "2/2 chunks" in captured.err and "on serial" in captured.out
+
+
+def test_a_row_is_the_study_of_its_own_design(serial):
+    """Rebuilt from its dimensions, one design alone gives the row's measures."""
+    frame = serial.frame
+    for _, row in frame.sample(4, random_state=0).iterrows():
+        cls = SECTION_TYPES[row["family"]]
+        dims = {n: row[f"dim_{n}"] for n in cls.dimension_names()}
+        section = cls(**dims)
+        opts = crosslink.StudyOptions()
+        if row["level"] == 2.0:
+            opts = crosslink.StudyOptions(tolerances=Tolerances(
+                dimension=Band(-0.002, 0.002), length=Band(-0.002, 0.002),
+                torque=Band(-0.004, 0.004)))  # fmt: skip
+        case = crosslink.PAPER_CASES[int(row["case"])]
+        result = crosslink.run_study({"x": section}, [case], opts).results[0]
+        assert row["mpd"] == pytest.approx(result.measures.mpd, rel=1e-9)
+        assert row["deflection"] == pytest.approx(result.beam.worst_static_deflection, rel=1e-12)
+        assert row["mass"] == pytest.approx(result.beam.mass, rel=1e-12)
+        assert row["area"] == pytest.approx(crosslink.PAPER_AREA, rel=1e-9)
+
+
+def test_a_free_area_draws_different_areas_and_progress_is_reported():
+    calls = []
+    r = sw.sweep_designs(["solid_rectangle"], 8, [1], area=None, chunk=3,
+                         progress=lambda d, t: calls.append((d, t)))  # fmt: skip
+    assert r.frame["area"].nunique() == 8 and r.skipped == {"solid_rectangle": 0}
+    assert calls == [(1, 3), (2, 3), (3, 3)]
+
+
+def test_the_pareto_front_of_a_known_table():
+    frame = pd.DataFrame({
+        "case": "1", "level": 1.0,
+        "mass": [1.0, 2.0, 1.0, 3.0, 2.0],
+        "deflection": [3.0, 1.0, 3.0, 3.0, 2.0],
+        "mpd": [1.0, 1.0, 1.0, 1.0, 1.0],
+    })  # fmt: skip
+    # row 2 duplicates row 0 (neither dominates); row 3 is beaten by all; row 4 by row 1
+    assert sw.pareto_front(frame).tolist() == [True, True, True, False, False]
+    with pytest.raises(InvalidParameterError, match="measures = 'cost'"):
+        sw.pareto_front(frame, ["cost"])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(*[st.integers(0, 5)] * 3), min_size=1, max_size=30))
+def test_the_front_is_undominated_and_dominates_the_rest(points):
+    frame = pd.DataFrame(points, columns=["mass", "deflection", "mpd"]).astype(float)
+    frame["case"], frame["level"] = "1", 1.0
+    front = sw.pareto_front(frame)
+    v = frame[["mass", "deflection", "mpd"]].to_numpy()
+
+    def dominates(a, b):
+        return np.all(v[a] <= v[b]) and np.any(v[a] < v[b])
+
+    for k in range(len(v)):
+        beaten = any(dominates(j, k) for j in range(len(v)))
+        assert front[k] == (not beaten)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"families": []}, "families = [] is invalid"),
+        ({"families": "hollow_circle"}, "families = 'hollow_circle' is invalid"),
+        ({"families": ["blob"]}, "family = 'blob'"),
+        ({"families": ["polygon"]}, "not polygon"),
+        ({"designs": 0}, "designs = 0 is invalid: must be an integer from 1 to"),
+        ({"chunk": 0}, "chunk = 0"),
+        ({"levels": []}, "levels = [] is invalid"),
+        ({"levels": [-1.0]}, "levels = -1"),
+        ({"seed": -1}, "seed = -1"),
+        ({"area": -1.0}, "area = -1"),
+        ({"scheduler": "nowhere"}, "scheduler = 'nowhere' is invalid"),
+    ],
+)
+def test_bad_input_names_the_parameter(kwargs, needle):
+    args = {"families": ["hollow_circle"], "designs": 2, "cases": [1], **kwargs}
+    with pytest.raises(InvalidParameterError) as info:
+        sw.sweep_designs(**args)
+    assert needle in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--designs", "0"], "--designs = 0 is invalid"),
+        (["--chunk", "0"], "--chunk = 0 is invalid"),
+        (["--levels", "0"], "--levels = 0 is invalid"),
+        (["--area", "wide"], "--area = 'wide' is invalid"),
+        (["--scheduler", "nowhere"], "--scheduler = 'nowhere' is invalid"),
+        (["--seed", "-2"], "--seed = -2 is invalid"),
+        (["--sections", "solid_circle"], "--sections = ['solid_circle'] is invalid"),
+        (["--design", "examples/catalogue.toml"], "--design = 'examples/catalogue.toml'"),
+    ],
+)
+def test_bad_sweep_input_exits_2_with_one_line(args, needle, capsys):
+    assert main(["sweep", "--family", "hollow_circle", "--designs", "2", "--cases", "1",
+                 *args]) == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_without_dask_only_serial_runs(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import fails
+    with pytest.raises(InvalidParameterError, match="'serial' without Dask installed"):
+        sw.sweep_designs(["hollow_circle"], 2, [1], scheduler="local")
+    assert len(sw.sweep_designs(["hollow_circle"], 2, [1]).frame) == 2
