@@ -60,6 +60,14 @@ def probability_linear(cov: np.ndarray, epsilon: float) -> float:
     P = ∫ φ(z₁) erf(√((ε² − λ₁ z₁²) / (2 λ₂))) dz₁ over |z₁| ≤ ε/√λ₁, written with
     z₁ = (ε/√λ₁) sin u so that the integrand is smooth (or over |z₁| ≤ 9 when the circle
     reaches past it), by Gauss–Legendre quadrature.
+
+    Examples
+    --------
+    An isotropic error is Rayleigh: P = 1 − exp(−ε² / 2λ) = 1 − e⁻² here.
+
+    >>> import numpy as np
+    >>> round(probability_linear(np.diag([1e-6, 1e-6]), 2e-3), 6)
+    0.864665
     """
     from scipy.special import erf
 

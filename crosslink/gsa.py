@@ -248,6 +248,19 @@ def sobol_indices(
     InvalidParameterError
         For a bad N, names, distribution or seed, or a model that returns the wrong shape
         or non-finite values.
+
+    Examples
+    --------
+    A linear response y = a + 2 b of two standard normals: its indices are 1/5 and 4/5.
+
+    >>> import numpy as np
+    >>> from crosslink import gsa
+    >>> r = gsa.sobol_indices(lambda x: x[:, 0] + 2 * x[:, 1], ["a", "b"],
+    ...                       [("norm", 0, 1), ("norm", 0, 1)], 1024, seed=0)["y"]
+    >>> np.round(r.total, 2)
+    array([0.2, 0.8])
+    >>> r.order
+    ('b', 'a')
     """
     from SALib.analyze import sobol as sobol_analyze  # ~0.5 s to import: only when used
     from SALib.sample import sobol as sobol_sample

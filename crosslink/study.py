@@ -812,9 +812,9 @@ def run_study(
     >>> import crosslink
     >>> result = crosslink.run_study(cases=[1, 3])
     >>> result.to_dataframe()[["section", "case", "n_runs"]].head(2)
-               section case  n_runs
-    0     solid_circle    1       8
-    1    hollow_circle    1      16
+             section case  n_runs
+    0   solid_circle    1       8
+    1  hollow_circle    1      16
     """
     start = time.perf_counter()
     opts = _options(options, overrides)
