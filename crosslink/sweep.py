@@ -7,11 +7,11 @@ at every tolerance level (each band times the level): the worst-case study's MPD
 ellipse, and the beam's mass, deflection, safety factor and first frequency.
 
 The work is cut into chunks of ``chunk`` designs; each chunk is one batched call
-(:func:`evaluate_chunk`: all its designs' worst-case runs in one integration). The chunks
-run in this process (``scheduler="serial"``) or as tasks on Dask (``dask.distributed``: a
-``LocalCluster`` of this machine's cores by default, or an existing cluster's scheduler
-address), and come back in the same order. The same chunks give the same numbers either way:
-the CSVs are identical (a test).
+(:func:`evaluate_chunk`: all its designs' worst-case runs in one integration, with one BLAS
+thread). The chunks run in this process (``scheduler="serial"``) or as tasks on Dask
+(``dask.distributed``: a ``LocalCluster`` of this machine's cores by default, or an
+existing cluster's scheduler address), and come back in the same order. The same chunks give
+the same numbers either way: the CSVs are identical (a test, and the benchmark's 10⁴ designs).
 
 :func:`pareto_front` marks the designs that no other design beats on every one of the
 chosen measures (e.g. mass, deflection and MPD), per case and level.
@@ -116,8 +116,21 @@ def evaluate_chunk(
     """One task of a sweep: the rows of these designs in one case at one tolerance level.
 
     ``designs`` are ``{"family", "design", <dimensions>}`` mappings [m]; one batched
-    worst-case study for all of them.
+    worst-case study for all of them, with one BLAS thread: the integrator's steps go
+    through OpenBLAS matrix–vector products, whose thread count changed the last digits of
+    some batches of a few thousand runs (up to 1.5e-11 relative, measured), so a chunk pins
+    it to give the same numbers in any process.
     """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _evaluate_chunk(designs, case_name, case, level, options)
+
+
+def _evaluate_chunk(
+    designs: Sequence[Mapping[str, Any]], case_name: str, case: Case, level: float,
+    options: StudyOptions,
+) -> pd.DataFrame:  # fmt: skip
     sections = {}
     for d in designs:
         dims = {k: v for k, v in d.items() if k not in ("family", "design")}

@@ -164,3 +164,19 @@ def test_without_dask_only_serial_runs(monkeypatch):
     with pytest.raises(InvalidParameterError, match="'serial' without Dask installed"):
         sw.sweep_designs(["hollow_circle"], 2, [1], scheduler="local")
     assert len(sw.sweep_designs(["hollow_circle"], 2, [1]).frame) == 2
+
+
+def test_a_chunk_gives_the_same_numbers_whatever_the_blas_threads():
+    """Regression: the integrator's steps go through OpenBLAS, and its thread count (the
+    client's 2 here, a Dask worker's 1) moved the MPD of some batches by up to 1.5e-11
+    relative, so the benchmark's serial and Dask CSVs differed in 1,792 of 10,013 rows."""
+    from threadpoolctl import threadpool_limits
+
+    designs = sw._draw("hollow_rectangle", 512, None, 2)[0][256:]  # a chunk that moved
+    assert len(designs) == 256  # x 32 runs each
+    options = crosslink.StudyOptions()
+    with threadpool_limits(limits=2, user_api="blas"):
+        two = sw.evaluate_chunk(designs, "1", CASE, 1.0, options)
+    with threadpool_limits(limits=1, user_api="blas"):
+        one = sw.evaluate_chunk(designs, "1", CASE, 1.0, options)
+    assert table_csv(two) == table_csv(one)
