@@ -273,4 +273,6 @@ def test_compare_link_needs_sections_and_paper_refuses_an_arm(tmp_path, capsys):
     path = tmp_path / "arm.toml"
     path.write_text(ARM)
     assert main(["paper", "--design", str(path)]) == 2
-    assert "must be used with study, runs, sensitivity, sobol or allocate" in capsys.readouterr().err
+    assert (
+        "must be used with study, runs, sensitivity, sobol or allocate" in capsys.readouterr().err
+    )
