@@ -36,7 +36,7 @@ def main() -> None:
     parser.add_argument("--chunk", type=int, default=256)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     args = parser.parse_args()
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     common = dict(families=FAMILIES, designs=args.designs, cases=[1], area=None,
                   chunk=args.chunk)  # fmt: skip
@@ -50,8 +50,7 @@ def main() -> None:
           f"{serial.chunks} chunks")  # fmt: skip
     print(f"serial:            {t_serial:8.2f} s  ({t_serial / n * 1e3:.2f} ms per design)")
     t = time.perf_counter()
-    with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:  # fmt: skip
+    with sw.local_cluster(args.workers) as cluster, Client(cluster) as client:
         cold = sw.sweep_designs(**common, scheduler=client)
         t_cold = time.perf_counter() - t
         t = time.perf_counter()

@@ -19,10 +19,12 @@ chosen measures (e.g. mass, deflection and MPD), per case and level.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import sys
 import time
-from collections.abc import Callable, Mapping, Sequence
+import types
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, cast
 
 import numpy as np
@@ -40,6 +42,7 @@ __all__ = [
     "MAX_DESIGNS",
     "SweepResult",
     "evaluate_chunk",
+    "local_cluster",
     "pareto_front",
     "sweep_designs",
 ]
@@ -222,6 +225,33 @@ def sweep_designs(
     return SweepResult(frame, skipped, len(tasks), address, time.perf_counter() - started)
 
 
+@contextlib.contextmanager
+def local_cluster(workers: int | None = None) -> Iterator[Any]:
+    """A Dask ``LocalCluster`` of worker processes, one thread each, no dashboard.
+
+    Its workers start from a stand-in ``__main__`` with no file: a spawned child imports its
+    parent's ``__main__`` again, and in a Streamlit server or after Streamlit's AppTest that
+    is a page script, which the worker would then run (as :mod:`dashboard.workers` does for
+    its own pool).
+    """
+    from dask.distributed import LocalCluster
+
+    main = sys.modules["__main__"]
+    sys.modules["__main__"] = types.ModuleType("__main__")
+    try:
+        # no dashboard: nothing listens on a port the user did not ask for
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True,
+            dashboard_address=None,  # pyright: ignore[reportArgumentType]
+        )  # fmt: skip
+    finally:
+        sys.modules["__main__"] = main
+    try:
+        yield cluster
+    finally:
+        cluster.close()
+
+
 def _run(
     tasks: list[tuple[Any, str, Case, float]], opts: StudyOptions, scheduler: Any,
     progress: Callable[[int, int], None] | None,
@@ -236,7 +266,7 @@ def _run(
                 progress(k + 1, total)
         return out, "serial"
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, as_completed
     except ImportError:
         raise InvalidParameterError(
             "scheduler",
@@ -245,13 +275,11 @@ def _run(
             "pip install 'crosslink[dask]' for the others.",
         ) from None
 
-    own_cluster = None
+    own = contextlib.ExitStack()
     if isinstance(scheduler, Client):
         client = scheduler
     elif scheduler == "local":
-        # no dashboard: nothing listens on a port the user did not ask for
-        own_cluster = LocalCluster(processes=True, threads_per_worker=1, dashboard_address=None)  # pyright: ignore[reportArgumentType]
-        client = Client(own_cluster)
+        client = own.enter_context(Client(own.enter_context(local_cluster())))
     elif isinstance(scheduler, str) and "://" in scheduler:
         try:
             client = Client(scheduler, timeout=10)
@@ -271,9 +299,7 @@ def _run(
         results = cast("list[pd.DataFrame]", client.gather(futures))
         address = str(client.scheduler.address) if client.scheduler else "dask"
     finally:
-        if own_cluster is not None:
-            client.close()
-            own_cluster.close()
+        own.close()
     return list(results), address
 
 

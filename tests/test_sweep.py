@@ -24,10 +24,9 @@ SMALL = {"families": ["hollow_circle", "rectangular_tube"], "designs": 16, "case
 @pytest.fixture(scope="module")
 def cluster():
     """Two worker processes, as `--scheduler local` starts on this machine."""
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as c, Client(c) as client:  # fmt: skip
+    with sw.local_cluster(2) as c, Client(c) as client:
         yield c, client
 
 
@@ -180,3 +179,20 @@ def test_a_chunk_gives_the_same_numbers_whatever_the_blas_threads():
     with threadpool_limits(limits=1, user_api="blas"):
         one = sw.evaluate_chunk(designs, "1", CASE, 1.0, options)
     assert table_csv(two) == table_csv(one)
+
+
+def test_a_local_cluster_does_not_run_the_parent_s_main_script(tmp_path, monkeypatch):
+    """Regression: after Streamlit's AppTest (or in a Streamlit server) ``__main__`` is a page
+    script, which each spawned Dask worker imported again and ran; in the full suite the
+    workers then failed to start ("Nanny failed to start")."""
+    import sys
+    import types
+
+    script = tmp_path / "page.py"
+    script.write_text("raise RuntimeError('a page script ran in a Dask worker')\n")
+    page = types.ModuleType("__main__")
+    page.__file__ = str(script)
+    monkeypatch.setitem(sys.modules, "__main__", page)
+    r = sw.sweep_designs(["hollow_circle"], 4, [1], chunk=2, scheduler="local")
+    assert len(r.frame) == 4 and r.chunks == 2
+    assert sys.modules["__main__"] is page  # put back
