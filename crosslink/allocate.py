@@ -31,6 +31,7 @@ import dataclasses
 import math
 import time
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -47,19 +48,23 @@ __all__ = ["MAX_CONFIRM_SAMPLES", "Allocation", "allocate_tolerances", "probabil
 MAX_CONFIRM_SAMPLES = 1_000_000
 #: Gauss–Legendre nodes of the linear model's probability.
 _NODES = 96
+#: The largest accuracy radius ε [m].
+MAX_EPSILON = 1e3
 #: Beyond this many standard deviations φ(z) < 1e-17: the quadrature stops there.
 _TAIL = 9.0
 #: Bisection steps of the confirming scale-down.
 _SCALE_STEPS = 8
 
 
-def probability_linear(cov: np.ndarray, epsilon: float) -> float:
-    """P(|e| ≤ ε) for e ~ N(0, cov) in the plane [–].
+def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> float:
+    """P(|e| ≤ ε) for e ~ N(mean, cov) in the plane [–].
 
-    With λ₁ ≥ λ₂ the principal variances and e = (√λ₁ z₁, √λ₂ z₂),
-    P = ∫ φ(z₁) erf(√((ε² − λ₁ z₁²) / (2 λ₂))) dz₁ over |z₁| ≤ ε/√λ₁, written with
-    z₁ = (ε/√λ₁) sin u so that the integrand is smooth (or over |z₁| ≤ 9 when the circle
-    reaches past it), by Gauss–Legendre quadrature.
+    ``cov`` [m²] is 2 × 2, symmetric and positive semi-definite; ``epsilon`` [m] > 0;
+    ``mean`` [m] the error's mean (the tip's miss at the nominal design). In the principal
+    axes (variances λ₁ ≥ λ₂, the mean at (m₁, m₂)),
+    P = ∫ φ((x₁ − m₁)/√λ₁)/√λ₁ [Φ((c − m₂)/√λ₂) − Φ((−c − m₂)/√λ₂)] dx₁ with
+    c = √(ε² − x₁²), over |x₁| ≤ ε within 9 √λ₁ of m₁, written with x₁ = ε sin u so that
+    the integrand stays smooth at the circle's edge, by Gauss–Legendre quadrature.
 
     Examples
     --------
@@ -69,26 +74,42 @@ def probability_linear(cov: np.ndarray, epsilon: float) -> float:
     >>> round(probability_linear(np.diag([1e-6, 1e-6]), 2e-3), 6)
     0.864665
     """
-    from scipy.special import erf
+    from scipy.special import ndtr
 
-    lam = np.sort(np.clip(np.linalg.eigvalsh(np.asarray(cov, dtype=float)), 0.0, None))[::-1]
-    r = float(epsilon) ** 2
-    if lam[0] <= 0:
-        return 1.0
-    if lam[1] <= lam[0] * 1e-14:  # a line: the larger direction alone
-        return float(erf(math.sqrt(r / (2 * lam[0]))))
-    a = math.sqrt(r / lam[0])
+    try:
+        c_mat = np.asarray(cov, dtype=float)
+        centre = np.asarray(mean, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError("cov", cov, "a 2 x 2 covariance matrix [m²]") from None
+    if c_mat.shape != (2, 2) or not np.all(np.isfinite(c_mat)):
+        raise InvalidParameterError("cov", cov, "a finite 2 x 2 covariance matrix [m²]")
+    if centre.shape != (2,) or not np.all(np.isfinite(centre)):
+        raise InvalidParameterError("mean", mean, "two finite coordinates [m]")
+    eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
+    lam, vec = np.linalg.eigh((c_mat + c_mat.T) / 2)
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    if lam[0] < -1e-9 * scale:
+        raise InvalidParameterError("cov", cov, "positive semi-definite (no negative variance)")
+    lam, vec = np.clip(lam[::-1], 0.0, None), vec[:, ::-1]
+    m1, m2 = vec.T @ centre
+    if lam[0] <= 0:  # no spread: inside or not
+        return float(math.hypot(m1, m2) <= eps)
+    s1, s2 = math.sqrt(lam[0]), math.sqrt(lam[1])
+    if lam[1] <= lam[0] * 1e-14:  # a line along the major axis, offset m₂ across it
+        if abs(m2) > eps:
+            return 0.0
+        c = math.sqrt(eps**2 - m2**2)
+        return float(ndtr((c - m1) / s1) - ndtr((-c - m1) / s1))
+    lo, hi = max(-eps, m1 - _TAIL * s1), min(eps, m1 + _TAIL * s1)
+    if lo >= hi:
+        return 0.0
+    u_lo, u_hi = math.asin(lo / eps), math.asin(hi / eps)
     x, w = np.polynomial.legendre.leggauss(_NODES)
-    if a > _TAIL:  # the circle reaches past where φ(z₁) is nil: no edge to resolve
-        z = _TAIL * x
-        inner = erf(np.sqrt(np.clip(r - lam[0] * z**2, 0.0, None) / (2 * lam[1])))
-        weight = w * _TAIL
-    else:
-        u = x * math.pi / 2
-        z = a * np.sin(u)
-        inner = erf(math.sqrt(r / (2 * lam[1])) * np.cos(u))
-        weight = w * math.pi / 2 * a * np.cos(u)
-    density = np.exp(-0.5 * z**2) / math.sqrt(2 * math.pi)
+    u = (u_hi - u_lo) / 2 * x + (u_hi + u_lo) / 2
+    weight = w * (u_hi - u_lo) / 2 * eps * np.cos(u)
+    x1, half = eps * np.sin(u), eps * np.cos(u)
+    density = np.exp(-0.5 * ((x1 - m1) / s1) ** 2) / (math.sqrt(2 * math.pi) * s1)
+    inner = ndtr((half - m2) / s2) - ndtr((-half - m2) / s2)
     return float(np.clip(np.sum(weight * density * inner), 0.0, 1.0))
 
 
@@ -169,6 +190,9 @@ class Allocation:
                 f"{self.p:.5f} [{self.p_low:.5f}, {self.p_high:.5f}], {met} the target "
                 f"{self.target:g} (the reference bands: {self.p_reference:.5f}). Cost "
                 f"{self.cost:.4g} vs {self.reference_cost:.4g}.")  # fmt: skip
+        if self.p >= self.target > self.p_low:
+            text += (" Its estimate meets the target; the 95 % interval reaches below it, so "
+                     "more samples would tell whether the truth does.")  # fmt: skip
         if self.scale < 1:
             text += (f" The linear model's allocation was scaled by {self.scale:.4f} to meet "
                      "the target in the full model.")  # fmt: skip
@@ -238,7 +262,7 @@ def allocate_tolerances(
     from .gsa import _link_model
 
     started = time.perf_counter()
-    eps = check_number("epsilon", epsilon, low=0.0, unit="m")
+    eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
     p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
     t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
     t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
@@ -259,10 +283,13 @@ def allocate_tolerances(
                                     "with)")  # fmt: skip
     unit = np.where(reference > 0, sigma_ref / reference, 0.0)  # σ_i per unit of t_i
     jac = _jacobian(group, mean, opts)
+    # the tip's miss at the mean design: the static sag with an elastic link, the shift of
+    # an asymmetric band; 0 (to rounding) for the paper's rigid, centred runs
+    bias = model(mean[None, :])[0, 1:3]
 
     def p_lin(t: np.ndarray) -> float:
         s = unit * t
-        return probability_linear(jac @ np.diag(s**2) @ jac.T, eps)
+        return probability_linear(jac @ np.diag(s**2) @ jac.T, eps, bias)
 
     if p_lin(np.full(len(names), t_min)) < p_target:
         raise NoSolutionError(
@@ -300,6 +327,14 @@ def allocate_tolerances(
     p, lo_p, hi_p = p_mc(t)
     scale = 1.0
     if p < p_target:  # the full model misses more than the linear one: scale down together
+        floor = p_mc(np.full(len(names), t_min))[0]
+        if floor < p_target:
+            raise NoSolutionError(
+                f"the full model gives P(|e| <= {eps:g} m) = {floor:.4f} < {p_target:g} even "
+                f"at ±{t_min:g} on every parameter (Monte Carlo, {int(samples):,} samples; "
+                f"the mean design misses by {math.hypot(*bias):.3g} m): widen epsilon, "
+                "lower the target or the minimum tolerance"
+            )
         lo, hi = (0.8, 1.0) if p_mc(np.maximum(t * 0.8, t_min))[0] >= p_target else (0.0, 0.8)
         for _ in range(_SCALE_STEPS):
             mid = (lo + hi) / 2

@@ -5,7 +5,8 @@ All quantities in SI: m, kg, s, rad, N·m; tolerances as fractions (0.001 = 0.1 
 Subcommands: ``study`` (one row per section × case), ``runs`` (every run),
 ``sensitivity`` (TI, K, c_i, L), ``paper`` (the paper's findings, checked), ``sobol``
 (which tolerance matters: Sobol' indices or Morris screening), ``optimise`` (which
-dimensions are best) and ``allocate`` (how loose may each tolerance be).
+dimensions are best), ``allocate`` (how loose may each tolerance be) and ``sweep`` (many
+designs, serial or on Dask, with their Pareto front).
 Bad input prints one line naming the parameter, its value and the valid range, and
 exits with status 2.
 """
@@ -21,7 +22,7 @@ import sys
 import tempfile
 import zlib
 from collections.abc import Mapping, Sequence
-from typing import cast, overload
+from typing import Any, cast, overload
 
 import numpy as np
 import pandas as pd
@@ -396,7 +397,7 @@ _DESIGNED = ("sections", "cases", "dim", "equal_area", "motion_time", "payload",
              "dim_band", "length_tol", "length_band", "torque_tol", "torque_band",
              "sigma_level", "worst_case_level", "torque_error", "covariance", "ellipse_scale",
              "include_length", "elastic", "solver", "rtol", "atol", "time_limit", "max_steps",
-             "method")  # fmt: skip
+             "method", "youngs_tol", "youngs_band")  # fmt: skip
 
 
 def _check_design_alone(args: argparse.Namespace) -> None:
@@ -864,16 +865,25 @@ def _report_optimise(args: argparse.Namespace) -> int:
             flag = err.parameter.split(".")[0]
             flag = "--bound" if flag == "bounds" else "--" + flag.replace("_", "-")
             raise InvalidParameterError(flag, err.value, err.valid) from None
+    if args.objective != "miss":
+        _refuse_unused(args, "epsilon", "samples", why="only the miss objective samples")
     options = _study_options(args)
     seed = 0 if args.seed is None else args.seed
     normalise_seed(seed)
     rows, lines = [], []
     for case_name, case in _cases(args).items():
         for family in families:
-            r = optimise_section(family, case, args.objective, constraints[family], options,
-                                 epsilon=args.epsilon, samples=args.samples, seed=seed,
-                                 generations=args.generations,
-                                 population=args.population)  # fmt: skip
+            flags = {
+                "generations": "--generations",
+                "population": "--population",
+                "epsilon": "--epsilon",
+                "samples": "--samples",
+                "seed": "--seed",
+            }
+            r = _named(optimise_section, flags, family, case, args.objective,
+                       constraints[family], options, epsilon=args.epsilon,
+                       samples=args.samples, seed=seed, generations=args.generations,
+                       population=args.population)  # fmt: skip
             rows.append({"case": case_name, **r.row()})
             lines.append(f"case {case_name}, {r.summary()}")
     frame = pd.DataFrame(rows)
@@ -883,6 +893,26 @@ def _report_optimise(args: argparse.Namespace) -> int:
         _say("\n".join(lines))
     _write(frame, args.out)
     return _flushed(args)
+
+
+def _named(fn: Any, flags: dict[str, str], *pos: Any, **kw: Any) -> Any:
+    """``fn(*pos, **kw)``, its bad-argument errors named by their command-line flags."""
+    try:
+        return fn(*pos, **kw)
+    except InvalidParameterError as err:
+        if err.parameter in flags:
+            raise InvalidParameterError(flags[err.parameter], err.value, err.valid,
+                                        err.hint) from None  # fmt: skip
+        raise
+
+
+def _refuse_unused(args: argparse.Namespace, *dests: str, why: str) -> None:
+    """Refuse common options this subcommand does not use (they would be ignored)."""
+    defaults = _options_parser()
+    for dest in dests:
+        if getattr(args, dest) != defaults.get_default(dest):
+            raise InvalidParameterError("--" + dest.replace("_", "-"), getattr(args, dest),
+                                        f"left out with {args.command} ({why})")  # fmt: skip
 
 
 def _area(value: str | None) -> float | None:
@@ -905,6 +935,7 @@ def _report_sweep(args: argparse.Namespace) -> int:
     if args.sections != list(PAPER_SECTIONS):
         raise InvalidParameterError("--sections", args.sections, "left out with sweep "
                                     "(--family names the families)")  # fmt: skip
+    _refuse_unused(args, "epsilon", "samples", why="a sweep runs the worst-case study")
     seed = 0 if args.seed is None else args.seed
     flags = {"designs": "--designs", "chunk": "--chunk", "levels": "--levels",
              "area": "--area", "scheduler": "--scheduler", "seed": "--seed"}  # fmt: skip
@@ -916,6 +947,9 @@ def _report_sweep(args: argparse.Namespace) -> int:
     except InvalidParameterError as err:
         if err.parameter in flags:
             raise InvalidParameterError(flags[err.parameter], err.value, err.valid) from None
+        if err.parameter.startswith("band."):  # a band times a level left (-1, 1)
+            raise InvalidParameterError("--levels", args.levels, "levels that keep every "
+                                        f"band inside (-1, 1) ({err})") from None  # fmt: skip
         raise
     frame = result.frame
     frame.insert(4, "pareto", pareto_front(frame, args.pareto))
@@ -940,6 +974,7 @@ def _report_allocate(
         raise InvalidParameterError("--method", args.method, "used with `study` only")
     if args.epsilon is None:
         raise InvalidParameterError("--epsilon", None, "an accuracy radius > 0 m for allocate")
+    _refuse_unused(args, "samples", why="--confirm-samples sets the confirming Monte Carlo")
     weights = {}
     for item in args.weight:
         key, sep, value = item.partition("=")
@@ -965,10 +1000,13 @@ def _report_allocate(
                                         seed=_row_seed(seed, name, case_name, "allocate"),
                                         name=name)  # fmt: skip
             except InvalidParameterError as err:
-                head = err.parameter.split(".")[0]
-                if head in flags or head == "weights":
-                    flag = "--weight" if head == "weights" else flags[head]
-                    raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
+                head, _, key = err.parameter.partition(".")
+                if head == "weights":
+                    raise InvalidParameterError("--weight", f"{key}={err.value}", err.valid,
+                                                err.hint) from None  # fmt: skip
+                if head in flags:
+                    raise InvalidParameterError(flags[head], err.value, err.valid,
+                                                err.hint) from None  # fmt: skip
                 raise
             frames.append(a.frame())
             lines.append(a.summary())
@@ -985,6 +1023,8 @@ def _report_sobol(
 ) -> int:  # fmt: skip
     """`crosslink sobol`: Sobol' indices (or Morris screening) per section × case."""
     normalise_seed(args.seed)  # validate it once
+    _refuse_unused(args, "epsilon", why="the indices are of the error itself, not of a "
+                   "probability")  # fmt: skip
     if args.morris is not None and args.samples != _options_parser().get_default("samples"):
         raise InvalidParameterError("--samples", args.samples, "left out with --morris",
                                     "R trajectories set the runs of a screening.")  # fmt: skip

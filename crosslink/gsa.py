@@ -483,14 +483,17 @@ def link_morris(
     name: str | None = None,
     **overrides: Any,
 ) -> dict[str, MorrisResult]:
-    """Morris screening of the one-link outputs over each parameter's band (uniform)."""
+    """Morris screening of the one-link outputs over each parameter's band (uniform).
+
+    From the band's lower to its upper edge, not to the worst-case corners (which
+    ``worst_case_level`` moves).
+    """
     opts = _options(options, overrides)
     group, model = _link_model(section, case, opts, name)
-    tol = opts.tolerances
     scale = group.nominal.copy()
     scale[-1] = 1.0  # the torque error is a fraction itself
     base = group.nominal.copy()
     base[-1] = 0.0
-    bounds = [(b0 + s * tol.corner_fractions(band)[0], b0 + s * tol.corner_fractions(band)[1])
+    bounds = [(b0 + s * band.lower, b0 + s * band.upper)
               for b0, s, band in zip(base, scale, group.bands, strict=True)]  # fmt: skip
     return morris_screening(model, group.names, bounds, trajectories, seed, OUTPUTS)

@@ -34,7 +34,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from typing import Any, cast
 
 import numpy as np
@@ -332,7 +332,6 @@ def optimise_section(
     seed: int = 0,
     generations: int = 40,
     population: int = 12,
-    workers: Callable[..., Any] | int = 1,
 ) -> OptimumResult:
     """Minimise ``objective`` over the dimensions of ``family`` in ``case``.
 
@@ -351,14 +350,11 @@ def optimise_section(
     epsilon : float, optional
         The radius ε of the ``miss`` objective [m] (required for it).
     samples, seed : int
-        The ``miss`` objective's Sobol' sample (a multiple of 8) and its seed; ``seed``
-        also seeds the search, so a result repeats.
+        The ``miss`` objective's Sobol' sample (a multiple of 8) and its seed (0 to
+        2³² − 1); ``seed`` also seeds the search, so a result repeats.
     generations, population : int
         Differential evolution's ``maxiter`` (1 to 1000) and ``popsize`` (members per
         free dimension, 4 to 100).
-    workers : int or map-like callable
-        SciPy's ``workers``: 1 evaluates each generation in one batched call; a map such as
-        a Dask client's evaluates its members in parallel.
 
     Returns
     -------
@@ -395,7 +391,8 @@ def optimise_section(
                                         "objective")  # fmt: skip
         epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
     for name, value, low, high in (("generations", generations, 1, 1000),
-                                   ("population", population, 4, 100)):  # fmt: skip
+                                   ("population", population, 4, 100),
+                                   ("seed", seed, 0, 2**32 - 1)):  # fmt: skip
         if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
             raise InvalidParameterError(name, value, f"an integer from {low} to {high}")
     space = _Designs(family, cons, objective)
@@ -448,7 +445,7 @@ def optimise_section(
         cost, bounds, constraints=NonlinearConstraint(violations, -np.inf, 0.0),
         maxiter=generations, popsize=population, polish=False, tol=1e-6,
         seed=seed,  # pyright: ignore[reportCallIssue]
-        vectorized=workers == 1, workers=workers, updating="deferred", init="sobol",
+        vectorized=True, updating="deferred", init="sobol",
     )  # fmt: skip
     best = space.section(result.x)
     best_m = measure(result.x[:, None])[0]

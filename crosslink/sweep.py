@@ -3,8 +3,8 @@
 A sweep draws ``designs`` points of each family's dimensions (a scrambled Sobol' sequence
 in the same bounds as :mod:`crosslink.optimise`, at the paper's equal area by default,
 which re-solves the family's wall, web or side), and evaluates every design in every case
-at every tolerance level (each band times the level): the worst-case study's MPD and
-ellipse, and the beam's mass, deflection, safety factor and first frequency.
+at every tolerance level (each band times the level): the worst-case study's MPD, and the
+beam's mass, deflection, safety factor and first frequency.
 
 The work is cut into chunks of ``chunk`` designs; each chunk is one batched call
 (:func:`evaluate_chunk`: all its designs' worst-case runs in one integration, with one BLAS
@@ -24,6 +24,8 @@ import dataclasses
 import sys
 import time
 import types
+import warnings
+import zlib
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, cast
 
@@ -49,6 +51,8 @@ __all__ = [
 
 #: Most designs per family.
 MAX_DESIGNS = 2**20
+#: The Pareto front compares measures to this many significant digits.
+PARETO_DIGITS = 9
 #: The measures of a sweep row, after the design's identity.
 _MEASURES = ("area", "mass", "deflection", "safety_factor", "first_frequency", "mpd")
 
@@ -78,7 +82,9 @@ class SweepResult:
     seconds: float
 
 
-def _draw(family: str, designs: int, area: float | None, seed: int) -> tuple[list[dict], int]:
+def _draw(
+    family: str, designs: int, area: float | None, seed: int | np.random.Generator
+) -> tuple[list[dict], int]:
     """The valid designs among ``designs`` Sobol' points of the family's bounds."""
     from scipy.stats import qmc
 
@@ -89,7 +95,9 @@ def _draw(family: str, designs: int, area: float | None, seed: int) -> tuple[lis
     hi = np.array([space.bounds[n][1] for n in space.free])
     # scipy >= 1.15 names Sobol's `seed` `rng` (read by pyright as absent)
     sobol = qmc.Sobol(len(space.free), scramble=True, seed=seed)  # pyright: ignore[reportCallIssue]
-    points = sobol.random(designs)
+    with warnings.catch_warnings():  # any N is allowed; a power of two balances best
+        warnings.simplefilter("ignore", UserWarning)
+        points = sobol.random(designs)
     out, skipped = [], 0
     for k, x in enumerate(qmc.scale(points, lo, hi)):
         sec = space.section(x)
@@ -180,7 +188,10 @@ def sweep_designs(
     area : float or None
         Equal area [m²] (default the paper's); None draws the dimensions freely.
     seed : int
-        Of the Sobol' draw (each family its own stream).
+        Of the Sobol' draw: each family its own stream, from the seed and the family's name.
+        A design's numbers also depend on its chunk-mates (they are integrated in one batch,
+        to about 1e-9 relative): the same families, ``designs`` and ``chunk`` repeat a sweep
+        to the last digit.
     chunk : int
         Designs per task (1 to 65,536).
     scheduler : "serial", "local", an address, or a ``distributed.Client``
@@ -205,6 +216,8 @@ def sweep_designs(
             raise InvalidParameterError(name, value, f"an integer from 1 to {high:,}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InvalidParameterError("seed", seed, "an integer >= 0")
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError("progress", progress, "None or a callable(done, total)")
     if isinstance(levels, str) or not isinstance(levels, Sequence) or not levels:
         raise InvalidParameterError("levels", levels, "a non-empty list of numbers > 0")
     levels = [check_number("levels", v, low=0.0, high=100.0) for v in levels]
@@ -213,8 +226,11 @@ def sweep_designs(
     opts = _options(options, {})
     case_items = _resolve_cases(cases)
     drawn, skipped = [], {}
-    for k, family in enumerate(dict.fromkeys(families)):
-        rows, skipped[family] = _draw(family, designs, area, seed + k)
+    for family in dict.fromkeys(families):
+        # each family its own stream, from the seed and its name: the same designs whatever
+        # other families are swept beside it
+        stream = np.random.SeedSequence(seed, spawn_key=(zlib.crc32(family.encode()),))
+        rows, skipped[family] = _draw(family, designs, area, np.random.default_rng(stream))
         drawn += rows
     tasks = [(drawn[i:i + chunk], name, case, level)
              for name, case in case_items for level in levels
@@ -283,7 +299,7 @@ def _run(
     elif isinstance(scheduler, str) and "://" in scheduler:
         try:
             client = Client(scheduler, timeout=10)
-        except OSError as err:
+        except (OSError, ValueError) as err:
             raise InvalidParameterError("scheduler", scheduler, "the address of a running Dask "
                                         f"scheduler ({err})") from None  # fmt: skip
     else:
@@ -308,17 +324,25 @@ def pareto_front(
 ) -> np.ndarray:
     """Which rows no other row of the same case and level beats on every measure.
 
-    All measures are minimised. A row is dominated when another is no worse on every one
-    and better on at least one. Returns a boolean array in the frame's order.
+    All measures are minimised, compared to :data:`PARETO_DIGITS` significant digits. A row
+    is dominated when another is no worse on every one and better on at least one. Returns
+    a boolean array in the frame's order.
     """
+    if not isinstance(frame, pd.DataFrame) or not {"case", "level"} <= set(frame.columns):
+        raise InvalidParameterError("frame", type(frame).__name__, "a sweep's table (with "
+                                    "case and level columns)")  # fmt: skip
+    if isinstance(measures, str) or not isinstance(measures, Sequence) or not measures:
+        raise InvalidParameterError("measures", measures, "a non-empty list of column names")
     for m in measures:
         if m not in frame.columns:
             raise InvalidParameterError("measures", m, "columns of the frame: "
                                         + ", ".join(map(str, frame.columns)))  # fmt: skip
     keep = np.zeros(len(frame), dtype=bool)
-    groups = frame.groupby(["case", "level"], sort=False).indices if len(frame) else {}
+    if not len(frame):
+        return keep
+    groups = frame.groupby(["case", "level"], sort=False).indices
     for idx in groups.values():
-        values = frame.iloc[idx][list(measures)].to_numpy(dtype=float)
+        values = _significant(frame.iloc[idx][list(measures)].to_numpy(dtype=float))
         order = np.lexsort(values.T[::-1])  # by the first measure, then the next
         front: list[int] = []
         for k in order:
@@ -327,6 +351,18 @@ def pareto_front(
                 front.append(k)
         keep[idx[front]] = True
     return keep
+
+
+def _significant(values: np.ndarray) -> np.ndarray:
+    """Values rounded to :data:`PARETO_DIGITS` significant digits.
+
+    At equal area every design's mass is the same but for rounding (1e-13 relative), which
+    must not decide the front: compared after this rounding, such values are equal.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        exponent = np.where(values != 0, np.floor(np.log10(np.abs(values))), 0.0)
+    scale = 10.0 ** (PARETO_DIGITS - 1 - exponent)
+    return np.where(np.isfinite(values), np.round(values * scale) / scale, values)
 
 
 def print_progress(done: int, total: int) -> None:

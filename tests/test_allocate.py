@@ -184,8 +184,8 @@ def test_an_arm_design_is_refused_by_allocate(capsys):
         (["--epsilon", "0.006", "--target", "2"], "--target = 2"),
         (["--epsilon", "0.006", "--weight", "t"], "--weight = 't' is invalid: must be "
                                                   "PARAMETER=C"),
-        (["--epsilon", "0.006", "--weight", "q=1"], "--weight = 1 is invalid: must be a weight "
-                                                    "of one of the parameters"),
+        (["--epsilon", "0.006", "--weight", "q=1"], "--weight = 'q=1.0' is invalid: must be "
+                                                    "a weight of one of the parameters"),
         (["--epsilon", "0.006", "--confirm-samples", "5"], "--confirm-samples = 5"),
         (["--epsilon", "0.006", "--max-tol", "0.7"], "--max-tol = 0.7"),
         (["--epsilon", "1e-9", "--confirm-samples", "5000"], "even ±1e-05 on every parameter"),
@@ -197,3 +197,57 @@ def test_bad_allocate_input_exits_2_with_one_line(args, needle, capsys):
     assert main(["allocate", "--sections", "hollow_trapezoid", "--cases", "1", *args]) == 2
     err = capsys.readouterr().err
     assert needle in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_the_probability_of_an_offset_error_matches_sampling():
+    """A mean miss (an elastic link's sag, an asymmetric band) moves the ellipse off centre."""
+    rng = np.random.default_rng(1)
+    cov = np.array([[4e-6, 1.5e-6], [1.5e-6, 1e-6]])
+    for mean in ((1e-3, 0.0), (0.0, -2.5e-3), (3e-3, 3e-3)):
+        points = rng.multivariate_normal(mean, cov, size=400_000)
+        for eps in (1e-3, 3e-3, 6e-3):
+            p = (np.hypot(*points.T) <= eps).mean()
+            se = math.sqrt(max(p * (1 - p), 1e-12) / len(points))
+            assert al.probability_linear(cov, eps, mean) == pytest.approx(p, abs=4 * se + 1e-9)
+    # no spread: inside or not; a line offset across itself
+    assert al.probability_linear(np.zeros((2, 2)), 1e-3, (5e-4, 0)) == 1.0
+    assert al.probability_linear(np.zeros((2, 2)), 1e-3, (2e-3, 0)) == 0.0
+    assert al.probability_linear(np.diag([1e-6, 0.0]), 1e-3, (0, 2e-3)) == 0.0
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        ((np.eye(3), 1e-3), "cov = "),
+        (("x", 1e-3), "cov = 'x' is invalid"),
+        ((np.diag([1.0, np.nan]), 1e-3), "a finite 2 x 2"),
+        ((np.diag([1.0, -1.0]), 1e-3), "positive semi-definite"),
+        ((np.eye(2), -1.0), "epsilon = -1"),
+        ((np.eye(2), 1e300), "epsilon = 1e+300"),
+        ((np.eye(2), 1e-3, (np.inf, 0)), "mean = "),
+    ],
+)
+def test_bad_probability_input_is_named(args, needle):
+    with pytest.raises(InvalidParameterError) as info:
+        al.probability_linear(*args)
+    assert needle in str(info.value)
+
+
+def test_an_elastic_link_s_sag_is_in_the_allocation():
+    """Regression: the linear model took the tip error as centred, so with an elastic link
+    (a mean sag) the confirmation scaled every band down to nothing and still missed."""
+    opts = crosslink.StudyOptions(elastic=True)
+    a = al.allocate_tolerances(SECTION, CASE, 1e-3, options=opts, samples=20_000)
+    assert a.p >= a.target and a.scale > 0.8
+    assert a.p_linear == pytest.approx(a.p, abs=0.003)
+    sagging = crosslink.StudyOptions(elastic=True, link_length=1.5, material="aluminium",
+                                     density=2700.0)  # fmt: skip
+    with pytest.raises(NoSolutionError, match="even ±1e-05 on every parameter"):
+        al.allocate_tolerances(crosslink.PAPER_SECTIONS["hollow_circle"], CASE, 1e-3,
+                               options=sagging, samples=2000)  # fmt: skip
+
+
+def test_options_allocate_would_ignore_are_refused(capsys):
+    assert main(["allocate", "--sections", "hollow_circle", "--cases", "1", "--epsilon",
+                 "0.006", "--samples", "64"]) == 2  # fmt: skip
+    assert "--samples = 64 is invalid: must be left out with allocate" in capsys.readouterr().err

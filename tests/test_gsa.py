@@ -269,3 +269,27 @@ def test_an_arm_design_is_refused_by_sobol(capsys):
     design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
     assert main(["sobol", "--design", design]) == 2
     assert "used with study, runs or sensitivity for an [arm] design" in capsys.readouterr().err
+
+
+def test_morris_screens_the_band_not_the_worst_case_corners():
+    """Regression: the screening's ranges followed --worst-case-level (μ ± kσ), not the band."""
+    sec, case = crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[1]
+    wide = gsa.link_morris(sec, case, 4, seed=1)["distance"].mu_star
+    narrow = gsa.link_morris(sec, case, 4, seed=1, tolerances=crosslink.Tolerances(
+        worst_case_level=1.0))["distance"].mu_star  # fmt: skip
+    assert narrow == pytest.approx(wide, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["sobol", "--epsilon", "0.1"], "--epsilon = 0.1 is invalid: must be left out with sobol"),
+        (["sobol", "--design", "examples/aluminium_arm.toml", "--youngs-tol", "0.05"],
+         "--youngs-tol = 0.05 is invalid: must be left out with --design"),
+    ],
+)  # fmt: skip
+def test_options_sobol_would_ignore_are_refused(args, needle, capsys):
+    from crosslink.cli import main
+
+    assert main(args) == 2
+    assert needle in capsys.readouterr().err

@@ -193,3 +193,19 @@ def test_optimise_needs_a_family(capsys):
         main(["optimise", "--cases", "1"])
     assert info.value.code == 2
     assert "--family" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--seed", "4294967296"], "--seed = 4294967296 is invalid: must be an integer from 0"),
+        (["--epsilon", "0.01"], "--epsilon = 0.01 is invalid: must be left out with optimise"),
+        (["--samples", "64"], "--samples = 64 is invalid: must be left out with optimise"),
+    ],
+)
+def test_more_bad_optimise_input(args, needle, capsys):
+    """Regression: a seed numpy refuses gave a traceback; options only miss uses are refused."""
+    assert main(["optimise", "--family", "hollow_circle", "--cases", "1", "--generations", "1",
+                 *args]) == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err

@@ -196,3 +196,55 @@ def test_a_local_cluster_does_not_run_the_parent_s_main_script(tmp_path, monkeyp
     r = sw.sweep_designs(["hollow_circle"], 4, [1], chunk=2, scheduler="local")
     assert len(r.frame) == 4 and r.chunks == 2
     assert sys.modules["__main__"] is page  # put back
+
+
+def test_rounding_in_a_constant_measure_does_not_decide_the_front():
+    """Regression: at equal area every mass is the same but for ~1e-13, and the front of
+    (mass, deflection, mpd) held 7 of 16 hollow circles instead of the 1 that (deflection,
+    mpd) alone gives."""
+    frame = sw.sweep_designs(["hollow_circle"], 16, [1]).frame
+    assert frame["mass"].max() / frame["mass"].min() - 1 < 1e-9
+    assert (sw.pareto_front(frame).tolist()
+            == sw.pareto_front(frame, ["deflection", "mpd"]).tolist())  # fmt: skip
+
+
+def test_a_family_s_designs_do_not_depend_on_the_others_swept():
+    alone = sw.sweep_designs(["hollow_circle"], 8, [1]).frame
+    beside = sw.sweep_designs(["i_beam", "hollow_circle"], 8, [1]).frame
+    beside = beside[beside["family"] == "hollow_circle"].reset_index(drop=True)
+    assert alone["dim_r"].tolist() == beside["dim_r"].tolist()
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: sw.pareto_front([1, 2]), "frame = 'list' is invalid"),
+        (lambda: sw.pareto_front(pd.DataFrame({"case": [1], "level": [1]}), []), "measures"),
+        (
+            lambda: sw.pareto_front(pd.DataFrame({"case": [1], "level": [1], "mass": [1]}), "mass"),
+            "measures = 'mass'",
+        ),
+        (lambda: sw.sweep_designs(["hollow_circle"], 2, [1], progress=5), "progress = 5"),
+        (
+            lambda: sw.sweep_designs(["hollow_circle"], 2, [1], scheduler="tcp://"),
+            "scheduler = 'tcp://'",
+        ),
+    ],
+)
+def test_more_bad_input_is_named(call, needle):
+    with pytest.raises(InvalidParameterError) as info:
+        call()
+    assert needle in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--epsilon", "0.1"], "--epsilon = 0.1 is invalid: must be left out with sweep"),
+        (["--samples", "64"], "--samples = 64 is invalid: must be left out with sweep"),
+        (["--dim-tol", "0.05", "--levels", "100"], "--levels = [100.0] is invalid"),
+    ],
+)
+def test_options_a_sweep_would_ignore_are_refused(args, needle, capsys):
+    assert main(["sweep", "--family", "hollow_circle", "--designs", "2", *args]) == 2
+    assert needle in capsys.readouterr().err
