@@ -48,6 +48,8 @@ class Inputs:
         URL key → text of every section of one's own in the settings (valid or not).
     arm : ArmInputs or None
         The arm when it is not the paper's (more links, or feedback); None for the paper's.
+    left_out : dict
+        Section name → why it is left out (sizes in mm), for the notice above the results.
     """
 
     sections: dict[str, crosslink.Section]
@@ -56,6 +58,7 @@ class Inputs:
     errors: dict[str, str]
     custom: dict[str, str] = dataclasses.field(default_factory=dict)
     arm: ArmInputs | None = None
+    left_out: dict[str, str] = dataclasses.field(default_factory=dict)
 
     @property
     def ready(self) -> bool:
@@ -64,7 +67,7 @@ class Inputs:
                 and not any(key in self.errors for key in P.ARM_KEYS))  # fmt: skip
 
 
-def _message(p: P.Param, value: float, err: Exception) -> str:
+def _message(p: P.Param, value: float, err: object) -> str:
     return f"**{p.label} = {value:g}** — {err}"
 
 
@@ -127,8 +130,9 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
 
 
 def _sections(
-    v: dict[str, Any], errors: dict[str, str], solved: dict[str, str]
-) -> dict[str, crosslink.Section]:
+    v: dict[str, Any], errors: dict[str, str], solved: dict[str, str],
+    left_out: dict[str, str],
+) -> dict[str, crosslink.Section]:  # fmt: skip
     sections = {}
     area = P.to_si(v["area"], 10**6)
     for name, paper in crosslink.PAPER_SECTIONS.items():
@@ -144,11 +148,13 @@ def _sections(
                 )
             sections[name] = section
         except crosslink.CrosslinkError as err:
+            reason = custom.in_mm(err)  # the form's unit, not the core's metres
+            left_out[name.replace("_", " ")] = reason
             dim = getattr(err, "parameter", "").removeprefix(f"{name}.")
             if dim in dims and dim != free:
-                errors[dims[dim].key] = _message(dims[dim], v[dims[dim].key], err)
+                errors[dims[dim].key] = _message(dims[dim], v[dims[dim].key], reason)
             else:
-                errors[name] = str(err)
+                errors[name] = reason
     for key in custom.KEYS:
         if not v[key]:
             continue
@@ -156,6 +162,7 @@ def _sections(
         if name in crosslink.PAPER_SECTIONS or name in sections:
             errors[key] = (f"**{style.escape(name)}** is left out: the name is taken by "
                            "another section. Remove it and add it under another name.")  # fmt: skip
+            left_out[name] = "its name is taken by another section"
             continue
         if v["equal"]:
             free = section.equal_area_dimension
@@ -163,6 +170,7 @@ def _sections(
                 section = crosslink.solve_equal_area(section, area, free)
             except crosslink.CrosslinkError as err:
                 errors[key] = f"**{style.escape(name)}** is left out: {custom.in_mm(err)}"
+                left_out[name] = custom.in_mm(err)
                 continue
             solved[key] = (
                 f"{free} = {section.dimensions[free] * 1e3:.3f} mm (solved for equal area)"
@@ -215,10 +223,11 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     solved: dict[str, str] = {}
     case = _case(values, errors)
     options = _options(values, errors)
-    sections = _sections(values, errors, solved)
+    left_out: dict[str, str] = {}
+    sections = _sections(values, errors, solved, left_out)
     arm = _arm(values, errors, sections, options)
     mine = {key: values[key] for key in custom.KEYS if values[key]}
-    return Inputs(sections, case, options, errors, mine, arm), solved
+    return Inputs(sections, case, options, errors, mine, arm, left_out), solved
 
 
 # -- drawing -----------------------------------------------------------------------------

@@ -16,7 +16,7 @@ from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
 from crosslink.study import combined_warning
 
-from . import compute, custom, style
+from . import compute, style
 from . import params as P
 from .sidebar import Inputs, stop_page
 
@@ -135,15 +135,12 @@ def need_valid_inputs(inputs: Inputs) -> bool:
     does not quietly draw one panel fewer (issue 13: the error sat below the fold of the
     sidebar, which a phone hides).
     """
-    left_out = [name.replace("_", " ") for name in crosslink.PAPER_SECTIONS
-                if name not in inputs.sections]  # fmt: skip
-    left_out += [custom.parse(key_text)[0] for key, key_text in inputs.custom.items()
-                 if key in inputs.errors]  # fmt: skip
-    if left_out:
+    if inputs.left_out:
+        lines = [f"**{style.escape(name)} left out**: {style.escape(reason)}"
+                 for name, reason in inputs.left_out.items()]  # fmt: skip
         st.warning(
-            f"**{style.escape(', '.join(left_out))}** left out: an input of "
-            f"{'it' if len(left_out) == 1 else 'each'} is invalid. The sidebar (on a phone, open "
-            "it from the top left) says which and why; every other section is shown.",
+            "\n\n".join(lines) + "\n\nThe sidebar marks the input (on a phone, open it from "
+            "the top left); every other section is shown.",
             icon=":material/warning:",
         )
     if inputs.ready:

@@ -120,7 +120,7 @@ def test_an_invalid_section_shows_an_error_at_its_input_and_the_rest_works():
     errors = [e.value for e in at.sidebar.error]
     assert len(errors) == 1
     assert "short parallel side [mm] = 70" in errors[0]
-    assert "< the long side a = 0.06 m" in errors[0]
+    assert "< the long side a = 60 mm" in errors[0]  # the form's unit, not the core's m
     table = at.dataframe[0].value
     assert len(table) == 5 and "solid trapezoid" not in set(table["section"])
     assert charts(at)
@@ -451,7 +451,12 @@ def test_a_left_out_section_is_said_above_the_results():
                   "cs2": "solid_circle;solid_circle;r=20"})  # fmt: skip
     no_trouble(at)
     [warning] = [w.value for w in at.warning if "left out" in w.value]
-    assert warning.startswith("**solid trapezoid, solid\\_circle** left out: an input of each")
+    # each named with its reason, in mm, above the results (issue 13, item 3)
+    first, second, tail = warning.split("\n\n")
+    assert first.startswith("**solid trapezoid left out**: solid\\_trapezoid\\.b = 70 mm is "
+                            "invalid\\: must be \\< the long side a = 60 mm")  # fmt: skip
+    assert second == "**solid\\_circle left out**: its name is taken by another section"
+    assert tail.startswith("The sidebar marks the input")
     assert len(at.dataframe[0].value) == 6  # five of the paper's and the I-beam
 
 
