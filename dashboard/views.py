@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from collections.abc import Callable, Iterable
 from typing import TypeVar
 
@@ -126,6 +127,18 @@ def inertia_bars(
                           "Vector length L (lower: less sensitive)", "L", kinds=kinds)  # fmt: skip
     style.chart(left, ti_bars, f"fig_{key}_ti")
     style.chart(right, l_bars, f"fig_{key}_l")
+
+
+_METRES = re.compile(r"(?<![\w.])(-?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?) m(?![²³\w])")
+
+
+def in_mm(text: str) -> str:
+    """A core message's lengths in mm, as the page's tables and figures give them.
+
+    The core speaks SI ("the MPD (2.32e-05 m)"); the dashboard, millimetres ("0.0232 mm").
+    Areas (m²) and other units are left as they are.
+    """
+    return _METRES.sub(lambda m: f"{float(m.group(1)) * 1e3:.3g} mm", text)
 
 
 def need_valid_inputs(inputs: Inputs) -> bool:

@@ -76,7 +76,8 @@ with sidebar.settings() as inputs:
         if results:
             for r in results:
                 if r.warning:
-                    st.warning(f"**{r.method}:** {r.warning}", icon=":material/warning:")
+                    st.warning(f"**{r.method}:** {views.in_mm(r.warning)}",
+                               icon=":material/warning:")  # fmt: skip
             style.chart(st, methods_figure(results), "fig_methods")
             table = pd.DataFrame([r.row() for r in results])
             shown = pd.DataFrame({

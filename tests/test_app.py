@@ -318,6 +318,9 @@ def test_methods_page_compares_the_methods_and_explains_case_two():
     assert list(table["method"]) == ["worst-case", "monte-carlo", "sobol", "unscented", "linear"]
     assert len(charts(at)) == 2  # ellipses over the cloud, convergence
     assert any("sampling noise" in w.value for w in at.warning)
+    # in mm, as the table beside it (issue 13: the warnings were in m)
+    noise = next(w.value for w in at.warning if "sampling noise" in w.value)
+    assert re.search(r"The MPD \(\d[\d.e-]* mm\)", noise) and " m)" not in noise
     metrics = {m.label: m.value for m in at.metric}
     assert float(metrics["monte-carlo points inside the worst-case ellipse"].rstrip("%")) > 99
     at.number_input(key="epsilon").set_value(5.0).run()
