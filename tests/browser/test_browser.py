@@ -177,7 +177,11 @@ def test_an_invalid_input_shows_an_error_and_the_page_keeps_working(page, server
     open_page(page, f"{server}/explore?st_b=70", charts=4)
     error = page.locator('[data-testid="stSidebar"] [data-testid="stAlertContentError"]')
     expect(error).to_have_count(1)
-    expect(error).to_contain_text("solid_trapezoid.b = 0.07 is invalid")
+    expect(error).to_contain_text("solid_trapezoid.b = 70 mm is invalid")  # the form's unit
+    # and above the results, with its reason (issue 13, item 3)
+    notice = page.locator('[data-testid="stMain"] [data-testid="stAlertContentWarning"]')
+    expect(notice.first).to_contain_text("solid trapezoid left out")
+    expect(notice.first).to_contain_text("must be < the long side a = 60 mm")
     expect(page.locator('[data-testid="stException"]')).to_have_count(0)
 
 
