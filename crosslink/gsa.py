@@ -163,7 +163,19 @@ class SobolIndices:
         })  # fmt: skip
 
 
+def _check_outputs(outputs: Any) -> tuple[str, ...]:
+    sequence = not isinstance(outputs, str) and isinstance(outputs, Sequence)
+    if (not sequence or not outputs or not all(isinstance(o, str) for o in outputs)
+            or len(set(outputs)) != len(outputs)):  # fmt: skip
+        raise InvalidParameterError("outputs", outputs, "distinct output names, at least one")
+    return tuple(outputs)
+
+
 def _problem(names: Sequence[str], dists: Sequence[Any]) -> dict[str, Any]:
+    if isinstance(names, str) or not isinstance(names, Sequence):
+        raise InvalidParameterError("names", names, "a list of parameter names")
+    if isinstance(dists, str) or not isinstance(dists, Sequence):
+        raise InvalidParameterError("dists", dists, "a list of distributions, one per name")
     names = tuple(names)
     if not names or len(set(names)) != len(names) or not all(isinstance(n, str) for n in names):
         raise InvalidParameterError("names", names, "distinct parameter names, at least one")
@@ -199,7 +211,13 @@ def check_base_samples(n: Any) -> int:
 
 
 def _outputs(model: Callable[[np.ndarray], Any], x: np.ndarray, k: int | None) -> np.ndarray:
-    y = np.asarray(model(x), dtype=float)
+    if not callable(model):
+        raise InvalidParameterError("model", model, "a callable: X (runs × parameters) → Y")
+    try:
+        y = np.asarray(model(x), dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InvalidParameterError("model", f"outputs that are not numbers ({err})",
+                                    "numeric outputs, one row per run") from None  # fmt: skip
     y = y[:, None] if y.ndim == 1 else y
     if y.ndim != 2 or len(y) != len(x) or (k is not None and y.shape[1] != k):
         raise InvalidParameterError(
@@ -267,6 +285,7 @@ def sobol_indices(
     from scipy.stats import t as student
 
     problem = _problem(names, dists)
+    outputs = _check_outputs(outputs)
     n = check_base_samples(samples)
     rng = normalise_seed(seed)
     with warnings.catch_warnings():
@@ -359,7 +378,14 @@ def morris_screening(
     from SALib.analyze import morris as morris_analyze
     from SALib.sample import morris as morris_sample
 
+    if isinstance(bounds, str) or not isinstance(bounds, Sequence) or not all(
+            isinstance(b, Sequence) and len(b) == 2 for b in bounds):  # fmt: skip
+        raise InvalidParameterError("bounds", bounds, "a (low, high) pair per parameter")
     problem = _problem(names, [("unif", lo, hi) for lo, hi in bounds])
+    outputs = _check_outputs(outputs)
+    if (isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels % 2
+            or not 2 <= levels <= 100):  # fmt: skip
+        raise InvalidParameterError("levels", levels, "an even integer from 2 to 100")
     check_trajectories(trajectories)
     rng = normalise_seed(seed)
     x = morris_sample.sample(problem, int(trajectories), num_levels=levels,

@@ -293,3 +293,32 @@ def test_options_sobol_would_ignore_are_refused(args, needle, capsys):
 
     assert main(args) == 2
     assert needle in capsys.readouterr().err
+
+
+def _linear(x):
+    return x[:, 0] + x[:, 1]
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: gsa.sobol_indices(_linear, "ab", [("norm", 0, 1)] * 2, 64), "names = 'ab'"),
+        (lambda: gsa.sobol_indices(_linear, ["a", "b"], None, 64), "dists = None"),
+        (lambda: gsa.sobol_indices(42, ["a", "b"], [("norm", 0, 1)] * 2, 64), "model = 42"),
+        (lambda: gsa.sobol_indices(lambda x: np.full(len(x), "x"), ["a", "b"],
+                                   [("norm", 0, 1)] * 2, 64), "outputs that are not numbers"),
+        (lambda: gsa.sobol_indices(_linear, ["a", "b"], [("norm", 0, 1)] * 2, 64,
+                                   outputs=["y", "y"]), "outputs = ['y', 'y']"),
+        (lambda: gsa.morris_screening(_linear, ["a", "b"], [(0, 1, 2), (0, 1)]), "bounds = "),
+        (lambda: gsa.morris_screening(_linear, ["a", "b"], None), "bounds = None"),
+        (lambda: gsa.morris_screening(_linear, ["a", "b"], [(0, 1)] * 2, levels=1),
+         "levels = 1 is invalid: must be an even integer"),
+        (lambda: gsa.morris_screening(_linear, ["a", "b"], [(0, 1)] * 2, levels="a"),
+         "levels = 'a'"),
+    ],
+)  # fmt: skip
+def test_malformed_api_arguments_are_named(call, needle):
+    """Regression: these raised numpy's or Python's own TypeError/ValueError."""
+    with pytest.raises(crosslink.InvalidParameterError) as info:
+        call()
+    assert needle in str(info.value)
