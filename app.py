@@ -161,6 +161,7 @@ pages = [
         url_path="stiffness",
     ),
     st.Page("pages/motion.py", title="Motion", icon=":material/animation:", url_path="motion"),
+    st.Page("pages/design.py", title="Design", icon=":material/tune:", url_path="design"),
     st.Page(
         "pages/methods.py",
         title="Methods",

@@ -30,14 +30,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from .case import Case
-from .errors import InvalidParameterError, NoSolutionError, check_number
+from .errors import InvalidParameterError, NoSolutionError, check_number, check_progress
 from .propagation import _distribution, _jacobian, normalise_seed, probability_within
 from .sections import Section
 from .study import StudyOptions, _options
@@ -226,6 +226,7 @@ def allocate_tolerances(
     samples: int = 100_000,
     seed: int | np.random.Generator | None = 0,
     name: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Allocation:
     """The widest tolerances, by Σ c_i / t_i, such that P(|e| ≤ ε) ≥ ``target``.
 
@@ -249,6 +250,10 @@ def allocate_tolerances(
         Of the confirming samples (default 0: the result repeats).
     name : str, optional
         The section's name in the tables.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each of the four stages: the linear
+        allocation, the confirming Monte Carlo (with the scaling it may need), its final
+        run, and the reference bands' run.
 
     Raises
     ------
@@ -270,9 +275,15 @@ def allocate_tolerances(
             1000 <= samples <= MAX_CONFIRM_SAMPLES):  # fmt: skip
         raise InvalidParameterError("samples", samples,
                                     f"an integer from 1000 to {MAX_CONFIRM_SAMPLES:,}")  # fmt: skip
+    check_progress(progress)
     rng = normalise_seed(seed)
     opts = _options(options, {})
     group, model = _link_model(section, case, opts, name)
+
+    def report(done: int) -> None:
+        if progress is not None:
+            progress(done, 4)
+
     names = tuple(group.names)
     c = _check_weights(weights, names)
     mean, sigma_ref = _distribution(group, opts)
@@ -317,6 +328,7 @@ def allocate_tolerances(
             lo, hi = (mid, hi) if p_lin(np.maximum(t * mid, t_min)) >= p_target else (lo, mid)
         t = np.maximum(t * lo, t_min)
 
+    report(1)
     z = rng.standard_normal((int(samples), len(names)))
 
     def p_mc(tol: np.ndarray) -> tuple[float, float, float]:
@@ -325,6 +337,7 @@ def allocate_tolerances(
         return probability_within(out[:, 1:3], (0.0, 0.0), eps)
 
     p, lo_p, hi_p = p_mc(t)
+    report(2)
     scale = 1.0
     if p < p_target:  # the full model misses more than the linear one: scale down together
         floor = p_mc(np.full(len(names), t_min))[0]
@@ -342,7 +355,9 @@ def allocate_tolerances(
         scale = lo
         t = np.maximum(t * scale, t_min)
         p, lo_p, hi_p = p_mc(t)
+    report(3)
     p_ref = p_mc(reference)[0]
+    report(4)
     return Allocation(group.section_name, group.case_name, names, t, reference, c,
                       float(np.sum(c / t)), float(np.sum(c / reference)), eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,

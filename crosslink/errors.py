@@ -145,6 +145,18 @@ def check_number(
     return x
 
 
+def check_progress(progress: object) -> None:
+    """Raise unless ``progress`` is None or a callable, called as ``progress(done, total)``.
+
+    Raises
+    ------
+    InvalidParameterError
+        For anything else.
+    """
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError("progress", progress, "None or a callable(done, total)")
+
+
 def check_choice(parameter: str, value: object, choices: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise naming them.
 

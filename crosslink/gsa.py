@@ -49,7 +49,7 @@ import pandas as pd
 
 from .beam import gravity_sag
 from .case import Case
-from .errors import InvalidParameterError, check_choice
+from .errors import InvalidParameterError, check_choice, check_progress
 from .materials import material
 from .propagation import _distribution, _ends, normalise_seed
 from .sections import Section
@@ -238,6 +238,7 @@ def sobol_indices(
     samples: int = 1024,
     seed: int | np.random.Generator | None = None,
     outputs: Sequence[str] = ("y",),
+    progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, SobolIndices]:
     """First-order and total Sobol' indices of any vectorised model, through SALib.
 
@@ -255,6 +256,9 @@ def sobol_indices(
         Seeds the scrambling and the bootstrap.
     outputs : sequence of str
         The outputs' names.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each of the :data:`REPLICATES`
+        scramblings has been run through the model (each is one call of ``model``).
 
     Returns
     -------
@@ -264,8 +268,8 @@ def sobol_indices(
     Raises
     ------
     InvalidParameterError
-        For a bad N, names, distribution or seed, or a model that returns the wrong shape
-        or non-finite values.
+        For a bad N, names, distribution, seed or progress, or a model that returns the
+        wrong shape or non-finite values.
 
     Examples
     --------
@@ -287,12 +291,20 @@ def sobol_indices(
     problem = _problem(names, dists)
     outputs = _check_outputs(outputs)
     n = check_base_samples(samples)
+    check_progress(progress)
     rng = normalise_seed(seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # scipy's power-of-two notice
-        x = np.vstack([sobol_sample.sample(problem, n // REPLICATES, calc_second_order=False,
-                                           seed=rng) for _ in range(REPLICATES)])  # fmt: skip
-    y = _outputs(model, x, len(outputs))
+        parts_x = [sobol_sample.sample(problem, n // REPLICATES, calc_second_order=False,
+                                       seed=rng) for _ in range(REPLICATES)]  # fmt: skip
+    # one model call per scrambling: a run's batch-mates are the same with or without a
+    # progress report, so the indices are too
+    parts_y = []
+    for k, part in enumerate(parts_x):
+        parts_y.append(_outputs(model, part, len(outputs)))
+        if progress is not None:
+            progress(k + 1, REPLICATES)
+    y = np.vstack(parts_y)
     d = problem["num_vars"]
     spread = student.ppf(0.5 + CONFIDENCE / 2, REPLICATES - 1) / math.sqrt(REPLICATES)
 
@@ -469,13 +481,15 @@ def link_sobol(
     seed: int | np.random.Generator | None = None,
     options: StudyOptions | None = None,
     name: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
     **overrides: Any,
 ) -> SobolStudy:
     """Sobol' indices of the tip error and the deflection of one section in one case.
 
     The parameters are the worst-case study's (dimensions, link length, E if it has a
     band, torque error), normal as in :func:`crosslink.propagation.propagate`. ``samples``
-    is N, a power of two: N (D + 2) runs of the batched forward dynamics.
+    is N, a power of two: N (D + 2) runs of the batched forward dynamics, in
+    :data:`REPLICATES` batches; ``progress(done, total)`` is called after each.
 
     Raises
     ------
@@ -494,7 +508,7 @@ def link_sobol(
                                     "a band of some width for every parameter (a certain "
                                     "parameter has no index)")  # fmt: skip
     dists = [("norm", m, s) for m, s in zip(mean, sigma, strict=True)]
-    indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS)
+    indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS, progress)
     runs = check_base_samples(samples) * (len(group.names) + 2)
     return SobolStudy(group.section_name, group.case_name, indices, runs,
                       time.perf_counter() - start)  # fmt: skip

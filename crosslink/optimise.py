@@ -34,7 +34,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, cast
 
 import numpy as np
@@ -48,6 +48,7 @@ from .errors import (
     NoSolutionError,
     check_choice,
     check_number,
+    check_progress,
 )
 from .presets import PAPER_AREA, PAPER_SECTIONS, example_section
 from .propagation import probability_within, propagate
@@ -332,6 +333,7 @@ def optimise_section(
     seed: int = 0,
     generations: int = 40,
     population: int = 12,
+    progress: Callable[[int, int], None] | None = None,
 ) -> OptimumResult:
     """Minimise ``objective`` over the dimensions of ``family`` in ``case``.
 
@@ -355,6 +357,10 @@ def optimise_section(
     generations, population : int
         Differential evolution's ``maxiter`` (1 to 1000) and ``popsize`` (members per
         free dimension, 4 to 100).
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each generation (``total`` =
+        ``generations`` + 1, the last step being the paper's six); a search that converges
+        early jumps to the end.
 
     Returns
     -------
@@ -395,8 +401,17 @@ def optimise_section(
                                    ("seed", seed, 0, 2**32 - 1)):  # fmt: skip
         if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
             raise InvalidParameterError(name, value, f"an integer from {low} to {high}")
+    check_progress(progress)
     space = _Designs(family, cons, objective)
     limits = cons.limits()
+    steps = generations + 1  # each generation, then the paper's six
+    done = [0]
+
+    def generation(intermediate_result: Any) -> None:  # scipy's callback, by its name
+        done[0] = min(done[0] + 1, generations)
+        if progress is not None:
+            progress(done[0], steps)
+
     cache: dict[bytes, dict[str, float] | None] = {}
 
     def measure(columns: np.ndarray) -> list[dict[str, float] | None]:
@@ -445,7 +460,7 @@ def optimise_section(
         cost, bounds, constraints=NonlinearConstraint(violations, -np.inf, 0.0),
         maxiter=generations, popsize=population, polish=False, tol=1e-6,
         seed=seed,  # pyright: ignore[reportCallIssue]
-        vectorized=True, updating="deferred", init="sobol",
+        vectorized=True, updating="deferred", init="sobol", callback=generation,
     )  # fmt: skip
     best = space.section(result.x)
     best_m = measure(result.x[:, None])[0]
@@ -458,6 +473,8 @@ def optimise_section(
     best_m = {k: float(v) for k, v in best_m.items() if k in MEASURES}
     active = _active(space, best, best_m, limits)
     paper = _paper(case, opts, objective, cons, epsilon, samples, seed, limits)
+    if progress is not None:
+        progress(steps, steps)
     feasible = cast(pd.DataFrame, paper[paper["feasible"].to_numpy()])
     values = feasible["value"].to_numpy(dtype=float)
     paper_best = None if feasible.empty else str(feasible["section"].iloc[int(values.argmin())])

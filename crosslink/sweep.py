@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
-from .errors import InvalidParameterError, check_choice, check_number
+from .errors import InvalidParameterError, check_choice, check_number, check_progress
 from .optimise import _Designs, evaluate_designs
 from .presets import PAPER_AREA
 from .sections import SECTION_TYPES, Polygon
@@ -216,8 +216,7 @@ def sweep_designs(
             raise InvalidParameterError(name, value, f"an integer from 1 to {high:,}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InvalidParameterError("seed", seed, "an integer >= 0")
-    if progress is not None and not callable(progress):
-        raise InvalidParameterError("progress", progress, "None or a callable(done, total)")
+    check_progress(progress)
     if isinstance(levels, str) or not isinstance(levels, Sequence) or not levels:
         raise InvalidParameterError("levels", levels, "a non-empty list of numbers > 0")
     levels = [check_number("levels", v, low=0.0, high=100.0) for v in levels]

@@ -593,10 +593,29 @@ DEVIATION = Param(
     "runs a few milliradians apart can be told apart; 1 draws them as they are.",
 )
 
+#: The Design page's tabs, one per question (the open one is kept in the URL).
+DESIGN_TAB = Choice(
+    "question",
+    "Design question",
+    ("Which tolerance matters", "Best dimensions", "Pareto front", "How loose"),
+    "Which tolerance matters",
+)
+
 #: The pages' widget keys that a link may carry, by URL key. Only checked here (for the
 #: notices); Streamlit reads and writes them.
 PAGE_SETTINGS: dict[str, Setting] = {
-    s.key: s for s in (OVERLAY, EQUAL_AXES, SENS_LENGTH, SAMPLES, SEED, EPSILON, POSE, EXAGGERATION)
+    s.key: s
+    for s in (
+        OVERLAY,
+        EQUAL_AXES,
+        SENS_LENGTH,
+        SAMPLES,
+        SEED,
+        EPSILON,
+        POSE,
+        EXAGGERATION,
+        DESIGN_TAB,
+    )
 }
 
 

@@ -14,13 +14,14 @@ time limit measures the computation itself, not the queue in front of it.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import multiprocessing
 import os
 import sys
 import threading
 import time
 import types
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -34,6 +35,34 @@ _lock = threading.Lock()
 _pool: cf.ProcessPoolExecutor | None = None
 
 
+def cpu_count() -> int:
+    """The CPU cores this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
+_main_lock = threading.Lock()
+
+
+@contextlib.contextmanager
+def stand_in_main() -> Iterator[None]:
+    """Start child processes inside this block: they see a ``__main__`` with no file.
+
+    A forkserver (or spawned) child first imports the parent's ``__main__`` from its file,
+    and while a page runs, Streamlit's ``__main__`` *is* the page script: the child would
+    run the page. Inside this block ``sys.modules["__main__"]`` is a stand-in (one thread
+    at a time).
+    """
+    with _main_lock:
+        main = sys.modules["__main__"]
+        sys.modules["__main__"] = types.ModuleType("__main__")
+        try:
+            yield
+        finally:
+            sys.modules["__main__"] = main
+
+
 def worker_count() -> int:
     """How many worker processes to use (``CROSSLINK_WORKERS``, default the CPU count).
 
@@ -42,12 +71,23 @@ def worker_count() -> int:
     ValueError
         If the variable is set to anything but an integer from 0 to 64.
     """
-    raw = os.environ.get(WORKERS_ENV, "").strip()
+    return env_integer(WORKERS_ENV, 0, 64, cpu_count())
+
+
+def env_integer(name: str, low: int, high: int, default: int) -> int:
+    """The integer in environment variable ``name`` (``default`` when unset or blank).
+
+    Raises
+    ------
+    ValueError
+        Naming the variable, its text and the valid range, for anything but an integer
+        from ``low`` to ``high``.
+    """
+    raw = os.environ.get(name, "").strip()
     if not raw:
-        return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                   else os.cpu_count() or 1)  # fmt: skip
-    if not raw.isdigit() or not 0 <= int(raw) <= 64:
-        raise ValueError(f"{WORKERS_ENV} = {raw!r} is invalid: must be an integer from 0 to 64")
+        return default
+    if not raw.isdigit() or not low <= int(raw) <= high:
+        raise ValueError(f"{name} = {raw!r} is invalid: must be an integer from {low} to {high}")
     return int(raw)
 
 
@@ -64,12 +104,8 @@ def _start(n: int) -> cf.ProcessPoolExecutor:
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(PRELOAD)
     pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context)
-    main = sys.modules["__main__"]
-    sys.modules["__main__"] = types.ModuleType("__main__")
-    try:
+    with stand_in_main():
         started = [pool.submit(time.sleep, 0.5) for _ in range(n)]
-    finally:
-        sys.modules["__main__"] = main
     cf.wait(started)
     return pool
 

@@ -22,7 +22,7 @@ from dashboard import params as P
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGES = ["app.py", "pages/explore.py", "pages/sensitivity.py", "pages/stiffness.py",
-         "pages/motion.py", "pages/methods.py"]  # fmt: skip
+         "pages/motion.py", "pages/methods.py", "pages/design.py"]  # fmt: skip
 TIMEOUT = 120  # s: a slow corner may run up to the dashboard's time limit, per section
 
 BAND_KEYS = [(lo.key, hi.key) for lo, hi in P.TOLERANCES.values()]

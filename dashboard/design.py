@@ -1,0 +1,519 @@
+"""The Design page's pieces: its four questions, each a form, a run and its result.
+
+Which tolerance matters (Sobol' indices), which dimensions are best (the optimiser), what
+each family trades (a sweep's Pareto front) and how loose each tolerance may be (the
+allocation). Each run goes to :mod:`dashboard.jobs` (a process of its own, at a lower
+priority), so a long run never holds up the session's own page or any other session; a
+fragment polls its progress twice a second and offers to stop it. A session runs one at a
+time; its last result of each kind stays on the page.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from typing import Any
+
+import pandas as pd
+import streamlit as st
+
+import crosslink
+from crosslink import allocate, gsa, optimise, sweep
+from crosslink.export import table_csv
+from crosslink.figures import (
+    DESIGN_AXES,
+    allocation_figure,
+    pareto_figure,
+    sections_figure,
+    sobol_figure,
+)
+from crosslink.sections import SECTION_TYPES, Polygon
+
+from . import custom, jobs, style, views
+from . import params as P
+from .sidebar import Inputs
+
+MM = 1e3
+#: Session keys: the run in progress, and the last finished run of each kind.
+JOB, RESULTS = "design_job", "design_results"
+#: How often the progress line is refreshed while a run is on [s].
+POLL = 0.5
+#: Families the optimiser and the sweep can take (a polygon's vertices are no dimensions).
+FAMILIES = tuple(f for f, cls in SECTION_TYPES.items() if cls is not Polygon)
+#: The measures a Pareto front can be drawn on (all minimised).
+FRONT_MEASURES = ("deflection", "mpd", "mass", "area")  # default: mass across, deflection up
+#: Objectives, in words.
+OBJECTIVE_LABELS = {
+    "mpd": "MPD (worst-case study)",
+    "deflection": "static deflection, arm horizontal",
+    "mass": "mass",
+    "area": "area (free area only)",
+    "miss": "miss probability 1 − P(|e| ≤ ε)",
+}
+#: Sobol' base samples offered (powers of two; N (D + 2) runs).
+SOBOL_SAMPLES = tuple(2**k for k in range(8, 17))
+#: Designs per family offered to the sweep.
+SWEEP_DESIGNS = (32, 64, 128, 256, 512, 1024, 2048)
+
+
+def _family_label(family: str) -> str:
+    return f"{SECTION_TYPES[family].label} ({family})"
+
+
+@dataclasses.dataclass(frozen=True)
+class Context:
+    """What every run of the page takes from the sidebar, and a key to tell it changed."""
+
+    sections: dict[str, crosslink.Section]
+    case: crosslink.Case
+    options: crosslink.StudyOptions
+    area: float
+
+    @property
+    def key(self) -> str:
+        """The settings' text: a run made with another key is out of date."""
+        return repr((sorted(self.sections.items()), self.case, self.options, self.area))
+
+
+def context(inputs: Inputs) -> Context:
+    """The sidebar's case, options, sections and (if kept equal) common area [m²]."""
+    assert inputs.case is not None  # valid: views.need_valid_inputs
+    assert inputs.options is not None
+    values = P.store()
+    area = (
+        P.to_si(values[P.AREA.key], 1_000_000) if values[P.EQUAL_AREA.key] else crosslink.PAPER_AREA
+    )
+    return Context(dict(inputs.sections), inputs.case, inputs.options, area)
+
+
+# -- the run in progress ---------------------------------------------------------------------
+def _busy() -> bool:
+    return st.session_state.get(JOB) is not None
+
+
+def _start(job: jobs.Job) -> None:
+    """Queue the run (from a form's submit): the page's panel then shows its progress."""
+    if _busy():
+        return
+    try:
+        st.session_state[JOB] = jobs.submit(job)
+    except jobs.JobRefused as err:
+        st.session_state.setdefault(RESULTS, {})[job.kind] = dataclasses.replace(
+            job, state=jobs.FAILED, error=str(err)
+        )
+
+
+def _stop() -> None:
+    job = st.session_state.get(JOB)
+    if job is not None:
+        job.stop()
+
+
+def _progress() -> None:
+    """The run in progress: a bar, the time, a stop button; at its end, the whole page."""
+    job: jobs.Job | None = st.session_state.get(JOB)
+    if job is None:
+        return
+    state = job.poll()
+    if state in jobs.ENDED:
+        st.session_state.pop(JOB, None)
+        st.session_state.setdefault(RESULTS, {})[job.kind] = job
+        st.rerun(scope="app")
+    if state == jobs.QUEUED:
+        ahead = job.ahead()
+        text = (f"{job.label}: waiting for a free slot on the server ({jobs.running()} "
+                f"running, {ahead} waiting before this one)")  # fmt: skip
+    else:
+        text = f"{job.label}: {job.fraction:.0%} after {job.seconds:.0f} s"
+    left, right = st.columns([5, 1], vertical_alignment="bottom")
+    left.progress(job.fraction, text=text)
+    right.button("Stop", key="design_stop", on_click=_stop, icon=":material/stop_circle:",
+                 help="Stop this run now; the page keeps the results of the others.")  # fmt: skip
+
+
+def progress_panel() -> None:
+    """The progress of this session's run, refreshed every :data:`POLL` s while it lasts.
+
+    Always one container, empty when nothing runs: the elements after it keep their place.
+    """
+    with st.container():
+        if _busy():
+            st.fragment(_progress, run_every=POLL)()
+
+
+def _outcome(kind: str, ctx: Context) -> Any:
+    """The last finished run of ``kind``: its result, or None after saying why there is none."""
+    job: jobs.Job | None = st.session_state.get(RESULTS, {}).get(kind)
+    if job is None:
+        return None
+    if job.state == jobs.STOPPED:
+        st.info(f"{job.label}: stopped after {job.seconds:.0f} s, before it finished.",
+                icon=":material/stop_circle:")  # fmt: skip
+        return None
+    if job.state == jobs.FAILED:
+        st.error(f"{job.label}: {views.in_mm(job.error)}", icon=":material/warning:")
+        return None
+    run_key, label = job.inputs
+    note = f"{label}; computed in {job.seconds:.1f} s."
+    if run_key != ctx.key:
+        note += " The sidebar's settings have changed since: run it again to follow them."
+    st.caption(note)
+    return job.result
+
+
+def _add_section(name: str, section: crosslink.Section) -> str:
+    """Put a section among the user's own (sidebar, every page); the toast's text."""
+    values = P.store()
+    text = custom.section_text(name, section)
+    same = [k for k in custom.KEYS if values[k] and custom.parse(values[k])[0] == name]
+    free = [k for k in custom.KEYS if not values[k]]
+    if not same and not free:
+        return (f"Not added: you already have {custom.MAX_CUSTOM} sections of your own; "
+                "remove one in the sidebar first.")  # fmt: skip
+    values[(same or free)[0]] = text
+    return f"{name} is among your sections now: every page compares it."
+
+
+def _section_choice(box: Any, names: list[str], key: str) -> str:
+    """A choice of the sidebar's sections, the hollow trapezoid (the paper's example) first."""
+    first = names.index("hollow_trapezoid") if "hollow_trapezoid" in names else 0
+    return box.selectbox("Section", names, index=first, key=key,
+                         format_func=lambda n: n.replace("_", " "))  # fmt: skip
+
+
+def _short(text: str) -> str:
+    return text if len(text) <= custom.MAX_NAME else text[: custom.MAX_NAME]
+
+
+# -- which tolerance matters: Sobol' --------------------------------------------------------
+def sobol_tab(ctx: Context) -> None:
+    """Sobol' indices of one section's tip error: the form, the run, the bars."""
+    st.markdown(
+        "**Which tolerance drives the miss?** Sobol' indices split the variance of the tip's "
+        "error among the uncertain parameters, each normal, centred in its band, with σ = "
+        "half-width / σ-level (as the propagation methods take them). First-order S₁: the "
+        "share a parameter causes alone; total S_T: with all its interactions. The 95 % "
+        "intervals come from 8 independent scramblings of the sample (SALib)."
+    )
+    names = list(ctx.sections)
+    with st.form("design_sobol_form", border=True):
+        c1, c2, c3 = st.columns(3)
+        name = _section_choice(c1, names, "design_sobol_section")
+        n = c2.select_slider("Base samples N", SOBOL_SAMPLES, value=4096,
+                             key="design_sobol_samples",
+                             help="A power of two; the analysis takes N (D + 2) runs "
+                                  "(D parameters).")  # fmt: skip
+        seed = c3.number_input("Seed", 0, 2**32 - 1, 0, key="design_sobol_seed")
+        go = st.form_submit_button("Run the Sobol' analysis", disabled=_busy(),
+                                   icon=":material/play_arrow:")  # fmt: skip
+    if go and name in ctx.sections:
+        label = f"Sobol' indices of {name.replace('_', ' ')}, N = {n:,}"
+        _start(jobs.Job("sobol", label, gsa.link_sobol,
+                        (ctx.sections[name], ctx.case, int(n), int(seed), ctx.options, name),
+                        inputs=(ctx.key, label)))  # fmt: skip
+        st.rerun()
+    study = _outcome("sobol", ctx)
+    if study is None:
+        return
+    for s in study.indices.values():
+        st.markdown(f"- {style.escape(s.summary())}")
+    style.chart(st, sobol_figure(study), "fig_design_sobol")
+    views.numbers_table(_sobol_table(study), "design_sobol_table")
+    st.download_button("Download the indices (CSV)", table_csv(study.frame()),
+                       file_name="crosslink-sobol.csv", mime="text/csv",
+                       key="dl_design_sobol", icon=":material/download:",
+                       help="The file `crosslink sobol` writes for these settings.")  # fmt: skip
+
+
+def _sobol_table(study: gsa.SobolStudy) -> pd.DataFrame:
+    frame = study.frame()
+    return pd.DataFrame({
+        "output": frame["output"], "parameter": frame["parameter"],
+        "S₁ [–]": frame["S1"], "± S₁ [–]": frame["S1_conf"],
+        "S_T [–]": frame["ST"], "± S_T [–]": frame["ST_conf"],
+    })  # fmt: skip
+
+
+# -- which dimensions are best: the optimiser ------------------------------------------------
+def optimise_tab(ctx: Context) -> None:
+    """The optimiser: the form, the run, the optimum beside the paper's six."""
+    st.markdown(
+        "**Which dimensions are best?** Differential evolution over one family's dimensions "
+        "(bounds: half to twice its example size), at the common area (one dimension "
+        "re-solved to keep it) or with the area free, under the limits you set. It reports "
+        "the active constraints and how far the optimum beats the best of the paper's six on "
+        "the same objective. No local buckling is checked: thin walls are within the bounds."
+    )
+    with st.form("design_opt_form", border=True):
+        c1, c2 = st.columns(2)
+        family = c1.selectbox("Family", FAMILIES, index=FAMILIES.index("i_beam"),
+                              format_func=_family_label, key="design_opt_family")  # fmt: skip
+        objective = c2.selectbox("Objective (minimised)", tuple(OBJECTIVE_LABELS),
+                                 format_func=lambda o: OBJECTIVE_LABELS[o],
+                                 key="design_opt_objective")  # fmt: skip
+        equal = st.checkbox(f"Equal area: A = {ctx.area * 1e6:.2f} mm² (the sidebar's "
+                            "common area)", value=True, key="design_opt_equal")  # fmt: skip
+        c1, c2, c3 = st.columns(3)
+        mass = c1.number_input("Mass at most [kg] (0: no limit)", 0.0, 1000.0, 0.0, 0.1,
+                               key="design_opt_mass")  # fmt: skip
+        safety = c2.number_input("Safety factor at least [–] (0: none)", 0.0, 1e4, 0.0, 1.0,
+                                 key="design_opt_sf")  # fmt: skip
+        freq = c3.number_input("First frequency at least [Hz] (0: none)", 0.0, 1e5, 0.0, 1.0,
+                               key="design_opt_f1")  # fmt: skip
+        c1, c2, c3 = st.columns(3)
+        eps = c1.number_input("ε of the miss objective [mm]", 0.001, 1000.0, 6.0, 0.5,
+                              key="design_opt_eps")  # fmt: skip
+        generations = c2.number_input("Generations", 1, 200, 20, key="design_opt_gen")
+        population = c3.number_input("Population per dimension", 4, 30, 8,
+                                     key="design_opt_pop")  # fmt: skip
+        go = st.form_submit_button("Run the optimiser", disabled=_busy(),
+                                   icon=":material/play_arrow:")  # fmt: skip
+    if go:
+        try:
+            cons = optimise.DesignConstraints(
+                area=ctx.area if equal else None, max_mass=mass or None,
+                min_safety_factor=safety or None, min_frequency=freq or None,
+            )  # fmt: skip
+        except crosslink.CrosslinkError as err:
+            st.error(views.in_mm(str(err)), icon=":material/warning:")
+        else:
+            label = (f"Optimum {SECTION_TYPES[family].label} for "
+                     f"{OBJECTIVE_LABELS[objective]}")  # fmt: skip
+            _start(jobs.Job(
+                "optimise", label, optimise.optimise_section,
+                (family, ctx.case, objective, cons, ctx.options),
+                {"epsilon": eps / MM if objective == "miss" else None,
+                 "generations": int(generations), "population": int(population)},
+                inputs=(ctx.key, label),
+            ))  # fmt: skip
+            st.rerun()
+    result = _outcome("optimise", ctx)
+    if result is None:
+        return
+    st.markdown(style.escape(views.in_mm(result.summary())))
+    name = _short(f"optimum {result.section.label}")
+    shown = {**dict(crosslink.PAPER_SECTIONS), name: result.section}
+    style.chart(st, sections_figure(shown, columns=4), "fig_design_optimum")
+    st.caption("The optimum (last) beside the paper's six, all to one scale.")
+    views.numbers_table(_optimum_table(result, name), "design_opt_table")
+    left, right = st.columns(2)
+    if left.button("Add the optimum to your sections", key="design_opt_add",
+                   icon=":material/add:", help="It joins the sidebar's \"Your sections\" "
+                   "and is compared on every page."):  # fmt: skip
+        st.toast(_add_section(name, result.section))
+    right.download_button("Download the optimum (CSV)",
+                          table_csv(pd.DataFrame([{"case": ctx.case, **result.row()}])),
+                          file_name="crosslink-optimum.csv", mime="text/csv",
+                          key="dl_design_opt", icon=":material/download:")  # fmt: skip
+
+
+def _optimum_table(result: optimise.OptimumResult, name: str) -> pd.DataFrame:
+    """The optimum and the paper's six on the objective and every measure, display units."""
+    rows = [{"section": name, "feasible": True, **result.measures}]
+    for rec in result.paper.to_dict("records"):
+        rows.append({"section": str(rec["section"]).replace("_", " "),
+                     "feasible": bool(rec["feasible"]), **rec})  # fmt: skip
+    frame = pd.DataFrame(rows)
+    out = pd.DataFrame({"section": frame["section"], "meets the limits": frame["feasible"]})
+    for key in optimise.MEASURES:
+        if key in frame.columns and bool(frame[key].notna().any()):
+            title, factor = DESIGN_AXES[key]
+            out[title] = frame[key].astype(float) * factor
+    return out
+
+
+# -- what each family trades: a sweep's Pareto front -----------------------------------------
+def pareto_study(
+    families: list[str], designs: int, case: crosslink.Case, options: crosslink.StudyOptions,
+    area: float | None, progress: Callable[[int, int], None] | None = None,
+) -> tuple[sweep.SweepResult, pd.DataFrame]:  # fmt: skip
+    """A one-case sweep and the paper's six on the same measures (a design run's task)."""
+    result = sweep.sweep_designs(families, designs, {"case": case}, options=options, area=area,
+                                 chunk=128, progress=progress)  # fmt: skip
+    paper = optimise.evaluate_designs(dict(crosslink.PAPER_SECTIONS), case, options)
+    return result, paper
+
+
+def pareto_tab(ctx: Context) -> None:
+    """A sweep across families: the form, the run, the front (a click adds a design)."""
+    st.markdown(
+        "**What does each family trade?** A sweep draws designs of each family (a scrambled "
+        "Sobol' sample of its dimensions, in the optimiser's bounds) and evaluates them all: "
+        "the worst-case MPD, the mass and the static deflection. The **Pareto front** holds "
+        "the designs no other design beats on both measures shown. Click a point to add it "
+        "to your sections, compared on every page."
+    )
+    with st.form("design_sweep_form", border=True):
+        families = st.multiselect(
+            "Families", FAMILIES, default=["i_beam", "rectangular_tube", "hollow_circle",
+                                           "hollow_rectangle"],
+            format_func=_family_label, key="design_sweep_families",
+        )  # fmt: skip
+        c1, c2, c3 = st.columns(3)
+        designs = c1.select_slider("Designs per family", SWEEP_DESIGNS, value=256,
+                                   key="design_sweep_designs")  # fmt: skip
+        x = c2.selectbox("Across (x)", FRONT_MEASURES, index=2, key="design_sweep_x",
+                         format_func=lambda m: DESIGN_AXES[m][0])  # fmt: skip
+        y = c3.selectbox("Up (y)", FRONT_MEASURES, index=0, key="design_sweep_y",
+                         format_func=lambda m: DESIGN_AXES[m][0])  # fmt: skip
+        equal = st.checkbox(f"Equal area: A = {ctx.area * 1e6:.2f} mm²", value=False,
+                            key="design_sweep_equal",
+                            help="Off: the dimensions are drawn freely, so mass and area "
+                                 "vary too. On, every design has the same mass: the front "
+                                 "is then on deflection and MPD alone.")  # fmt: skip
+        go = st.form_submit_button("Run the sweep", disabled=_busy(),
+                                   icon=":material/play_arrow:")  # fmt: skip
+    if go:
+        if not families:
+            st.error("Families: choose at least one family to sweep.", icon=":material/warning:")
+        elif x == y:
+            st.error(f"Across and up are both {x}: choose two different measures.",
+                     icon=":material/warning:")  # fmt: skip
+        else:
+            label = f"Sweep of {len(families)} families × {designs} designs"
+            _start(jobs.Job("sweep", label, pareto_study,
+                            (list(families), int(designs), ctx.case, ctx.options,
+                             ctx.area if equal else None),
+                            inputs=(ctx.key, label), kwargs={}))  # fmt: skip
+            st.session_state["design_sweep_axes"] = (x, y)
+            st.rerun()
+    outcome = _outcome("sweep", ctx)
+    if outcome is None:
+        return
+    result, paper = outcome
+    frame = result.frame
+    x, y = st.session_state.get("design_sweep_axes", ("mass", "deflection"))
+    front = sweep.pareto_front(frame, (x, y))
+    st.session_state["design_sweep_frame"] = frame
+    fig = pareto_figure(frame, front, x, y, reference=paper)
+    fig.update_layout(template=style.TEMPLATE)
+    st.plotly_chart(fig, theme=None, key="design_pareto", on_select=_picked,
+                    selection_mode="points", config={"displaylogo": False})  # fmt: skip
+    skipped = {f: k for f, k in result.skipped.items() if k}
+    note = f"{len(frame):,} designs, {int(front.sum())} on the front."
+    if skipped:
+        note += " Drawn points that made no valid design at this area: " + ", ".join(
+            f"{f.replace('_', ' ')} {k}" for f, k in skipped.items()) + "."  # fmt: skip
+    st.caption(note)
+    table = frame[front].sort_values(x)
+    shown = pd.DataFrame({"family": table["family"], "design": table["design"]})
+    for key in ("mass", "deflection", "mpd", "safety_factor", "first_frequency"):
+        title, factor = DESIGN_AXES[key]
+        shown[title] = table[key] * factor
+    for c in (c for c in table.columns if c.startswith("dim_")):
+        shown[f"{c[4:]} [mm]"] = table[c] * MM
+    views.numbers_table(shown, "design_front_table")
+    frame_out = frame.copy()
+    frame_out["pareto"] = front
+    st.download_button("Download every design (CSV)", table_csv(frame_out),
+                       file_name="crosslink-sweep.csv", mime="text/csv",
+                       key="dl_design_sweep", icon=":material/download:")  # fmt: skip
+
+
+def _picked() -> None:
+    """A click on the front's chart: the point's design joins the user's sections."""
+    event = st.session_state.get("design_pareto")
+    frame = st.session_state.get("design_sweep_frame")
+    points = (event or {}).get("selection", {}).get("points", [])
+    if frame is None or not points:
+        return
+    messages = []
+    for point in points[:1]:
+        index = point.get("customdata")
+        if isinstance(index, list):
+            index = index[0] if index else None
+        if not isinstance(index, int | float) or not 0 <= int(index) < len(frame):
+            continue  # the paper's six carry no design
+        row = frame.iloc[int(index)]
+        dims = {c[4:]: float(row[c]) for c in frame.columns
+                if c.startswith("dim_") and math.isfinite(row[c])}  # fmt: skip
+        section = SECTION_TYPES[row["family"]](**dims)
+        messages.append(_add_section(_short(f"{section.label} #{int(row['design'])}"), section))
+    if messages:
+        st.toast(" ".join(messages))
+
+
+# -- how loose may each tolerance be: allocation ----------------------------------------------
+def allocate_tab(ctx: Context) -> None:
+    """Tolerance allocation: the form, the run, the bands beside the reference."""
+    st.markdown(
+        "**How loose may each tolerance be?** The widest symmetric tolerances under the "
+        "reciprocal cost Σ cᵢ/tᵢ such that the tip lands within ε of the target with "
+        "probability at least the target, allocated on the linearised tip and **confirmed by "
+        "a Monte Carlo** of the full model (with its 95 % interval), beside the sidebar's "
+        "bands (the paper's ±0.1 %, ±0.2 %)."
+    )
+    names = list(ctx.sections)
+    with st.form("design_alloc_form", border=True):
+        c1, c2, c3 = st.columns(3)
+        name = _section_choice(c1, names, "design_alloc_section")
+        eps = c2.number_input("ε: accuracy radius [mm]", 0.001, 1000.0, 6.0, 0.5,
+                              key="design_alloc_eps")  # fmt: skip
+        target = c3.number_input("Target P(|e| ≤ ε) [–]", 0.5, 0.999999, 0.9973, 0.001,
+                                 format="%.4f", key="design_alloc_target")  # fmt: skip
+        c1, c2, c3 = st.columns(3)
+        t_min = c1.number_input("Narrowest tolerance [%]", 0.0001, 1.0, 0.001, 0.001,
+                                format="%.4f", key="design_alloc_min")  # fmt: skip
+        t_max = c2.number_input("Widest tolerance [%]", 0.001, 50.0, 5.0, 0.5,
+                                key="design_alloc_max")  # fmt: skip
+        samples = c3.select_slider("Confirming Monte Carlo samples", (10_000, 30_000, 100_000),
+                                   value=100_000, key="design_alloc_samples")  # fmt: skip
+        weights_text = st.text_input(
+            "Cost weights cᵢ (NAME=C, comma separated; others 1)", "",
+            key="design_alloc_weights", placeholder="e.g. link_length=5, torque_error=2",
+        )  # fmt: skip
+        go = st.form_submit_button("Allocate the tolerances", disabled=_busy(),
+                                   icon=":material/play_arrow:")  # fmt: skip
+    if go and name in ctx.sections:
+        try:
+            weights = parse_weights(weights_text)
+        except ValueError as err:
+            st.error(f"Cost weights: {err}", icon=":material/warning:")
+        else:
+            label = (f"Tolerances of {name.replace('_', ' ')} for P(|e| ≤ {eps:g} mm) ≥ "
+                     f"{target:g}")  # fmt: skip
+            _start(jobs.Job(
+                "allocate", label, allocate.allocate_tolerances,
+                (ctx.sections[name], ctx.case, eps / MM, float(target), ctx.options),
+                {"weights": weights or None, "min_tolerance": t_min / 100,
+                 "max_tolerance": t_max / 100, "samples": int(samples), "name": name},
+                inputs=(ctx.key, label),
+            ))  # fmt: skip
+            st.rerun()
+    result = _outcome("allocate", ctx)
+    if result is None:
+        return
+    st.markdown(style.escape(views.in_mm(result.summary())))
+    style.chart(st, allocation_figure(result), "fig_design_allocation")
+    views.numbers_table(pd.DataFrame({
+        "parameter": list(result.names), "allocated ± [%]": result.tolerances * 100,
+        "reference ± [%]": result.reference * 100, "times wider [–]": result.widening,
+        "cost weight cᵢ [–]": result.weights,
+    }), "design_alloc_table")  # fmt: skip
+    st.download_button("Download the allocation (CSV)", table_csv(result.frame()),
+                       file_name="crosslink-allocation.csv", mime="text/csv",
+                       key="dl_design_alloc", icon=":material/download:",
+                       help="The file `crosslink allocate` writes for these settings.")  # fmt: skip
+
+
+def parse_weights(text: str) -> dict[str, float]:
+    """``"a=2, link_length=5"`` → ``{"a": 2.0, "link_length": 5.0}``; ValueError saying why."""
+    out: dict[str, float] = {}
+    for item in (p.strip() for p in text.split(",")):
+        if not item:
+            continue
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        try:
+            number = float(value)
+        except ValueError:
+            number = math.nan
+        if not sep or not name or not (math.isfinite(number) and number > 0):
+            raise ValueError(f"{item!r} must be NAME=C with a number C > 0")
+        out[name] = number
+    return out
+
+
+#: The page's tabs' contents, in the order of :data:`dashboard.params.DESIGN_TAB`.
+TABS = (sobol_tab, optimise_tab, pareto_tab, allocate_tab)

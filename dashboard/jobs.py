@@ -1,0 +1,303 @@
+"""Long design runs (Sobol', optimisation, sweeps, allocation), each in a process of its own.
+
+A design run takes seconds to minutes. Run in a session's script thread it would hold the
+interpreter lock; run in :mod:`dashboard.workers`' pool it would take a worker from the
+sliders of every other session. So each run gets a process of its own:
+
+* at a lower CPU priority (``nice`` +:data:`NICENESS`) and with one BLAS thread, so the
+  interactive work of every session (the worker pool, the server's own thread) comes first
+  on a shared machine;
+* at most :func:`slots` at a time (``CROSSLINK_DESIGN_JOBS``, default one fewer than the
+  CPU cores, at least one); the others wait in a first-come queue of at most
+  :data:`MAX_QUEUE` and are told how many runs are ahead of them;
+* reporting its progress through a shared number, which the page polls;
+* stopped at once by its session (the process is terminated), and stopped by the server
+  after :func:`time_limit` seconds (``CROSSLINK_DESIGN_LIMIT``, default 600).
+
+A run's outcome (its result, or the message of a :class:`crosslink.CrosslinkError`) comes
+back as a pickle in a temporary file, read once and removed. No Streamlit here: the Design
+page (``pages/design.py``) draws the progress and the results.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import multiprocessing
+import os
+import pickle
+import tempfile
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+from crosslink.errors import CrosslinkError
+from dashboard import workers
+
+#: Environment variable: design runs at a time (default: CPU cores − 1, at least 1).
+JOBS_ENV = "CROSSLINK_DESIGN_JOBS"
+#: Environment variable: seconds after which the server stops a design run.
+LIMIT_ENV = "CROSSLINK_DESIGN_LIMIT"
+#: Default of :data:`LIMIT_ENV` [s].
+DEFAULT_LIMIT = 600.0
+#: How much lower a design run's CPU priority is than the server's (``nice`` increment).
+NICENESS = 10
+#: Most runs waiting for a slot; beyond, a new run is refused (:class:`JobRefused`).
+MAX_QUEUE = 64
+
+#: The states of a run: waiting for a slot, running, and the three ends.
+QUEUED, RUNNING, DONE, FAILED, STOPPED = "queued", "running", "done", "failed", "stopped"
+ENDED = (DONE, FAILED, STOPPED)
+
+
+class JobRefused(RuntimeError):
+    """The server's queue of design runs is full: the message says so and what to do."""
+
+
+def slots() -> int:
+    """How many design runs may run at once (:data:`JOBS_ENV`).
+
+    Raises
+    ------
+    ValueError
+        If the variable is set to anything but an integer from 1 to 64.
+    """
+    return workers.env_integer(JOBS_ENV, 1, 64, max(1, workers.cpu_count() - 1))
+
+
+def time_limit() -> float:
+    """Seconds a design run may take before the server stops it (:data:`LIMIT_ENV`) [s].
+
+    Raises
+    ------
+    ValueError
+        If the variable is set to anything but a number of seconds from 1 to 86,400.
+    """
+    raw = os.environ.get(LIMIT_ENV, "").strip()
+    if not raw:
+        return DEFAULT_LIMIT
+    try:
+        value = float(raw)
+    except ValueError:
+        value = float("nan")
+    if not 1 <= value <= 86_400:
+        raise ValueError(f"{LIMIT_ENV} = {raw!r} is invalid: must be a number of seconds "
+                         "from 1 to 86400")  # fmt: skip
+    return value
+
+
+def _child(fn: Callable[..., Any], args: tuple, kwargs: dict, share: Any, path: str) -> None:
+    """A run's process: ``fn(*args, progress=..., **kwargs)``, its outcome pickled to ``path``."""
+    from threadpoolctl import threadpool_limits
+
+    os.nice(NICENESS)
+
+    def progress(done: int, total: int) -> None:
+        share.value = done / total if total > 0 else 0.0
+
+    try:
+        with threadpool_limits(limits=1, user_api="blas"):
+            outcome: tuple[str, Any] = (DONE, fn(*args, progress=progress, **kwargs))
+    except CrosslinkError as err:  # the user's input or its limits: a message for them
+        outcome = (FAILED, str(err))
+    except Exception as err:  # a defect of ours: the page names it rather than hiding it
+        outcome = (FAILED, f"the run failed unexpectedly ({type(err).__name__}: {err})")
+    part = path + ".part"
+    with open(part, "wb") as f:
+        try:
+            pickle.dump(outcome, f)
+        except Exception as err:
+            f.seek(0)
+            f.truncate()
+            pickle.dump((FAILED, f"its result could not be sent back ({err})"), f)
+    os.replace(part, path)
+
+
+@dataclasses.dataclass(eq=False)
+class Job:
+    """One design run of one session.
+
+    Attributes
+    ----------
+    kind : str
+        Which of the page's runs it is (``"sobol"``, ``"optimise"``, ...).
+    label : str
+        What it computes, in words, for the progress line.
+    fn, args, kwargs
+        The computation: ``fn(*args, progress=callback, **kwargs)``, all picklable.
+    inputs : Any
+        What the page needs to show the result beside the settings it came from.
+    state : str
+        One of :data:`QUEUED`, :data:`RUNNING`, :data:`DONE`, :data:`FAILED`,
+        :data:`STOPPED`.
+    result : Any
+        ``fn``'s return value, once :data:`DONE`.
+    error : str
+        Why it failed or stopped, once :data:`FAILED` or :data:`STOPPED`.
+    """
+
+    kind: str
+    label: str
+    fn: Callable[..., Any]
+    args: tuple = ()
+    kwargs: dict = dataclasses.field(default_factory=dict)
+    inputs: Any = None
+    state: str = QUEUED
+    result: Any = None
+    error: str = ""
+    submitted: float = dataclasses.field(default_factory=time.monotonic)
+    started: float | None = None
+    ended: float | None = None
+    _process: Any = dataclasses.field(default=None, repr=False)
+    _share: Any = dataclasses.field(default=None, repr=False)
+    _path: str = dataclasses.field(default="", repr=False)
+
+    @property
+    def fraction(self) -> float:
+        """How much of the run is done, as its computation last reported [0 to 1]."""
+        if self.state == DONE:
+            return 1.0
+        return float(self._share.value) if self._share is not None else 0.0
+
+    @property
+    def seconds(self) -> float:
+        """How long it has run (or ran) [s]; 0 while queued."""
+        if self.started is None:
+            return 0.0
+        return (self.ended or time.monotonic()) - self.started
+
+    def ahead(self) -> int:
+        """How many runs are queued before this one (0 unless it is queued)."""
+        with _lock:
+            return _queue.index(self) if self in _queue else 0
+
+    def poll(self) -> str:
+        """Bring the server's runs up to date and return this run's state."""
+        _tick()
+        return self.state
+
+    def stop(self) -> None:
+        """Stop the run now (a queued run leaves the queue); its state becomes stopped."""
+        with _lock:
+            if self in _queue:
+                _queue.remove(self)
+            if self.state in ENDED:
+                return
+            self._end(STOPPED, "stopped before it finished")
+            if self in _running:
+                _running.remove(self)
+        _tick()
+
+    # -- under the module's lock ---------------------------------------------------------
+    def _start(self) -> None:
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(workers.PRELOAD)
+        self._share = context.Value("d", 0.0, lock=False)
+        handle, self._path = tempfile.mkstemp(prefix="crosslink-run-", suffix=".pickle")
+        os.close(handle)
+        os.unlink(self._path)  # the child creates it when it is done
+        self._process = context.Process(
+            target=_child, args=(self.fn, self.args, self.kwargs, self._share, self._path),
+            name=f"crosslink-{self.kind}", daemon=True,
+        )  # fmt: skip
+        try:
+            with workers.stand_in_main():
+                self._process.start()
+        except Exception as err:  # e.g. an argument that cannot be pickled
+            self._process = None
+            self._end(FAILED, f"the run could not start ({type(err).__name__}: {err})")
+            return
+        self.state, self.started = RUNNING, time.monotonic()
+
+    def _check(self, limit: float) -> None:
+        """A running job: take its outcome if its process ended; stop it past the limit."""
+        process = self._process
+        if process.exitcode is None:
+            if self.seconds > limit:
+                self._end(FAILED, f"stopped by the server after {limit:g} s, its limit for "
+                          f"one design run ({LIMIT_ENV}); ask for fewer samples or "
+                          "generations")  # fmt: skip
+            return
+        try:
+            with open(self._path, "rb") as f:
+                state, value = pickle.load(f)
+        except (OSError, EOFError, pickle.UnpicklingError):
+            self._end(FAILED, f"its process stopped (exit code {process.exitcode}) before it "
+                      "finished; the server may be short of memory")  # fmt: skip
+            return
+        if state == DONE:
+            self.result = value
+            self._end(DONE, "")
+        else:
+            self._end(FAILED, value)
+
+    def _end(self, state: str, error: str) -> None:
+        process = self._process
+        if process is not None:
+            if process.exitcode is None:
+                process.terminate()
+                process.join(5)
+                if process.exitcode is None:
+                    process.kill()
+            process.join(5)
+            with contextlib.suppress(ValueError):
+                process.close()
+            self._process = None
+        if self._path:
+            for path in (self._path, self._path + ".part"):
+                with contextlib.suppress(FileNotFoundError):
+                    os.unlink(path)
+        self.state, self.error = state, error
+        self.ended = time.monotonic()
+
+
+_lock = threading.Lock()
+_queue: list[Job] = []
+_running: list[Job] = []
+
+
+def submit(job: Job) -> Job:
+    """Queue a run (it starts at once if a slot is free) and return it.
+
+    Raises
+    ------
+    JobRefused
+        If :data:`MAX_QUEUE` runs are already waiting.
+    """
+    with _lock:
+        if len(_queue) >= MAX_QUEUE:
+            raise JobRefused(f"the server already has {len(_queue)} design runs waiting (at "
+                             f"most {MAX_QUEUE}); try again in a minute")  # fmt: skip
+        _queue.append(job)
+    _tick()
+    return job
+
+
+def _tick() -> None:
+    """Reap the runs that ended, stop those past the limit, start queued ones in free slots."""
+    limit, free = time_limit(), slots()
+    with _lock:
+        for job in list(_running):
+            job._check(limit)
+            if job.state != RUNNING:
+                _running.remove(job)
+        while _queue and len(_running) < free:
+            job = _queue.pop(0)
+            job._start()
+            if job.state == RUNNING:
+                _running.append(job)
+
+
+def running() -> int:
+    """How many design runs are running now (for the page and the tests)."""
+    with _lock:
+        return len(_running)
+
+
+def stop_all() -> None:
+    """Stop every queued and running run (tests, and a server shutting down)."""
+    with _lock:
+        jobs = [*_queue, *_running]
+    for job in jobs:
+        job.stop()

@@ -1,0 +1,34 @@
+"""Design: which tolerance matters, which dimensions are best, how loose each may be."""
+
+import streamlit as st
+
+from dashboard import design, legacy, sidebar, views
+from dashboard import params as P
+
+legacy.leave()
+with sidebar.settings() as inputs:
+    st.title("Design: which tolerance, which dimensions, how loose")
+    st.markdown(
+        "The designer's next questions, for the **one-link arm** in the sidebar's case and "
+        "conventions. Each run takes seconds to a minute in a process of its own, so the "
+        "other pages (and everyone else on this server) keep answering while it runs; its "
+        "progress shows above the tabs, where it can be stopped."
+    )
+    if views.need_valid_inputs(inputs):
+        if inputs.arm is not None:
+            st.info(
+                "The design tools take the one-link arm: set the arm back to one link in open "
+                "loop (sidebar, Arm) to use them. The other pages study this arm.",
+                icon=":material/info:",
+            )
+            sidebar.stop_page()
+        ctx = design.context(inputs)
+        design.progress_panel()
+        # bound to the URL: the open tab survives the reruns a run's end causes, and only
+        # the open one is drawn
+        tab = P.DESIGN_TAB
+        tabs = st.tabs(tab.options, default=tab.default, key=tab.key, bind="query-params")
+        for container, draw in zip(tabs, design.TABS, strict=True):
+            if container.open:
+                with container:
+                    draw(ctx)

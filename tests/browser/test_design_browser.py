@@ -1,0 +1,119 @@
+"""The Design page in a real Chromium: runs with progress, a stop, a click on the front,
+and another session's sliders answering while a run is on (issue 14 item 6)."""
+
+from __future__ import annotations
+
+import json
+import time
+
+from playwright.sync_api import Page, expect
+
+from .conftest import ARTIFACTS
+from .test_browser import CHART, FIRST_CHART_X, no_error_elements, open_page, settle
+
+PROGRESS = '[data-testid="stProgress"]'
+
+
+def _design(page: Page, server: str, question: str) -> None:
+    page.goto(f"{server}/design?question={question.replace(' ', '+')}")
+    expect(page.get_by_role("tab", name=question)).to_have_attribute("aria-selected", "true",
+                                                                     timeout=60_000)  # fmt: skip
+    settle(page)
+
+
+def _set_number(page: Page, label: str, value: int) -> None:
+    box = page.get_by_label(label, exact=True)
+    box.fill(str(value))
+    box.press("Tab")  # not Enter, which would submit the form
+
+
+def test_an_optimisation_shows_progress_while_another_session_s_sliders_answer(
+    browser, server, page
+):
+    _design(page, server, "Best dimensions")
+    _set_number(page, "Generations", 60)  # long enough to be running while the other works
+    page.get_by_role("button", name="Run the optimiser").click()
+    expect(page.locator(PROGRESS)).to_be_visible(timeout=30_000)
+    expect(page.get_by_text("Optimum I-beam for MPD")).to_be_visible()
+
+    other = browser.new_context(viewport={"width": 1400, "height": 1600})
+    try:
+        explore = other.new_page()
+        open_page(explore, f"{server}/explore", charts=4)
+        explore.get_by_role("slider", name="Payload m_p [kg]").focus()
+        times = []
+        for _ in range(3):
+            before = explore.evaluate(FIRST_CHART_X)
+            pressed = time.perf_counter()
+            explore.keyboard.press("ArrowLeft")
+            explore.wait_for_function(f"b => ({FIRST_CHART_X})() !== b", arg=before,
+                                      timeout=60_000)  # fmt: skip
+            times.append(time.perf_counter() - pressed)
+            settle(explore)
+        # the run was still on while the other session's charts answered
+        expect(page.locator(PROGRESS)).to_be_visible()
+        no_error_elements(explore)
+    finally:
+        other.close()
+    # measured, not asserted (benchmarks/bench_browser.py --during-design measures p95)
+    (ARTIFACTS / "design-concurrent.json").write_text(json.dumps({"slider_seconds": times}))
+
+    expect(page.get_by_text("The paper's best")).to_be_visible(timeout=180_000)
+    expect(page.locator(PROGRESS)).to_have_count(0)
+    expect(page.locator(CHART)).to_have_count(1)  # the optimum beside the paper's six
+    no_error_elements(page)
+    page.screenshot(path=ARTIFACTS / "design-optimum.png", full_page=True)
+
+    page.get_by_role("tab", name="Which tolerance matters").click()
+    page.get_by_role("button", name="Run the Sobol' analysis").click()
+    expect(page.get_by_text("drives the spread").first).to_be_visible(timeout=120_000)
+    expect(page.locator(CHART)).to_have_count(1)
+    no_error_elements(page)
+    assert "question=" not in page.url  # the first tab is the default: not written
+
+
+def test_a_run_can_be_stopped_and_the_page_says_so(page, server):
+    _design(page, server, "Best dimensions")
+    _set_number(page, "Generations", 200)
+    page.get_by_role("button", name="Run the optimiser").click()
+    expect(page.locator(PROGRESS)).to_be_visible(timeout=30_000)
+    page.get_by_role("button", name="Stop").click()
+    expect(page.get_by_text("stopped after")).to_be_visible(timeout=30_000)
+    expect(page.locator(PROGRESS)).to_have_count(0)
+    expect(page.get_by_role("button", name="Run the optimiser")).to_be_enabled()
+    no_error_elements(page)
+
+
+#: The page position of a front point of the Pareto chart (its first front trace's first).
+FRONT_POINT = """() => {
+  const el = document.querySelector('.stPlotlyChart .js-plotly-plot');
+  const k = el._fullData.findIndex(t => t.name.endsWith('(front)'));
+  const t = el._fullData[k], xa = el._fullLayout.xaxis, ya = el._fullLayout.yaxis;
+  const box = el.getBoundingClientRect();
+  return {x: box.left + xa._offset + xa.l2p(t.x[0]), y: box.top + ya._offset + ya.l2p(t.y[0])};
+}"""
+
+
+def test_a_click_on_the_pareto_front_adds_that_design_to_the_comparison(page, server):
+    _design(page, server, "Pareto front")
+    page.get_by_role("button", name="Run the sweep").click()
+    chart = page.locator(".stPlotlyChart .js-plotly-plot")
+    expect(chart).to_be_visible(timeout=120_000)
+    settle(page)
+    page.wait_for_timeout(500)
+    point = page.evaluate(FRONT_POINT)
+    page.mouse.click(point["x"], point["y"])
+    toast = page.get_by_text("is among your sections now")
+    expect(toast).to_be_visible(timeout=30_000)
+    added = toast.inner_text().split(" is among")[0]
+    settle(page)
+    expect(page.get_by_text("Your sections (1 of 6)")).to_be_visible()
+    assert "cs1=" in page.url
+    # the design is now compared on Explore, beside the paper's six
+    page.get_by_role("link", name="Explore").click()
+    expect(page.locator(CHART)).to_have_count(4, timeout=60_000)
+    settle(page)
+    names = page.evaluate(f"""() => document.querySelector('{CHART}')._fullLayout.annotations
+                                .map(a => a.text).join('|')""")  # fmt: skip
+    assert added in names.split("|"), (added, names)
+    no_error_elements(page)

@@ -1,0 +1,254 @@
+"""The designer's runs (issue 14 item 6): progress reports, figures, and the Design page."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from streamlit.testing.v1 import AppTest
+
+import crosslink
+from crosslink import allocate, figures, gsa, optimise, sweep
+from crosslink.errors import InvalidParameterError
+from dashboard import custom, design, jobs
+
+ROOT = Path(__file__).resolve().parent.parent
+SECTION = crosslink.PAPER_SECTIONS["hollow_trapezoid"]
+CASE = crosslink.PAPER_CASES[1]
+TIMEOUT = 90
+
+
+class Recorder:
+    def __init__(self) -> None:
+        self.calls: list[tuple[int, int]] = []
+
+    def __call__(self, done: int, total: int) -> None:
+        self.calls.append((done, total))
+
+    def check(self) -> None:
+        """At least one report, done rising to total, the total fixed."""
+        assert self.calls
+        done = [d for d, _ in self.calls]
+        assert done == sorted(done)
+        assert len({t for _, t in self.calls}) == 1
+        assert self.calls[-1][0] == self.calls[-1][1]
+
+
+# -- the core's progress reports ---------------------------------------------------------------
+def test_sobol_reports_each_scrambling_and_gives_the_same_indices():
+    rec = Recorder()
+    with_report = gsa.link_sobol(SECTION, CASE, 256, seed=1, progress=rec)
+    rec.check()
+    assert rec.calls == [(k, gsa.REPLICATES) for k in range(1, gsa.REPLICATES + 1)]
+    assert with_report.frame().equals(gsa.link_sobol(SECTION, CASE, 256, seed=1).frame())
+
+
+def test_the_optimiser_reports_each_generation_and_gives_the_same_optimum():
+    rec = Recorder()
+    r = optimise.optimise_section("hollow_circle", CASE, "deflection", generations=4,
+                                  progress=rec)  # fmt: skip
+    rec.check()
+    assert rec.calls[-1] == (5, 5)
+    again = optimise.optimise_section("hollow_circle", CASE, "deflection", generations=4)
+    assert again.section == r.section
+
+
+def test_the_allocation_reports_its_four_stages():
+    rec = Recorder()
+    allocate.allocate_tolerances(SECTION, CASE, 0.006, samples=2000, progress=rec)
+    assert rec.calls == [(1, 4), (2, 4), (3, 4), (4, 4)]
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: gsa.link_sobol(SECTION, CASE, 256, progress=3),
+        lambda: gsa.sobol_indices(lambda x: x[:, 0], ["a"], [("norm", 0, 1)], 64, progress="x"),
+        lambda: optimise.optimise_section("hollow_circle", CASE, progress=[]),
+        lambda: allocate.allocate_tolerances(SECTION, CASE, 0.006, progress=1.0),
+        lambda: sweep.sweep_designs(["i_beam"], 4, progress=object()),
+    ],
+)
+def test_a_progress_that_is_not_callable_is_named(call):
+    with pytest.raises(InvalidParameterError, match=r"progress = .* must be None or a callable"):
+        call()
+
+
+# -- the figures -------------------------------------------------------------------------------
+def test_the_sobol_figure_has_bars_with_their_intervals():
+    study = gsa.link_sobol(SECTION, CASE, 256, seed=0)
+    fig = figures.sobol_figure(study)
+    bars = [t for t in fig.data if t.type == "bar"]
+    assert len(bars) == 2 * len(gsa.OUTPUTS)  # S1 and ST per output
+    first = study.indices["distance"]
+    assert np.allclose(bars[1].y, first.total)
+    assert np.allclose(bars[1].error_y.array, first.total_ci)
+    assert list(bars[0].x) == list(first.names)
+
+
+def test_an_output_no_parameter_moves_is_titled_so():
+    # case 3: no gravity, so the static sag is 0 whatever the dimensions
+    study = gsa.link_sobol(SECTION, crosslink.PAPER_CASES[3], 256, seed=0)
+    fig = figures.sobol_figure(study)
+    titles = [a.text for a in fig.layout.annotations]
+    assert any("constant, no index" in t for t in titles), titles
+
+
+def test_the_allocation_figure_goes_logarithmic_only_for_a_wide_span():
+    narrow = allocate.allocate_tolerances(SECTION, CASE, 0.006, samples=2000)
+    fig = figures.allocation_figure(narrow)
+    wide = narrow.tolerances.max() / narrow.reference.min() > figures.LOG_SPAN
+    assert (fig.layout.yaxis.type == "log") == wide
+    assert fig.data[1].text == tuple(f"×{w:.3g}" for w in narrow.widening)
+
+
+def test_the_pareto_figure_marks_the_front_and_names_each_point_by_its_row():
+    result = sweep.sweep_designs(["hollow_circle", "i_beam"], 16, {"1": CASE}, area=None)
+    frame = result.frame
+    front = sweep.pareto_front(frame, ("mass", "deflection"))
+    fig = figures.pareto_figure(frame, front, "mass", "deflection")
+    rows = np.concatenate([t.customdata for t in fig.data])
+    assert sorted(rows) == list(range(len(frame)))  # every design once, by its position
+    on_front = np.concatenate([t.customdata for t in fig.data if "(front)" in t.name])
+    assert sorted(on_front) == list(np.flatnonzero(front))
+    for t in fig.data:  # each point where its row's measures put it
+        k = t.customdata
+        assert np.allclose(t.x, frame["mass"].to_numpy()[k])
+        assert np.allclose(t.y, frame["deflection"].to_numpy()[k] * 1e3)
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: figures.sobol_figure({}), "study = 'dict' is invalid: must be a SobolStudy"),
+        (lambda: figures.allocation_figure(None), "allocation = 'NoneType' is invalid"),
+        (lambda: figures.pareto_figure(pd.DataFrame(), [], "mass", "mpd"),
+         "frame = 'a table without"),
+        (lambda: figures.pareto_figure(pd.DataFrame(), [], "weight", "mpd"),
+         "x = 'weight' is invalid: must be one of"),
+        (lambda: figures.pareto_figure(
+            pd.DataFrame({"family": ["i_beam"], "design": [0], "mass": [1.0], "mpd": [1.0]}),
+            [True, False], "mass", "mpd"), "front = '2 flags for 1 rows' is invalid"),
+    ],
+)  # fmt: skip
+def test_a_design_figure_given_the_wrong_thing_says_what_it_wants(call, needle):
+    with pytest.raises(InvalidParameterError, match=needle.replace("(", r"\(")):
+        call()
+
+
+# -- the page's own parsing ----------------------------------------------------------------------
+def test_cost_weights_are_read_from_their_text():
+    assert design.parse_weights("") == {}
+    assert design.parse_weights(" a=2, link_length = 5 ,") == {"a": 2.0, "link_length": 5.0}
+
+
+@pytest.mark.parametrize("text", ["a", "a=", "=2", "a=0", "a=-1", "a=x", "a=inf", "a=nan"])
+def test_a_bad_cost_weight_says_what_a_weight_is(text):
+    with pytest.raises(ValueError, match="must be NAME=C with a number C > 0"):
+        design.parse_weights(text)
+
+
+# -- the page, headless ------------------------------------------------------------------------
+def _design(query: dict[str, str] | None = None) -> AppTest:
+    at = AppTest.from_file(str(ROOT / "pages" / "design.py"), default_timeout=TIMEOUT)
+    for k, v in (query or {}).items():
+        at.query_params[k] = v
+    return at.run()
+
+
+def _wait(at: AppTest, kind: str) -> AppTest:
+    """Rerun (as the page's progress fragment does) until the run of ``kind`` has ended."""
+    deadline = time.monotonic() + 120
+    while design.JOB in at.session_state:
+        assert time.monotonic() < deadline
+        time.sleep(0.3)
+        at.run()
+    assert kind in at.session_state[design.RESULTS]
+    return at
+
+
+@pytest.fixture
+def one_slot(monkeypatch):
+    monkeypatch.setenv(jobs.JOBS_ENV, "1")
+    yield
+    jobs.stop_all()
+
+
+def test_the_design_page_opens_on_its_first_question_with_nothing_run():
+    at = _design()
+    assert not at.exception
+    assert not at.error
+    assert [t.label for t in at.tabs] == list(design.P.DESIGN_TAB.options)
+    assert any(b.label == "Run the Sobol' analysis" for b in at.button)
+
+
+def test_a_sobol_run_from_the_page_shows_its_indices_and_its_csv(one_slot):
+    at = _design()
+    at.select_slider(key="design_sobol_samples").set_value(256)
+    at.button[0].click().run()
+    at = _wait(at, "sobol")
+    assert not at.exception and not at.error
+    job = at.session_state[design.RESULTS]["sobol"]
+    assert job.state == jobs.DONE
+    assert any("drives the spread" in m.value for m in at.markdown)
+    expected = gsa.link_sobol(SECTION, CASE, 256, 0, crosslink.StudyOptions(),
+                              "hollow_trapezoid")  # fmt: skip
+    assert job.result.frame().equals(expected.frame())  # the same as the API (and the CLI)
+
+
+def test_an_optimum_from_the_page_can_join_the_user_s_sections(one_slot):
+    at = _design({"question": "Best dimensions"})
+    at.selectbox(key="design_opt_family").set_value("hollow_circle")
+    at.selectbox(key="design_opt_objective").set_value("deflection")
+    at.number_input(key="design_opt_gen").set_value(3)
+    at.button(key="FormSubmitter:design_opt_form-Run the optimiser").click().run()
+    at = _wait(at, "optimise")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    assert any("The paper's best" in m.value for m in at.markdown)
+    at.button(key="design_opt_add").click().run()
+    texts = [v for k, v in at.session_state[design.P.STORE].items() if k in custom.KEYS and v]
+    assert len(texts) == 1
+    name, section = custom.parse(texts[0])
+    assert name == "optimum Hollow circle"
+    result = at.session_state[design.RESULTS]["optimise"].result
+    assert section.area == pytest.approx(result.section.area, rel=1e-9)
+
+
+def test_an_error_of_a_run_is_shown_where_its_result_would_be(one_slot):
+    at = _design({"question": "How loose"})
+    at.number_input(key="design_alloc_eps").set_value(0.001)  # 1 µm: no tolerance can meet it
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    at = _wait(at, "allocate")
+    assert not at.exception
+    assert any("widen epsilon" in e.value for e in at.error), [e.value for e in at.error]
+
+
+def test_bad_cost_weights_are_refused_at_the_form_and_nothing_runs(one_slot):
+    at = _design({"question": "How loose"})
+    at.text_input(key="design_alloc_weights").set_value("torque_error=-1")
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    assert any("Cost weights: 'torque_error=-1' must be NAME=C" in e.value for e in at.error)
+    assert design.JOB not in at.session_state
+
+
+def test_a_multi_link_arm_is_sent_to_the_one_link_tools():
+    at = _design({"links": "2"})
+    assert not at.exception
+    assert any("take the one-link arm" in i.value for i in at.info)
+
+
+def test_the_pareto_chart_is_a_selectable_plotly_chart(one_slot):
+    at = _design({"question": "Pareto front"})
+    at.select_slider(key="design_sweep_designs").set_value(32)
+    at.multiselect(key="design_sweep_families").set_value(["hollow_circle"])
+    at.button(key="FormSubmitter:design_sweep_form-Run the sweep").click().run()
+    at = _wait(at, "sweep")
+    assert not at.exception and not at.error
+    [chart] = [e for e in at.get("plotly_chart")]
+    spec = json.loads(chart.proto.spec)
+    assert spec["layout"]["clickmode"] == "event+select"
+    assert "on the front" in " ".join(c.value for c in at.caption)

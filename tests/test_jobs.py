@@ -1,0 +1,184 @@
+"""The Design page's runs: each in its own process, with progress, a stop, a queue, a limit."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import pytest
+
+import crosslink
+from crosslink import gsa
+from dashboard import jobs
+
+#: Longest a test waits for a run to end [s] (two shared cores).
+WAIT = 120.0
+
+
+@pytest.fixture(autouse=True)
+def clean(monkeypatch):
+    """One slot, the default limit; every run stopped afterwards."""
+    monkeypatch.setenv(jobs.JOBS_ENV, "1")
+    monkeypatch.delenv(jobs.LIMIT_ENV, raising=False)
+    yield
+    jobs.stop_all()
+
+
+def finish(job: jobs.Job) -> str:
+    deadline = time.monotonic() + WAIT
+    while job.poll() not in jobs.ENDED:
+        assert time.monotonic() < deadline, f"{job.label} still {job.state}"
+        time.sleep(0.05)
+    return job.state
+
+
+def _steps(seconds: float, progress=None) -> str:
+    """Four steps of ``seconds / 4`` each, reporting each."""
+    for k in range(4):
+        time.sleep(seconds / 4)
+        if progress is not None:
+            progress(k + 1, 4)
+    return "finished"
+
+
+def _niceness(progress=None) -> int:
+    return os.nice(0)
+
+
+def _refuse(progress=None) -> None:
+    raise crosslink.InvalidParameterError("samples", 3, "a power of two")
+
+
+def _defect(progress=None) -> None:
+    raise KeyError("oops")
+
+
+def _die(progress=None) -> None:
+    os._exit(9)
+
+
+def _pid(progress=None) -> int:
+    return os.getpid()
+
+
+def test_a_run_gives_what_the_direct_call_gives():
+    args = (crosslink.PAPER_SECTIONS["hollow_trapezoid"], crosslink.PAPER_CASES[1], 256, 0)
+    job = jobs.submit(jobs.Job("sobol", "Sobol'", gsa.link_sobol, args))
+    assert finish(job) == jobs.DONE, job.error
+    here = gsa.link_sobol(*args)
+    assert job.result.frame().equals(here.frame())
+    assert job.fraction == 1.0
+
+
+def test_a_run_has_a_process_of_its_own_at_a_lower_priority():
+    here = os.nice(0)
+    job = jobs.submit(jobs.Job("t", "niceness", _niceness))
+    assert finish(job) == jobs.DONE
+    assert job.result == min(19, here + jobs.NICENESS)
+    other = jobs.submit(jobs.Job("t", "pid", _pid))
+    assert finish(other) == jobs.DONE
+    assert other.result != os.getpid()
+
+
+def test_progress_is_reported_while_it_runs():
+    job = jobs.submit(jobs.Job("t", "steps", _steps, (4.0,)))
+    seen = set()
+    while job.poll() not in jobs.ENDED:
+        seen.add(job.fraction)
+        time.sleep(0.05)
+    assert job.state == jobs.DONE
+    assert {0.25, 0.5, 0.75} & seen, seen  # part-way values, not only 0 and 1
+    assert job.result == "finished"
+
+
+def test_a_stopped_run_ends_at_once_and_frees_its_slot():
+    job = jobs.submit(jobs.Job("t", "long", _steps, (60.0,)))
+    assert job.poll() == jobs.RUNNING
+    process = job._process
+    started = time.monotonic()
+    job.stop()
+    assert job.state == jobs.STOPPED
+    assert time.monotonic() - started < 10  # the process is terminated, not waited for
+    assert not process.is_alive() if process._popen is not None else True
+    assert jobs.running() == 0
+    job.stop()  # stopping twice is harmless
+    assert job.state == jobs.STOPPED
+
+
+def test_runs_beyond_the_slots_wait_in_order_and_then_run():
+    first = jobs.submit(jobs.Job("t", "first", _steps, (1.0,)))
+    second = jobs.submit(jobs.Job("t", "second", _steps, (0.2,)))
+    third = jobs.submit(jobs.Job("t", "third", _steps, (0.2,)))
+    assert first.state == jobs.RUNNING
+    assert (second.state, second.ahead()) == (jobs.QUEUED, 0)
+    assert (third.state, third.ahead()) == (jobs.QUEUED, 1)
+    third.stop()  # a queued run leaves the queue
+    assert third.state == jobs.STOPPED
+    assert finish(second) == jobs.DONE
+    assert first.state == jobs.DONE
+    assert first.ended <= second.started
+
+
+def test_a_full_queue_refuses_a_run_with_a_message(monkeypatch):
+    monkeypatch.setattr(jobs, "MAX_QUEUE", 1)
+    jobs.submit(jobs.Job("t", "running", _steps, (30.0,)))
+    jobs.submit(jobs.Job("t", "waiting", _steps, (0.1,)))
+    with pytest.raises(jobs.JobRefused, match="already has 1 design runs waiting"):
+        jobs.submit(jobs.Job("t", "refused", _steps, (0.1,)))
+
+
+def test_a_crosslink_error_comes_back_as_its_message():
+    job = jobs.submit(jobs.Job("t", "bad", _refuse))
+    assert finish(job) == jobs.FAILED
+    assert job.error == "samples = 3 is invalid: must be a power of two."
+
+
+def test_an_unexpected_error_is_named_not_hidden():
+    job = jobs.submit(jobs.Job("t", "defect", _defect))
+    assert finish(job) == jobs.FAILED
+    assert "unexpectedly (KeyError: 'oops')" in job.error
+
+
+def test_a_process_that_dies_is_reported():
+    job = jobs.submit(jobs.Job("t", "dies", _die))
+    assert finish(job) == jobs.FAILED
+    assert "its process stopped (exit code 9)" in job.error
+
+
+def test_arguments_that_cannot_be_sent_fail_the_run_with_a_message():
+    job = jobs.submit(jobs.Job("t", "unpicklable", _steps, (lambda: 0,)))
+    assert job.state == jobs.FAILED
+    assert "could not start" in job.error
+    assert jobs.running() == 0
+
+
+def test_the_server_stops_a_run_past_its_limit(monkeypatch):
+    monkeypatch.setenv(jobs.LIMIT_ENV, "1")
+    job = jobs.submit(jobs.Job("t", "too long", _steps, (60.0,)))
+    assert finish(job) == jobs.FAILED
+    assert f"after 1 s, its limit for one design run ({jobs.LIMIT_ENV})" in job.error
+    assert job.seconds < 30
+
+
+@pytest.mark.parametrize("raw", ["0", "-1", "two", "65", "1.5"])
+def test_a_bad_slot_count_is_refused_with_its_name(monkeypatch, raw):
+    monkeypatch.setenv(jobs.JOBS_ENV, raw)
+    with pytest.raises(ValueError, match=f"{jobs.JOBS_ENV} = '{raw}' is invalid"):
+        jobs.slots()
+
+
+@pytest.mark.parametrize("raw", ["0", "abc", "nan", "1e6"])
+def test_a_bad_limit_is_refused_with_its_name(monkeypatch, raw):
+    monkeypatch.setenv(jobs.LIMIT_ENV, raw)
+    with pytest.raises(ValueError, match=f"{jobs.LIMIT_ENV} = '{raw}' is invalid"):
+        jobs.time_limit()
+
+
+def test_the_default_slots_leave_a_core_to_the_sliders(monkeypatch):
+    monkeypatch.delenv(jobs.JOBS_ENV)
+    monkeypatch.setattr(jobs.workers, "cpu_count", lambda: 2)
+    assert jobs.slots() == 1
+    monkeypatch.setattr(jobs.workers, "cpu_count", lambda: 1)
+    assert jobs.slots() == 1
+    monkeypatch.setattr(jobs.workers, "cpu_count", lambda: 8)
+    assert jobs.slots() == 7
