@@ -17,6 +17,7 @@ import argparse
 import contextlib
 import dataclasses
 import os
+import shlex
 import shutil
 import sys
 import tempfile
@@ -386,6 +387,14 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--pareto", nargs="+", default=["mass", "deflection", "mpd"],
                    choices=["area", "mass", "deflection", "mpd"], metavar="MEASURE",
                    help="measures of the Pareto front (default mass deflection mpd)")  # fmt: skip
+    text = ("a self-contained HTML report of the study (interactive figures, tables, every "
+            "convention, the paper's findings, the design file), which opens offline")  # fmt: skip
+    rep = sub.add_parser("report", parents=[common], help=text, description=text
+                         + "; --out is the HTML file (default crosslink-report.html, '-' for "
+                         "standard output)")  # fmt: skip
+    rep.add_argument("--link", metavar="URL",
+                     help="the dashboard address that reopens these settings, written into "
+                          "the report as a link")  # fmt: skip
     text = "list the section families, their dimensions and units (for design files)"
     sub.add_parser("sections", help=text, description=text)
     return parser
@@ -601,7 +610,11 @@ def _check_out(out: str | None) -> None:
 
 
 def _write(frame: pd.DataFrame, out: str | None) -> None:
-    text = table_csv(frame)
+    _write_text(table_csv(frame), out, f"{len(frame)} rows")
+
+
+def _write_text(text: str, out: str | None, what: str) -> None:
+    """``text`` to standard output (``-``) or the file ``out``, saying ``what`` was written."""
     if out == "-":
         _say(text.removesuffix("\n"))
     elif out is not None:
@@ -614,7 +627,7 @@ def _write(frame: pd.DataFrame, out: str | None) -> None:
                 out,
                 f"a writable file path ({err.strerror or err}); the file was not changed",
             ) from None
-        _say(f"wrote {len(frame)} rows to {out}")
+        _say(f"wrote {what} to {out}")
 
 
 def _print_study(result: StudyResult) -> None:
@@ -706,6 +719,7 @@ def _complain(line: str) -> None:
 def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.argv = list(sys.argv[1:] if argv is None else argv)
     try:
         if args.command == "sections":
             _say(_families())
@@ -724,10 +738,14 @@ def _main(argv: Sequence[str] | None) -> int:
                 return _report_sobol(args, design.sections, design.cases, design.options)
             if args.command == "allocate":
                 return _report_allocate(args, design.sections, design.cases, design.options)
+            if args.command == "report":
+                return _report_html(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
             return _report(args, result)
         if args.command == "allocate":
             return _report_allocate(args, _sections(args), _cases(args), _study_options(args))
+        if args.command == "report":
+            return _report_html(args, _sections(args), _cases(args), _study_options(args))
         if args.command == "sobol":
             if args.method:
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -904,6 +922,30 @@ def _named(fn: Any, flags: dict[str, str], *pos: Any, **kw: Any) -> Any:
             raise InvalidParameterError(flags[err.parameter], err.value, err.valid,
                                         err.hint) from None  # fmt: skip
         raise
+
+
+def _report_html(
+    args: argparse.Namespace, sections: Mapping[str, Section], cases: Mapping[str, Case],
+    options: StudyOptions,
+) -> int:  # fmt: skip
+    """`crosslink report`: the study as one self-contained HTML file."""
+    from .report import study_report
+
+    for flag, value in (("--method", args.method), ("--seed", args.seed)):
+        if value:
+            raise InvalidParameterError(flag, value, "left out with report (it reports the "
+                                        "worst-case study)")  # fmt: skip
+    _refuse_unused(args, "epsilon", "samples", why="it reports the worst-case study")
+    try:
+        how = "crosslink " + " ".join(map(shlex.quote, args.argv))
+        text = study_report(sections, cases, options, link=args.link, how=how)
+    except InvalidParameterError as err:
+        if err.parameter == "link":
+            raise InvalidParameterError("--link", args.link, err.valid) from None
+        raise
+    out = "crosslink-report.html" if args.out is None else args.out
+    _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
+    return _flushed(args)
 
 
 def _refuse_unused(args: argparse.Namespace, *dests: str, why: str) -> None:

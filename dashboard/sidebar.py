@@ -16,6 +16,7 @@ import contextlib
 import contextvars
 import dataclasses
 import math
+import urllib.parse
 from collections.abc import Callable, Iterator
 from typing import Any, NoReturn, cast
 
@@ -23,6 +24,8 @@ import streamlit as st
 
 import crosslink
 from crosslink import multilink, planar
+from crosslink.presets import case_label
+from crosslink.report import study_report
 from crosslink.sections import SECTION_TYPES
 
 from . import custom, style
@@ -537,6 +540,7 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
     errors = inputs.errors
     sb.header("Settings")
     sb.caption("Every setting is kept in the page's address: copy it to share these settings.")
+    report_slot = sb.container()  # filled last, when the address holds every setting
     P.flag(sb, P.EXACT)
     notes = st.session_state.pop(P.NOTICES, None)
     if notes:  # the link's own text goes to a text-only element, never into markdown
@@ -563,3 +567,38 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
     _group(sb, "custom", f"Your sections ({mine} of {custom.MAX_CUSTOM})", False,
            (*custom.KEYS, _FORM_ERROR), errors, _custom_inputs(values, solved))  # fmt: skip
     P.sync_url(values)
+    _report_button(report_slot, inputs)
+
+
+def _report_button(box: Any, inputs: Inputs) -> None:
+    """One click: the HTML report of these settings (built in a worker when clicked).
+
+    The report is :func:`crosslink.report.study_report`'s, as ``crosslink report`` makes it,
+    with the address that reopens these settings.
+    """
+    ready = inputs.ready and inputs.arm is None
+    why = ("" if ready else "Fix the setting marked below first." if not inputs.ready
+           else "The report covers the one-link arm (Arm: one link, open loop).")  # fmt: skip
+    link = None
+    base = st.context.url
+    if base:
+        query = urllib.parse.urlencode(st.query_params.to_dict())
+        link = base + ("?" + query if query else "")
+    sections, case, options = dict(inputs.sections), inputs.case, inputs.options
+
+    def build() -> str:
+        from dashboard import workers
+
+        assert case is not None  # ready
+        return workers.run(study_report, sections, {case_label(case): case}, options,
+                           link=link, how="the crosslink dashboard")  # fmt: skip
+
+    box.download_button(
+        "Report of these settings (HTML)", data=build, file_name="crosslink-report.html",
+        mime="text/html", key="dl_report", on_click="ignore", disabled=not ready,
+        icon=":material/description:", width="stretch",
+        help=why or "A self-contained HTML file (about 5 MB) that opens offline: the sections, "
+        "the case, every convention, the figures (interactive) and tables, the paper's findings, "
+        "the design file and the link that reopens these settings. `crosslink report` makes the "
+        "same from the command line.",
+    )  # fmt: skip

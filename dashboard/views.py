@@ -15,6 +15,7 @@ import crosslink
 import crosslink.cost
 from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
+from crosslink.report import results_table as report_results_table
 from crosslink.study import combined_warning
 
 from . import compute, style
@@ -27,24 +28,8 @@ T = TypeVar("T")
 
 
 def results_table(result: crosslink.StudyResult) -> pd.DataFrame:
-    """The study table in display units, one row per section."""
-    df = result.to_dataframe()
-    return pd.DataFrame(
-        {
-            "section": df["section"].str.replace("_", " "),
-            "case": df["case"],
-            "runs": df["n_runs"],
-            "MPP x − target [mm]": df["dx"] * MM,
-            "MPP y − target [mm]": df["dy"] * MM,
-            "MPD [mm]": df["mpd"] * MM,
-            "semi-major [mm]": df["semi_major"] * MM,
-            "semi-minor [mm]": df["semi_minor"] * MM,
-            "area [mm²]": df["area"] * MM2,
-            "max Mahalanobis [σ]": df["max_mahalanobis"],
-            "ellipse holds all runs": df["encloses_all"],
-            "warning": df["warning"].where(df["warning"] == "", "see warning above"),
-        }
-    )
+    """The study table in display units, one row per section (the report's table too)."""
+    return report_results_table(result)
 
 
 def numbers_table(table: pd.DataFrame, key: str) -> None:

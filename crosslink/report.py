@@ -1,0 +1,279 @@
+"""A self-contained HTML report of a study: to hand out, to open offline, to print.
+
+:func:`study_report` runs the worst-case study of some sections in some cases (and the
+paper's own study under the same conventions, for its findings) and writes one HTML file:
+the settings and every convention (with its default, so a changed one stands out), the
+sections to scale, per case the worst-case runs with the MPP and ellipses, the MPP close-up
+and the MPD and area bars as interactive Plotly figures, the results table in display
+units, the paper's findings with our verdicts, the design file that makes
+``crosslink study --design`` compute the same table, and the dashboard link that reopens
+the settings when one is given. plotly.js is embedded, so the file needs no network: it
+opens in a browser offline (a test checks that it makes no request).
+
+The dashboard's report button and ``crosslink report`` both call this function, so they
+give the same figures and tables for the same settings.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime as dt
+import html
+import json
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import pandas as pd
+
+from . import __version__
+from .case import Case
+from .designfile import write_design
+from .errors import CrosslinkError, InvalidParameterError
+from .paper import check_findings
+from .sections import Section
+from .study import StudyOptions, StudyResult, _options, run_study
+
+__all__ = ["CONVENTIONS", "conventions_table", "results_table", "study_report"]
+
+MM, MM2 = 1e3, 1e6
+
+#: The conventions the paper leaves open, by StudyOptions field, in words.
+CONVENTIONS = {
+    "link_length": "link length l [m]",
+    "density": "density ρ [kg/m³]",
+    "material": "material (E, yield strength)",
+    "in_plane_axis": "section axis in the plane of motion",
+    "tolerances.dimension": "dimension band [fraction of nominal]",
+    "tolerances.length": "link-length band [fraction]",
+    "tolerances.torque": "torque band [fraction]",
+    "tolerances.youngs_modulus": "Young's modulus band [fraction]",
+    "tolerances.sigma_level": "a band's half-width is this many σ",
+    "tolerances.worst_case_level": "worst-case corners at μ ± this many σ",
+    "torque_error": "how the torque error is applied",
+    "covariance": "covariance of the runs (sample or population)",
+    "ellipse_scale": "ellipse size [σ]",
+    "include_length_sensitivity": "L includes the link length's sensitivity",
+    "elastic": "end point includes the link's static deflection",
+    "nonlinearity_limit": "validity limit of the linear reading [–]",
+    "solver.method": "ODE solver",
+    "solver.rtol": "solver relative tolerance",
+    "solver.atol": "solver absolute tolerance [rad]",
+}
+
+
+def _field(options: Any, path: str) -> Any:
+    value = options
+    for part in path.split("."):
+        value = getattr(value, part)
+    return value
+
+
+def _text(value: Any) -> str:
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        fields = dataclasses.fields(value)
+        return ", ".join(f"{f.name} {getattr(value, f.name)!r}" for f in fields)
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def conventions_table(options: StudyOptions) -> pd.DataFrame:
+    """Every convention the paper leaves open: its value, crosslink's default, whether changed."""
+    default = StudyOptions()
+    rows = []
+    for path, words in CONVENTIONS.items():
+        value, base = _text(_field(options, path)), _text(_field(default, path))
+        rows.append({"convention": words, "value": value, "default": base,
+                     "changed": "changed" if value != base else ""})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def results_table(result: StudyResult) -> pd.DataFrame:
+    """The study's table in display units (mm, mm²), one row per section × case."""
+    df = result.to_dataframe()
+    return pd.DataFrame({
+        "section": df["section"].str.replace("_", " "),
+        "case": df["case"],
+        "runs": df["n_runs"],
+        "MPP x − target [mm]": df["dx"] * MM,
+        "MPP y − target [mm]": df["dy"] * MM,
+        "MPD [mm]": df["mpd"] * MM,
+        "semi-major [mm]": df["semi_major"] * MM,
+        "semi-minor [mm]": df["semi_minor"] * MM,
+        "area [mm²]": df["area"] * MM2,
+        "max Mahalanobis [σ]": df["max_mahalanobis"],
+        "ellipse holds all runs": df["encloses_all"],
+        "warning": df["warning"].where(df["warning"] == "", "see warning above"),
+    })  # fmt: skip
+
+
+def _beam_table(result: StudyResult) -> pd.DataFrame:
+    return pd.DataFrame({
+        "section": [r.section_name.replace("_", " ") for r in result.results],
+        "case": [r.case_name for r in result.results],
+        "mass [kg]": [r.beam.mass for r in result.results],
+        "EI [N·m²]": [r.beam.bending_stiffness for r in result.results],
+        "deflection, horizontal [mm]": [r.beam.worst_static_deflection * MM
+                                        for r in result.results],
+        "peak stress [MPa]": [r.beam.peak_stress / 1e6 for r in result.results],
+        "safety factor [–]": [r.beam.safety_factor for r in result.results],
+        "f₁ [Hz]": [r.beam.first_frequency for r in result.results],
+        "TI [kg·m²]": [r.sensitivity.total_inertia for r in result.results],
+        "L [–]": [r.sensitivity.vector_length for r in result.results],
+    })  # fmt: skip
+
+
+def _table_html(frame: pd.DataFrame) -> str:
+    def number(x: float) -> str:
+        return f"{x:.4g}"
+
+    return frame.to_html(index=False, escape=True, border=0, float_format=number,
+                         classes="table", na_rep="")  # fmt: skip
+
+
+_STYLE = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 0 auto;
+       max-width: 1200px; padding: 1rem 1.5rem; color: #1b1b1b; line-height: 1.45; }
+h1 { font-size: 1.8rem; } h2 { margin-top: 2.2rem; border-bottom: 1px solid #ccc; }
+.table { border-collapse: collapse; font-size: 0.9rem; margin: 0.5rem 0; display: block;
+         overflow-x: auto; }
+.table th, .table td { border-bottom: 1px solid #ddd; padding: 0.25rem 0.6rem;
+                       text-align: left; vertical-align: top; }
+.warning { background: #fff4e5; border-left: 4px solid #e69f00; padding: 0.5rem 0.8rem; }
+pre { background: #f4f4f4; padding: 0.8rem; overflow-x: auto; font-size: 0.85rem; }
+.figure { margin: 1rem 0; }
+@media print { .figure { break-inside: avoid; } }
+"""
+
+
+def study_report(
+    sections: Mapping[str, Section] | None = None,
+    cases: Any = None,
+    options: StudyOptions | None = None,
+    *,
+    link: str | None = None,
+    generated: dt.datetime | None = None,
+    how: str = "",
+) -> str:
+    """The HTML report of the worst-case study of ``sections`` in ``cases``.
+
+    Parameters
+    ----------
+    sections, cases, options
+        As :func:`crosslink.run_study` (default: the paper's six, its four cases, the
+        default conventions).
+    link : str, optional
+        The dashboard address that reopens these settings (written as a link).
+    generated : datetime, optional
+        When it was made (default now, UTC); a test fixes it to compare two reports.
+    how : str
+        How it was made, in words (e.g. the command line), shown under the title.
+
+    Returns
+    -------
+    str
+        The whole HTML document, plotly.js included (about 4.7 MB).
+
+    Raises
+    ------
+    InvalidParameterError, ComputationTimeout, IntegrationError
+        As :func:`crosslink.run_study`.
+    """
+    from plotly.offline import get_plotlyjs
+
+    from .figures import bar_figure, end_effector_figure, mpp_figure, sections_figure
+
+    web = ("http://", "https://")
+    if link is not None and (not isinstance(link, str) or not link.startswith(web)):
+        raise InvalidParameterError("link", link, "an http:// or https:// address")
+    opts = _options(options, {})
+    result = run_study(None if sections is None else dict(sections), cases, opts)
+    when = (generated or dt.datetime.now(dt.UTC)).strftime("%Y-%m-%d %H:%M UTC")
+    study_sections = {r.section_name: r.section for r in result.results}
+    study_cases: dict[str, Case] = {r.case_name: r.case for r in result.results}
+
+    figures: list[tuple[str, Any]] = []
+
+    def figure(fig: Any) -> str:
+        figures.append((f"figure-{len(figures) + 1}", fig))
+        return f'<div class="figure" id="{figures[-1][0]}"></div>'
+
+    e = html.escape
+    parts = [f"<h1>crosslink report: {len(study_sections)} sections, "
+             f"{len(study_cases)} case{'s' if len(study_cases) > 1 else ''}</h1>",
+             f"<p>Made {e(when)} by crosslink {e(__version__)}{e(', ' + how) if how else ''}. "
+             "The worst-case technique of B. Naveen and B. K. Rout, <i>Performance Evaluation "
+             "of Manipulators with Links of Different Cross Sections</i>, Materials Today: "
+             "Proceedings 4 (2017) 1778–1787: every combination of the uncertain parameters at "
+             "μ ± kσ, open loop, their mean end point (MPP), its distance from the target (MPD)"
+             " and the performance ellipse.</p>"]  # fmt: skip
+    if link:
+        parts.append(f'<p>Reopen these settings in the dashboard: <a href="{e(link)}">'
+                     f"{e(link)}</a></p>")  # fmt: skip
+    parts.append("<h2>Cases</h2>")
+    parts.append(_table_html(pd.DataFrame([{
+        "case": name, "motion time T [s]": c.motion_time, "payload [kg]": c.payload_mass,
+        "gravity [m/s²]": c.gravity, "θf [deg]": round(math.degrees(c.theta_final), 6),
+    } for name, c in study_cases.items()])))  # fmt: skip
+    parts.append("<h2>Conventions</h2><p>What the paper leaves open, as this report takes "
+                 "it; <i>changed</i> marks a value that differs from crosslink's "
+                 "default.</p>")  # fmt: skip
+    parts.append(_table_html(conventions_table(opts)))
+    parts.append("<h2>The sections</h2>")
+    parts.append(figure(sections_figure(study_sections)))
+
+    for case_name in study_cases:
+        rows = [r for r in result.results if r.case_name == case_name]
+        parts.append(f"<h2>Case {e(case_name)}</h2>")
+        warned = next((r.validity.warning for r in rows if r.validity.warning), "")
+        if warned:
+            parts.append(f'<p class="warning">{e(warned)}</p>')
+        names = [r.section_name for r in rows]
+        kinds = [r.section.kind for r in rows]
+        parts.append(figure(end_effector_figure(rows)))
+        parts.append(figure(mpp_figure(rows)))
+        parts.append(figure(bar_figure(names, [r.measures.mpd for r in rows],
+                                       "Most Probable Distance", "MPD [mm]", scale=MM,
+                                       kinds=kinds)))  # fmt: skip
+        parts.append(figure(bar_figure(names, [r.measures.area for r in rows], "Ellipse area",
+                                       "area [mm²]", scale=MM2, kinds=kinds)))  # fmt: skip
+
+    parts.append("<h2>Results</h2>")
+    parts.append(_table_html(results_table(result)))
+    parts.append("<h2>The link as a beam, and its inertia</h2>")
+    parts.append(_table_html(_beam_table(result)))
+
+    parts.append("<h2>The paper's findings, under these conventions</h2>")
+    try:
+        findings = check_findings(run_study(None, None, opts))
+    except CrosslinkError as err:
+        parts.append(f"<p>Not evaluated: the paper's own study did not run under these "
+                     f"conventions ({e(str(err))}).</p>")  # fmt: skip
+    else:
+        verdict = {True: "reproduced", False: "not reproduced", None: "not evaluated"}
+        parts.append(_table_html(pd.DataFrame([
+            {"": f.key, "the paper states": f.claim, "our result": verdict[f.reproduced],
+             "our numbers": f.evidence} for f in findings])))  # fmt: skip
+        parts.append("<p>We report what our model gives and do not tune toward the paper.</p>")
+
+    parts.append("<h2>To compute it again</h2><p>This design file makes <code>crosslink "
+                 "study --design FILE</code> compute the results table above (SI "
+                 "units).</p>")  # fmt: skip
+    parts.append(f"<pre>{e(write_design(study_sections, study_cases, opts))}</pre>")
+
+    config = {"displaylogo": False, "responsive": True}
+    scripts = [
+        f"Plotly.newPlot({json.dumps(div)}, {fig.to_json()}, {json.dumps(config)});"
+        for div, fig in figures
+    ]
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
+        f"<title>crosslink report</title><style>{_STYLE}</style>"
+        f"<script>{get_plotlyjs()}</script></head><body>\n"
+        + "\n".join(parts)
+        + "\n<script>\n"
+        + "\n".join(scripts)
+        + "\n</script>\n</body></html>\n"
+    )
