@@ -10,10 +10,10 @@ it has a band, the torque error) gets a symmetric half-width t_i, a fraction of 
 nominal value, read as the study reads a band (normal, σ_i = t_i x_i / σ-level). The cost
 is the reciprocal model Σ c_i / t_i (Chase & Greenwood; weights c_i as inputs, default 1):
 a tolerance twice as tight costs twice as much. The requirement is
-P(|e| ≤ ε) ≥ p (e: the tip's miss of the target, ε a radius, p e.g. 0.9973).
+P(‖e‖ ≤ ε) ≥ p (e: the tip's miss of the target, ε a radius, p e.g. 0.9973).
 
 1. Linearise the tip at the nominal design (the complex-step Jacobian J of the first-order
-   method), so that e ~ N(0, J diag(σ²) Jᵀ) and P(|e| ≤ ε) is a one-dimensional integral
+   method), so that e ~ N(0, J diag(σ²) Jᵀ) and P(‖e‖ ≤ ε) is a one-dimensional integral
    over the ellipse's two principal variances, evaluated by Gauss–Legendre quadrature.
 2. Minimise the cost over log t_i within [``min_tolerance``, ``max_tolerance``] under that
    requirement (SciPy's SLSQP).
@@ -57,13 +57,13 @@ _SCALE_STEPS = 8
 
 
 def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> float:
-    """P(|e| ≤ ε) for e ~ N(mean, cov) in the plane [–].
+    """P(‖e‖ ≤ ε) for e ~ N(mean, cov) in the plane [–].
 
     ``cov`` [m²] is 2 × 2, symmetric and positive semi-definite; ``epsilon`` [m] > 0;
     ``mean`` [m] the error's mean (the tip's miss at the nominal design). In the principal
     axes (variances λ₁ ≥ λ₂, the mean at (m₁, m₂)),
     P = ∫ φ((x₁ − m₁)/√λ₁)/√λ₁ [Φ((c − m₂)/√λ₂) − Φ((−c − m₂)/√λ₂)] dx₁ with
-    c = √(ε² − x₁²), over |x₁| ≤ ε within 9 √λ₁ of m₁, written with x₁ = ε sin u so that
+    c = √(ε² − x₁²), over abs(x₁) ≤ ε within 9 √λ₁ of m₁, written with x₁ = ε sin u so that
     the integrand stays smooth at the circle's edge, by Gauss–Legendre quadrature.
 
     Examples
@@ -131,7 +131,7 @@ class Allocation:
     cost, reference_cost : float
         Σ c_i / t_i of the allocation and of the reference [–].
     epsilon, target : float
-        The requirement: P(|e| ≤ ε [m]) ≥ target.
+        The requirement: P(‖e‖ ≤ ε [m]) ≥ target.
     p_linear : float
         The linear model's P at the allocation [–].
     p, p_low, p_high : float
@@ -228,7 +228,7 @@ def allocate_tolerances(
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> Allocation:
-    """The widest tolerances, by Σ c_i / t_i, such that P(|e| ≤ ε) ≥ ``target``.
+    """The widest tolerances, by Σ c_i / t_i, such that P(‖e‖ ≤ ε) ≥ ``target``.
 
     Parameters
     ----------

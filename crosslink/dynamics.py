@@ -9,7 +9,7 @@ torque τ_in(t) from rest at θ = 0:
     θ̈ = (τ_in(t) - G' cos θ) / M11'
 
 where τ_in = (1 + δ) τ_nom for the ``"relative"`` torque-error model, or
-τ_in = τ_nom + δ max|τ_nom| for the ``"peak"`` (pull-out torque) model.
+τ_in = τ_nom + δ max abs(τ_nom) for the ``"peak"`` (pull-out torque) model.
 
 In normalised time s = t / T both models take one form,
 
@@ -149,7 +149,7 @@ def nominal_torque(
 
 
 def peak_torque(trajectory: QuinticTrajectory, inertia: float, gravity_coeff: float) -> float:
-    """Peak over the motion of |τ_nom(t)| [N·m], the paper's "pull-out torque"."""
+    """Peak over the motion of abs(τ_nom(t)) [N·m], the paper's "pull-out torque"."""
     T = trajectory.motion_time
     s = np.linspace(0.0, 1.0, 2049)
     mag = np.abs(nominal_torque(trajectory, inertia, gravity_coeff, s * T))
@@ -208,9 +208,9 @@ def run_coefficients(
     torque_error : numpy.ndarray
         Each run's torque error δ [fraction].
     model : {"relative", "peak"}
-        δ is a fraction of τ_nom(t) or of max|τ_nom| (``torque_peak``).
+        δ is a fraction of τ_nom(t) or of max abs(τ_nom) (``torque_peak``).
     torque_peak : float, optional
-        max|τ_nom| [N·m]; computed if not given and needed.
+        max abs(τ_nom) [N·m]; computed if not given and needed.
 
     Returns
     -------

@@ -1146,7 +1146,7 @@ def pareto_figure(
     ``front`` a boolean per row (:func:`crosslink.sweep.pareto_front`). Each point's
     ``customdata`` is its row's position in ``frame``, so a selection can name the design.
     ``reference`` (optional) has a ``section`` column and the two measures: the paper's six,
-    drawn as labelled diamonds.
+    drawn as diamonds named on hover.
     """
     for name, value in (("x", x), ("y", y)):
         if value not in DESIGN_AXES:
@@ -1185,8 +1185,10 @@ def pareto_figure(
     if reference is not None:
         ref = _table_with("reference", reference, ["section", x, y])
         fig.add_trace(go.Scatter(
-            x=ref[x] * x_scale, y=ref[y] * y_scale, mode="markers+text",
-            text=[_label(s) for s in ref["section"]], textposition="top center",
+            # named on hover, not in text: at equal mass their labels would print over
+            # each other
+            x=ref[x] * x_scale, y=ref[y] * y_scale, mode="markers",
+            text=[_label(s) for s in ref["section"]],
             marker={"symbol": "diamond-open", "size": 12, "color": NEUTRAL,
                     "line": {"width": 2}},
             name="the paper's six", hovertemplate="%{text}<br>%{x:.4g}, %{y:.4g}<extra></extra>",

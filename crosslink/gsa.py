@@ -25,7 +25,7 @@ JOSS 2 (2017) 97, doi:10.21105/joss.00097; T. Iwanaga, W. Usher and J. Herman, S
   for the torque's first-order index of the distance at N = 4096).
 * **Morris screening** (M. D. Morris, Technometrics 33 (1991) 161-174), a cheap first look:
   r one-at-a-time trajectories over each parameter's band (uniform between its edges, since
-  the Morris grid's end levels would be ±∞ under a normal), μ* (mean |elementary effect|)
+  the Morris grid's end levels would be ±∞ under a normal), μ* (mean absolute elementary effect)
   ranking the parameters at r (D + 1) runs.
 
 The outputs of the one-link study are the tip's error from the target, as its distance
@@ -333,7 +333,7 @@ def sobol_indices(
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class MorrisResult:
-    """Morris screening of one output: μ* (mean |elementary effect|), its interval, σ.
+    """Morris screening of one output: μ* (mean absolute elementary effect), its interval, σ.
 
     Attributes
     ----------

@@ -43,7 +43,7 @@ class EllipseMeasures:
     dx, dy : float
         Signed components MPP - target [m].
     mpd : float
-        Most probable distance |MPP - target| [m] (Eq. 11-12).
+        Most probable distance ‖MPP − target‖ [m] (Eq. 11-12).
     covariance : tuple of tuple of float
         2x2 covariance matrix [m²] (Eq. 13).
     eigenvalues : tuple of float

@@ -25,7 +25,7 @@ Objectives (:data:`OBJECTIVES`, all minimised, SI):
 - ``area`` [m²] (not with an equal-area constraint);
 - ``deflection``: the static tip deflection at the worst pose (arm horizontal) [m];
 - ``mass``: ρ A l [kg];
-- ``miss``: 1 − P(|e| ≤ ε), from a fixed scrambled Sobol' sample of the tolerances (the
+- ``miss``: 1 − P(‖e‖ ≤ ε), from a fixed scrambled Sobol' sample of the tolerances (the
   same points for every design, so the search compares designs, not samples) [–].
 """
 
@@ -224,7 +224,7 @@ def evaluate_designs(
     """Every one of :data:`MEASURES` for each section in one case, batched.
 
     ``mpd`` runs the worst-case study (all sections' runs in one integration); ``epsilon``
-    [m], if given, adds ``miss`` = 1 − P(|e| ≤ ε) from ``samples`` scrambled Sobol'
+    [m], if given, adds ``miss`` = 1 − P(‖e‖ ≤ ε) from ``samples`` scrambled Sobol'
     points of the tolerances drawn with ``seed`` (the same draw for every section).
     """
     opts = _options(options, {})

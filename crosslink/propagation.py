@@ -504,7 +504,7 @@ def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | No
 def probability_within(
     points: np.ndarray, target: Any, epsilon: float, confidence: float = 0.95
 ) -> tuple[float, float, float]:
-    """P(|end − target| <= ε) estimated from sample points, with its Wilson interval.
+    """P(‖end − target‖ ≤ ε) estimated from sample points, with its Wilson interval.
 
     Parameters
     ----------

@@ -94,7 +94,7 @@ class StudyOptions:
         Bands of dimensions, length and torque, σ level and worst-case level.
     torque_error : {"relative", "peak"}
         The torque error is a fraction of the instantaneous nominal torque (default)
-        or of its peak |τ_nom| over the motion (the paper's "pull-out torque").
+        or of its peak magnitude max abs(τ_nom) over the motion (the paper's "pull-out torque").
     covariance : {"sample", "population"}
         Covariance of the end positions divided by N - 1 (default, MATLAB's ``cov``)
         or by N.
@@ -239,7 +239,7 @@ class CaseResult:
     nominal_end_position : tuple of float
         End position of the run with every parameter at its nominal value [m].
     torque_peak : float or None
-        max |τ_nom| over the motion [N·m] for the "peak" torque-error model (None for
+        max abs(τ_nom) over the motion [N·m] for the "peak" torque-error model (None for
         "relative", which does not need it; see :func:`crosslink.dynamics.peak_torque`).
     measures : EllipseMeasures
     sensitivity : Sensitivity

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Install everything the test suite needs, then lint and run the whole suite.
+# Install everything the test suite needs, then lint, type-check, build the docs and run the
+# whole suite.
 #   - Python packages: into .venv, from requirements-dev.txt (pinned);
 #   - Chromium for the browser tests: Debian's package (needs root or sudo), because
 #     `playwright install` cannot download browsers here. Without it those tests FAIL.
@@ -29,4 +30,7 @@ python3 -m venv .venv
 .venv/bin/python -m pip install --quiet -r requirements-dev.txt -e .
 .venv/bin/python -m ruff check .
 .venv/bin/pyright
+# the documentation site, warnings as errors, every gallery example run (docs/examples/)
+rm -rf docs/_build docs/auto_examples docs/sg_execution_times.rst
+MPLBACKEND=Agg .venv/bin/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 .venv/bin/python -m pytest "$@"
