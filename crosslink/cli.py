@@ -22,7 +22,7 @@ import shutil
 import sys
 import tempfile
 import zlib
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any, cast, overload
 
 import numpy as np
@@ -70,6 +70,7 @@ from .propagation import (
 from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
 from .sweep import pareto_front, print_progress, sweep_designs
+from .tasks import connected
 from .uncertainty import Band, Tolerances
 
 __all__ = ["build_parser", "main"]
@@ -315,6 +316,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="Morris screening instead (μ* over each tolerance band, R trajectories from 2 to "
         "1000: R (D + 1) runs), the cheap first look",
     )
+    sobol.add_argument("--scheduler", default="serial", metavar="WHERE",
+                       help="where the 8 scramblings' batches run: serial (default), local (a "
+                            "Dask LocalCluster of this machine's cores) or a Dask scheduler's "
+                            "address; the indices are the same")  # fmt: skip
     text = ("which dimensions are best: minimise an objective over one family's dimensions "
             "(differential evolution) at the paper's equal area or under a mass budget, with "
             "strength and stiffness limits; one row per family × case, beside the paper's "
@@ -344,6 +349,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="differential evolution's generations (default 40)")  # fmt: skip
     g.add_argument("--population", type=int, default=12, metavar="P",
                    help="members per free dimension (default 12)")  # fmt: skip
+    g.add_argument("--scheduler", default="serial", metavar="WHERE",
+                   help="where each generation's designs are evaluated: serial (default), "
+                        "local (a Dask LocalCluster) or a Dask scheduler's address")  # fmt: skip
+    g.add_argument("--chunk", type=int, metavar="C",
+                   help="designs per task (default: one task per generation); the same C "
+                        "gives the same optimum on every scheduler")  # fmt: skip
     text = ("how loose may each tolerance be: the widest bands, by the reciprocal cost "
             "Σ c_i/t_i, with P(|end - target| <= --epsilon) >= --target, confirmed by a Monte "
             "Carlo; one row per section × case × parameter, beside the options' own "
@@ -897,11 +908,14 @@ def _report_optimise(args: argparse.Namespace) -> int:
                 "epsilon": "--epsilon",
                 "samples": "--samples",
                 "seed": "--seed",
+                "scheduler": "--scheduler",
+                "chunk": "--chunk",
             }
             r = _named(optimise_section, flags, family, case, args.objective,
                        constraints[family], options, epsilon=args.epsilon,
                        samples=args.samples, seed=seed, generations=args.generations,
-                       population=args.population)  # fmt: skip
+                       population=args.population, scheduler=args.scheduler,
+                       chunk=args.chunk)  # fmt: skip
             rows.append({"case": case_name, **r.row()})
             lines.append(f"case {case_name}, {r.summary()}")
     frame = pd.DataFrame(rows)
@@ -1078,28 +1092,45 @@ def _report_sobol(
             except InvalidParameterError as err:
                 raise InvalidParameterError(flag, value, err.valid) from None
     frames, lines = [], []
-    for case_name, case in cases.items():
-        for name, section in sections.items():
-            rng = _row_seed(args.seed, name, case_name, "sobol")
-            if args.morris is not None:
-                screened = link_morris(section, case, args.morris, rng, options, name=name)
-                frame = pd.concat([m.frame() for m in screened.values()], ignore_index=True)
-                frame.insert(0, "case", case_name)
-                frame.insert(0, "section", name)
-                frames.append(frame)
-                lines += [f"{name}, case {case_name}, {out}: by μ* "
-                          + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
-                continue
-            study = link_sobol(section, case, args.samples, rng, options, name=name)
-            frames.append(study.frame())
-            lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
-                         f"{study.seconds:.2f} s):")  # fmt: skip
-            lines += ["  " + s.summary() for s in study.indices.values()]
+    if args.morris is not None and args.scheduler != "serial":
+        raise InvalidParameterError("--scheduler", args.scheduler, "left out with --morris "
+                                    "(a screening is one small batch)")  # fmt: skip
+    with _named_scheduler(args.scheduler) as client:
+        for case_name, case in cases.items():
+            for name, section in sections.items():
+                rng = _row_seed(args.seed, name, case_name, "sobol")
+                if args.morris is not None:
+                    screened = link_morris(section, case, args.morris, rng, options, name=name)
+                    frame = pd.concat([m.frame() for m in screened.values()], ignore_index=True)
+                    frame.insert(0, "case", case_name)
+                    frame.insert(0, "section", name)
+                    frames.append(frame)
+                    lines += [f"{name}, case {case_name}, {out}: by μ* "
+                              + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
+                    continue
+                study = link_sobol(section, case, args.samples, rng, options, name=name,
+                                   scheduler=client)  # fmt: skip
+                frames.append(study.frame())
+                lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
+                             f"{study.seconds:.2f} s):")  # fmt: skip
+                lines += ["  " + s.summary() for s in study.indices.values()]
     frame = pd.concat(frames, ignore_index=True)
     if args.out != "-":
         _say("\n".join(lines))
     _write(frame, args.out)
     return _flushed(args)
+
+
+@contextlib.contextmanager
+def _named_scheduler(scheduler: str) -> Iterator[Any]:
+    """:func:`crosslink.tasks.connected`, its errors named by the --scheduler flag."""
+    try:
+        with connected(scheduler) as client:
+            yield client
+    except InvalidParameterError as err:
+        if err.parameter == "scheduler":
+            raise InvalidParameterError("--scheduler", err.value, err.valid) from None
+        raise
 
 
 def _flushed(args: argparse.Namespace) -> int:

@@ -62,6 +62,7 @@ from .study import (
     _resolve_cases,
     _resolve_sections,
 )
+from .tasks import one_blas_thread, run_tasks
 
 __all__ = [
     "DISTRIBUTIONS",
@@ -239,6 +240,7 @@ def sobol_indices(
     seed: int | np.random.Generator | None = None,
     outputs: Sequence[str] = ("y",),
     progress: Callable[[int, int], None] | None = None,
+    scheduler: Any = "serial",
 ) -> dict[str, SobolIndices]:
     """First-order and total Sobol' indices of any vectorised model, through SALib.
 
@@ -259,6 +261,9 @@ def sobol_indices(
     progress : callable, optional
         Called as ``progress(done, total)`` after each of the :data:`REPLICATES`
         scramblings has been run through the model (each is one call of ``model``).
+    scheduler : "serial", "local", an address, or a ``distributed.Client``
+        Where the scramblings' model calls run (:func:`crosslink.tasks.run_tasks`): each
+        is one task, with one BLAS thread, so every scheduler gives the same indices.
 
     Returns
     -------
@@ -297,13 +302,12 @@ def sobol_indices(
         warnings.simplefilter("ignore", UserWarning)  # scipy's power-of-two notice
         parts_x = [sobol_sample.sample(problem, n // REPLICATES, calc_second_order=False,
                                        seed=rng) for _ in range(REPLICATES)]  # fmt: skip
-    # one model call per scrambling: a run's batch-mates are the same with or without a
-    # progress report, so the indices are too
-    parts_y = []
-    for k, part in enumerate(parts_x):
-        parts_y.append(_outputs(model, part, len(outputs)))
-        if progress is not None:
-            progress(k + 1, REPLICATES)
+    # one model call per scrambling, one task each: a run's batch-mates are the same
+    # whatever reports progress and wherever the tasks run, so the indices are too
+    if not callable(model):
+        raise InvalidParameterError("model", model, "a callable: X (runs × parameters) → Y")
+    calls = [(_outputs, model, part, len(outputs)) for part in parts_x]
+    parts_y, _ = run_tasks(one_blas_thread, calls, scheduler, progress)
     y = np.vstack(parts_y)
     d = problem["num_vars"]
     spread = student.ppf(0.5 + CONFIDENCE / 2, REPLICATES - 1) / math.sqrt(REPLICATES)
@@ -482,6 +486,7 @@ def link_sobol(
     options: StudyOptions | None = None,
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    scheduler: Any = "serial",
     **overrides: Any,
 ) -> SobolStudy:
     """Sobol' indices of the tip error and the deflection of one section in one case.
@@ -489,7 +494,8 @@ def link_sobol(
     The parameters are the worst-case study's (dimensions, link length, E if it has a
     band, torque error), normal as in :func:`crosslink.propagation.propagate`. ``samples``
     is N, a power of two: N (D + 2) runs of the batched forward dynamics, in
-    :data:`REPLICATES` batches; ``progress(done, total)`` is called after each.
+    :data:`REPLICATES` batches, each one task on ``scheduler`` (as :func:`sobol_indices`);
+    ``progress(done, total)`` is called after each.
 
     Raises
     ------
@@ -508,7 +514,8 @@ def link_sobol(
                                     "a band of some width for every parameter (a certain "
                                     "parameter has no index)")  # fmt: skip
     dists = [("norm", m, s) for m, s in zip(mean, sigma, strict=True)]
-    indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS, progress)
+    indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS, progress,
+                            scheduler)  # fmt: skip
     runs = check_base_samples(samples) * (len(group.names) + 2)
     return SobolStudy(group.section_name, group.case_name, indices, runs,
                       time.perf_counter() - start)  # fmt: skip

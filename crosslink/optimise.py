@@ -55,6 +55,7 @@ from .propagation import probability_within, propagate
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
 from .sections.base import MAX_DIMENSION, MIN_DIMENSION
 from .study import StudyOptions, _options, run_study
+from .tasks import connected, one_blas_thread, run_tasks
 
 __all__ = [
     "BOUND_FACTORS",
@@ -250,6 +251,15 @@ def evaluate_designs(
     return frame
 
 
+def _evaluate(
+    sections: Mapping[str, Section], case: Case, options: StudyOptions, mpd: bool,
+    epsilon: float | None, samples: int, seed: int,
+) -> pd.DataFrame:  # fmt: skip
+    """:func:`evaluate_designs` with positional arguments: one task of an optimisation."""
+    return evaluate_designs(sections, case, options, mpd=mpd, epsilon=epsilon,
+                            samples=samples, seed=seed)  # fmt: skip
+
+
 class _Designs:
     """The search space of one family: vector → section (or None when it is no shape)."""
 
@@ -334,6 +344,8 @@ def optimise_section(
     generations: int = 40,
     population: int = 12,
     progress: Callable[[int, int], None] | None = None,
+    scheduler: Any = "serial",
+    chunk: int | None = None,
 ) -> OptimumResult:
     """Minimise ``objective`` over the dimensions of ``family`` in ``case``.
 
@@ -361,6 +373,12 @@ def optimise_section(
         Called as ``progress(done, total)`` after each generation (``total`` =
         ``generations`` + 1, the last step being the paper's six); a search that converges
         early jumps to the end.
+    scheduler : "serial", "local", an address, or a ``distributed.Client``
+        Where each generation's designs are evaluated (:func:`crosslink.tasks.run_tasks`;
+        a local cluster is started once for the whole search).
+    chunk : int, optional
+        Designs per task (1 to 65,536); default one task per generation. The same
+        ``chunk`` gives the same optimum on every scheduler.
 
     Returns
     -------
@@ -396,9 +414,10 @@ def optimise_section(
             raise InvalidParameterError("epsilon", epsilon, "a radius > 0 m for the miss "
                                         "objective")  # fmt: skip
         epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
-    for name, value, low, high in (("generations", generations, 1, 1000),
-                                   ("population", population, 4, 100),
-                                   ("seed", seed, 0, 2**32 - 1)):  # fmt: skip
+    integers = (("generations", generations, 1, 1000), ("population", population, 4, 100),
+                ("seed", seed, 0, 2**32 - 1), ("chunk", 1 if chunk is None else chunk, 1,
+                                               65_536))  # fmt: skip
+    for name, value, low, high in integers:
         if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
             raise InvalidParameterError(name, value, f"an integer from {low} to {high}")
     check_progress(progress)
@@ -413,6 +432,7 @@ def optimise_section(
             progress(done[0], steps)
 
     cache: dict[bytes, dict[str, float] | None] = {}
+    target: list[Any] = ["serial"]  # where designs are evaluated (a client, in the search)
 
     def measure(columns: np.ndarray) -> list[dict[str, float] | None]:
         """Measures of each column of ``columns`` (free dimensions × designs)."""
@@ -422,11 +442,13 @@ def optimise_section(
         for k, key in enumerate(keys):
             if key not in cache and key not in todo:
                 todo[key] = space.section(columns[:, k])
-        valid = {f"d{i}": s for i, (key, s) in enumerate(todo.items()) if s is not None}
-        frame = evaluate_designs(valid, case, opts, mpd=objective == "mpd",
-                                 epsilon=epsilon if objective == "miss" else None,
-                                 samples=samples, seed=seed)  # fmt: skip
-        rows = iter(frame.to_dict("records"))
+        valid = [(f"d{i}", s) for i, (key, s) in enumerate(todo.items()) if s is not None]
+        size = chunk or max(1, len(valid))
+        calls = [(_evaluate, dict(valid[i:i + size]), case, opts, objective == "mpd",
+                  epsilon if objective == "miss" else None, samples, seed)
+                 for i in range(0, len(valid), size)]  # fmt: skip
+        frames, _ = run_tasks(one_blas_thread, calls, target[0])
+        rows = iter(r for f in frames for r in f.to_dict("records"))
         for key, s in todo.items():
             if s is None:
                 cache[key] = None
@@ -455,15 +477,18 @@ def optimise_section(
         return np.array(out).T if columns.ndim == 2 else np.array(out[0])
 
     bounds = [space.bounds[n] for n in space.free]
-    # scipy >= 1.15 names `seed` `rng` and keeps `seed` as an alias (read by pyright as absent)
-    result = differential_evolution(
-        cost, bounds, constraints=NonlinearConstraint(violations, -np.inf, 0.0),
-        maxiter=generations, popsize=population, polish=False, tol=1e-6,
-        seed=seed,  # pyright: ignore[reportCallIssue]
-        vectorized=True, updating="deferred", init="sobol", callback=generation,
-    )  # fmt: skip
+    with connected(scheduler) as client:
+        target[0] = client
+        # scipy >= 1.15 names `seed` `rng` and keeps it as an alias (read by pyright as absent)
+        result = differential_evolution(
+            cost, bounds, constraints=NonlinearConstraint(violations, -np.inf, 0.0),
+            maxiter=generations, popsize=population, polish=False, tol=1e-6,
+            seed=seed,  # pyright: ignore[reportCallIssue]
+            vectorized=True, updating="deferred", init="sobol", callback=generation,
+        )  # fmt: skip
+        best_m = measure(result.x[:, None])[0]
+    target[0] = "serial"
     best = space.section(result.x)
-    best_m = measure(result.x[:, None])[0]
     if best is None or best_m is None or np.any(violations(result.x[:, None]) > 1e-9):
         raise NoSolutionError(
             f"no {family} in the bounds meets the constraints "

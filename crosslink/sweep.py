@@ -19,14 +19,12 @@ chosen measures (e.g. mass, deflection and MPD), per case and level.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import sys
 import time
-import types
 import warnings
 import zlib
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, cast
 
 import numpy as np
@@ -38,6 +36,7 @@ from .optimise import _Designs, evaluate_designs
 from .presets import PAPER_AREA
 from .sections import SECTION_TYPES, Polygon
 from .study import StudyOptions, _options, _resolve_cases
+from .tasks import local_cluster, run_tasks
 from .uncertainty import Band
 
 __all__ = [
@@ -240,82 +239,13 @@ def sweep_designs(
     return SweepResult(frame, skipped, len(tasks), address, time.perf_counter() - started)
 
 
-@contextlib.contextmanager
-def local_cluster(workers: int | None = None) -> Iterator[Any]:
-    """A Dask ``LocalCluster`` of worker processes, one thread each, no dashboard.
-
-    Its workers start from a stand-in ``__main__`` with no file: a spawned child imports its
-    parent's ``__main__`` again, and in a Streamlit server or after Streamlit's AppTest that
-    is a page script, which the worker would then run (as :mod:`dashboard.workers` does for
-    its own pool).
-    """
-    from dask.distributed import LocalCluster
-
-    main = sys.modules["__main__"]
-    sys.modules["__main__"] = types.ModuleType("__main__")
-    try:
-        # no dashboard: nothing listens on a port the user did not ask for
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True,
-            dashboard_address=None,  # pyright: ignore[reportArgumentType]
-        )  # fmt: skip
-    finally:
-        sys.modules["__main__"] = main
-    try:
-        yield cluster
-    finally:
-        cluster.close()
-
-
 def _run(
     tasks: list[tuple[Any, str, Case, float]], opts: StudyOptions, scheduler: Any,
     progress: Callable[[int, int], None] | None,
 ) -> tuple[list[pd.DataFrame], str]:  # fmt: skip
     """The chunks' frames, in the order of ``tasks``, and where they ran."""
-    total = len(tasks)
-    if isinstance(scheduler, str) and scheduler == "serial":
-        out = []
-        for k, (chunk, name, case, level) in enumerate(tasks):
-            out.append(evaluate_chunk(chunk, name, case, level, opts))
-            if progress is not None:
-                progress(k + 1, total)
-        return out, "serial"
-    try:
-        from dask.distributed import Client, as_completed
-    except ImportError:
-        raise InvalidParameterError(
-            "scheduler",
-            scheduler,
-            "'serial' without Dask installed",
-            "pip install 'crosslink[dask]' for the others.",
-        ) from None
-
-    own = contextlib.ExitStack()
-    if isinstance(scheduler, Client):
-        client = scheduler
-    elif scheduler == "local":
-        client = own.enter_context(Client(own.enter_context(local_cluster())))
-    elif isinstance(scheduler, str) and "://" in scheduler:
-        try:
-            client = Client(scheduler, timeout=10)
-        except (OSError, ValueError) as err:
-            raise InvalidParameterError("scheduler", scheduler, "the address of a running Dask "
-                                        f"scheduler ({err})") from None  # fmt: skip
-    else:
-        raise InvalidParameterError("scheduler", scheduler, "'serial', 'local', a scheduler "
-                                    "address such as tcp://host:8786, or a "
-                                    "distributed.Client")  # fmt: skip
-    try:
-        futures = [client.submit(evaluate_chunk, c, n, case, lv, opts, pure=False)
-                   for c, n, case, lv in tasks]  # fmt: skip
-        for done, _ in enumerate(as_completed(futures), start=1):
-            if progress is not None:
-                progress(done, total)
-        results = cast("list[pd.DataFrame]", client.gather(futures))
-        address = str(client.scheduler.address) if client.scheduler else "dask"
-    finally:
-        own.close()
-    return list(results), address
+    calls = [(c, n, case, lv, opts) for c, n, case, lv in tasks]
+    return run_tasks(evaluate_chunk, calls, scheduler, progress)
 
 
 def pareto_front(

@@ -248,3 +248,70 @@ def test_more_bad_input_is_named(call, needle):
 def test_options_a_sweep_would_ignore_are_refused(args, needle, capsys):
     assert main(["sweep", "--family", "hollow_circle", "--designs", "2", *args]) == 2
     assert needle in capsys.readouterr().err
+
+
+# -- the other batched work on Dask: Sobol' scramblings, optimiser generations ----------------
+def test_sobol_indices_on_dask_equal_the_serial_ones():
+    from crosslink import gsa
+
+    section, case = crosslink.PAPER_SECTIONS["hollow_trapezoid"], crosslink.PAPER_CASES[1]
+    serial = gsa.link_sobol(section, case, 256, seed=3)
+    dask = gsa.link_sobol(section, case, 256, seed=3, scheduler="local")
+    assert dask.frame().equals(serial.frame())
+
+
+def test_an_optimisation_on_dask_finds_the_serial_optimum_to_the_last_digit():
+    from crosslink import optimise
+
+    case = crosslink.PAPER_CASES[1]
+    kwargs = {"generations": 3, "population": 5, "chunk": 8}
+    serial = optimise.optimise_section("hollow_circle", case, "mpd", **kwargs)
+    dask = optimise.optimise_section("hollow_circle", case, "mpd", scheduler="local", **kwargs)
+    assert dask.section == serial.section
+    assert dask.value == serial.value
+    assert dask.paper.equals(serial.paper)
+
+
+@pytest.mark.parametrize("chunk", [0, -1, 2.5, True, 70_000])
+def test_a_bad_optimiser_chunk_is_named(chunk):
+    from crosslink import optimise
+
+    with pytest.raises(crosslink.InvalidParameterError, match=r"chunk = .* integer from 1"):
+        optimise.optimise_section("hollow_circle", crosslink.PAPER_CASES[1], chunk=chunk)
+
+
+def test_run_tasks_keeps_the_order_and_names_a_bad_scheduler():
+    from crosslink.tasks import run_tasks
+
+    assert run_tasks(pow, [(2, k) for k in range(5)]) == ([1, 2, 4, 8, 16], "serial")
+    with pytest.raises(crosslink.InvalidParameterError, match="scheduler = 'nowhere'"):
+        run_tasks(pow, [(2, 1)], "nowhere")
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["sobol", "--sections", "hollow_circle", "--cases", "1", "--samples", "64",
+          "--scheduler", "nowhere"], "--scheduler = 'nowhere' is invalid"),
+        (["sobol", "--sections", "hollow_circle", "--cases", "1", "--morris", "4",
+          "--scheduler", "local"], "--scheduler = 'local' is invalid: must be left out with"),
+        (["optimise", "--family", "hollow_circle", "--cases", "1", "--chunk", "0"],
+         "--chunk = 0 is invalid: must be an integer from 1"),
+        (["optimise", "--family", "hollow_circle", "--cases", "1", "--generations", "1",
+          "--scheduler", "tcp"], "--scheduler = 'tcp' is invalid"),
+    ],
+)  # fmt: skip
+def test_a_bad_scheduler_or_chunk_on_the_command_line_is_one_line(capsys, argv, needle):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert needle in err, err
+    assert err.count("\n") == 1
+
+
+def test_sobol_on_the_command_line_gives_the_same_csv_on_dask(capsys):
+    argv = ["sobol", "--sections", "hollow_circle", "--cases", "1", "--samples", "64",
+            "--seed", "5", "--out", "-"]  # fmt: skip
+    assert main(argv) == 0
+    serial = capsys.readouterr().out
+    assert main([*argv, "--scheduler", "local"]) == 0
+    assert capsys.readouterr().out == serial

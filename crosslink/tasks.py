@@ -1,0 +1,147 @@
+"""Batched tasks here or on Dask: what sweeps, Sobol' analyses and the optimiser share.
+
+:func:`run_tasks` calls one function on a list of argument tuples, in this process
+(``"serial"``) or as tasks on a Dask cluster (``"local"``: a :func:`local_cluster` of this
+machine's cores; an address; or a ``distributed.Client``), and returns the results in
+order. Each task is one batched call (a chunk of designs, one scrambling of a Sobol'
+sample, a slice of an optimiser's population), so the same calls give the same numbers on
+either scheduler.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+import types
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any, TypeVar, cast
+
+from .errors import InvalidParameterError
+
+__all__ = ["SCHEDULER_HELP", "connected", "local_cluster", "one_blas_thread", "run_tasks"]
+
+T = TypeVar("T")
+
+#: What a scheduler may be, in words (for messages and help texts).
+SCHEDULER_HELP = ("'serial', 'local', a scheduler address such as tcp://host:8786, or a "
+                  "distributed.Client")  # fmt: skip
+
+
+@contextlib.contextmanager
+def local_cluster(workers: int | None = None) -> Iterator[Any]:
+    """A Dask ``LocalCluster`` of worker processes, one thread each, no dashboard.
+
+    Its workers start from a stand-in ``__main__`` with no file: a spawned child imports its
+    parent's ``__main__`` again, and in a Streamlit server or after Streamlit's AppTest that
+    is a page script, which the worker would then run (as :mod:`dashboard.workers` does for
+    its own pool).
+    """
+    from dask.distributed import LocalCluster
+
+    main = sys.modules["__main__"]
+    sys.modules["__main__"] = types.ModuleType("__main__")
+    try:
+        # no dashboard: nothing listens on a port the user did not ask for
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True,
+            dashboard_address=None,  # pyright: ignore[reportArgumentType]
+        )  # fmt: skip
+    finally:
+        sys.modules["__main__"] = main
+    try:
+        yield cluster
+    finally:
+        cluster.close()
+
+
+@contextlib.contextmanager
+def connected(scheduler: Any) -> Iterator[Any]:
+    """``"serial"``, or a ``distributed.Client`` of ``scheduler``, open for the block.
+
+    A ``"local"`` cluster or an address's client made here is closed at the block's end;
+    a client passed in is left open. Open it once around many :func:`run_tasks` calls (an
+    optimiser's generations) so that a cluster is not started for each.
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown scheduler, an address nothing answers at, or Dask missing.
+    """
+    if isinstance(scheduler, str) and scheduler == "serial":
+        yield "serial"
+        return
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise InvalidParameterError(
+            "scheduler",
+            scheduler,
+            "'serial' without Dask installed",
+            "pip install 'crosslink[dask]' for the others.",
+        ) from None
+    with contextlib.ExitStack() as own:
+        if isinstance(scheduler, Client):
+            client = scheduler
+        elif scheduler == "local":
+            client = own.enter_context(Client(own.enter_context(local_cluster())))
+        elif isinstance(scheduler, str) and "://" in scheduler:
+            try:
+                client = own.enter_context(Client(scheduler, timeout=10))
+            except (OSError, ValueError) as err:
+                raise InvalidParameterError("scheduler", scheduler, "the address of a running "
+                                            f"Dask scheduler ({err})") from None  # fmt: skip
+        else:
+            raise InvalidParameterError("scheduler", scheduler, SCHEDULER_HELP)
+        yield client
+
+
+def run_tasks(
+    fn: Callable[..., T],
+    calls: Sequence[tuple[Any, ...]],
+    scheduler: Any = "serial",
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[list[T], str]:
+    """``[fn(*args) for args in calls]``, here or as tasks on Dask, and where they ran.
+
+    ``scheduler`` is ``"serial"`` (this process, in order), ``"local"`` (a new
+    :func:`local_cluster` for these tasks), the address of a running scheduler
+    (``"tcp://host:8786"``) or a ``distributed.Client`` (see :func:`connected`). The
+    results come back in the order of ``calls``; ``progress(done, total)`` is called as
+    tasks finish. ``fn`` and its arguments must pickle (cloudpickle: closures do) for Dask.
+
+    Raises
+    ------
+    InvalidParameterError
+        As :func:`connected`.
+    """
+    total = len(calls)
+    with connected(scheduler) as target:
+        if isinstance(target, str):
+            out = []
+            for k, args in enumerate(calls):
+                out.append(fn(*args))
+                if progress is not None:
+                    progress(k + 1, total)
+            return out, "serial"
+        from dask.distributed import as_completed
+
+        futures = [target.submit(fn, *args, pure=False) for args in calls]
+        for done, _ in enumerate(as_completed(futures), start=1):
+            if progress is not None:
+                progress(done, total)
+        results = cast("list[T]", target.gather(futures))
+        address = str(target.scheduler.address) if target.scheduler else "dask"
+    return list(results), address
+
+
+def one_blas_thread(fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+    """``fn(*args, **kwargs)`` with one BLAS thread, as every task runs.
+
+    The integrator's steps go through OpenBLAS matrix–vector products, whose thread count
+    changed the last digits of some batches of a few thousand runs (up to 1.5e-11
+    relative, measured): pinned, a task gives the same numbers in any process.
+    """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        return fn(*args, **kwargs)
