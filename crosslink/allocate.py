@@ -23,6 +23,10 @@ P(‖e‖ ≤ ε) ≥ p (e: the tip's miss of the target, ε a radius, p e.g. 0.
 
 The paper's bands (or the ``options``' own) are the reference: the result states how many
 times wider each tolerance may be, and the probability those bands give on the same samples.
+
+The other requirement the issue names, a worst-case MPD of at most X, is
+:func:`allocate_for_mpd`: there the requirement is computed with the full model at every
+step (the 2ⁿ corners), so it needs no linearisation and no confirming sample.
 """
 
 from __future__ import annotations
@@ -42,7 +46,14 @@ from .propagation import _distribution, _jacobian, normalise_seed, probability_w
 from .sections import Section
 from .study import StudyOptions, _options
 
-__all__ = ["MAX_CONFIRM_SAMPLES", "Allocation", "allocate_tolerances", "probability_linear"]
+__all__ = [
+    "MAX_CONFIRM_SAMPLES",
+    "Allocation",
+    "MpdAllocation",
+    "allocate_for_mpd",
+    "allocate_tolerances",
+    "probability_linear",
+]
 
 #: Most samples of the confirming Monte Carlo.
 MAX_CONFIRM_SAMPLES = 1_000_000
@@ -52,6 +63,8 @@ _NODES = 96
 MAX_EPSILON = 1e3
 #: Beyond this many standard deviations φ(z) < 1e-17: the quadrature stops there.
 _TAIL = 9.0
+#: An MPD within this fraction above its limit meets it (SLSQP stops within about 1e-7).
+_MET = 1e-6
 #: Bisection steps of the confirming scale-down.
 _SCALE_STEPS = 8
 
@@ -114,8 +127,8 @@ def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> floa
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class Allocation:
-    """Allocated tolerances, their cost and their confirmation.
+class _Bands:
+    """What every allocation gives: the bands, the reference, the weights and the costs.
 
     Attributes
     ----------
@@ -130,6 +143,41 @@ class Allocation:
         The cost weights c_i [–].
     cost, reference_cost : float
         Σ c_i / t_i of the allocation and of the reference [–].
+    """
+
+    section_name: str
+    case_name: str
+    names: tuple[str, ...]
+    tolerances: np.ndarray
+    reference: np.ndarray
+    weights: np.ndarray
+    cost: float
+    reference_cost: float
+
+    @property
+    def widening(self) -> np.ndarray:
+        """t_i / reference_i: how many times wider each tolerance may be [–]."""
+        return self.tolerances / self.reference
+
+    def _columns(self) -> dict[str, Any]:
+        return {"section": self.section_name, "case": self.case_name,
+                "parameter": list(self.names), "tolerance": self.tolerances,
+                "reference": self.reference, "widening": self.widening,
+                "weight": self.weights}  # fmt: skip
+
+    def _bands_text(self) -> str:
+        return ", ".join(f"{n} ±{t:.3%} ({w:.3g}x)" for n, t, w in
+                         zip(self.names, self.tolerances, self.widening, strict=True))  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Allocation(_Bands):
+    """Allocated tolerances, their cost and their confirmation.
+
+    Attributes
+    ----------
+    section_name, case_name, names, tolerances, reference, weights, cost, reference_cost
+        As every allocation's (the bands, the reference, the weights, the costs).
     epsilon, target : float
         The requirement: P(‖e‖ ≤ ε [m]) ≥ target.
     p_linear : float
@@ -144,14 +192,6 @@ class Allocation:
     seconds : float
     """
 
-    section_name: str
-    case_name: str
-    names: tuple[str, ...]
-    tolerances: np.ndarray
-    reference: np.ndarray
-    weights: np.ndarray
-    cost: float
-    reference_cost: float
     epsilon: float
     target: float
     p_linear: float
@@ -163,17 +203,10 @@ class Allocation:
     scale: float
     seconds: float
 
-    @property
-    def widening(self) -> np.ndarray:
-        """t_i / reference_i: how many times wider each tolerance may be [–]."""
-        return self.tolerances / self.reference
-
     def frame(self) -> pd.DataFrame:
         """One row per parameter (the CSV of ``crosslink allocate``)."""
         return pd.DataFrame({
-            "section": self.section_name, "case": self.case_name, "parameter": list(self.names),
-            "tolerance": self.tolerances, "reference": self.reference,
-            "widening": self.widening, "weight": self.weights, "epsilon": self.epsilon,
+            **self._columns(), "epsilon": self.epsilon,
             "target": self.target, "p": self.p, "p_low": self.p_low, "p_high": self.p_high,
             "p_reference": self.p_reference, "p_linear": self.p_linear,
             "cost": self.cost, "reference_cost": self.reference_cost,
@@ -182,8 +215,7 @@ class Allocation:
 
     def summary(self) -> str:
         """A paragraph: the bands, the confirmation, and what each widening buys."""
-        bands = ", ".join(f"{n} ±{t:.3%} ({w:.3g}x)" for n, t, w in
-                          zip(self.names, self.tolerances, self.widening, strict=True))  # fmt: skip
+        bands = self._bands_text()
         met = "meets" if self.p >= self.target else "does NOT meet"
         text = (f"{self.section_name}, case {self.case_name}: {bands}. Monte Carlo "
                 f"({self.samples:,} samples): P(|e| <= {self.epsilon * 1e3:g} mm) = "
@@ -362,3 +394,162 @@ def allocate_tolerances(
                       float(np.sum(c / t)), float(np.sum(c / reference)), eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
                       time.perf_counter() - started)  # fmt: skip
+
+
+# -- the other requirement: the worst-case MPD ------------------------------------------------
+@dataclasses.dataclass(frozen=True, eq=False)
+class MpdAllocation(_Bands):
+    """Tolerances allocated under an MPD requirement, their cost and the MPDs.
+
+    Attributes
+    ----------
+    section_name, case_name, names, tolerances, reference, weights, cost, reference_cost
+        As every allocation's (see :class:`Allocation`).
+    max_mpd : float
+        The requirement: the worst-case MPD at most this [m].
+    mpd, mpd_reference : float
+        The worst-case MPD (all 2ⁿ corners, the full model) with the allocated and with the
+        reference bands [m].
+    runs : int
+        Corners per evaluation (2ⁿ).
+    scale : float
+        The common factor applied after the optimiser to meet the requirement (1: none).
+    seconds : float
+    """
+
+    max_mpd: float
+    mpd: float
+    mpd_reference: float
+    runs: int
+    scale: float
+    seconds: float
+
+    def frame(self) -> pd.DataFrame:
+        """One row per parameter (the CSV of ``crosslink allocate --max-mpd``)."""
+        return pd.DataFrame({
+            **self._columns(), "max_mpd": self.max_mpd,
+            "mpd": self.mpd, "mpd_reference": self.mpd_reference, "cost": self.cost,
+            "reference_cost": self.reference_cost, "runs": self.runs, "scale": self.scale,
+        })  # fmt: skip
+
+    def summary(self) -> str:
+        """A paragraph: the bands and the MPDs they give."""
+        bands = self._bands_text()
+        met = "meets" if self.mpd <= self.max_mpd * (1 + _MET) else "does NOT meet"
+        text = (f"{self.section_name}, case {self.case_name}: {bands}. Worst-case MPD "
+                f"({self.runs} corners, the full model) {self.mpd:.4g} m, {met} MPD <= "
+                f"{self.max_mpd:.4g} m (the reference bands: {self.mpd_reference:.4g} m). Cost "
+                f"{self.cost:.4g} vs {self.reference_cost:.4g}.")  # fmt: skip
+        if self.scale < 1:
+            text += (f" The optimiser's allocation was scaled by {self.scale:.6g} to meet the "
+                     "requirement.")  # fmt: skip
+        return text
+
+
+def allocate_for_mpd(
+    section: Section,
+    case: Case,
+    max_mpd: float,
+    options: StudyOptions | None = None,
+    *,
+    weights: Mapping[str, float] | None = None,
+    min_tolerance: float = 1e-5,
+    max_tolerance: float = 0.05,
+    name: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> MpdAllocation:
+    """The widest tolerances, by Σ c_i / t_i, whose worst-case MPD is at most ``max_mpd``.
+
+    The MPD is the worst-case technique's (the paper's): the distance from the target of the
+    mean end point of all 2ⁿ corners at μ ± kσ (k the options' worst-case level), with each
+    parameter's σ_i = t_i x_i / σ-level. It is computed with the full model at every step
+    (2ⁿ runs an evaluation: no linearisation, so nothing to confirm by sampling); SLSQP
+    minimises the cost over log t_i under it, and a bisection scales every t_i down
+    together if it stopped short.
+
+    Parameters
+    ----------
+    section, case
+        The link and the move.
+    max_mpd : float
+        The largest accepted MPD [m].
+    options : StudyOptions, optional
+        Conventions; its bands are the reference.
+    weights, min_tolerance, max_tolerance, name
+        As :func:`allocate_tolerances`.
+    progress : callable, optional
+        ``progress(done, 3)`` after the optimiser, the check, and the reference's MPD.
+
+    Raises
+    ------
+    InvalidParameterError
+        For a bad argument (named, with its valid range).
+    NoSolutionError
+        If even ``min_tolerance`` everywhere gives an MPD above ``max_mpd`` (the nominal
+        arm's own miss, an elastic link's sag, decides that floor).
+    """
+    from scipy.optimize import minimize
+
+    from .gsa import _link_model
+    from .propagation import _ends
+
+    started = time.perf_counter()
+    limit = check_number("max_mpd", max_mpd, low=0.0, high=MAX_EPSILON, unit="m")
+    t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
+    t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
+    check_progress(progress)
+    opts = _options(options, {})
+    group, _ = _link_model(section, case, opts, name)
+    names = tuple(group.names)
+    c = _check_weights(weights, names)
+    mean, sigma_ref = _distribution(group, opts)
+    reference = np.array([(b.upper - b.lower) / 2 for b in group.bands])
+    if np.any(reference <= 0):
+        raise InvalidParameterError("tolerances", "a zero-width band", "a band of some width "
+                                    "for every parameter (the reference to compare "
+                                    "with)")  # fmt: skip
+    unit = sigma_ref / reference  # σ_i per unit of t_i
+    k = opts.tolerances.worst_case_level
+    target = np.array([opts.link_length * math.cos(case.theta_final),
+                       opts.link_length * math.sin(case.theta_final)])  # fmt: skip
+
+    def mpd(t: np.ndarray) -> float:
+        ends, _ = _ends(group, mean + group.levels * (k * unit * t), opts)
+        return float(np.hypot(*(ends.mean(axis=0) - target)))
+
+    def report(done: int) -> None:
+        if progress is not None:
+            progress(done, 3)
+
+    floor = mpd(np.full(len(names), t_min))
+    if floor > limit:
+        raise NoSolutionError(
+            f"even ±{t_min:g} on every parameter gives a worst-case MPD of {floor:.4g} m > "
+            f"{limit:g} m: raise max_mpd or lower the minimum tolerance"
+        )
+    bounds = [(math.log(t_min), math.log(t_max))] * len(names)
+    x0 = np.log(np.clip(reference, t_min, t_max))
+
+    def margin(x: np.ndarray) -> float:  # ≥ 0 where met, in log terms: well scaled
+        return math.log(limit) - math.log(max(mpd(np.exp(x)), 1e-300))
+
+    res = minimize(lambda x: float(np.sum(c * np.exp(-x))), x0, method="SLSQP", bounds=bounds,
+                   constraints=[{"type": "ineq", "fun": margin}],
+                   options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
+    t = np.exp(np.clip(res.x, *bounds[0]))
+    report(1)
+    scale = 1.0
+    if mpd(t) > limit * (1 + _MET):  # SLSQP stopped short: scale down onto the requirement
+        lo, hi = 0.0, 1.0
+        for _ in range(60):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if mpd(np.maximum(t * mid, t_min)) <= limit else (lo, mid)
+        scale = lo
+        t = np.maximum(t * lo, t_min)
+    final = mpd(t)
+    report(2)
+    ref = mpd(reference)
+    report(3)
+    return MpdAllocation(group.section_name, group.case_name, names, t, reference, c,
+                         float(np.sum(c / t)), float(np.sum(c / reference)), limit, final, ref,
+                         len(group.levels), scale, time.perf_counter() - started)  # fmt: skip

@@ -28,7 +28,7 @@ from typing import Any, cast, overload
 import numpy as np
 import pandas as pd
 
-from .allocate import allocate_tolerances
+from .allocate import allocate_for_mpd, allocate_tolerances
 from .case import Case
 from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
@@ -372,6 +372,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="widest allocated half-width (default 0.05)")  # fmt: skip
     g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
                    help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
+    g.add_argument("--max-mpd", type=float, metavar="M",
+                   help="the other requirement, instead of --epsilon: the worst-case MPD at "
+                        "most M [m], computed with the full model at every step")  # fmt: skip
     text = ("a design sweep: many drawn designs of each family × cases × tolerance levels, "
             "serial or on Dask, with the Pareto front; one row per design × case × "
             "level")  # fmt: skip
@@ -1028,8 +1031,16 @@ def _report_allocate(
     """`crosslink allocate`: the widest tolerances per section × case."""
     if args.method:
         raise InvalidParameterError("--method", args.method, "used with `study` only")
-    if args.epsilon is None:
-        raise InvalidParameterError("--epsilon", None, "an accuracy radius > 0 m for allocate")
+    if (args.epsilon is None) == (args.max_mpd is None):
+        raise InvalidParameterError("--epsilon", args.epsilon, "an accuracy radius > 0 m for "
+                                    "allocate, or --max-mpd M instead (one of the "
+                                    "two)")  # fmt: skip
+    if args.max_mpd is not None:
+        defaults = build_parser().parse_args(["allocate", "--max-mpd", "1"])
+        for dest, flag in (("target", "--target"), ("confirm_samples", "--confirm-samples")):
+            if getattr(args, dest) != getattr(defaults, dest):
+                raise InvalidParameterError(flag, getattr(args, dest), "left out with --max-mpd "
+                                            "(the MPD is computed, not sampled)")  # fmt: skip
     _refuse_unused(args, "samples", why="--confirm-samples sets the confirming Monte Carlo")
     weights = {}
     for item in args.weight:
@@ -1044,17 +1055,24 @@ def _report_allocate(
     seed = 0 if args.seed is None else args.seed
     normalise_seed(seed)
     flags = {"epsilon": "--epsilon", "target": "--target", "min_tolerance": "--min-tol",
-             "max_tolerance": "--max-tol", "samples": "--confirm-samples"}  # fmt: skip
+             "max_tolerance": "--max-tol", "samples": "--confirm-samples",
+             "max_mpd": "--max-mpd"}  # fmt: skip
     frames, lines = [], []
     for case_name, case in cases.items():
         for name, section in sections.items():
             try:
-                a = allocate_tolerances(section, case, args.epsilon, args.target, options,
-                                        weights=weights, min_tolerance=args.min_tol,
-                                        max_tolerance=args.max_tol,
-                                        samples=args.confirm_samples,
-                                        seed=_row_seed(seed, name, case_name, "allocate"),
-                                        name=name)  # fmt: skip
+                a: Any
+                if args.max_mpd is not None:
+                    a = allocate_for_mpd(section, case, args.max_mpd, options, weights=weights,
+                                         min_tolerance=args.min_tol,
+                                         max_tolerance=args.max_tol, name=name)  # fmt: skip
+                else:
+                    a = allocate_tolerances(section, case, args.epsilon, args.target, options,
+                                            weights=weights, min_tolerance=args.min_tol,
+                                            max_tolerance=args.max_tol,
+                                            samples=args.confirm_samples,
+                                            seed=_row_seed(seed, name, case_name, "allocate"),
+                                            name=name)  # fmt: skip
             except InvalidParameterError as err:
                 head, _, key = err.parameter.partition(".")
                 if head == "weights":

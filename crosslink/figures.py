@@ -1102,15 +1102,20 @@ LOG_SPAN = 20.0
 def allocation_figure(allocation: Any) -> go.Figure:
     """The allocated tolerances beside the reference bands (the paper's), per parameter [%].
 
-    ``allocation`` is a :class:`crosslink.allocate.Allocation`. The axis is logarithmic
+    ``allocation`` is a :class:`crosslink.allocate.Allocation` or
+    :class:`~crosslink.allocate.MpdAllocation`. The axis is logarithmic
     when the bands span more than :data:`LOG_SPAN` (widenings can run over orders of
     magnitude), linear from zero otherwise; each allocated bar is labelled with its factor.
     """
-    from .allocate import Allocation
+    from .allocate import Allocation, MpdAllocation
 
-    if not isinstance(allocation, Allocation):
-        raise InvalidParameterError("allocation", type(allocation).__name__,
-                                    "an Allocation (crosslink.allocate_tolerances)")  # fmt: skip
+    if not isinstance(allocation, Allocation | MpdAllocation):
+        raise InvalidParameterError("allocation", type(allocation).__name__, "an Allocation "
+                                    "or MpdAllocation (crosslink.allocate)")  # fmt: skip
+    if isinstance(allocation, MpdAllocation):
+        requirement = f"worst-case MPD ≤ {allocation.max_mpd * MM:.4g} mm"
+    else:
+        requirement = f"P(‖e‖ ≤ {allocation.epsilon * MM:g} mm) ≥ {allocation.target:g}"
     names = list(allocation.names)
     every = np.concatenate([allocation.reference, allocation.tolerances])
     log = bool(every.min() > 0 and every.max() / every.min() > LOG_SPAN)
@@ -1125,8 +1130,8 @@ def allocation_figure(allocation: Any) -> go.Figure:
     ])  # fmt: skip
     fig.update_layout(
         barmode="group", height=420, legend=BOTTOM_LEGEND, margin={"t": 80, "b": 90},
-        title=f"Tolerances for P(|e| ≤ {allocation.epsilon * MM:g} mm) ≥ {allocation.target:g}:"
-              f" {_label(allocation.section_name)}, case {allocation.case_name}",
+        title=f"Tolerances for {requirement}: {_label(allocation.section_name)}, case "
+              f"{allocation.case_name}",
         yaxis={"title": {"text": "half-width ± [% of nominal]" + (", log scale" if log else "")},
                "type": "log" if log else "linear", "rangemode": "tozero"},
     )  # fmt: skip

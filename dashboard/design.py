@@ -51,6 +51,8 @@ OBJECTIVE_LABELS = {
     "area": "area (free area only)",
     "miss": "miss probability 1 − P(|e| ≤ ε)",
 }
+#: The allocation's requirements, in words → kind.
+REQUIREMENTS = {"P(|e| ≤ ε) ≥ target": "probability", "worst-case MPD ≤ X": "mpd"}
 #: Sobol' base samples offered (powers of two; N (D + 2) runs).
 SOBOL_SAMPLES = tuple(2**k for k in range(8, 17))
 #: Designs per family offered to the sweep.
@@ -441,8 +443,9 @@ def allocate_tab(ctx: Context) -> None:
         "**How loose may each tolerance be?** The widest symmetric tolerances under the "
         "reciprocal cost Σ cᵢ/tᵢ such that the tip lands within ε of the target with "
         "probability at least the target, allocated on the linearised tip and **confirmed by "
-        "a Monte Carlo** of the full model (with its 95 % interval), beside the sidebar's "
-        "bands (the paper's ±0.1 %, ±0.2 %)."
+        "a Monte Carlo** of the full model (with its 95 % interval), or such that the "
+        "worst-case MPD stays at most X (computed with the full model at every step), beside "
+        "the sidebar's bands (the paper's ±0.1 %, ±0.2 %)."
     )
     names = list(ctx.sections)
     with st.form("design_alloc_form", border=True):
@@ -459,6 +462,15 @@ def allocate_tab(ctx: Context) -> None:
                                 key="design_alloc_max")  # fmt: skip
         samples = c3.select_slider("Confirming Monte Carlo samples", (10_000, 30_000, 100_000),
                                    value=100_000, key="design_alloc_samples")  # fmt: skip
+        c1, c2 = st.columns([2, 1])
+        requirement = c1.radio("Requirement", tuple(REQUIREMENTS), horizontal=True,
+                               key="design_alloc_requirement",
+                               help="The probability of landing within ε (allocated on the "
+                                    "linearised tip, confirmed by Monte Carlo), or the "
+                                    "worst-case MPD itself (the full model at every "
+                                    "step).")  # fmt: skip
+        max_mpd = c2.number_input("MPD at most [mm]", 1e-6, 1000.0, 0.1, 0.01, format="%.4f",
+                                  key="design_alloc_mpd")  # fmt: skip
         weights_text = st.text_input(
             "Cost weights cᵢ (NAME=C, comma separated; others 1)", "",
             key="design_alloc_weights", placeholder="e.g. link_length=5, torque_error=2",
@@ -471,15 +483,21 @@ def allocate_tab(ctx: Context) -> None:
         except ValueError as err:
             st.error(f"Cost weights: {err}", icon=":material/warning:")
         else:
-            label = (f"Tolerances of {name.replace('_', ' ')} for P(|e| ≤ {eps:g} mm) ≥ "
-                     f"{target:g}")  # fmt: skip
-            _start(jobs.Job(
-                "allocate", label, allocate.allocate_tolerances,
-                (ctx.sections[name], ctx.case, eps / MM, float(target), ctx.options),
-                {"weights": weights or None, "min_tolerance": t_min / 100,
-                 "max_tolerance": t_max / 100, "samples": int(samples), "name": name},
-                inputs=(ctx.key, label),
-            ))  # fmt: skip
+            common = {"weights": weights or None, "min_tolerance": t_min / 100,
+                      "max_tolerance": t_max / 100, "name": name}  # fmt: skip
+            shown = name.replace("_", " ")
+            if REQUIREMENTS[requirement] == "mpd":
+                label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
+                job = jobs.Job("allocate", label, allocate.allocate_for_mpd,
+                               (ctx.sections[name], ctx.case, max_mpd / MM, ctx.options),
+                               common, inputs=(ctx.key, label))  # fmt: skip
+            else:
+                label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
+                job = jobs.Job("allocate", label, allocate.allocate_tolerances,
+                               (ctx.sections[name], ctx.case, eps / MM, float(target),
+                                ctx.options), {**common, "samples": int(samples)},
+                               inputs=(ctx.key, label))  # fmt: skip
+            _start(job)
             st.rerun()
     result = _outcome("allocate", ctx)
     if result is None:

@@ -251,3 +251,72 @@ def test_options_allocate_would_ignore_are_refused(capsys):
     assert main(["allocate", "--sections", "hollow_circle", "--cases", "1", "--epsilon",
                  "0.006", "--samples", "64"]) == 2  # fmt: skip
     assert "--samples = 64 is invalid: must be left out with allocate" in capsys.readouterr().err
+
+
+# -- the MPD requirement -------------------------------------------------------------------------
+def test_the_mpd_of_the_reference_bands_is_the_study_s():
+    a = al.allocate_for_mpd(SECTION, CASE, 1e-4)
+    study = crosslink.run_study({"hollow_trapezoid": SECTION}, [1]).results[0]
+    assert a.mpd_reference == pytest.approx(study.measures.mpd, rel=1e-9)
+    assert a.runs == study.n_runs == 64
+
+
+def test_an_mpd_allocation_meets_its_requirement_in_the_worst_case_study():
+    """A solid circle's three parameters each have a band of their own in Tolerances, so the
+    allocation can be run back through the study itself (no code of the allocation)."""
+    circle = crosslink.PAPER_SECTIONS["solid_circle"]
+    limit = 6e-5
+    a = al.allocate_for_mpd(circle, CASE, limit, name="solid_circle")
+    assert a.names == ("r", "link_length", "torque_error")
+    t = dict(zip(a.names, a.tolerances, strict=True))
+    bands = crosslink.Tolerances(
+        dimension=crosslink.Band(-t["r"], t["r"]),
+        length=crosslink.Band(-t["link_length"], t["link_length"]),
+        torque=crosslink.Band(-t["torque_error"], t["torque_error"]),
+    )
+    options = crosslink.StudyOptions(tolerances=bands)
+    study = crosslink.run_study({"solid_circle": circle}, [1], options).results[0]
+    assert study.measures.mpd == pytest.approx(a.mpd, rel=1e-8)
+    assert study.measures.mpd <= limit * (1 + 1e-6)
+    assert a.mpd == pytest.approx(limit, rel=1e-3)  # the widest: on the requirement
+    assert a.cost < a.reference_cost
+    assert np.any(a.widening > 1)
+
+
+def test_an_mpd_below_the_narrowest_bands_floor_is_no_solution():
+    with pytest.raises(NoSolutionError, match=r"worst-case MPD of .* > 1e-09 m"):
+        al.allocate_for_mpd(SECTION, CASE, 1e-9)
+
+
+@pytest.mark.parametrize("value", [-1.0, 0.0, float("nan"), "x", 1e6])
+def test_a_bad_max_mpd_is_named(value):
+    with pytest.raises(InvalidParameterError, match="max_mpd = "):
+        al.allocate_for_mpd(SECTION, CASE, value)
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["allocate", "--cases", "1"], "--epsilon = None is invalid"),
+        (["allocate", "--cases", "1", "--epsilon", "0.006", "--max-mpd", "1e-4"],
+         "--max-mpd M instead (one of the two)"),
+        (["allocate", "--cases", "1", "--max-mpd", "1e-4", "--target", "0.9"],
+         "--target = 0.9 is invalid: must be left out with --max-mpd"),
+        (["allocate", "--cases", "1", "--max-mpd", "-1"], "--max-mpd = -1"),
+    ],
+)  # fmt: skip
+def test_the_mpd_requirement_s_bad_input_on_the_command_line(capsys, argv, needle):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert needle in err, err
+    assert err.count("\n") == 1
+
+
+def test_the_command_line_writes_the_mpd_allocation(tmp_path):
+    out = tmp_path / "a.csv"
+    argv = ["allocate", "--sections", "solid_circle", "--cases", "1", "--max-mpd", "6e-5",
+            "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    frame = pd.read_csv(out)
+    assert list(frame["parameter"]) == ["r", "link_length", "torque_error"]
+    assert (frame["mpd"] <= 6e-5 * (1 + 1e-6)).all()

@@ -252,3 +252,16 @@ def test_the_pareto_chart_is_a_selectable_plotly_chart(one_slot):
     spec = json.loads(chart.proto.spec)
     assert spec["layout"]["clickmode"] == "event+select"
     assert "on the front" in " ".join(c.value for c in at.caption)
+
+
+def test_an_mpd_requirement_from_the_page_allocates_under_the_worst_case_mpd(one_slot):
+    at = _design({"question": "How loose"})
+    at.radio(key="design_alloc_requirement").set_value("worst-case MPD ≤ X")
+    at.number_input(key="design_alloc_mpd").set_value(0.1)
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    at = _wait(at, "allocate")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    result = at.session_state[design.RESULTS]["allocate"].result
+    assert isinstance(result, allocate.MpdAllocation)
+    assert result.mpd <= 1e-4 * (1 + 1e-6)
+    assert any("Worst\\-case MPD" in m.value and "64 corners" in m.value for m in at.markdown)

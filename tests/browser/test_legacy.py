@@ -37,9 +37,7 @@ def test_a_fresh_server_s_first_visitor_by_a_deep_link_gets_the_app_s_pages(brow
         for title in ("Overview", "Explore", "Stiffness", "Design", "Methods"):
             expect(nav.get_by_role("link", name=title, exact=True)).to_be_visible()
         expect(nav.get_by_role("link", name="app", exact=True)).to_have_count(0)  # legacy's
-        expect(page.get_by_role("tab", name="How loose")).to_have_attribute(
-            "aria-selected", "true"
-        )
+        expect(page.get_by_role("tab", name="How loose")).to_have_attribute("aria-selected", "true")
     finally:
         context.close()
         stop(proc)
