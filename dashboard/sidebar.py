@@ -53,6 +53,8 @@ class Inputs:
         The arm when it is not the paper's (more links, or feedback); None for the paper's.
     left_out : dict
         Section name → why it is left out (sizes in mm), for the notice above the results.
+    left_out_groups : dict
+        Section name → the sidebar group that holds its input (for the notice's button).
     """
 
     sections: dict[str, crosslink.Section]
@@ -62,6 +64,7 @@ class Inputs:
     custom: dict[str, str] = dataclasses.field(default_factory=dict)
     arm: ArmInputs | None = None
     left_out: dict[str, str] = dataclasses.field(default_factory=dict)
+    left_out_groups: dict[str, str] = dataclasses.field(default_factory=dict)
 
     @property
     def ready(self) -> bool:
@@ -230,7 +233,14 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     sections = _sections(values, errors, solved, left_out)
     arm = _arm(values, errors, sections, options)
     mine = {key: values[key] for key in custom.KEYS if values[key]}
-    return Inputs(sections, case, options, errors, mine, arm, left_out), solved
+    paper_groups = {n.replace("_", " "): f"sec_{P.prefix(n)}" for n in crosslink.PAPER_SECTIONS}
+    groups = {name: paper_groups.get(name, "custom") for name in left_out}
+    return Inputs(sections, case, options, errors, mine, arm, left_out, groups), solved
+
+
+def open_group(group: str) -> None:
+    """Open a sidebar group (a callback: the notice's button that leads to the input)."""
+    st.session_state[f"open_{group}"] = True
 
 
 # -- drawing -----------------------------------------------------------------------------

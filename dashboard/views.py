@@ -20,7 +20,7 @@ from crosslink.study import combined_warning
 
 from . import compute, style
 from . import params as P
-from .sidebar import Inputs, stop_page
+from .sidebar import Inputs, open_group, stop_page
 
 MM, MM2 = 1e3, 1e6
 
@@ -141,6 +141,15 @@ def need_valid_inputs(inputs: Inputs) -> bool:
             "the top left); every other section is shown.",
             icon=":material/warning:",
         )
+        groups = dict.fromkeys(inputs.left_out_groups.get(n, "custom") for n in inputs.left_out)
+        columns = st.columns(max(len(groups), 2))
+        for column, group in zip(columns, groups, strict=False):
+            names = [n for n in inputs.left_out if inputs.left_out_groups.get(n) == group]
+            label = ", ".join(names) if group != "custom" else "your sections"
+            column.button(f"Open the input of {label}", key=f"goto_{group}",
+                          on_click=open_group, args=(group,), icon=":material/edit:",
+                          help="Opens its group in the sidebar, where the input is "
+                               "marked.")  # fmt: skip
     if inputs.ready:
         return True
     st.info(

@@ -463,6 +463,20 @@ def test_a_left_out_section_is_said_above_the_results():
     assert len(at.dataframe[0].value) == 6  # five of the paper's and the I-beam
 
 
+def test_the_notice_s_button_opens_the_group_that_holds_the_bad_input():
+    """Issue 13 item 3: a link from the notice to the input."""
+    at = explore({"st_b": "70", "cs2": "solid_circle;solid_circle;r=20"})
+    no_trouble(at)
+    assert "st_b" not in {s.key for s in at.sidebar.slider}  # its group is closed
+    labels = [b.label for b in at.button if b.key and b.key.startswith("goto_")]
+    assert labels == ["Open the input of solid trapezoid", "Open the input of your sections"]
+    at.button(key="goto_sec_st").click().run()
+    no_trouble(at)
+    assert at.session_state["open_sec_st"] is True
+    assert "st_b" in {s.key for s in at.sidebar.slider}  # now drawn, with its error under it
+    assert any("70 mm" in e.value for e in at.sidebar.error)
+
+
 def test_an_e_band_needs_the_elastic_link_and_then_adds_a_parameter():
     """Issue 11, item 2: E uncertain from the sidebar, with its error at its own input."""
     at = explore({"E_tol": "5"}, open_groups=("tolerances",))

@@ -117,3 +117,27 @@ def test_a_click_on_the_pareto_front_adds_that_design_to_the_comparison(page, se
                                 .map(a => a.text).join('|')""")  # fmt: skip
     assert added in names.split("|"), (added, names)
     no_error_elements(page)
+
+
+def test_the_design_charts_fit_a_phone(browser, server):
+    """The Sobol' bars and the allocation's on a 390 px phone: nothing cut off or overlapping."""
+    from .test_browser import LAYOUT_TROUBLE
+
+    context = browser.new_context(viewport={"width": 390, "height": 844}, color_scheme="dark")
+    try:
+        page = context.new_page()
+        _design(page, server, "Which tolerance matters")
+        page.get_by_role("button", name="Run the Sobol' analysis").click()
+        expect(page.locator(CHART)).to_have_count(1, timeout=120_000)
+        page.wait_for_timeout(800)  # the chart's fit after its first draw
+        assert page.evaluate(LAYOUT_TROUBLE) == []
+        page.get_by_role("tab", name="How loose").click()
+        page.get_by_role("button", name="Allocate the tolerances").click()
+        expect(page.get_by_text("Monte Carlo (").first).to_be_visible(timeout=120_000)
+        expect(page.locator(CHART)).to_have_count(1)
+        page.wait_for_timeout(800)
+        assert page.evaluate(LAYOUT_TROUBLE) == []
+        no_error_elements(page)
+        page.screenshot(path=ARTIFACTS / "design-phone-dark.png")
+    finally:
+        context.close()
