@@ -460,6 +460,8 @@ def allocate_for_mpd(
 ) -> MpdAllocation:
     """The widest tolerances, by Σ c_i / t_i, whose worst-case MPD is at most ``max_mpd``.
 
+    "At most" to :data:`_MET` (1e-6) relative: the optimiser's own precision.
+
     The MPD is the worst-case technique's (the paper's): the distance from the target of the
     mean end point of all 2ⁿ corners at μ ± kσ (k the options' worst-case level), with each
     parameter's σ_i = t_i x_i / σ-level. It is computed with the full model at every step
@@ -510,8 +512,9 @@ def allocate_for_mpd(
                                     "with)")  # fmt: skip
     unit = sigma_ref / reference  # σ_i per unit of t_i
     k = opts.tolerances.worst_case_level
-    target = np.array([opts.link_length * math.cos(case.theta_final),
-                       opts.link_length * math.sin(case.theta_final)])  # fmt: skip
+    theta = group.case.theta_final  # the resolved case (a paper case may be given by number)
+    target = np.array([opts.link_length * math.cos(theta),
+                       opts.link_length * math.sin(theta)])  # fmt: skip
 
     def mpd(t: np.ndarray) -> float:
         ends, _ = _ends(group, mean + group.levels * (k * unit * t), opts)
@@ -525,7 +528,7 @@ def allocate_for_mpd(
     if floor > limit:
         raise NoSolutionError(
             f"even ±{t_min:g} on every parameter gives a worst-case MPD of {floor:.4g} m > "
-            f"{limit:g} m: raise max_mpd or lower the minimum tolerance"
+            f"{limit:g} m: allow a larger MPD or a narrower smallest tolerance"
         )
     bounds = [(math.log(t_min), math.log(t_max))] * len(names)
     x0 = np.log(np.clip(reference, t_min, t_max))

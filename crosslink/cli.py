@@ -948,8 +948,8 @@ def _report_html(
     """`crosslink report`: the study as one self-contained HTML file."""
     from .report import study_report
 
-    for flag, value in (("--method", args.method), ("--seed", args.seed)):
-        if value:
+    for flag, value in (("--method", args.method or None), ("--seed", args.seed)):
+        if value is not None:
             raise InvalidParameterError(flag, value, "left out with report (it reports the "
                                         "worst-case study)")  # fmt: skip
     _refuse_unused(args, "epsilon", "samples", why="it reports the worst-case study")
@@ -1037,7 +1037,8 @@ def _report_allocate(
                                     "two)")  # fmt: skip
     if args.max_mpd is not None:
         defaults = build_parser().parse_args(["allocate", "--max-mpd", "1"])
-        for dest, flag in (("target", "--target"), ("confirm_samples", "--confirm-samples")):
+        for dest, flag in (("target", "--target"), ("confirm_samples", "--confirm-samples"),
+                           ("seed", "--seed")):  # fmt: skip
             if getattr(args, dest) != getattr(defaults, dest):
                 raise InvalidParameterError(flag, getattr(args, dest), "left out with --max-mpd "
                                             "(the MPD is computed, not sampled)")  # fmt: skip

@@ -211,7 +211,10 @@ def check_base_samples(n: Any) -> int:
     return int(n)
 
 
-def _outputs(model: Callable[[np.ndarray], Any], x: np.ndarray, k: int | None) -> np.ndarray:
+def _outputs(
+    model: Callable[[np.ndarray], Any], x: np.ndarray, k: int | None, batch: str = ""
+) -> np.ndarray:
+    """The model's outputs for the runs ``x``, checked; ``batch`` says which call it was."""
     if not callable(model):
         raise InvalidParameterError("model", model, "a callable: X (runs × parameters) → Y")
     try:
@@ -223,12 +226,13 @@ def _outputs(model: Callable[[np.ndarray], Any], x: np.ndarray, k: int | None) -
     if y.ndim != 2 or len(y) != len(x) or (k is not None and y.shape[1] != k):
         raise InvalidParameterError(
             "model",
-            f"outputs of shape {y.shape} for {len(x)} runs",
+            f"outputs of shape {y.shape} for {len(x)} runs{batch}",
             f"one row per run{'' if k is None else f', {k} outputs'}",
         )
     if not np.all(np.isfinite(y)):
         raise InvalidParameterError("model", f"{int((~np.isfinite(y)).any(axis=1).sum())} "
-                                    "runs with non-finite outputs", "finite outputs")  # fmt: skip
+                                    f"runs with non-finite outputs{batch}",
+                                    "finite outputs")  # fmt: skip
     return y
 
 
@@ -306,7 +310,9 @@ def sobol_indices(
     # whatever reports progress and wherever the tasks run, so the indices are too
     if not callable(model):
         raise InvalidParameterError("model", model, "a callable: X (runs × parameters) → Y")
-    calls = [(_outputs, model, part, len(outputs)) for part in parts_x]
+    calls = [(_outputs, model, part, len(outputs),
+              f" (scrambling {k + 1} of {REPLICATES}, {len(part)} runs each)")
+             for k, part in enumerate(parts_x)]  # fmt: skip
     parts_y, _ = run_tasks(one_blas_thread, calls, scheduler, progress)
     y = np.vstack(parts_y)
     d = problem["num_vars"]

@@ -418,7 +418,8 @@ def optimise_section(
                 ("seed", seed, 0, 2**32 - 1), ("chunk", 1 if chunk is None else chunk, 1,
                                                65_536))  # fmt: skip
     for name, value, low, high in integers:
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        whole = isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+        if not whole or not low <= value <= high:
             raise InvalidParameterError(name, value, f"an integer from {low} to {high}")
     check_progress(progress)
     space = _Designs(family, cons, objective)

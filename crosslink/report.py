@@ -173,7 +173,7 @@ def study_report(
     Returns
     -------
     str
-        The whole HTML document, plotly.js included (about 4.7 MB).
+        The whole HTML document, plotly.js included (about 5 MB).
 
     Raises
     ------
@@ -187,6 +187,13 @@ def study_report(
     web = ("http://", "https://")
     if link is not None and (not isinstance(link, str) or not link.startswith(web)):
         raise InvalidParameterError("link", link, "an http:// or https:// address")
+    if sections is not None and not isinstance(sections, Mapping):
+        raise InvalidParameterError("sections", sections, "None (the paper's six) or a "
+                                    "mapping of names to Sections")  # fmt: skip
+    if not isinstance(how, str):
+        raise InvalidParameterError("how", how, "a text")
+    if generated is not None and not isinstance(generated, dt.datetime):
+        raise InvalidParameterError("generated", generated, "None or a datetime")
     opts = _options(options, {})
     result = run_study(None if sections is None else dict(sections), cases, opts)
     when = (generated or dt.datetime.now(dt.UTC)).strftime("%Y-%m-%d %H:%M UTC")

@@ -16,7 +16,7 @@ import types
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar, cast
 
-from .errors import InvalidParameterError
+from .errors import InvalidParameterError, check_progress
 
 __all__ = ["SCHEDULER_HELP", "connected", "local_cluster", "one_blas_thread", "run_tasks"]
 
@@ -114,6 +114,12 @@ def run_tasks(
     InvalidParameterError
         As :func:`connected`.
     """
+    if not callable(fn):
+        raise InvalidParameterError("fn", fn, "a function to call on each tuple of arguments")
+    if isinstance(calls, str) or not isinstance(calls, Sequence) or not all(
+            isinstance(c, tuple) for c in calls):  # fmt: skip
+        raise InvalidParameterError("calls", calls, "a sequence of argument tuples")
+    check_progress(progress)
     total = len(calls)
     with connected(scheduler) as target:
         if isinstance(target, str):

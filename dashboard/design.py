@@ -72,10 +72,15 @@ class Context:
     options: crosslink.StudyOptions
     area: float
 
-    @property
-    def key(self) -> str:
-        """The settings' text: a run made with another key is out of date."""
-        return repr((sorted(self.sections.items()), self.case, self.options, self.area))
+    def key(self, section: str | None = None) -> str:
+        """What a run depends on, as text: a run made with another key is out of date.
+
+        The case, the options and the common area; and for a run of one section (Sobol',
+        the allocation) that section. Not the other sections: adding the optimum or a
+        Pareto design to them does not make the run that found it stale.
+        """
+        own = None if section is None else (section, self.sections.get(section))
+        return repr((self.case, self.options, self.area, own))
 
 
 def context(inputs: Inputs) -> Context:
@@ -156,9 +161,9 @@ def _outcome(kind: str, ctx: Context) -> Any:
     if job.state == jobs.FAILED:
         st.error(f"{job.label}: {views.in_mm(job.error)}", icon=":material/warning:")
         return None
-    run_key, label = job.inputs
+    run_key, label, section = job.inputs
     note = f"{label}; computed in {job.seconds:.1f} s."
-    if run_key != ctx.key:
+    if run_key != ctx.key(section):
         note += " The sidebar's settings have changed since: run it again to follow them."
     st.caption(note)
     return job.result
@@ -213,7 +218,7 @@ def sobol_tab(ctx: Context) -> None:
         label = f"Sobol' indices of {name.replace('_', ' ')}, N = {n:,}"
         _start(jobs.Job("sobol", label, gsa.link_sobol,
                         (ctx.sections[name], ctx.case, int(n), int(seed), ctx.options, name),
-                        inputs=(ctx.key, label)))  # fmt: skip
+                        inputs=(ctx.key(name), label, name)))  # fmt: skip
         st.rerun()
     study = _outcome("sobol", ctx)
     if study is None:
@@ -287,7 +292,7 @@ def optimise_tab(ctx: Context) -> None:
                 (family, ctx.case, objective, cons, ctx.options),
                 {"epsilon": eps / MM if objective == "miss" else None,
                  "generations": int(generations), "population": int(population)},
-                inputs=(ctx.key, label),
+                inputs=(ctx.key(), label, None),
             ))  # fmt: skip
             st.rerun()
     result = _outcome("optimise", ctx)
@@ -377,7 +382,7 @@ def pareto_tab(ctx: Context) -> None:
             _start(jobs.Job("sweep", label, pareto_study,
                             (list(families), int(designs), ctx.case, ctx.options,
                              ctx.area if equal else None),
-                            inputs=(ctx.key, label), kwargs={}))  # fmt: skip
+                            inputs=(ctx.key(), label, None), kwargs={}))  # fmt: skip
             st.session_state["design_sweep_axes"] = (x, y)
             st.rerun()
     outcome = _outcome("sweep", ctx)
@@ -483,6 +488,10 @@ def allocate_tab(ctx: Context) -> None:
         except ValueError as err:
             st.error(f"Cost weights: {err}", icon=":material/warning:")
         else:
+            if t_max < t_min:
+                st.error(f"Widest tolerance = {t_max:g} % is invalid: must be at least the "
+                         f"narrowest, {t_min:g} %.", icon=":material/warning:")  # fmt: skip
+                return
             common = {"weights": weights or None, "min_tolerance": t_min / 100,
                       "max_tolerance": t_max / 100, "name": name}  # fmt: skip
             shown = name.replace("_", " ")
@@ -490,13 +499,13 @@ def allocate_tab(ctx: Context) -> None:
                 label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
                 job = jobs.Job("allocate", label, allocate.allocate_for_mpd,
                                (ctx.sections[name], ctx.case, max_mpd / MM, ctx.options),
-                               common, inputs=(ctx.key, label))  # fmt: skip
+                               common, inputs=(ctx.key(name), label, name))  # fmt: skip
             else:
                 label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
                 job = jobs.Job("allocate", label, allocate.allocate_tolerances,
                                (ctx.sections[name], ctx.case, eps / MM, float(target),
                                 ctx.options), {**common, "samples": int(samples)},
-                               inputs=(ctx.key, label))  # fmt: skip
+                               inputs=(ctx.key(name), label, name))  # fmt: skip
             _start(job)
             st.rerun()
     result = _outcome("allocate", ctx)

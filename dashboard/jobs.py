@@ -11,11 +11,13 @@ sliders of every other session. So each run gets a process of its own:
   CPU cores, at least one); the others wait in a first-come queue of at most
   :data:`MAX_QUEUE` and are told how many runs are ahead of them;
 * reporting its progress through a shared number, which the page polls;
-* stopped at once by its session (the process is terminated), and stopped by the server
-  after :func:`time_limit` seconds (``CROSSLINK_DESIGN_LIMIT``, default 600).
+* stopped at once by its session (the process is terminated), and after :func:`time_limit`
+  seconds (``CROSSLINK_DESIGN_LIMIT``, default 600) by its own alarm, whether or not a
+  session still polls it.
 
 A run's outcome (its result, or the message of a :class:`crosslink.CrosslinkError`) comes
-back as a pickle in a temporary file, read once and removed. No Streamlit here: the Design
+back as a pickle in a file of the server's own temporary folder (mode 0700, so no other
+user can plant one), read once and removed. No Streamlit here: the Design
 page (``pages/design.py``) draws the progress and the results.
 """
 
@@ -23,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import itertools
 import multiprocessing
 import os
 import pickle
@@ -87,10 +90,32 @@ def time_limit() -> float:
     return value
 
 
-def _child(fn: Callable[..., Any], args: tuple, kwargs: dict, share: Any, path: str) -> None:
-    """A run's process: ``fn(*args, progress=..., **kwargs)``, its outcome pickled to ``path``."""
+class _OutOfTime(Exception):
+    """Raised in a run's process when its own alarm rings (:func:`time_limit`)."""
+
+
+def _limit_message(limit: float) -> str:
+    return (f"stopped by the server after {limit:g} s, its limit for one design run "
+            f"({LIMIT_ENV}); ask for fewer samples or generations")  # fmt: skip
+
+
+def _child(
+    fn: Callable[..., Any], args: tuple, kwargs: dict, share: Any, path: str, limit: float
+) -> None:
+    """A run's process: ``fn(*args, progress=..., **kwargs)``, its outcome pickled to ``path``.
+
+    It keeps its own time limit (an alarm), so a run whose session no longer polls it still
+    ends at the limit and frees its slot.
+    """
+    import signal
+
     from threadpoolctl import threadpool_limits
 
+    def ring(signum: int, frame: Any) -> None:
+        raise _OutOfTime
+
+    signal.signal(signal.SIGALRM, ring)
+    signal.setitimer(signal.ITIMER_REAL, limit)
     os.nice(NICENESS)
 
     def progress(done: int, total: int) -> None:
@@ -99,10 +124,13 @@ def _child(fn: Callable[..., Any], args: tuple, kwargs: dict, share: Any, path: 
     try:
         with threadpool_limits(limits=1, user_api="blas"):
             outcome: tuple[str, Any] = (DONE, fn(*args, progress=progress, **kwargs))
+    except _OutOfTime:
+        outcome = (FAILED, _limit_message(limit))
     except CrosslinkError as err:  # the user's input or its limits: a message for them
         outcome = (FAILED, str(err))
     except Exception as err:  # a defect of ours: the page names it rather than hiding it
         outcome = (FAILED, f"the run failed unexpectedly ({type(err).__name__}: {err})")
+    signal.setitimer(signal.ITIMER_REAL, 0)  # done: the alarm must not ring while writing
     part = path + ".part"
     with open(part, "wb") as f:
         try:
@@ -194,12 +222,11 @@ class Job:
         context = multiprocessing.get_context("forkserver")
         context.set_forkserver_preload(workers.PRELOAD)
         self._share = context.Value("d", 0.0, lock=False)
-        handle, self._path = tempfile.mkstemp(prefix="crosslink-run-", suffix=".pickle")
-        os.close(handle)
-        os.unlink(self._path)  # the child creates it when it is done
+        # in this server's own folder (mode 0700): no other user can plant a file to unpickle
+        self._path = os.path.join(_folder(), f"run-{next(_numbers)}.pickle")
         self._process = context.Process(
-            target=_child, args=(self.fn, self.args, self.kwargs, self._share, self._path),
-            name=f"crosslink-{self.kind}", daemon=True,
+            target=_child, name=f"crosslink-{self.kind}", daemon=True,
+            args=(self.fn, self.args, self.kwargs, self._share, self._path, time_limit()),
         )  # fmt: skip
         try:
             with workers.stand_in_main():
@@ -214,10 +241,8 @@ class Job:
         """A running job: take its outcome if its process ended; stop it past the limit."""
         process = self._process
         if process.exitcode is None:
-            if self.seconds > limit:
-                self._end(FAILED, f"stopped by the server after {limit:g} s, its limit for "
-                          f"one design run ({LIMIT_ENV}); ask for fewer samples or "
-                          "generations")  # fmt: skip
+            if self.seconds > limit + 5:  # its own alarm missed (a run stuck in C code)
+                self._end(FAILED, _limit_message(limit))
             return
         try:
             with open(self._path, "rb") as f:
@@ -255,6 +280,15 @@ class Job:
 _lock = threading.Lock()
 _queue: list[Job] = []
 _running: list[Job] = []
+_numbers = itertools.count(1)
+_private: list[str] = []
+
+
+def _folder() -> str:
+    """The server's private folder for the runs' outcomes (made once, mode 0700)."""
+    if not _private:
+        _private.append(tempfile.mkdtemp(prefix="crosslink-runs-"))
+    return _private[0]
 
 
 def submit(job: Job) -> Job:
@@ -265,6 +299,8 @@ def submit(job: Job) -> Job:
     JobRefused
         If :data:`MAX_QUEUE` runs are already waiting.
     """
+    slots()  # a bad setting is said here, before the run is queued
+    time_limit()
     with _lock:
         if len(_queue) >= MAX_QUEUE:
             raise JobRefused(f"the server already has {len(_queue)} design runs waiting (at "
@@ -296,7 +332,7 @@ def running() -> int:
 
 
 def stop_all() -> None:
-    """Stop every queued and running run (tests, and a server shutting down)."""
+    """Stop every queued and running run (tests; a server that exits ends its runs, daemons)."""
     with _lock:
         jobs = [*_queue, *_running]
     for job in jobs:

@@ -303,6 +303,8 @@ def test_a_bad_max_mpd_is_named(value):
         (["allocate", "--cases", "1", "--max-mpd", "1e-4", "--target", "0.9"],
          "--target = 0.9 is invalid: must be left out with --max-mpd"),
         (["allocate", "--cases", "1", "--max-mpd", "-1"], "--max-mpd = -1"),
+        (["allocate", "--cases", "1", "--max-mpd", "1e-4", "--seed", "3"],
+         "--seed = 3 is invalid: must be left out with --max-mpd"),
     ],
 )  # fmt: skip
 def test_the_mpd_requirement_s_bad_input_on_the_command_line(capsys, argv, needle):
@@ -320,3 +322,12 @@ def test_the_command_line_writes_the_mpd_allocation(tmp_path):
     frame = pd.read_csv(out)
     assert list(frame["parameter"]) == ["r", "link_length", "torque_error"]
     assert (frame["mpd"] <= 6e-5 * (1 + 1e-6)).all()
+
+
+def test_an_mpd_allocation_takes_a_paper_case_by_its_number():
+    """Review finding: a case number crashed with AttributeError."""
+    circle = crosslink.PAPER_SECTIONS["solid_circle"]
+    by_number = al.allocate_for_mpd(circle, 3, 1e-4)
+    by_object = al.allocate_for_mpd(circle, crosslink.PAPER_CASES[3], 1e-4)
+    assert np.array_equal(by_number.tolerances, by_object.tolerances)
+    assert by_number.case_name == "3"

@@ -216,6 +216,8 @@ def test_an_optimum_from_the_page_can_join_the_user_s_sections(one_slot):
     assert name == "optimum Hollow circle"
     result = at.session_state[design.RESULTS]["optimise"].result
     assert section.area == pytest.approx(result.section.area, rel=1e-9)
+    # adding it changed the sidebar's sections, not what the run depends on (review finding)
+    assert not any("have changed since" in c.value for c in at.caption)
 
 
 def test_an_error_of_a_run_is_shown_where_its_result_would_be(one_slot):
@@ -265,3 +267,13 @@ def test_an_mpd_requirement_from_the_page_allocates_under_the_worst_case_mpd(one
     assert isinstance(result, allocate.MpdAllocation)
     assert result.mpd <= 1e-4 * (1 + 1e-6)
     assert any("Worst\\-case MPD" in m.value and "64 corners" in m.value for m in at.markdown)
+
+
+def test_a_widest_tolerance_below_the_narrowest_is_refused_in_percent(one_slot):
+    at = _design({"question": "How loose"})
+    at.number_input(key="design_alloc_min").set_value(0.5)
+    at.number_input(key="design_alloc_max").set_value(0.1)
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    assert any("Widest tolerance = 0.1 % is invalid: must be at least the narrowest, 0.5 %"
+               in e.value for e in at.error), [e.value for e in at.error]  # fmt: skip
+    assert design.JOB not in at.session_state

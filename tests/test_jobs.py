@@ -94,12 +94,13 @@ def test_progress_is_reported_while_it_runs():
 def test_a_stopped_run_ends_at_once_and_frees_its_slot():
     job = jobs.submit(jobs.Job("t", "long", _steps, (60.0,)))
     assert job.poll() == jobs.RUNNING
-    process = job._process
+    pid = job._process.pid
     started = time.monotonic()
     job.stop()
     assert job.state == jobs.STOPPED
     assert time.monotonic() - started < 10  # the process is terminated, not waited for
-    assert not process.is_alive() if process._popen is not None else True
+    with pytest.raises(ProcessLookupError):  # gone (and reaped), not left running
+        os.kill(pid, 0)
     assert jobs.running() == 0
     job.stop()  # stopping twice is harmless
     assert job.state == jobs.STOPPED
@@ -158,6 +159,44 @@ def test_the_server_stops_a_run_past_its_limit(monkeypatch):
     assert finish(job) == jobs.FAILED
     assert f"after 1 s, its limit for one design run ({jobs.LIMIT_ENV})" in job.error
     assert job.seconds < 30
+
+
+def test_a_run_nobody_polls_still_stops_at_its_limit(monkeypatch):
+    """Review finding: the limit was only applied when some session polled."""
+    monkeypatch.setenv(jobs.LIMIT_ENV, "1")
+    job = jobs.submit(jobs.Job("t", "abandoned", _steps, (30.0,)))
+    pid = job._process.pid
+    deadline = time.monotonic() + 20
+    while True:  # no poll(): the run's own alarm must end it
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        if job._process.exitcode is not None:
+            break
+        assert time.monotonic() < deadline, "the run outlived its limit unpolled"
+        time.sleep(0.2)
+    assert job.poll() == jobs.FAILED
+    assert f"its limit for one design run ({jobs.LIMIT_ENV})" in job.error
+
+
+def test_a_bad_setting_refuses_the_run_before_it_is_queued(monkeypatch):
+    """Review finding: a failed submit left a run queued, to start later for no one."""
+    monkeypatch.setenv(jobs.LIMIT_ENV, "abc")
+    with pytest.raises(ValueError, match=jobs.LIMIT_ENV):
+        jobs.submit(jobs.Job("t", "never", _steps, (0.1,)))
+    monkeypatch.delenv(jobs.LIMIT_ENV)
+    assert jobs.running() == 0
+    assert jobs._queue == []
+
+
+def test_outcomes_go_to_a_private_folder():
+    """Review finding: a guessable file in the shared /tmp could be planted and unpickled."""
+    job = jobs.submit(jobs.Job("t", "pid", _pid))
+    folder = os.path.dirname(job._path)
+    assert finish(job) == jobs.DONE
+    assert os.stat(folder).st_mode & 0o077 == 0  # no one else may read or write it
+    assert folder != os.path.dirname(os.path.join(os.sep, "tmp", "x"))
 
 
 @pytest.mark.parametrize("raw", ["0", "-1", "two", "65", "1.5"])

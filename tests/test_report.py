@@ -36,7 +36,10 @@ def test_a_report_holds_the_figures_tables_findings_and_design_file(report):
     assert "Made 2026-12-17 12:00 UTC by crosslink" in report
     assert "The paper's findings, under these conventions" in report
     assert report.count("reproduced") >= 6
-    assert "Plotly.newPlot" in report  # plotly.js inside: the browser test opens it offline
+    from plotly.offline import get_plotlyjs
+
+    assert get_plotlyjs()[:40] in report  # plotly.js itself, inside (its banner and version)
+    assert '<script src="http' not in report  # nothing fetched; the browser test opens it offline
 
 
 def test_the_design_file_in_a_report_computes_its_results_again(report):
@@ -86,6 +89,7 @@ def test_the_command_line_writes_the_same_figures_and_tables(tmp_path, report):
         (["report", "--samples", "64"], "--samples = 64 is invalid: must be left out with report"),
         (["report", "--method", "monte-carlo"], "--method = ['monte-carlo'] is invalid"),
         (["report", "--seed", "3"], "--seed = 3 is invalid: must be left out with report"),
+        (["report", "--seed", "0"], "--seed = 0 is invalid: must be left out with report"),
         (["report", "--out", "/no/such/folder/r.html"], "Its folder does not exist"),
         (
             ["report", "--design", "examples/two_link_arm.toml"],
@@ -98,3 +102,16 @@ def test_bad_report_arguments_are_one_line_and_status_2(capsys, argv, needle):
     err = capsys.readouterr().err
     assert needle in err, err
     assert err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"sections": 3}, "sections = 3 is invalid"),
+        ({"how": 3}, "how = 3 is invalid: must be a text"),
+        ({"generated": "x"}, "generated = 'x' is invalid: must be None or a datetime"),
+    ],
+)
+def test_a_report_given_the_wrong_thing_says_what_it_wants(kwargs, needle):
+    with pytest.raises(crosslink.InvalidParameterError, match=re.escape(needle)):
+        study_report(**{"cases": [1], **kwargs})

@@ -272,12 +272,20 @@ def test_an_optimisation_on_dask_finds_the_serial_optimum_to_the_last_digit():
     assert dask.paper.equals(serial.paper)
 
 
-@pytest.mark.parametrize("chunk", [0, -1, 2.5, True, 70_000])
+@pytest.mark.parametrize("chunk", [0, -1, 2.5, True, np.True_, 70_000])
 def test_a_bad_optimiser_chunk_is_named(chunk):
     from crosslink import optimise
 
     with pytest.raises(crosslink.InvalidParameterError, match=r"chunk = .* integer from 1"):
         optimise.optimise_section("hollow_circle", crosslink.PAPER_CASES[1], chunk=chunk)
+
+
+def test_a_numpy_integer_chunk_is_an_integer():
+    from crosslink import optimise
+
+    r = optimise.optimise_section("hollow_circle", crosslink.PAPER_CASES[1], "deflection",
+                                  generations=1, population=4, chunk=np.int64(4))  # fmt: skip
+    assert r.evaluations > 0
 
 
 def test_run_tasks_keeps_the_order_and_names_a_bad_scheduler():
@@ -286,6 +294,10 @@ def test_run_tasks_keeps_the_order_and_names_a_bad_scheduler():
     assert run_tasks(pow, [(2, k) for k in range(5)]) == ([1, 2, 4, 8, 16], "serial")
     with pytest.raises(crosslink.InvalidParameterError, match="scheduler = 'nowhere'"):
         run_tasks(pow, [(2, 1)], "nowhere")
+    with pytest.raises(crosslink.InvalidParameterError, match="calls = None is invalid"):
+        run_tasks(pow, None)  # type: ignore[arg-type]
+    with pytest.raises(crosslink.InvalidParameterError, match="progress = 3 is invalid"):
+        run_tasks(pow, [(2, 1)], progress=3)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(
