@@ -809,11 +809,23 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
     """`study`, `runs` and `sensitivity` of an arm design (:mod:`crosslink.multilink`)."""
     spec = design.arm
     assert spec is not None
-    if args.command not in ("study", "runs", "sensitivity"):
+    if args.command not in ("study", "runs", "sensitivity", "report"):
         raise InvalidParameterError(
-            "--design", args.design, "used with study, runs or sensitivity for an [arm] design",
-            "`crosslink paper` runs the paper's own one-link study.",
+            "--design", args.design, "used with study, runs, sensitivity or report for an "
+            "[arm] design", "`crosslink paper` runs the paper's own one-link study.",
         )  # fmt: skip
+    if args.command == "report":
+        from .report import arm_report
+
+        _refuse_report_options(args)
+        how = "crosslink " + " ".join(map(shlex.quote, args.argv))
+        compare = None if spec.compare_link is None else spec.compare
+        text = _named(arm_report, {"link": "--link"}, spec.arm, spec.motion, design.options,
+                      spec.control, compare, spec.compare_link or 1, link=args.link,
+                      how=how)  # fmt: skip
+        out = "crosslink-report.html" if args.out is None else args.out
+        _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
+        return _flushed(args)
     if args.command == "sensitivity":  # per link; no integration
         name = "+".join(link.section.kind for link in spec.arm.links)
         arms = ({name: spec.arm} if spec.compare_link is None
@@ -948,21 +960,22 @@ def _report_html(
     """`crosslink report`: the study as one self-contained HTML file."""
     from .report import study_report
 
+    _refuse_report_options(args)
+    how = "crosslink " + " ".join(map(shlex.quote, args.argv))
+    text = _named(study_report, {"link": "--link"}, sections, cases, options, link=args.link,
+                  how=how)  # fmt: skip
+    out = "crosslink-report.html" if args.out is None else args.out
+    _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
+    return _flushed(args)
+
+
+def _refuse_report_options(args: argparse.Namespace) -> None:
+    """`report` reports the worst-case study: the other methods' options are refused."""
     for flag, value in (("--method", args.method or None), ("--seed", args.seed)):
         if value is not None:
             raise InvalidParameterError(flag, value, "left out with report (it reports the "
                                         "worst-case study)")  # fmt: skip
     _refuse_unused(args, "epsilon", "samples", why="it reports the worst-case study")
-    try:
-        how = "crosslink " + " ".join(map(shlex.quote, args.argv))
-        text = study_report(sections, cases, options, link=args.link, how=how)
-    except InvalidParameterError as err:
-        if err.parameter == "link":
-            raise InvalidParameterError("--link", args.link, err.valid) from None
-        raise
-    out = "crosslink-report.html" if args.out is None else args.out
-    _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
-    return _flushed(args)
 
 
 def _refuse_unused(args: argparse.Namespace, *dests: str, why: str) -> None:

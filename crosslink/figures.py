@@ -415,7 +415,7 @@ def _grid(n: int, columns: int, h_space: float, v_space: float) -> list[dict]:
 
 
 def end_effector_figure(
-    results: Sequence[CaseResult],
+    results: Sequence[CaseResult | ArmResult],
     overlay: bool = False,
     equal_axes: bool = True,
     columns: int = 3,
@@ -987,7 +987,7 @@ def deflection_figure(
     return _figure({"data": data, "layout": layout})
 
 
-def mpp_figure(results: Sequence[CaseResult]) -> go.Figure:
+def mpp_figure(results: Sequence[CaseResult | ArmResult]) -> go.Figure:
     """A close-up of the target: every section's MPP and its MPD, at their own scale [µm].
 
     On the end-point panels the MPD (tens of µm) hides under the target's marker, the

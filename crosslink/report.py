@@ -34,7 +34,7 @@ from .paper import check_findings
 from .sections import Section
 from .study import StudyOptions, StudyResult, _options, run_study
 
-__all__ = ["CONVENTIONS", "conventions_table", "results_table", "study_report"]
+__all__ = ["CONVENTIONS", "arm_report", "conventions_table", "results_table", "study_report"]
 
 MM, MM2 = 1e3, 1e6
 
@@ -180,44 +180,19 @@ def study_report(
     InvalidParameterError, ComputationTimeout, IntegrationError
         As :func:`crosslink.run_study`.
     """
-    from plotly.offline import get_plotlyjs
-
     from .figures import bar_figure, end_effector_figure, mpp_figure, sections_figure
 
-    web = ("http://", "https://")
-    if link is not None and (not isinstance(link, str) or not link.startswith(web)):
-        raise InvalidParameterError("link", link, "an http:// or https:// address")
+    _check_common(link, generated, how)
     if sections is not None and not isinstance(sections, Mapping):
         raise InvalidParameterError("sections", sections, "None (the paper's six) or a "
                                     "mapping of names to Sections")  # fmt: skip
-    if not isinstance(how, str):
-        raise InvalidParameterError("how", how, "a text")
-    if generated is not None and not isinstance(generated, dt.datetime):
-        raise InvalidParameterError("generated", generated, "None or a datetime")
     opts = _options(options, {})
     result = run_study(None if sections is None else dict(sections), cases, opts)
-    when = (generated or dt.datetime.now(dt.UTC)).strftime("%Y-%m-%d %H:%M UTC")
     study_sections = {r.section_name: r.section for r in result.results}
     study_cases: dict[str, Case] = {r.case_name: r.case for r in result.results}
-
-    figures: list[tuple[str, Any]] = []
-
-    def figure(fig: Any) -> str:
-        figures.append((f"figure-{len(figures) + 1}", fig))
-        return f'<div class="figure" id="{figures[-1][0]}"></div>'
-
-    e = html.escape
-    parts = [f"<h1>crosslink report: {len(study_sections)} sections, "
-             f"{len(study_cases)} case{'s' if len(study_cases) > 1 else ''}</h1>",
-             f"<p>Made {e(when)} by crosslink {e(__version__)}{e(', ' + how) if how else ''}. "
-             "The worst-case technique of B. Naveen and B. K. Rout, <i>Performance Evaluation "
-             "of Manipulators with Links of Different Cross Sections</i>, Materials Today: "
-             "Proceedings 4 (2017) 1778–1787: every combination of the uncertain parameters at "
-             "μ ± kσ, open loop, their mean end point (MPP), its distance from the target (MPD)"
-             " and the performance ellipse.</p>"]  # fmt: skip
-    if link:
-        parts.append(f'<p>Reopen these settings in the dashboard: <a href="{e(link)}">'
-                     f"{e(link)}</a></p>")  # fmt: skip
+    doc = _Document(f"{len(study_sections)} sections, {len(study_cases)} "
+                    f"case{'s' if len(study_cases) > 1 else ''}", generated, how, link)  # fmt: skip
+    e, parts, figure = html.escape, doc.parts, doc.figure
     parts.append("<h2>Cases</h2>")
     parts.append(_table_html(pd.DataFrame([{
         "case": name, "motion time T [s]": c.motion_time, "payload [kg]": c.payload_mass,
@@ -269,18 +244,149 @@ def study_report(
                  "units).</p>")  # fmt: skip
     parts.append(f"<pre>{e(write_design(study_sections, study_cases, opts))}</pre>")
 
-    config = {"displaylogo": False, "responsive": True}
-    scripts = [
-        f"Plotly.newPlot({json.dumps(div)}, {fig.to_json()}, {json.dumps(config)});"
-        for div, fig in figures
-    ]
-    return (
-        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        '<meta name="viewport" content="width=device-width, initial-scale=1">'
-        f"<title>crosslink report</title><style>{_STYLE}</style>"
-        f"<script>{get_plotlyjs()}</script></head><body>\n"
-        + "\n".join(parts)
-        + "\n<script>\n"
-        + "\n".join(scripts)
-        + "\n</script>\n</body></html>\n"
-    )
+    return doc.html()
+
+
+def arm_report(
+    arm: Any,
+    motion: Any,
+    options: StudyOptions | None = None,
+    control: Any = None,
+    compare: Mapping[str, Section] | None = None,
+    compare_link: int = 1,
+    *,
+    link: str | None = None,
+    generated: dt.datetime | None = None,
+    how: str = "",
+) -> str:
+    """The HTML report of a planar arm's worst-case study (:mod:`crosslink.multilink`).
+
+    The arm as given, or (with ``compare``) each section on link ``compare_link`` in turn,
+    the others fixed: the links, the motion and the control, every convention, the tip's
+    runs with MPP and ellipse, the MPP close-up and the MPD and area bars, the results
+    table, and the design file (:func:`crosslink.designfile.write_arm_design`) that makes
+    ``crosslink study --design`` compute it again. The paper's findings concern its
+    one-link arm: :func:`study_report` has them.
+
+    Raises
+    ------
+    InvalidParameterError, ComputationTimeout, IntegrationError
+        As :func:`crosslink.multilink.run_arm_study` and the design-file writer.
+    """
+    from .designfile import write_arm_design
+    from .figures import bar_figure, end_effector_figure, mpp_figure
+    from .multilink import Control, compare_link_sections, run_arm_study
+
+    _check_common(link, generated, how)
+    opts = _options(options, {})
+    ctrl = Control() if control is None else control
+    design = write_arm_design(arm, motion, opts, ctrl, compare, compare_link)  # checks them
+    if compare is None:
+        name = "+".join(lk.section.kind for lk in arm.links)
+        results = {name: run_arm_study(arm, motion, opts, ctrl)}
+    else:
+        results = compare_link_sections(arm, compare_link, dict(compare), motion, opts, ctrl)
+    n = len(arm.links)
+    doc = _Document(f"an arm of {n} link{'s' if n > 1 else ''}, {len(results)} "
+                    f"design{'s' if len(results) > 1 else ''}", generated, how, link)  # fmt: skip
+    e = html.escape
+    doc.parts.append("<h2>The arm, its motion and its control</h2>")
+    doc.parts.append(_table_html(pd.DataFrame([{
+        "link": k, "section": ("each compared section" if compare is not None
+                               and k == compare_link else lk.section.kind.replace("_", " ")),
+        "length [m]": lk.length, "target angle [deg]": round(math.degrees(q), 6),
+    } for k, (lk, q) in enumerate(zip(arm.links, motion.targets, strict=True), 1)])))  # fmt: skip
+    doc.parts.append(f"<p>Motion time {motion.motion_time:g} s, payload {arm.payload_mass:g} kg, "
+                     f"gravity {arm.gravity:g} m/s², control {e(ctrl.kind)}"
+                     + (f" (bandwidth {ctrl.bandwidth:.4g} rad/s, damping {ctrl.damping:g}, "
+                        f"feed-forward {'on' if ctrl.feedforward else 'off'})"
+                        if ctrl.kind == "pd" else "") + ".</p>")  # fmt: skip
+    doc.parts.append("<h2>Conventions</h2><p><i>changed</i> marks a value that differs from "
+                     "crosslink's default.</p>")  # fmt: skip
+    doc.parts.append(_table_html(conventions_table(opts)))
+    rows = list(results.values())
+    warned = next((r.validity.warning for r in rows if r.validity.warning), "")
+    if warned:
+        doc.parts.append(f'<p class="warning">{e(warned)}</p>')
+    names = list(results)
+    kinds = [r.arm.links[compare_link - 1].section.kind for r in rows]
+    doc.parts.append("<h2>The tip's worst-case runs</h2>")
+    doc.parts.append(doc.figure(end_effector_figure(rows)))
+    doc.parts.append(doc.figure(mpp_figure(rows)))
+    doc.parts.append(doc.figure(bar_figure(names, [r.measures.mpd for r in rows],
+                                           "Most Probable Distance of the tip", "MPD [mm]",
+                                           scale=MM, kinds=kinds)))  # fmt: skip
+    doc.parts.append(doc.figure(bar_figure(names, [r.measures.area for r in rows],
+                                           "Ellipse area of the tip", "area [mm²]", scale=MM2,
+                                           kinds=kinds)))  # fmt: skip
+    doc.parts.append("<h2>Results</h2>")
+    doc.parts.append(_table_html(pd.DataFrame({
+        "design": [k.replace("_", " ") for k in names],
+        "runs": [len(r.levels) for r in rows],
+        "MPD [mm]": [r.measures.mpd * MM for r in rows],
+        "semi-major [mm]": [r.measures.semi_major * MM for r in rows],
+        "semi-minor [mm]": [r.measures.semi_minor * MM for r in rows],
+        "area [mm²]": [r.measures.area * MM2 for r in rows],
+        "minor/major [–]": [r.axis_ratio for r in rows],
+        "warning": ["see warning above" if r.validity.warning else "" for r in rows],
+    })))  # fmt: skip
+    doc.parts.append("<p>The paper's findings concern its one-link arm: a report of one link "
+                     "has them.</p>")  # fmt: skip
+    doc.parts.append("<h2>To compute it again</h2><p>This design file makes <code>crosslink "
+                     "study --design FILE</code> compute the results above (SI "
+                     "units).</p>")  # fmt: skip
+    doc.parts.append(f"<pre>{e(design)}</pre>")
+    return doc.html()
+
+
+def _check_common(link: Any, generated: Any, how: Any) -> None:
+    web = ("http://", "https://")
+    if link is not None and (not isinstance(link, str) or not link.startswith(web)):
+        raise InvalidParameterError("link", link, "an http:// or https:// address")
+    if not isinstance(how, str):
+        raise InvalidParameterError("how", how, "a text")
+    if generated is not None and not isinstance(generated, dt.datetime):
+        raise InvalidParameterError("generated", generated, "None or a datetime")
+
+
+class _Document:
+    """A report being written: its parts (HTML) and its figures, then the whole file."""
+
+    def __init__(self, title: str, generated: dt.datetime | None, how: str,
+                 link: str | None) -> None:  # fmt: skip
+        e = html.escape
+        when = (generated or dt.datetime.now(dt.UTC)).strftime("%Y-%m-%d %H:%M UTC")
+        self.figures: list[tuple[str, Any]] = []
+        self.parts = [
+            f"<h1>crosslink report: {e(title)}</h1>",
+            f"<p>Made {e(when)} by crosslink {e(__version__)}{e(', ' + how) if how else ''}. "
+            "The worst-case technique of B. Naveen and B. K. Rout, <i>Performance Evaluation "
+            "of Manipulators with Links of Different Cross Sections</i>, Materials Today: "
+            "Proceedings 4 (2017) 1778–1787: every combination of the uncertain parameters at "
+            "μ ± kσ, open loop, their mean end point (MPP), its distance from the target (MPD)"
+            " and the performance ellipse.</p>",
+        ]  # fmt: skip
+        if link:
+            self.parts.append(f'<p>Reopen these settings in the dashboard: <a href="{e(link)}">'
+                              f"{e(link)}</a></p>")  # fmt: skip
+
+    def figure(self, fig: Any) -> str:
+        """A placeholder for ``fig``, drawn by plotly.js when the file opens."""
+        self.figures.append((f"figure-{len(self.figures) + 1}", fig))
+        return f'<div class="figure" id="{self.figures[-1][0]}"></div>'
+
+    def html(self) -> str:
+        """The whole file: the parts, plotly.js, and one script drawing every figure."""
+        from plotly.offline import get_plotlyjs
+
+        config = {"displaylogo": False, "responsive": True}
+        scripts = [f"Plotly.newPlot({json.dumps(div)}, {fig.to_json()}, {json.dumps(config)});"
+                   for div, fig in self.figures]  # fmt: skip
+        return (
+            '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            '<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>crosslink report</title><style>{_STYLE}</style>"
+            f"<script>{get_plotlyjs()}</script></head><body>\n"
+            + "\n".join(self.parts)
+            + "\n<script>\n" + "\n".join(scripts) + "\n</script>\n</body></html>\n"
+        )  # fmt: skip

@@ -25,7 +25,7 @@ import streamlit as st
 import crosslink
 from crosslink import multilink, planar
 from crosslink.presets import case_label
-from crosslink.report import study_report
+from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
 
 from . import custom, style
@@ -586,22 +586,27 @@ def _report_button(box: Any, inputs: Inputs) -> None:
     The report is :func:`crosslink.report.study_report`'s, as ``crosslink report`` makes it,
     with the address that reopens these settings.
     """
-    ready = inputs.ready and inputs.arm is None
-    why = ("" if ready else "Fix the setting marked below first." if not inputs.ready
-           else "The report covers the one-link arm (Arm: one link, open loop).")  # fmt: skip
+    ready = inputs.ready
+    why = "" if ready else "Fix the setting marked below first."
     link = None
     base = st.context.url
     if base:
         query = urllib.parse.urlencode(st.query_params.to_dict())
         link = base + ("?" + query if query else "")
-    sections, case, options = dict(inputs.sections), inputs.case, inputs.options
+    sections, case, options, arm = dict(inputs.sections), inputs.case, inputs.options, inputs.arm
 
     def build() -> str:
         from dashboard import workers
 
         assert case is not None  # ready
+        assert options is not None
+        how = "the crosslink dashboard"
+        if arm is not None:  # link 1 takes each section, as Explore compares them
+            first = next(iter(sections.values()))
+            return workers.run(arm_report, arm.arm(first, case, options), arm.motion(case),
+                               options, arm.control, sections, 1, link=link, how=how)  # fmt: skip
         return workers.run(study_report, sections, {case_label(case): case}, options,
-                           link=link, how="the crosslink dashboard")  # fmt: skip
+                           link=link, how=how)  # fmt: skip
 
     box.download_button(
         "Report of these settings (HTML)", data=build, file_name="crosslink-report.html",

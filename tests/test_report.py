@@ -92,8 +92,8 @@ def test_the_command_line_writes_the_same_figures_and_tables(tmp_path, report):
         (["report", "--seed", "0"], "--seed = 0 is invalid: must be left out with report"),
         (["report", "--out", "/no/such/folder/r.html"], "Its folder does not exist"),
         (
-            ["report", "--design", "examples/two_link_arm.toml"],
-            "used with study, runs or sensitivity",
+            ["report", "--design", "examples/two_link_arm.toml", "--link", "x"],
+            "--link = 'x' is invalid: must be an http:// or https:// address",
         ),
     ],
 )
@@ -115,3 +115,30 @@ def test_bad_report_arguments_are_one_line_and_status_2(capsys, argv, needle):
 def test_a_report_given_the_wrong_thing_says_what_it_wants(kwargs, needle):
     with pytest.raises(crosslink.InvalidParameterError, match=re.escape(needle)):
         study_report(**{"cases": [1], **kwargs})
+
+
+def test_an_arm_design_gets_its_report_from_the_command_line(tmp_path):
+    out = tmp_path / "arm.html"
+    argv = ["report", "--design", "examples/two_link_arm.toml", "--out", str(out)]
+    assert main(argv) == 0
+    text = out.read_text()
+    figures, tables = contents(text)
+    assert len(figures) == 4  # the tip's runs, the close-up, MPD and area bars
+    assert len(tables) == 3  # the links, the conventions, the results
+    assert "crosslink report: an arm of 2 links" in text
+    design = read_design(html.unescape(re.search(r"<pre>(.*?)</pre>", text, re.DOTALL)[1]))
+    assert design.arm is not None  # the file that computes it again
+
+
+def test_an_arm_report_of_the_api_and_of_the_cli_agree(tmp_path):
+    from crosslink.designfile import load_design
+    from crosslink.report import arm_report
+
+    d = load_design("examples/two_link_arm.toml")
+    assert d.arm is not None
+    compare = None if d.arm.compare_link is None else d.arm.compare
+    api = arm_report(d.arm.arm, d.arm.motion, d.options, d.arm.control, compare,
+                     d.arm.compare_link or 1, generated=WHEN)  # fmt: skip
+    out = tmp_path / "arm.html"
+    assert main(["report", "--design", "examples/two_link_arm.toml", "--out", str(out)]) == 0
+    assert contents(out.read_text()) == contents(api)

@@ -46,3 +46,14 @@ def test_the_report_button_gives_the_cli_s_report_which_opens_offline(
         report.screenshot(path=ARTIFACTS / "report.png")
     finally:
         context.close()
+
+
+def test_the_report_button_reports_an_arm_of_two_links(page, server, tmp_path):
+    open_page(page, f"{server}/explore?links=2", charts=4)
+    path = tmp_path / "arm.html"
+    _download(page, "Report of these settings (HTML)", path)
+    text = path.read_text()
+    figures, tables = contents(text)
+    assert "crosslink report: an arm of 2 links, 6 designs" in text
+    assert (len(figures), len(tables)) == (4, 3)
+    assert "links=2" in text  # the link back
