@@ -173,7 +173,8 @@ def test_an_arm_design_is_refused_by_allocate(capsys):
 
     design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
     assert main(["allocate", "--design", design, "--epsilon", "0.01"]) == 2
-    assert "used with study, runs or sensitivity for an [arm] design" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "used with study, runs, sensitivity or report for an [arm] design" in err
 
 
 @pytest.mark.parametrize(

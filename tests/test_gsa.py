@@ -268,7 +268,8 @@ def test_an_arm_design_is_refused_by_sobol(capsys):
 
     design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
     assert main(["sobol", "--design", design]) == 2
-    assert "used with study, runs or sensitivity for an [arm] design" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "used with study, runs, sensitivity or report for an [arm] design" in err
 
 
 def test_morris_screens_the_band_not_the_worst_case_corners():
