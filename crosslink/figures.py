@@ -23,7 +23,7 @@ from .errors import InvalidParameterError
 from .metrics import ellipse_outline
 from .multilink import ArmHistory, ArmMethodResult, ArmResult
 from .planar import tip_position as planar_tip
-from .sections import Section
+from .sections import SECTION_TYPES, Section
 from .study import CaseResult, RunHistory
 
 __all__ = [
@@ -169,6 +169,12 @@ def _winding(ring: np.ndarray) -> float:
 
 def _label(name: str) -> str:
     return name.replace("_", " ")
+
+
+def _family_label(family: str) -> str:
+    """A family's own label ("I-beam"), or its name spaced out if it is not registered."""
+    kind = SECTION_TYPES.get(family)
+    return kind.label if kind is not None else _label(family)
 
 
 def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Figure:
@@ -1151,7 +1157,8 @@ def pareto_figure(
     ``front`` a boolean per row (:func:`crosslink.sweep.pareto_front`). Each point's
     ``customdata`` is its row's position in ``frame``, so a selection can name the design.
     ``reference`` (optional) has a ``section`` column and the two measures: the paper's six,
-    drawn as diamonds named on hover.
+    drawn as diamonds named on hover. The figure has no title: the page above it says what
+    it shows, in text that wraps on a phone as a chart's title cannot.
     """
     for name, value in (("x", x), ("y", y)):
         if value not in DESIGN_AXES:
@@ -1179,12 +1186,12 @@ def pareto_figure(
             fig.add_trace(go.Scatter(
                 x=table[x].to_numpy()[idx] * x_scale, y=table[y].to_numpy()[idx] * y_scale,
                 mode="markers", customdata=idx, text=text_arr[idx],
-                name=f"{_label(family)}{' (front)' if on_front else ''}",
+                name=f"{_family_label(family)}{' (front)' if on_front else ''}",
                 legendgroup=family, showlegend=on_front or not (mine & keep).any(),
                 marker={"color": _colour(family), "size": 11 if on_front else 6,
                         "opacity": 1.0 if on_front else 0.35,
                         "line": {"width": 1.5 if on_front else 0, "color": NEUTRAL}},
-                hovertemplate=f"{_label(family)} #%{{customdata}}<br>%{{text}}<br>"
+                hovertemplate=f"{_family_label(family)} #%{{customdata}}<br>%{{text}}<br>"
                               f"{x_title}: %{{x:.4g}}<br>{y_title}: %{{y:.4g}}<extra></extra>",
             ))  # fmt: skip
     if reference is not None:
@@ -1199,10 +1206,8 @@ def pareto_figure(
             name="the paper's six", hovertemplate="%{text}<br>%{x:.4g}, %{y:.4g}<extra></extra>",
         ))  # fmt: skip
     fig.update_layout(
-        title=f"{len(table):,} designs; outlined: the Pareto front on {x} and {y} (click a "
-              "point to compare it)",
         xaxis={"title": {"text": x_title}}, yaxis={"title": {"text": y_title}},
-        height=520, legend=BOTTOM_LEGEND, margin={"t": 80, "b": 110},
+        height=520, legend=BOTTOM_LEGEND, margin={"t": 30, "b": 110},
         clickmode="event+select",
     )  # fmt: skip
     return fig

@@ -393,6 +393,11 @@ def pareto_tab(ctx: Context) -> None:
     x, y = st.session_state.get("design_sweep_axes", ("mass", "deflection"))
     front = sweep.pareto_front(frame, (x, y))
     st.session_state["design_sweep_frame"] = frame
+    st.markdown(
+        f"**{len(frame):,} designs**; outlined, the Pareto front on "
+        f"{DESIGN_AXES[x][0].split(' [')[0]} and "
+        f"{DESIGN_AXES[y][0].split(' [')[0]}. Click a point to compare it."
+    )
     fig = pareto_figure(frame, front, x, y, reference=paper)
     fig.update_layout(template=style.TEMPLATE)
     st.plotly_chart(fig, theme=None, key="design_pareto", on_select=_picked,

@@ -115,6 +115,9 @@ def test_the_pareto_figure_marks_the_front_and_names_each_point_by_its_row():
     assert sorted(rows) == list(range(len(frame)))  # every design once, by its position
     on_front = np.concatenate([t.customdata for t in fig.data if "(front)" in t.name])
     assert sorted(on_front) == list(np.flatnonzero(front))
+    # each family by its own label; no title, which a phone would cut off (the page says it)
+    assert {t.name.removesuffix(" (front)") for t in fig.data} == {"Hollow circle", "I-beam"}
+    assert fig.layout.title.text is None
     for t in fig.data:  # each point where its row's measures put it
         k = t.customdata
         assert np.allclose(t.x, frame["mass"].to_numpy()[k])

@@ -283,12 +283,11 @@ def test_an_invalid_section_in_the_form_is_refused_and_the_form_keeps_it(page, s
 
 #: Text of a chart that is cut off by its figure or prints over another text of it, and
 #: charts wider than their column (issue 13: figures squeezed on a phone).
-LAYOUT_TROUBLE = """() => {
+LAYOUT_TROUBLE = """(charts = '.crosslink-chart.js-plotly-plot') => {
   const out = [];
   const sel = '.gtitle, .annotation-text, [class^="x"][class$="title"], '
             + '[class^="y"][class$="title"], .legendtext, .slider-label';
-  const charts = Array.from(document.querySelectorAll('.crosslink-chart.js-plotly-plot'));
-  charts.forEach((chart, k) => {
+  Array.from(document.querySelectorAll(charts)).forEach((chart, k) => {
     const svg = chart.querySelector('svg.main-svg').getBoundingClientRect();
     const host = chart.parentElement.getBoundingClientRect();
     if (svg.right > host.right + 1 || svg.left < host.left - 1) {

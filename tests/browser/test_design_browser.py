@@ -119,6 +119,30 @@ def test_a_click_on_the_pareto_front_adds_that_design_to_the_comparison(page, se
     no_error_elements(page)
 
 
+#: Streamlit's own chart (the Pareto front's, for its selection events), not ours.
+STREAMLIT_CHART = ".stPlotlyChart .js-plotly-plot"
+
+
+def test_the_pareto_chart_fits_a_phone_a_laptop_and_a_projector(browser, server):
+    """The front's chart is not one of ours, so it is checked here, at the three widths."""
+    from .test_browser import LAYOUT_TROUBLE
+
+    context = browser.new_context(viewport={"width": 1920, "height": 1000})
+    try:
+        page = context.new_page()
+        _design(page, server, "Pareto front")
+        page.get_by_role("button", name="Run the sweep").click()
+        expect(page.locator(STREAMLIT_CHART)).to_be_visible(timeout=120_000)
+        for width in (1920, 1024, 390):
+            page.set_viewport_size({"width": width, "height": 1000})
+            page.wait_for_timeout(800)  # the chart's relayout to its new width
+            assert page.evaluate(LAYOUT_TROUBLE, STREAMLIT_CHART) == [], width
+            page.locator(STREAMLIT_CHART).screenshot(path=ARTIFACTS / f"design-pareto-{width}.png")
+        no_error_elements(page)
+    finally:
+        context.close()
+
+
 def test_the_design_charts_fit_a_phone(browser, server):
     """The Sobol' bars and the allocation's on a 390 px phone: nothing cut off or overlapping."""
     from .test_browser import LAYOUT_TROUBLE
