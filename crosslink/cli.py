@@ -35,8 +35,11 @@ from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, Solve
 from .errors import CrosslinkError, InvalidParameterError
 from .export import table_csv
 from .gsa import (
+    CONTROLS,
     MAX_BASE_SAMPLES,
+    MAX_CONTROL_SAMPLES,
     check_base_samples,
+    check_control_samples,
     check_trajectories,
     link_morris,
     link_sobol,
@@ -316,6 +319,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="Morris screening instead (μ* over each tolerance band, R trajectories from 2 to "
         "1000: R (D + 1) runs), the cheap first look",
     )
+    sobol.add_argument("--control", choices=CONTROLS, default="tangent",
+                       help="the control variate: tangent (default), the arm's tangent model "
+                            "at the nominal parameters, whose own sample (--control-samples) "
+                            "narrows the intervals while the arm is nearly linear over its "
+                            "bands; none, the plain estimates. Both estimate the same "
+                            "indices")  # fmt: skip
+    sobol.add_argument("--control-samples", type=int, metavar="M",
+                       help="base samples of the tangent's own sample, a power of two from N "
+                            f"to {MAX_CONTROL_SAMPLES:,} (default 8 N; M (D + 2) runs of the "
+                            "tangent, which are cheap)")  # fmt: skip
     sobol.add_argument("--scheduler", default="serial", metavar="WHERE",
                        help="where the 8 scramblings' batches run: serial (default), local (a "
                             "Dask LocalCluster of this machine's cores) or a Dask scheduler's "
@@ -1127,6 +1140,19 @@ def _report_sobol(
     if args.morris is not None and args.scheduler != "serial":
         raise InvalidParameterError("--scheduler", args.scheduler, "left out with --morris "
                                     "(a screening is one small batch)")  # fmt: skip
+    if args.morris is not None and args.control != "tangent":
+        raise InvalidParameterError("--control", args.control, "left out with --morris "
+                                    "(a screening has no control variate)")  # fmt: skip
+    if args.control_samples is not None:
+        if args.morris is not None or args.control == "none":
+            why = "--morris" if args.morris is not None else "--control none"
+            raise InvalidParameterError("--control-samples", args.control_samples,
+                                        f"left out with {why}")  # fmt: skip
+        try:
+            check_control_samples(args.control_samples, check_base_samples(args.samples))
+        except InvalidParameterError as err:
+            raise InvalidParameterError("--control-samples", args.control_samples,
+                                        err.valid) from None  # fmt: skip
     with _named_scheduler(args.scheduler) as client:
         for case_name, case in cases.items():
             for name, section in sections.items():
@@ -1141,7 +1167,8 @@ def _report_sobol(
                               + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
                     continue
                 study = link_sobol(section, case, args.samples, rng, options, name=name,
-                                   scheduler=client)  # fmt: skip
+                                   scheduler=client, control=args.control,
+                                   control_samples=args.control_samples)  # fmt: skip
                 frames.append(study.frame())
                 lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
                              f"{study.seconds:.2f} s):")  # fmt: skip

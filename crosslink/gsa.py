@@ -23,6 +23,20 @@ JOSS 2 (2017) 97, doi:10.21105/joss.00097; T. Iwanaga, W. Usher and J. Herman, S
   independent, which they are not: for the one-link study they came out 4-5 times the
   indices' actual scatter over seeds (measured: ±0.024 against a standard deviation of 0.005
   for the torque's first-order index of the distance at N = 4096).
+* **A control variate** (optional; the one-link study's default): a cheap model of the
+  same outputs, run on the same points and on a sample of its own M ≫ N. The indices are
+  the control's, from its large sample, plus the model's difference from the control on
+  the shared points (E. Qian, B. Peherstorfer, D. O'Malley, V. V. Vesselinov and K. Willcox,
+  "Multifidelity Monte Carlo estimation of variance and sensitivity indices", SIAM/ASA J.
+  Uncertain. Quantif. 6 (2018) 683-706, with weight 1). Whatever the control, the estimate
+  is the same in expectation; the closer the control follows the model, the narrower the
+  interval, which is the replicates' spread of the difference plus the control's own
+  interval at M (added, not in quadrature: conservative). For the one-link study the control
+  is the tangent model (the tip error linear in the parameters, by central differences over
+  ±1σ; 2D + 1 more runs of the full model). Over ±3σ bands the arm is so nearly linear that
+  the difference's spread is tiny: for the hollow trapezoid in case 1 at N = 2¹², the
+  distance's widest half-width is 0.006-0.013 over 20 seeds, nearly all of it the control's
+  own at M = 8 N, against 0.017-0.034 for the plain estimates.
 * **Morris screening** (M. D. Morris, Technometrics 33 (1991) 161-174), a cheap first look:
   r one-at-a-time trajectories over each parameter's band (uniform between its edges, since
   the Morris grid's end levels would be ±∞ under a normal), μ* (mean absolute elementary effect)
@@ -65,13 +79,17 @@ from .study import (
 from .tasks import one_blas_thread, run_tasks
 
 __all__ = [
+    "CONTROLS",
+    "CONTROL_FACTOR",
     "DISTRIBUTIONS",
     "MAX_BASE_SAMPLES",
+    "MAX_CONTROL_SAMPLES",
     "OUTPUTS",
     "MorrisResult",
     "SobolIndices",
     "SobolStudy",
     "check_base_samples",
+    "check_control_samples",
     "check_trajectories",
     "link_morris",
     "link_sobol",
@@ -91,6 +109,12 @@ CONFIDENCE = 0.95
 RESAMPLES = 200
 #: Independent scramblings of a Sobol' analysis, whose spread gives the intervals.
 REPLICATES = 8
+#: Base samples of a control variate's own sample, per base sample of the model (M = 8 N).
+CONTROL_FACTOR = 8
+#: Most base samples M of a control variate's own sample (M (D + 2) runs of the control).
+MAX_CONTROL_SAMPLES = 2**19
+#: The controls :func:`link_sobol` knows: the tangent model, or none (plain estimates).
+CONTROLS = ("tangent", "none")
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -110,6 +134,8 @@ class SobolIndices:
         N; the analysis took N (D + 2) model runs.
     variance : float
         The output's variance over the sample [unit of the output, squared].
+    control_samples : int
+        M, the base samples of the control variate's own sample; 0 without a control.
     """
 
     output: str
@@ -120,6 +146,7 @@ class SobolIndices:
     total_ci: np.ndarray
     base_samples: int
     variance: float
+    control_samples: int = 0
 
     @property
     def order(self) -> tuple[str, ...]:
@@ -147,20 +174,23 @@ class SobolIndices:
                 f"{self.total[top]:.3f} ± {self.total_ci[top]:.3f}, first-order "
                 f"{self.first[top]:.3f} ± {self.first_ci[top]:.3f}).")  # fmt: skip
         ties = self.unranked()
+        at = f"N = {self.base_samples:,}"
+        if self.control_samples:
+            at += f" (with a control variate, M = {self.control_samples:,})"
         if ties:
             pairs = "; ".join(f"{a} and {b}" for a, b in ties)
-            text += (f" The intervals are too wide to rank {pairs} at N = {self.base_samples:,}:"
+            text += (f" The intervals are too wide to rank {pairs} at {at}:"
                      " raise N to tell them apart.")  # fmt: skip
         else:
-            text += f" Every parameter is ranked at N = {self.base_samples:,}."
+            text += f" Every parameter is ranked at {at}."
         return text
 
     def frame(self) -> pd.DataFrame:
-        """One row per parameter: output, parameter, S1, S1_conf, ST, ST_conf, N."""
+        """One row per parameter: output, parameter, S1, S1_conf, ST, ST_conf, N, control_N."""
         return pd.DataFrame({
             "output": self.output, "parameter": list(self.names), "S1": self.first,
             "S1_conf": self.first_ci, "ST": self.total, "ST_conf": self.total_ci,
-            "N": self.base_samples,
+            "N": self.base_samples, "control_N": self.control_samples,
         })  # fmt: skip
 
 
@@ -212,28 +242,46 @@ def check_base_samples(n: Any) -> int:
 
 
 def _outputs(
-    model: Callable[[np.ndarray], Any], x: np.ndarray, k: int | None, batch: str = ""
+    model: Callable[[np.ndarray], Any],
+    x: np.ndarray,
+    k: int | None,
+    batch: str = "",
+    name: str = "model",
 ) -> np.ndarray:
-    """The model's outputs for the runs ``x``, checked; ``batch`` says which call it was."""
+    """The model's outputs for the runs ``x``, checked.
+
+    ``batch`` says which call it was, ``name`` which argument the model was (``model`` or
+    ``control``).
+    """
     if not callable(model):
-        raise InvalidParameterError("model", model, "a callable: X (runs × parameters) → Y")
+        raise InvalidParameterError(name, model, "a callable: X (runs × parameters) → Y")
     try:
         y = np.asarray(model(x), dtype=float)
     except (TypeError, ValueError) as err:
-        raise InvalidParameterError("model", f"outputs that are not numbers ({err})",
+        raise InvalidParameterError(name, f"outputs that are not numbers ({err})",
                                     "numeric outputs, one row per run") from None  # fmt: skip
     y = y[:, None] if y.ndim == 1 else y
     if y.ndim != 2 or len(y) != len(x) or (k is not None and y.shape[1] != k):
         raise InvalidParameterError(
-            "model",
+            name,
             f"outputs of shape {y.shape} for {len(x)} runs{batch}",
             f"one row per run{'' if k is None else f', {k} outputs'}",
         )
     if not np.all(np.isfinite(y)):
-        raise InvalidParameterError("model", f"{int((~np.isfinite(y)).any(axis=1).sum())} "
+        raise InvalidParameterError(name, f"{int((~np.isfinite(y)).any(axis=1).sum())} "
                                     f"runs with non-finite outputs{batch}",
                                     "finite outputs")  # fmt: skip
     return y
+
+
+def check_control_samples(m: Any, n: int) -> int:
+    """M, checked: a power of two from N to :data:`MAX_CONTROL_SAMPLES`; else raise."""
+    if (isinstance(m, bool) or not isinstance(m, int | np.integer)
+            or not n <= m <= MAX_CONTROL_SAMPLES or m & (m - 1)):  # fmt: skip
+        raise InvalidParameterError(
+            "control_samples", m, f"a power of two from N = {n:,} to {MAX_CONTROL_SAMPLES:,} "
+            "(the base samples of the control variate's own sample)")  # fmt: skip
+    return int(m)
 
 
 def sobol_indices(
@@ -245,6 +293,8 @@ def sobol_indices(
     outputs: Sequence[str] = ("y",),
     progress: Callable[[int, int], None] | None = None,
     scheduler: Any = "serial",
+    control: Callable[[np.ndarray], Any] | None = None,
+    control_samples: int | None = None,
 ) -> dict[str, SobolIndices]:
     """First-order and total Sobol' indices of any vectorised model, through SALib.
 
@@ -268,6 +318,15 @@ def sobol_indices(
     scheduler : "serial", "local", an address, or a ``distributed.Client``
         Where the scramblings' model calls run (:func:`crosslink.tasks.run_tasks`): each
         is one task, with one BLAS thread, so every scheduler gives the same indices.
+    control : callable, optional
+        A cheap model of the same outputs, called as ``model`` is, here in this process: a
+        control variate (see the module's notes). The indices are the control's from its
+        own sample of M base samples, plus the model's difference from the control on the
+        model's points; their intervals add the spread of that difference to the
+        control's own. ``None``: plain estimates.
+    control_samples : int, optional
+        M, a power of two from N to :data:`MAX_CONTROL_SAMPLES`; by default
+        :data:`CONTROL_FACTOR` N (at most the maximum). Only with ``control``.
 
     Returns
     -------
@@ -277,8 +336,8 @@ def sobol_indices(
     Raises
     ------
     InvalidParameterError
-        For a bad N, names, distribution, seed or progress, or a model that returns the
-        wrong shape or non-finite values.
+        For a bad N, M, names, distribution, seed or progress, or a model or control that
+        returns the wrong shape or non-finite values.
 
     Examples
     --------
@@ -301,6 +360,16 @@ def sobol_indices(
     outputs = _check_outputs(outputs)
     n = check_base_samples(samples)
     check_progress(progress)
+    if control is not None and not callable(control):
+        raise InvalidParameterError("control", control, "a callable like model, or None")
+    if control is None and control_samples is not None:
+        raise InvalidParameterError(
+            "control_samples", control_samples, "None without a control (M is its sample)"
+        )
+    m = 0
+    if control is not None:
+        m = (min(CONTROL_FACTOR * n, MAX_CONTROL_SAMPLES) if control_samples is None
+             else check_control_samples(control_samples, n))  # fmt: skip
     rng = normalise_seed(seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # scipy's power-of-two notice
@@ -317,8 +386,26 @@ def sobol_indices(
     y = np.vstack(parts_y)
     d = problem["num_vars"]
     spread = student.ppf(0.5 + CONFIDENCE / 2, REPLICATES - 1) / math.sqrt(REPLICATES)
+    shared = own_y = None
+    if control is not None:
+        # the control on the model's own points, then on its own M base samples (drawn
+        # after the model's, so the model's points are those of a plain analysis)
+        shared = np.vstack([_outputs(control, part, len(outputs), f" (scrambling {k + 1} of "
+                                     f"{REPLICATES})", "control")
+                            for k, part in enumerate(parts_x)])  # fmt: skip
+        own = []
+        for k in range(REPLICATES):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                x_k = sobol_sample.sample(problem, m // REPLICATES, calc_second_order=False,
+                                          seed=rng)  # fmt: skip
+            own.append(_outputs(control, x_k, len(outputs), f" (its own sample, scrambling "
+                                f"{k + 1} of {REPLICATES})", "control"))  # fmt: skip
+        own_y = np.vstack(own)
 
     def indices(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if not np.var(values) > 0:  # a constant replicate (or control): nothing moves it
+            return np.zeros(d), np.zeros(d)
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore")  # SALib warns of a constant replicate
             s = sobol_analyze.analyze(
@@ -326,18 +413,28 @@ def sobol_indices(
             )  # its bootstrap is unused
         return np.nan_to_num(np.asarray(s["S1"])), np.nan_to_num(np.asarray(s["ST"]))
 
+    def estimate(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pooled (S1, ST) of all base samples, and each replicate's, stacked (R, 2, D)."""
+        pooled = np.array(indices(values))
+        return pooled, np.array([indices(part) for part in np.split(values, REPLICATES)])
+
     result = {}
     for j, out in enumerate(outputs):
         variance = float(np.var(y[:, j]))
         if variance > 0:
-            first, total = indices(y[:, j])  # all N base samples at once
-            parts = [indices(part) for part in np.split(y[:, j], REPLICATES)]
-            first_ci = spread * np.std([p[0] for p in parts], axis=0, ddof=1)
-            total_ci = spread * np.std([p[1] for p in parts], axis=0, ddof=1)
+            (first, total), reps = estimate(y[:, j])  # all N base samples at once
+            half = spread * np.std(reps, axis=0, ddof=1)
+            if shared is not None and own_y is not None:
+                near, near_reps = estimate(shared[:, j])
+                far, far_reps = estimate(own_y[:, j])
+                first, total = far + np.array([first, total]) - near
+                half = (spread * np.std(reps - near_reps, axis=0, ddof=1)
+                        + spread * np.std(far_reps, axis=0, ddof=1))  # fmt: skip
+            first_ci, total_ci = half
         else:  # a constant output: no parameter moves it
             first = first_ci = total = total_ci = np.zeros(d)
         result[out] = SobolIndices(out, tuple(problem["names"]), first, first_ci, total,
-                                   total_ci, n, variance)  # fmt: skip
+                                   total_ci, n, variance, m)  # fmt: skip
     return result
 
 
@@ -450,6 +547,28 @@ def _link_model(
     return group, model
 
 
+def _tangent(
+    model: Callable[[np.ndarray], np.ndarray], mean: np.ndarray, sigma: np.ndarray
+) -> Callable[[np.ndarray], np.ndarray]:
+    """The tangent model of the one-link outputs, a control variate for their indices.
+
+    The tip error and the deflection linear in the parameters, their slopes by central
+    differences over ±1σ (2D + 1 runs of ``model``, here); the distance is the linear
+    error's length, so the tangent keeps the distance's kink where the error crosses zero.
+    """
+    steps = np.diag(sigma)
+    y = model(np.vstack([mean, mean + steps, mean - steps]))
+    d = len(mean)
+    slope = (y[1 : d + 1] - y[d + 1 :]) / (2 * sigma[:, None])  # parameters × outputs
+
+    def tangent(x: np.ndarray) -> np.ndarray:
+        out = y[0] + (x - mean) @ slope
+        out[:, 0] = np.hypot(out[:, 1], out[:, 2])
+        return out
+
+    return tangent
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class SobolStudy:
     """Sobol' indices of the one-link study's outputs (:data:`OUTPUTS`) for one section.
@@ -460,7 +579,7 @@ class SobolStudy:
     indices : dict
         Output name → :class:`SobolIndices`.
     runs : int
-        Model runs, N (D + 2).
+        Runs of the arm's model: N (D + 2), and 2D + 1 more for the tangent control.
     seconds : float
     """
 
@@ -493,6 +612,8 @@ def link_sobol(
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
     scheduler: Any = "serial",
+    control: str = "tangent",
+    control_samples: int | None = None,
     **overrides: Any,
 ) -> SobolStudy:
     """Sobol' indices of the tip error and the deflection of one section in one case.
@@ -502,6 +623,12 @@ def link_sobol(
     is N, a power of two: N (D + 2) runs of the batched forward dynamics, in
     :data:`REPLICATES` batches, each one task on ``scheduler`` (as :func:`sobol_indices`);
     ``progress(done, total)`` is called after each.
+
+    ``control`` (one of :data:`CONTROLS`) is the control variate: ``"tangent"`` (the
+    default) is the arm's tangent model at the nominal parameters, run on M =
+    ``control_samples`` base samples of its own (default 8 N); ``"none"`` gives the plain
+    estimates. Both estimate the same indices; the tangent's intervals are far narrower
+    while the arm is nearly linear over its bands, and widen, honestly, where it is not.
 
     Raises
     ------
@@ -519,10 +646,18 @@ def link_sobol(
         raise InvalidParameterError("tolerances", f"zero-width bands for {', '.join(zero)}",
                                     "a band of some width for every parameter (a certain "
                                     "parameter has no index)")  # fmt: skip
+    check_choice("control", control, CONTROLS)
+    if control == "none" and control_samples is not None:
+        raise InvalidParameterError("control_samples", control_samples,
+                                    "None with control = 'none'")  # fmt: skip
+    n = check_base_samples(samples)
+    if control_samples is not None:
+        check_control_samples(control_samples, n)
     dists = [("norm", m, s) for m, s in zip(mean, sigma, strict=True)]
+    tangent = _tangent(model, mean, sigma) if control == "tangent" else None
     indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS, progress,
-                            scheduler)  # fmt: skip
-    runs = check_base_samples(samples) * (len(group.names) + 2)
+                            scheduler, tangent, control_samples)  # fmt: skip
+    runs = n * (len(group.names) + 2) + (2 * len(group.names) + 1) * (tangent is not None)
     return SobolStudy(group.section_name, group.case_name, indices, runs,
                       time.perf_counter() - start)  # fmt: skip
 

@@ -201,7 +201,8 @@ def sobol_tab(ctx: Context) -> None:
         "error among the uncertain parameters, each normal, centred in its band, with σ = "
         "half-width / σ-level (as the propagation methods take them). First-order S₁: the "
         "share a parameter causes alone; total S_T: with all its interactions. The 95 % "
-        "intervals come from 8 independent scramblings of the sample (SALib)."
+        "intervals come from 8 independent scramblings of the sample (SALib), narrowed by a "
+        "control variate: the arm's tangent model."
     )
     names = list(ctx.sections)
     with st.form("design_sobol_form", border=True):
@@ -212,13 +213,24 @@ def sobol_tab(ctx: Context) -> None:
                              help="A power of two; the analysis takes N (D + 2) runs "
                                   "(D parameters).")  # fmt: skip
         seed = c3.number_input("Seed", 0, 2**32 - 1, 0, key="design_sobol_seed")
+        tangent = st.checkbox(
+            "The arm's tangent model as a control variate (narrower intervals)", value=True,
+            key="design_sobol_control",
+            help="The tangent model (the tip error linear in the parameters) runs on a "
+                 "sample of its own, 8 N, and on the arm's points; the indices are its own "
+                 "plus the arm's difference from it. Off: the plain estimates. Both estimate "
+                 "the same indices; the intervals say how close.",
+        )  # fmt: skip
         go = st.form_submit_button("Run the Sobol' analysis", disabled=_busy(),
                                    icon=":material/play_arrow:")  # fmt: skip
     if go and name in ctx.sections:
-        label = f"Sobol' indices of {name.replace('_', ' ')}, N = {n:,}"
+        control = "tangent" if tangent else "none"
+        label = (f"Sobol' indices of {name.replace('_', ' ')}, N = {n:,}"
+                 + (", tangent control" if tangent else ", plain"))  # fmt: skip
         _start(jobs.Job("sobol", label, gsa.link_sobol,
                         (ctx.sections[name], ctx.case, int(n), int(seed), ctx.options, name),
-                        inputs=(ctx.key(name), label, name)))  # fmt: skip
+                        inputs=(ctx.key(name), label, name),
+                        kwargs={"control": control}))  # fmt: skip
         st.rerun()
     study = _outcome("sobol", ctx)
     if study is None:

@@ -201,6 +201,21 @@ def test_a_sobol_run_from_the_page_shows_its_indices_and_its_csv(one_slot):
     expected = gsa.link_sobol(SECTION, CASE, 256, 0, crosslink.StudyOptions(),
                               "hollow_trapezoid")  # fmt: skip
     assert job.result.frame().equals(expected.frame())  # the same as the API (and the CLI)
+    assert set(job.result.frame()["control_N"]) == {8 * 256}  # the tangent control
+
+
+def test_the_plain_sobol_estimates_are_one_box_away(one_slot):
+    at = _design()
+    at.select_slider(key="design_sobol_samples").set_value(256)
+    at.checkbox(key="design_sobol_control").uncheck()
+    at.button[0].click().run()
+    at = _wait(at, "sobol")
+    assert not at.exception and not at.error
+    job = at.session_state[design.RESULTS]["sobol"]
+    expected = gsa.link_sobol(SECTION, CASE, 256, 0, crosslink.StudyOptions(),
+                              "hollow_trapezoid", control="none")  # fmt: skip
+    assert job.result.frame().equals(expected.frame())
+    assert job.label.endswith(", plain")
 
 
 def test_an_optimum_from_the_page_can_join_the_user_s_sections(one_slot):

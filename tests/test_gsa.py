@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import crosslink
 from crosslink import gsa
@@ -94,20 +96,23 @@ def test_the_summary_says_what_drives_the_output_and_what_it_cannot_rank():
     assert "too wide to rank" in close.summary()
     frame = r.frame()
     assert frame.columns.tolist() == ["output", "parameter", "S1", "S1_conf", "ST", "ST_conf",
-                                      "N"]  # fmt: skip
+                                      "N", "control_N"]  # fmt: skip
+    assert set(frame["control_N"]) == {0}  # no control
     assert frame["parameter"].tolist() == NAMES
 
 
 def test_the_tip_distance_of_the_hollow_trapezoid_in_case_1():
-    """Issue 14: the indices converge (every half-width ≤ 0.02) at N = 2¹⁴ (at 2¹² the widest
-    is 0.017–0.034 over six seeds, at 2¹³ 0.015–0.020: README), and the torque drives it."""
-    study = gsa.link_sobol(crosslink.PAPER_SECTIONS["hollow_trapezoid"],
-                           crosslink.PAPER_CASES[1], 2**14, seed=2)  # fmt: skip
-    distance = study.indices["distance"]
-    assert distance.names == ("a", "b", "h", "t", "link_length", "torque_error")
-    assert max(distance.first_ci.max(), distance.total_ci.max()) <= 0.02
-    assert distance.order[:2] == ("torque_error", "link_length")
-    assert study.runs == 2**14 * 8
+    """Issue 14: the indices converge (every half-width ≤ 0.02) at N = 2¹², with the tangent
+    control (the plain estimates need 2¹⁴), and the torque drives it."""
+    for seed in (2, 7):
+        study = gsa.link_sobol(crosslink.PAPER_SECTIONS["hollow_trapezoid"],
+                               crosslink.PAPER_CASES[1], 2**12, seed=seed)  # fmt: skip
+        distance = study.indices["distance"]
+        assert distance.names == ("a", "b", "h", "t", "link_length", "torque_error")
+        assert max(distance.first_ci.max(), distance.total_ci.max()) <= 0.02, seed
+        assert distance.order[:2] == ("torque_error", "link_length")
+        assert distance.control_samples == 8 * 2**12
+        assert study.runs == 2**12 * 8 + 2 * 6 + 1
     # the components are nearly linear in the parameters: S_i ≈ ST_i, Σ S_i ≈ 1
     for component in ("error_x", "error_y"):
         s = study.indices[component]
@@ -119,6 +124,87 @@ def test_the_tip_distance_of_the_hollow_trapezoid_in_case_1():
     assert deflection.order[0] == "link_length"
     frame = study.frame()
     assert len(frame) == 4 * 6 and set(frame["output"]) == set(gsa.OUTPUTS)
+
+
+def test_the_plain_estimates_converge_at_2_to_the_14():
+    study = gsa.link_sobol(crosslink.PAPER_SECTIONS["hollow_trapezoid"],
+                           crosslink.PAPER_CASES[1], 2**14, seed=2, control="none")  # fmt: skip
+    distance = study.indices["distance"]
+    assert max(distance.first_ci.max(), distance.total_ci.max()) <= 0.02
+    assert distance.control_samples == 0 and study.runs == 2**14 * 8
+
+
+def test_the_tangent_control_estimates_the_plain_indices():
+    """The control moves no index, only its interval: against plain estimates at 16 times N
+    (independent points), every index agrees within twice the two intervals added (each is
+    itself an estimate, from 8 replicates; those of the indices near 10⁻⁶ most of all)."""
+    sec, case = crosslink.PAPER_SECTIONS["hollow_trapezoid"], crosslink.PAPER_CASES[1]
+    tangent = gsa.link_sobol(sec, case, 2**12, seed=11)
+    plain = gsa.link_sobol(sec, case, 2**16, seed=12, control="none")
+    same = gsa.link_sobol(sec, case, 2**12, seed=11, control="none")  # the tangent's points
+    for out in gsa.OUTPUTS:
+        t, p = tangent.indices[out], plain.indices[out]
+        assert np.all(np.abs(t.first - p.first) <= 2 * (t.first_ci + p.first_ci) + 1e-9), out
+        assert np.all(np.abs(t.total - p.total) <= 2 * (t.total_ci + p.total_ci) + 1e-9), out
+        # and narrower than the plain estimate on the same runs of the arm
+        s = same.indices[out]
+        assert t.first_ci.max() < s.first_ci.max() and t.total_ci.max() < s.total_ci.max(), out
+    d, s = tangent.indices["distance"], same.indices["distance"]
+    assert d.total_ci.max() < s.total_ci.max() / 2  # the kinked output too
+
+
+def _ishigami_additive(x: np.ndarray) -> np.ndarray:
+    """Ishigami without its interaction term: a control that follows it only in part."""
+    return np.sin(x[:, 0]) + A * np.sin(x[:, 1]) ** 2
+
+
+def test_a_control_variate_keeps_ishigami_on_its_closed_form():
+    """A control that misses the x1·x3 interaction (a quarter of the variance): the indices
+    are still the closed form's, within their intervals, as often as those say."""
+    held, total = 0, 0
+    for seed in range(8):
+        r = gsa.sobol_indices(ishigami, ["x1", "x2", "x3"], [("unif", -PI, PI)] * 3, 2**10,
+                              seed=seed, control=_ishigami_additive)["y"]  # fmt: skip
+        assert r.control_samples == 2**13
+        for got, half, truth in ((r.first, r.first_ci, ISHIGAMI_S1),
+                                 (r.total, r.total_ci, ISHIGAMI_ST)):  # fmt: skip
+            held += int(np.sum(np.abs(got - truth) <= half))
+            total += 3
+            assert np.all(np.abs(got - truth) <= 2 * half + 1e-12), seed
+    assert held / total >= 0.8
+
+
+def test_a_useless_control_widens_the_interval_but_moves_no_index():
+    """Noise unrelated to the model as the control: still the linear response's indices."""
+    noise = lambda x: np.sin(37.0 * x[:, 0] * x[:, 3])  # noqa: E731
+    held = 0
+    for seed in range(8):
+        r = gsa.sobol_indices(linear, NAMES, NORMALS, 2**8, seed=seed, control=noise)["y"]
+        held += int(np.sum(np.abs(r.total[:3] - LINEAR[:3]) <= r.total_ci[:3]))
+    assert held / 24 >= 0.8
+
+
+@settings(max_examples=20, deadline=None)
+@given(scale=st.floats(-1e3, 1e3).filter(lambda v: abs(v) > 1e-3), shift=st.floats(-1e6, 1e6))
+def test_indices_do_not_see_an_affine_change_of_the_control(scale, shift):
+    """S_i of a·y + b are those of y: a control c and a·c + b give the same indices."""
+    one = gsa.sobol_indices(ishigami, ["x1", "x2", "x3"], [("unif", -PI, PI)] * 3, 2**6,
+                            seed=3, control=_ishigami_additive)["y"]  # fmt: skip
+    other = gsa.sobol_indices(ishigami, ["x1", "x2", "x3"], [("unif", -PI, PI)] * 3, 2**6,
+                              seed=3, control=lambda x: scale * _ishigami_additive(x) + shift
+                              )["y"]  # fmt: skip
+    assert other.first == pytest.approx(one.first, abs=1e-6)
+    assert other.total == pytest.approx(one.total, abs=1e-6)
+
+
+def test_the_model_as_its_own_control_leaves_only_the_control_s_interval():
+    """The difference is then exactly zero: the indices and intervals are the control's own
+    sample's, a plain analysis at M, whose points are drawn after the model's."""
+    r = gsa.sobol_indices(linear, NAMES, NORMALS, 2**6, seed=9, control=linear,
+                          control_samples=2**12)["y"]  # fmt: skip
+    assert r.total == pytest.approx(LINEAR, abs=0.01)  # M = 4096's accuracy, not N = 64's
+    plain = gsa.sobol_indices(linear, NAMES, NORMALS, 2**6, seed=9)["y"]
+    assert r.total_ci.max() < plain.total_ci.max() / 4
 
 
 def test_without_gravity_nothing_bends_the_link():
@@ -170,6 +256,32 @@ def test_morris_ranks_a_linear_response_by_its_effects():
         (lambda: gsa.sobol_indices(lambda x: np.full(len(x), np.nan), NAMES, NORMALS, 64),
          "model = '48 runs with non-finite outputs (scrambling 1 of 8, 48 runs each)'"),
         (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, seed=-1), "seed = -1"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, control=3), "control = 3 is "
+         "invalid: must be a callable like model, or None"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, control_samples=512),
+         "control_samples = 512 is invalid: must be None without a control"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, control=linear,
+                                   control_samples=32),
+         "control_samples = 32 is invalid: must be a power of two from N = 64 to 524,288"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, control=linear,
+                                   control_samples=100), "control_samples = 100 is invalid"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, control=linear,
+                                   control_samples=2**20), "control_samples = 1048576"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64, control=lambda x: x[:5]),
+         "control = 'outputs of shape (5, 4) for 48 runs (scrambling 1 of 8)'"),
+        (lambda: gsa.sobol_indices(linear, NAMES, NORMALS, 64,
+                                   control=lambda x: np.where(len(x) > 48, np.nan, x[:, 0])),
+         "control = '384 runs with non-finite outputs (its own sample, scrambling 1 of 8)'"),
+        (lambda: gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"],
+                                crosslink.PAPER_CASES[1], 64, control="linear"),
+         "control = 'linear' is invalid: must be one of tangent, none"),
+        (lambda: gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"],
+                                crosslink.PAPER_CASES[1], 64, control="none",
+                                control_samples=512),
+         "control_samples = 512 is invalid: must be None with control = 'none'"),
+        (lambda: gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"],
+                                crosslink.PAPER_CASES[1], 64, control_samples=48),
+         "control_samples = 48 is invalid: must be a power of two from N = 64"),
         (lambda: gsa.morris_screening(linear, NAMES, [(0, 1)] * 4, trajectories=1),
          "trajectories = 1 is invalid"),
         (lambda: gsa.link_sobol(crosslink.PAPER_SECTIONS["solid_circle"],
@@ -198,7 +310,8 @@ def test_the_sobol_command_writes_the_api_s_indices(tmp_path, capsys):
     assert "torque_error drives the spread" in said and "wrote 72 rows" in said
     frame = pd.read_csv(out, dtype={"case": str})
     assert list(frame.columns) == ["section", "case", "output", "parameter", "S1", "S1_conf",
-                                   "ST", "ST_conf", "N", "runs"]  # fmt: skip
+                                   "ST", "ST_conf", "N", "control_N", "runs"]  # fmt: skip
+    assert set(frame["control_N"]) == {8 * 64}  # the tangent control by default, M = 8 N
     # hollow trapezoid: a, b, h, t, length, torque (6); solid circle: r, length, torque (3)
     assert len(frame) == 2 * 4 * (6 + 3)
     for (name, case), rows in frame.groupby(["section", "case"], sort=False):
@@ -207,7 +320,8 @@ def test_the_sobol_command_writes_the_api_s_indices(tmp_path, capsys):
         expected = gsa.link_sobol(section, paper_case, 64, rng, name=name).frame()
         assert rows["ST"].to_numpy() == pytest.approx(expected["ST"].to_numpy(), rel=1e-12)
         assert rows["S1"].to_numpy() == pytest.approx(expected["S1"].to_numpy(), rel=1e-12)
-        assert set(rows["runs"]) == {64 * (rows["parameter"].nunique() + 2)}
+        d = rows["parameter"].nunique()
+        assert set(rows["runs"]) == {64 * (d + 2) + 2 * d + 1}  # and the tangent's slopes
     # a row's numbers do not depend on which other sections are on the command line
     alone = tmp_path / "alone.csv"
     assert main(["sobol", "--sections", "solid_circle", "--cases", "3", "--samples", "64",
@@ -251,6 +365,14 @@ def test_the_sobol_command_runs_a_design_file(tmp_path):
         (["--method", "sobol"], "must be used with `study` only"),
         (["--dim-tol", "0"], "zero-width bands for r"),
         (["--seed", "-1"], "seed = -1 is invalid"),
+        (["--control-samples", "100"], "--control-samples = 100 is invalid: must be a power of "
+                                       "two from N = 4,096 to 524,288"),
+        (["--control", "none", "--control-samples", "8192"], "--control-samples = 8192 is "
+         "invalid: must be left out with --control none"),
+        (["--morris", "4", "--control", "none"], "--control = 'none' is invalid: must be left "
+                                                 "out with --morris"),
+        (["--morris", "4", "--control-samples", "8192"], "--control-samples = 8192 is invalid: "
+                                                         "must be left out with --morris"),
         (["--design", "examples/two_link_arm.toml", "--sections", "solid_circle"],
          "must be left out with --design"),
     ],
