@@ -17,6 +17,8 @@ from typing import Any
 
 import pandas as pd
 import streamlit as st
+from streamlit import runtime
+from streamlit.runtime.scriptrunner import get_script_run_ctx
 
 import crosslink
 from crosslink import allocate, gsa, optimise, sweep
@@ -99,12 +101,28 @@ def _busy() -> bool:
     return st.session_state.get(JOB) is not None
 
 
+def _session_id() -> str:
+    """The id of the session running the page ("" outside a running server)."""
+    ctx = get_script_run_ctx()
+    return ctx.session_id if ctx is not None else ""
+
+
+def _alive(session_id: str) -> bool:
+    """Whether the server still has that session (a closed or reloaded tab's is gone)."""
+    return not runtime.exists() or runtime.get_instance().is_active_session(session_id)
+
+
 def _start(job: jobs.Job) -> None:
-    """Queue the run (from a form's submit): the page's panel then shows its progress."""
+    """Queue the run (from a form's submit): the page's panel then shows its progress.
+
+    The run carries this session's id, so a second submission racing the first (a double
+    click) gets the same run back, and a run whose tab was closed is stopped.
+    """
     if _busy():
         return
+    jobs.watch_sessions(_alive)
     try:
-        st.session_state[JOB] = jobs.submit(job)
+        st.session_state[JOB] = jobs.submit(dataclasses.replace(job, owner=_session_id()))
     except jobs.JobRefused as err:
         st.session_state.setdefault(RESULTS, {})[job.kind] = dataclasses.replace(
             job, state=jobs.FAILED, error=str(err)

@@ -13,7 +13,12 @@ sliders of every other session. So each run gets a process of its own:
 * reporting its progress through a shared number, which the page polls;
 * stopped at once by its session (the process is terminated), and after :func:`time_limit`
   seconds (``CROSSLINK_DESIGN_LIMIT``, default 600) by its own alarm, whether or not a
-  session still polls it.
+  session still polls it;
+* one at a time per session: a run carries its session's id (its ``owner``), and a second
+  submission from the same session (a double click on Run) returns the run it already has;
+* stopped when its session has ended (a reload, a closed tab), :data:`GRACE` seconds after
+  the check :func:`watch_sessions` installs first says so; a thread of the server's keeps
+  the runs up to date while any is queued or running, whether or not a page polls.
 
 A run's outcome (its result, or the message of a :class:`crosslink.CrosslinkError`) comes
 back as a pickle in a file of the server's own temporary folder (mode 0700, so no other
@@ -48,6 +53,11 @@ DEFAULT_LIMIT = 600.0
 NICENESS = 10
 #: Most runs waiting for a slot; beyond, a new run is refused (:class:`JobRefused`).
 MAX_QUEUE = 64
+#: Seconds a run's session may be gone before the run is stopped (a reconnect comes back
+#: well within it) [s].
+GRACE = 15.0
+#: Seconds between the server thread's updates of the runs while any is queued or running.
+TICK = 1.0
 
 #: The states of a run: waiting for a slot, running, and the three ends.
 QUEUED, RUNNING, DONE, FAILED, STOPPED = "queued", "running", "done", "failed", "stopped"
@@ -156,6 +166,8 @@ class Job:
         The computation: ``fn(*args, progress=callback, **kwargs)``, all picklable.
     inputs : Any
         What the page needs to show the result beside the settings it came from.
+    owner : str
+        The id of the session that submitted it ("" for none): one run per owner.
     state : str
         One of :data:`QUEUED`, :data:`RUNNING`, :data:`DONE`, :data:`FAILED`,
         :data:`STOPPED`.
@@ -171,6 +183,7 @@ class Job:
     args: tuple = ()
     kwargs: dict = dataclasses.field(default_factory=dict)
     inputs: Any = None
+    owner: str = ""
     state: str = QUEUED
     result: Any = None
     error: str = ""
@@ -180,6 +193,7 @@ class Job:
     _process: Any = dataclasses.field(default=None, repr=False)
     _share: Any = dataclasses.field(default=None, repr=False)
     _path: str = dataclasses.field(default="", repr=False)
+    _gone: float | None = dataclasses.field(default=None, repr=False)
 
     @property
     def fraction(self) -> float:
@@ -291,8 +305,25 @@ def _folder() -> str:
     return _private[0]
 
 
+_sessions: list[Callable[[str], bool]] = []
+_ticker: list[threading.Thread] = []
+
+
+def watch_sessions(alive: Callable[[str], bool]) -> None:
+    """Install ``alive(owner)``, true while that session lasts (the first call wins).
+
+    The Design page installs Streamlit's; without one, no run is stopped for its session.
+    """
+    with _lock:
+        if not _sessions:
+            _sessions.append(alive)
+
+
 def submit(job: Job) -> Job:
     """Queue a run (it starts at once if a slot is free) and return it.
+
+    If ``job.owner`` already has a run queued or running, that run is returned instead
+    and ``job`` is not queued: one run at a time per session.
 
     Raises
     ------
@@ -302,18 +333,69 @@ def submit(job: Job) -> Job:
     slots()  # a bad setting is said here, before the run is queued
     time_limit()
     with _lock:
+        if job.owner:
+            for other in (*_running, *_queue):
+                if other.owner == job.owner:
+                    return other
         if len(_queue) >= MAX_QUEUE:
             raise JobRefused(f"the server already has {len(_queue)} design runs waiting (at "
                              f"most {MAX_QUEUE}); try again in a minute")  # fmt: skip
         _queue.append(job)
+        if not any(t.is_alive() for t in _ticker):
+            _ticker[:] = [threading.Thread(target=_keep_up, name="crosslink-design-runs",
+                                           daemon=True)]  # fmt: skip
+            _ticker[0].start()
     _tick()
     return job
 
 
+def _keep_up() -> None:
+    """The server's thread: :func:`_tick` every :data:`TICK` s while any run is left."""
+    while True:
+        time.sleep(TICK)
+        with contextlib.suppress(ValueError):  # a bad setting: said at the next submission
+            _tick()
+        with _lock:
+            if not _queue and not _running:
+                _ticker.clear()
+                return
+
+
+def _orphans() -> list[Job]:
+    """Runs whose session has been gone for :data:`GRACE` s (under the lock)."""
+    if not _sessions:
+        return []
+    alive, now, out = _sessions[0], time.monotonic(), []
+    for job in (*_running, *_queue):
+        if not job.owner:
+            continue
+        try:
+            here = bool(alive(job.owner))
+        except Exception:  # a check that fails must not stop anyone's run
+            here = True
+        if here:
+            job._gone = None
+        elif job._gone is None:
+            job._gone = now
+        elif now - job._gone >= GRACE:
+            out.append(job)
+    return out
+
+
 def _tick() -> None:
-    """Reap the runs that ended, stop those past the limit, start queued ones in free slots."""
+    """Reap the runs that ended, stop the late and the orphaned, start queued ones.
+
+    Late: past the time limit; orphaned: their session gone for :data:`GRACE` s; started:
+    as many as there are free slots.
+    """
     limit, free = time_limit(), slots()
     with _lock:
+        for job in _orphans():
+            if job in _queue:
+                _queue.remove(job)
+            job._end(STOPPED, "stopped: its page was closed or reloaded")
+            if job in _running:
+                _running.remove(job)
         for job in list(_running):
             job._check(limit)
             if job.state != RUNNING:

@@ -14,6 +14,9 @@ with sidebar.settings() as inputs:
         "other pages (and everyone else on this server) keep answering while it runs; its "
         "progress shows above the tabs, where it can be stopped."
     )
+    # before the inputs' check: a run already on stays in sight, and stoppable, while an
+    # input is being fixed (it computes from the settings it was started with)
+    design.progress_panel()
     if views.need_valid_inputs(inputs):
         if inputs.arm is not None:
             st.info(
@@ -23,7 +26,6 @@ with sidebar.settings() as inputs:
             )
             sidebar.stop_page()
         ctx = design.context(inputs)
-        design.progress_panel()
         # bound to the URL: the open tab survives the reruns a run's end causes, and only
         # the open one is drawn
         tab = P.DESIGN_TAB

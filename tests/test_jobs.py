@@ -164,15 +164,17 @@ def test_the_server_stops_a_run_past_its_limit(monkeypatch):
 def test_a_run_nobody_polls_still_stops_at_its_limit(monkeypatch):
     """Review finding: the limit was only applied when some session polled."""
     monkeypatch.setenv(jobs.LIMIT_ENV, "1")
+    monkeypatch.setattr(jobs, "_keep_up", lambda: None)  # nor the server's thread
     job = jobs.submit(jobs.Job("t", "abandoned", _steps, (30.0,)))
-    pid = job._process.pid
+    process = job._process
+    pid = process.pid
     deadline = time.monotonic() + 20
     while True:  # no poll(): the run's own alarm must end it
         try:
             os.kill(pid, 0)
         except ProcessLookupError:
             break
-        if job._process.exitcode is not None:
+        if process.exitcode is not None:
             break
         assert time.monotonic() < deadline, "the run outlived its limit unpolled"
         time.sleep(0.2)
@@ -221,3 +223,69 @@ def test_the_default_slots_leave_a_core_to_the_sliders(monkeypatch):
     assert jobs.slots() == 1
     monkeypatch.setattr(jobs.workers, "cpu_count", lambda: 8)
     assert jobs.slots() == 7
+
+
+# -- one run per session; a session's end ends its run (issue 14 review: a double click
+# started a twin that no Stop could reach, and a reloaded tab's run held the slot) ---------
+def test_a_second_submission_of_a_session_gets_its_first_run_back():
+    first = jobs.submit(jobs.Job("t", "first", _steps, (30.0,), owner="session-a"))
+    twin = jobs.submit(jobs.Job("t", "twin", _steps, (30.0,), owner="session-a"))
+    assert twin is first
+    assert jobs.running() == 1 and jobs._queue == []
+    first.stop()
+    assert jobs.running() == 0  # nothing else holds the slot
+    other = jobs.submit(jobs.Job("t", "other", _steps, (0.2,), owner="session-b"))
+    assert other.state == jobs.RUNNING
+    assert finish(other) == jobs.DONE
+
+
+def test_runs_of_different_sessions_queue_as_before():
+    a = jobs.submit(jobs.Job("t", "a", _steps, (1.0,), owner="session-a"))
+    b = jobs.submit(jobs.Job("t", "b", _steps, (0.2,), owner="session-b"))
+    assert (a.state, b.state) == (jobs.RUNNING, jobs.QUEUED)
+    assert finish(b) == jobs.DONE and a.state == jobs.DONE
+
+
+def test_the_run_of_a_session_that_has_gone_is_stopped(monkeypatch):
+    here = {"session-a": True}
+    monkeypatch.setattr(jobs, "_sessions", [lambda owner: here.get(owner, False)])
+    monkeypatch.setattr(jobs, "GRACE", 0.5)
+    monkeypatch.setattr(jobs, "TICK", 0.1)
+    job = jobs.submit(jobs.Job("t", "abandoned", _steps, (60.0,), owner="session-a"))
+    waiting = jobs.submit(jobs.Job("t", "next", _steps, (0.2,), owner="session-b"))
+    time.sleep(1.0)
+    assert job.state == jobs.RUNNING  # its session is still there
+    here["session-a"] = False  # the tab closes; nobody polls: the server's thread acts
+    deadline = time.monotonic() + 20
+    while job.state != jobs.STOPPED:
+        assert time.monotonic() < deadline, "the orphaned run kept its slot"
+        time.sleep(0.05)
+    assert "closed or reloaded" in job.error
+    # the run that waited behind it starts and ends without a poll (session-b has gone too)
+    while waiting.state not in jobs.ENDED:
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    assert waiting.state in (jobs.DONE, jobs.STOPPED)
+
+
+def test_a_session_back_within_the_grace_keeps_its_run(monkeypatch):
+    """A reconnect (a network blip) must not cost the user the run."""
+    here = {"session-a": True}
+    monkeypatch.setattr(jobs, "_sessions", [lambda owner: here["session-a"]])
+    monkeypatch.setattr(jobs, "GRACE", 2.0)
+    monkeypatch.setattr(jobs, "TICK", 0.1)
+    job = jobs.submit(jobs.Job("t", "blip", _steps, (1.5,), owner="session-a"))
+    here["session-a"] = False
+    time.sleep(0.5)
+    here["session-a"] = True
+    assert finish(job) == jobs.DONE
+
+
+def test_a_failing_session_check_stops_no_run(monkeypatch):
+    def broken(owner):
+        raise RuntimeError("no runtime")
+
+    monkeypatch.setattr(jobs, "_sessions", [broken])
+    monkeypatch.setattr(jobs, "GRACE", 0.0)
+    job = jobs.submit(jobs.Job("t", "kept", _steps, (0.4,), owner="session-a"))
+    assert finish(job) == jobs.DONE

@@ -39,14 +39,17 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def start_server(port: int) -> subprocess.Popen:
-    """The README's run command (`streamlit run app.py`), on a free loopback port."""
+def start_server(port: int, env: dict[str, str] | None = None) -> subprocess.Popen:
+    """The README's run command (`streamlit run app.py`), on a free loopback port.
+
+    ``env``: variables to set for this server (e.g. ``CROSSLINK_DESIGN_JOBS``).
+    """
     ARTIFACTS.mkdir(exist_ok=True)
     log = (ARTIFACTS / f"server-{port}.log").open("w")
     return subprocess.Popen(
         [sys.executable, "-m", "streamlit", "run", "app.py", "--server.port", str(port),
          "--server.address", "127.0.0.1"],
-        cwd=ROOT, stdout=log, stderr=subprocess.STDOUT,
+        cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, env={**os.environ, **(env or {})},
     )  # fmt: skip
 
 

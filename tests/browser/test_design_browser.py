@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Iterator
 
+import pytest
 from playwright.sync_api import Page, expect
 
-from .conftest import ARTIFACTS
+from .conftest import ARTIFACTS, free_port, start_server, stop, wait_healthy
 from .test_browser import CHART, FIRST_CHART_X, no_error_elements, open_page, settle
 
 PROGRESS = '[data-testid="stProgress"]'
@@ -165,3 +167,83 @@ def test_the_design_charts_fit_a_phone(browser, server):
         page.screenshot(path=ARTIFACTS / "design-phone-dark.png")
     finally:
         context.close()
+
+
+# -- one run per session, ended with its session (review findings: a double click started
+# an untracked twin no Stop could reach; a reloaded tab's run held the only slot) ----------
+@pytest.fixture(scope="module")
+def one_slot() -> Iterator[str]:
+    """A server of its own with one design slot, whatever this machine's cores."""
+    port = free_port()
+    proc = start_server(port, {"CROSSLINK_DESIGN_JOBS": "1"})
+    try:
+        wait_healthy(port, proc)
+        yield f"http://127.0.0.1:{port}"
+    finally:
+        stop(proc)
+
+
+def _running_text(page: Page) -> str:
+    bar = page.locator(PROGRESS)
+    expect(bar).to_be_visible(timeout=30_000)
+    return bar.inner_text()
+
+
+def test_a_double_click_starts_one_run_which_stop_ends(page, one_slot):
+    _design(page, one_slot, "Best dimensions")
+    _set_number(page, "Generations", 200)
+    settle(page)
+    for attempt in range(3):  # the twin came 2 times in 2 (a reviewer's count)
+        run = page.get_by_role("button", name="Run the optimiser")
+        box = run.bounding_box()
+        assert box is not None
+        page.mouse.dblclick(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+        page.wait_for_timeout(3000)
+        assert "waiting for a free slot" not in _running_text(page), attempt
+        page.get_by_role("button", name="Stop").click()
+        expect(page.get_by_text("stopped after")).to_be_visible(timeout=30_000)
+        settle(page)
+    # the slot is free: a new run starts at once, not behind a twin
+    page.get_by_role("button", name="Run the optimiser").click()
+    page.wait_for_timeout(3000)
+    assert "waiting for a free slot" not in _running_text(page)
+    page.get_by_role("button", name="Stop").click()
+    expect(page.get_by_text("stopped after")).to_be_visible(timeout=30_000)
+    no_error_elements(page)
+
+
+def test_a_reloaded_tab_s_run_gives_up_its_slot(page, one_slot):
+    _design(page, one_slot, "Best dimensions")
+    _set_number(page, "Generations", 200)
+    _set_number(page, "Population per dimension", 30)  # minutes: longer than the wait below
+    page.get_by_role("button", name="Run the optimiser").click()
+    expect(page.locator(PROGRESS)).to_be_visible(timeout=30_000)
+    page.reload()  # a new session: the old one's run is nobody's now
+    _design(page, one_slot, "Which tolerance matters")
+    page.get_by_role("button", name="Run the Sobol' analysis").click()
+    # it may wait while the server makes sure the old session is gone, then it runs
+    waited = time.perf_counter()
+    expect(page.get_by_text("drives the spread").first).to_be_visible(timeout=90_000)
+    (ARTIFACTS / "design-orphan.json").write_text(json.dumps(
+        {"seconds_to_result": time.perf_counter() - waited}))  # fmt: skip
+    no_error_elements(page)
+
+
+def test_a_run_stays_in_sight_while_an_input_is_being_fixed(page, one_slot):
+    _design(page, one_slot, "Best dimensions")
+    _set_number(page, "Generations", 200)
+    page.get_by_role("button", name="Run the optimiser").click()
+    expect(page.locator(PROGRESS)).to_be_visible(timeout=30_000)
+    # the band made impossible in this session's sidebar: lower deviation above the upper
+    page.get_by_text("Tolerances [% of nominal]", exact=True).click()
+    page.get_by_role("slider", name="Dimensions: lower deviation [%]").focus()
+    page.keyboard.press("End")  # +5 %, above the upper deviation's +0.1 %
+    expect(page.get_by_text("Fix the setting").first).to_be_visible(timeout=30_000)
+    expect(page.locator(PROGRESS)).to_be_visible(timeout=30_000)
+    page.get_by_role("button", name="Stop").click()
+    expect(page.locator(PROGRESS)).to_have_count(0, timeout=30_000)
+    # fixed again, the page says where the run's result would be that it was stopped
+    page.get_by_role("slider", name="Dimensions: lower deviation [%]").focus()
+    page.keyboard.press("Home")  # −5 %: a valid band again
+    expect(page.get_by_text("stopped after")).to_be_visible(timeout=30_000)
+    no_error_elements(page)
