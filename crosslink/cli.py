@@ -594,14 +594,21 @@ def write_atomically(path: str, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder, then rename.
 
     A failed write (a full disk, a size limit, an interrupt) leaves an existing file at
-    ``path`` as it was and no partial file behind.
+    ``path`` as it was and no partial file behind. A symbolic link is followed (the file it
+    points at is replaced, the link kept); a path that exists and is not a regular file (a
+    device such as /dev/null, a named pipe) is written through, never renamed over.
 
     Raises
     ------
     OSError
         If the folder cannot be written or the write fails.
     """
-    folder = os.path.dirname(os.path.abspath(path))
+    path = os.path.realpath(path)  # a symbolic link: the file it points at is written
+    if os.path.exists(path) and not os.path.isfile(path):  # a device, a pipe: through it
+        with open(path, "w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+        return
+    folder = os.path.dirname(path)
     handle, tmp = tempfile.mkstemp(prefix=".crosslink-", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
@@ -625,15 +632,41 @@ def _umask() -> int:
     return mask
 
 
-def _check_out(out: str | None) -> None:
-    """Refuse an --out that cannot be a file before any work is done."""
+def _check_out(out: str | None, design: str | None = None) -> None:
+    """Refuse an --out that cannot be written before any work is done.
+
+    A regular file's folder is tried with a temporary file (what :func:`write_atomically`
+    will make), so a folder that cannot be written (/sys, /proc, a read-only mount) is
+    refused now, not after the computation. ``design``: the design file, never overwritten.
+    """
     if out is None or out == "-":
         return
     valid = "a file path in an existing folder, or '-' for standard output"
-    if not out.strip() or os.path.isdir(out) or "\0" in out:
+    if not out.strip() or os.path.isdir(out) or "\0" in out or out.endswith(os.sep):
         raise InvalidParameterError("--out", out, valid)
-    if not os.path.isdir(os.path.dirname(os.path.abspath(out))):
+    target = os.path.realpath(out)
+    if not os.path.isdir(os.path.dirname(target)):
         raise InvalidParameterError("--out", out, valid, "Its folder does not exist.")
+    same = design is not None and os.path.exists(target) and os.path.exists(design)
+    if same and os.path.samefile(target, str(design)):
+        raise InvalidParameterError("--out", out, "another file than --design",
+                                        "It would overwrite the design file.")  # fmt: skip
+    if os.path.exists(target) and not os.path.isfile(target):
+        if not os.access(target, os.W_OK):
+            raise InvalidParameterError("--out", out, "a writable file path (it is not)")
+        return  # a device or a pipe: written through
+    try:
+        handle, probe = tempfile.mkstemp(prefix=".crosslink-", suffix=".tmp",
+                                         dir=os.path.dirname(target))  # fmt: skip
+    except OSError as err:
+        raise InvalidParameterError(
+            "--out",
+            out,
+            f"a writable file path (no file can be made in "
+            f"{os.path.dirname(target)}: {err.strerror or err}); nothing was computed",
+        ) from None
+    os.close(handle)
+    os.unlink(probe)
 
 
 def _write(frame: pd.DataFrame, out: str | None) -> None:
@@ -751,7 +784,7 @@ def _main(argv: Sequence[str] | None) -> int:
         if args.command == "sections":
             _say(_families())
             return _flushed(args)
-        _check_out(args.out)
+        _check_out(args.out, getattr(args, "design", None))
         if args.command == "optimise":  # these two take no design file
             return _report_optimise(args)
         if args.command == "sweep":
@@ -921,7 +954,7 @@ def _report_optimise(args: argparse.Namespace) -> int:
         except InvalidParameterError as err:
             flag = err.parameter.split(".")[0]
             flag = "--bound" if flag == "bounds" else "--" + flag.replace("_", "-")
-            raise InvalidParameterError(flag, err.value, err.valid) from None
+            raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
     if args.objective != "miss":
         _refuse_unused(args, "epsilon", "samples", why="only the miss objective samples")
     options = _study_options(args)
@@ -1031,7 +1064,8 @@ def _report_sweep(args: argparse.Namespace) -> int:
                                progress=print_progress)  # fmt: skip
     except InvalidParameterError as err:
         if err.parameter in flags:
-            raise InvalidParameterError(flags[err.parameter], err.value, err.valid) from None
+            flag = flags[err.parameter]
+            raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
         if err.parameter.startswith("band."):  # a band times a level left (-1, 1)
             raise InvalidParameterError("--levels", args.levels, "levels that keep every "
                                         f"band inside (-1, 1) ({err})") from None  # fmt: skip
@@ -1135,7 +1169,7 @@ def _report_sobol(
             try:
                 check(value)
             except InvalidParameterError as err:
-                raise InvalidParameterError(flag, value, err.valid) from None
+                raise InvalidParameterError(flag, value, err.valid, err.hint) from None
     frames, lines = [], []
     if args.morris is not None and args.scheduler != "serial":
         raise InvalidParameterError("--scheduler", args.scheduler, "left out with --morris "
@@ -1152,7 +1186,7 @@ def _report_sobol(
             check_control_samples(args.control_samples, check_base_samples(args.samples))
         except InvalidParameterError as err:
             raise InvalidParameterError("--control-samples", args.control_samples,
-                                        err.valid) from None  # fmt: skip
+                                        err.valid, err.hint) from None  # fmt: skip
     with _named_scheduler(args.scheduler) as client:
         for case_name, case in cases.items():
             for name, section in sections.items():
@@ -1188,7 +1222,7 @@ def _named_scheduler(scheduler: str) -> Iterator[Any]:
             yield client
     except InvalidParameterError as err:
         if err.parameter == "scheduler":
-            raise InvalidParameterError("--scheduler", err.value, err.valid) from None
+            raise InvalidParameterError("--scheduler", err.value, err.valid, err.hint) from None
         raise
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import sys
+import threading
 import types
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar, cast
@@ -25,6 +26,8 @@ T = TypeVar("T")
 #: What a scheduler may be, in words (for messages and help texts).
 SCHEDULER_HELP = ("'serial', 'local', a scheduler address such as tcp://host:8786, or a "
                   "distributed.Client")  # fmt: skip
+#: Longest wait for a scheduler at an address to answer [s].
+CONNECT_TIMEOUT = 10.0
 
 
 @contextlib.contextmanager
@@ -85,14 +88,45 @@ def connected(scheduler: Any) -> Iterator[Any]:
         elif scheduler == "local":
             client = own.enter_context(Client(own.enter_context(local_cluster())))
         elif isinstance(scheduler, str) and "://" in scheduler:
-            try:
-                client = own.enter_context(Client(scheduler, timeout=10))
-            except (OSError, ValueError) as err:
-                raise InvalidParameterError("scheduler", scheduler, "the address of a running "
-                                            f"Dask scheduler ({err})") from None  # fmt: skip
+            if not scheduler.startswith("tcp://"):
+                raise InvalidParameterError(
+                    "scheduler", scheduler, "a tcp:// address of a running Dask scheduler",
+                    "Other protocols (tls://, ucx://) need settings of their own: connect a "
+                    "distributed.Client yourself and pass it.")  # fmt: skip
+            client = own.enter_context(_client(Client, scheduler))
         else:
             raise InvalidParameterError("scheduler", scheduler, SCHEDULER_HELP)
         yield client
+
+
+def _client(client_type: Any, address: str) -> Any:
+    """A client of the scheduler at ``address``, or a named error within a bounded time.
+
+    Dask's own ``timeout`` does not bound a listener that is not a Dask scheduler (an HTTP
+    server, a silent port): its handshake then waits for ever. So the connection is made
+    in a thread of its own, given :data:`CONNECT_TIMEOUT` and a little more; a connection
+    still hanging then is left to its (daemon) thread.
+    """
+    box: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            box["client"] = client_type(address, timeout=CONNECT_TIMEOUT)
+        except Exception as err:  # any failure to connect is the address's
+            box["error"] = err
+
+    thread = threading.Thread(target=connect, name="crosslink-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_TIMEOUT + 5)
+    valid = "the address of a running Dask scheduler"
+    if thread.is_alive():
+        raise InvalidParameterError("scheduler", address, f"{valid} (nothing answered as one "
+                                    f"within {CONNECT_TIMEOUT + 5:.0f} s)")  # fmt: skip
+    if "error" in box:
+        err = box["error"]
+        raise InvalidParameterError("scheduler", address, f"{valid} ({type(err).__name__}: "
+                                    f"{err})") from None  # fmt: skip
+    return box["client"]
 
 
 def run_tasks(

@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -322,13 +323,53 @@ def test_a_written_file_replaces_the_old_one_whole_and_keeps_its_mode(tmp_path):
 
 @pytest.mark.parametrize(
     ("out", "needle"),
-    [("", "--out = ''"), (".", "--out = '.'"), ("/no/such/folder/x.csv", "folder does not")],
-)
+    [("", "--out = ''"), (".", "--out = '.'"), ("/no/such/folder/x.csv", "folder does not"),
+     # review findings: these were found out only after the whole computation
+     ("/proc/crosslink.csv", "no file can be made in /proc"),
+     ("/sys/crosslink.csv", "no file can be made in /sys"),
+     ("/tmp/crosslink-no-such-folder/", "--out = '/tmp/crosslink-no-such-folder/'")],
+)  # fmt: skip
 def test_an_out_that_cannot_be_a_file_is_refused_before_any_work(out, needle, capsys):
     assert main(["study", "--cases", "3", "--out", out]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""  # nothing was computed or printed first
     assert needle in captured.err and len(captured.err.splitlines()) == 1
+
+
+def test_a_symbolic_link_is_followed_and_kept(tmp_path):
+    """Review finding: --out renamed a file over the link, leaving its target as it was."""
+    target, link = tmp_path / "target.csv", tmp_path / "link.csv"
+    target.write_text("old\n")
+    link.symlink_to(target.name)
+    assert main(["study", "--cases", "3", "--out", str(link)]) == 0
+    assert link.is_symlink() and target.read_text().startswith("section,case,")
+
+
+def test_a_named_pipe_is_written_through_not_replaced(tmp_path):
+    """Review finding: --out /dev/null made /dev/null a regular file (as root); a pipe too."""
+    import os
+    import stat
+    import threading
+
+    pipe = tmp_path / "pipe"
+    os.mkfifo(pipe)
+    got: list[str] = []
+    reader = threading.Thread(target=lambda: got.append(pipe.read_text()), daemon=True)
+    reader.start()
+    assert main(["study", "--cases", "3", "--out", str(pipe)]) == 0
+    reader.join(30)
+    assert stat.S_ISFIFO(os.stat(pipe).st_mode)  # still a pipe
+    assert got and got[0].startswith("section,case,")
+    assert [p.name for p in tmp_path.iterdir()] == ["pipe"]  # no temporary file left
+
+
+def test_the_design_file_is_not_overwritten_by_out(tmp_path, capsys):
+    design = tmp_path / "d.toml"
+    design.write_text((Path(__file__).parents[1] / "examples" / "aluminium_arm.toml").read_text())
+    before = design.read_text()
+    assert main(["study", "--design", str(design), "--out", str(design)]) == 2
+    assert "must be another file than --design" in capsys.readouterr().err
+    assert design.read_text() == before
 
 
 @pytest.mark.parametrize(

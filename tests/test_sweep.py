@@ -327,3 +327,36 @@ def test_sobol_on_the_command_line_gives_the_same_csv_on_dask(capsys):
     serial = capsys.readouterr().out
     assert main([*argv, "--scheduler", "local"]) == 0
     assert capsys.readouterr().out == serial
+
+
+def test_a_listener_that_is_not_dask_is_refused_in_bounded_time(monkeypatch):
+    """Review finding: an HTTP server (or any silent port) at --scheduler hung for ever,
+    Dask's own timeout notwithstanding."""
+    import socket
+    import time
+
+    from crosslink import tasks
+
+    monkeypatch.setattr(tasks, "CONNECT_TIMEOUT", 1.0)
+    with socket.socket() as silent:
+        silent.bind(("127.0.0.1", 0))
+        silent.listen()
+        address = f"tcp://127.0.0.1:{silent.getsockname()[1]}"
+        start = time.monotonic()
+        with pytest.raises(crosslink.InvalidParameterError) as err, tasks.connected(address):
+            pass
+        assert time.monotonic() - start < 30
+    assert f"scheduler = '{address}' is invalid: must be the address of a running Dask " in str(
+        err.value
+    )
+
+
+@pytest.mark.parametrize("address", ["tls://127.0.0.1:1", "ucx://127.0.0.1:1"])
+def test_other_protocols_are_named_not_a_traceback(capsys, address):
+    """Review finding: tls:// and ucx:// raised Dask's TypeError (a traceback, status 1)."""
+    argv = ["sobol", "--sections", "solid_circle", "--cases", "1", "--samples", "16",
+            "--scheduler", address]  # fmt: skip
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "must be a tcp:// address of a running Dask scheduler. Other protocols" in err
+    assert err.count("\n") == 1
