@@ -57,6 +57,9 @@ __all__ = [
 
 #: Most samples of the confirming Monte Carlo.
 MAX_CONFIRM_SAMPLES = 1_000_000
+#: Misses the confirming Monte Carlo must expect at the target, at least: the target is
+#: at most 1 − MIN_MISSES / samples.
+MIN_MISSES = 1
 #: Gauss–Legendre nodes of the linear model's probability.
 _NODES = 96
 #: The largest accuracy radius ε [m].
@@ -170,6 +173,13 @@ class _Bands:
                          zip(self.names, self.tolerances, self.widening, strict=True))  # fmt: skip
 
 
+def _stopped_short(message: str) -> str:
+    if not message:
+        return ""
+    return (f" The optimiser did not converge (SLSQP: {message}): these bands meet the "
+            "requirement but may not be the widest; other cost weights may help.")  # fmt: skip
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class Allocation(_Bands):
     """Allocated tolerances, their cost and their confirmation.
@@ -189,7 +199,9 @@ class Allocation(_Bands):
     samples : int
     scale : float
         The common factor the confirmation applied to the linear allocation (1: none).
-    seconds : float
+    seconds : float    optimiser : str
+        Why SLSQP stopped, if it did not converge ("" when it did): the bands then meet the
+        requirement but may not be the widest.
     """
 
     epsilon: float
@@ -202,6 +214,7 @@ class Allocation(_Bands):
     samples: int
     scale: float
     seconds: float
+    optimiser: str = ""
 
     def frame(self) -> pd.DataFrame:
         """One row per parameter (the CSV of ``crosslink allocate``)."""
@@ -210,7 +223,7 @@ class Allocation(_Bands):
             "target": self.target, "p": self.p, "p_low": self.p_low, "p_high": self.p_high,
             "p_reference": self.p_reference, "p_linear": self.p_linear,
             "cost": self.cost, "reference_cost": self.reference_cost,
-            "samples": self.samples, "scale": self.scale,
+            "samples": self.samples, "scale": self.scale, "converged": not self.optimiser,
         })  # fmt: skip
 
     def summary(self) -> str:
@@ -228,7 +241,7 @@ class Allocation(_Bands):
         if self.scale < 1:
             text += (f" The linear model's allocation was scaled by {self.scale:.4f} to meet "
                      "the target in the full model.")  # fmt: skip
-        return text
+        return text + _stopped_short(self.optimiser)
 
 
 def _check_weights(weights: Mapping[str, float] | None, names: tuple[str, ...]) -> np.ndarray:
@@ -300,13 +313,24 @@ def allocate_tolerances(
 
     started = time.perf_counter()
     eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
-    p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
     t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
     t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
     if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not (
             1000 <= samples <= MAX_CONFIRM_SAMPLES):  # fmt: skip
         raise InvalidParameterError("samples", samples,
                                     f"an integer from 1000 to {MAX_CONFIRM_SAMPLES:,}")  # fmt: skip
+    # below one half, the "requirement" is that most arms miss; above 1 − 1/samples, the
+    # confirmation expects no miss at all and cannot tell the target from 1
+    highest = 1 - MIN_MISSES / int(samples)
+    p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
+    if not 0.5 <= p_target <= highest:
+        raise InvalidParameterError(
+            "target",
+            target,
+            f"a probability from 0.5 to {highest:g}",
+            f"A confirmation of {int(samples):,} samples could not tell a higher target from "
+            f"1 (it would expect fewer than {MIN_MISSES} miss): raise the samples for one.",
+        )
     check_progress(progress)
     rng = normalise_seed(seed)
     opts = _options(options, {})
@@ -349,7 +373,9 @@ def allocate_tolerances(
         p = min(max(p_lin(np.exp(x)), 1e-300), 1 - 1e-16)
         return math.log(p / (1 - p)) - goal
 
-    res = minimize(lambda x: float(np.sum(c * np.exp(-x))), x0, method="SLSQP", bounds=bounds,
+    scale_cost = float(np.sum(c / reference))  # the cost as a share of the reference's:
+    res = minimize(lambda x: float(np.sum(c * np.exp(-x))) / scale_cost, x0,  # O(1) for SLSQP
+                   method="SLSQP", bounds=bounds,
                    constraints=[{"type": "ineq", "fun": margin}],
                    options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
     t = np.exp(np.clip(res.x, *bounds[0]))
@@ -393,7 +419,8 @@ def allocate_tolerances(
     return Allocation(group.section_name, group.case_name, names, t, reference, c,
                       float(np.sum(c / t)), float(np.sum(c / reference)), eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
-                      time.perf_counter() - started)  # fmt: skip
+                      time.perf_counter() - started,
+                      "" if res.success else str(res.message))  # fmt: skip
 
 
 # -- the other requirement: the worst-case MPD ------------------------------------------------
@@ -414,7 +441,9 @@ class MpdAllocation(_Bands):
         Corners per evaluation (2ⁿ).
     scale : float
         The common factor applied after the optimiser to meet the requirement (1: none).
-    seconds : float
+    seconds : float    optimiser : str
+        Why SLSQP stopped, if it did not converge ("" when it did): the bands then meet the
+        requirement but may not be the widest.
     """
 
     max_mpd: float
@@ -423,6 +452,7 @@ class MpdAllocation(_Bands):
     runs: int
     scale: float
     seconds: float
+    optimiser: str = ""
 
     def frame(self) -> pd.DataFrame:
         """One row per parameter (the CSV of ``crosslink allocate --max-mpd``)."""
@@ -430,6 +460,7 @@ class MpdAllocation(_Bands):
             **self._columns(), "max_mpd": self.max_mpd,
             "mpd": self.mpd, "mpd_reference": self.mpd_reference, "cost": self.cost,
             "reference_cost": self.reference_cost, "runs": self.runs, "scale": self.scale,
+            "converged": not self.optimiser,
         })  # fmt: skip
 
     def summary(self) -> str:
@@ -443,7 +474,7 @@ class MpdAllocation(_Bands):
         if self.scale < 1:
             text += (f" The optimiser's allocation was scaled by {self.scale:.6g} to meet the "
                      "requirement.")  # fmt: skip
-        return text
+        return text + _stopped_short(self.optimiser)
 
 
 def allocate_for_mpd(
@@ -536,7 +567,9 @@ def allocate_for_mpd(
     def margin(x: np.ndarray) -> float:  # ≥ 0 where met, in log terms: well scaled
         return math.log(limit) - math.log(max(mpd(np.exp(x)), 1e-300))
 
-    res = minimize(lambda x: float(np.sum(c * np.exp(-x))), x0, method="SLSQP", bounds=bounds,
+    scale_cost = float(np.sum(c / reference))  # the cost as a share of the reference's:
+    res = minimize(lambda x: float(np.sum(c * np.exp(-x))) / scale_cost, x0,  # O(1) for SLSQP
+                   method="SLSQP", bounds=bounds,
                    constraints=[{"type": "ineq", "fun": margin}],
                    options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
     t = np.exp(np.clip(res.x, *bounds[0]))
@@ -555,4 +588,5 @@ def allocate_for_mpd(
     report(3)
     return MpdAllocation(group.section_name, group.case_name, names, t, reference, c,
                          float(np.sum(c / t)), float(np.sum(c / reference)), limit, final, ref,
-                         len(group.levels), scale, time.perf_counter() - started)  # fmt: skip
+                         len(group.levels), scale, time.perf_counter() - started,
+                         "" if res.success else str(res.message))  # fmt: skip

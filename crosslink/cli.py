@@ -376,8 +376,9 @@ def build_parser() -> argparse.ArgumentParser:
     g = alloc.add_argument_group("tolerance allocation")
     g.add_argument("--target", type=float, default=0.9973, metavar="P",
                    help="the probability to meet (default 0.9973)")  # fmt: skip
-    g.add_argument("--weight", action="append", default=[], metavar="PARAMETER=C",
-                   help="cost weight c_i of a parameter, e.g. torque_error=4 (repeatable; "
+    g.add_argument("--weight", action="append", default=[], metavar="[SECTION.]PARAMETER=C",
+                   help="cost weight c_i of a parameter, e.g. torque_error=4, in every "
+                        "section that has it, or hollow_circle.t=2 in one (repeatable; "
                         "default 1 each)")  # fmt: skip
     g.add_argument("--min-tol", type=float, default=1e-5, metavar="FRAC",
                    help="narrowest allocated half-width (default 1e-5)")  # fmt: skip
@@ -1084,6 +1085,48 @@ def _report_sweep(args: argparse.Namespace) -> int:
     return _flushed(args)
 
 
+def _allocation_weights(
+    items: Sequence[str], sections: Mapping[str, Section], cases: Mapping[str, Case],
+    options: StudyOptions,
+) -> dict[str, dict[str, float]]:  # fmt: skip
+    """Each section's cost weights from ``--weight [SECTION.]PARAMETER=C`` items.
+
+    A plain PARAMETER=C weighs that parameter in every section that has it (and must name
+    a parameter of at least one); SECTION.PARAMETER=C in that section only. Later items win.
+    """
+    from .gsa import _link_model
+
+    names = {}
+    for name, section in sections.items():
+        group, _ = _link_model(section, next(iter(cases.values())), options, name)
+        names[name] = set(group.names)
+    out: dict[str, dict[str, float]] = {name: {} for name in sections}
+    for item in items:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        try:
+            if not sep:
+                raise ValueError
+            weight = float(value)
+        except ValueError:
+            raise InvalidParameterError(
+                "--weight", item, "[SECTION.]PARAMETER=C, e.g. torque_error=4 or hollow_circle.t=2"
+            ) from None
+        section, dot, parameter = key.rpartition(".")
+        if dot and section not in sections:
+            raise InvalidParameterError("--weight", item, "SECTION.PARAMETER=C with one of the "
+                                        "sections " + ", ".join(sections))  # fmt: skip
+        targets = [section] if dot else [n for n in sections if parameter in names[n]]
+        if not targets or parameter not in names[targets[0]]:
+            known = sorted(set().union(*(names[n] for n in (targets or sections))))
+            raise InvalidParameterError("--weight", item, "a weight of a parameter of "
+                                        + (f"{section}: " if dot else "a section: ")
+                                        + ", ".join(known))  # fmt: skip
+        for target in targets:
+            out[target][parameter] = weight
+    return out
+
+
 def _report_allocate(
     args: argparse.Namespace, sections: Mapping[str, Section], cases: Mapping[str, Case],
     options: StudyOptions,
@@ -1103,16 +1146,7 @@ def _report_allocate(
                 raise InvalidParameterError(flag, getattr(args, dest), "left out with --max-mpd "
                                             "(the MPD is computed, not sampled)")  # fmt: skip
     _refuse_unused(args, "samples", why="--confirm-samples sets the confirming Monte Carlo")
-    weights = {}
-    for item in args.weight:
-        key, sep, value = item.partition("=")
-        try:
-            if not sep:
-                raise ValueError
-            weights[key.strip()] = float(value)
-        except ValueError:
-            raise InvalidParameterError("--weight", item, "PARAMETER=C, e.g. "
-                                        "torque_error=4") from None  # fmt: skip
+    weights = _allocation_weights(args.weight, sections, cases, options)
     seed = 0 if args.seed is None else args.seed
     normalise_seed(seed)
     flags = {"epsilon": "--epsilon", "target": "--target", "min_tolerance": "--min-tol",
@@ -1123,13 +1157,14 @@ def _report_allocate(
         for name, section in sections.items():
             try:
                 a: Any
+                mine = weights[name]
                 if args.max_mpd is not None:
-                    a = allocate_for_mpd(section, case, args.max_mpd, options, weights=weights,
+                    a = allocate_for_mpd(section, case, args.max_mpd, options, weights=mine,
                                          min_tolerance=args.min_tol,
                                          max_tolerance=args.max_tol, name=name)  # fmt: skip
                 else:
                     a = allocate_tolerances(section, case, args.epsilon, args.target, options,
-                                            weights=weights, min_tolerance=args.min_tol,
+                                            weights=mine, min_tolerance=args.min_tol,
                                             max_tolerance=args.max_tol,
                                             samples=args.confirm_samples,
                                             seed=_row_seed(seed, name, case_name, "allocate"),
@@ -1137,7 +1172,15 @@ def _report_allocate(
             except InvalidParameterError as err:
                 head, _, key = err.parameter.partition(".")
                 if head == "weights":
-                    raise InvalidParameterError("--weight", f"{key}={err.value}", err.valid,
+                    item = next(
+                        (
+                            i
+                            for i in reversed(args.weight)
+                            if i.partition("=")[0].strip().endswith(key)
+                        ),
+                        f"{key}={err.value}",
+                    )  # as the user wrote it
+                    raise InvalidParameterError("--weight", item, err.valid,
                                                 err.hint) from None  # fmt: skip
                 if head in flags:
                     raise InvalidParameterError(flags[head], err.value, err.valid,

@@ -87,7 +87,12 @@ SHOWN_LIMIT = 120
 
 def _show(value: object) -> str:
     if isinstance(value, float):
-        return repr(value) if not math.isfinite(value) else f"{value:.6g}"
+        if not math.isfinite(value):
+            return repr(value)
+        text = f"{value:.6g}"
+        # six digits that round to a whole number (0.9999999999 to "1") would show a value
+        # the user did not give, and one inside a range that refuses it
+        return repr(value) if float(text).is_integer() and not value.is_integer() else text
     text = repr(value)
     if len(text) > SHOWN_LIMIT:
         text = f"{text[: SHOWN_LIMIT - 20]}… ({type(value).__name__}, cut)"

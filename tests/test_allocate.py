@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -184,9 +185,9 @@ def test_an_arm_design_is_refused_by_allocate(capsys):
         (["--epsilon", "-1"], "--epsilon = -1"),
         (["--epsilon", "0.006", "--target", "2"], "--target = 2"),
         (["--epsilon", "0.006", "--weight", "t"], "--weight = 't' is invalid: must be "
-                                                  "PARAMETER=C"),
-        (["--epsilon", "0.006", "--weight", "q=1"], "--weight = 'q=1.0' is invalid: must be "
-                                                    "a weight of one of the parameters"),
+                                                  "[SECTION.]PARAMETER=C"),
+        (["--epsilon", "0.006", "--weight", "q=1"], "--weight = 'q=1' is invalid: must be "
+                                                    "a weight of a parameter of a section"),
         (["--epsilon", "0.006", "--confirm-samples", "5"], "--confirm-samples = 5"),
         (["--epsilon", "0.006", "--max-tol", "0.7"], "--max-tol = 0.7"),
         (["--epsilon", "1e-9", "--confirm-samples", "5000"], "even ±1e-05 on every parameter"),
@@ -332,3 +333,84 @@ def test_an_mpd_allocation_takes_a_paper_case_by_its_number():
     by_object = al.allocate_for_mpd(circle, crosslink.PAPER_CASES[3], 1e-4)
     assert np.array_equal(by_number.tolerances, by_object.tolerances)
     assert by_number.case_name == "3"
+
+
+def test_a_heavy_weight_is_allocated_not_ignored():
+    """Review finding: with r weighted 10⁴ SLSQP stopped at its start (the objective was of
+    order 10⁷) and the reference bands came back as the allocation, at the reference cost."""
+    sec = crosslink.PAPER_SECTIONS["solid_circle"]
+    mpd = al.allocate_for_mpd(sec, 1, 1e-4, weights={"r": 1e4})
+    assert mpd.optimiser == "" and mpd.frame()["converged"].all()
+    assert mpd.cost < 0.5 * mpd.reference_cost  # the expensive r widened
+    assert mpd.widening[0] > 2 and mpd.mpd <= 1e-4 * (1 + 1e-6)
+    p = al.allocate_tolerances(sec, 1, 1e-3, weights={"r": 1e4}, seed=1)
+    assert p.optimiser == "" and p.p >= p.target
+    assert p.widening[0] > 3 * max(p.widening[1:])  # r, the expensive one, kept widest
+
+
+def test_an_optimiser_that_stopped_short_is_said():
+    sec = crosslink.PAPER_SECTIONS["solid_circle"]
+    mpd = al.allocate_for_mpd(sec, 1, 1e-4)
+    short = dataclasses.replace(mpd, optimiser="Iteration limit reached")
+    assert "did not converge (SLSQP: Iteration limit reached)" in short.summary()
+    assert not short.frame()["converged"].any()
+    assert "did not converge" not in mpd.summary()
+
+
+@pytest.mark.parametrize(
+    ("target", "samples", "needle"),
+    [(0.4, 100_000, "target = 0.4 is invalid: must be a probability from 0.5 to 0.99999"),
+     (1e-300, 1000, "target = 1e-300 is invalid: must be a probability from 0.5 to 0.999."),
+     (0.9999999999, 100_000, "target = 0.9999999999 is invalid"),
+     (0.99995, 10_000, "from 0.5 to 0.9999. A confirmation of 10,000 samples")],
+)  # fmt: skip
+def test_a_target_the_confirmation_cannot_resolve_is_refused(target, samples, needle):
+    """Review finding: a target of 1e-300 collapsed every band to the minimum, and one of
+    0.9999999999 was refused as "P = 1.0000 < 1"."""
+    with pytest.raises(InvalidParameterError) as err:
+        al.allocate_tolerances(crosslink.PAPER_SECTIONS["solid_circle"], 1, 1e-3, target,
+                               samples=samples)  # fmt: skip
+    assert needle in str(err.value)
+
+
+def test_a_bad_target_on_the_command_line_is_one_line(capsys):
+    assert main(["allocate", "--sections", "solid_circle", "--cases", "1", "--epsilon", "1e-3",
+                 "--target", "1e-300"]) == 2  # fmt: skip
+    err = capsys.readouterr().err
+    assert "--target = 1e-300 is invalid: must be a probability from 0.5 to 0.99999" in err
+    assert err.count("\n") == 1
+
+
+def test_a_dimension_s_weight_applies_to_the_sections_that_have_it(tmp_path):
+    """Review finding: --weight t=2 failed for a second section without a t, after the
+    first had run, and there was no way to weigh one section's t."""
+    out = tmp_path / "a.csv"
+    base = ["allocate", "--sections", "hollow_circle", "solid_circle", "--cases", "1",
+            "--max-mpd", "1e-4", "--out", str(out)]  # fmt: skip
+    assert main([*base, "--weight", "t=2"]) == 0
+    frame = pd.read_csv(out)
+    weight = frame.set_index(["section", "parameter"])["weight"]
+    assert weight["hollow_circle", "t"] == 2 and set(frame["weight"]) == {1, 2}
+    assert main([*base, "--weight", "solid_circle.r=3", "--weight", "r=5"]) == 0
+    weight = pd.read_csv(out).set_index(["section", "parameter"])["weight"]
+    assert weight["solid_circle", "r"] == 5 and weight["hollow_circle", "r"] == 5  # later wins
+    assert main([*base, "--weight", "r=5", "--weight", "solid_circle.r=3"]) == 0
+    weight = pd.read_csv(out).set_index(["section", "parameter"])["weight"]
+    assert weight["solid_circle", "r"] == 3 and weight["hollow_circle", "r"] == 5
+
+
+@pytest.mark.parametrize(
+    ("item", "needle"),
+    [("solid_circle.t=2", "'solid_circle.t=2' is invalid: must be a weight of a parameter of "
+                          "solid_circle: link_length, r, torque_error"),
+     ("nowhere.t=2", "must be SECTION.PARAMETER=C with one of the sections hollow_circle, "
+                     "solid_circle"),
+     ("bogus=1", "'bogus=1' is invalid: must be a weight of a parameter of a section"),
+     ("r=0", "--weight = 'r=0' is invalid: must be a finite number > 0")],
+)  # fmt: skip
+def test_a_weight_no_section_can_take_is_refused_before_any_work(item, needle, capsys):
+    assert main(["allocate", "--sections", "hollow_circle", "solid_circle", "--cases", "1",
+                 "--max-mpd", "1e-4", "--weight", item]) == 2  # fmt: skip
+    captured = capsys.readouterr()
+    assert needle in captured.err and captured.err.count("\n") == 1
+    assert captured.out == ""  # nothing ran first
