@@ -32,7 +32,7 @@ from .allocate import allocate_for_mpd, allocate_tolerances
 from .case import Case
 from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
-from .errors import CrosslinkError, InvalidParameterError
+from .errors import CrosslinkError, InvalidParameterError, NoSolutionError
 from .export import table_csv
 from .gsa import (
     CONTROLS,
@@ -72,7 +72,7 @@ from .propagation import (
 )
 from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, run_study
-from .sweep import pareto_front, print_progress, sweep_designs
+from .sweep import end_progress, pareto_front, print_progress, sweep_designs
 from .tasks import connected
 from .uncertainty import Band, Tolerances
 
@@ -253,7 +253,9 @@ def _options_parser() -> _Parser:
         type=float,
         default=60.0,
         metavar="S",
-        help=f"stop a computation after S seconds (default 60, at most {MAX_TIME_LIMIT:g})",
+        help="stop a batch of integrations (one solver call over many runs) after S seconds "
+        f"(default 60, at most {MAX_TIME_LIMIT:g}); a bound on each batch, not on the whole "
+        "command",
     )
     g.add_argument(
         "--max-steps",
@@ -286,7 +288,9 @@ def _options_parser() -> _Parser:
         help="with monte-carlo/sobol: also estimate P(|end - target| <= M) [m] "
         "and its 95 %% Wilson interval",
     )
-    p.add_argument("--out", metavar="FILE.csv", help="write the CSV here ('-' for stdout)")
+    p.add_argument("--out", metavar="FILE",
+                   help="write the output here: the CSV (report: the HTML file); '-' for "
+                        "standard output")  # fmt: skip
     return p
 
 
@@ -723,7 +727,7 @@ def _row_seed(seed: int | None, *names: str) -> np.random.Generator | None:
 def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
     """One row per section × case × method (``study --method ...``)."""
     sections, cases, options = _sections(args), _cases(args), _study_options(args)
-    normalise_seed(args.seed)  # validate it once
+    _named(normalise_seed, {"seed": "--seed"}, args.seed)  # validate it once
     rows = []
     for case_name, case in cases.items():
         for name, section in sections.items():
@@ -913,8 +917,8 @@ def _report_optimise(args: argparse.Namespace) -> int:
     """`crosslink optimise`: the best dimensions per family × case."""
     if args.design is not None:
         raise InvalidParameterError("--design", args.design, "used with study, runs, "
-                                    "sensitivity, sobol or allocate (optimise takes its "
-                                    "options)")  # fmt: skip
+                                    "sensitivity, sobol, allocate or report (optimise takes "
+                                    "its options)")  # fmt: skip
     for flag, value in (
         ("--method", args.method),
         ("--sections", args.sections != list(PAPER_SECTIONS) or None),
@@ -946,6 +950,9 @@ def _report_optimise(args: argparse.Namespace) -> int:
             names = SECTION_TYPES[family].dimension_names()
             raise InvalidParameterError("--bound", item, f"a dimension of {family}: "
                                         + ", ".join(names))  # fmt: skip
+        if name in bounds[family]:
+            raise InvalidParameterError("--bound", item, f"one --bound per dimension ({key} is "
+                                        "given twice)")  # fmt: skip
         bounds[family][name] = values
     constraints = {}
     for family in families:
@@ -960,7 +967,7 @@ def _report_optimise(args: argparse.Namespace) -> int:
         _refuse_unused(args, "epsilon", "samples", why="only the miss objective samples")
     options = _study_options(args)
     seed = 0 if args.seed is None else args.seed
-    normalise_seed(seed)
+    _named(normalise_seed, {"seed": "--seed"}, seed)
     rows, lines = [], []
     for case_name, case in _cases(args).items():
         for family in families:
@@ -972,6 +979,8 @@ def _report_optimise(args: argparse.Namespace) -> int:
                 "seed": "--seed",
                 "scheduler": "--scheduler",
                 "chunk": "--chunk",
+                "objective": "--objective",
+                "section": "--family",
             }
             r = _named(optimise_section, flags, family, case, args.objective,
                        constraints[family], options, epsilon=args.epsilon,
@@ -1056,14 +1065,19 @@ def _report_sweep(args: argparse.Namespace) -> int:
                                     "(--family names the families)")  # fmt: skip
     _refuse_unused(args, "epsilon", "samples", why="a sweep runs the worst-case study")
     seed = 0 if args.seed is None else args.seed
+    if len(set(args.levels)) != len(args.levels):
+        raise InvalidParameterError("--levels", args.levels, "distinct tolerance levels (a "
+                                    "repeated one would sweep every design twice)")  # fmt: skip
     flags = {"designs": "--designs", "chunk": "--chunk", "levels": "--levels",
-             "area": "--area", "scheduler": "--scheduler", "seed": "--seed"}  # fmt: skip
+             "area": "--area", "scheduler": "--scheduler", "seed": "--seed",
+             "section": "--family"}  # fmt: skip
     try:
         result = sweep_designs(args.family, args.designs, _cases(args), args.levels,
                                _study_options(args), area=_area(args.area), seed=seed,
                                chunk=args.chunk, scheduler=args.scheduler,
                                progress=print_progress)  # fmt: skip
     except InvalidParameterError as err:
+        end_progress()  # the error on a line of its own, not after the bar
         if err.parameter in flags:
             flag = flags[err.parameter]
             raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
@@ -1071,7 +1085,17 @@ def _report_sweep(args: argparse.Namespace) -> int:
             raise InvalidParameterError("--levels", args.levels, "levels that keep every "
                                         f"band inside (-1, 1) ({err})") from None  # fmt: skip
         raise
+    except (CrosslinkError, KeyboardInterrupt):
+        end_progress()
+        raise
     frame = result.frame
+    if frame.empty:  # nothing to write or to put on a front: say why, as optimise does
+        raise NoSolutionError(
+            "no drawn design formed a section ("
+            + ", ".join(f"{f}: {k} drawn" for f, k in result.skipped.items())
+            + (f") at the area {_area(args.area):g} m²: choose an area the families can reach"
+               ", or --area free" if _area(args.area) is not None else
+               "): widen the bounds") )  # fmt: skip
     frame.insert(4, "pareto", pareto_front(frame, args.pareto))
     if args.out != "-":
         skipped = ", ".join(f"{f}: {k}" for f, k in result.skipped.items() if k)
@@ -1200,7 +1224,7 @@ def _report_sobol(
     options: StudyOptions,
 ) -> int:  # fmt: skip
     """`crosslink sobol`: Sobol' indices (or Morris screening) per section × case."""
-    normalise_seed(args.seed)  # validate it once
+    _named(normalise_seed, {"seed": "--seed"}, args.seed)  # validate it once
     _refuse_unused(args, "epsilon", why="the indices are of the error itself, not of a "
                    "probability")  # fmt: skip
     if args.morris is not None and args.samples != _options_parser().get_default("samples"):

@@ -406,9 +406,11 @@ def optimise_section(
     if not isinstance(case, Case):
         raise InvalidParameterError("case", case, "a Case")
     opts = _options(options, {})
-    if objective == "area" and cons.area is not None:
-        raise InvalidParameterError("objective", objective, "not area at equal area",
-                                    "Leave the area free (area=None) to minimise it.")  # fmt: skip
+    if objective in ("area", "mass") and cons.area is not None:  # both fixed by the area
+        raise InvalidParameterError(
+            "objective", objective, f"not {objective} at equal area (every design has the "
+            f"same {objective} there)", f"Leave the area free (area=None; --area free on the "
+            f"command line) to minimise the {objective}.")  # fmt: skip
     if objective == "miss":
         if epsilon is None:
             raise InvalidParameterError("epsilon", epsilon, "a radius > 0 m for the miss "

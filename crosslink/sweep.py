@@ -294,11 +294,23 @@ def _significant(values: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(values), np.round(values * scale) / scale, values)
 
 
+_bar_open: list[bool] = [False]
+
+
 def print_progress(done: int, total: int) -> None:
     """A one-line progress bar on standard error (the command line's)."""
     width = 30
     filled = int(width * done / total) if total else width
     sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} chunks")
+    _bar_open[0] = done != total
     if done == total:
         sys.stderr.write("\n")
     sys.stderr.flush()
+
+
+def end_progress() -> None:
+    """End the line of a progress bar a run left part way, so what follows has its own."""
+    if _bar_open[0]:
+        _bar_open[0] = False
+        sys.stderr.write("\n")
+        sys.stderr.flush()

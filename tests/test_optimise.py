@@ -201,8 +201,18 @@ def test_optimise_needs_a_family(capsys):
         (["--seed", "4294967296"], "--seed = 4294967296 is invalid: must be an integer from 0"),
         (["--epsilon", "0.01"], "--epsilon = 0.01 is invalid: must be left out with optimise"),
         (["--samples", "64"], "--samples = 64 is invalid: must be left out with optimise"),
+        # review findings: the mass is fixed at equal area; a bound given twice kept the
+        # last silently; errors named the API's parameters, not the flags
+        (["--objective", "mass"], "--objective = 'mass' is invalid: must be not mass at equal "
+                                  "area (every design has the same mass there). Leave the "
+                                  "area free (area=None; --area free"),
+        (["--objective", "area"], "--objective = 'area' is invalid"),
+        (["--bound", "hollow_circle.t=0.002,0.01", "--bound", "hollow_circle.t=0.003,0.01"],
+         "--bound = 'hollow_circle.t=0.003,0.01' is invalid: must be one --bound per "
+         "dimension (hollow_circle.t is given twice)"),
+        (["--seed", "-1"], "--seed = -1 is invalid"),
     ],
-)
+)  # fmt: skip
 def test_more_bad_optimise_input(args, needle, capsys):
     """Regression: a seed numpy refuses gave a traceback; options only miss uses are refused."""
     assert main(["optimise", "--family", "hollow_circle", "--cases", "1", "--generations", "1",

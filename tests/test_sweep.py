@@ -147,8 +147,13 @@ def test_bad_input_names_the_parameter(kwargs, needle):
         (["--seed", "-2"], "--seed = -2 is invalid"),
         (["--sections", "solid_circle"], "--sections = ['solid_circle'] is invalid"),
         (["--design", "examples/catalogue.toml"], "--design = 'examples/catalogue.toml'"),
+        # review findings: a repeated level swept every design twice, all on the front;
+        # an area no design reaches wrote an empty CSV with status 0
+        (["--levels", "1", "1"], "--levels = [1.0, 1.0] is invalid: must be distinct"),
+        (["--area", "1"], "no drawn design formed a section (hollow_circle: 2 drawn) at the "
+                          "area 1 m²: choose an area the families can reach, or --area free"),
     ],
-)
+)  # fmt: skip
 def test_bad_sweep_input_exits_2_with_one_line(args, needle, capsys):
     assert main(["sweep", "--family", "hollow_circle", "--designs", "2", "--cases", "1",
                  *args]) == 2  # fmt: skip
@@ -360,3 +365,19 @@ def test_other_protocols_are_named_not_a_traceback(capsys, address):
     err = capsys.readouterr().err
     assert "must be a tcp:// address of a running Dask scheduler. Other protocols" in err
     assert err.count("\n") == 1
+
+
+def test_an_error_part_way_is_on_a_line_of_its_own_not_after_the_bar():
+    """Review finding: '[####....] 1/4 chunkscrosslink sweep: error: ...' on one line."""
+    import subprocess
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "crosslink", "sweep", "--family", "hollow_circle", "--cases",
+         "1", "2", "3", "4", "--designs", "2", "--max-steps", "20", "--out", "-"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    last = proc.stderr.rstrip("\n").split("\n")[-1]  # a bar redraws itself with \r
+    assert last.startswith("crosslink sweep: error: The forward dynamics"), proc.stderr
+    assert "chunks\n" in proc.stderr and proc.stdout == ""
