@@ -1132,6 +1132,8 @@ def allocation_figure(allocation: Any) -> go.Figure:
         go.Bar(x=names, y=allocation.tolerances * 100, name="allocated",
                marker={"color": "#009E73"},
                text=[f"×{w:.3g}" for w in allocation.widening], textposition="outside",
+               # a readable size, not shrunk to the bar's width (a phone's bars are narrow)
+               constraintext="none", cliponaxis=False, textfont={"size": 11},
                hovertemplate="%{x}: ±%{y:.4g} % (allocated, %{text})<extra></extra>"),
     ])  # fmt: skip
     fig.update_layout(
@@ -1139,7 +1141,9 @@ def allocation_figure(allocation: Any) -> go.Figure:
         title=f"Tolerances for {requirement}: {_label(allocation.section_name)}, case "
               f"{allocation.case_name}",
         yaxis={"title": {"text": "half-width ± [% of nominal]" + (", log scale" if log else "")},
-               "type": "log" if log else "linear", "rangemode": "tozero"},
+               "type": "log" if log else "linear", "rangemode": "tozero",
+               # a log axis labels its decades only: the 2s and 5s between crowd a phone
+               **({"dtick": 1} if log else {})},
     )  # fmt: skip
     return fig
 

@@ -22,12 +22,13 @@ from dashboard.charts import TEMPLATE, figure_json
 
 __all__ = ["CSS", "TEMPLATE", "chart", "escape", "figure_json", "inject"]
 
-#: Chart text in the theme's text colour (hover labels keep Plotly's own contrast).
+#: Chart text in the theme's text colour (hover labels keep Plotly's own contrast, and a
+#: bar's text inside it the bar's).
 CSS = """<style>
 :is(.stPlotlyChart, .crosslink-chart) :is(.gtitle, .legendtext, .legendtitletext,
   .annotation-text, .slider-label, .slider-group text,
   [class^="x"][class$="tick"] text, [class^="y"][class$="tick"] text,
-  text[class^="x"][class$="title"], text[class^="y"][class$="title"]) {
+  text[class^="x"][class$="title"], text[class^="y"][class$="title"], text.bartext-outside) {
   fill: currentColor !important;
 }
 :is(.stPlotlyChart, .crosslink-chart) .annotation-arrow-g path { stroke: currentColor !important; }

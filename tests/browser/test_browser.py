@@ -286,7 +286,8 @@ def test_an_invalid_section_in_the_form_is_refused_and_the_form_keeps_it(page, s
 LAYOUT_TROUBLE = """(charts = '.crosslink-chart.js-plotly-plot') => {
   const out = [];
   const sel = '.gtitle, .annotation-text, [class^="x"][class$="title"], '
-            + '[class^="y"][class$="title"], .legendtext, .slider-label';
+            + '[class^="y"][class$="title"], .legendtext, .slider-label, '
+            + '[class^="y"][class$="tick"] text, text.bartext-outside';
   Array.from(document.querySelectorAll(charts)).forEach((chart, k) => {
     const svg = chart.querySelector('svg.main-svg').getBoundingClientRect();
     const host = chart.parentElement.getBoundingClientRect();

@@ -165,6 +165,7 @@ def test_the_design_charts_fit_a_phone(browser, server):
         assert page.evaluate(LAYOUT_TROUBLE) == []
         no_error_elements(page)
         page.screenshot(path=ARTIFACTS / "design-phone-dark.png")
+        page.locator(CHART).screenshot(path=ARTIFACTS / "design-allocation-phone-dark.png")
     finally:
         context.close()
 
