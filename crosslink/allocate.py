@@ -360,7 +360,8 @@ def allocate_tolerances(
 
     if p_lin(np.full(len(names), t_min)) < p_target:
         raise NoSolutionError(
-            f"even ±{t_min:g} on every parameter gives P(|e| <= {eps:g} m) = "
+            f"even ±{t_min:g} ({t_min * 100:g} %) on every parameter gives P(|e| <= {eps:g} "
+            f"m) = "
             f"{p_lin(np.full(len(names), t_min)):.4f} < {p_target:g} (linear model): "
             "widen epsilon, lower the target or the minimum tolerance"
         )
@@ -402,7 +403,8 @@ def allocate_tolerances(
         if floor < p_target:
             raise NoSolutionError(
                 f"the full model gives P(|e| <= {eps:g} m) = {floor:.4f} < {p_target:g} even "
-                f"at ±{t_min:g} on every parameter (Monte Carlo, {int(samples):,} samples; "
+                f"at ±{t_min:g} ({t_min * 100:g} %) on every parameter (Monte Carlo, "
+                f"{int(samples):,} samples; "
                 f"the mean design misses by {math.hypot(*bias):.3g} m): widen epsilon, "
                 "lower the target or the minimum tolerance"
             )
@@ -558,7 +560,8 @@ def allocate_for_mpd(
     floor = mpd(np.full(len(names), t_min))
     if floor > limit:
         raise NoSolutionError(
-            f"even ±{t_min:g} on every parameter gives a worst-case MPD of {floor:.4g} m > "
+            f"even ±{t_min:g} ({t_min * 100:g} %) on every parameter gives a worst-case MPD of "
+            f"{floor:.4g} m > "
             f"{limit:g} m: allow a larger MPD or a narrower smallest tolerance"
         )
     bounds = [(math.log(t_min), math.log(t_max))] * len(names)

@@ -61,6 +61,7 @@ __all__ = [
     "BOUND_FACTORS",
     "MEASURES",
     "OBJECTIVES",
+    "OBJECTIVE_UNITS",
     "DesignConstraints",
     "OptimumResult",
     "evaluate_designs",
@@ -69,6 +70,8 @@ __all__ = [
 
 #: What can be minimised.
 OBJECTIVES = ("mpd", "area", "deflection", "mass", "miss")
+#: Each objective's unit, as its value is given (SI; the miss is a probability).
+OBJECTIVE_UNITS = {"mpd": "m", "area": "m²", "deflection": "m", "mass": "kg", "miss": "–"}
 #: Every measure reported per design (the objectives and the constrained ones).
 MEASURES = ("mpd", "area", "deflection", "mass", "miss", "safety_factor", "first_frequency")
 #: Default bounds of each dimension: these factors times the family's example size.
@@ -182,7 +185,8 @@ class OptimumResult:
     def summary(self) -> str:
         """A paragraph: the optimum, its active constraints, and the paper's best."""
         dims = ", ".join(f"{n} = {v * 1e3:.3f} mm" for n, v in self.section.dimensions.items())
-        text = (f"{self.section.label}: {dims}; {self.objective} = {self.value:.6g} "
+        unit = OBJECTIVE_UNITS[self.objective]
+        text = (f"{self.section.label}: {dims}; {self.objective} = {self.value:.6g} {unit} "
                 f"({self.evaluations:,} designs in {self.seconds:.1f} s).")  # fmt: skip
         text += (" Active: " + ", ".join(self.active) + "." if self.active
                  else " No constraint or bound is active.")  # fmt: skip
@@ -192,11 +196,12 @@ class OptimumResult:
             best = float(self.paper.set_index("section").loc[self.paper_best, "value"])
             assert self.improvement is not None
             if self.improvement >= 0:
-                text += (f" The paper's best, {self.paper_best}, has {best:.6g}: the optimum is "
-                         f"{self.improvement:.1%} lower.")  # fmt: skip
+                text += (f" The paper's best, {self.paper_best}, has {best:.6g} {unit}: the "
+                         f"optimum is {self.improvement:.1%} lower.")  # fmt: skip
             else:
-                text += (f" The paper's best, {self.paper_best}, has {best:.6g}: this family "
-                         f"stays {-self.improvement:.1%} above it within its bounds.")  # fmt: skip
+                text += (f" The paper's best, {self.paper_best}, has {best:.6g} {unit}: this "
+                         f"family stays {-self.improvement:.1%} above it within its "
+                         "bounds.")  # fmt: skip
         return text
 
     def row(self) -> dict[str, Any]:

@@ -102,7 +102,13 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
         try:
             bands[name] = crosslink.Band(P.to_si(v[lo.key], 100), P.to_si(v[hi.key], 100))
         except crosslink.InvalidParameterError as err:
-            errors[hi.key] = f"{lo.label.split(':')[0]} band: {err}"
+            what = lo.label.split(":")[0]
+            if err.parameter == "band.upper":  # in the sliders' own words and unit
+                errors[hi.key] = (f"{what} band: the upper deviation ({v[hi.key]:g} %) must be "
+                                  f"at least the lower one ({v[lo.key]:g} %); move one of the "
+                                  "two.")  # fmt: skip
+            else:
+                errors[hi.key] = f"{what} band: {err}"
     if len(bands) < len(P.TOLERANCES):
         return None
     if v[P.YOUNGS_TOL.key] > 0:

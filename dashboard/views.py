@@ -114,16 +114,33 @@ def inertia_bars(
     style.chart(right, l_bars, f"fig_{key}_l")
 
 
-_METRES = re.compile(r"(?<![\w.])(-?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?) m(?![²³\w])")
+_NUMBER = r"(-?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?)"
+_METRES = re.compile(rf"(?<![\w.]){_NUMBER} m(²?)(?![³\w])")
+#: "(0, 0.028) m" and "0.00026 to 0.0028 m²": both ends take the unit.
+_RANGES = re.compile(rf"(?<![\w.])(\(?){_NUMBER}(, | to ){_NUMBER}(\)?) m(²?)(?![³\w])")
 
 
 def in_mm(text: str) -> str:
-    """A core message's lengths in mm, as the page's tables and figures give them.
+    """A core message's lengths in mm and areas in mm², as the page's tables give them.
 
-    The core speaks SI ("the MPD (2.32e-05 m)"); the dashboard, millimetres ("0.0232 mm").
-    Areas (m²) and other units are left as they are.
+    The core speaks SI ("the MPD (2.32e-05 m)", "the area 0.003 m²"); the dashboard,
+    millimetres ("0.0232 mm", "3e+03 mm²"). Other units are left as they are.
     """
-    return _METRES.sub(lambda m: f"{float(m.group(1)) * 1e3:.3g} mm", text)
+
+    def shown(value: str, square: str) -> str:
+        return f"{float(value) * 1e6:.4g}" if square else f"{float(value) * 1e3:.3g}"
+
+    def one(m: re.Match[str]) -> str:
+        return f"{shown(m.group(1), m.group(2))} mm{m.group(2)}"
+
+    def pair(m: re.Match[str]) -> str:
+        opening, low, between, high, closing, square = m.groups()
+        if bool(opening) != bool(closing):  # not a bracketed pair: leave it to one()
+            return m.group(0)
+        return (f"{opening}{shown(low, square)}{between}{shown(high, square)}{closing} "
+                f"mm{square}")  # fmt: skip
+
+    return _METRES.sub(one, _RANGES.sub(pair, text))
 
 
 def need_valid_inputs(inputs: Inputs) -> bool:

@@ -105,7 +105,7 @@ def test_a_heavier_weight_widens_its_tolerance():
 
 
 def test_a_requirement_no_tolerance_can_meet_is_a_clear_error():
-    with pytest.raises(NoSolutionError, match="even ±1e-05 on every parameter"):
+    with pytest.raises(NoSolutionError, match=r"even ±1e-05 \(0\.001 %\) on every parameter"):
         al.allocate_tolerances(SECTION, CASE, epsilon=1e-9, samples=5000)
 
 
@@ -190,7 +190,8 @@ def test_an_arm_design_is_refused_by_allocate(capsys):
                                                     "a weight of a parameter of a section"),
         (["--epsilon", "0.006", "--confirm-samples", "5"], "--confirm-samples = 5"),
         (["--epsilon", "0.006", "--max-tol", "0.7"], "--max-tol = 0.7"),
-        (["--epsilon", "1e-9", "--confirm-samples", "5000"], "even ±1e-05 on every parameter"),
+        (["--epsilon", "1e-9", "--confirm-samples", "5000"],
+         "even ±1e-05 (0.001 %) on every parameter"),
         (["--epsilon", "0.006", "--method", "sobol"], "--method"),
         (["--epsilon", "0.006", "--design", "examples/two_link_arm.toml"], "--sections"),
     ],
@@ -244,7 +245,7 @@ def test_an_elastic_link_s_sag_is_in_the_allocation():
     assert a.p_linear == pytest.approx(a.p, abs=0.003)
     sagging = crosslink.StudyOptions(elastic=True, link_length=1.5, material="aluminium",
                                      density=2700.0)  # fmt: skip
-    with pytest.raises(NoSolutionError, match="even ±1e-05 on every parameter"):
+    with pytest.raises(NoSolutionError, match=r"even ±1e-05 \(0\.001 %\) on every parameter"):
         al.allocate_tolerances(crosslink.PAPER_SECTIONS["hollow_circle"], CASE, 1e-3,
                                options=sagging, samples=2000)  # fmt: skip
 

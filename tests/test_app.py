@@ -131,6 +131,10 @@ def test_an_invalid_option_stops_the_study_with_a_clear_message():
     at.slider(key="dim_lo").set_value(0.5).run()
     no_trouble(at)
     assert any("Dimensions band" in e.value for e in at.sidebar.error)
+    # in the sliders' unit and words (review finding: fractions and the CLI's LOWER UPPER)
+    assert any("the upper deviation (0.1 %) must be at least the lower one (0.5 %)" in e.value
+               for e in at.sidebar.error), [e.value for e in at.sidebar.error]  # fmt: skip
+    assert not any("LOWER UPPER" in e.value for e in at.sidebar.error)
     assert any("Fix the setting" in i.value for i in at.info)
     # the Overview says the same and stops its study too (it uses the tolerances)
     overview = fresh({"dim_lo": "0.5"})

@@ -14,7 +14,7 @@ from streamlit.testing.v1 import AppTest
 import crosslink
 from crosslink import allocate, figures, gsa, optimise, sweep
 from crosslink.errors import InvalidParameterError
-from dashboard import custom, design, jobs
+from dashboard import custom, design, jobs, views
 
 ROOT = Path(__file__).resolve().parent.parent
 SECTION = crosslink.PAPER_SECTIONS["hollow_trapezoid"]
@@ -238,6 +238,22 @@ def test_an_optimum_from_the_page_can_join_the_user_s_sections(one_slot):
     assert not any("have changed since" in c.value for c in at.caption)
 
 
+def test_a_free_area_optimum_added_under_equal_area_says_what_the_sidebar_does(one_slot):
+    """Review finding: the toast said the design was compared; the sidebar then re-solved it
+    to the common area and left it out."""
+    at = _design({"question": "Best dimensions", "equal": "true", "area": "3000"})
+    at.selectbox(key="design_opt_family").set_value("i_beam")
+    at.checkbox(key="design_opt_equal").uncheck()
+    at.number_input(key="design_opt_gen").set_value(2)
+    at.button(key="FormSubmitter:design_opt_form-Run the optimiser").click().run()
+    at = _wait(at, "optimise")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    at.button(key="design_opt_add").click().run()
+    [toast] = [t.value for t in at.toast]
+    assert "re-solves every section to 3000.0 mm²" in toast and "Keep equal area" in toast
+    assert "every page compares it" not in toast
+
+
 def test_an_error_of_a_run_is_shown_where_its_result_would_be(one_slot):
     at = _design({"question": "How loose"})
     at.number_input(key="design_alloc_eps").set_value(0.001)  # 1 µm: no tolerance can meet it
@@ -295,3 +311,26 @@ def test_a_widest_tolerance_below_the_narrowest_is_refused_in_percent(one_slot):
     assert any("Widest tolerance = 0.1 % is invalid: must be at least the narrowest, 0.5 %"
                in e.value for e in at.error), [e.value for e in at.error]  # fmt: skip
     assert design.JOB not in at.session_state
+
+
+@pytest.mark.parametrize(
+    ("text", "shown"),
+    [("the MPD (2.32e-05 m)", "the MPD (0.0232 mm)"),
+     ("mpd = 3.96943e-05 m (991 designs)", "mpd = 0.0397 mm (991 designs)"),
+     ("the area 0.003 m² with b = 0.028467 m", "the area 3000 mm² with b = 28.5 mm"),
+     ("No i_beam.tw in (0, 0.028467) m gives", "No i_beam.tw in (0, 28.5) mm gives"),
+     ("the reachable areas are 0.000259858 to 0.00281635 m².",
+      "the reachable areas are 259.9 to 2816 mm²."),
+     ("E = 7e+10 Pa, 5 kg, 10 ms", "E = 7e+10 Pa, 5 kg, 10 ms")],
+)  # fmt: skip
+def test_core_messages_reach_the_page_in_mm(text, shown):
+    """Review finding: a left-out section's message gave its range and areas in m and m²."""
+    assert views.in_mm(text) == shown
+
+
+def test_the_optimiser_says_its_objective_s_unit():
+    """Review finding: 'mpd = 3.96943e-05' (metres, unsaid) beside a table in mm."""
+    r = optimise.optimise_section("hollow_circle", CASE, "mpd", generations=1, population=4)
+    assert f"mpd = {r.value:.6g} m (" in r.summary()
+    assert " m: th" in r.summary()  # the paper's best, with its unit too
+    assert "mm (" in views.in_mm(r.summary())
