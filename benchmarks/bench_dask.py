@@ -44,15 +44,19 @@ def main() -> None:
 
     section, case = crosslink.PAPER_SECTIONS["hollow_trapezoid"], crosslink.PAPER_CASES[1]
     opt = {"generations": args.generations, "chunk": args.chunk}
-    sobol_serial, t_sobol = timed(lambda: gsa.link_sobol(section, case, args.samples, seed=1))
+    # the plain estimates: the tangent control's own sample runs here either way, and would
+    # blur what the cluster does with the arm's runs
+    plain = {"control": "none"}
+    sobol_serial, t_sobol = timed(lambda: gsa.link_sobol(section, case, args.samples, seed=1,
+                                                         **plain))  # fmt: skip
     opt_serial, t_opt = timed(lambda: optimise.optimise_section("rectangular_tube", case, **opt))
     start = time.perf_counter()
     with local_cluster(args.workers) as cluster, Client(cluster) as client:
         t_start = time.perf_counter() - start
         # warm: every worker imports crosslink and SciPy once (about 1 s), as in a long session
-        gsa.link_sobol(section, case, 64, seed=0, scheduler=client)
-        sobol_dask, t_sobol_d = timed(lambda: gsa.link_sobol(section, case, args.samples, seed=1,
-                                                             scheduler=client))  # fmt: skip
+        gsa.link_sobol(section, case, 64, seed=0, scheduler=client, **plain)
+        sobol_dask, t_sobol_d = timed(lambda: gsa.link_sobol(
+            section, case, args.samples, seed=1, scheduler=client, **plain))  # fmt: skip
         opt_dask, t_opt_d = timed(lambda: optimise.optimise_section(
             "rectangular_tube", case, scheduler=client, **opt))  # fmt: skip
     runs = sobol_serial.runs

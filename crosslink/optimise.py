@@ -54,7 +54,7 @@ from .presets import PAPER_AREA, PAPER_SECTIONS, example_section
 from .propagation import probability_within, propagate
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
 from .sections.base import MAX_DIMENSION, MIN_DIMENSION
-from .study import StudyOptions, _options, run_study
+from .study import StudyOptions, _options, _resolve_cases, run_study
 from .tasks import connected, one_blas_thread, run_tasks
 
 __all__ = [
@@ -338,7 +338,7 @@ def _any_valid(
 # -- the optimiser -----------------------------------------------------------------------------
 def optimise_section(
     family: str,
-    case: Case,
+    case: Case | int,
     objective: str = "mpd",
     constraints: DesignConstraints | None = None,
     options: StudyOptions | None = None,
@@ -359,7 +359,8 @@ def optimise_section(
     family : str
         A family of :data:`crosslink.SECTION_TYPES` (not ``polygon``: its vertices are not
         dimensions).
-    case : Case
+    case : Case or int
+        The case, or a paper case by its number (1 to 4).
     objective : str
         One of :data:`OBJECTIVES`.
     constraints : DesignConstraints, optional
@@ -408,8 +409,10 @@ def optimise_section(
     cons = DesignConstraints() if constraints is None else constraints
     if not isinstance(cons, DesignConstraints):
         raise InvalidParameterError("constraints", cons, "a DesignConstraints")
-    if not isinstance(case, Case):
-        raise InvalidParameterError("case", case, "a Case")
+    if not isinstance(case, Case):  # a paper case by its number, as link_sobol takes it
+        if isinstance(case, Mapping | list | tuple):
+            raise InvalidParameterError("case", case, "a Case or a paper case's number")
+        [(_, case)] = _resolve_cases([case])
     opts = _options(options, {})
     if objective in ("area", "mass") and cons.area is not None:  # both fixed by the area
         raise InvalidParameterError(

@@ -219,3 +219,16 @@ def test_more_bad_optimise_input(args, needle, capsys):
                  *args]) == 2  # fmt: skip
     err = capsys.readouterr().err
     assert needle in err and "Traceback" not in err
+
+
+def test_a_paper_case_may_be_given_by_its_number_as_elsewhere():
+    """Review finding: optimise_section(case=1) was refused ('must be a Case'), while
+    link_sobol and the allocations take a paper case's number."""
+    by_number = opt.optimise_section("hollow_circle", 1, "deflection", generations=1,
+                                          population=4)  # fmt: skip
+    by_case = opt.optimise_section("hollow_circle", crosslink.PAPER_CASES[1], "deflection",
+                                        generations=1, population=4)  # fmt: skip
+    assert by_number.value == by_case.value
+    for bad in (9, "x", [1]):
+        with pytest.raises(InvalidParameterError, match="case = "):
+            opt.optimise_section("hollow_circle", bad, "deflection", generations=1)
