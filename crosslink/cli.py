@@ -16,13 +16,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import functools
 import os
 import shlex
 import shutil
 import sys
 import tempfile
 import zlib
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, cast, overload
 
 import numpy as np
@@ -528,6 +529,35 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
     return sections
 
 
+#: The API's names of the options the command line sets, and their flags: an error in a
+#: value given by flag names the flag (a design file's errors keep the file's names).
+_FLAGS = {
+    "motion_time": "--motion-time", "payload_mass": "--payload", "gravity": "--gravity",
+    "theta_final": "--theta-final", "link_length": "--link-length", "density": "--density",
+    "ellipse_scale": "--ellipse-scale", "sigma_level": "--sigma-level",
+    "worst_case_level": "--worst-case-level", "solver.method": "--solver",
+    "solver.rtol": "--rtol", "solver.atol": "--atol", "solver.time_limit": "--time-limit",
+    "solver.max_steps": "--max-steps",
+}  # fmt: skip
+
+
+def _flagged(build: Callable[[argparse.Namespace], Any]) -> Callable[[argparse.Namespace], Any]:
+    """``build(args)``, its bad-value errors named by the flags that gave the values."""
+
+    @functools.wraps(build)
+    def named(args: argparse.Namespace) -> Any:
+        try:
+            return build(args)
+        except InvalidParameterError as err:
+            if err.parameter in _FLAGS:
+                raise InvalidParameterError(_FLAGS[err.parameter], err.value, err.valid,
+                                            err.hint) from None  # fmt: skip
+            raise
+
+    return named
+
+
+@_flagged
 def _cases(args: argparse.Namespace) -> dict[str, Case]:
     """The selected cases with any overrides, named as the dashboard names them."""
     _once("--cases", args.cases)
@@ -548,6 +578,7 @@ def _cases(args: argparse.Namespace) -> dict[str, Case]:
     return dict(zip(labels, cases, strict=True))
 
 
+@_flagged
 def _study_options(args: argparse.Namespace) -> StudyOptions:
     if args.density is not None and args.material is not None:
         raise InvalidParameterError("--density", args.density, "given alone (not with --material)")

@@ -120,7 +120,7 @@ def test_infeasible_limits_are_a_clear_error():
         (lambda: opt.optimise_section("hollow_circle", CASE, "miss"), "epsilon = None"),
         (lambda: opt.optimise_section("hollow_circle", CASE, generations=0), "generations = 0"),
         (lambda: opt.optimise_section("hollow_circle", CASE, population=2), "population = 2"),
-        (lambda: opt.optimise_section("hollow_circle", 1), "case = 1 is invalid"),
+        (lambda: opt.optimise_section("hollow_circle", 5), "case = 5 is invalid"),
         (lambda: opt.DesignConstraints(max_mass=-1), "max_mass = -1"),
         (lambda: opt.DesignConstraints(bounds={"t": (0.01, 0.001)}), "bounds.t = 0.001"),
         (lambda: opt.DesignConstraints(bounds={"t": "thin"}), "bounds.t = 'thin'"),
