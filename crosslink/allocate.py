@@ -199,7 +199,8 @@ class Allocation(_Bands):
     samples : int
     scale : float
         The common factor the confirmation applied to the linear allocation (1: none).
-    seconds : float    optimiser : str
+    seconds : float
+    optimiser : str
         Why SLSQP stopped, if it did not converge ("" when it did): the bands then meet the
         requirement but may not be the widest.
     """
@@ -282,7 +283,7 @@ def allocate_tolerances(
     epsilon : float
         The accuracy radius ε [m].
     target : float
-        The probability to meet, in (0, 1) (default 0.9973, a "3σ" share).
+        The probability to meet, from 0.5 to 1 − 1/samples (default 0.9973, a "3σ" share).
     options : StudyOptions, optional
         Conventions; its bands are the reference and its σ-level reads every band.
     weights : mapping, optional
@@ -324,13 +325,13 @@ def allocate_tolerances(
     highest = 1 - MIN_MISSES / int(samples)
     p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
     if not 0.5 <= p_target <= highest:
-        raise InvalidParameterError(
-            "target",
-            target,
-            f"a probability from 0.5 to {highest:g}",
-            f"A confirmation of {int(samples):,} samples could not tell a higher target from "
-            f"1 (it would expect fewer than {MIN_MISSES} miss): raise the samples for one.",
-        )
+        shown = math.floor(highest * 1e6) / 1e6  # rounded down: a limit the check accepts
+        hint = ("" if p_target < 0.5 else
+                f"A confirmation of {int(samples):,} samples could not tell a higher target "
+                f"from 1 (it would expect fewer than {MIN_MISSES} miss): raise the samples "
+                "for one.")  # fmt: skip
+        raise InvalidParameterError("target", target, f"a probability from 0.5 to {shown:g}",
+                                    hint)  # fmt: skip
     check_progress(progress)
     rng = normalise_seed(seed)
     opts = _options(options, {})
@@ -443,7 +444,8 @@ class MpdAllocation(_Bands):
         Corners per evaluation (2ⁿ).
     scale : float
         The common factor applied after the optimiser to meet the requirement (1: none).
-    seconds : float    optimiser : str
+    seconds : float
+    optimiser : str
         Why SLSQP stopped, if it did not converge ("" when it did): the bands then meet the
         requirement but may not be the widest.
     """

@@ -17,7 +17,9 @@ import argparse
 import contextlib
 import dataclasses
 import functools
+import math
 import os
+import re
 import shlex
 import shutil
 import sys
@@ -639,11 +641,11 @@ def write_atomically(path: str, text: str) -> None:
     OSError
         If the folder cannot be written or the write fails.
     """
-    path = os.path.realpath(path)  # a symbolic link: the file it points at is written
-    if os.path.exists(path) and not os.path.isfile(path):  # a device, a pipe: through it
-        with open(path, "w", encoding="utf-8", newline="") as stream:
+    if _written_through(path):
+        with open(path, "a", encoding="utf-8", newline="") as stream:
             stream.write(text)
         return
+    path = os.path.realpath(path)  # a symbolic link: the file it points at is written
     folder = os.path.dirname(path)
     handle, tmp = tempfile.mkstemp(prefix=".crosslink-", suffix=".tmp", dir=folder)
     try:
@@ -660,6 +662,19 @@ def write_atomically(path: str, text: str) -> None:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def _written_through(path: str) -> bool:
+    """Whether ``path`` is written through (appended to) rather than replaced.
+
+    So are a device, a named pipe and a descriptor's name (/dev/stdout, /dev/fd/N,
+    /proc/PID/fd/N), whatever it leads to. A descriptor's name leads to what the shell
+    opened (a pipe, a terminal, a file opened to append to), so it is decided on the name
+    as given, before any link is followed.
+    """
+    if path.startswith("/dev/") or re.match(r"/proc/[^/]+/fd/", path):
+        return True
+    return os.path.exists(path) and not os.path.isfile(path)
 
 
 def _umask() -> int:
@@ -680,6 +695,10 @@ def _check_out(out: str | None, design: str | None = None) -> None:
     valid = "a file path in an existing folder, or '-' for standard output"
     if not out.strip() or os.path.isdir(out) or "\0" in out or out.endswith(os.sep):
         raise InvalidParameterError("--out", out, valid)
+    if _written_through(out):  # a device, a pipe, a descriptor's name
+        if not os.path.exists(out) or not os.access(out, os.W_OK):
+            raise InvalidParameterError("--out", out, "a writable file path (it is not)")
+        return
     target = os.path.realpath(out)
     if not os.path.isdir(os.path.dirname(target)):
         raise InvalidParameterError("--out", out, valid, "Its folder does not exist.")
@@ -687,10 +706,6 @@ def _check_out(out: str | None, design: str | None = None) -> None:
     if same and os.path.samefile(target, str(design)):
         raise InvalidParameterError("--out", out, "another file than --design",
                                         "It would overwrite the design file.")  # fmt: skip
-    if os.path.exists(target) and not os.path.isfile(target):
-        if not os.access(target, os.W_OK):
-            raise InvalidParameterError("--out", out, "a writable file path (it is not)")
-        return  # a device or a pipe: written through
     try:
         handle, probe = tempfile.mkstemp(prefix=".crosslink-", suffix=".tmp",
                                          dir=os.path.dirname(target))  # fmt: skip
@@ -1126,7 +1141,7 @@ def _report_sweep(args: argparse.Namespace) -> int:
             + ", ".join(f"{f}: {k} drawn" for f, k in result.skipped.items())
             + (f") at the area {_area(args.area):g} m²: choose an area the families can reach"
                ", or --area free" if _area(args.area) is not None else
-               "): widen the bounds") )  # fmt: skip
+               "): none of the drawn dimensions made a valid section") )  # fmt: skip
     frame.insert(4, "pareto", pareto_front(frame, args.pareto))
     if args.out != "-":
         skipped = ", ".join(f"{f}: {k}" for f, k in result.skipped.items() if k)
@@ -1167,6 +1182,9 @@ def _allocation_weights(
             raise InvalidParameterError(
                 "--weight", item, "[SECTION.]PARAMETER=C, e.g. torque_error=4 or hollow_circle.t=2"
             ) from None
+        if not (math.isfinite(weight) and weight > 0):
+            raise InvalidParameterError("--weight", item, "a weight C that is a finite "
+                                        "number > 0")  # fmt: skip
         section, dot, parameter = key.rpartition(".")
         if dot and section not in sections:
             raise InvalidParameterError("--weight", item, "SECTION.PARAMETER=C with one of the "

@@ -29,9 +29,10 @@ JOSS 2 (2017) 97, doi:10.21105/joss.00097; T. Iwanaga, W. Usher and J. Herman, S
   the shared points (E. Qian, B. Peherstorfer, D. O'Malley, V. V. Vesselinov and K. Willcox,
   "Multifidelity Monte Carlo estimation of variance and sensitivity indices", SIAM/ASA J.
   Uncertain. Quantif. 6 (2018) 683-706, with weight 1). Whatever the control, the estimate
-  is the same in expectation; the closer the control follows the model, the narrower the
-  interval, which is the replicates' spread of the difference plus the control's own
-  interval at M (added, not in quadrature: conservative). For the one-link study the control
+  is the same, up to the ratio estimators' bias of order 1/N (which differs at N and at M);
+  the closer the control follows the model, the narrower the interval, which is the
+  replicates' spread of the difference plus the control's own interval at M (added, not in
+  quadrature: conservative). For the one-link study the control
   is the tangent model (the tip error linear in the parameters, by central differences over
   ±1σ; 2D + 1 more runs of the full model). Over ±3σ bands the arm is so nearly linear that
   the difference's spread is tiny: for the hollow trapezoid in case 1 at N = 2¹², the
@@ -314,7 +315,8 @@ def sobol_indices(
         The outputs' names.
     progress : callable, optional
         Called as ``progress(done, total)`` after each of the :data:`REPLICATES`
-        scramblings has been run through the model (each is one call of ``model``).
+        scramblings has been run through the model (each is one call of ``model``), and
+        with a control after each of the control's own R scramblings too (total 2R).
     scheduler : "serial", "local", an address, or a ``distributed.Client``
         Where the scramblings' model calls run (:func:`crosslink.tasks.run_tasks`): each
         is one task, with one BLAS thread, so every scheduler gives the same indices.
@@ -382,17 +384,26 @@ def sobol_indices(
     calls = [(_outputs, model, part, len(outputs),
               f" (scrambling {k + 1} of {REPLICATES}, {len(part)} runs each)")
              for k, part in enumerate(parts_x)]  # fmt: skip
-    parts_y, _ = run_tasks(one_blas_thread, calls, scheduler, progress)
-    y = np.vstack(parts_y)
-    d = problem["num_vars"]
-    spread = student.ppf(0.5 + CONFIDENCE / 2, REPLICATES - 1) / math.sqrt(REPLICATES)
     shared = own_y = None
     if control is not None:
-        # the control on the model's own points, then on its own M base samples (drawn
-        # after the model's, so the model's points are those of a plain analysis)
+        # the control on the model's points first, so that a control of the wrong shape is
+        # said before the model's runs (which may be on a cluster); it draws nothing
         shared = np.vstack([_outputs(control, part, len(outputs), f" (scrambling {k + 1} of "
                                      f"{REPLICATES})", "control")
                             for k, part in enumerate(parts_x)])  # fmt: skip
+    steps = REPLICATES * (1 if control is None else 2)  # and the control's own scramblings
+
+    def report(done: int, total: int) -> None:
+        if progress is not None:
+            progress(done, steps)
+
+    parts_y, _ = run_tasks(one_blas_thread, calls, scheduler, report)
+    y = np.vstack(parts_y)
+    d = problem["num_vars"]
+    spread = student.ppf(0.5 + CONFIDENCE / 2, REPLICATES - 1) / math.sqrt(REPLICATES)
+    if control is not None:
+        # the control's own M base samples, drawn after the model's, so that the model's
+        # points are those of a plain analysis
         own = []
         for k in range(REPLICATES):
             with warnings.catch_warnings():
@@ -401,6 +412,7 @@ def sobol_indices(
                                           seed=rng)  # fmt: skip
             own.append(_outputs(control, x_k, len(outputs), f" (its own sample, scrambling "
                                 f"{k + 1} of {REPLICATES})", "control"))  # fmt: skip
+            report(REPLICATES + k + 1, steps)
         own_y = np.vstack(own)
 
     def indices(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -108,18 +108,29 @@ def _client(client_type: Any, address: str) -> Any:
     still hanging then is left to its (daemon) thread.
     """
     box: dict[str, Any] = {}
+    lock = threading.Lock()
 
     def connect() -> None:
         try:
-            box["client"] = client_type(address, timeout=CONNECT_TIMEOUT)
+            client = client_type(address, timeout=CONNECT_TIMEOUT)
         except Exception as err:  # any failure to connect is the address's
             box["error"] = err
+            return
+        with lock:
+            late = box.setdefault("late", False)
+            if not late:
+                box["client"] = client
+        if late:  # nobody waits for it any more: it must not linger as the default client
+            with contextlib.suppress(Exception):
+                client.close()
 
     thread = threading.Thread(target=connect, name="crosslink-connect", daemon=True)
     thread.start()
     thread.join(CONNECT_TIMEOUT + 5)
+    with lock:
+        box.setdefault("late", "client" not in box and "error" not in box)
     valid = "the address of a running Dask scheduler"
-    if thread.is_alive():
+    if box["late"]:
         raise InvalidParameterError("scheduler", address, f"{valid} (nothing answered as one "
                                     f"within {CONNECT_TIMEOUT + 5:.0f} s)")  # fmt: skip
     if "error" in box:

@@ -49,7 +49,7 @@ FRONT_MEASURES = ("deflection", "mpd", "mass", "area")  # default: mass across, 
 OBJECTIVE_LABELS = {
     "mpd": "MPD (worst-case study)",
     "deflection": "static deflection, arm horizontal",
-    "mass": "mass",
+    "mass": "mass (free area only)",
     "area": "area (free area only)",
     "miss": "miss probability 1 − P(|e| ≤ ε)",
 }
@@ -316,7 +316,12 @@ def optimise_tab(ctx: Context) -> None:
                                      key="design_opt_pop")  # fmt: skip
         go = st.form_submit_button("Run the optimiser", disabled=_busy(),
                                    icon=":material/play_arrow:")  # fmt: skip
-    if go:
+    if go and equal and objective in ("mass", "area"):  # fixed by the area: refused here,
+        # in the page's words, before a process is started for it
+        st.error(f"The {objective} is the same for every design at equal area: untick "
+                 f"\"Equal area\" to minimise it, or choose another objective.",
+                 icon=":material/warning:")  # fmt: skip
+    elif go:
         try:
             cons = optimise.DesignConstraints(
                 area=ctx.area if equal else None, max_mass=mass or None,

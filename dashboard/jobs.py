@@ -16,9 +16,11 @@ sliders of every other session. So each run gets a process of its own:
   session still polls it;
 * one at a time per session: a run carries its session's id (its ``owner``), and a second
   submission from the same session (a double click on Run) returns the run it already has;
-* stopped when its session has ended (a reload, a closed tab), :data:`GRACE` seconds after
-  the check :func:`watch_sessions` installs first says so; a thread of the server's keeps
-  the runs up to date while any is queued or running, whether or not a page polls.
+* stopped when its session has ended (a reload, a closed tab): :data:`GRACE` seconds after
+  the check :func:`watch_sessions` installs first says so if another run waits for its
+  slot, else after :data:`RECONNECT` seconds (a session that reconnects keeps its run); a
+  thread of the server's keeps the runs up to date while any is queued or running, whether
+  or not a page polls.
 
 A run's outcome (its result, or the message of a :class:`crosslink.CrosslinkError`) comes
 back as a pickle in a file of the server's own temporary folder (mode 0700, so no other
@@ -53,9 +55,13 @@ DEFAULT_LIMIT = 600.0
 NICENESS = 10
 #: Most runs waiting for a slot; beyond, a new run is refused (:class:`JobRefused`).
 MAX_QUEUE = 64
-#: Seconds a run's session may be gone before the run is stopped (a reconnect comes back
-#: well within it) [s].
+#: Seconds a run's session may be gone before the run is stopped, if another run waits
+#: for its slot [s].
 GRACE = 15.0
+#: Seconds it may be gone if no run waits: Streamlit keeps a disconnected session this
+#: long for it to reconnect (``server.disconnectedSessionTTL``'s default), so a phone
+#: that locked for a minute comes back to its run [s].
+RECONNECT = 120.0
 #: Seconds between the server thread's updates of the runs while any is queued or running.
 TICK = 1.0
 
@@ -261,7 +267,7 @@ class Job:
         try:
             with open(self._path, "rb") as f:
                 state, value = pickle.load(f)
-        except (OSError, EOFError, pickle.UnpicklingError):
+        except Exception:  # missing, cut short, or naming what this process cannot import
             self._end(FAILED, f"its process stopped (exit code {process.exitcode}) before it "
                       "finished; the server may be short of memory")  # fmt: skip
             return
@@ -353,7 +359,9 @@ def _keep_up() -> None:
     """The server's thread: :func:`_tick` every :data:`TICK` s while any run is left."""
     while True:
         time.sleep(TICK)
-        with contextlib.suppress(ValueError):  # a bad setting: said at the next submission
+        # a bad setting is said at the next submission; nothing else may end the thread
+        # that keeps the runs, or a run would stay "running" for ever
+        with contextlib.suppress(Exception):
             _tick()
         with _lock:
             if not _queue and not _running:
@@ -362,10 +370,14 @@ def _keep_up() -> None:
 
 
 def _orphans() -> list[Job]:
-    """Runs whose session has been gone for :data:`GRACE` s (under the lock)."""
+    """Runs whose session has been gone too long (under the lock).
+
+    :data:`GRACE` while another run waits for a slot, :data:`RECONNECT` while none does.
+    """
     if not _sessions:
         return []
     alive, now, out = _sessions[0], time.monotonic(), []
+    wait = GRACE if _queue else RECONNECT
     for job in (*_running, *_queue):
         if not job.owner:
             continue
@@ -377,7 +389,7 @@ def _orphans() -> list[Job]:
             job._gone = None
         elif job._gone is None:
             job._gone = now
-        elif now - job._gone >= GRACE:
+        elif now - job._gone >= wait:
             out.append(job)
     return out
 

@@ -407,7 +407,7 @@ def test_a_dimension_s_weight_applies_to_the_sections_that_have_it(tmp_path):
      ("nowhere.t=2", "must be SECTION.PARAMETER=C with one of the sections hollow_circle, "
                      "solid_circle"),
      ("bogus=1", "'bogus=1' is invalid: must be a weight of a parameter of a section"),
-     ("r=0", "--weight = 'r=0' is invalid: must be a finite number > 0")],
+     ("r=0", "--weight = 'r=0' is invalid: must be a weight C that is a finite number > 0")],
 )  # fmt: skip
 def test_a_weight_no_section_can_take_is_refused_before_any_work(item, needle, capsys):
     assert main(["allocate", "--sections", "hollow_circle", "solid_circle", "--cases", "1",
@@ -415,3 +415,14 @@ def test_a_weight_no_section_can_take_is_refused_before_any_work(item, needle, c
     captured = capsys.readouterr()
     assert needle in captured.err and captured.err.count("\n") == 1
     assert captured.out == ""  # nothing ran first
+
+
+def test_the_bad_weight_is_the_one_named_and_no_section_runs_first(capsys):
+    """Review finding: the valid 'hollow_circle.t=2' was blamed for 'hollow_trapezoid.t=-1',
+    and a bad weight of a later section let the earlier ones run first."""
+    assert main(["allocate", "--sections", "hollow_circle", "hollow_trapezoid", "--cases", "1",
+                 "--max-mpd", "1e-4", "--weight", "hollow_circle.t=2",
+                 "--weight", "hollow_trapezoid.t=-1"]) == 2  # fmt: skip
+    captured = capsys.readouterr()
+    assert "--weight = 'hollow_trapezoid.t=-1' is invalid" in captured.err
+    assert captured.out == ""

@@ -363,6 +363,23 @@ def test_a_named_pipe_is_written_through_not_replaced(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["pipe"]  # no temporary file left
 
 
+def test_dev_stdout_is_written_through_to_a_pipe_and_to_a_file_appended_to(tmp_path):
+    """Review finding: /dev/stdout to a pipe was refused ('no file can be made in
+    /proc/PID/fd'), and to a `>>` redirect it replaced the file the shell had opened."""
+    args = [sys.executable, "-m", "crosslink", "study", "--cases", "3", "--out", "/dev/stdout"]
+    piped = subprocess.run(args, capture_output=True, text=True, timeout=120)
+    assert piped.returncode == 0, piped.stderr
+    assert "section,case," in piped.stdout
+    kept = tmp_path / "kept.csv"
+    kept.write_text("keep\n")
+    with kept.open("a") as stream:
+        appended = subprocess.run(args, stdout=stream, stderr=subprocess.PIPE, text=True,
+                                  timeout=120)  # fmt: skip
+    assert appended.returncode == 0, appended.stderr
+    text = kept.read_text()
+    assert text.startswith("keep\n") and "section,case," in text
+
+
 def test_the_design_file_is_not_overwritten_by_out(tmp_path, capsys):
     design = tmp_path / "d.toml"
     design.write_text((Path(__file__).parents[1] / "examples" / "aluminium_arm.toml").read_text())

@@ -43,8 +43,14 @@ def test_sobol_reports_each_scrambling_and_gives_the_same_indices():
     rec = Recorder()
     with_report = gsa.link_sobol(SECTION, CASE, 256, seed=1, progress=rec)
     rec.check()
-    assert rec.calls == [(k, gsa.REPLICATES) for k in range(1, gsa.REPLICATES + 1)]
+    # each scrambling, then each of the tangent control's own (review finding: the bar
+    # stood at 100 % for most of a run at large N while the control's sample was drawn)
+    steps = 2 * gsa.REPLICATES
+    assert rec.calls == [(k, steps) for k in range(1, steps + 1)]
     assert with_report.frame().equals(gsa.link_sobol(SECTION, CASE, 256, seed=1).frame())
+    plain = Recorder()
+    gsa.link_sobol(SECTION, CASE, 256, seed=1, progress=plain, control="none")
+    assert plain.calls == [(k, gsa.REPLICATES) for k in range(1, gsa.REPLICATES + 1)]
 
 
 def test_the_optimiser_reports_each_generation_and_gives_the_same_optimum():
@@ -334,3 +340,16 @@ def test_the_optimiser_says_its_objective_s_unit():
     assert f"mpd = {r.value:.6g} m (" in r.summary()
     assert " m: th" in r.summary()  # the paper's best, with its unit too
     assert "mm (" in views.in_mm(r.summary())
+
+
+@pytest.mark.parametrize("objective", ["mass", "area"])
+def test_an_objective_the_equal_area_fixes_is_refused_at_the_form(one_slot, objective):
+    """Review finding: mass was offered at equal area and failed in its process, in the
+    command line's words."""
+    at = _design({"question": "Best dimensions"})
+    at.selectbox(key="design_opt_objective").set_value(objective)
+    at.button(key="FormSubmitter:design_opt_form-Run the optimiser").click().run()
+    assert not at.exception
+    assert any(f"The {objective} is the same for every design at equal area" in e.value
+               for e in at.error), [e.value for e in at.error]  # fmt: skip
+    assert design.JOB not in at.session_state  # no run was started

@@ -445,3 +445,17 @@ def test_malformed_api_arguments_are_named(call, needle):
     with pytest.raises(crosslink.InvalidParameterError) as info:
         call()
     assert needle in str(info.value)
+
+
+def test_a_control_of_the_wrong_shape_is_said_before_the_model_runs():
+    """Review finding: a bad control was found only after all the model's runs (which may
+    be on a cluster)."""
+    calls = []
+
+    def model(x):
+        calls.append(len(x))
+        return linear(x)
+
+    with pytest.raises(crosslink.InvalidParameterError, match="control = 'outputs of shape"):
+        gsa.sobol_indices(model, NAMES, NORMALS, 64, seed=1, control=lambda x: x[:3])
+    assert calls == []

@@ -247,7 +247,7 @@ def test_runs_of_different_sessions_queue_as_before():
 
 
 def test_the_run_of_a_session_that_has_gone_is_stopped(monkeypatch):
-    here = {"session-a": True}
+    here = {"session-a": True, "session-b": True}
     monkeypatch.setattr(jobs, "_sessions", [lambda owner: here.get(owner, False)])
     monkeypatch.setattr(jobs, "GRACE", 0.5)
     monkeypatch.setattr(jobs, "TICK", 0.1)
@@ -261,11 +261,11 @@ def test_the_run_of_a_session_that_has_gone_is_stopped(monkeypatch):
         assert time.monotonic() < deadline, "the orphaned run kept its slot"
         time.sleep(0.05)
     assert "closed or reloaded" in job.error
-    # the run that waited behind it starts and ends without a poll (session-b has gone too)
+    # the run that waited behind it (its session still there) starts and ends unpolled
     while waiting.state not in jobs.ENDED:
         assert time.monotonic() < deadline
         time.sleep(0.05)
-    assert waiting.state in (jobs.DONE, jobs.STOPPED)
+    assert waiting.state == jobs.DONE
 
 
 def test_a_session_back_within_the_grace_keeps_its_run(monkeypatch):
@@ -289,3 +289,35 @@ def test_a_failing_session_check_stops_no_run(monkeypatch):
     monkeypatch.setattr(jobs, "GRACE", 0.0)
     job = jobs.submit(jobs.Job("t", "kept", _steps, (0.4,), owner="session-a"))
     assert finish(job) == jobs.DONE
+
+
+def test_with_no_run_waiting_a_gone_session_has_streamlit_s_reconnect_window(monkeypatch):
+    """Review finding: a phone that locked for more than GRACE lost its run, though
+    Streamlit keeps the session for it to reconnect. With nobody waiting for the slot the
+    run is kept for RECONNECT, then stopped."""
+    monkeypatch.setattr(jobs, "_sessions", [lambda owner: False])
+    monkeypatch.setattr(jobs, "GRACE", 0.2)
+    monkeypatch.setattr(jobs, "RECONNECT", 2.0)
+    monkeypatch.setattr(jobs, "TICK", 0.1)
+    job = jobs.submit(jobs.Job("t", "locked phone", _steps, (60.0,), owner="session-a"))
+    time.sleep(1.0)
+    assert job.state == jobs.RUNNING  # past GRACE, nobody waiting: kept
+    deadline = time.monotonic() + 20
+    while job.state != jobs.STOPPED:
+        assert time.monotonic() < deadline, "the orphan outlived the reconnect window"
+        time.sleep(0.05)
+    assert "closed or reloaded" in job.error
+
+
+def test_an_outcome_this_process_cannot_read_fails_the_run_not_the_server(monkeypatch):
+    """Review finding: an unpickling error other than the three caught (an AttributeError
+    for a name this process lacks) escaped _tick and ended the server's thread."""
+    import pickle
+
+    def unreadable(*args, **kwargs):
+        raise AttributeError("Can't get attribute 'Gone' on <module>")
+
+    monkeypatch.setattr(pickle, "load", unreadable)
+    job = jobs.submit(jobs.Job("t", "unreadable", _steps, (0.1,)))
+    assert finish(job) == jobs.FAILED
+    assert "its process stopped" in job.error
