@@ -672,8 +672,9 @@ def _written_through(path: str) -> bool:
     opened (a pipe, a terminal, a file opened to append to), so it is decided on the name
     as given, before any link is followed.
     """
-    if path.startswith("/dev/") or re.match(r"/proc/[^/]+/fd/", path):
+    if re.match(r"/dev/(stdout|stderr|stdin|fd/)|/proc/[^/]+/fd/", path):
         return True
+    # a device or a pipe (a regular file under /dev, as in /dev/shm, is replaced as any)
     return os.path.exists(path) and not os.path.isfile(path)
 
 

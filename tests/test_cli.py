@@ -380,6 +380,29 @@ def test_dev_stdout_is_written_through_to_a_pipe_and_to_a_file_appended_to(tmp_p
     assert text.startswith("keep\n") and "section,case," in text
 
 
+def test_only_descriptors_devices_and_pipes_are_written_through(tmp_path):
+    """A regular file is replaced whole wherever it is, /dev/shm too (one CSV after two
+    writes, not two appended); a descriptor's name or a device is written through."""
+    import os
+    import tempfile
+
+    from crosslink.cli import _written_through
+
+    for path in ("/dev/stdout", "/dev/stderr", "/dev/fd/1", "/proc/123/fd/1", "/dev/null"):
+        assert _written_through(path), path
+    folder = "/dev/shm" if os.path.isdir("/dev/shm") else str(tmp_path)
+    handle, shm = tempfile.mkstemp(suffix=".csv", dir=folder)
+    os.close(handle)
+    try:
+        assert not _written_through(shm)
+        for _ in range(2):
+            assert main(["study", "--cases", "3", "--out", shm]) == 0
+        with open(shm) as stream:
+            assert stream.read().count("section,case,") == 1
+    finally:
+        os.unlink(shm)
+
+
 def test_the_design_file_is_not_overwritten_by_out(tmp_path, capsys):
     design = tmp_path / "d.toml"
     design.write_text((Path(__file__).parents[1] / "examples" / "aluminium_arm.toml").read_text())
