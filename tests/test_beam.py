@@ -20,7 +20,7 @@ from crosslink.sections import Angle, IBeam, in_plane_moments
 
 CLOSED = 1e-12  # a closed form against the same closed form written otherwise
 FE_REL = 1e-7  # Hermite beams: exact at the nodes in statics (40 elements); in frequency
-# 24 elements converge to ~2e-8 (more elements lose to round-off with a heavy tip mass)
+# 40 elements converge to ~4e-9 (the eigenvalue is taken in flexibility form, see fe_beam)
 BLEVINS_REL = 2e-5  # Blevins's table gives λ to 5-6 figures
 
 EI, LINE, L = 2.5e4, 9.87, 0.5  # a steel solid circle of r = 20 mm, 0.5 m long
@@ -59,9 +59,13 @@ def fe_beam(stiffness, line_mass, length, tip_mass, tip_force, line_load, elemen
     F[-2] += tip_force
     free = slice(2, n)  # clamped at the root: no deflection, no slope
     u = np.linalg.solve(K[free, free], F[free])
-    omega2 = scipy.linalg.eigh(K[free, free], M[free, free], eigvals_only=True,
-                               subset_by_index=[0, 0])[0]  # fmt: skip
-    return u[-2], math.sqrt(omega2) / (2 * math.pi)
+    # The first mode as the largest eigenvalue 1/ω² of M x = (1/ω²) K x: the smallest one of
+    # K x = ω² M x lost up to 4e-7 to round-off with a 200 kg tip mass, by how the machine's
+    # LAPACK rounds (it passed on one CPU, failed on another); the largest is well conditioned.
+    size = n - 2
+    flexibility = scipy.linalg.eigh(M[free, free], K[free, free], eigvals_only=True,
+                                    subset_by_index=[size - 1, size - 1])[0]  # fmt: skip
+    return u[-2], math.sqrt(1.0 / flexibility) / (2 * math.pi)
 
 
 # -- deflection ---------------------------------------------------------------------------
@@ -116,7 +120,7 @@ def test_frequency_equation_roots_match_blevins(mu, lam):
 
 @pytest.mark.parametrize("tip_mass", [0.0, 0.3, 0.5 * LINE * L, 5.0, 200.0])
 def test_first_frequency_matches_a_finite_element_beam(tip_mass):
-    _, fe = fe_beam(EI, LINE, L, tip_mass, 0.0, 0.0, elements=24)
+    _, fe = fe_beam(EI, LINE, L, tip_mass, 0.0, 0.0)
     assert fe == pytest.approx(beam.first_frequency(EI, LINE, L, tip_mass), rel=FE_REL)
 
 
