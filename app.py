@@ -1,6 +1,7 @@
 """crosslink's dashboard: the Overview page and the navigation (run: streamlit run app.py)."""
 
 import math
+from pathlib import Path
 from typing import cast
 
 import pandas as pd
@@ -12,8 +13,11 @@ from crosslink.figures import case_bars_figure, sections_figure
 from crosslink.paper import check_findings
 from dashboard import compute, legacy, sidebar, style, views
 
+# The icon is a file served by this server: a ":material/…:" icon would make every browser
+# fetch it from fonts.gstatic.com (a request off the machine, and none on a closed network).
 st.set_page_config(
-    page_title="crosslink", page_icon=":material/precision_manufacturing:", layout="wide"
+    page_title="crosslink", page_icon=str(Path(__file__).parent / "dashboard" / "favicon.png"),
+    layout="wide",
 )
 
 

@@ -8,19 +8,10 @@ from __future__ import annotations
 
 import pandas as pd
 
+from .plain import csv_cell
 from .study import StudyResult
 
 __all__ = ["runs_csv", "sensitivity_csv", "study_csv", "table_csv"]
-
-
-#: A text cell starting with one of these is a formula to a spreadsheet (CSV injection).
-FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
-
-
-def _defuse(value: object) -> object:
-    if isinstance(value, str) and value.startswith(FORMULA_STARTS):
-        return "'" + value  # OWASP's advice: a leading quote makes it plain text
-    return value
 
 
 def table_csv(frame: pd.DataFrame) -> str:
@@ -33,7 +24,7 @@ def table_csv(frame: pd.DataFrame) -> str:
     safe = frame.copy()
     for column in safe.columns:
         if not pd.api.types.is_numeric_dtype(safe[column]):
-            safe[column] = safe[column].map(_defuse)
+            safe[column] = safe[column].map(csv_cell)
     return safe.to_csv(index=False, lineterminator="\n")
 
 

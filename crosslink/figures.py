@@ -18,6 +18,7 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from . import plain
 from .beam import deflection_curve
 from .errors import InvalidParameterError
 from .metrics import ellipse_outline
@@ -168,7 +169,13 @@ def _winding(ring: np.ndarray) -> float:
 
 
 def _label(name: str) -> str:
-    return name.replace("_", " ")
+    """A section's name as Plotly draws it: spaced out, its markup shown as typed."""
+    return plain.markup(name.replace("_", " "))
+
+
+def _case(name: object) -> str:
+    """A case's name as Plotly draws it (a design file's ``[[case]] name`` is the user's)."""
+    return plain.markup(name)
 
 
 def _family_label(family: str) -> str:
@@ -367,7 +374,7 @@ def case_bars_figure(
     fig = make_subplots(
         rows=1,
         cols=len(cases),
-        subplot_titles=[f"case {c}" for c in cases],
+        subplot_titles=[f"case {_case(c)}" for c in cases],
         horizontal_spacing=0.06,
     )
     for k, c in enumerate(cases):
@@ -382,8 +389,8 @@ def case_bars_figure(
                 marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
                 marker_line_color=NEUTRAL,
                 showlegend=False,
-                name=f"case {c}",
-                hovertemplate="%{x}: %{y:.6g}<extra>case " + str(c) + "</extra>",
+                name=f"case {_case(c)}",
+                hovertemplate="%{x}: %{y:.6g}<extra>case " + _case(c) + "</extra>",
             ),
             row=1,
             col=k + 1,
@@ -1093,7 +1100,7 @@ def sobol_figure(study: Any) -> go.Figure:
     fig.update_layout(
         barmode="group", height=330 * rows + 120, legend=BOTTOM_LEGEND,
         margin={"t": 110, "b": 90},
-        title=f"Sobol' indices, {_label(study.section_name)}, case {study.case_name} "
+        title=f"Sobol' indices, {_label(study.section_name)}, case {_case(study.case_name)} "
               f"(N = {next(iter(study.indices.values())).base_samples:,}; bars: 95 % intervals)",
         meta=grid_meta(len(outputs), columns, row_height=220, gap=130, min_width=320,
                        h_space=0.08),
@@ -1139,7 +1146,7 @@ def allocation_figure(allocation: Any) -> go.Figure:
     fig.update_layout(
         barmode="group", height=420, legend=BOTTOM_LEGEND, margin={"t": 80, "b": 90},
         title=f"Tolerances for {requirement}: {_label(allocation.section_name)}, case "
-              f"{allocation.case_name}",
+              f"{_case(allocation.case_name)}",
         yaxis={"title": {"text": "half-width ± [% of nominal]" + (", log scale" if log else "")},
                "type": "log" if log else "linear", "rangemode": "tozero",
                # a log axis labels its decades only: the 2s and 5s between crowd a phone

@@ -349,6 +349,11 @@ def _check_common(link: Any, generated: Any, how: Any) -> None:
         raise InvalidParameterError("generated", generated, "None or a datetime")
 
 
+def _script_json(fig: Any) -> str:
+    r"""A figure's JSON for an inline script: ``</`` written ``<\/``, which JSON reads alike."""
+    return fig.to_json().replace("</", "<\\/")
+
+
 class _Document:
     """A report being written: its parts (HTML) and its figures, then the whole file."""
 
@@ -380,8 +385,9 @@ class _Document:
         from plotly.offline import get_plotlyjs
 
         config = {"displaylogo": False, "responsive": True}
-        scripts = [f"Plotly.newPlot({json.dumps(div)}, {fig.to_json()}, {json.dumps(config)});"
-                   for div, fig in self.figures]  # fmt: skip
+        # "</" as "<\\/" (the same JSON string), so that no text can end the script early
+        scripts = [f"Plotly.newPlot({json.dumps(div)}, {_script_json(fig)}, "
+                   f"{json.dumps(config)});" for div, fig in self.figures]  # fmt: skip
         return (
             '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
             '<meta name="viewport" content="width=device-width, initial-scale=1">'

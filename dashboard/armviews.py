@@ -46,7 +46,7 @@ def _warnings(results: dict) -> None:
     warned = [name for name, r in results.items() if r.validity.warning]
     if warned:
         first = results[warned[0]].validity.warning
-        names = ", ".join(style.escape(n.replace("_", " ")) for n in warned)
+        names = ", ".join(style.name(n) for n in warned)
         st.warning(f"**{names}**: {first}", icon=":material/warning:")
 
 
@@ -88,9 +88,9 @@ def explore(inputs: Inputs) -> None:
     area = [r.measures.area for r in results.values()]
     col1, col2 = st.columns(2)
     col1.metric("Least MPD", f"{min(mpd) * MM:.4g} mm")
-    col1.caption(f"best: **{names[mpd.index(min(mpd))].replace('_', ' ')}**")
+    col1.caption(f"best: **{style.name(names[mpd.index(min(mpd))])}**")
     col2.metric("Least ellipse area", f"{min(area) * MM2:.4g} mm²")
-    col2.caption(f"best: **{names[area.index(min(area))].replace('_', ' ')}**")
+    col2.caption(f"best: **{style.name(names[area.index(min(area))])}**")
     style.chart(col1, mpd_bars, "fig_mpd")
     style.chart(col2, area_bars, "fig_area")
 

@@ -21,7 +21,7 @@ from streamlit import runtime
 from streamlit.runtime.scriptrunner import get_script_run_ctx
 
 import crosslink
-from crosslink import allocate, gsa, optimise, sweep
+from crosslink import allocate, gsa, optimise, plain, sweep
 from crosslink.export import table_csv
 from crosslink.figures import (
     DESIGN_AXES,
@@ -202,12 +202,12 @@ def _add_section(name: str, section: crosslink.Section) -> str:
         if not math.isclose(section.area, common, rel_tol=1e-6):
             # review finding: a free-area design was said to be compared, then re-solved to
             # the common area (or left out) by the sidebar without a word here
-            return (f"{name} is among your sections, at {section.area * 1e6:.1f} mm²; but the "
-                    f"sidebar's \"{P.EQUAL_AREA.label}\" re-solves every section to "
+            return (f"{style.name(name)} is among your sections, at {section.area * 1e6:.1f} "
+                    f"mm²; but the sidebar's \"{P.EQUAL_AREA.label}\" re-solves every section to "
                     f"{common * 1e6:.1f} mm², which changes it (or leaves it out). Turn "
                     f"\"{P.EQUAL_AREA.label}\" off in the sidebar to compare it as "
                     "found.")  # fmt: skip
-    return f"{name} is among your sections now: every page compares it."
+    return f"{style.name(name)} is among your sections now: every page compares it."
 
 
 def _section_choice(box: Any, names: list[str], key: str) -> str:
@@ -253,7 +253,7 @@ def sobol_tab(ctx: Context) -> None:
                                    icon=":material/play_arrow:")  # fmt: skip
     if go and name in ctx.sections:
         control = "tangent" if tangent else "none"
-        label = (f"Sobol' indices of {name.replace('_', ' ')}, N = {n:,}"
+        label = (f"Sobol' indices of {style.name(name)}, N = {n:,}"
                  + (", tangent control" if tangent else ", plain"))  # fmt: skip
         _start(jobs.Job("sobol", label, gsa.link_sobol,
                         (ctx.sections[name], ctx.case, int(n), int(seed), ctx.options, name),
@@ -264,7 +264,7 @@ def sobol_tab(ctx: Context) -> None:
     if study is None:
         return
     for s in study.indices.values():
-        st.markdown(f"- {style.escape(s.summary())}")
+        st.markdown(f"- {plain.markdown(s.summary())}")
     style.chart(st, sobol_figure(study), "fig_design_sobol")
     views.numbers_table(_sobol_table(study), "design_sobol_table")
     st.download_button("Download the indices (CSV)", table_csv(study.frame()),
@@ -343,7 +343,7 @@ def optimise_tab(ctx: Context) -> None:
     result = _outcome("optimise", ctx)
     if result is None:
         return
-    st.markdown(style.escape(views.in_mm(result.summary())))
+    st.markdown(plain.markdown(views.in_mm(result.summary())))
     name = _short(f"optimum {result.section.label}")
     shown = {**dict(crosslink.PAPER_SECTIONS), name: result.section}
     style.chart(st, sections_figure(shown, columns=4), "fig_design_optimum")
@@ -544,7 +544,7 @@ def allocate_tab(ctx: Context) -> None:
                 return
             common = {"weights": weights or None, "min_tolerance": t_min / 100,
                       "max_tolerance": t_max / 100, "name": name}  # fmt: skip
-            shown = name.replace("_", " ")
+            shown = style.name(name)
             if REQUIREMENTS[requirement] == "mpd":
                 label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
                 job = jobs.Job("allocate", label, allocate.allocate_for_mpd,
@@ -561,7 +561,7 @@ def allocate_tab(ctx: Context) -> None:
     result = _outcome("allocate", ctx)
     if result is None:
         return
-    st.markdown(style.escape(views.in_mm(result.summary())))
+    st.markdown(plain.markdown(views.in_mm(result.summary())))
     style.chart(st, allocation_figure(result), "fig_design_allocation")
     views.numbers_table(pd.DataFrame({
         "parameter": list(result.names), "allocated ± [%]": result.tolerances * 100,

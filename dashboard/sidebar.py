@@ -23,7 +23,7 @@ from typing import Any, NoReturn, cast
 import streamlit as st
 
 import crosslink
-from crosslink import multilink, planar
+from crosslink import multilink, plain, planar
 from crosslink.presets import case_label
 from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
@@ -172,7 +172,7 @@ def _sections(
             continue
         name, section = custom.parse(v[key])  # the store holds only valid texts
         if name in crosslink.PAPER_SECTIONS or name in sections:
-            errors[key] = (f"**{style.escape(name)}** is left out: the name is taken by "
+            errors[key] = (f"**{plain.markdown(name)}** is left out: the name is taken by "
                            "another section. Remove it and add it under another name.")  # fmt: skip
             left_out[name] = "its name is taken by another section"
             continue
@@ -181,7 +181,7 @@ def _sections(
             try:
                 section = crosslink.solve_equal_area(section, area, free)
             except crosslink.CrosslinkError as err:
-                errors[key] = f"**{style.escape(name)}** is left out: {custom.in_mm(err)}"
+                errors[key] = f"**{plain.markdown(name)}** is left out: {custom.in_mm(err)}"
                 left_out[name] = custom.in_mm(err)
                 continue
             solved[key] = (
@@ -373,7 +373,7 @@ def _add() -> None:
     except ValueError as err:
         state[_FORM_ERROR] = f"Not added: the name must be {err}."
         return
-    shown = style.escape(name)
+    shown = plain.markdown(name)
     if name in crosslink.PAPER_SECTIONS:
         state[_FORM_ERROR] = f"Not added: **{shown}** is the name of a paper section."
         return
@@ -425,7 +425,7 @@ def _summary(name: str, section: crosslink.Section) -> str:
                 f"height {cast(float, section.height) * 1e3:.4g} mm")  # fmt: skip
     else:
         dims = ", ".join(f"{k} = {v * 1e3:.4g}" for k, v in section.dimensions.items()) + " mm"
-    return (f"**{style.escape(name)}** · {section.label}  \n{style.escape(dims)} · "
+    return (f"**{plain.markdown(name)}** · {section.label}  \n{plain.markdown(dims)} · "
             f"A = {section.area * 1e6:.1f} mm²")  # fmt: skip
 
 

@@ -11,16 +11,16 @@ rerun.
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
 import plotly.graph_objects as go
 import streamlit as st
 
+from crosslink import plain
 from dashboard import livechart
 from dashboard.charts import TEMPLATE, figure_json
 
-__all__ = ["CSS", "TEMPLATE", "chart", "escape", "figure_json", "inject"]
+__all__ = ["CSS", "TEMPLATE", "chart", "figure_json", "inject", "name"]
 
 #: Chart text in the theme's text colour (hover labels keep Plotly's own contrast, and a
 #: bar's text inside it the bar's).
@@ -49,10 +49,10 @@ def chart(container: Any, figure: go.Figure | str, key: str) -> None:
     livechart.chart(container, figure if isinstance(figure, str) else figure_json(figure), key)
 
 
-#: What markdown (and Streamlit's ``:icon:`` shortcodes) could read as formatting.
-_MARKUP = re.compile(r"([\\`*_{}\[\]()#+\-.!|<>~$:&])")
+def name(section_name: str) -> str:
+    """A section's (or case's) name for Streamlit's markdown: spaced out, shown as typed.
 
-
-def escape(text: str) -> str:
-    """A user's text (a section's name) as literal markdown: every markup sign escaped."""
-    return _MARKUP.sub(r"\\\1", text)
+    Names come from the user (the URL's sections of one's own, a design file), so every
+    markup sign in them is escaped (:func:`crosslink.plain.markdown`).
+    """
+    return plain.markdown(section_name.replace("_", " "))

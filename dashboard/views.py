@@ -13,6 +13,7 @@ import streamlit as st
 
 import crosslink
 import crosslink.cost
+from crosslink import plain
 from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
 from crosslink.report import results_table as report_results_table
@@ -52,9 +53,8 @@ def show_warnings(result: crosslink.StudyResult) -> None:
     """
     text = combined_warning(result.results)
     if text:
-        names = [style.escape(r.section_name.replace("_", " ")) for r in result.results
-                 if r.validity.warning]  # fmt: skip
-        case = style.escape(result.results[0].case_name)
+        names = [style.name(r.section_name) for r in result.results if r.validity.warning]
+        case = plain.markdown(result.results[0].case_name)
         st.warning(f"**{', '.join(names)}** (case {case}): {text}", icon=":material/warning:")
 
 
@@ -151,7 +151,7 @@ def need_valid_inputs(inputs: Inputs) -> bool:
     sidebar, which a phone hides).
     """
     if inputs.left_out:
-        lines = [f"**{style.escape(name)} left out**: {style.escape(reason)}"
+        lines = [f"**{plain.markdown(name)} left out**: {plain.markdown(reason)}"
                  for name, reason in inputs.left_out.items()]  # fmt: skip
         st.warning(
             "\n\n".join(lines) + "\n\nThe sidebar marks the input (on a phone, open it from "

@@ -84,7 +84,7 @@ with sidebar.settings() as inputs:
             }
         )
         views.numbers_table(table, "beam_table")
-        slow = [r.section_name.replace("_", " ") for r in result.results if not r.beam.quasi_static]
+        slow = [style.name(r.section_name) for r in result.results if not r.beam.quasi_static]
         ratio = min(r.beam.frequency_ratio for r in result.results)
         if slow:
             st.warning(

@@ -13,6 +13,7 @@ import streamlit as st
 from streamlit.testing.v1 import AppTest
 
 import crosslink
+from crosslink import plain
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
 from dashboard import compute, livechart
@@ -460,9 +461,10 @@ def test_a_left_out_section_is_said_above_the_results():
     [warning] = [w.value for w in at.warning if "left out" in w.value]
     # each named with its reason, in mm, above the results (issue 13, item 3)
     first, second, tail = warning.split("\n\n")
-    assert first.startswith("**solid trapezoid left out**: solid\\_trapezoid\\.b = 70 mm is "
-                            "invalid\\: must be \\< the long side a = 60 mm")  # fmt: skip
-    assert second == "**solid\\_circle left out**: its name is taken by another section"
+    assert first.startswith("**solid trapezoid left out**: " + plain.markdown(
+        "solid_trapezoid.b = 70 mm is invalid: must be < the long side a = 60 mm"))
+    assert second == (f"**{plain.markdown('solid_circle')} left out**: "
+                      + plain.markdown("its name is taken by another section"))
     assert tail.startswith("The sidebar marks the input")
     assert len(at.dataframe[0].value) == 6  # five of the paper's and the I-beam
 

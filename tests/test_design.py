@@ -12,7 +12,7 @@ import pytest
 from streamlit.testing.v1 import AppTest
 
 import crosslink
-from crosslink import allocate, figures, gsa, optimise, sweep
+from crosslink import allocate, figures, gsa, optimise, plain, sweep
 from crosslink.errors import InvalidParameterError
 from dashboard import custom, design, jobs, views
 
@@ -232,7 +232,7 @@ def test_an_optimum_from_the_page_can_join_the_user_s_sections(one_slot):
     at.button(key="FormSubmitter:design_opt_form-Run the optimiser").click().run()
     at = _wait(at, "optimise")
     assert not at.exception and not at.error, [e.value for e in at.error]
-    assert any("The paper's best" in m.value for m in at.markdown)
+    assert any(plain.markdown("The paper's best") in m.value for m in at.markdown)
     at.button(key="design_opt_add").click().run()
     texts = [v for k, v in at.session_state[design.P.STORE].items() if k in custom.KEYS and v]
     assert len(texts) == 1
@@ -306,7 +306,8 @@ def test_an_mpd_requirement_from_the_page_allocates_under_the_worst_case_mpd(one
     result = at.session_state[design.RESULTS]["allocate"].result
     assert isinstance(result, allocate.MpdAllocation)
     assert result.mpd <= 1e-4 * (1 + 1e-6)
-    assert any("Worst\\-case MPD" in m.value and "64 corners" in m.value for m in at.markdown)
+    assert any(plain.markdown("Worst-case MPD") in m.value and "64 corners" in m.value
+               for m in at.markdown)  # fmt: skip
 
 
 def test_a_widest_tolerance_below_the_narrowest_is_refused_in_percent(one_slot):
