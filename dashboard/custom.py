@@ -8,12 +8,20 @@ one ``hole=`` per hole. The text is what the URL keeps (:data:`KEYS`) and the se
 built from it alone, so a link rebuilds exactly the section that was on screen. Millimetres
 become metres through ``decimal`` (:func:`dashboard.params.to_si`), as the sliders do.
 
+Limits, checked before any work: :data:`MAX_TEXT` characters, numbers within
+±:data:`MAX_MM` mm, and a polygon's own limits (:data:`crosslink.sections.MAX_HOLES` holes,
+:data:`~crosslink.sections.MAX_TOTAL_VERTICES` vertices in all). A text is parsed once per
+server process (:func:`parse` keeps the last :data:`CACHED` texts' sections or errors), not
+on every rerun.
+
 No Streamlit here: the sidebar (:mod:`dashboard.sidebar`) draws the form.
 """
 
 from __future__ import annotations
 
 import csv
+import decimal
+import functools
 import io
 import re
 from collections.abc import Iterable, Mapping, Sequence
@@ -21,7 +29,7 @@ from decimal import Decimal, InvalidOperation
 from typing import cast
 
 import crosslink
-from crosslink.sections import MAX_VERTICES, SECTION_TYPES, Polygon, Section
+from crosslink.sections import MAX_HOLES, MAX_VERTICES, SECTION_TYPES, Polygon, Section
 
 #: Most sections of one's own at a time (each adds its runs to every page's study).
 MAX_CUSTOM = 6
@@ -33,6 +41,10 @@ MAX_NAME = 30
 MAX_TEXT = 12_000
 #: How one section's text reads, for messages.
 FORMAT = "FAMILY;NAME;DIM=VALUE;… in mm (e.g. i_beam;I 100;b=50;h=100;tf=8;tw=5)"
+#: Largest size or coordinate accepted [mm] (a kilometre; a section's own limits are tighter).
+MAX_MM = Decimal(10**6)
+#: Texts whose parsed section (or error) a server process keeps.
+CACHED = 256
 
 
 def _q(text: str, limit: int = 30) -> str:
@@ -42,14 +54,21 @@ def _q(text: str, limit: int = 30) -> str:
 
 
 def _mm(text: str, what: str) -> float:
-    """A millimetre value's text → metres, exactly as the sliders convert."""
+    """A millimetre value's text → metres, exactly as the sliders convert.
+
+    The value's range is checked before any arithmetic: ``1e999999999`` overflowed the
+    division by 1000 (an uncaught ``decimal.Overflow``, found by a fuzzed link).
+    """
     try:
         value = Decimal(text.strip())
     except InvalidOperation:
         raise ValueError(f"a number in mm for {what}, not {_q(text)}") from None
-    if not value.is_finite():
-        raise ValueError(f"a finite number in mm for {what}")
-    return float(value / 1000)
+    if not value.is_finite() or value.copy_abs() > MAX_MM:  # copy_abs: no rounding
+        raise ValueError(f"a number in mm from {-MAX_MM} to {MAX_MM} for {what}, "
+                         f"not {_q(text)}")  # fmt: skip
+    with decimal.localcontext() as exact:  # a tiny value may round to 0, never trap
+        exact.traps[decimal.Underflow] = exact.traps[decimal.Subnormal] = False
+        return float(value / 1000)
 
 
 def check_name(name: str) -> str:
@@ -73,7 +92,7 @@ def _ring(text: str, what: str) -> tuple[tuple[float, float], ...]:
 
 
 def parse(text: str) -> tuple[str, Section]:
-    """The name and section a text describes.
+    """The name and section a text describes (kept for the next call with the same text).
 
     Raises
     ------
@@ -83,6 +102,22 @@ def parse(text: str) -> tuple[str, Section]:
     """
     if not isinstance(text, str) or len(text) > MAX_TEXT:
         raise ValueError(f"at most {MAX_TEXT} characters: {FORMAT}")
+    outcome = _parsed(text)
+    if isinstance(outcome, str):
+        raise ValueError(outcome)
+    return outcome
+
+
+@functools.lru_cache(maxsize=CACHED)
+def _parsed(text: str) -> tuple[str, Section] | str:
+    """:func:`parse`'s answer for one text: (name, section), or the error's message."""
+    try:
+        return _parse(text)
+    except ValueError as err:
+        return str(err)
+
+
+def _parse(text: str) -> tuple[str, Section]:
     fields = text.split(";")
     if len(fields) < 3:
         raise ValueError(FORMAT)
@@ -98,6 +133,8 @@ def parse(text: str) -> tuple[str, Section]:
         pairs.append((key.strip(), value))
     try:
         if cls is Polygon:
+            if sum(k == "hole" for k, _ in pairs) > MAX_HOLES:
+                raise ValueError(f"a polygon with at most {MAX_HOLES} holes")
             outer = [v for k, v in pairs if k == "outer"]
             holes = [_ring(v, f"hole {n}") for n, v in enumerate((v for k, v in pairs
                                                                   if k == "hole"), 1)]  # fmt: skip

@@ -29,11 +29,13 @@ from .paper import (
     SolidRectangle,
     SolidTrapezoid,
 )
-from .polygon import MAX_VERTICES, Polygon
+from .polygon import MAX_HOLES, MAX_TOTAL_VERTICES, MAX_VERTICES, Polygon
 
 __all__ = [
     "IN_PLANE_AXES",
     "MAX_DIMENSION",
+    "MAX_HOLES",
+    "MAX_TOTAL_VERTICES",
     "MAX_VERTICES",
     "MIN_DIMENSION",
     "SECTION_TYPES",

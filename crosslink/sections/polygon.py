@@ -18,6 +18,12 @@ Moved to the centroid by the parallel-axis theorem. Exact for polygons (checked 
 
 A polygon's single dimension, for tolerances and the equal-area solver, is its overall
 ``height`` [m]: a dimension error of δ scales the whole shape by 1 + δ.
+
+Limits, checked before any work: at most :data:`MAX_VERTICES` vertices per ring,
+:data:`MAX_HOLES` holes and :data:`MAX_TOTAL_VERTICES` vertices in all. The shape check
+compares every pair of edges (vectorised, in blocks), so its cost is bounded by the square
+of :data:`MAX_TOTAL_VERTICES`: about 0.1 s on the reference machine
+(``benchmarks/bench_polygon.py``).
 """
 
 from __future__ import annotations
@@ -31,10 +37,17 @@ import numpy as np
 from ..errors import InvalidParameterError
 from .base import MAX_DIMENSION, MIN_DIMENSION, Section
 
-__all__ = ["MAX_VERTICES", "Polygon"]
+__all__ = ["MAX_HOLES", "MAX_TOTAL_VERTICES", "MAX_VERTICES", "Polygon"]
 
-#: Most vertices accepted per ring (the shape checks compare every pair of edges).
+#: Most vertices accepted per ring.
 MAX_VERTICES = 500
+#: Most holes accepted.
+MAX_HOLES = 100
+#: Most vertices accepted in all rings together (the shape check compares every pair of
+#: edges: its cost grows with the square of this).
+MAX_TOTAL_VERTICES = 2000
+#: Rows of edge pairs compared at once in the shape check (bounds its memory).
+_BLOCK = 256
 
 Ring = tuple[tuple[float, float], ...]
 
@@ -87,20 +100,31 @@ def _crossings(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -
     )
 
 
-def _inside(point: np.ndarray, ring: np.ndarray) -> bool:
-    """Whether ``point`` is inside ``ring`` (ray casting; not on its boundary)."""
-    w, v = ring[:, 0], ring[:, 1]
-    w1, v1 = np.roll(w, -1), np.roll(v, -1)
-    crosses = (v > point[1]) != (v1 > point[1])
+def _inside_rings(points: np.ndarray, rings: list[np.ndarray]) -> np.ndarray:
+    """Whether each point is inside each ring (ray casting), shape (points, rings).
+
+    Points on a boundary are not asked about: the rings have been checked not to meet.
+    """
+    edges = np.concatenate(rings)
+    ends = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    owner = np.repeat(np.arange(len(rings)), [len(r) for r in rings])
+    w, v, w1, v1 = edges[:, 0], edges[:, 1], ends[:, 0], ends[:, 1]
+    py, px = points[:, 1:2], points[:, 0:1]
+    crosses = (v > py) != (v1 > py)
     with np.errstate(divide="ignore", invalid="ignore"):
-        at = w + (point[1] - v) * (w1 - w) / (v1 - v)
-    return bool(np.count_nonzero(crosses & (point[0] < at)) % 2)
+        at = w + (py - v) * (w1 - w) / (v1 - v)
+    hits = (crosses & (px < at)).astype(np.int64)
+    counts = np.zeros((len(points), len(rings)), dtype=np.int64)
+    np.add.at(counts.T, owner, hits.T)
+    return counts % 2 == 1
 
 
 def _ring(name: str, raw: Any) -> np.ndarray:
+    if isinstance(raw, list | tuple) and len(raw) > MAX_VERTICES:  # before any conversion
+        raise InvalidParameterError(name, f"{len(raw)} vertices", f"3 to {MAX_VERTICES}")
     try:
         p = np.array(raw, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InvalidParameterError(name, raw, "a sequence of (w, v) vertices [m]") from None
     if p.ndim != 2 or p.shape[1] != 2 or not 3 <= len(p) <= MAX_VERTICES:
         raise InvalidParameterError(
@@ -116,25 +140,65 @@ def _ring(name: str, raw: Any) -> np.ndarray:
 
 
 def _check_simple(rings: list[tuple[str, np.ndarray]]) -> None:
-    """Raise if a ring crosses itself or another (neighbouring edges may share a vertex)."""
-    for i, (name_i, p) in enumerate(rings):
-        a0, a1 = _edges(p)
-        meets = _crossings(a0, a1, a0, a1)
-        n = len(p)
-        k = np.arange(n)
-        meets[k, k] = meets[k, (k + 1) % n] = meets[(k + 1) % n, k] = False
-        if np.any(meets):
-            e, f = (int(x) for x in np.argwhere(meets)[0])
+    """Raise if a ring crosses itself or another (neighbouring edges may share a vertex).
+
+    Every pair of edges of all the rings is compared at once, :data:`_BLOCK` rows at a time
+    (the upper triangle only): a few hundred thousand pairs per block, no Python loop over
+    rings or holes.
+    """
+    points = [p for _, p in rings]
+    a0 = np.concatenate(points)
+    a1 = np.concatenate([np.roll(p, -1, axis=0) for p in points])
+    sizes = np.array([len(p) for p in points])
+    owner = np.repeat(np.arange(len(points)), sizes)
+    index = np.arange(len(a0)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    n_of = sizes[owner]
+    for start in range(0, len(a0), _BLOCK):
+        rows = slice(start, min(start + _BLOCK, len(a0)))
+        meets = _crossings(a0[rows], a1[rows], a0[start:], a1[start:])
+        i = np.arange(rows.start, rows.stop)[:, None]
+        j = np.arange(start, len(a0))[None, :]
+        same = owner[i] == owner[j]
+        gap = (index[j] - index[i]) % n_of[i]
+        # an edge meets itself and its two neighbours at their shared vertices
+        meets &= j > i
+        meets &= ~(same & ((gap == 1) | (gap == n_of[i] - 1)))
+        if not np.any(meets):
+            continue
+        e, f = (int(x) for x in np.argwhere(meets)[0])
+        e, f = e + start, f + start
+        ring_e, ring_f = int(owner[e]), int(owner[f])
+        if ring_e == ring_f:
             raise InvalidParameterError(
-                name_i, f"edges {e} and {f} meet", "a simple polygon (no edge crossing another)",
+                rings[ring_e][0], f"edges {int(index[e])} and {int(index[f])} meet",
+                "a simple polygon (no edge crossing another)",
                 "List the vertices in order around the boundary.",
             )  # fmt: skip
-        for name_j, q in rings[i + 1 :]:
-            if np.any(_crossings(a0, a1, *_edges(q))):
-                raise InvalidParameterError(
-                    name_j, f"it meets {name_i}", "a hole strictly inside the outline, "
-                    "touching neither the outline nor another hole",
-                )  # fmt: skip
+        raise InvalidParameterError(
+            rings[ring_f][0], f"it meets {rings[ring_e][0]}", "a hole strictly inside the "
+            "outline, touching neither the outline nor another hole",
+        )  # fmt: skip
+
+
+def _check_nesting(outer: np.ndarray, holes: list[np.ndarray]) -> None:
+    """Raise unless every hole is inside the outline and outside every other hole.
+
+    The rings do not meet (:func:`_check_simple`), so one vertex of a hole tells.
+    """
+    if not holes:
+        return
+    firsts = np.array([h[0] for h in holes])
+    inside = _inside_rings(firsts, [outer])[:, 0]
+    if not np.all(inside):
+        k = int(np.argmin(inside))
+        raise InvalidParameterError(f"polygon.holes[{k}]", "outside the outline",
+                                    "a hole strictly inside the outline")  # fmt: skip
+    within = _inside_rings(firsts, holes)
+    np.fill_diagonal(within, False)
+    if np.any(within):
+        k, j = (int(x) for x in np.argwhere(within)[0])
+        raise InvalidParameterError(f"polygon.holes[{k}]", f"inside polygon.holes[{j}]",
+                                    "holes apart from each other")  # fmt: skip
 
 
 @dataclasses.dataclass(frozen=True)
@@ -147,6 +211,7 @@ class Polygon(Section):
         The outline's vertices in order (either direction), 3 to :data:`MAX_VERTICES`.
     holes : sequence of sequences of (w, v)
         Each hole's vertices; each hole strictly inside the outline, apart from the others.
+        At most :data:`MAX_HOLES` holes, and :data:`MAX_TOTAL_VERTICES` vertices in all.
     height : float, optional
         The overall height the shape is scaled to [m] (default: that of the vertices as
         given). It is the polygon's one dimension: its tolerance scales the whole shape.
@@ -168,7 +233,15 @@ class Polygon(Section):
         outer = _ring("polygon.outer", self.outer)
         if not isinstance(self.holes, list | tuple):
             raise InvalidParameterError("polygon.holes", self.holes, "a sequence of rings")
+        if len(self.holes) > MAX_HOLES:
+            raise InvalidParameterError("polygon.holes", f"{len(self.holes)} holes",
+                                        f"at most {MAX_HOLES}")  # fmt: skip
         holes = [_ring(f"polygon.holes[{k}]", h) for k, h in enumerate(self.holes)]
+        total = len(outer) + sum(len(h) for h in holes)
+        if total > MAX_TOTAL_VERTICES:
+            raise InvalidParameterError("polygon", f"{total} vertices in all",
+                                        f"at most {MAX_TOTAL_VERTICES} in the outline and "
+                                        "the holes together")  # fmt: skip
         natural = float(outer[:, 1].max() - outer[:, 1].min())
         height = natural if self.height is None else self.height
         object.__setattr__(self, "height", height)
@@ -189,15 +262,7 @@ class Polygon(Section):
             raise InvalidParameterError("polygon.outer", f"width {width:g} m", valid)
         _check_simple([("polygon.outer", outer)]
                       + [(f"polygon.holes[{k}]", h) for k, h in enumerate(holes)])  # fmt: skip
-        for k, h in enumerate(holes):
-            if not _inside(h[0], outer):
-                raise InvalidParameterError(f"polygon.holes[{k}]", "outside the outline",
-                                            "a hole strictly inside the outline")  # fmt: skip
-            for j, other in enumerate(holes):
-                if j != k and _inside(h[0], other):
-                    raise InvalidParameterError(
-                        f"polygon.holes[{k}]", f"inside polygon.holes[{j}]",
-                        "holes apart from each other")  # fmt: skip
+        _check_nesting(outer, holes)
         object.__setattr__(self, "outer", tuple(map(tuple, outer.tolist())))
         object.__setattr__(self, "holes", tuple(tuple(map(tuple, h.tolist())) for h in holes))
         total = _ring_integrals(outer) + sum((_ring_integrals(h) for h in holes), np.zeros(6))
