@@ -95,8 +95,13 @@ tolerances, solver and conventions come from ``[options]``, ``[tolerances]`` and
     damping = 1.0                  # ζ
     feedforward = true             # add the nominal torque to the PD command
 
-A mistake is a :class:`DesignFileError` naming the file, the table, the key, the value and
-what is valid.
+Every key's kind (a number, a text, a list of numbers, a table, ...) is declared once, in
+:data:`SCHEMA` (from the fields of the dataclasses each table builds: :class:`Case`,
+:class:`StudyOptions`, :class:`~crosslink.materials.Material`, ...) and
+:func:`section_schema` (from the section registry), and checked before any value is used.
+A file is read only if it is a regular file of at most :data:`MAX_BYTES` whose arrays and
+inline tables nest at most :data:`MAX_DEPTH` deep. A mistake is a :class:`DesignFileError`
+naming the file, the table, the key, the value and what is valid.
 """
 
 from __future__ import annotations
@@ -104,9 +109,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
+import stat
 import tomllib
-from collections.abc import Mapping
-from pathlib import Path
+import typing
+from collections.abc import Callable, Mapping
 from typing import Any, cast
 
 from .case import Case
@@ -121,35 +128,168 @@ from .study import StudyOptions
 from .uncertainty import Band, Tolerances
 
 __all__ = [
+    "MAX_BYTES",
+    "MAX_DEPTH",
+    "REQUIRED",
+    "SCHEMA",
     "ArmDesign",
     "Design",
     "DesignFileError",
+    "Kind",
     "load_design",
     "read_design",
+    "section_schema",
     "write_arm_design",
     "write_design",
 ]
 
-_TOP = {"paper_sections", "cases", "case", "sections", "options", "material", "tolerances",
-        "solver", "arm"}  # fmt: skip
-_ARM_KEYS = {"payload_mass", "gravity", "compare_link", "links", "motion", "control"}
-_LINK_KEYS = {"section", "length", "material", "density", "in_plane_axis"}
-_MOTION_KEYS = {"targets", "tip", "elbow", "motion_time", "start", "name"}
-_CONTROL_KEYS = {"kind", "bandwidth", "damping", "feedforward"}
-#: StudyOptions fields that an arm gives per link, not in [options].
-_PER_LINK = {"link_length", "density", "material", "in_plane_axis"}
-_CASE_KEYS = {"name", "motion_time", "payload_mass", "gravity", "theta_final"}
-_OPTION_KEYS = {"link_length", "density", "material", "in_plane_axis", "torque_error",
-                "covariance", "ellipse_scale", "include_length_sensitivity",
-                "nonlinearity_limit", "elastic"}  # fmt: skip
-_TOLERANCE_KEYS = {"dimension", "length", "torque", "youngs_modulus", "sigma_level",
-                   "worst_case_level"}  # fmt: skip
-_SOLVER_KEYS = {f.name for f in dataclasses.fields(SolverOptions)}
-_MATERIAL_KEYS = {f.name for f in dataclasses.fields(Material)}
+#: A design file's largest size [bytes] (the examples are under 3 kB; a 500-vertex polygon
+#: is about 20 kB). Larger files, and anything but a regular file, are refused unread.
+MAX_BYTES = 1_000_000
+#: Deepest nesting of arrays and inline tables (a polygon's holes take three levels).
+MAX_DEPTH = 16
 
 
 class DesignFileError(CrosslinkError):
     """A design file that cannot be read or describes an invalid study."""
+
+
+# -- the schema: every key of every table, its kind, checked before any value is used ---------
+
+
+@dataclasses.dataclass(frozen=True)
+class Kind:
+    """What a design file's value must be: its description and its check."""
+
+    words: str
+    accepts: Callable[[Any], bool]
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _is_integer(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _numbers(value: Any, size: int | None = None) -> bool:
+    return (isinstance(value, list) and (size is None or len(value) == size)
+            and all(_is_number(v) for v in value))  # fmt: skip
+
+
+NUMBER = Kind("a number", _is_number)
+INTEGER = Kind("an integer", _is_integer)
+FLAG = Kind("true or false", lambda v: isinstance(v, bool))
+TEXT = Kind("a text (in quotes)", lambda v: isinstance(v, str))
+NUMBERS = Kind("a list of numbers, e.g. [1.0, 0.5]", _numbers)
+BAND = Kind("[lower, upper] fractions, e.g. [-0.001, 0.001]", lambda v: _numbers(v, 2))
+POINT = Kind("[x, y] [m]", lambda v: _numbers(v, 2))
+VERTICES = Kind("vertices [[w, v], ...] [m]",
+                lambda v: isinstance(v, list) and all(_numbers(p, 2) for p in v))
+HOLES = Kind("holes [[[w, v], ...], ...] [m]",
+             lambda v: isinstance(v, list) and all(VERTICES.accepts(h) for h in v))
+TABLE = Kind("a table", lambda v: isinstance(v, dict))
+TABLES = Kind("an array of tables [[...]]",
+              lambda v: isinstance(v, list) and all(isinstance(t, dict) for t in v))
+CASE_NUMBERS = Kind(f"a list of the paper's case numbers {sorted(PAPER_CASES)}",
+                    lambda v: isinstance(v, list) and all(_is_integer(n) and n in PAPER_CASES
+                                                          for n in v))  # fmt: skip
+
+#: The kind of a dataclass field of each type, as a design file writes it.
+_KIND_OF_TYPE: dict[Any, Kind] = {
+    float: NUMBER, float | None: NUMBER, int: INTEGER, bool: FLAG, str: TEXT,
+    Band: BAND, Band | None: BAND, tuple[float, ...]: NUMBERS, tuple[float, ...] | None: NUMBERS,
+}  # fmt: skip
+
+
+def _schema(cls: type, **given: Kind | None) -> dict[str, Kind]:
+    """Each init field of a dataclass → its kind (``given`` overrides; None: not a key).
+
+    A field of a type the table above does not know fails here, at import: a new option
+    needs its design-file form decided.
+    """
+    hints = typing.get_type_hints(cls)
+    out: dict[str, Kind] = {}
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        kind = given[f.name] if f.name in given else _KIND_OF_TYPE[hints[f.name]]
+        if kind is not None:
+            out[f.name] = kind
+    return out
+
+
+#: StudyOptions fields that an arm gives per link, not in [options].
+_PER_LINK = {"link_length", "density", "material", "in_plane_axis"}
+SCHEMA: dict[str, dict[str, Kind]] = {
+    "the top level": {"paper_sections": FLAG, "cases": CASE_NUMBERS, "case": TABLES,
+                      "sections": TABLE, "options": TABLE, "material": TABLE,
+                      "tolerances": TABLE, "solver": TABLE, "arm": TABLE},
+    "[[case]]": _schema(Case),
+    "[options]": _schema(StudyOptions, tolerances=None, solver=None, material=TEXT),
+    "[material]": _schema(Material),
+    "[tolerances]": _schema(Tolerances),
+    "[solver]": _schema(SolverOptions),
+    "[arm]": {**_schema(PlanarArm, links=TABLES), "compare_link": INTEGER, "motion": TABLE,
+              "control": TABLE},
+    "[[arm.links]]": _schema(Link, section=TEXT, material=TEXT),
+    "[arm.motion]": {**_schema(JointMotion), "tip": POINT, "elbow": TEXT},
+    "[arm.control]": _schema(Control),
+}  # fmt: skip
+"""Every table's keys and their kinds; a section's table is :func:`section_schema`'s."""
+#: The keys a table must give (fields without a default); the others have defaults.
+REQUIRED: dict[str, tuple[str, ...]] = {
+    "[material]": tuple(f.name for f in dataclasses.fields(Material)
+                        if f.default is dataclasses.MISSING),
+}  # fmt: skip
+
+
+def section_schema(family: str) -> dict[str, Kind]:
+    """The keys of a ``[sections.NAME]`` table of ``family`` and their kinds."""
+    cls = SECTION_TYPES[family]
+    dims = (_schema(cls, outer=VERTICES, holes=HOLES) if cls is Polygon
+            else {name: NUMBER for name in cls.dimension_names()})  # fmt: skip
+    return {"family": TEXT, **dims, "equal_area": TEXT, "area": NUMBER}
+
+
+def _shown(value: Any, limit: int = 60) -> str:
+    """A value for a message: its repr, cut at ``limit`` characters."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _fail(where: str, table: str, detail: str) -> DesignFileError:
+    return DesignFileError(f"{where}: {table}: {detail}")
+
+
+def _checked(where: str, table: str, data: Any, schema: Mapping[str, Kind]) -> dict[str, Any]:
+    """``data`` checked against ``schema``: a table, no unknown key, every value its kind,
+    every key of :data:`REQUIRED` given.
+    """  # noqa: D205
+    if not isinstance(data, dict):
+        raise _fail(where, table, f"must be a table, not {_shown(data)}")
+    unknown = sorted(set(data) - set(schema))
+    if unknown:
+        raise _fail(where, table, f"unknown key {_shown(unknown[0])}; valid keys: "
+                    + ", ".join(sorted(schema)))  # fmt: skip
+    for key, value in data.items():
+        if not schema[key].accepts(value):
+            raise _fail(where, table, f"{key} = {_shown(value)} is invalid: must be "
+                        f"{schema[key].words}")  # fmt: skip
+    missing = [key for key in REQUIRED.get(table.split(" #")[0], ()) if key not in data]
+    if missing:
+        raise _fail(where, table, f"{missing[0]} is missing: {table} needs "
+                    + ", ".join(REQUIRED[table.split(' #')[0]]))  # fmt: skip
+    return data
+
+
+def _build(where: str, table: str, make: Any, *args: Any, **kwargs: Any) -> Any:
+    """``make(*args, **kwargs)``, with its error placed in the file."""
+    try:
+        return make(*args, **kwargs)
+    except CrosslinkError as err:
+        raise _fail(where, table, str(err)) from None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -177,30 +317,116 @@ class Design:
     arm: ArmDesign | None = None
 
 
-def load_design(path: str | Path) -> Design:
+# -- reading --------------------------------------------------------------------------------
+
+
+def _depth(text: str) -> int:
+    """The deepest nesting of ``[`` and ``{`` in TOML text, strings and comments skipped.
+
+    One pass, no recursion: Python's TOML reader recurses once per level and a file of
+    ``[[[[…`` about 500 deep ended it with a RecursionError.
+    """
+    depth = deepest = i = 0
+    n = len(text)
+    while i < n:
+        c = text[i]
+        if c == "#":
+            end = text.find("\n", i)
+            i = n if end < 0 else end
+        elif c in "\"'":
+            quote = c * 3 if text.startswith(c * 3, i) else c
+            i += len(quote)
+            while i < n and not text.startswith(quote, i):
+                i += 2 if c == '"' and text[i] == "\\" else 1  # a basic string's escape
+                if len(quote) == 1 and i < n and text[i] == "\n":
+                    break  # an unclosed one-line string: the TOML reader will say so
+            i += len(quote)
+            while len(quote) == 3 and i < n and text[i] == c:  # up to two more quotes
+                i += 1
+        else:
+            if c in "[{":
+                depth += 1
+                deepest = max(deepest, depth)
+            elif c in "]}":
+                depth -= 1
+            i += 1
+    return deepest
+
+
+def load_design(path: str | os.PathLike[str]) -> Design:
     """Read and check a design file.
+
+    Only a regular file of at most :data:`MAX_BYTES` is read: a device, a pipe or a
+    directory is refused without reading it (``/dev/zero`` grew the process to 6 GB and a
+    FIFO blocked for ever before).
 
     Raises
     ------
     DesignFileError
-        If the file cannot be read, is not TOML, or describes an invalid study; the
+        If ``path`` is not a path, the file cannot be read, is not a regular file, is
+        larger than :data:`MAX_BYTES`, is not TOML, or describes an invalid study; the
         message names the file, the table and the key.
     """
-    where = str(path)
+    if not isinstance(path, str | os.PathLike):
+        raise DesignFileError(f"design file = {_shown(path)} is invalid: must be a path "
+                              "(str or os.PathLike)")  # fmt: skip
+    where = os.fsdecode(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise DesignFileError(f"{where}: cannot be read ({err})") from None
+        # non-blocking: opening a FIFO with no writer waits for one otherwise
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as err:
+        raise DesignFileError(f"{where}: cannot be read ({err.strerror})") from None
+    info = os.fstat(fd)
+    if not stat.S_ISREG(info.st_mode) or info.st_size > MAX_BYTES:
+        os.close(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise DesignFileError(f"{where}: cannot be read: not a regular file (a design "
+                                  "file is a TOML text file)")  # fmt: skip
+        raise DesignFileError(f"{where}: cannot be read: {info.st_size:,} bytes, more than a "
+                              f"design file's {MAX_BYTES:,}")  # fmt: skip
+    with os.fdopen(fd, "rb") as f:
+        try:
+            data = f.read(MAX_BYTES + 1)
+        except OSError as err:
+            raise DesignFileError(f"{where}: cannot be read ({err.strerror})") from None
+    if len(data) > MAX_BYTES:  # it grew while we read it
+        raise DesignFileError(f"{where}: cannot be read: more than {MAX_BYTES:,} bytes")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise DesignFileError(f"{where}: cannot be read: not UTF-8 text ({err.reason} at "
+                              f"byte {err.start})") from None  # fmt: skip
     return read_design(text, where)
 
 
 def read_design(text: str, where: str = "<design>") -> Design:
-    """:func:`load_design` on the text of a file; ``where`` names it in errors."""
+    """:func:`load_design` on the text of a file; ``where`` names it in errors.
+
+    Raises
+    ------
+    DesignFileError
+        If ``text`` is not a text, is longer than :data:`MAX_BYTES` characters, nests
+        deeper than :data:`MAX_DEPTH`, is not TOML, or describes an invalid study.
+    """
+    if not isinstance(where, str):
+        where = _shown(where)
+    if not isinstance(text, str):
+        raise DesignFileError(f"{where}: the design = {_shown(text)} is invalid: must be "
+                              "the text of a TOML file (str)")  # fmt: skip
+    if len(text) > MAX_BYTES:
+        raise DesignFileError(f"{where}: {len(text):,} characters, more than a design file's "
+                              f"{MAX_BYTES:,}")  # fmt: skip
+    depth = _depth(text)
+    if depth > MAX_DEPTH:
+        raise DesignFileError(f"{where}: arrays or tables nested {depth} deep, more than a "
+                              f"design file's {MAX_DEPTH}")  # fmt: skip
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise DesignFileError(f"{where}: not valid TOML: {err}") from None
-    _keys(where, "the top level", data, _TOP)
+    except RecursionError:  # pragma: no cover - MAX_DEPTH is far below the reader's limit
+        raise DesignFileError(f"{where}: nested too deeply to read") from None
+    _checked(where, "the top level", data, SCHEMA["the top level"])
     if "arm" in data:
         return _read_arm_design(where, data)
     return Design(_read_sections(where, data), _read_cases(where, data),
@@ -212,39 +438,38 @@ def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
     for key in ("cases", "case"):
         if key in data:
             raise _fail(where, key, "is left out with [arm]: the arm's [arm.motion] is its case")
-    for key in _PER_LINK & set(data.get("options", {})):
+    spec = _checked(where, "[arm]", data["arm"], SCHEMA["[arm]"])
+    for key in sorted(_PER_LINK & set(_checked(where, "[options]", data.get("options", {}),
+                                             SCHEMA["[options]"]))):  # fmt: skip
         raise _fail(where, "[options]", f"{key} is given per link in [[arm.links]], not here")
-    spec = data["arm"]
-    _keys(where, "[arm]", spec, _ARM_KEYS)
     sections = _read_sections(where, data) if (data.get("sections") or
                                                data.get("paper_sections")) else {}  # fmt: skip
     known = {**PAPER_SECTIONS, **sections}
     links = spec.get("links")
-    if not isinstance(links, list) or not links:
+    if not links:
         raise _fail(where, "[[arm.links]]", "none given: add one [[arm.links]] table per link, "
                     "base first (1 to 3)")  # fmt: skip
     built = []
     for k, link in enumerate(links, start=1):
         table = f"[[arm.links]] #{k}"
-        _keys(where, table, link, _LINK_KEYS)
+        _checked(where, table, link, SCHEMA["[[arm.links]]"])
         name = link.get("section")
         if name not in known:
-            raise _fail(where, table, f"section = {name!r} is invalid: must be a [sections.NAME] "
-                        "of this file or a paper section: " + ", ".join(known))  # fmt: skip
+            raise _fail(where, table, f"section = {_shown(name)} is invalid: must be a "
+                        "[sections.NAME] of this file or a paper section: "
+                        + ", ".join(known))  # fmt: skip
         args = {key: v for key, v in link.items() if key != "section"}
         built.append(_build(where, table, Link, known[name], **args))
     arm_args = {key: spec[key] for key in ("payload_mass", "gravity") if key in spec}
     arm = _build(where, "[arm]", PlanarArm, tuple(built), **arm_args)
-    motion_spec = dict(spec.get("motion", {}))
-    _keys(where, "[arm.motion]", motion_spec, _MOTION_KEYS)
+    motion_spec = dict(_checked(where, "[arm.motion]", spec.get("motion", {}),
+                              SCHEMA["[arm.motion]"]))  # fmt: skip
     if "tip" in motion_spec:
         if "targets" in motion_spec or arm.n != 2:
             raise _fail(where, "[arm.motion]", "tip = [x, y] is for a two-link arm, instead of "
                         "targets")  # fmt: skip
         tip = motion_spec.pop("tip")
         elbow = motion_spec.pop("elbow", "up")
-        if not (isinstance(tip, list) and len(tip) == 2):
-            raise _fail(where, "[arm.motion]", f"tip = {tip!r} is invalid: must be [x, y] [m]")
         lengths = (arm.links[0].length, arm.links[1].length)
         motion_spec["targets"] = _build(where, "[arm.motion]", elbow_angles, lengths, *tip, elbow)
     elif "elbow" in motion_spec:
@@ -255,12 +480,12 @@ def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
     motion = _build(where, "[arm.motion]", JointMotion, **motion_spec)
     if motion.n != arm.n:
         raise _fail(where, "[arm.motion]", f"targets has {motion.n} angles for {arm.n} links")
-    control_spec = spec.get("control", {})
-    _keys(where, "[arm.control]", control_spec, _CONTROL_KEYS)
+    control_spec = _checked(where, "[arm.control]", spec.get("control", {}),
+                          SCHEMA["[arm.control]"])  # fmt: skip
     control = _build(where, "[arm.control]", Control, **control_spec)
     compare_link = spec.get("compare_link")
     if compare_link is not None:
-        if isinstance(compare_link, bool) or compare_link not in range(1, arm.n + 1):
+        if compare_link not in range(1, arm.n + 1):
             raise _fail(where, "[arm]", f"compare_link = {compare_link!r} is invalid: must be a "
                         f"link number from 1 to {arm.n}")  # fmt: skip
         if not sections:
@@ -271,68 +496,41 @@ def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
     return Design(sections, {}, options, ArmDesign(arm, motion, control, compare_link, compare))
 
 
-def _fail(where: str, table: str, detail: str) -> DesignFileError:
-    return DesignFileError(f"{where}: {table}: {detail}")
-
-
-def _keys(where: str, table: str, data: dict[str, Any], valid: set[str]) -> None:
-    if not isinstance(data, dict):
-        raise _fail(where, table, f"must be a table, not {data!r}")
-    unknown = sorted(set(data) - valid)
-    if unknown:
-        raise _fail(where, table, f"unknown key {unknown[0]!r}; valid keys: "
-                    + ", ".join(sorted(valid)))  # fmt: skip
-
-
-def _build(where: str, table: str, make: Any, *args: Any, **kwargs: Any) -> Any:
-    """``make(*args, **kwargs)``, with its error placed in the file."""
-    try:
-        return make(*args, **kwargs)
-    except CrosslinkError as err:
-        raise _fail(where, table, str(err)) from None
-    except TypeError as err:  # e.g. a list where a number belongs
-        raise _fail(where, table, str(err)) from None
-
-
 def _read_sections(where: str, data: dict[str, Any]) -> dict[str, Section]:
     sections: dict[str, Section] = {}
-    paper = data.get("paper_sections", False)
-    if not isinstance(paper, bool):
-        raise _fail(where, "paper_sections", f"= {paper!r} must be true or false")
-    if paper:
+    if data.get("paper_sections", False):
         sections.update(PAPER_SECTIONS)
-    own = data.get("sections", {})
-    if not isinstance(own, dict):
-        raise _fail(where, "sections", "must be tables [sections.NAME]")
-    for name, spec in own.items():
+    for name, spec in data.get("sections", {}).items():
         table = f"[sections.{name}]"
         if name in sections:
-            raise _fail(where, table, f"the name {name!r} is taken by a paper section")
+            raise _fail(where, table, f"the name {_shown(name)} is taken by a paper section")
         if not isinstance(spec, dict):
-            raise _fail(where, table, "must be a table")
+            raise _fail(where, table, f"must be a table, not {_shown(spec)}")
         family = spec.get("family")
-        if family not in SECTION_TYPES:
-            raise _fail(where, table, f"family = {family!r} is invalid: must be one of "
+        if not isinstance(family, str) or family not in SECTION_TYPES:
+            raise _fail(where, table, f"family = {_shown(family)} is invalid: must be one of "
                         + ", ".join(SECTION_TYPES))  # fmt: skip
         cls = SECTION_TYPES[family]
+        _checked(where, table, spec, section_schema(family))
         if cls is Polygon:
-            valid = {"family", "outer", "holes", "height", "equal_area", "area"}
-            _keys(where, table, spec, valid)
             args = {k: spec[k] for k in ("outer", "holes", "height") if k in spec}
             if "outer" not in args:
                 raise _fail(where, table, "outer is missing: give the vertices [[w, v], ...]")
         else:
-            dims = set(cls.dimension_names())
-            _keys(where, table, spec, {"family", "equal_area", "area", *dims})
-            missing = sorted(dims - set(spec))
+            missing = [d for d in cls.dimension_names() if d not in spec]
             if missing:
                 raise _fail(where, table, f"{missing[0]} is missing: {family} needs "
                             + ", ".join(cls.dimension_names()) + " [m]")  # fmt: skip
             args = {k: spec[k] for k in cls.dimension_names()}
         section = _build(where, table, cls, **args)
         if "equal_area" in spec:
-            area = spec.get("area", PAPER_AREA)
-            section = _build(where, table, solve_equal_area, section, area, spec["equal_area"])
+            free = spec["equal_area"]
+            if free not in cls.dimension_names():
+                raise _fail(where, table, f"equal_area = {_shown(free)} is invalid: must be "
+                            "the dimension to re-solve, one of "
+                            + ", ".join(cls.dimension_names()))  # fmt: skip
+            section = _build(where, table, solve_equal_area, section,
+                             spec.get("area", PAPER_AREA), free)  # fmt: skip
         elif "area" in spec:
             raise _fail(where, table, "area is given without equal_area (the dimension to solve)")
         sections[name] = section
@@ -346,22 +544,13 @@ def _read_cases(where: str, data: dict[str, Any]) -> dict[str, Case]:
     from .presets import case_label
 
     cases: dict[str, Case] = {}
-    numbers = data.get("cases", [])
-    if not isinstance(numbers, list) or not all(
-        isinstance(n, int) and not isinstance(n, bool) and n in PAPER_CASES for n in numbers
-    ):
-        raise _fail(where, "cases", f"= {numbers!r} is invalid: must be a list of the paper's "
-                    f"case numbers {sorted(PAPER_CASES)}")  # fmt: skip
-    for n in numbers:
+    for n in data.get("cases", []):
         if str(n) in cases:
             raise _fail(where, "cases", f"case {n} is listed twice")
         cases[str(n)] = PAPER_CASES[n]
-    own = data.get("case", [])
-    if not isinstance(own, list):
-        raise _fail(where, "[[case]]", "must be an array of tables [[case]]")
-    for k, spec in enumerate(own, start=1):
+    for k, spec in enumerate(data.get("case", []), start=1):
         table = f"[[case]] #{k}"
-        _keys(where, table, spec, _CASE_KEYS)
+        _checked(where, table, spec, SCHEMA["[[case]]"])
         case = _build(where, table, Case, **spec)
         label = case_label(case)
         if label in cases:
@@ -373,40 +562,29 @@ def _read_cases(where: str, data: dict[str, Any]) -> dict[str, Case]:
 
 
 def _read_options(where: str, data: dict[str, Any]) -> StudyOptions:
-    options = dict(data.get("options", {}))
-    _keys(where, "[options]", options, _OPTION_KEYS)
+    options = dict(_checked(where, "[options]", data.get("options", {}), SCHEMA["[options]"]))
     if "material" in data:
         if "material" in options:
             raise _fail(where, "[material]", "give either [material] or options.material")
-        spec = data["material"]
-        _keys(where, "[material]", spec, _MATERIAL_KEYS)
+        spec = _checked(where, "[material]", data["material"], SCHEMA["[material]"])
         options["material"] = _build(where, "[material]", Material, **spec)
     chosen = options.get("material", "steel")
     if isinstance(chosen, str) and chosen not in NAMED_MATERIALS:
-        raise _fail(where, "[options]", f"material = {chosen!r} is invalid: must be one of "
-                    + ", ".join(NAMED_MATERIALS) + " (or a [material] table)")  # fmt: skip
+        raise _fail(where, "[options]", f"material = {_shown(chosen)} is invalid: must be one "
+                    "of " + ", ".join(NAMED_MATERIALS) + " (or a [material] table)")  # fmt: skip
     if "density" not in options:
         mat = chosen if isinstance(chosen, Material) else NAMED_MATERIALS[chosen]
         options["density"] = mat.density
     if "tolerances" in data:
-        spec = dict(data["tolerances"])
-        _keys(where, "[tolerances]", spec, _TOLERANCE_KEYS)
-        for band in ("dimension", "length", "torque", "youngs_modulus"):
-            if band in spec:
-                value = spec[band]
-                if not (isinstance(value, list) and len(value) == 2):
-                    raise _fail(where, "[tolerances]", f"{band} = {value!r} is invalid: must "
-                                "be [lower, upper] fractions, e.g. [-0.001, 0.001]")  # fmt: skip
-                spec[band] = _build(where, "[tolerances]", Band, *value)
+        spec = dict(_checked(where, "[tolerances]", data["tolerances"], SCHEMA["[tolerances]"]))
+        for key, value in spec.items():
+            if BAND is SCHEMA["[tolerances]"][key]:
+                spec[key] = _build(where, "[tolerances]", Band, *value)
         options["tolerances"] = _build(where, "[tolerances]", Tolerances, **spec)
     if "solver" in data:
-        spec = data["solver"]
-        _keys(where, "[solver]", spec, _SOLVER_KEYS)
+        spec = _checked(where, "[solver]", data["solver"], SCHEMA["[solver]"])
         options["solver"] = _build(where, "[solver]", SolverOptions, **spec)
-    try:
-        return StudyOptions(**options)
-    except InvalidParameterError as err:
-        raise _fail(where, "[options]", str(err)) from None
+    return _build(where, "[options]", StudyOptions, **options)
 
 
 def _toml(value: Any) -> str:

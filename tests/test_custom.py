@@ -65,7 +65,7 @@ def test_millimetres_become_metres_exactly_as_the_sliders_convert(kind, factor):
         ("i_beam;I;b=50;b=50;h=100;tf=8;tw=5", "each of b, h, tf, tw once"),
         ("i_beam;I;b=50;h=100;tf=8;tw", "DIM=VALUE items after the name, not 'tw'"),
         ("i_beam;I;b=50;h=100;tf=8;tw=abc", "a number in mm for tw, not 'abc'"),
-        ("i_beam;I;b=50;h=100;tf=8;tw=inf", "a finite number in mm for tw"),
+        ("i_beam;I;b=50;h=100;tf=8;tw=inf", "a number in mm from -1000000 to 1000000 for tw"),
         ("i_beam;I;b=50;h=60;tf=49;tw=5", "a valid I-beam (i_beam.tf = 49 mm is invalid: must "
                                           "be < 0.5 × h = 30 mm. Make tf thinner or h larger)"),
         ("solid_circle;c;r=0", "solid_circle.r = 0 mm is invalid"),
@@ -296,10 +296,10 @@ def test_write_design_refuses_what_is_not_a_study(args, expected):
 
 
 def test_every_study_option_has_a_key_in_the_design_file():
-    from crosslink.designfile import _OPTION_KEYS
+    from crosslink.designfile import SCHEMA
 
     fields = {f.name for f in dataclasses.fields(crosslink.StudyOptions)}
-    assert fields - {"tolerances", "solver"} == _OPTION_KEYS
+    assert fields - {"tolerances", "solver"} == set(SCHEMA["[options]"])
 
 
 @pytest.mark.parametrize("name", ["\x7f", 'q"uote', "back\\slash", "tab\there", "é ü 中", "a\nb"])
