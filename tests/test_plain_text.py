@@ -267,7 +267,7 @@ def check_page(at: AppTest) -> int:
     seen = 0
     for element in elements(at._tree):
         proto = getattr(element, "proto", None)
-        if proto is None:
+        if proto is None or type(element).__name__ == "Text":  # st.text: no markup at all
             continue
         message = MessageToDict(proto)
         if message.get("componentName") == "crosslink_livechart":

@@ -38,7 +38,9 @@ FETCHING = """(foreign) => {
 
 def hostile_query() -> str:
     sections = {f"cs{k}": f"tee;{name};b=60;h=60;tf=8;tw=8" for k, name in enumerate(HOSTILE, 1)}
-    return urllib.parse.urlencode({**sections, "equal": "false"})
+    # and invalid settings, which the sidebar's notice quotes
+    return urllib.parse.urlencode({**sections, "equal": "false", "E_tol": HOSTILE[0],
+                                   "l": HOSTILE[1]})
 
 
 def shown_text(page: Page) -> str:
