@@ -24,18 +24,24 @@ sliders of every other session. So each run gets a process of its own:
 
 A run's outcome (its result, or the message of a :class:`crosslink.CrosslinkError`) comes
 back as a pickle in a file of the server's own temporary folder (mode 0700, so no other
-user can plant one), read once and removed. No Streamlit here: the Design
-page (``pages/design.py``) draws the progress and the results.
+user can plant one, named ``crosslink-runs-<pid>-…``), read once and removed. The folder is
+removed when the server exits; a server that was killed leaves its folder, which the next
+server's first run removes (a folder whose server's process is gone). A run's process ends
+as soon as its server does (:func:`dashboard.workers.lifeline`). No Streamlit here: the
+Design page (``pages/design.py``) draws the progress and the results.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import dataclasses
+import glob
 import itertools
 import multiprocessing
 import os
 import pickle
+import shutil
 import tempfile
 import threading
 import time
@@ -126,6 +132,8 @@ def _child(
     import signal
 
     from threadpoolctl import threadpool_limits
+
+    workers.lifeline()  # this process ends with the server
 
     def ring(signum: int, frame: Any) -> None:
         raise _OutOfTime
@@ -304,11 +312,67 @@ _numbers = itertools.count(1)
 _private: list[str] = []
 
 
+#: The runs folders' names: the server's process id, then mkdtemp's random part.
+FOLDER_PREFIX = "crosslink-runs-"
+
+
 def _folder() -> str:
-    """The server's private folder for the runs' outcomes (made once, mode 0700)."""
+    """The server's private folder for the runs' outcomes (made once, mode 0700).
+
+    Made at the first run, when the folders of servers that are gone are removed; removed
+    itself when this server exits.
+    """
     if not _private:
-        _private.append(tempfile.mkdtemp(prefix="crosslink-runs-"))
+        remove_stale_folders()
+        _private.append(tempfile.mkdtemp(prefix=f"{FOLDER_PREFIX}{os.getpid()}-"))
+        atexit.register(_remove_folder)
     return _private[0]
+
+
+def _remove_folder() -> None:
+    """Stop every run and remove this server's runs folder (at exit)."""
+    stop_all()
+    for folder in _private:
+        shutil.rmtree(folder, ignore_errors=True)
+    _private.clear()
+
+
+def _alive(pid: int) -> bool:
+    """Whether a process with this id exists (and is not a zombie, on Linux)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process: alive, and not ours anyway
+        return True
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as f:
+            return f.read().rsplit(")", 1)[-1].split()[0] != "Z"
+    except OSError:
+        return True  # no /proc: kill(pid, 0) is all we know
+
+
+def remove_stale_folders(folder: str | None = None) -> list[str]:
+    """Remove the runs folders, of this user, whose server process is gone; the removed.
+
+    Parameters
+    ----------
+    folder : str, optional
+        Where to look (default: the temporary folder).
+    """
+    removed = []
+    for path in glob.glob(os.path.join(folder or tempfile.gettempdir(), f"{FOLDER_PREFIX}*-*")):
+        pid_text = os.path.basename(path)[len(FOLDER_PREFIX):].split("-", 1)[0]
+        try:
+            info = os.lstat(path)
+        except OSError:
+            continue
+        if (not pid_text.isdigit() or not os.path.isdir(path) or os.path.islink(path)
+                or info.st_uid != os.getuid() or _alive(int(pid_text))):  # fmt: skip
+            continue
+        shutil.rmtree(path, ignore_errors=True)
+        removed.append(path)
+    return removed
 
 
 _sessions: list[Callable[[str], bool]] = []

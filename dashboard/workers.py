@@ -9,13 +9,22 @@ all sessions as before; a worker only ever sees one computation at a time, so th
 time limit measures the computation itself, not the queue in front of it.
 
 ``CROSSLINK_WORKERS=0`` computes in the script thread instead (one process, as before).
+
+Every child process of the server (these workers, the Design page's runs) ends when the
+server does, however it ends: :func:`lifeline` waits in each child on the sentinel of the
+process that started it and exits the moment it closes (a SIGKILLed server left its workers
+and a run's process going for minutes before). A clean exit shuts the pool down first
+(:func:`shutdown`, registered with ``atexit``), so nothing is left to the interpreter's
+teardown ("Exception ignored … 'NoneType' object has no attribute 'util'").
 """
 
 from __future__ import annotations
 
+import atexit
 import concurrent.futures as cf
 import contextlib
 import multiprocessing
+import multiprocessing.connection
 import os
 import sys
 import threading
@@ -91,6 +100,25 @@ def env_integer(name: str, low: int, high: int, default: int) -> int:
     return int(raw)
 
 
+def lifeline() -> None:
+    """In a child process: exit as soon as the process that started it is gone.
+
+    A daemon thread waits on the parent's sentinel (for a forkserver child, the pipe its
+    parent wrote the task to, which closes with the parent, even when it is SIGKILLed),
+    then ends this process at once. Outside a child it does nothing.
+    """
+    parent = multiprocessing.parent_process()
+    if parent is None or parent.sentinel is None:
+        return
+
+    def watch(sentinel: int) -> None:
+        multiprocessing.connection.wait([sentinel])
+        os._exit(1)  # the server is gone: nobody waits for this process's work
+
+    threading.Thread(target=watch, args=(parent.sentinel,), name="crosslink-lifeline",
+                     daemon=True).start()  # fmt: skip
+
+
 def _start(n: int) -> cf.ProcessPoolExecutor:
     """A pool with all ``n`` workers started, none of which imports the page script.
 
@@ -103,7 +131,7 @@ def _start(n: int) -> cf.ProcessPoolExecutor:
     """
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(PRELOAD)
-    pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context)
+    pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context, initializer=lifeline)
     with stand_in_main():
         started = [pool.submit(time.sleep, 0.5) for _ in range(n)]
     cf.wait(started)
@@ -115,6 +143,7 @@ def _get_pool() -> cf.ProcessPoolExecutor:
     with _lock:
         if _pool is None:
             _pool = _start(worker_count())
+            atexit.register(shutdown)  # before the interpreter's teardown (once per pool)
         return _pool
 
 
@@ -150,9 +179,10 @@ def run(fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
 
 
 def shutdown() -> None:
-    """Stop the workers (tests; the pool is rebuilt on the next :func:`run`)."""
+    """Stop the workers (at exit, and in tests; the pool is rebuilt on the next :func:`run`)."""
     global _pool
     with _lock:
         pool, _pool = _pool, None
+    atexit.unregister(shutdown)
     if pool is not None:
         pool.shutdown(wait=True, cancel_futures=True)
