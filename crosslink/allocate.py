@@ -48,6 +48,7 @@ from .study import StudyOptions, _options
 
 __all__ = [
     "MAX_CONFIRM_SAMPLES",
+    "MAX_WEIGHT",
     "Allocation",
     "MpdAllocation",
     "allocate_for_mpd",
@@ -245,6 +246,11 @@ class Allocation(_Bands):
         return text + _stopped_short(self.optimiser)
 
 
+#: Heaviest cost weight accepted [–]: with tolerances down to 1e-5, c/t stays far from
+#: overflow (a weight of 1e308 made the cost inf and the optimiser stop unconverged).
+MAX_WEIGHT = 1e12
+
+
 def _check_weights(weights: Mapping[str, float] | None, names: tuple[str, ...]) -> np.ndarray:
     out = np.ones(len(names))
     if weights is None:
@@ -255,7 +261,8 @@ def _check_weights(weights: Mapping[str, float] | None, names: tuple[str, ...]) 
         if key not in names:
             raise InvalidParameterError(f"weights.{key}", value, "a weight of one of the "
                                         "parameters " + ", ".join(names))  # fmt: skip
-        out[names.index(key)] = check_number(f"weights.{key}", value, low=0.0)
+        out[names.index(key)] = check_number(f"weights.{key}", value, low=0.0,
+                                             high=MAX_WEIGHT)  # fmt: skip
     return out
 
 

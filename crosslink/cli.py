@@ -31,7 +31,7 @@ from typing import Any, cast, overload
 import numpy as np
 import pandas as pd
 
-from .allocate import allocate_for_mpd, allocate_tolerances
+from .allocate import MAX_WEIGHT, allocate_for_mpd, allocate_tolerances
 from .case import Case
 from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
@@ -97,6 +97,17 @@ _TABLE_COLUMNS = {
 }
 
 
+def _finite(text: str) -> float:
+    """A float option's value: a finite number (``inf``, ``nan`` and ``1e999`` are refused)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, not {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, not {text!r}")
+    return value
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line (no usage dump), exit status 2."""
 
@@ -147,17 +158,18 @@ def _options_parser() -> _Parser:
         help="after --dim, re-solve this dimension so the section keeps the "
         "paper's area π·0.02² m² (repeatable)",
     )
-    g.add_argument("--motion-time", type=float, metavar="S", help="override T in every case [s]")
-    g.add_argument("--payload", type=float, metavar="KG", help="override the payload [kg]")
-    g.add_argument("--gravity", type=float, metavar="M_S2", help="override g [m/s²]")
-    g.add_argument("--theta-final", type=float, metavar="RAD", help="override θf [rad]")
+    g.add_argument("--motion-time", type=_finite, metavar="S", help="override T in every case [s]")
+    g.add_argument("--payload", type=_finite, metavar="KG", help="override the payload [kg]")
+    g.add_argument("--gravity", type=_finite, metavar="M_S2", help="override g [m/s²]")
+    g.add_argument("--theta-final", type=_finite, metavar="RAD", help="override θf [rad]")
 
     g = p.add_argument_group("arm and material")
     g.add_argument(
-        "--link-length", type=float, default=0.5, metavar="M", help="link length [m] (default 0.5)"
+        "--link-length", type=_finite, default=0.5, metavar="M",
+        help="link length [m] (default 0.5)",
     )
     g.add_argument(
-        "--density", type=float, metavar="KG_M3", help="density [kg/m³] (default 7850, steel)"
+        "--density", type=_finite, metavar="KG_M3", help="density [kg/m³] (default 7850, steel)"
     )
     g.add_argument("--material", choices=list(MATERIALS),
                    help="named material: sets the density, and E and the yield strength of the "
@@ -173,40 +185,40 @@ def _options_parser() -> _Parser:
     for name, default in (("dim", 0.001), ("length", 0.001), ("torque", 0.002)):
         g.add_argument(
             f"--{name}-tol",
-            type=float,
+            type=_finite,
             metavar="FRAC",
             help=f"symmetric band ±FRAC (default {default:g})",
         )
         g.add_argument(
             f"--{name}-band",
-            type=float,
+            type=_finite,
             nargs=2,
             metavar=("LOWER", "UPPER"),
             help="asymmetric band as two signed fractions, e.g. -0.001 0.002",
         )
     g.add_argument(
         "--youngs-tol",
-        type=float,
+        type=_finite,
         metavar="FRAC",
         help="Young's modulus E: symmetric band ±FRAC (default none: E certain; needs --elastic)",
     )
     g.add_argument(
         "--youngs-band",
-        type=float,
+        type=_finite,
         nargs=2,
         metavar=("LOWER", "UPPER"),
         help="Young's modulus E: asymmetric band as two signed fractions (needs --elastic)",
     )
     g.add_argument(
         "--sigma-level",
-        type=float,
+        type=_finite,
         default=3.0,
         metavar="K",
         help="the band's half-width is K σ (default 3)",
     )
     g.add_argument(
         "--worst-case-level",
-        type=float,
+        type=_finite,
         default=3.0,
         metavar="K",
         help="worst-case corners at μ ± K σ (default 3)",
@@ -227,7 +239,7 @@ def _options_parser() -> _Parser:
     )
     g.add_argument(
         "--ellipse-scale",
-        type=float,
+        type=_finite,
         default=3.0,
         metavar="S",
         help="ellipse semi-axes S·√λ (default 3)",
@@ -249,11 +261,11 @@ def _options_parser() -> _Parser:
         default="DOP853",
         help="Runge-Kutta pair (default DOP853)",
     )
-    g.add_argument("--rtol", type=float, default=1e-12, help="relative tolerance (default 1e-12)")
-    g.add_argument("--atol", type=float, default=1e-14, help="absolute tolerance (default 1e-14)")
+    g.add_argument("--rtol", type=_finite, default=1e-12, help="relative tolerance (default 1e-12)")
+    g.add_argument("--atol", type=_finite, default=1e-14, help="absolute tolerance (default 1e-14)")
     g.add_argument(
         "--time-limit",
-        type=float,
+        type=_finite,
         default=60.0,
         metavar="S",
         help="stop a batch of integrations (one solver call over many runs) after S seconds "
@@ -286,7 +298,7 @@ def _options_parser() -> _Parser:
     g.add_argument("--seed", type=int, metavar="S", help="seed of the random sampling")
     g.add_argument(
         "--epsilon",
-        type=float,
+        type=_finite,
         metavar="M",
         help="with monte-carlo/sobol: also estimate P(|end - target| <= M) [m] "
         "and its 95 %% Wilson interval",
@@ -356,10 +368,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--area", metavar="M2",
                    help="equal area [m²] held exactly by re-solving the family's wall/web/side "
                         "(default the paper's π·0.02²; 'free' leaves it free)")  # fmt: skip
-    g.add_argument("--max-mass", type=float, metavar="KG", help="the link's mass at most [kg]")
-    g.add_argument("--min-safety-factor", type=float, metavar="S",
+    g.add_argument("--max-mass", type=_finite, metavar="KG", help="the link's mass at most [kg]")
+    g.add_argument("--min-safety-factor", type=_finite, metavar="S",
                    help="yield / peak root stress at least S")  # fmt: skip
-    g.add_argument("--min-frequency", type=float, metavar="HZ",
+    g.add_argument("--min-frequency", type=_finite, metavar="HZ",
                    help="first bending frequency with the payload at least [Hz]")  # fmt: skip
     g.add_argument("--bound", action="append", default=[], metavar="FAMILY.NAME=LOW,HIGH",
                    help="a dimension's bounds [m], e.g. hollow_circle.t=0.002,0.01 "
@@ -381,19 +393,19 @@ def build_parser() -> argparse.ArgumentParser:
             "bands")  # fmt: skip
     alloc = sub.add_parser("allocate", parents=[common], help=text, description=text)
     g = alloc.add_argument_group("tolerance allocation")
-    g.add_argument("--target", type=float, default=0.9973, metavar="P",
+    g.add_argument("--target", type=_finite, default=0.9973, metavar="P",
                    help="the probability to meet (default 0.9973)")  # fmt: skip
     g.add_argument("--weight", action="append", default=[], metavar="[SECTION.]PARAMETER=C",
                    help="cost weight c_i of a parameter, e.g. torque_error=4, in every "
                         "section that has it, or hollow_circle.t=2 in one (repeatable; "
                         "default 1 each)")  # fmt: skip
-    g.add_argument("--min-tol", type=float, default=1e-5, metavar="FRAC",
+    g.add_argument("--min-tol", type=_finite, default=1e-5, metavar="FRAC",
                    help="narrowest allocated half-width (default 1e-5)")  # fmt: skip
-    g.add_argument("--max-tol", type=float, default=0.05, metavar="FRAC",
+    g.add_argument("--max-tol", type=_finite, default=0.05, metavar="FRAC",
                    help="widest allocated half-width (default 0.05)")  # fmt: skip
     g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
                    help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
-    g.add_argument("--max-mpd", type=float, metavar="M",
+    g.add_argument("--max-mpd", type=_finite, metavar="M",
                    help="the other requirement, instead of --epsilon: the worst-case MPD at "
                         "most M [m], computed with the full model at every step")  # fmt: skip
     text = ("a design sweep: many drawn designs of each family × cases × tolerance levels, "
@@ -407,7 +419,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--designs", type=int, default=1024, metavar="N",
                    help="designs drawn per family (scrambled Sobol' points in the bounds of "
                         "optimise; default 1024)")  # fmt: skip
-    g.add_argument("--levels", type=float, nargs="+", default=[1.0], metavar="K",
+    g.add_argument("--levels", type=_finite, nargs="+", default=[1.0], metavar="K",
                    help="tolerance levels: every band times K (default 1)")  # fmt: skip
     g.add_argument(
         "--area",
@@ -1183,9 +1195,9 @@ def _allocation_weights(
             raise InvalidParameterError(
                 "--weight", item, "[SECTION.]PARAMETER=C, e.g. torque_error=4 or hollow_circle.t=2"
             ) from None
-        if not (math.isfinite(weight) and weight > 0):
-            raise InvalidParameterError("--weight", item, "a weight C that is a finite "
-                                        "number > 0")  # fmt: skip
+        if not (math.isfinite(weight) and 0 < weight <= MAX_WEIGHT):
+            raise InvalidParameterError("--weight", item, "a weight C that is a number > 0 "
+                                        f"and <= {MAX_WEIGHT:g}")  # fmt: skip
         section, dot, parameter = key.rpartition(".")
         if dot and section not in sections:
             raise InvalidParameterError("--weight", item, "SECTION.PARAMETER=C with one of the "

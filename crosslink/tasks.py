@@ -11,6 +11,9 @@ either scheduler.
 from __future__ import annotations
 
 import contextlib
+import logging
+import os
+import signal
 import sys
 import threading
 import types
@@ -31,13 +34,37 @@ CONNECT_TIMEOUT = 10.0
 
 
 @contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """Ignore SIGINT in this block (main thread only), so that processes started here do.
+
+    A spawned child inherits an ignored SIGINT and Python then installs no KeyboardInterrupt
+    for it: Ctrl-C in a terminal, which reaches the whole process group, stops only this
+    process, which closes the cluster, instead of printing a traceback from every worker.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _quiet_dask() -> None:
+    """Silence Dask's loggers: a cluster closed mid-task (Ctrl-C) warns of every task."""
+    for name in ("distributed", "dask"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+@contextlib.contextmanager
 def local_cluster(workers: int | None = None) -> Iterator[Any]:
     """A Dask ``LocalCluster`` of worker processes, one thread each, no dashboard.
 
     Its workers start from a stand-in ``__main__`` with no file: a spawned child imports its
     parent's ``__main__`` again, and in a Streamlit server or after Streamlit's AppTest that
     is a page script, which the worker would then run (as :mod:`dashboard.workers` does for
-    its own pool).
+    its own pool). They ignore SIGINT: Ctrl-C stops this process, which closes them.
     """
     from dask.distributed import LocalCluster
 
@@ -45,14 +72,25 @@ def local_cluster(workers: int | None = None) -> Iterator[Any]:
     sys.modules["__main__"] = types.ModuleType("__main__")
     try:
         # no dashboard: nothing listens on a port the user did not ask for
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True,
-            dashboard_address=None,  # pyright: ignore[reportArgumentType]
-        )  # fmt: skip
+        with _sigint_ignored():
+            cluster = LocalCluster(
+                n_workers=workers, threads_per_worker=1, processes=True,
+                dashboard_address=None,  # pyright: ignore[reportArgumentType]
+            )  # fmt: skip
     finally:
         sys.modules["__main__"] = main
     try:
         yield cluster
+    except KeyboardInterrupt:
+        # stopped mid-task: end the workers at once, so that none of them logs its cancelled
+        # tasks while the cluster closes (their logs are their own, not this process's)
+        _quiet_dask()
+        for nanny in list(getattr(cluster, "workers", {}).values()):
+            pid = getattr(nanny, "pid", None)
+            if isinstance(pid, int):
+                with contextlib.suppress(OSError):
+                    os.kill(pid, signal.SIGKILL)
+        raise
     finally:
         cluster.close()
 
@@ -96,7 +134,11 @@ def connected(scheduler: Any) -> Iterator[Any]:
             client = own.enter_context(_client(Client, scheduler))
         else:
             raise InvalidParameterError("scheduler", scheduler, SCHEDULER_HELP)
-        yield client
+        try:
+            yield client
+        except KeyboardInterrupt:
+            _quiet_dask()  # the cluster is closed next, mid-task: no warning per task
+            raise
 
 
 def _client(client_type: Any, address: str) -> Any:

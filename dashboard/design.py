@@ -586,8 +586,9 @@ def parse_weights(text: str) -> dict[str, float]:
             number = float(value)
         except ValueError:
             number = math.nan
-        if not sep or not name or not (math.isfinite(number) and number > 0):
-            raise ValueError(f"{item!r} must be NAME=C with a number C > 0")
+        heaviest = allocate.MAX_WEIGHT
+        if not sep or not name or not (math.isfinite(number) and 0 < number <= heaviest):
+            raise ValueError(f"{item!r} must be NAME=C with a number C > 0 and <= {heaviest:g}")
         out[name] = number
     return out
 

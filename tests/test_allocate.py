@@ -407,7 +407,7 @@ def test_a_dimension_s_weight_applies_to_the_sections_that_have_it(tmp_path):
      ("nowhere.t=2", "must be SECTION.PARAMETER=C with one of the sections hollow_circle, "
                      "solid_circle"),
      ("bogus=1", "'bogus=1' is invalid: must be a weight of a parameter of a section"),
-     ("r=0", "--weight = 'r=0' is invalid: must be a weight C that is a finite number > 0")],
+     ("r=0", "--weight = 'r=0' is invalid: must be a weight C that is a number > 0 and <= 1e+12")],
 )  # fmt: skip
 def test_a_weight_no_section_can_take_is_refused_before_any_work(item, needle, capsys):
     assert main(["allocate", "--sections", "hollow_circle", "solid_circle", "--cases", "1",

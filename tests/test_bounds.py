@@ -193,3 +193,76 @@ def test_a_polygon_is_accepted_exactly_when_shapely_finds_it_valid(shape):
     except crosslink.InvalidParameterError:
         accepted = False
     assert accepted == reference.is_valid, (shapely.validation.explain_validity(reference))
+
+
+# -- the command line's numbers -----------------------------------------------------------------
+
+
+def _float_options() -> list[tuple[str, str, int]]:
+    """(subcommand, flag, values it takes) of every option that takes a float."""
+    import argparse
+
+    from crosslink import cli
+
+    parser = cli.build_parser()
+    [sub] = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    found = []
+    for command, subparser in sub.choices.items():
+        for action in subparser._actions:
+            if action.type is cli._finite:
+                count = action.nargs if isinstance(action.nargs, int) else 1
+                found.append((command, action.option_strings[-1], count))
+    return found
+
+
+FLOAT_OPTIONS = _float_options()
+
+
+def test_every_float_option_is_checked_as_finite():
+    commands = {command for command, *_ in FLOAT_OPTIONS}
+    assert {"study", "sobol", "optimise", "allocate", "sweep"} <= commands
+    flags = {(command, flag) for command, flag, _ in FLOAT_OPTIONS}
+    assert ("allocate", "--target") in flags and ("sweep", "--levels") in flags
+
+
+#: A negative number after an option of several values reads as another option to argparse,
+#: so those take the positive texts only.
+NOT_FINITE = ["inf", "-inf", "nan", "1e999", "-1e309"]
+
+
+@pytest.mark.parametrize(("command", "flag", "count", "text"), [
+    (command, flag, count, text) for command, flag, count in FLOAT_OPTIONS
+    for text in NOT_FINITE if count == 1 or not text.startswith("-")])  # fmt: skip
+def test_a_non_finite_number_is_one_line_and_status_2(command, flag, count, text, capsys):
+    from crosslink.cli import main
+
+    extra = ["--family", "i_beam"] if command in ("optimise", "sweep") else []
+    given = [f"{flag}={text}"] if count == 1 else [flag, *[text] * count]
+    with pytest.raises(SystemExit) as info:  # argparse's own error, as the shell sees it
+        main([command, *extra, *given])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert f"argument {flag}" in err and f"must be a finite number, not {text!r}" in err
+
+
+@pytest.mark.parametrize("weight", ["1e308", "1e13", "0", "-1", "inf"])
+def test_a_weight_past_its_range_is_refused_before_any_work(weight, capsys):
+    """Issue 24: --weight torque_error=1e308 exited 0 with "Cost inf vs inf" unconverged."""
+    from crosslink.allocate import MAX_WEIGHT
+    from crosslink.cli import main
+
+    args = ["allocate", "--cases", "1", "--epsilon", "0.006", "--weight",
+            f"torque_error={weight}"]  # fmt: skip
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert f"a number > 0 and <= {MAX_WEIGHT:g}" in err and "inf vs inf" not in err
+
+
+def test_the_api_refuses_a_weight_past_its_range_too():
+    from crosslink.allocate import MAX_WEIGHT, allocate_for_mpd
+
+    with pytest.raises(crosslink.InvalidParameterError, match=r"weights\.torque_error = 1e\+308"):
+        allocate_for_mpd(crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[1],
+                         1e-4, weights={"torque_error": 1e308})  # fmt: skip
+    assert MAX_WEIGHT == 1e12

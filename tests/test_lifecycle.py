@@ -140,3 +140,29 @@ def test_the_folders_of_servers_that_are_gone_are_removed(tmp_path):
         (folder / "run-1.pickle").write_bytes(b"x")
     assert jobs.remove_stale_folders(str(tmp_path)) == [str(dead)]
     assert not dead.exists() and live.exists() and other.exists()
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_dask_sweep_is_one_line_and_status_130(tmp_path):
+    """Issue 24: Ctrl-C (SIGINT to the process group) printed four workers' tracebacks and
+    Dask's warnings; the main process did exit 130 with the CSV untouched."""
+    out = tmp_path / "sweep.csv"
+    out.write_text("kept\n")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "crosslink", "sweep", "--family", "i_beam", "--designs",
+         "4096", "--cases", "1", "--scheduler", "local", "--out", str(out)],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True,  # a process group of its own, as a terminal's job
+    )  # fmt: skip
+    assert proc.stderr is not None
+    seen = ""
+    while "1/" not in seen:  # the workers are running chunks
+        char = proc.stderr.read(1)
+        assert char, "the sweep ended before its first chunk"
+        seen += char
+    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal sends
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    lines = [line for line in err.splitlines() if line.strip() and "chunks" not in line]
+    assert lines == ["crosslink: interrupted (Ctrl-C); nothing more was written"], err
+    assert out.read_text() == "kept\n"
