@@ -45,13 +45,19 @@ from .errors import InvalidParameterError, check_choice
 from .sections import Section
 
 __all__ = [
+    "DESIGN_SECONDS",
     "EVAL_SECONDS",
+    "MPD_ALLOCATION_ITERATIONS",
     "RUN_EVAL_SECONDS",
     "Cost",
+    "allocation_cost",
+    "designs_cost",
     "evaluations",
     "history_cost",
     "longest_motion_time",
     "method_cost",
+    "report_cost",
+    "sobol_cost",
     "study_cost",
 ]
 
@@ -61,6 +67,9 @@ EVAL_SECONDS = 35e-6
 RUN_EVAL_SECONDS = 60e-9
 #: A complex-step run (the "linear" method's Jacobian) costs about this many real runs.
 COMPLEX_RUN_WEIGHT = 4
+#: A design's own work besides its runs (its equal-area solve, beam measures, constraints)
+#: [s] (measured 3-6 ms in an optimiser's generations and a sweep's chunks).
+DESIGN_SECONDS = 6e-3
 
 #: Envelope E ≤ base + k C^p per calibrated (method, rtol): (base, k, p). Largest ratios
 #: E / C^p seen in the calibration: 25.5 (DOP853), 16.4 (RK45 1e-6), 6.9 (RK45 1e-3).
@@ -153,6 +162,86 @@ def study_cost(sections: Any = None, cases: Any = None, options: Any = None,
               for name, s in _resolve_sections(sections)]  # fmt: skip
     runs = sum(len(g.coeffs.C) for g in groups)
     return Cost.of_batch(runs, max(_stiffness(g.coeffs) for g in groups), opts.solver)
+
+
+def report_cost(sections: Any = None, cases: Any = None, options: Any = None) -> Cost:
+    """The cost of :func:`crosslink.report.study_report`: its study and the paper's.
+
+    The report runs the paper's own study under the same conventions for its findings.
+    """
+    return study_cost(sections, cases, options) + study_cost(None, None, options)
+
+
+def _times(cost: Cost, k: int) -> Cost:
+    """``k`` batches like ``cost``."""
+    return Cost(cost.runs * k, cost.evaluations * k, cost.seconds * k, cost.stiffness)
+
+
+def _parameters(section: Section, case: Case, options: Any) -> int:
+    """How many uncertain parameters the section's study has in this case."""
+    from .study import _options, _prepare
+
+    return len(_prepare("s", section, "c", case, _options(options, {})).names)
+
+
+def sobol_cost(section: Section, case: Case, samples: int, options: Any = None,
+               control: str = "tangent") -> Cost:  # fmt: skip
+    """The cost of :func:`crosslink.gsa.link_sobol`: N (D + 2) sampled runs in its batches.
+
+    The runs are cut into :data:`crosslink.gsa.REPLICATES` batches; the tangent control adds
+    2D + 1 runs. The stiffness is that of the extreme samples (:func:`method_cost`).
+    """
+    from .gsa import REPLICATES
+
+    d = _parameters(section, case, options)
+    runs = int(samples) * (d + 2)
+    sampled = method_cost(section, case, "monte-carlo", runs, options)
+    solver = _solver(options)
+    cost = _times(Cost.of_batch(-(-runs // REPLICATES), sampled.stiffness, solver), REPLICATES)
+    if control == "tangent":
+        cost = cost + Cost.of_batch(2 * d + 1, sampled.stiffness, solver)
+    return cost
+
+
+def designs_cost(section: Section, case: Case, designs: int, batches: int = 1,
+                 options: Any = None) -> Cost:  # fmt: skip
+    """The cost of ``batches`` batches of ``designs`` worst-case studies like ``section``'s.
+
+    What an optimiser's generations (a batch each) and a sweep's chunks integrate; every
+    design is taken as stiff as ``section`` (the family's starting design), so this is an
+    estimate, not an envelope.
+    """
+    one = study_cost([section], [case], options)
+    batch = Cost.of_batch(one.runs * int(designs), one.stiffness, _solver(options))
+    work = dataclasses.replace(batch, seconds=batch.seconds + int(designs) * DESIGN_SECONDS)
+    return _times(work, int(batches))
+
+
+#: SLSQP iterations an allocation under an MPD requirement typically takes (each a
+#: worst-case study per parameter, by finite differences); its own limit is 300.
+MPD_ALLOCATION_ITERATIONS = 30
+
+
+def allocation_cost(section: Section, case: Case, samples: int | None = None,
+                    options: Any = None) -> Cost:  # fmt: skip
+    """The cost of an allocation: by probability with ``samples``, else by the MPD.
+
+    By probability (:func:`crosslink.allocate.allocate_tolerances`): the linear model's
+    Jacobian and the confirming Monte Carlo, counted twice (a scaled-down confirmation).
+    By the MPD (:func:`~crosslink.allocate.allocate_for_mpd`): a worst-case study per
+    parameter and iteration, :data:`MPD_ALLOCATION_ITERATIONS` iterations.
+    """
+    d = _parameters(section, case, options)
+    if samples is None:
+        return designs_cost(section, case, 1, MPD_ALLOCATION_ITERATIONS * (d + 1), options)
+    confirm = method_cost(section, case, "monte-carlo", int(samples), options)
+    return method_cost(section, case, "linear", 2, options) + _times(confirm, 2)
+
+
+def _solver(options: Any) -> SolverOptions:
+    from .study import _options
+
+    return _options(options, {}).solver
 
 
 def history_cost(section: Section, case: Case, options: Any = None, **overrides: Any) -> Cost:

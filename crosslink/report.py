@@ -21,7 +21,7 @@ import datetime as dt
 import html
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import pandas as pd
@@ -29,12 +29,13 @@ import pandas as pd
 from . import __version__
 from .case import Case
 from .designfile import write_design
-from .errors import CrosslinkError, InvalidParameterError
+from .errors import CrosslinkError, InvalidParameterError, check_progress
 from .paper import check_findings
 from .sections import Section
 from .study import StudyOptions, StudyResult, _options, run_study
 
-__all__ = ["CONVENTIONS", "arm_report", "conventions_table", "results_table", "study_report"]
+__all__ = ["CONVENTIONS", "REPORT_STEPS", "arm_report", "conventions_table", "results_table",
+           "study_report"]
 
 MM, MM2 = 1e3, 1e6
 
@@ -155,6 +156,7 @@ def study_report(
     link: str | None = None,
     generated: dt.datetime | None = None,
     how: str = "",
+    progress: Callable[[int, int], None] | None = None,
 ) -> str:
     """The HTML report of the worst-case study of ``sections`` in ``cases``.
 
@@ -169,6 +171,9 @@ def study_report(
         When it was made (default now, UTC); a test fixes it to compare two reports.
     how : str
         How it was made, in words (e.g. the command line), shown under the title.
+    progress : callable, optional
+        ``progress(done, total)`` after each of its :data:`REPORT_STEPS` steps (the study,
+        its figures, the paper's study for its findings, the file).
 
     Returns
     -------
@@ -183,11 +188,14 @@ def study_report(
     from .figures import bar_figure, end_effector_figure, mpp_figure, sections_figure
 
     _check_common(link, generated, how)
+    check_progress(progress)
+    step = _steps(progress)
     if sections is not None and not isinstance(sections, Mapping):
         raise InvalidParameterError("sections", sections, "None (the paper's six) or a "
                                     "mapping of names to Sections")  # fmt: skip
     opts = _options(options, {})
     result = run_study(None if sections is None else dict(sections), cases, opts)
+    step()
     study_sections = {r.section_name: r.section for r in result.results}
     study_cases: dict[str, Case] = {r.case_name: r.case for r in result.results}
     doc = _Document(f"{len(study_sections)} sections, {len(study_cases)} "
@@ -225,6 +233,7 @@ def study_report(
     parts.append(_table_html(results_table(result)))
     parts.append("<h2>The link as a beam, and its inertia</h2>")
     parts.append(_table_html(_beam_table(result)))
+    step()
 
     parts.append("<h2>The paper's findings, under these conventions</h2>")
     try:
@@ -238,13 +247,15 @@ def study_report(
             {"": f.key, "the paper states": f.claim, "our result": verdict[f.reproduced],
              "our numbers": f.evidence} for f in findings])))  # fmt: skip
         parts.append("<p>We report what our model gives and do not tune toward the paper.</p>")
+    step()
 
     parts.append("<h2>To compute it again</h2><p>This design file makes <code>crosslink "
                  "study --design FILE</code> compute the results table above (SI "
                  "units).</p>")  # fmt: skip
     parts.append(f"<pre>{e(write_design(study_sections, study_cases, opts))}</pre>")
-
-    return doc.html()
+    text = doc.html()
+    step()
+    return text
 
 
 def arm_report(
@@ -258,6 +269,7 @@ def arm_report(
     link: str | None = None,
     generated: dt.datetime | None = None,
     how: str = "",
+    progress: Callable[[int, int], None] | None = None,
 ) -> str:
     """The HTML report of a planar arm's worst-case study (:mod:`crosslink.multilink`).
 
@@ -266,7 +278,8 @@ def arm_report(
     runs with MPP and ellipse, the MPP close-up and the MPD and area bars, the results
     table, and the design file (:func:`crosslink.designfile.write_arm_design`) that makes
     ``crosslink study --design`` compute it again. The paper's findings concern its
-    one-link arm: :func:`study_report` has them.
+    one-link arm: :func:`study_report` has them. ``progress(done, total)`` is called as for
+    :func:`study_report`.
 
     Raises
     ------
@@ -278,6 +291,8 @@ def arm_report(
     from .multilink import Control, compare_link_sections, run_arm_study
 
     _check_common(link, generated, how)
+    check_progress(progress)
+    step = _steps(progress)
     opts = _options(options, {})
     ctrl = Control() if control is None else control
     design = write_arm_design(arm, motion, opts, ctrl, compare, compare_link)  # checks them
@@ -286,6 +301,7 @@ def arm_report(
         results = {name: run_arm_study(arm, motion, opts, ctrl)}
     else:
         results = compare_link_sections(arm, compare_link, dict(compare), motion, opts, ctrl)
+    step()
     n = len(arm.links)
     doc = _Document(f"an arm of {n} link{'s' if n > 1 else ''}, {len(results)} "
                     f"design{'s' if len(results) > 1 else ''}", generated, how, link)  # fmt: skip
@@ -332,11 +348,31 @@ def arm_report(
     })))  # fmt: skip
     doc.parts.append("<p>The paper's findings concern its one-link arm: a report of one link "
                      "has them.</p>")  # fmt: skip
+    step()
+    step()  # no paper's study to run for an arm
     doc.parts.append("<h2>To compute it again</h2><p>This design file makes <code>crosslink "
                      "study --design FILE</code> compute the results above (SI "
                      "units).</p>")  # fmt: skip
     doc.parts.append(f"<pre>{e(design)}</pre>")
-    return doc.html()
+    text = doc.html()
+    step()
+    return text
+
+
+#: The steps a report's ``progress`` counts.
+REPORT_STEPS = 4
+
+
+def _steps(progress: Callable[[int, int], None] | None) -> Callable[[], None]:
+    """A function that reports one more of the :data:`REPORT_STEPS` steps done."""
+    done = [0]
+
+    def step() -> None:
+        done[0] += 1
+        if progress is not None:
+            progress(done[0], REPORT_STEPS)
+
+    return step
 
 
 def _check_common(link: Any, generated: Any, how: Any) -> None:

@@ -11,16 +11,17 @@ time; its last result of each kind stays on the page.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import operator
 from collections.abc import Callable
 from typing import Any
 
 import pandas as pd
 import streamlit as st
-from streamlit import runtime
-from streamlit.runtime.scriptrunner import get_script_run_ctx
 
 import crosslink
+import crosslink.cost
 from crosslink import allocate, gsa, optimise, plain, sweep
 from crosslink.export import table_csv
 from crosslink.figures import (
@@ -30,9 +31,10 @@ from crosslink.figures import (
     sections_figure,
     sobol_figure,
 )
+from crosslink.presets import example_section
 from crosslink.sections import SECTION_TYPES, Polygon
 
-from . import custom, jobs, style, views
+from . import custom, jobs, sessions, style, views
 from . import params as P
 from .sidebar import Inputs
 
@@ -57,6 +59,10 @@ OBJECTIVE_LABELS = {
 REQUIREMENTS = {"P(|e| ≤ ε) ≥ target": "probability", "worst-case MPD ≤ X": "mpd"}
 #: Sobol' base samples offered (powers of two; N (D + 2) runs).
 SOBOL_SAMPLES = tuple(2**k for k in range(8, 17))
+#: Designs per batched chunk of the page's sweeps.
+SWEEP_CHUNK = 128
+#: The allocation's choices of confirming Monte Carlo samples.
+CONFIRM_SAMPLES = (10_000, 30_000, 100_000)
 #: Designs per family offered to the sweep.
 SWEEP_DESIGNS = (32, 64, 128, 256, 512, 1024, 2048)
 
@@ -98,31 +104,44 @@ def context(inputs: Inputs) -> Context:
 
 # -- the run in progress ---------------------------------------------------------------------
 def _busy() -> bool:
-    return st.session_state.get(JOB) is not None
+    """Whether this session has a long run going (a Design run, or the sidebar's report)."""
+    return st.session_state.get(JOB) is not None or jobs.owned(sessions.session_id()) is not None
 
 
-def _session_id() -> str:
-    """The id of the session running the page ("" outside a running server)."""
-    ctx = get_script_run_ctx()
-    return ctx.session_id if ctx is not None else ""
+def _advice(what: str, values: Any, cost_of: Callable[[Any], crosslink.cost.Cost]
+            ) -> Callable[[float], str]:  # fmt: skip
+    """What would fit a limit: the largest of ``values`` whose cost does, or the sidebar's."""
+
+    def fits(limit: float) -> str:
+        fitting = [v for v in values if cost_of(v).seconds <= limit]
+        if fitting:
+            return f"at most {fitting[-1]:,} {what}"
+        return "a shorter motion time or a looser solver preset (the sidebar)"
+
+    return fits
 
 
-def _alive(session_id: str) -> bool:
-    """Whether the server still has that session (a closed or reloaded tab's is gone)."""
-    return not runtime.exists() or runtime.get_instance().is_active_session(session_id)
-
-
-def _start(job: jobs.Job) -> None:
+def _start(job: jobs.Job, cost: crosslink.cost.Cost, fits: Callable[[float], str]) -> None:
     """Queue the run (from a form's submit): the page's panel then shows its progress.
 
-    The run carries this session's id, so a second submission racing the first (a double
-    click) gets the same run back, and a run whose tab was closed is stopped.
+    Admitted first by its cost estimate: a run estimated to take longer than a design run
+    may (:func:`dashboard.jobs.time_limit`) is not started, and its outcome says so and
+    what would fit (``fits(limit)``, the page's own advice). The run carries this
+    session's id, so a second submission racing the first (a double click) gets the same
+    run back, and a run whose tab was closed is stopped.
     """
     if _busy():
         return
-    jobs.watch_sessions(_alive)
+    limit = jobs.time_limit()
+    if cost.seconds > limit:
+        st.session_state.setdefault(RESULTS, {})[job.kind] = dataclasses.replace(
+            job, state=jobs.FAILED, error=f"not started: it would take up to about "
+            f"{cost.seconds:.0f} s ({cost.runs:,} runs), more than the {limit:g} s a design "
+            f"run may take on this server. What would fit: {fits(limit)}.")  # fmt: skip
+        return
+    jobs.watch_sessions(sessions.alive)
     try:
-        st.session_state[JOB] = jobs.submit(dataclasses.replace(job, owner=_session_id()))
+        st.session_state[JOB] = jobs.submit(dataclasses.replace(job, owner=sessions.session_id()))
     except jobs.JobRefused as err:
         st.session_state.setdefault(RESULTS, {})[job.kind] = dataclasses.replace(
             job, state=jobs.FAILED, error=str(err)
@@ -255,10 +274,16 @@ def sobol_tab(ctx: Context) -> None:
         control = "tangent" if tangent else "none"
         label = (f"Sobol' indices of {style.name(name)}, N = {n:,}"
                  + (", tangent control" if tangent else ", plain"))  # fmt: skip
+        section = ctx.sections[name]
+
+        def sobol_cost(samples: int) -> crosslink.cost.Cost:
+            return crosslink.cost.sobol_cost(section, ctx.case, samples, ctx.options, control)
+
         _start(jobs.Job("sobol", label, gsa.link_sobol,
-                        (ctx.sections[name], ctx.case, int(n), int(seed), ctx.options, name),
-                        inputs=(ctx.key(name), label, name),
-                        kwargs={"control": control}))  # fmt: skip
+                        (section, ctx.case, int(n), int(seed), ctx.options, name),
+                        inputs=(ctx.key(name), label, name), kwargs={"control": control}),
+               sobol_cost(int(n)),
+               _advice("base samples N", SOBOL_SAMPLES, sobol_cost))  # fmt: skip
         st.rerun()
     study = _outcome("sobol", ctx)
     if study is None:
@@ -332,13 +357,20 @@ def optimise_tab(ctx: Context) -> None:
         else:
             label = (f"Optimum {SECTION_TYPES[family].label} for "
                      f"{OBJECTIVE_LABELS[objective]}")  # fmt: skip
+            start = example_section(family)
+            members = int(population) * len(start.dimension_names())
+
+            def optimise_cost(g: int) -> crosslink.cost.Cost:  # a generation is one batch
+                return crosslink.cost.designs_cost(start, ctx.case, members, g + 1, ctx.options)
+
             _start(jobs.Job(
                 "optimise", label, optimise.optimise_section,
                 (family, ctx.case, objective, cons, ctx.options),
                 {"epsilon": eps / MM if objective == "miss" else None,
                  "generations": int(generations), "population": int(population)},
                 inputs=(ctx.key(), label, None),
-            ))  # fmt: skip
+            ), optimise_cost(int(generations)),
+                _advice("generations", range(1, int(generations)), optimise_cost))  # fmt: skip
             st.rerun()
     result = _outcome("optimise", ctx)
     if result is None:
@@ -382,7 +414,7 @@ def pareto_study(
 ) -> tuple[sweep.SweepResult, pd.DataFrame]:  # fmt: skip
     """A one-case sweep and the paper's six on the same measures (a design run's task)."""
     result = sweep.sweep_designs(families, designs, {"case": case}, options=options, area=area,
-                                 chunk=128, progress=progress)  # fmt: skip
+                                 chunk=SWEEP_CHUNK, progress=progress)  # fmt: skip
     paper = optimise.evaluate_designs(dict(crosslink.PAPER_SECTIONS), case, options)
     return result, paper
 
@@ -424,10 +456,19 @@ def pareto_tab(ctx: Context) -> None:
                      icon=":material/warning:")  # fmt: skip
         else:
             label = f"Sweep of {len(families)} families × {designs} designs"
+
+            def sweep_cost(n: int) -> crosslink.cost.Cost:  # chunks of SWEEP_CHUNK designs
+                chunks = [crosslink.cost.designs_cost(example_section(f), ctx.case,
+                                                      min(n, SWEEP_CHUNK), -(-n // SWEEP_CHUNK),
+                                                      ctx.options) for f in families]  # fmt: skip
+                return functools.reduce(operator.add, chunks)
+
             _start(jobs.Job("sweep", label, pareto_study,
                             (list(families), int(designs), ctx.case, ctx.options,
                              ctx.area if equal else None),
-                            inputs=(ctx.key(), label, None), kwargs={}))  # fmt: skip
+                            inputs=(ctx.key(), label, None), kwargs={}),
+                   sweep_cost(int(designs)),
+                   _advice("designs per family", SWEEP_DESIGNS, sweep_cost))  # fmt: skip
             st.session_state["design_sweep_axes"] = (x, y)
             st.rerun()
     outcome = _outcome("sweep", ctx)
@@ -515,7 +556,7 @@ def allocate_tab(ctx: Context) -> None:
                                 format="%.4f", key="design_alloc_min")  # fmt: skip
         t_max = c2.number_input("Widest tolerance [%]", 0.001, 50.0, 5.0, 0.5,
                                 key="design_alloc_max")  # fmt: skip
-        samples = c3.select_slider("Confirming Monte Carlo samples", (10_000, 30_000, 100_000),
+        samples = c3.select_slider("Confirming Monte Carlo samples", CONFIRM_SAMPLES,
                                    value=100_000, key="design_alloc_samples")  # fmt: skip
         c1, c2 = st.columns([2, 1])
         requirement = c1.radio("Requirement", tuple(REQUIREMENTS), horizontal=True,
@@ -556,7 +597,15 @@ def allocate_tab(ctx: Context) -> None:
                                (ctx.sections[name], ctx.case, eps / MM, float(target),
                                 ctx.options), {**common, "samples": int(samples)},
                                inputs=(ctx.key(name), label, name))  # fmt: skip
-            _start(job)
+            section = ctx.sections[name]
+            mpd = REQUIREMENTS[requirement] == "mpd"
+
+            def allocation_cost(n: int | None) -> crosslink.cost.Cost:
+                return crosslink.cost.allocation_cost(section, ctx.case, n, ctx.options)
+
+            _start(job, allocation_cost(None if mpd else int(samples)),
+                   _advice("confirming samples", () if mpd else CONFIRM_SAMPLES,
+                           allocation_cost))  # fmt: skip
             st.rerun()
     result = _outcome("allocate", ctx)
     if result is None:

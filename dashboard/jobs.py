@@ -483,6 +483,35 @@ def _tick() -> None:
                 _running.append(job)
 
 
+def owned(owner: str) -> Job | None:
+    """The run ``owner`` has queued or running, if any (one run at a time per session)."""
+    if not owner:
+        return None
+    with _lock:
+        return next((job for job in (*_running, *_queue) if job.owner == owner), None)
+
+
+def run_and_wait(job: Job, poll: float = 0.2) -> Any:
+    """Submit ``job``, wait for its end and return its result (for a download's builder).
+
+    Raises
+    ------
+    JobRefused
+        If the queue is full, or ``job.owner`` already has a run queued or running (one
+        long computation per session at a time).
+    RuntimeError
+        If the run fails or is stopped, with its reason.
+    """
+    got = submit(job)
+    if got is not job:
+        raise JobRefused(f"this session already has a run going ({got.label}); one at a time")
+    while job.poll() not in ENDED:
+        time.sleep(poll)
+    if job.state != DONE:
+        raise RuntimeError(f"{job.label}: {job.error}")
+    return job.result
+
+
 def running() -> int:
     """How many design runs are running now (for the page and the tests)."""
     with _lock:

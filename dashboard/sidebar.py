@@ -587,39 +587,65 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
 
 
 def _report_button(box: Any, inputs: Inputs) -> None:
-    """One click: the HTML report of these settings (built in a worker when clicked).
+    """One click: the HTML report of these settings, built as a long run of this session.
 
     The report is :func:`crosslink.report.study_report`'s, as ``crosslink report`` makes it,
-    with the address that reopens these settings.
+    with the address that reopens these settings. Like every computation a page starts, it
+    is admitted by its cost estimate first (the page's own refusal, said under the button);
+    it runs in the lane of the long runs (:mod:`dashboard.jobs`: a process of its own, at a
+    lower priority, so that no session's sliders wait behind it), one per session at a time.
     """
-    ready = inputs.ready
-    why = "" if ready else "Fix the setting marked below first."
+    from dashboard import jobs, sessions
+
     link = None
     base = st.context.url
     if base:
         query = urllib.parse.urlencode(st.query_params.to_dict())
         link = base + ("?" + query if query else "")
     sections, case, options, arm = dict(inputs.sections), inputs.case, inputs.options, inputs.arm
+    why = "" if inputs.ready else "Fix the setting marked below first."
+    owner = sessions.session_id()
+    if not why and (busy := jobs.owned(owner)) is not None:
+        why = (f"Your run ({busy.label}) is still going: one long computation per session at "
+               "a time.")  # fmt: skip
+    if not why and arm is None:
+        assert case is not None  # ready
+        assert options is not None
+        try:
+            cost = crosslink.cost.report_cost(sections, {case_label(case): case}, options)
+        except crosslink.CrosslinkError:
+            cost = None  # the page says why the study cannot run
+        if cost is not None and cost.seconds > P.BUDGET:
+            why = (f"Not available: the report would take up to about {cost.seconds:.0f} s "
+                   f"({cost.runs:,} runs, its study and the paper's), more than the "
+                   f"{P.BUDGET:g} s this shared server gives one computation; the page says "
+                   "what would fit.")  # fmt: skip
 
     def build() -> str:
-        from dashboard import workers
-
         assert case is not None  # ready
         assert options is not None
         how = "the crosslink dashboard"
+        jobs.watch_sessions(sessions.alive)
         if arm is not None:  # link 1 takes each section, as Explore compares them
             first = next(iter(sections.values()))
-            return workers.run(arm_report, arm.arm(first, case, options), arm.motion(case),
-                               options, arm.control, sections, 1, link=link, how=how)  # fmt: skip
-        return workers.run(study_report, sections, {case_label(case): case}, options,
-                           link=link, how=how)  # fmt: skip
+            job = jobs.Job("report", "the report", arm_report,
+                           (arm.arm(first, case, options), arm.motion(case), options,
+                            arm.control, sections, 1),
+                           {"link": link, "how": how}, owner=owner)  # fmt: skip
+        else:
+            job = jobs.Job("report", "the report", study_report,
+                           (sections, {case_label(case): case}, options),
+                           {"link": link, "how": how}, owner=owner)  # fmt: skip
+        return jobs.run_and_wait(job)
 
     box.download_button(
         "Report of these settings (HTML)", data=build, file_name="crosslink-report.html",
-        mime="text/html", key="dl_report", on_click="ignore", disabled=not ready,
+        mime="text/html", key="dl_report", on_click="ignore", disabled=bool(why),
         icon=":material/description:", width="stretch",
         help=why or "A self-contained HTML file (about 5 MB) that opens offline: the sections, "
         "the case, every convention, the figures (interactive) and tables, the paper's findings, "
         "the design file and the link that reopens these settings. `crosslink report` makes the "
         "same from the command line.",
     )  # fmt: skip
+    if why and inputs.ready:
+        box.caption(why)

@@ -79,3 +79,36 @@ def test_sensitivity_needs_no_integration_at_any_motion_time():
     assert not at.exception
     assert not at.error, [e.value for e in at.error]
     assert len(at.dataframe) == 1
+
+
+def _report_button(at: AppTest):
+    [button] = [b for b in at.sidebar.get("download_button") if b.proto.label.startswith("Report")]
+    return button.proto
+
+
+@pytest.mark.parametrize("path", ["pages/explore.py", "pages/sensitivity.py", "app.py"])
+def test_the_report_of_settings_a_page_refuses_is_refused_too(path):
+    """Issue 24: Explore refused these settings, but "Report of these settings" ran them with
+    no budget check in the two-process pool (four sessions doing so made a fifth session's
+    slider move take 17 s)."""
+    at = page(path, TINY_LIGHT_LINK)
+    assert not at.exception
+    button = _report_button(at)
+    assert button.disabled
+    assert button.help.startswith("Not available: the report would take up to about")
+    assert any(c.value.startswith("Not available: the report") for c in at.sidebar.caption)
+
+
+def test_the_report_of_settings_that_fit_is_offered():
+    at = page("pages/explore.py", {})
+    button = _report_button(at)
+    assert not button.disabled and "self-contained HTML" in button.help
+
+
+def test_a_session_with_a_run_going_is_offered_no_second_one(monkeypatch):
+    from dashboard import jobs
+
+    monkeypatch.setattr(jobs, "owned", lambda owner: jobs.Job("sobol", "Sobol' indices", int))
+    at = page("pages/explore.py", {})
+    button = _report_button(at)
+    assert button.disabled and "one long computation per session at a time" in button.help

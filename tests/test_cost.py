@@ -156,3 +156,48 @@ def test_count_evaluations_counts_what_the_solver_calls(monkeypatch):
     with dynamics.count_evaluations() as outside:
         pass
     assert outside == []
+
+
+# -- the long runs' costs (issue 24: every computation a page can start is admitted) ----------
+
+HT = crosslink.PAPER_SECTIONS["hollow_trapezoid"]
+CASE1 = crosslink.PAPER_CASES[1]
+
+
+def test_a_report_costs_its_study_and_the_paper_s():
+    both = cost.report_cost({"a": HT}, [CASE1])
+    own, paper = cost.study_cost({"a": HT}, [CASE1]), cost.study_cost(None, None)
+    # 2^6 corners and the nominal run; the paper's 672 runs and its 24 nominal ones
+    assert both.runs == own.runs + paper.runs == 65 + 696
+    assert both.seconds == pytest.approx(own.seconds + paper.seconds, rel=1e-12)
+
+
+@pytest.mark.parametrize("control", ["tangent", "none"])
+def test_a_sobol_analysis_costs_its_runs_in_its_batches(control, count_evaluations):
+    from crosslink import gsa
+
+    d = 6  # a, b, h, t, the link length, the torque error
+    estimate = cost.sobol_cost(HT, CASE1, 256, control=control)
+    assert estimate.runs == 256 * (d + 2) + (2 * d + 1) * (control == "tangent")
+    study = gsa.link_sobol(HT, CASE1, 256, 0, control=control)
+    assert study.runs == estimate.runs  # the model's runs, as the study counts them
+    # an upper estimate of the solver's work: the tangent's own sample costs no run
+    assert sum(count_evaluations) <= estimate.evaluations
+
+
+def test_an_optimiser_s_generations_and_a_sweep_s_chunks_cost_their_designs():
+    one = cost.study_cost([HT], [CASE1])
+    batch = cost.designs_cost(HT, CASE1, 40, 3)
+    single = cost.Cost.of_batch(40 * one.runs, one.stiffness, crosslink.StudyOptions().solver)
+    assert batch.runs == 3 * 40 * 65  # 2^6 corners and the nominal run per design
+    assert batch.seconds == pytest.approx(3 * (single.seconds + 40 * cost.DESIGN_SECONDS),
+                                          rel=1e-12)  # fmt: skip
+
+
+def test_an_allocation_costs_its_confirmation_or_its_worst_case_iterations():
+    d = 6
+    by_mpd = cost.allocation_cost(HT, CASE1)
+    assert by_mpd.runs == cost.MPD_ALLOCATION_ITERATIONS * (d + 1) * (2**d + 1)
+    by_probability = cost.allocation_cost(HT, CASE1, 10_000)
+    confirm = cost.method_cost(HT, CASE1, "monte-carlo", 10_000)
+    assert by_probability.runs == 2 * confirm.runs + (d + 1)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import time
 from pathlib import Path
 
@@ -12,6 +13,7 @@ import pytest
 from streamlit.testing.v1 import AppTest
 
 import crosslink
+import crosslink.cost
 from crosslink import allocate, figures, gsa, optimise, plain, sweep
 from crosslink.errors import InvalidParameterError
 from dashboard import custom, design, jobs, views
@@ -354,3 +356,40 @@ def test_an_objective_the_equal_area_fixes_is_refused_at_the_form(one_slot, obje
     assert any(f"The {objective} is the same for every design at equal area" in e.value
                for e in at.error), [e.value for e in at.error]  # fmt: skip
     assert design.JOB not in at.session_state  # no run was started
+
+
+def test_a_run_estimated_past_the_limit_is_not_started_and_says_what_fits(monkeypatch):
+    """Issue 24 item 4: every run a page can start goes through the cost estimate first."""
+    monkeypatch.setenv(jobs.LIMIT_ENV, "1")
+    at = _design()
+    at.select_slider(key="design_sobol_samples").set_value(65536)
+    at.button[0].click().run()
+    assert design.JOB not in at.session_state  # nothing was started
+    job = at.session_state[design.RESULTS]["sobol"]
+    assert job.state == jobs.FAILED and jobs.running() == 0
+    [error] = [e.value for e in at.error]
+    assert "not started: it would take up to about" in error
+    assert "more than the 1 s a design run may take" in error
+    n = int(re.search(r"at most ([\d,]+) base samples N", error).group(1).replace(",", ""))
+    assert crosslink.cost.sobol_cost(SECTION, CASE, n).seconds <= 1.0
+    assert crosslink.cost.sobol_cost(SECTION, CASE, 2 * n).seconds > 1.0
+
+
+@pytest.mark.parametrize(("question", "button", "field", "value"), [
+    ("Best dimensions", "Run the optimiser", "design_opt_gen", 200),
+    ("Pareto front", "Run the sweep", "design_sweep_designs", 4096),
+    ("How loose", "Allocate the tolerances", None, None),
+])  # fmt: skip
+def test_every_design_run_is_admitted_by_its_estimate(monkeypatch, question, button, field,
+                                                      value):  # fmt: skip
+    monkeypatch.setenv(jobs.LIMIT_ENV, "1")
+    at = _design({"question": question})
+    if field == "design_opt_gen":
+        at.number_input(key=field).set_value(value)
+    elif field is not None:
+        at.select_slider(key=field).set_value(value)
+    form = {"Run the optimiser": "design_opt_form", "Run the sweep": "design_sweep_form",
+            "Allocate the tolerances": "design_alloc_form"}[button]  # fmt: skip
+    at.button(key=f"FormSubmitter:{form}-{button}").click().run()
+    assert design.JOB not in at.session_state and jobs.running() == 0
+    assert any("not started: it would take up to about" in e.value for e in at.error)
