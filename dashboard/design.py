@@ -103,9 +103,24 @@ def context(inputs: Inputs) -> Context:
 
 
 # -- the run in progress ---------------------------------------------------------------------
+def _current() -> jobs.Job | None:
+    """The session's long run (a Design run, or the sidebar's report), as the server has it.
+
+    The server's record is the truth: a run submitted by a script run that a second click
+    interrupted before it kept the run in the session (a double click) is found here, and
+    kept, so the page shows it with its progress and its Stop.
+    """
+    job = st.session_state.get(JOB)
+    if job is None:
+        job = jobs.owned(sessions.session_id())
+        if job is not None:
+            st.session_state[JOB] = job
+    return job
+
+
 def _busy() -> bool:
     """Whether this session has a long run going (a Design run, or the sidebar's report)."""
-    return st.session_state.get(JOB) is not None or jobs.owned(sessions.session_id()) is not None
+    return _current() is not None
 
 
 def _advice(what: str, values: Any, cost_of: Callable[[Any], crosslink.cost.Cost]
@@ -149,14 +164,14 @@ def _start(job: jobs.Job, cost: crosslink.cost.Cost, fits: Callable[[float], str
 
 
 def _stop() -> None:
-    job = st.session_state.get(JOB)
+    job = _current()
     if job is not None:
         job.stop()
 
 
 def _progress() -> None:
     """The run in progress: a bar, the time, a stop button; at its end, the whole page."""
-    job: jobs.Job | None = st.session_state.get(JOB)
+    job = _current()
     if job is None:
         return
     state = job.poll()

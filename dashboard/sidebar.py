@@ -605,7 +605,8 @@ def _report_button(box: Any, inputs: Inputs) -> None:
     sections, case, options, arm = dict(inputs.sections), inputs.case, inputs.options, inputs.arm
     why = "" if inputs.ready else "Fix the setting marked below first."
     owner = sessions.session_id()
-    if not why and (busy := jobs.owned(owner)) is not None:
+    busy = jobs.owned(owner)
+    if not why and busy is not None:
         why = (f"Your run ({busy.label}) is still going: one long computation per session at "
                "a time.")  # fmt: skip
     if not why and arm is None:
@@ -647,5 +648,5 @@ def _report_button(box: Any, inputs: Inputs) -> None:
         "the design file and the link that reopens these settings. `crosslink report` makes the "
         "same from the command line.",
     )  # fmt: skip
-    if why and inputs.ready:
+    if why and inputs.ready and busy is None:  # the run's own progress says why it waits
         box.caption(why)
