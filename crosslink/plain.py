@@ -47,15 +47,16 @@ FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
 def markdown(text: object) -> str:
     r"""``text`` as markdown that renders as these characters, on one line.
 
-    What is rendered is ``text`` with its control characters as spaces and the invisible
-    :data:`JOINER` beside every ``:``, ``@`` and ``.``.
+    What is rendered is ``text`` with its control characters as spaces, without leading or
+    trailing spaces (four would start a code block; markdown drops them anyway), and with
+    the invisible :data:`JOINER` beside every ``:``, ``@`` and ``.``.
 
     >>> print(markdown("[a](x) **b**"))
     \[a\]\(x\) \*\*b\*\*
     >>> markdown("www.a@b:c") == "www\u2060\\.a\\@\u2060b\\:\u2060c"
     True
     """
-    escaped = _PUNCTUATION.sub(r"\\\1", _CONTROL.sub(" ", str(text)))
+    escaped = _PUNCTUATION.sub(r"\\\1", _CONTROL.sub(" ", str(text)).strip(" "))
     return _PARTED.sub(lambda m: m[1] + JOINER if m[1] else JOINER + m[2], escaped)
 
 

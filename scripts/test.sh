@@ -7,8 +7,13 @@
 #   - nginx for the deployment test (tests/test_deploy.py replays deploy/nginx/ in front of
 #     two crosslink servers): Debian's package. Without it that test FAILS.
 # Usage: bash scripts/test.sh [pytest arguments]
+#   With no arguments: the fast lane (pytest -m "not slow", on every core) and then the slow
+#   lane (real browsers, servers, thousands of fuzzed inputs), each printing its slowest
+#   tests, and the time of every step. With arguments: pytest with them, once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+started=$SECONDS
+step() { printf '\n== %s (%d s so far)\n' "$1" "$((SECONDS - started))"; }
 
 if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/sbin/nginx ]; then
   if [ "$(id -u)" = 0 ]; then
@@ -25,12 +30,24 @@ if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/sbin/nginx ]; then
   fi
 fi
 
+step "install"
 python3 -m venv .venv
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet -r requirements-dev.txt -e .
+step "ruff and pyright"
 .venv/bin/python -m ruff check .
 .venv/bin/pyright
+step "the documentation site"
 # the documentation site, warnings as errors, every gallery example run (docs/examples/)
 rm -rf docs/_build docs/auto_examples docs/sg_execution_times.rst
 MPLBACKEND=Agg .venv/bin/sphinx-build -W --keep-going -q -b html docs docs/_build/html
-.venv/bin/python -m pytest "$@"
+if [ "$#" -gt 0 ]; then
+  step "pytest $*"
+  .venv/bin/python -m pytest "$@"
+else
+  step "the fast lane: pytest -m 'not slow' -n auto"
+  .venv/bin/python -m pytest -m "not slow" -n auto --durations=15
+  step "the slow lane: pytest -m slow"
+  .venv/bin/python -m pytest -m slow --durations=15
+fi
+step "done"

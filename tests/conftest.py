@@ -18,3 +18,16 @@ def _stop_the_workers():
     from dashboard import workers
 
     workers.shutdown()
+
+
+#: Test files whose every test is slow: real browsers and servers, nginx in front of two,
+#: every page over random settings (the fast lane has each page's smoke test).
+SLOW_FILES = ("tests/browser/", "tests/test_deploy.py", "tests/test_pages_fuzz.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark the real-browser and deployment tests ``slow`` (the fast lane leaves them out)."""
+    for item in items:
+        path = item.nodeid.split("::", 1)[0]
+        if path.startswith(SLOW_FILES):
+            item.add_marker(pytest.mark.slow)

@@ -257,6 +257,7 @@ def test_options_allocate_would_ignore_are_refused(capsys):
 
 
 # -- the MPD requirement -------------------------------------------------------------------------
+@pytest.mark.slow
 def test_the_mpd_of_the_reference_bands_is_the_study_s():
     a = al.allocate_for_mpd(SECTION, CASE, 1e-4)
     study = crosslink.run_study({"hollow_trapezoid": SECTION}, [1]).results[0]
@@ -336,6 +337,7 @@ def test_an_mpd_allocation_takes_a_paper_case_by_its_number():
     assert by_number.case_name == "3"
 
 
+@pytest.mark.slow
 def test_a_heavy_weight_is_allocated_not_ignored():
     """Review finding: with r weighted 10⁴ SLSQP stopped at its start (the objective was of
     order 10⁷) and the reference bands came back as the allocation, at the reference cost."""
@@ -382,6 +384,7 @@ def test_a_bad_target_on_the_command_line_is_one_line(capsys):
     assert err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_a_dimension_s_weight_applies_to_the_sections_that_have_it(tmp_path):
     """Review finding: --weight t=2 failed for a second section without a t, after the
     first had run, and there was no way to weigh one section's t."""

@@ -529,6 +529,7 @@ def test_the_one_link_arm_looks_as_it_does_today():
     assert "section" in at.dataframe[0].value.columns
 
 
+@pytest.mark.slow
 def test_three_links_and_pd_from_the_url():
     query = {"links": "3", "l2_sec": "hollow_circle", "l3_len": "0.25", "q3": "-20",
              "control": "pd", "bw": "8"}  # fmt: skip

@@ -240,6 +240,7 @@ WORST_MEMORY = ["study", "--solver", "RK23", "--rtol", "1e-13", "--atol", "1e-30
 PEAK_RSS_BOUND = 500e6
 
 
+@pytest.mark.slow
 def test_the_worst_memory_case_stays_bounded_and_stops_with_a_clear_error():
     import subprocess
     import sys

@@ -134,6 +134,7 @@ def test_the_plain_estimates_converge_at_2_to_the_14():
     assert distance.control_samples == 0 and study.runs == 2**14 * 8
 
 
+@pytest.mark.slow
 def test_the_tangent_control_estimates_the_plain_indices():
     """The control moves no index, only its interval: against plain estimates at 16 times N
     (independent points), every index agrees within twice the two intervals added (each is

@@ -106,6 +106,7 @@ def test_a_killed_server_s_workers_and_runs_are_gone_within_5_s():
             os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT])
 def test_a_clean_stop_ends_everything_quietly_and_removes_the_runs_folder(how):
     proc = _server("run")
@@ -120,6 +121,7 @@ def test_a_clean_stop_ends_everything_quietly_and_removes_the_runs_folder(how):
     assert not any(f.exists() for f in folders)
 
 
+@pytest.mark.slow
 def test_a_script_that_ends_leaves_nothing_behind():
     proc = _server("end")
     family = children_of(proc.pid)

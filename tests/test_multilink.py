@@ -48,6 +48,7 @@ ARMS = [(("hollow_trapezoid", "i_beam"), (1.0, -0.5)),
         (("tee", "solid_circle", "angle"), (0.8, 0.4, -0.3))]  # fmt: skip
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("kinds", "targets"), ARMS)
 @pytest.mark.parametrize("control", [ml.Control(), ml.Control("pd", bandwidth=20.0)])
 def test_the_batch_agrees_with_a_per_run_solve_ivp(kinds, targets, control):
@@ -276,6 +277,7 @@ def test_a_history_refuses_bad_input(kwargs, expected):
     assert expected in str(err.value)
 
 
+@pytest.mark.slow
 def test_the_animation_draws_every_link_of_every_run():
     from crosslink.figures import arm_motion_figure, planar_arm_animation
 

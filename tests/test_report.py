@@ -117,6 +117,7 @@ def test_a_report_given_the_wrong_thing_says_what_it_wants(kwargs, needle):
         study_report(**{"cases": [1], **kwargs})
 
 
+@pytest.mark.slow
 def test_an_arm_design_gets_its_report_from_the_command_line(tmp_path):
     out = tmp_path / "arm.html"
     argv = ["report", "--design", "examples/two_link_arm.toml", "--out", str(out)]
@@ -130,6 +131,7 @@ def test_an_arm_design_gets_its_report_from_the_command_line(tmp_path):
     assert design.arm is not None  # the file that computes it again
 
 
+@pytest.mark.slow
 def test_an_arm_report_of_the_api_and_of_the_cli_agree(tmp_path):
     from crosslink.designfile import load_design
     from crosslink.report import arm_report

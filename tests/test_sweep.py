@@ -35,6 +35,7 @@ def serial():
     return sw.sweep_designs(**SMALL)
 
 
+@pytest.mark.slow
 def test_dask_and_serial_sweeps_give_identical_csvs(cluster, serial):
     """Issue 14: the same CSV from this process, a client, and a scheduler's address."""
     c, client = cluster
@@ -186,6 +187,7 @@ def test_a_chunk_gives_the_same_numbers_whatever_the_blas_threads():
     assert table_csv(two) == table_csv(one)
 
 
+@pytest.mark.slow
 def test_a_local_cluster_does_not_run_the_parent_s_main_script(tmp_path, monkeypatch):
     """Regression: after Streamlit's AppTest (or in a Streamlit server) ``__main__`` is a page
     script, which each spawned Dask worker imported again and ran; in the full suite the
@@ -256,6 +258,7 @@ def test_options_a_sweep_would_ignore_are_refused(args, needle, capsys):
 
 
 # -- the other batched work on Dask: Sobol' scramblings, optimiser generations ----------------
+@pytest.mark.slow
 def test_sobol_indices_on_dask_equal_the_serial_ones():
     from crosslink import gsa
 
@@ -265,6 +268,7 @@ def test_sobol_indices_on_dask_equal_the_serial_ones():
     assert dask.frame().equals(serial.frame())
 
 
+@pytest.mark.slow
 def test_an_optimisation_on_dask_finds_the_serial_optimum_to_the_last_digit():
     from crosslink import optimise
 
@@ -325,6 +329,7 @@ def test_a_bad_scheduler_or_chunk_on_the_command_line_is_one_line(capsys, argv, 
     assert err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_sobol_on_the_command_line_gives_the_same_csv_on_dask(capsys):
     argv = ["sobol", "--sections", "hollow_circle", "--cases", "1", "--samples", "64",
             "--seed", "5", "--out", "-"]  # fmt: skip
@@ -334,6 +339,7 @@ def test_sobol_on_the_command_line_gives_the_same_csv_on_dask(capsys):
     assert capsys.readouterr().out == serial
 
 
+@pytest.mark.slow
 def test_a_listener_that_is_not_dask_is_refused_in_bounded_time(monkeypatch):
     """Review finding: an HTTP server (or any silent port) at --scheduler hung for ever,
     Dask's own timeout notwithstanding."""
