@@ -20,14 +20,14 @@ from scipy.integrate import solve_ivp
 
 import crosslink
 from crosslink.propagation import _distribution, propagate
-from crosslink.study import StudyOptions, _prepare
+from crosslink.study import StudyOptions, prepare_runs
 from crosslink.trajectory import normalised_acceleration, normalised_position
 
 
 def per_sample_loop(section, case, n: int) -> float:
     """Seconds per sample of one solve_ivp call per Monte Carlo sample."""
     opts = StudyOptions()
-    group = _prepare("s", section, "1", case, opts)
+    group = prepare_runs("s", section, "1", case, opts)
     mean, sigma = _distribution(group, opts)
     values = mean + sigma * np.random.default_rng(0).standard_normal((n, len(mean)))
     c = group.coefficients(values, opts)

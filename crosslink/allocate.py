@@ -44,7 +44,7 @@ from .case import Case
 from .errors import InvalidParameterError, NoSolutionError, check_number, check_progress
 from .propagation import _distribution, _jacobian, normalise_seed, probability_within
 from .sections import Section
-from .study import StudyOptions, _options
+from .study import StudyOptions, options_from
 
 __all__ = [
     "MAX_CONFIRM_SAMPLES",
@@ -341,7 +341,7 @@ def allocate_tolerances(
                                     hint)  # fmt: skip
     check_progress(progress)
     rng = normalise_seed(seed)
-    opts = _options(options, {})
+    opts = options_from(options, {})
     group, model = _link_model(section, case, opts, name)
 
     def report(done: int) -> None:
@@ -542,7 +542,7 @@ def allocate_for_mpd(
     t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
     t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
     check_progress(progress)
-    opts = _options(options, {})
+    opts = options_from(options, {})
     group, _ = _link_model(section, case, opts, name)
     names = tuple(group.names)
     c = _check_weights(weights, names)

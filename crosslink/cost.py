@@ -154,12 +154,12 @@ def study_cost(sections: Any = None, cases: Any = None, options: Any = None,
 
     Builds the runs' coefficients (milliseconds) but integrates nothing.
     """
-    from .study import _options, _prepare, _resolve_cases, _resolve_sections
+    from .study import options_from, prepare_runs, resolve_cases, resolve_sections
 
-    opts = _options(options, overrides)
-    groups = [_prepare(name, s, case_name, case, opts)
-              for case_name, case in _resolve_cases(cases)
-              for name, s in _resolve_sections(sections)]  # fmt: skip
+    opts = options_from(options, overrides)
+    groups = [prepare_runs(name, s, case_name, case, opts)
+              for case_name, case in resolve_cases(cases)
+              for name, s in resolve_sections(sections)]  # fmt: skip
     runs = sum(len(g.coeffs.C) for g in groups)
     return Cost.of_batch(runs, max(_stiffness(g.coeffs) for g in groups), opts.solver)
 
@@ -179,9 +179,9 @@ def _times(cost: Cost, k: int) -> Cost:
 
 def _parameters(section: Section, case: Case, options: Any) -> int:
     """How many uncertain parameters the section's study has in this case."""
-    from .study import _options, _prepare
+    from .study import options_from, prepare_runs
 
-    return len(_prepare("s", section, "c", case, _options(options, {})).names)
+    return len(prepare_runs("s", section, "c", case, options_from(options, {})).names)
 
 
 def sobol_cost(section: Section, case: Case, samples: int, options: Any = None,
@@ -239,9 +239,9 @@ def allocation_cost(section: Section, case: Case, samples: int | None = None,
 
 
 def _solver(options: Any) -> SolverOptions:
-    from .study import _options
+    from .study import options_from
 
-    return _options(options, {}).solver
+    return options_from(options, {}).solver
 
 
 def history_cost(section: Section, case: Case, options: Any = None, **overrides: Any) -> Cost:
@@ -260,13 +260,13 @@ def method_cost(section: Section, case: Case, method: str = "monte-carlo",
     from scipy.stats import norm
 
     from .propagation import METHODS, _distribution
-    from .study import _options, _prepare, _resolve_cases, _resolve_sections
+    from .study import options_from, prepare_runs, resolve_cases, resolve_sections
 
     check_choice("method", method, METHODS)
-    opts = _options(options, overrides)
-    [(name, sec)] = _resolve_sections([section])
-    [(case_name, cas)] = _resolve_cases([case])
-    group = _prepare(name, sec, case_name, cas, opts)
+    opts = options_from(options, overrides)
+    [(name, sec)] = resolve_sections([section])
+    [(case_name, cas)] = resolve_cases([case])
+    group = prepare_runs(name, sec, case_name, cas, opts)
     n = len(group.names)
     if method == "worst-case":
         return Cost.of_batch(2**n, _stiffness(group.coeffs), opts.solver)

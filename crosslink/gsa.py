@@ -72,10 +72,10 @@ from .study import (
     LENGTH,
     YOUNGS,
     StudyOptions,
-    _options,
-    _prepare,
-    _resolve_cases,
-    _resolve_sections,
+    options_from,
+    prepare_runs,
+    resolve_cases,
+    resolve_sections,
 )
 from .tasks import one_blas_thread, run_tasks
 
@@ -538,9 +538,9 @@ def _link_model(
     section: Section, case: Case, options: StudyOptions, name: str | None
 ) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
     """The group of the one-link study and its model X → (distance, error x, error y, sag)."""
-    [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
-    [(case_name, cas)] = _resolve_cases([case])
-    group = _prepare(label, sec, case_name, cas, options)
+    [(label, sec)] = resolve_sections({name or getattr(section, "kind", "section"): section})
+    [(case_name, cas)] = resolve_cases([case])
+    group = prepare_runs(label, sec, case_name, cas, options)
     l0, tf = options.link_length, cas.theta_final
     target = np.array([l0 * math.cos(tf), l0 * math.sin(tf)])
     n_dim = len(sec.dimension_names())
@@ -650,7 +650,7 @@ def link_sobol(
         As :func:`crosslink.run_study`.
     """
     start = time.perf_counter()
-    opts = _options(options, overrides)
+    opts = options_from(options, overrides)
     group, model = _link_model(section, case, opts, name)
     mean, sigma = _distribution(group, opts)
     if np.any(sigma <= 0):
@@ -688,7 +688,7 @@ def link_morris(
     From the band's lower to its upper edge, not to the worst-case corners (which
     ``worst_case_level`` moves).
     """
-    opts = _options(options, overrides)
+    opts = options_from(options, overrides)
     group, model = _link_model(section, case, opts, name)
     scale = group.nominal.copy()
     scale[-1] = 1.0  # the torque error is a fraction itself

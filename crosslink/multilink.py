@@ -54,7 +54,7 @@ from .propagation import (
 )
 from .sections import Section, in_plane_moments
 from .sensitivity import Sensitivity, inertia_sensitivity
-from .study import StudyOptions, Validity, _validity, run_study
+from .study import StudyOptions, Validity, run_study, validity_of
 from .trajectory import (
     MAX_MOTION_TIME,
     MIN_MOTION_TIME,
@@ -557,7 +557,7 @@ def _judge(
     reach = float(sum(link.length for link in arm.links))
     tip_angles = np.arctan2(positions[:, 1], positions[:, 0])
     unstable = ctrl.kind == "open-loop" and arm.gravity > 0
-    return _validity(levels, positions, tip_angles, opts.nonlinearity_limit, reach, unstable)
+    return validity_of(levels, positions, tip_angles, opts.nonlinearity_limit, reach, unstable)
 
 
 def _gains(

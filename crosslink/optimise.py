@@ -54,7 +54,7 @@ from .presets import PAPER_AREA, PAPER_SECTIONS, example_section
 from .propagation import probability_within, propagate
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
 from .sections.base import MAX_DIMENSION, MIN_DIMENSION
-from .study import StudyOptions, _options, _resolve_cases, run_study
+from .study import StudyOptions, options_from, resolve_cases, run_study
 from .tasks import connected, one_blas_thread, run_tasks
 
 __all__ = [
@@ -233,7 +233,7 @@ def evaluate_designs(
     [m], if given, adds ``miss`` = 1 − P(‖e‖ ≤ ε) from ``samples`` scrambled Sobol'
     points of the tolerances drawn with ``seed`` (the same draw for every section).
     """
-    opts = _options(options, {})
+    opts = options_from(options, {})
     rows = []
     for name, sec in sections.items():
         beam = beam_measures(sec, case, opts.link_length, opts.material, opts.density,
@@ -412,8 +412,8 @@ def optimise_section(
     if not isinstance(case, Case):  # a paper case by its number, as link_sobol takes it
         if isinstance(case, Mapping | list | tuple):
             raise InvalidParameterError("case", case, "a Case or a paper case's number")
-        [(_, case)] = _resolve_cases([case])
-    opts = _options(options, {})
+        [(_, case)] = resolve_cases([case])
+    opts = options_from(options, {})
     if objective in ("area", "mass") and cons.area is not None:  # both fixed by the area
         raise InvalidParameterError(
             "objective", objective, f"not {objective} at equal area (every design has the "

@@ -53,13 +53,13 @@ from .study import (
     LENGTH,
     StudyOptions,
     Validity,
-    _options,
-    _prepare,
-    _resolve_cases,
-    _resolve_sections,
     elastic_shift,
+    options_from,
+    prepare_runs,
+    resolve_cases,
+    resolve_sections,
+    validity_of,
 )
-from .study import _validity as validity_of
 
 if TYPE_CHECKING:
     from .multilink import ArmMethodResult  # which imports this module
@@ -388,13 +388,13 @@ def propagate(
         raise InvalidParameterError("unscented", unscented, "an UnscentedParameters")
     rng = normalise_seed(seed)
     start = time.perf_counter()
-    opts = _options(options, overrides)
-    [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
+    opts = options_from(options, overrides)
+    [(label, sec)] = resolve_sections({name or getattr(section, "kind", "section"): section})
     if case_name is None:
-        [(case_name, cas)] = _resolve_cases([case])
+        [(case_name, cas)] = resolve_cases([case])
     else:
-        [(_, cas)] = _resolve_cases({case_name: case})
-    group = _prepare(label, sec, case_name, cas, opts)
+        [(_, cas)] = resolve_cases({case_name: case})
+    group = prepare_runs(label, sec, case_name, cas, opts)
     l0, tf = opts.link_length, cas.theta_final
     target = (l0 * math.cos(tf), l0 * math.sin(tf))
     mean, sigma = _distribution(group, opts)

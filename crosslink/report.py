@@ -32,7 +32,7 @@ from .designfile import write_design
 from .errors import CrosslinkError, InvalidParameterError, check_progress
 from .paper import check_findings
 from .sections import Section
-from .study import StudyOptions, StudyResult, _options, run_study
+from .study import StudyOptions, StudyResult, options_from, run_study
 
 __all__ = ["CONVENTIONS", "REPORT_STEPS", "arm_report", "conventions_table", "results_table",
            "study_report"]
@@ -193,7 +193,7 @@ def study_report(
     if sections is not None and not isinstance(sections, Mapping):
         raise InvalidParameterError("sections", sections, "None (the paper's six) or a "
                                     "mapping of names to Sections")  # fmt: skip
-    opts = _options(options, {})
+    opts = options_from(options, {})
     result = run_study(None if sections is None else dict(sections), cases, opts)
     step()
     study_sections = {r.section_name: r.section for r in result.results}
@@ -293,7 +293,7 @@ def arm_report(
     _check_common(link, generated, how)
     check_progress(progress)
     step = _steps(progress)
-    opts = _options(options, {})
+    opts = options_from(options, {})
     ctrl = Control() if control is None else control
     design = write_arm_design(arm, motion, opts, ctrl, compare, compare_link)  # checks them
     if compare is None:

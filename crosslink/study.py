@@ -48,15 +48,21 @@ __all__ = [
     "MAX_DENSITY",
     "MAX_LINK_LENGTH",
     "CaseResult",
+    "LinkRuns",
     "RunHistory",
     "StudyOptions",
     "StudyResult",
     "Validity",
     "combined_warning",
+    "options_from",
     "parameter_names",
+    "prepare_runs",
+    "resolve_cases",
+    "resolve_sections",
     "run_history",
     "run_study",
     "sensitivity_table",
+    "validity_of",
 ]
 
 #: Longest accepted link [m].
@@ -419,19 +425,27 @@ def sensitivity_table(
     density and the payload, not on the motion, so no run is needed. Arguments as for
     :func:`run_study`.
     """
-    opts = _options(options, overrides)
+    opts = options_from(options, overrides)
     return _sensitivity_frame(
         (name, case.payload_mass,
          inertia_sensitivity(section, opts.link_length, opts.density, case.payload_mass,
                              opts.in_plane_axis, opts.include_length_sensitivity))
-        for _, case in _resolve_cases(cases) for name, section in _resolve_sections(sections)
+        for _, case in resolve_cases(cases) for name, section in resolve_sections(sections)
     )  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------
 
 
-def _resolve_sections(sections: Any) -> list[tuple[str, Section]]:
+def resolve_sections(sections: Any) -> list[tuple[str, Section]]:
+    """(name, section) pairs from what :func:`run_study` takes as ``sections``.
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown paper section, something that is not a section, a name given twice,
+        or no section.
+    """
     from .presets import PAPER_SECTIONS
 
     if sections is None:
@@ -467,7 +481,15 @@ def _resolve_sections(sections: Any) -> list[tuple[str, Section]]:
     return items
 
 
-def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
+def resolve_cases(cases: Any) -> list[tuple[str, Case]]:
+    """(name, case) pairs from what :func:`run_study` takes as ``cases``.
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown paper case, something that is not a case, a case given twice, or no
+        case.
+    """
     from .presets import PAPER_CASES, case_label
 
     if cases is None:
@@ -513,7 +535,14 @@ def _resolve_cases(cases: Any) -> list[tuple[str, Case]]:
     return items
 
 
-def _options(options: StudyOptions | None, overrides: Mapping[str, Any]) -> StudyOptions:
+def options_from(options: StudyOptions | None, overrides: Mapping[str, Any]) -> StudyOptions:
+    """``options`` (default :class:`StudyOptions`) with ``overrides`` of its fields.
+
+    Raises
+    ------
+    InvalidParameterError
+        For options that are not a StudyOptions, or an override that is not one of its fields.
+    """
     opts = StudyOptions() if options is None else options
     if not isinstance(opts, StudyOptions):
         raise InvalidParameterError("options", opts, "a StudyOptions")
@@ -527,8 +556,14 @@ def _options(options: StudyOptions | None, overrides: Mapping[str, Any]) -> Stud
 
 
 @dataclasses.dataclass(frozen=True)
-class _Group:
-    """The runs of one section in one case, before integration (last run nominal)."""
+class LinkRuns:
+    """The worst-case runs of one section in one case, before integration (:func:`prepare_runs`).
+
+    The one-link arm's own closed form: its parameters, nominal values and bands, the coded
+    levels and values of every run, the nominal arm's M11 [kg·m²] and G [N·m] (and its peak
+    torque [N·m] for the "peak" torque-error model), and the runs' coefficients of the
+    normalised forward dynamics, the nominal run last.
+    """
 
     section_name: str
     case_name: str
@@ -602,7 +637,10 @@ def _layout(
     return names, np.array([*nominal, 0.0]), (*bands, tol.torque)
 
 
-def _prepare(name: str, section: Section, case_name: str, case: Case, opts: StudyOptions) -> _Group:
+def prepare_runs(
+    name: str, section: Section, case_name: str, case: Case, opts: StudyOptions
+) -> LinkRuns:
+    """The worst-case runs of ``section`` in ``case`` under ``opts`` (:class:`LinkRuns`)."""
     tol = opts.tolerances
     names, nominal, bands = _layout(section, opts)
     levels = worst_case_levels(len(names))
@@ -618,11 +656,11 @@ def _prepare(name: str, section: Section, case_name: str, case: Case, opts: Stud
     torque_peak = (peak_torque(case.trajectory, inertia, gravity)
                    if opts.torque_error == "peak" else None)  # fmt: skip
     coeffs = _coefficients(section, case, opts, values, inertia, gravity, torque_peak)
-    return _Group(name, case_name, section, case, names, bands, nominal, levels, values[:-1],
-                  inertia, gravity, torque_peak, coeffs)  # fmt: skip
+    return LinkRuns(name, case_name, section, case, names, bands, nominal, levels, values[:-1],
+                    inertia, gravity, torque_peak, coeffs)  # fmt: skip
 
 
-def _integrate(groups: list[_Group], solver: SolverOptions) -> list[np.ndarray]:
+def _integrate(groups: list[LinkRuns], solver: SolverOptions) -> list[np.ndarray]:
     """Integrate all groups in one batch; name the failing group if it fails."""
     sizes = [len(g.coeffs.A) for g in groups]
     try:
@@ -645,7 +683,7 @@ def _integrate(groups: list[_Group], solver: SolverOptions) -> list[np.ndarray]:
 SPREAD_NOISE_FLOOR = 1e-10
 
 
-def _validity(
+def validity_of(
     levels: np.ndarray,
     positions: np.ndarray,
     angles: np.ndarray,
@@ -653,6 +691,13 @@ def _validity(
     length: float,
     gravity: bool = True,
 ) -> Validity:
+    """Whether the runs' end positions [m] spread like an ellipse (:class:`Validity`).
+
+    ``levels`` are the runs' coded (or standardised) parameter deviations, ``angles`` their
+    end angles [rad]; the non-linearity is the share of the positions' variance a linear
+    model in the levels leaves, warned of above ``limit``; ``length`` [m] sets the noise
+    floor; ``gravity`` words the warning for an unstable open-loop arm.
+    """
     design = np.column_stack([np.ones(len(levels)), levels])
     beta, *_ = np.linalg.lstsq(design, positions, rcond=None)
     residual = positions - design @ beta
@@ -720,7 +765,7 @@ def elastic_shift(
 
 
 def _finish(
-    g: _Group, end_angles: np.ndarray, opts: StudyOptions, grids: dict[Case, Any] | None = None
+    g: LinkRuns, end_angles: np.ndarray, opts: StudyOptions, grids: dict[Case, Any] | None = None
 ) -> CaseResult:
     """The result of one group; ``grids`` shares each case's motion grid between sections."""
     l_run = g.values[:, g.names.index(LENGTH)]
@@ -769,7 +814,7 @@ def _finish(
         torque_peak=g.torque_peak,
         measures=measures,
         sensitivity=sens,
-        validity=_validity(
+        validity=validity_of(
             g.levels, positions, angles, opts.nonlinearity_limit, l, g.case.gravity > 0
         ),
         beam=beam,
@@ -817,11 +862,11 @@ def run_study(
     1  hollow_circle    1      16
     """
     start = time.perf_counter()
-    opts = _options(options, overrides)
-    section_items = _resolve_sections(sections)
-    case_items = _resolve_cases(cases)
+    opts = options_from(options, overrides)
+    section_items = resolve_sections(sections)
+    case_items = resolve_cases(cases)
     groups = [
-        _prepare(name, section, case_name, case, opts)
+        prepare_runs(name, section, case_name, case, opts)
         for case_name, case in case_items
         for name, section in section_items
     ]
@@ -904,10 +949,10 @@ def run_history(
 
     if isinstance(n_points, bool) or not isinstance(n_points, int) or not 2 <= n_points <= 5000:
         raise InvalidParameterError("n_points", n_points, "an integer from 2 to 5000")
-    [(label, sec)] = _resolve_sections({name or getattr(section, "kind", "section"): section})
-    [(case_name, case)] = _resolve_cases({"1": case})
-    opts = _options(options, overrides)
-    group = _prepare(label, sec, case_name, case, opts)
+    [(label, sec)] = resolve_sections({name or getattr(section, "kind", "section"): section})
+    [(case_name, case)] = resolve_cases({"1": case})
+    opts = options_from(options, overrides)
+    group = prepare_runs(label, sec, case_name, case, opts)
     s = np.linspace(0.0, 1.0, n_points)
     _, history = integrate_batch(group.coeffs, opts.solver, s_eval=s)
     assert history is not None  # asked for with s_eval

@@ -35,7 +35,7 @@ from .errors import InvalidParameterError, check_choice, check_number, check_pro
 from .optimise import _Designs, evaluate_designs
 from .presets import PAPER_AREA
 from .sections import SECTION_TYPES, Polygon
-from .study import StudyOptions, _options, _resolve_cases
+from .study import StudyOptions, options_from, resolve_cases
 from .tasks import local_cluster, run_tasks
 from .uncertainty import Band
 
@@ -221,8 +221,8 @@ def sweep_designs(
     levels = [check_number("levels", v, low=0.0, high=100.0) for v in levels]
     if area is not None:
         area = check_number("area", area, low=0.0, unit="m²")
-    opts = _options(options, {})
-    case_items = _resolve_cases(cases)
+    opts = options_from(options, {})
+    case_items = resolve_cases(cases)
     drawn, skipped = [], {}
     for family in dict.fromkeys(families):
         # each family its own stream, from the seed and its name: the same designs whatever

@@ -217,10 +217,10 @@ def test_bad_parameters_raise_clear_errors(factory, match):
 def test_linear_jacobian_matches_central_differences():
     """The complex-step Jacobian against a central difference of the end position."""
     from crosslink.propagation import _distribution, _end_positions, _jacobian
-    from crosslink.study import StudyOptions, _prepare
+    from crosslink.study import StudyOptions, prepare_runs
 
     opts = StudyOptions()
-    group = _prepare("hr", SECTION, "1", crosslink.PAPER_CASES[1], opts)
+    group = prepare_runs("hr", SECTION, "1", crosslink.PAPER_CASES[1], opts)
     mean, sigma = _distribution(group, opts)
     jac = _jacobian(group, mean, opts)
     for k in range(len(mean)):
