@@ -117,10 +117,10 @@ from collections.abc import Callable, Mapping
 from typing import Any, cast
 
 from .case import Case
+from .control import Control, JointMotion, elbow_angles
 from .dynamics import SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .materials import NAMED_MATERIALS, Material
-from .multilink import Control, JointMotion, elbow_angles
 from .planar import Link, PlanarArm
 from .presets import PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area

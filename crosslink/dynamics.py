@@ -46,6 +46,7 @@ from .trajectory import QuinticTrajectory, normalised_acceleration, normalised_p
 __all__ = [
     "SOLVER_METHODS",
     "TORQUE_ERROR_MODELS",
+    "OutOfTime",
     "RunCoefficients",
     "SolverOptions",
     "count_evaluations",
@@ -53,6 +54,7 @@ __all__ = [
     "nominal_torque",
     "peak_torque",
     "run_coefficients",
+    "step_through",
 ]
 
 #: Explicit Runge-Kutta pairs of :func:`scipy.integrate.solve_ivp`; ``"RK45"`` is
@@ -125,8 +127,8 @@ class SolverOptions:
         object.__setattr__(self, "max_steps", int(steps))
 
 
-class _OutOfTime(Exception):
-    """Raised inside the right-hand side to stop solve_ivp at the time limit."""
+class OutOfTime(Exception):
+    """Raised inside a right-hand side to stop :func:`step_through` at the time limit."""
 
 
 def nominal_torque(
@@ -275,7 +277,7 @@ def integrate_batch(
 
     def rhs(s: float, y: np.ndarray) -> np.ndarray:
         if time.perf_counter() > deadline:
-            raise _OutOfTime
+            raise OutOfTime
         q, qdd = normalised_position(s), normalised_acceleration(s)
         out = np.empty_like(y)
         out[:n] = y[n:]
@@ -305,7 +307,7 @@ def integrate_batch(
             raise InvalidParameterError("s_eval", s_eval, "a 1-D array of times in [0, 1]")
         grid = np.union1d(s_eval, [1.0])
     with np.errstate(all="ignore"):
-        end, history = _step_through(rhs, np.zeros(2 * n, dtype=dtype), solver, grid, n)
+        end, history = step_through(rhs, np.zeros(2 * n, dtype=dtype), solver, grid, n)
     if history is not None:
         assert grid is not None  # a history is kept only on a grid: s_eval was given
         assert s_eval is not None
@@ -345,7 +347,7 @@ def count_evaluations() -> Iterator[list[int]]:
         _EVALUATIONS.reset(token)
 
 
-def _step_through(
+def step_through(
     rhs: Any, y0: np.ndarray, solver: SolverOptions, grid: np.ndarray | None, n: int
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """Step a Runge-Kutta solver over s ∈ [0, 1], keeping only what is asked for.
@@ -388,7 +390,7 @@ def _step_through(
                 if upto > done:
                     history[:, done:upto] = stepper.dense_output()(grid[done:upto])[:n]
                     done = upto
-    except _OutOfTime:
+    except OutOfTime:
         raise ComputationTimeout(
             f"The forward dynamics of {n} runs took longer than the time limit of "
             f"{solver.time_limit:g} s (solver.time_limit) and was stopped. Shorten the motion "

@@ -286,9 +286,10 @@ def arm_report(
     InvalidParameterError, ComputationTimeout, IntegrationError
         As :func:`crosslink.multilink.run_arm_study` and the design-file writer.
     """
+    from .control import Control
     from .designfile import write_arm_design
     from .figures import bar_figure, end_effector_figure, mpp_figure
-    from .multilink import Control, compare_link_sections, run_arm_study
+    from .multilink import compare_link_sections, run_arm_study
 
     _check_common(link, generated, how)
     check_progress(progress)

@@ -11,6 +11,7 @@ import pandas as pd
 
 import crosslink
 from crosslink import multilink, planar
+from crosslink.control import Control, JointMotion
 
 
 @dataclasses.dataclass(frozen=True)
@@ -24,7 +25,7 @@ class ArmInputs:
 
     others: tuple[planar.Link, ...]
     targets: tuple[float, ...]
-    control: multilink.Control
+    control: Control
 
     @property
     def n(self) -> int:
@@ -39,9 +40,9 @@ class ArmInputs:
                             options.in_plane_axis)  # fmt: skip
         return planar.PlanarArm((first, *self.others), case.payload_mass, case.gravity)
 
-    def motion(self, case: crosslink.Case) -> multilink.JointMotion:
+    def motion(self, case: crosslink.Case) -> JointMotion:
         """Every joint from 0 to its target in the case's motion time."""
-        return multilink.JointMotion(self.targets, case.motion_time)
+        return JointMotion(self.targets, case.motion_time)
 
 
 def compare(

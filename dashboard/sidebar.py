@@ -23,7 +23,8 @@ from typing import Any, NoReturn, cast
 import streamlit as st
 
 import crosslink
-from crosslink import multilink, plain, planar
+from crosslink import plain, planar
+from crosslink.control import Control
 from crosslink.presets import case_label
 from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
@@ -222,7 +223,7 @@ def _arm(
         P.degrees_to_radians(v[P.THETA.key]),
         *(P.degrees_to_radians(v[P.JOINT_TARGETS[k].key]) for k in range(2, n + 1)),
     )
-    control = multilink.Control(v[P.CONTROL.key], 2 * math.pi * v[P.BANDWIDTH.key],
+    control = Control(v[P.CONTROL.key], 2 * math.pi * v[P.BANDWIDTH.key],
                                 feedforward=v[P.FEEDFORWARD.key])  # fmt: skip
     if len(others) < n - 1:
         return None

@@ -138,7 +138,7 @@ def test_a_batch_of_no_runs_costs_only_the_base():
 
 def test_count_evaluations_counts_what_the_solver_calls(monkeypatch):
     calls = []
-    step_through = dynamics._step_through
+    step_through = dynamics.step_through
 
     def counting(rhs, *args):
         def wrapped(s, y):
@@ -147,7 +147,7 @@ def test_count_evaluations_counts_what_the_solver_calls(monkeypatch):
 
         return step_through(wrapped, *args)
 
-    monkeypatch.setattr(dynamics, "_step_through", counting)
+    monkeypatch.setattr(dynamics, "step_through", counting)
     with dynamics.count_evaluations() as counts:
         crosslink.run_study(["solid_circle"], [1, 3])
         with pytest.raises(crosslink.ComputationTimeout):  # a stopped run is counted too

@@ -9,8 +9,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import crosslink
+from crosslink import control, planar
 from crosslink import multilink as ml
-from crosslink import planar
+from crosslink.dynamics import SolverOptions
 from crosslink.presets import example_section
 
 ANGLE_ABS = 1e-8  # rad: the batch against a tight per-run solve_ivp (the bound)
@@ -39,7 +40,7 @@ def test_the_batch_integrator_for_one_link_agrees_with_the_one_link_dynamics():
     paper = crosslink.run_study(["solid_rectangle"], [1]).results[0]
     values = np.vstack([paper.parameter_values, paper.nominal_values])
     runs = ml._run_parameters(arm, values)
-    end = ml._integrate(runs, arm.parameters(), motion, values[:, -1:], crosslink.StudyOptions(),
+    end = control.integrate_arm(runs, arm.parameters(), motion, values[:, -1:], SolverOptions(),
                         ml.Control(), None, None)  # fmt: skip
     assert np.max(np.abs(end[:-1, 0] - paper.end_angles)) <= ANGLE_ABS
 
@@ -107,7 +108,7 @@ def test_the_minor_axis_grows_with_a_second_link():
 def test_the_peak_torque_model_offsets_by_a_fraction_of_each_joints_peak():
     arm = arm_of("i_beam", "i_beam")
     motion = ml.JointMotion((0.9, -0.4), 0.5)
-    peaks = ml._peak_torques(arm.parameters(), motion)
+    peaks = control.peak_torques(arm.parameters(), motion)
     s = np.linspace(0, 1, 20_001)
     dense = np.abs(planar.inverse_dynamics(arm.parameters(), *motion.at(s))).max(axis=0)
     assert np.all(peaks >= dense * (1 - 1e-9)) and np.allclose(peaks, dense, rtol=1e-6)
