@@ -188,7 +188,7 @@ class Control:
 
 
 def peak_torques(p: planar.ArmParameters, motion: JointMotion) -> np.ndarray:
-    """The peak over the motion of |τ_nom,j| per joint [N·m] (a grid and a parabola)."""
+    """The peak over the motion of abs(τ_nom,j) per joint [N·m] (a grid and a parabola)."""
     s = np.linspace(0.0, 1.0, PEAK_GRID)
     tau = np.abs(planar.inverse_dynamics(p, *motion.at(s)))
     peaks = []
