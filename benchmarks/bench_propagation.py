@@ -19,16 +19,19 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import crosslink
-from crosslink.propagation import _distribution, propagate
-from crosslink.study import StudyOptions, prepare_runs
+from crosslink.model import UncertainArm
+from crosslink.propagation import propagate
+from crosslink.study import StudyOptions
 from crosslink.trajectory import normalised_acceleration, normalised_position
 
 
 def per_sample_loop(section, case, n: int) -> float:
     """Seconds per sample of one solve_ivp call per Monte Carlo sample."""
     opts = StudyOptions()
-    group = prepare_runs("s", section, "1", case, opts)
-    mean, sigma = _distribution(group, opts)
+    arm = UncertainArm.link(section, case, opts)
+    group = arm.runs
+    assert group is not None  # the paper's arm
+    mean, sigma = arm.distribution()
     values = mean + sigma * np.random.default_rng(0).standard_normal((n, len(mean)))
     c = group.coefficients(values, opts)
     solver = opts.solver

@@ -42,7 +42,8 @@ import pandas as pd
 
 from .case import Case
 from .errors import InvalidParameterError, NoSolutionError, check_number, check_progress
-from .propagation import _distribution, _jacobian, normalise_seed, probability_within
+from .model import UncertainArm
+from .propagation import normalise_seed, probability_within
 from .sections import Section
 from .study import StudyOptions, options_from
 
@@ -51,7 +52,9 @@ __all__ = [
     "MAX_WEIGHT",
     "Allocation",
     "MpdAllocation",
+    "allocate",
     "allocate_for_mpd",
+    "allocate_mpd",
     "allocate_tolerances",
     "probability_linear",
 ]
@@ -281,18 +284,42 @@ def allocate_tolerances(
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> Allocation:
+    """:func:`allocate` for the paper's arm: one section in one case (``name`` in tables).
+
+    Raises
+    ------
+    InvalidParameterError, NoSolutionError
+        As :func:`allocate` and :func:`crosslink.run_study`.
+    """
+    arm = UncertainArm.link(section, case, options_from(options, {}), name)
+    return allocate(arm, epsilon, target, weights=weights, min_tolerance=min_tolerance,
+                    max_tolerance=max_tolerance, samples=samples, seed=seed,
+                    progress=progress)  # fmt: skip
+
+
+def allocate(
+    arm: UncertainArm,
+    epsilon: float,
+    target: float = 0.9973,
+    *,
+    weights: Mapping[str, float] | None = None,
+    min_tolerance: float = 1e-5,
+    max_tolerance: float = 0.05,
+    samples: int = 100_000,
+    seed: int | np.random.Generator | None = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> Allocation:
     """The widest tolerances, by Σ c_i / t_i, such that P(‖e‖ ≤ ε) ≥ ``target``.
 
     Parameters
     ----------
-    section, case
-        The link and the move.
+    arm : UncertainArm
+        The arm, its motion, control and conventions (:mod:`crosslink.model`); its bands
+        are the reference and its σ-level reads every band.
     epsilon : float
         The accuracy radius ε [m].
     target : float
         The probability to meet, from 0.5 to 1 − 1/samples (default 0.9973, a "3σ" share).
-    options : StudyOptions, optional
-        Conventions; its bands are the reference and its σ-level reads every band.
     weights : mapping, optional
         c_i by parameter name (default 1 each).
     min_tolerance, max_tolerance : float
@@ -301,8 +328,6 @@ def allocate_tolerances(
         The confirming Monte Carlo's samples (1000 to :data:`MAX_CONFIRM_SAMPLES`).
     seed : int, Generator or None
         Of the confirming samples (default 0: the result repeats).
-    name : str, optional
-        The section's name in the tables.
     progress : callable, optional
         Called as ``progress(done, total)`` after each of the four stages: the linear
         allocation, the confirming Monte Carlo (with the scaling it may need), its final
@@ -316,8 +341,6 @@ def allocate_tolerances(
         If even ``min_tolerance`` everywhere cannot meet the target.
     """
     from scipy.optimize import minimize
-
-    from .gsa import _link_model
 
     started = time.perf_counter()
     eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
@@ -341,26 +364,26 @@ def allocate_tolerances(
                                     hint)  # fmt: skip
     check_progress(progress)
     rng = normalise_seed(seed)
-    opts = options_from(options, {})
-    group, model = _link_model(section, case, opts, name)
+    if not isinstance(arm, UncertainArm):
+        raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
 
     def report(done: int) -> None:
         if progress is not None:
             progress(done, 4)
 
-    names = tuple(group.names)
+    names = tuple(arm.names)
     c = _check_weights(weights, names)
-    mean, sigma_ref = _distribution(group, opts)
-    reference = np.array([(b.upper - b.lower) / 2 for b in group.bands])
+    mean, sigma_ref = arm.distribution()
+    reference = np.array([(b.upper - b.lower) / 2 for b in arm.bands])
     if np.any(reference <= 0):
         raise InvalidParameterError("tolerances", "a zero-width band", "a band of some width "
                                     "for every parameter (the reference to compare "
                                     "with)")  # fmt: skip
     unit = np.where(reference > 0, sigma_ref / reference, 0.0)  # σ_i per unit of t_i
-    jac = _jacobian(group, mean, opts)
+    jac = arm.jacobian(mean)
     # the tip's miss at the mean design: the static sag with an elastic link, the shift of
     # an asymmetric band; 0 (to rounding) for the paper's rigid, centred runs
-    bias = model(mean[None, :])[0, 1:3]
+    bias = arm.evaluate(mean[None, :])[0, 1:3]
 
     def p_lin(t: np.ndarray) -> float:
         s = unit * t
@@ -400,7 +423,7 @@ def allocate_tolerances(
 
     def p_mc(tol: np.ndarray) -> tuple[float, float, float]:
         x = mean + z * (unit * tol)
-        out = model(x)
+        out = arm.evaluate(x)
         return probability_within(out[:, 1:3], (0.0, 0.0), eps)
 
     p, lo_p, hi_p = p_mc(t)
@@ -426,7 +449,7 @@ def allocate_tolerances(
     report(3)
     p_ref = p_mc(reference)[0]
     report(4)
-    return Allocation(group.section_name, group.case_name, names, t, reference, c,
+    return Allocation(arm.name, arm.case_name, names, t, reference, c,
                       float(np.sum(c / t)), float(np.sum(c / reference)), eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
                       time.perf_counter() - started,
@@ -500,6 +523,27 @@ def allocate_for_mpd(
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> MpdAllocation:
+    """:func:`allocate_mpd` for the paper's arm: one section in one case (``name`` in tables).
+
+    Raises
+    ------
+    InvalidParameterError, NoSolutionError
+        As :func:`allocate_mpd` and :func:`crosslink.run_study`.
+    """
+    arm = UncertainArm.link(section, case, options_from(options, {}), name)
+    return allocate_mpd(arm, max_mpd, weights=weights, min_tolerance=min_tolerance,
+                        max_tolerance=max_tolerance, progress=progress)  # fmt: skip
+
+
+def allocate_mpd(
+    arm: UncertainArm,
+    max_mpd: float,
+    *,
+    weights: Mapping[str, float] | None = None,
+    min_tolerance: float = 1e-5,
+    max_tolerance: float = 0.05,
+    progress: Callable[[int, int], None] | None = None,
+) -> MpdAllocation:
     """The widest tolerances, by Σ c_i / t_i, whose worst-case MPD is at most ``max_mpd``.
 
     "At most" to :data:`_MET` (1e-6) relative: the optimiser's own precision.
@@ -513,14 +557,13 @@ def allocate_for_mpd(
 
     Parameters
     ----------
-    section, case
-        The link and the move.
+    arm : UncertainArm
+        The arm, its motion, control and conventions (:mod:`crosslink.model`); its bands
+        are the reference.
     max_mpd : float
         The largest accepted MPD [m].
-    options : StudyOptions, optional
-        Conventions; its bands are the reference.
-    weights, min_tolerance, max_tolerance, name
-        As :func:`allocate_tolerances`.
+    weights, min_tolerance, max_tolerance
+        As :func:`allocate`.
     progress : callable, optional
         ``progress(done, 3)`` after the optimiser, the check, and the reference's MPD.
 
@@ -534,33 +577,28 @@ def allocate_for_mpd(
     """
     from scipy.optimize import minimize
 
-    from .gsa import _link_model
-    from .propagation import _ends
-
     started = time.perf_counter()
     limit = check_number("max_mpd", max_mpd, low=0.0, high=MAX_EPSILON, unit="m")
     t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
     t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
     check_progress(progress)
-    opts = options_from(options, {})
-    group, _ = _link_model(section, case, opts, name)
-    names = tuple(group.names)
+    if not isinstance(arm, UncertainArm):
+        raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
+    names = tuple(arm.names)
     c = _check_weights(weights, names)
-    mean, sigma_ref = _distribution(group, opts)
-    reference = np.array([(b.upper - b.lower) / 2 for b in group.bands])
+    mean, sigma_ref = arm.distribution()
+    reference = np.array([(b.upper - b.lower) / 2 for b in arm.bands])
     if np.any(reference <= 0):
         raise InvalidParameterError("tolerances", "a zero-width band", "a band of some width "
                                     "for every parameter (the reference to compare "
                                     "with)")  # fmt: skip
     unit = sigma_ref / reference  # σ_i per unit of t_i
-    k = opts.tolerances.worst_case_level
-    theta = group.case.theta_final  # the resolved case (a paper case may be given by number)
-    target = np.array([opts.link_length * math.cos(theta),
-                       opts.link_length * math.sin(theta)])  # fmt: skip
+    k = arm.options.tolerances.worst_case_level
+    levels, _ = arm.corners()
 
     def mpd(t: np.ndarray) -> float:
-        ends, _ = _ends(group, mean + group.levels * (k * unit * t), opts)
-        return float(np.hypot(*(ends.mean(axis=0) - target)))
+        ends = arm.tips(mean + levels * (k * unit * t), "model samples")
+        return float(np.hypot(*(ends.mean(axis=0) - arm.target)))
 
     def report(done: int) -> None:
         if progress is not None:
@@ -598,7 +636,7 @@ def allocate_for_mpd(
     report(2)
     ref = mpd(reference)
     report(3)
-    return MpdAllocation(group.section_name, group.case_name, names, t, reference, c,
+    return MpdAllocation(arm.name, arm.case_name, names, t, reference, c,
                          float(np.sum(c / t)), float(np.sum(c / reference)), limit, final, ref,
-                         len(group.levels), scale, time.perf_counter() - started,
+                         len(levels), scale, time.perf_counter() - started,
                          "" if res.success else str(res.message))  # fmt: skip

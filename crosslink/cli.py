@@ -1177,12 +1177,12 @@ def _allocation_weights(
     A plain PARAMETER=C weighs that parameter in every section that has it (and must name
     a parameter of at least one); SECTION.PARAMETER=C in that section only. Later items win.
     """
-    from .gsa import _link_model
+    from .model import UncertainArm
 
     names = {}
     for name, section in sections.items():
-        group, _ = _link_model(section, next(iter(cases.values())), options, name)
-        names[name] = set(group.names)
+        names[name] = set(UncertainArm.link(section, next(iter(cases.values())), options,
+                                            name).names)  # fmt: skip
     out: dict[str, dict[str, float]] = {name: {} for name in sections}
     for item in items:
         key, sep, value = item.partition("=")

@@ -35,7 +35,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -259,14 +259,14 @@ def method_cost(section: Section, case: Case, method: str = "monte-carlo",
     """
     from scipy.stats import norm
 
-    from .propagation import METHODS, _distribution
-    from .study import options_from, prepare_runs, resolve_cases, resolve_sections
+    from .model import UncertainArm
+    from .propagation import METHODS
+    from .study import LinkRuns, options_from
 
     check_choice("method", method, METHODS)
     opts = options_from(options, overrides)
-    [(name, sec)] = resolve_sections([section])
-    [(case_name, cas)] = resolve_cases([case])
-    group = prepare_runs(name, sec, case_name, cas, opts)
+    arm = UncertainArm.link(section, case, opts)
+    group = cast(LinkRuns, arm.runs)
     n = len(group.names)
     if method == "worst-case":
         return Cost.of_batch(2**n, _stiffness(group.coeffs), opts.solver)
@@ -276,7 +276,7 @@ def method_cost(section: Section, case: Case, method: str = "monte-carlo",
     else:  # unscented (2n + 1 sigma points) and linear (n complex runs and one real)
         runs = 2 * n + 1 if method == "unscented" else n + 1
         z = max(opts.tolerances.worst_case_level, math.sqrt(n))
-    mean, sigma = _distribution(group, opts)
+    mean, sigma = arm.distribution()
     values = mean + sigma * z * group.levels
     values[:, :-1] = np.maximum(values[:, :-1], 1e-3 * np.abs(mean[:-1]))  # stay physical
     stiffness = max(_stiffness(group.coefficients(values, opts)), _stiffness(group.coeffs))

@@ -62,21 +62,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .beam import gravity_sag
 from .case import Case
 from .errors import InvalidParameterError, check_choice, check_progress
-from .materials import material
-from .propagation import _distribution, _ends, normalise_seed
+from .model import LINK_OUTPUTS, UncertainArm
+from .propagation import normalise_seed
 from .sections import Section
-from .study import (
-    LENGTH,
-    YOUNGS,
-    StudyOptions,
-    options_from,
-    prepare_runs,
-    resolve_cases,
-    resolve_sections,
-)
+from .study import StudyOptions, options_from
 from .tasks import one_blas_thread, run_tasks
 
 __all__ = [
@@ -95,11 +86,13 @@ __all__ = [
     "link_morris",
     "link_sobol",
     "morris_screening",
+    "sobol",
     "sobol_indices",
 ]
 
-#: The outputs of the one-link model, in their order.
-OUTPUTS = ("distance", "error_x", "error_y", "deflection")
+#: The outputs of the one-link model, in their order (an arm of several links has no
+#: deflection: :data:`crosslink.model.PLANAR_OUTPUTS`).
+OUTPUTS = LINK_OUTPUTS
 #: The distributions a parameter may have: ("norm", mean, σ) or ("unif", low, high).
 DISTRIBUTIONS = ("norm", "unif")
 #: Most base samples N of a Sobol' analysis (N (D + 2) runs).
@@ -534,31 +527,6 @@ def morris_screening(
 
 
 # -- the one-link study's model ----------------------------------------------------------------
-def _link_model(
-    section: Section, case: Case, options: StudyOptions, name: str | None
-) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
-    """The group of the one-link study and its model X → (distance, error x, error y, sag)."""
-    [(label, sec)] = resolve_sections({name or getattr(section, "kind", "section"): section})
-    [(case_name, cas)] = resolve_cases([case])
-    group = prepare_runs(label, sec, case_name, cas, options)
-    l0, tf = options.link_length, cas.theta_final
-    target = np.array([l0 * math.cos(tf), l0 * math.sin(tf)])
-    n_dim = len(sec.dimension_names())
-    young = group.names.index(YOUNGS) if YOUNGS in group.names else None
-
-    def model(x: np.ndarray) -> np.ndarray:
-        ends, _ = _ends(group, x, options)
-        error = ends - target
-        modulus = x[:, young] if young is not None else material(options.material).youngs_modulus
-        length = x[:, group.names.index(LENGTH)]
-        sag = gravity_sag(sec, x[:, :n_dim].T, length, options.density, modulus,
-                          cas.payload_mass, cas.gravity, options.in_plane_axis)  # fmt: skip
-        sag = np.broadcast_to(sag, (len(x),))
-        return np.column_stack([np.hypot(error[:, 0], error[:, 1]), error, sag])
-
-    return group, model
-
-
 def _tangent(
     model: Callable[[np.ndarray], np.ndarray], mean: np.ndarray, sigma: np.ndarray
 ) -> Callable[[np.ndarray], np.ndarray]:
@@ -583,7 +551,7 @@ def _tangent(
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class SobolStudy:
-    """Sobol' indices of the one-link study's outputs (:data:`OUTPUTS`) for one section.
+    """Sobol' indices of an arm's outputs (:attr:`crosslink.model.UncertainArm.outputs`).
 
     Attributes
     ----------
@@ -630,11 +598,38 @@ def link_sobol(
 ) -> SobolStudy:
     """Sobol' indices of the tip error and the deflection of one section in one case.
 
-    The parameters are the worst-case study's (dimensions, link length, E if it has a
-    band, torque error), normal as in :func:`crosslink.propagation.propagate`. ``samples``
-    is N, a power of two: N (D + 2) runs of the batched forward dynamics, in
-    :data:`REPLICATES` batches, each one task on ``scheduler`` (as :func:`sobol_indices`);
-    ``progress(done, total)`` is called after each.
+    :func:`sobol` of the paper's arm (:meth:`crosslink.model.UncertainArm.link`): the
+    parameters are the worst-case study's (dimensions, link length, E if it has a band,
+    torque error), the outputs :data:`OUTPUTS`.
+
+    Raises
+    ------
+    InvalidParameterError
+        As :func:`sobol` and :func:`crosslink.run_study`.
+    ComputationTimeout, IntegrationError
+        As :func:`crosslink.run_study`.
+    """
+    arm = UncertainArm.link(section, case, options_from(options, overrides), name)
+    return sobol(arm, samples, seed, progress, scheduler, control, control_samples)
+
+
+def sobol(
+    arm: UncertainArm,
+    samples: int = 1024,
+    seed: int | np.random.Generator | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    scheduler: Any = "serial",
+    control: str = "tangent",
+    control_samples: int | None = None,
+) -> SobolStudy:
+    """Sobol' indices of every output of an arm, over all its uncertain parameters.
+
+    Any arm (:class:`~crosslink.model.UncertainArm`: the paper's, or a planar arm of up
+    to three links, open loop or under PD). The parameters are normal, as in
+    :func:`crosslink.propagation.propagate`. ``samples`` is N, a power of two: N (D + 2)
+    runs of the batched forward dynamics, in :data:`REPLICATES` batches, each one task on
+    ``scheduler`` (as :func:`sobol_indices`); ``progress(done, total)`` is called after
+    each.
 
     ``control`` (one of :data:`CONTROLS`) is the control variate: ``"tangent"`` (the
     default) is the arm's tangent model at the nominal parameters, run on M =
@@ -645,16 +640,17 @@ def link_sobol(
     Raises
     ------
     InvalidParameterError
-        As :func:`sobol_indices` and :func:`crosslink.run_study`.
+        As :func:`sobol_indices`, and for a zero-width band (a certain parameter has no
+        index).
     ComputationTimeout, IntegrationError
         As :func:`crosslink.run_study`.
     """
     start = time.perf_counter()
-    opts = options_from(options, overrides)
-    group, model = _link_model(section, case, opts, name)
-    mean, sigma = _distribution(group, opts)
+    if not isinstance(arm, UncertainArm):
+        raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
+    mean, sigma = arm.distribution()
     if np.any(sigma <= 0):
-        zero = [n for n, s in zip(group.names, sigma, strict=True) if s <= 0]
+        zero = [n for n, s in zip(arm.names, sigma, strict=True) if s <= 0]
         raise InvalidParameterError("tolerances", f"zero-width bands for {', '.join(zero)}",
                                     "a band of some width for every parameter (a certain "
                                     "parameter has no index)")  # fmt: skip
@@ -666,12 +662,12 @@ def link_sobol(
     if control_samples is not None:
         check_control_samples(control_samples, n)
     dists = [("norm", m, s) for m, s in zip(mean, sigma, strict=True)]
+    model = arm.model()
     tangent = _tangent(model, mean, sigma) if control == "tangent" else None
-    indices = sobol_indices(model, group.names, dists, samples, seed, OUTPUTS, progress,
+    indices = sobol_indices(model, arm.names, dists, samples, seed, arm.outputs, progress,
                             scheduler, tangent, control_samples)  # fmt: skip
-    runs = n * (len(group.names) + 2) + (2 * len(group.names) + 1) * (tangent is not None)
-    return SobolStudy(group.section_name, group.case_name, indices, runs,
-                      time.perf_counter() - start)  # fmt: skip
+    runs = n * (len(arm.names) + 2) + (2 * len(arm.names) + 1) * (tangent is not None)
+    return SobolStudy(arm.name, arm.case_name, indices, runs, time.perf_counter() - start)
 
 
 def link_morris(
@@ -688,12 +684,8 @@ def link_morris(
     From the band's lower to its upper edge, not to the worst-case corners (which
     ``worst_case_level`` moves).
     """
-    opts = options_from(options, overrides)
-    group, model = _link_model(section, case, opts, name)
-    scale = group.nominal.copy()
-    scale[-1] = 1.0  # the torque error is a fraction itself
-    base = group.nominal.copy()
-    base[-1] = 0.0
+    arm = UncertainArm.link(section, case, options_from(options, overrides), name)
+    scale = np.where(arm.fraction, 1.0, arm.nominal)  # a torque error is a fraction itself
     bounds = [(b0 + s * band.lower, b0 + s * band.upper)
-              for b0, s, band in zip(base, scale, group.bands, strict=True)]  # fmt: skip
-    return morris_screening(model, group.names, bounds, trajectories, seed, OUTPUTS)
+              for b0, s, band in zip(arm.nominal, scale, arm.bands, strict=True)]  # fmt: skip
+    return morris_screening(arm.model(), arm.names, bounds, trajectories, seed, arm.outputs)

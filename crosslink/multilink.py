@@ -33,7 +33,6 @@ import time
 from typing import Any, cast
 
 import numpy as np
-import numpy.typing as npt
 import pandas as pd
 
 from . import planar
@@ -49,6 +48,7 @@ from .control import (
 )
 from .errors import InvalidParameterError, check_choice
 from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
+from .model import UncertainArm, arm_corners, arm_parameter_names, check_planar, run_parameters
 from .propagation import (
     METHODS,
     UnscentedParameters,
@@ -60,10 +60,9 @@ from .propagation import (
     unscented_design,
     weighted_moments,
 )
-from .sections import Section, in_plane_moments
+from .sections import Section
 from .sensitivity import Sensitivity, inertia_sensitivity
-from .study import StudyOptions, Validity, run_study, validity_of
-from .uncertainty import Band, worst_case_levels
+from .study import StudyOptions, Validity, run_study
 
 __all__ = [
     "CONTROL_KINDS",
@@ -74,13 +73,13 @@ __all__ = [
     "Control",
     "JointMotion",
     "arm_history",
+    "arm_parameter_names",
     "arm_sensitivity_table",
     "arm_table",
     "compare_link_sections",
     "compared_arms",
     "elbow_angles",
     "link_sensitivity",
-    "parameter_names",
     "propagate_arm",
     "run_arm_study",
 ]
@@ -196,41 +195,6 @@ class ArmResult:
         return frame
 
 
-def parameter_names(arm: planar.PlanarArm) -> tuple[str, ...]:
-    """The uncertain parameters of an arm, by name (see :class:`ArmResult`)."""
-    names = [f"link{k}.{d}" for k, link in enumerate(arm.links, 1)
-             for d in link.section.dimension_names()]  # fmt: skip
-    names += [f"link{k}.length" for k in range(1, arm.n + 1)]
-    names += [f"joint{k}.torque" for k in range(1, arm.n + 1)]
-    return tuple(names)
-
-
-def _nominal(arm: planar.PlanarArm) -> np.ndarray:
-    dims = [v for link in arm.links for v in link.section.dimensions.values()]
-    return np.array([*dims, *(link.length for link in arm.links), *([0.0] * arm.n)])
-
-
-def _run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParameters:
-    """Each run's dynamic parameters from its values (rows: runs)."""
-    masses, lengths, inertias = [], [], []
-    col = 0
-    n_dims = [len(link.section.dimension_names()) for link in arm.links]
-    length_col = sum(n_dims)
-    for k, link in enumerate(arm.links):
-        dims = values[:, col : col + n_dims[k]].T
-        col += n_dims[k]
-        props = link.section.formula(*dims)
-        i_y, _ = in_plane_moments(props, link.in_plane_axis)
-        l = values[:, length_col + k]
-        m = link.density * props[0] * l
-        masses.append(m)
-        lengths.append(l)
-        inertias.append(m * l**2 / 12 + link.density * l * i_y)
-    columns = (np.column_stack(x) for x in (masses, lengths, inertias))
-    # three columns (masses, lengths, inertias): pyright cannot count a generator's items
-    return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)  # pyright: ignore[reportCallIssue]
-
-
 def run_arm_study(
     arm: planar.PlanarArm,
     motion: JointMotion,
@@ -264,31 +228,10 @@ def run_arm_study(
         As for :func:`crosslink.run_study`.
     """
     started = time.perf_counter()
-    opts, ctrl = _checked(arm, motion, options, control)
+    opts, ctrl = check_planar(arm, motion, options, control)
     if _is_papers(arm, motion, ctrl):
-        return _one_link(arm, motion, opts, ctrl, parameter_names(arm), started)
+        return _one_link(arm, motion, opts, ctrl, arm_parameter_names(arm), started)
     return _studies([arm], motion, opts, ctrl, started)[0]
-
-
-def _checked(arm: Any, motion: Any, options: Any, control: Any) -> tuple[StudyOptions, Control]:
-    """The options and control (defaults for None), once every argument is checked."""
-    opts = StudyOptions() if options is None else options
-    ctrl = Control() if control is None else control
-    if not isinstance(arm, planar.PlanarArm):
-        raise InvalidParameterError("arm", arm, "a PlanarArm")
-    if not isinstance(motion, JointMotion) or motion.n != arm.n:
-        raise InvalidParameterError("motion", motion, f"a JointMotion with {arm.n} targets")
-    if not isinstance(opts, StudyOptions):
-        raise InvalidParameterError("options", opts, "a StudyOptions")
-    if not isinstance(ctrl, Control):
-        raise InvalidParameterError("control", ctrl, "a Control")
-    if opts.elastic:
-        raise InvalidParameterError(
-            "elastic", True, "False for an arm (its links are rigid)",
-            "The elastic end position is the one-link study's: run_study, or crosslink study "
-            "without [arm].",
-        )  # fmt: skip
-    return opts, ctrl
 
 
 def _is_papers(arm: planar.PlanarArm, motion: JointMotion, ctrl: Control) -> bool:
@@ -320,8 +263,8 @@ def _studies(
     Each run is driven by its own arm's nominal torque (and gains), so a run's motion is
     what it is in a study of its arm alone; the batch shares only the solver's steps.
     """
-    designs = [_corners(a, opts) for a in arms]
-    run_params = [_run_parameters(a, d[2]) for a, d in zip(arms, designs, strict=True)]
+    designs = [arm_corners(a, opts) for a in arms]
+    run_params = [run_parameters(a, d[2]) for a, d in zip(arms, designs, strict=True)]
     sizes = [len(d[2]) for d in designs]
     nominals = [a.parameters() for a in arms]
     n = arms[0].n
@@ -349,64 +292,17 @@ def _studies(
         positions = planar.tip_position(params.lengths, q_end)
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
-        validity = _judge(arm, ctrl, levels, positions, opts)
+        validity = UncertainArm.planar(arm, motion, opts, ctrl).validity(levels, positions, q_end)
         for arr in (nominal, levels, values, q_end, positions):
             arr.setflags(write=False)
         results.append(ArmResult(
-            arm=arm, motion=motion, control=ctrl, parameter_names=parameter_names(arm),
+            arm=arm, motion=motion, control=ctrl, parameter_names=arm_parameter_names(arm),
             nominal_values=nominal, levels=levels, parameter_values=values,
             end_joint_angles=q_end, end_positions=positions,
             target=(float(target[0]), float(target[1])), measures=measures, validity=validity,
             gains=own_gains, seconds=time.perf_counter() - started,
         ))  # fmt: skip
     return results
-
-
-def _corners(arm: planar.PlanarArm, opts: StudyOptions) -> tuple[np.ndarray, ...]:
-    """The worst-case design: coded levels, nominal values and every run's values."""
-    levels = worst_case_levels(len(parameter_names(arm)))
-    low, high = (np.array(x) for x in zip(*(opts.tolerances.corner_fractions(b)
-                                             for b in _bands(arm, opts)), strict=True))  # fmt: skip
-    nominal = _nominal(arm)
-    return levels, nominal, _values(arm, nominal, np.where(levels < 0, low, high))
-
-
-def _bands(arm: planar.PlanarArm, opts: StudyOptions) -> list[Band]:
-    """Each parameter's band, in the order of :func:`parameter_names`."""
-    tol = opts.tolerances
-    n_dims = sum(len(link.section.dimension_names()) for link in arm.links)
-    return [tol.dimension] * n_dims + [tol.length] * arm.n + [tol.torque] * arm.n
-
-
-def _values(arm: planar.PlanarArm, nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:
-    """Runs' parameter values from fractions of nominal (the torque errors as they are)."""
-    values = nominal * (1 + fractions)
-    values[:, -arm.n :] = fractions[:, -arm.n :]
-    return values
-
-
-def _ends(
-    arm: planar.PlanarArm, motion: JointMotion, opts: StudyOptions, ctrl: Control,
-    values: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """q(T) [rad] and the tip [m] of runs with these parameter values (rows)."""
-    runs = _run_parameters(arm, values)
-    p_nom = arm.parameters()
-    peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
-    q_end = integrate_arm(runs, p_nom, motion, values[:, -arm.n :], opts.solver, ctrl,
-                       pd_gains(p_nom, motion, ctrl), peaks)  # fmt: skip
-    return q_end, planar.tip_position(runs.lengths, q_end)
-
-
-def _judge(
-    arm: planar.PlanarArm, ctrl: Control, levels: np.ndarray, positions: np.ndarray,
-    opts: StudyOptions,
-) -> Validity:  # fmt: skip
-    """Whether the ellipse describes the runs (the one-link study's test, on the tip)."""
-    reach = float(sum(link.length for link in arm.links))
-    tip_angles = np.arctan2(positions[:, 1], positions[:, 0])
-    unstable = ctrl.kind == "open-loop" and arm.gravity > 0
-    return validity_of(levels, positions, tip_angles, opts.nonlinearity_limit, reach, unstable)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -461,9 +357,9 @@ def arm_history(
     """
     if isinstance(n_points, bool) or not isinstance(n_points, int) or not 2 <= n_points <= 5000:
         raise InvalidParameterError("n_points", n_points, "an integer from 2 to 5000")
-    opts, ctrl = _checked(arm, motion, options, control)
-    _, _, values = _corners(arm, opts)
-    runs = _run_parameters(arm, values)
+    opts, ctrl = check_planar(arm, motion, options, control)
+    _, _, values = arm_corners(arm, opts)
+    runs = run_parameters(arm, values)
     p_nom = arm.parameters()
     peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
     s = np.linspace(0.0, 1.0, n_points)
@@ -524,7 +420,7 @@ def compare_link_sections(
         Section name → :class:`ArmResult` (:func:`arm_table` makes them a table).
     """
     started = time.perf_counter()
-    opts, ctrl = _checked(arm, motion, options, control)
+    opts, ctrl = check_planar(arm, motion, options, control)
     arms = list(compared_arms(arm, link, sections).values())
     if _is_papers(arm, motion, ctrl):  # each as the one-link study computes it
         studies = [run_arm_study(a, motion, opts, ctrl) for a in arms]
@@ -616,8 +512,6 @@ def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:
     return pd.DataFrame([r.row(name) for name, r in results.items()])
 
 
-#: Step of the complex-step derivative, relative to each parameter [–].
-_STEP = 1e-20
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -666,17 +560,6 @@ class ArmMethodResult:
         }
 
 
-def _check_values(values: npt.NDArray[np.inexact], n: int) -> None:
-    bad = np.any(values[:, :-n].real <= 0, axis=1) | np.any(values[:, -n:].real <= -1, axis=1)
-    if np.any(bad):
-        raise InvalidParameterError(
-            "tolerances", f"{int(bad.sum())} of {len(values)} samples",
-            "narrow enough that every sampled dimension and length stays > 0 and each torque "
-            "error > -100 % (a normal model of such a wide band is not physical)",
-            "Narrow the bands or raise sigma_level.",
-        )  # fmt: skip
-
-
 def propagate_arm(
     arm: planar.PlanarArm,
     motion: JointMotion,
@@ -703,50 +586,36 @@ def propagate_arm(
     """
     check_choice("method", method, METHODS)
     started = time.perf_counter()
-    opts, ctrl = _checked(arm, motion, options, control)
+    opts, ctrl = check_planar(arm, motion, options, control)
     if method == "worst-case":
         r = run_arm_study(arm, motion, opts, ctrl)
         return ArmMethodResult(method, r.measures, None, len(r.levels), r.seconds,
                                r.end_positions, r.validity, r.validity.warning)  # fmt: skip
     check_samples(method, samples)
     rng = normalise_seed(seed)
-    nominal = _nominal(arm)
-    bands = _bands(arm, opts)
-    tol = opts.tolerances
-    centre = np.array([b.centre for b in bands])
-    sigma_f = np.array([tol.sigma(b) for b in bands])
-    scale = nominal.copy()
-    scale[-arm.n :] = 1.0
-    mean = nominal + scale * centre
-    mean[-arm.n :] = centre[-arm.n :]
-    sigma = scale * sigma_f
-    p = len(mean)
-    target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
-    std_error, points, z = None, None, None
+    model = UncertainArm.planar(arm, motion, opts, ctrl)
+    mean, sigma = model.distribution()
+    p, target = len(mean), model.target
+    std_error, points, z, joints = None, None, None, None
     if method in ("monte-carlo", "sobol"):
         z = standard_draws(method, samples, p, rng)
-        values = mean + sigma * z
-        _check_values(values, arm.n)
-        _, points = _ends(arm, motion, opts, ctrl, values)
+        points, joints = model.ends(mean + sigma * z, "samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
         std_error = sample_error(method, points, measures)
     elif method == "unscented":
         values, z, wm, wc = unscented_design(mean, sigma, UnscentedParameters())
-        _check_values(values, arm.n)
-        _, points = _ends(arm, motion, opts, ctrl, values)
+        points, joints = model.ends(values, "samples")
         mpp, cov = weighted_moments(points, wm, wc)
         measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
-        h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
-        values = np.tile(mean.astype(complex), (p + 1, 1))
-        values[np.arange(p), np.arange(p)] += 1j * h
-        tips: npt.NDArray[np.inexact]
-        _, tips = _ends(arm, motion, opts, ctrl, values)
-        jac = (tips[:p].imag / h[:, None]).T
+        jac = model.jacobian(mean)
         cov = jac @ np.diag(sigma**2) @ jac.T
-        measures = ellipse_from_moments(tips[p].real, cov, target, opts.ellipse_scale)
+        measures = ellipse_from_moments(model.tips(mean[None, :])[0], cov, target,
+                                        opts.ellipse_scale)  # fmt: skip
     # z and points: both None ("linear") or neither
-    validity = None if points is None else _judge(arm, ctrl, cast(np.ndarray, z), points, opts)
+    validity = None
+    if points is not None:  # with its draws and joint angles
+        validity = model.validity(cast(np.ndarray, z), points, cast(np.ndarray, joints))
     notes = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None and (
         noise := _noise_warning(measures, std_error, len(cast(np.ndarray, points)))

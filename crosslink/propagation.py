@@ -34,11 +34,9 @@ import warnings
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
-import numpy.typing as npt
 import pandas as pd
 
 from .case import Case
-from .dynamics import integrate_batch
 from .errors import InvalidParameterError, check_choice, check_number
 from .metrics import (
     EllipseMeasures,
@@ -47,19 +45,10 @@ from .metrics import (
     ellipse_measures,
     measure_columns,
 )
+from .model import UncertainArm
 from .sections import Section
 from .sensitivity import inertia_sensitivity
-from .study import (
-    LENGTH,
-    StudyOptions,
-    Validity,
-    elastic_shift,
-    options_from,
-    prepare_runs,
-    resolve_cases,
-    resolve_sections,
-    validity_of,
-)
+from .study import LinkRuns, StudyOptions, Validity, options_from
 
 if TYPE_CHECKING:
     from .multilink import ArmMethodResult  # which imports this module
@@ -88,7 +77,6 @@ METHODS = ("worst-case", "monte-carlo", "sobol", "unscented", "linear")
 #: Largest accepted sample count of a Monte Carlo or Sobol' study.
 MAX_SAMPLES = 1_000_000
 
-_STEP = 1e-20
 
 
 def normalise_seed(seed: int | np.random.Generator | None) -> np.random.Generator:
@@ -206,47 +194,6 @@ class MethodResult:
             "seconds": self.seconds,
             "warning": self.warning,
         }
-
-
-def _distribution(group: Any, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
-    """Mean and σ of each parameter [m; the torque error as a fraction]."""
-    tol = opts.tolerances
-    centre = np.array([b.centre for b in group.bands])
-    sigma = np.array([tol.sigma(b) for b in group.bands])
-    scale = group.nominal.copy()
-    scale[-1] = 1.0  # the torque error is itself a fraction
-    mean = group.nominal + scale * centre
-    mean[-1] = centre[-1]
-    return mean, scale * sigma
-
-
-def _check_samples(values: npt.NDArray[np.inexact], method: str) -> None:
-    """Raise if a sample has a non-positive dimension or length, or reverses the torque."""
-    bad = np.any(values[:, :-1].real <= 0, axis=1) | (values[:, -1].real <= -1)
-    if np.any(bad):
-        raise InvalidParameterError(
-            "tolerances",
-            f"{int(bad.sum())} of {len(values)} {method} samples",
-            "narrow enough that every sampled dimension and length stays > 0 and the torque "
-            "error > -100 % (a normal model of such a wide band is not physical)",
-            "Narrow the bands or raise sigma_level.",
-        )
-
-
-def _end_positions(group: Any, values: np.ndarray, opts: StudyOptions) -> np.ndarray:
-    """End positions [m] of runs with these parameter values (rows); see :func:`_ends`."""
-    return _ends(group, values, opts)[0]
-
-
-def _ends(group: Any, values: np.ndarray, opts: StudyOptions) -> tuple[np.ndarray, np.ndarray]:
-    """End positions [m] and end angles [rad] of runs with these parameter values."""
-    _check_samples(values, "model")
-    angles, _ = integrate_batch(group.coefficients(values, opts), opts.solver)
-    length = values[:, group.names.index(LENGTH)]
-    ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
-    if opts.elastic:
-        ends = ends + elastic_shift(group.section, group.case, values, angles, opts)
-    return ends, angles
 
 
 def _noise_warning(m: EllipseMeasures, std_error: float, samples: int) -> str:
@@ -389,50 +336,45 @@ def propagate(
     rng = normalise_seed(seed)
     start = time.perf_counter()
     opts = options_from(options, overrides)
-    [(label, sec)] = resolve_sections({name or getattr(section, "kind", "section"): section})
-    if case_name is None:
-        [(case_name, cas)] = resolve_cases([case])
-    else:
-        [(_, cas)] = resolve_cases({case_name: case})
-    group = prepare_runs(label, sec, case_name, cas, opts)
-    l0, tf = opts.link_length, cas.theta_final
-    target = (l0 * math.cos(tf), l0 * math.sin(tf))
-    mean, sigma = _distribution(group, opts)
+    arm = UncertainArm.link(section, case, opts, name, case_name)
+    runs = cast(LinkRuns, arm.runs)  # the paper's arm: its one-link runs
+    target = (float(arm.target[0]), float(arm.target[1]))
+    mean, sigma = arm.distribution()
     n = len(mean)
     std_error, points, z, angles = None, None, None, None
 
     if method == "worst-case":
-        z = group.levels
-        points, angles = _ends(group, group.values, opts)
+        z = runs.levels
+        points, angles = arm.ends(runs.values, "model samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
     elif method in ("monte-carlo", "sobol"):
         z = standard_draws(method, samples, n, rng)
-        points, angles = _ends(group, mean + sigma * z, opts)
+        points, angles = arm.ends(mean + sigma * z, "model samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
         std_error = sample_error(method, points, measures)
     elif method == "unscented":
         values, z, wm, wc = unscented_design(mean, sigma, unscented)
-        points, angles = _ends(group, values, opts)
+        points, angles = arm.ends(values, "model samples")
         mpp, cov = weighted_moments(points, wm, wc)
         measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
-        jac = _jacobian(group, mean, opts)
-        f0 = _end_positions(group, mean[None, :], opts)[0]
+        jac = arm.jacobian(mean)
+        f0 = arm.tips(mean[None, :], "model samples")[0]
         cov = jac @ np.diag(sigma**2) @ jac.T
         measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
     validity = None
     if points is not None:
         assert z is not None  # every method with points has their draws and end angles
         assert angles is not None
-        validity = validity_of(z, points, angles, opts.nonlinearity_limit, l0, cas.gravity > 0)
+        validity = arm.validity(z, points, angles)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None:  # a sampling method's: it has points
         warnings_.append(_noise_warning(measures, std_error, len(cast(np.ndarray, points))))
     n_runs = n + 1 if method == "linear" else len(cast(np.ndarray, points))
     return MethodResult(
         method=method,
-        section_name=label,
-        case_name=case_name,
+        section_name=arm.name,
+        case_name=arm.case_name,
         measures=measures,
         mpp_std_error=std_error,
         n_runs=n_runs,
@@ -440,28 +382,11 @@ def propagate(
         points=points,
         validity=validity,
         n_parameters=n,
-        section=sec,
-        case=cas,
+        section=runs.section,
+        case=runs.case,
         options=opts,
         warning=" ".join(w for w in warnings_ if w),
     )
-
-
-def _jacobian(group: Any, mean: np.ndarray, opts: StudyOptions) -> np.ndarray:
-    """∂(end x, end y)/∂(parameters) at the mean, exact by the complex step, shape (2, n)."""
-    n = len(mean)
-    values = np.tile(mean.astype(complex), (n, 1))
-    h = np.where(mean != 0, np.abs(mean), 1.0) * _STEP
-    values[np.arange(n), np.arange(n)] += 1j * h
-    coeffs = group.coefficients(values, opts)
-    angles, _ = integrate_batch(coeffs, opts.solver)
-    length = values[:, group.names.index(LENGTH)]
-    ends: npt.NDArray[np.inexact] = np.column_stack(
-        [length * np.cos(angles), length * np.sin(angles)]
-    )
-    if opts.elastic:  # the sag's own derivative too (its formula takes complex numbers)
-        ends = ends + elastic_shift(group.section, group.case, values, angles, opts)
-    return (ends.imag / h[:, None]).T
 
 
 def compare_methods(

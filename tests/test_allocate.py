@@ -85,11 +85,11 @@ def test_an_allocation_meets_its_target_and_widens_what_does_not_matter():
     assert a.cost < a.reference_cost
     # an independent reading of the bands (σ = t x / 3, torque t / 3) and a fresh draw of
     # the full model agree with the confirmation
-    from crosslink.gsa import _link_model
+    from crosslink.model import UncertainArm
 
     nominal = np.array([*SECTION.dimensions.values(), 0.5, 0.0])
     scale = np.where(nominal > 0, nominal, 1.0)
-    _, model = _link_model(SECTION, CASE, crosslink.StudyOptions(), None)
+    model = UncertainArm.link(SECTION, CASE).evaluate
     z = np.random.default_rng(99).standard_normal((40_000, len(nominal)))
     miss = model(nominal + z * a.tolerances * scale / 3)[:, 0]
     p = (miss <= 6e-3).mean()

@@ -12,6 +12,7 @@ import crosslink
 from crosslink import control, planar
 from crosslink import multilink as ml
 from crosslink.dynamics import SolverOptions
+from crosslink.model import arm_parameter_names, run_parameters
 from crosslink.presets import example_section
 
 ANGLE_ABS = 1e-8  # rad: the batch against a tight per-run solve_ivp (the bound)
@@ -39,7 +40,7 @@ def test_the_batch_integrator_for_one_link_agrees_with_the_one_link_dynamics():
     motion = ml.JointMotion((math.pi / 3,), 0.5)
     paper = crosslink.run_study(["solid_rectangle"], [1]).results[0]
     values = np.vstack([paper.parameter_values, paper.nominal_values])
-    runs = ml._run_parameters(arm, values)
+    runs = run_parameters(arm, values)
     end = control.integrate_arm(runs, arm.parameters(), motion, values[:, -1:], SolverOptions(),
                         ml.Control(), None, None)  # fmt: skip
     assert np.max(np.abs(end[:-1, 0] - paper.end_angles)) <= ANGLE_ABS
@@ -61,7 +62,7 @@ def test_the_batch_agrees_with_a_per_run_solve_ivp(kinds, targets, control):
     kp, kd = r.gains if r.gains is not None else (None, None)
     picked = np.linspace(0, len(r.levels) - 1, 6).astype(int)
     for k in picked:
-        one = ml._run_parameters(arm, r.parameter_values[k : k + 1])
+        one = run_parameters(arm, r.parameter_values[k : k + 1])
         delta = r.parameter_values[k, -n:]
 
         def rhs(t, y, one=one, delta=delta):
@@ -169,7 +170,7 @@ def test_the_methods_agree_on_a_nearly_linear_arm():
     n = got["worst-case"].n_runs
     scale = 0.05 * 9 * np.abs(linear).max()
     assert np.allclose(worst, 9 * linear * n / (n - 1), rtol=0.05, atol=scale)
-    p = len(ml.parameter_names(TWO))  # 3 + 4 dimensions, 2 lengths, 2 torques
+    p = len(arm_parameter_names(TWO))  # 3 + 4 dimensions, 2 lengths, 2 torques
     assert p == 11 and got["linear"].n_runs == p + 1 and got["unscented"].n_runs == 2 * p + 1
 
 

@@ -216,20 +216,17 @@ def test_bad_parameters_raise_clear_errors(factory, match):
 
 def test_linear_jacobian_matches_central_differences():
     """The complex-step Jacobian against a central difference of the end position."""
-    from crosslink.propagation import _distribution, _end_positions, _jacobian
-    from crosslink.study import StudyOptions, prepare_runs
+    from crosslink.model import UncertainArm
 
-    opts = StudyOptions()
-    group = prepare_runs("hr", SECTION, "1", crosslink.PAPER_CASES[1], opts)
-    mean, sigma = _distribution(group, opts)
-    jac = _jacobian(group, mean, opts)
+    arm = UncertainArm.link(SECTION, crosslink.PAPER_CASES[1])
+    mean, sigma = arm.distribution()
+    jac = arm.jacobian(mean)
     for k in range(len(mean)):
         h = sigma[k] * 1e-3
         plus, minus = mean.copy(), mean.copy()
         plus[k] += h
         minus[k] -= h
-        fd = (_end_positions(group, plus[None], opts)[0]
-              - _end_positions(group, minus[None], opts)[0]) / (2 * h)  # fmt: skip
+        fd = (arm.tips(plus[None])[0] - arm.tips(minus[None])[0]) / (2 * h)
         np.testing.assert_allclose(jac[:, k], fd, rtol=1e-5, atol=1e-9)
 
 

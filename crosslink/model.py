@@ -1,0 +1,442 @@
+"""One uncertain arm behind every question: its parameters, their distribution, its tip.
+
+All quantities in SI: m, kg, s, rad, N·m.
+
+An :class:`UncertainArm` is what every propagation method and every design question
+(Sobol' indices, tolerance allocation) needs of an arm, whatever its links and its
+control: its uncertain parameters by name, their nominal values and tolerance bands,
+their distribution (each normal, centred in its band, σ = half-width / σ-level), the
+worst-case design (every corner at μ ± kσ), and the tip at the end of the motion for any
+parameter values, through the batched forward dynamics, beside the target it aims at.
+
+Two doors lead to it:
+
+* :meth:`UncertainArm.link` — the paper's arm: one link of a section, driven open loop
+  from rest at 0, in a case, under the study's conventions. Its runs are the one-link
+  study's own (:func:`crosslink.study.prepare_runs`, the closed form of M11 and G1), so its
+  numbers are :func:`crosslink.run_study`'s to the last bit, and its outputs include the
+  link's static deflection. Its parameters keep the one-link study's names (the section's
+  dimensions, ``link_length``, ``youngs_modulus`` with a band, ``torque_error``).
+* :meth:`UncertainArm.planar` — any planar arm of one to three links
+  (:class:`~crosslink.planar.PlanarArm`), its motion (:class:`~crosslink.control.JointMotion`)
+  and its control (open loop or joint PD, :class:`~crosslink.control.Control`); parameters
+  ``link1.<dimension>``, …, ``link1.length``, …, ``joint1.torque``, … (a torque error is
+  itself a fraction of the command; every other parameter is a length [m]).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+
+import numpy as np
+import numpy.typing as npt
+
+from . import planar
+from .beam import gravity_sag
+from .case import Case
+from .control import Control, JointMotion, integrate_arm, pd_gains, peak_torques
+from .dynamics import integrate_batch
+from .errors import InvalidParameterError
+from .materials import material
+from .sections import Section, in_plane_moments
+from .study import (
+    LENGTH,
+    TORQUE,
+    YOUNGS,
+    LinkRuns,
+    StudyOptions,
+    Validity,
+    elastic_shift,
+    options_from,
+    prepare_runs,
+    resolve_cases,
+    resolve_sections,
+    validity_of,
+)
+from .uncertainty import Band, worst_case_levels
+
+__all__ = [
+    "LINK_OUTPUTS",
+    "PLANAR_OUTPUTS",
+    "UncertainArm",
+    "arm_bands",
+    "arm_corners",
+    "arm_nominal",
+    "arm_parameter_names",
+    "check_planar",
+    "run_parameters",
+]
+
+#: The outputs of the paper's arm: the tip's distance from the target [m], its error in x
+#: and y [m], and the link's static deflection under its weight and the payload [m].
+LINK_OUTPUTS = ("distance", "error_x", "error_y", "deflection")
+#: The outputs of a planar arm of several links, or under PD.
+PLANAR_OUTPUTS = ("distance", "error_x", "error_y")
+#: Step of the complex-step derivative, relative to each parameter [–].
+_STEP = 1e-20
+
+
+def arm_parameter_names(arm: planar.PlanarArm) -> tuple[str, ...]:
+    """The uncertain parameters of a planar arm, by name.
+
+    Each link's dimensions, the lengths, the joints' torque errors: ``link1.r``, …,
+    ``link1.length``, …, ``joint1.torque``, ….
+    """
+    names = [f"link{k}.{d}" for k, link in enumerate(arm.links, 1)
+             for d in link.section.dimension_names()]  # fmt: skip
+    names += [f"link{k}.length" for k in range(1, arm.n + 1)]
+    names += [f"joint{k}.torque" for k in range(1, arm.n + 1)]
+    return tuple(names)
+
+
+def arm_nominal(arm: planar.PlanarArm) -> np.ndarray:
+    """The nominal values of :func:`arm_parameter_names` [m; the torque errors 0]."""
+    dims = [v for link in arm.links for v in link.section.dimensions.values()]
+    return np.array([*dims, *(link.length for link in arm.links), *([0.0] * arm.n)])
+
+
+def arm_bands(arm: planar.PlanarArm, options: StudyOptions) -> list[Band]:
+    """Each parameter's band, in the order of :func:`arm_parameter_names`."""
+    tol = options.tolerances
+    n_dims = sum(len(link.section.dimension_names()) for link in arm.links)
+    return [tol.dimension] * n_dims + [tol.length] * arm.n + [tol.torque] * arm.n
+
+
+def _values(arm: planar.PlanarArm, nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+    """Runs' parameter values from fractions of nominal (the torque errors as they are)."""
+    values = nominal * (1 + fractions)
+    values[:, -arm.n :] = fractions[:, -arm.n :]
+    return values
+
+
+def arm_corners(arm: planar.PlanarArm, options: StudyOptions) -> tuple[np.ndarray, ...]:
+    """The worst-case design: coded levels, nominal values and every run's values."""
+    levels = worst_case_levels(len(arm_parameter_names(arm)))
+    corners = [options.tolerances.corner_fractions(b) for b in arm_bands(arm, options)]
+    low, high = (np.array(x) for x in zip(*corners, strict=True))
+    nominal = arm_nominal(arm)
+    return levels, nominal, _values(arm, nominal, np.where(levels < 0, low, high))
+
+
+def run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParameters:
+    """Each run's dynamic parameters from its values (rows: runs)."""
+    masses, lengths, inertias = [], [], []
+    col = 0
+    n_dims = [len(link.section.dimension_names()) for link in arm.links]
+    length_col = sum(n_dims)
+    for k, link in enumerate(arm.links):
+        dims = values[:, col : col + n_dims[k]].T
+        col += n_dims[k]
+        props = link.section.formula(*dims)
+        i_y, _ = in_plane_moments(props, link.in_plane_axis)
+        l = values[:, length_col + k]
+        m = link.density * props[0] * l
+        masses.append(m)
+        lengths.append(l)
+        inertias.append(m * l**2 / 12 + link.density * l * i_y)
+    columns = (np.column_stack(x) for x in (masses, lengths, inertias))
+    # three columns (masses, lengths, inertias): pyright cannot count a generator's items
+    return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)  # pyright: ignore[reportCallIssue]
+
+
+def check_planar(arm: object, motion: object, options: object, control: object
+                 ) -> tuple[StudyOptions, Control]:  # fmt: skip
+    """The options and the control of a planar arm's study (defaults for None), checked.
+
+    Raises
+    ------
+    InvalidParameterError
+        For something that is not an arm, a motion, options or a control, a motion whose
+        joints do not match the arm's, or an elastic end position (an arm's links are rigid).
+    """
+    opts = StudyOptions() if options is None else options
+    ctrl = Control() if control is None else control
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if not isinstance(motion, JointMotion) or motion.n != arm.n:
+        raise InvalidParameterError("motion", motion, f"a JointMotion with {arm.n} targets")
+    if not isinstance(opts, StudyOptions):
+        raise InvalidParameterError("options", opts, "a StudyOptions")
+    if not isinstance(ctrl, Control):
+        raise InvalidParameterError("control", ctrl, "a Control")
+    if opts.elastic:
+        raise InvalidParameterError(
+            "elastic", True, "False for an arm (its links are rigid)",
+            "The elastic end position is the one-link study's: run_study, or crosslink study "
+            "without [arm].",
+        )  # fmt: skip
+    return opts, ctrl
+
+
+def _check_physical(values: npt.NDArray[np.inexact], fraction: np.ndarray, what: str) -> None:
+    """Raise if a run has a size <= 0 or a torque error <= -100 % (not a physical arm)."""
+    sizes, errors = values[:, ~fraction].real, values[:, fraction].real
+    bad = np.any(sizes <= 0, axis=1) | np.any(errors <= -1, axis=1)
+    if np.any(bad):
+        raise InvalidParameterError(
+            "tolerances", f"{int(bad.sum())} of {len(values)} {what}",
+            "narrow enough that every sampled dimension and length stays > 0 and each torque "
+            "error > -100 % (a normal model of such a wide band is not physical)",
+            "Narrow the bands or raise sigma_level.",
+        )  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class UncertainArm:
+    """An arm, its motion, its control and its conventions, with its uncertain parameters.
+
+    Made by :meth:`link` (the paper's one-link arm) or :meth:`planar` (any planar arm).
+
+    Attributes
+    ----------
+    name, case_name : str
+        What tables call the arm and its motion.
+    names : tuple of str
+        The uncertain parameters, in the order of every values array's columns.
+    nominal : numpy.ndarray, shape (p,)
+        Their nominal values [m; a torque error's is 0].
+    bands : tuple of Band
+        Their tolerance bands [fractions of nominal; a torque error's of the command].
+    fraction : numpy.ndarray of bool, shape (p,)
+        Which parameters are themselves fractions (the torque errors): their spread is not
+        scaled by a nominal value.
+    target : numpy.ndarray, shape (2,)
+        Where the nominal arm's tip aims at the end of the motion [m].
+    options : StudyOptions
+        The study's conventions (tolerances, torque-error model, solver, ...).
+    outputs : tuple of str
+        What :meth:`evaluate` returns, in its columns' order (:data:`LINK_OUTPUTS` or
+        :data:`PLANAR_OUTPUTS`).
+    reach : float
+        The links' nominal total length [m] (the scale of the validity test's noise).
+    unstable : bool
+        Whether the arm is driven open loop under gravity (which amplifies small errors).
+    """
+
+    name: str
+    case_name: str
+    names: tuple[str, ...]
+    nominal: np.ndarray
+    bands: tuple[Band, ...]
+    fraction: np.ndarray
+    target: np.ndarray
+    options: StudyOptions
+    outputs: tuple[str, ...]
+    reach: float
+    unstable: bool
+    runs: LinkRuns | None = dataclasses.field(default=None, repr=False)
+    arm: planar.PlanarArm | None = dataclasses.field(default=None, repr=False)
+    motion: JointMotion | None = dataclasses.field(default=None, repr=False)
+    control: Control | None = dataclasses.field(default=None, repr=False)
+
+    # -- the two doors ------------------------------------------------------------------------
+    @classmethod
+    def link(
+        cls,
+        section: Section,
+        case: Case | int,
+        options: StudyOptions | None = None,
+        name: str | None = None,
+        case_name: str | None = None,
+    ) -> UncertainArm:
+        """The paper's arm: ``section`` on one link, open loop from 0, in ``case``.
+
+        Parameters
+        ----------
+        section : Section
+        case : Case or int
+            A case, or the number of one of the paper's.
+        options : StudyOptions, optional
+            Default :class:`~crosslink.StudyOptions`.
+        name, case_name : str, optional
+            Identifiers in tables (default the section's kind and the case's label).
+
+        Raises
+        ------
+        InvalidParameterError
+            As :func:`crosslink.run_study`.
+        """
+        opts = options_from(options, {})
+        [(label, sec)] = resolve_sections({name or getattr(section, "kind", "section"): section})
+        if case_name is None:
+            [(case_label, cas)] = resolve_cases([case])
+        else:
+            [(case_label, cas)] = resolve_cases({case_name: case})
+        runs = prepare_runs(label, sec, case_label, cas, opts)
+        l0, tf = opts.link_length, cas.theta_final
+        return cls(
+            name=label, case_name=case_label, names=runs.names, nominal=runs.nominal,
+            bands=runs.bands, fraction=np.array([n == TORQUE for n in runs.names]),
+            target=np.array([l0 * math.cos(tf), l0 * math.sin(tf)]), options=opts,
+            outputs=LINK_OUTPUTS, reach=l0, unstable=cas.gravity > 0, runs=runs,
+        )  # fmt: skip
+
+    @classmethod
+    def planar(
+        cls,
+        arm: planar.PlanarArm,
+        motion: JointMotion,
+        options: StudyOptions | None = None,
+        control: Control | None = None,
+        name: str = "",
+        case_name: str = "",
+    ) -> UncertainArm:
+        """Any planar arm of one to three links, open loop or under joint PD.
+
+        Parameters
+        ----------
+        arm : PlanarArm
+        motion : JointMotion
+            One target per joint.
+        options : StudyOptions, optional
+            Its tolerances, torque-error model, covariance, ellipse size and solver apply;
+            link length, density, material and orientation are each link's own.
+        control : Control, optional
+            Default open loop (the paper's drive).
+        name, case_name : str
+            Identifiers in tables (default the links' families joined by "+", and "").
+
+        Raises
+        ------
+        InvalidParameterError
+            For something that is not an arm, a motion, options or a control, a motion
+            whose joints do not match the arm's, or an elastic end position (the links of
+            an arm are rigid).
+        """
+        opts, ctrl = check_planar(arm, motion, options, control)
+        names = arm_parameter_names(arm)
+        target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
+        return cls(
+            name=name or "+".join(link.section.kind for link in arm.links), case_name=case_name,
+            names=names, nominal=arm_nominal(arm), bands=tuple(arm_bands(arm, opts)),
+            fraction=np.array([n.endswith(".torque") for n in names]),
+            target=np.asarray(target, dtype=float), options=opts, outputs=PLANAR_OUTPUTS,
+            reach=float(sum(link.length for link in arm.links)),
+            unstable=ctrl.kind == "open-loop" and arm.gravity > 0,
+            arm=arm, motion=motion, control=ctrl,
+        )  # fmt: skip
+
+    # -- what every method asks of it ----------------------------------------------------------
+    def distribution(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mean and σ of each parameter [m; a torque error as a fraction].
+
+        Normal, centred in its band, σ = half-width / σ-level, both scaled by the nominal
+        value (a torque error's by 1: it is itself a fraction).
+        """
+        tol = self.options.tolerances
+        centre = np.array([b.centre for b in self.bands])
+        sigma = np.array([tol.sigma(b) for b in self.bands])
+        scale = np.where(self.fraction, 1.0, self.nominal)
+        return self.nominal + scale * centre, scale * sigma
+
+    def corners(self) -> tuple[np.ndarray, np.ndarray]:
+        """The worst-case design: every run's coded levels (±1) and values."""
+        if self.runs is not None:
+            return self.runs.levels, self.runs.values
+        levels, _, values = arm_corners(self._planar()[0], self.options)
+        return levels, values
+
+    def tips(self, values: np.ndarray, what: str = "runs") -> np.ndarray:
+        """The tip at the end of the motion [m], shape (N, 2), of runs with these values.
+
+        ``values`` (rows: runs; columns: :attr:`names`) may be complex: a complex step
+        passes through the dynamics. ``what`` names the runs in an error.
+
+        Raises
+        ------
+        InvalidParameterError
+            If a run has a size <= 0 or a torque error <= -100 %.
+        ComputationTimeout, IntegrationError
+            As :func:`crosslink.run_study`.
+        """
+        return self.ends(values, what)[0]
+
+    def ends(self, values: np.ndarray, what: str = "runs") -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`tips` and each run's end joint angles [rad], shape (N, joints)."""
+        _check_physical(values, self.fraction, what)
+        opts = self.options
+        if self.runs is not None:
+            runs = self.runs
+            angles, _ = integrate_batch(runs.coefficients(values, opts), opts.solver)
+            length = values[:, runs.names.index(LENGTH)]
+            ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
+            if opts.elastic:
+                ends = ends + elastic_shift(runs.section, runs.case, values, angles, opts)
+            return ends, angles[:, None]
+        arm, motion, ctrl = self._planar()
+        params = run_parameters(arm, values)
+        p_nom = arm.parameters()
+        peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
+        q_end = integrate_arm(params, p_nom, motion, values[:, -arm.n :], opts.solver, ctrl,
+                              pd_gains(p_nom, motion, ctrl), peaks)  # fmt: skip
+        return planar.tip_position(params.lengths, q_end), q_end
+
+    def evaluate(self, values: np.ndarray) -> np.ndarray:
+        """Every output (:attr:`outputs`) of runs with these values, shape (N, outputs).
+
+        The distance of the tip from the target and its error in x and y [m]; for the
+        paper's arm also the link's static deflection under its weight and the payload at
+        the end of the motion [m] (:func:`crosslink.beam.gravity_sag`), E each run's own
+        where it has a band.
+        """
+        error = self.tips(values, "model runs") - self.target
+        out = [np.hypot(error[:, 0], error[:, 1]), error[:, 0], error[:, 1]]
+        if self.runs is not None:
+            runs, opts = self.runs, self.options
+            n_dim = len(runs.section.dimension_names())
+            young = runs.names.index(YOUNGS) if YOUNGS in runs.names else None
+            modulus = (values[:, young] if young is not None
+                       else material(opts.material).youngs_modulus)  # fmt: skip
+            length = values[:, runs.names.index(LENGTH)]
+            case = runs.case
+            sag = gravity_sag(runs.section, values[:, :n_dim].T, length, opts.density, modulus,
+                              case.payload_mass, case.gravity, opts.in_plane_axis)  # fmt: skip
+            out.append(np.broadcast_to(sag, (len(values),)))
+        return np.column_stack(out)
+
+    def model(self) -> Callable[[np.ndarray], np.ndarray]:
+        """:meth:`evaluate` as a function of the values alone (for a sampling method)."""
+        return self.evaluate
+
+    def jacobian(self, at: np.ndarray) -> np.ndarray:
+        """∂(tip x, tip y)/∂(parameters) at ``at`` [m per unit], exact by the complex step.
+
+        Shape (2, p). One complex run per parameter, in one batch.
+        """
+        n = len(at)
+        values = np.tile(np.asarray(at).astype(complex), (n, 1))
+        h = np.where(at != 0, np.abs(at), 1.0) * _STEP
+        values[np.arange(n), np.arange(n)] += 1j * h
+        ends: npt.NDArray[np.inexact] = self.tips(values, "complex-step runs")
+        return (ends.imag / h[:, None]).T
+
+    def validity(self, levels: np.ndarray, tips: np.ndarray, joint_angles: np.ndarray
+                 ) -> Validity:  # fmt: skip
+        """Whether the runs' tips [m] spread like an ellipse (:func:`crosslink.study.validity_of`).
+
+        ``levels`` are the runs' coded or standardised deviations; the spread of the end
+        angles is the joint's for the paper's arm, the tip's direction for an arm.
+        """
+        angles = (joint_angles[:, 0] if self.runs is not None
+                  else np.arctan2(tips[:, 1], tips[:, 0]))  # fmt: skip
+        return validity_of(levels, tips, angles, self.options.nonlinearity_limit, self.reach,
+                           self.unstable)  # fmt: skip
+
+    def _planar(self) -> tuple[planar.PlanarArm, JointMotion, Control]:
+        arm, motion, ctrl = self.arm, self.motion, self.control
+        assert arm is not None  # made by planar()
+        assert motion is not None
+        assert ctrl is not None
+        return arm, motion, ctrl
+
+    @property
+    def n_parameters(self) -> int:
+        """How many uncertain parameters p."""
+        return len(self.names)
+
+    @property
+    def corner_count(self) -> int:
+        """Runs of the worst-case design (2^p)."""
+        return 2 ** len(self.names)
