@@ -71,6 +71,7 @@ __all__ = [
     "deflection_curve",
     "first_frequency",
     "gravity_sag",
+    "measures_on_grid",
     "root_moment",
     "tip_deflection",
 ]
@@ -332,10 +333,10 @@ def beam_measures(
                                                            unit="kg/m³")  # fmt: skip
     if in_plane_axis not in IN_PLANE_AXES:
         raise InvalidParameterError("in_plane_axis", in_plane_axis, " or ".join(IN_PLANE_AXES))
-    return _measures(section, case, motion_grid(case), length, rho, mat, in_plane_axis)
+    return measures_on_grid(section, case, motion_grid(case), length, rho, mat, in_plane_axis)
 
 
-def _measures(
+def measures_on_grid(
     section: Section, case: Case, grid: tuple[np.ndarray, np.ndarray], length: float,
     rho: float, mat: Material, in_plane_axis: str,
 ) -> BeamMeasures:  # fmt: skip

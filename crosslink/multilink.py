@@ -52,8 +52,8 @@ from .model import UncertainArm, arm_corners, arm_parameter_names, check_planar,
 from .propagation import (
     METHODS,
     UnscentedParameters,
-    _noise_warning,
     check_samples,
+    noise_warning,
     normalise_seed,
     sample_error,
     standard_draws,
@@ -618,7 +618,7 @@ def propagate_arm(
         validity = model.validity(cast(np.ndarray, z), points, cast(np.ndarray, joints))
     notes = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None and (
-        noise := _noise_warning(measures, std_error, len(cast(np.ndarray, points)))
+        noise := noise_warning(measures, std_error, len(cast(np.ndarray, points)))
     ):
         notes.append(noise)
     n_runs = p + 1 if method == "linear" else len(cast(np.ndarray, points))

@@ -265,7 +265,7 @@ def _evaluate(
                             samples=samples, seed=seed)  # fmt: skip
 
 
-class _Designs:
+class Designs:
     """The search space of one family: vector → section (or None when it is no shape)."""
 
     def __init__(self, family: str, constraints: DesignConstraints, objective: str) -> None:
@@ -432,7 +432,7 @@ def optimise_section(
         if not whole or not low <= value <= high:
             raise InvalidParameterError(name, value, f"an integer from {low} to {high}")
     check_progress(progress)
-    space = _Designs(family, cons, objective)
+    space = Designs(family, cons, objective)
     limits = cons.limits()
     steps = generations + 1  # each generation, then the paper's six
     done = [0]
@@ -524,7 +524,7 @@ def optimise_section(
 
 
 def _active(
-    space: _Designs, sec: Section, m: dict[str, float], limits: dict[str, float]
+    space: Designs, sec: Section, m: dict[str, float], limits: dict[str, float]
 ) -> tuple[str, ...]:
     out = []
     if space.area is not None:

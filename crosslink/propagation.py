@@ -31,7 +31,7 @@ import dataclasses
 import math
 import time
 import warnings
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, Protocol, cast
 
 import numpy as np
 import pandas as pd
@@ -50,14 +50,28 @@ from .sections import Section
 from .sensitivity import inertia_sensitivity
 from .study import LinkRuns, StudyOptions, Validity, options_from
 
-if TYPE_CHECKING:
-    from .multilink import ArmMethodResult  # which imports this module
+
+class Sampled(Protocol):
+    """What a convergence plot reads of a method's result (:func:`convergence_row`).
+
+    A :class:`MethodResult`, or :class:`crosslink.multilink.ArmMethodResult` for an arm.
+    """
+
+    @property
+    def method(self) -> str: ...  # noqa: D102
+    @property
+    def measures(self) -> EllipseMeasures: ...  # noqa: D102
+    @property
+    def mpp_std_error(self) -> float | None: ...  # noqa: D102
+    @property
+    def n_runs(self) -> int: ...  # noqa: D102
 
 __all__ = [
     "MAX_SAMPLES",
     "METHODS",
     "SOBOL_REPLICATES",
     "MethodResult",
+    "Sampled",
     "UnscentedParameters",
     "check_samples",
     "compare_methods",
@@ -196,7 +210,7 @@ class MethodResult:
         }
 
 
-def _noise_warning(m: EllipseMeasures, std_error: float, samples: int) -> str:
+def noise_warning(m: EllipseMeasures, std_error: float, samples: int) -> str:
     """A warning when the MPD is within two standard errors of the MPP."""
     if m.mpd < 2 * std_error:
         return (f"The MPD ({m.mpd:.3g} m) is smaller than twice the standard error of the MPP "
@@ -369,7 +383,7 @@ def propagate(
         validity = arm.validity(z, points, angles)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None:  # a sampling method's: it has points
-        warnings_.append(_noise_warning(measures, std_error, len(cast(np.ndarray, points))))
+        warnings_.append(noise_warning(measures, std_error, len(cast(np.ndarray, points))))
     n_runs = n + 1 if method == "linear" else len(cast(np.ndarray, points))
     return MethodResult(
         method=method,
@@ -468,7 +482,7 @@ def probability_within(
     return p, max(0.0, centre - half), min(1.0, centre + half)
 
 
-def convergence_row(result: MethodResult | ArmMethodResult) -> dict[str, float]:
+def convergence_row(result: Sampled) -> dict[str, float]:
     """One point of a convergence plot: N, the MPD and the area with their standard errors.
 
     The MPD's error bar is the MPP's standard error; the area's is area/√N, the first-order
@@ -480,9 +494,7 @@ def convergence_row(result: MethodResult | ArmMethodResult) -> dict[str, float]:
     InvalidParameterError
         If the result is not from "monte-carlo" or "sobol".
     """
-    from .multilink import ArmMethodResult  # imports this module
-
-    if not isinstance(result, MethodResult | ArmMethodResult):
+    if not all(hasattr(result, a) for a in ("method", "measures", "mpp_std_error", "n_runs")):
         raise InvalidParameterError(
             "result", result, "a MethodResult of propagate() or an ArmMethodResult"
         )

@@ -20,8 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .arm import gravity_coefficient, joint_inertia
-from .beam import BeamMeasures, gravity_sag, motion_grid
-from .beam import _measures as beam_measures_of
+from .beam import BeamMeasures, gravity_sag, measures_on_grid, motion_grid
 from .case import Case
 from .dynamics import (
     TORQUE_ERROR_MODELS,
@@ -794,7 +793,7 @@ def _finish(
     grids = {} if grids is None else grids
     if g.case not in grids:
         grids[g.case] = motion_grid(g.case)
-    beam = beam_measures_of(g.section, g.case, grids[g.case], l, opts.density,
+    beam = measures_on_grid(g.section, g.case, grids[g.case], l, opts.density,
                             material(opts.material), opts.in_plane_axis)  # fmt: skip
     for arr in (g.nominal, g.levels, g.values, angles, positions):
         arr.setflags(write=False)

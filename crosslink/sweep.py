@@ -32,7 +32,7 @@ import pandas as pd
 
 from .case import Case
 from .errors import InvalidParameterError, check_choice, check_number, check_progress
-from .optimise import _Designs, evaluate_designs
+from .optimise import Designs, evaluate_designs
 from .presets import PAPER_AREA
 from .sections import SECTION_TYPES, Polygon
 from .study import StudyOptions, options_from, resolve_cases
@@ -89,7 +89,7 @@ def _draw(
 
     from .optimise import DesignConstraints
 
-    space = _Designs(family, DesignConstraints(area=area), "mass")
+    space = Designs(family, DesignConstraints(area=area), "mass")
     lo = np.array([space.bounds[n][0] for n in space.free])
     hi = np.array([space.bounds[n][1] for n in space.free])
     # scipy >= 1.15 names Sobol's `seed` `rng` (read by pyright as absent)

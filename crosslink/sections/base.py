@@ -263,7 +263,7 @@ class Section:
 
 
 class _Hollow(Protocol):
-    """A hollow family (its wall thickness ``t``), as :func:`_check_outer` reads it."""
+    """A hollow family (its wall thickness ``t``), as :func:`check_outer` reads it."""
 
     kind: ClassVar[str]
 
@@ -271,7 +271,7 @@ class _Hollow(Protocol):
     def t(self) -> float: ...
 
 
-def _check_outer(section: _Hollow, sizes: dict[str, float]) -> None:
+def check_outer(section: _Hollow, sizes: dict[str, float]) -> None:
     """Raise if an outer size of a hollow section exceeds MAX_DIMENSION."""
     for what, size in sizes.items():
         if size > MAX_DIMENSION:
@@ -283,17 +283,17 @@ def _check_outer(section: _Hollow, sizes: dict[str, float]) -> None:
             )
 
 
-def _circle(radius: float, centre: float, n: int) -> np.ndarray:
+def circle_points(radius: float, centre: float, n: int) -> np.ndarray:
     phi = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     return np.column_stack([radius * np.cos(phi), centre + radius * np.sin(phi)])
 
 
-def _trapezoid_points(a: float, b: float, h: float, base: float = 0.0) -> np.ndarray:
+def trapezoid_points(a: float, b: float, h: float, base: float = 0.0) -> np.ndarray:
     return np.array([[-a / 2, base], [a / 2, base], [b / 2, base + h], [-b / 2, base + h]])
 
 
-def _rectangle_points(a: float, b: float, base: float = 0.0) -> np.ndarray:
-    return _trapezoid_points(a, a, b, base)
+def rectangle_points(a: float, b: float, base: float = 0.0) -> np.ndarray:
+    return trapezoid_points(a, a, b, base)
 
 
 def section_from_dimensions(kind: str, **dimensions: float) -> Section:

@@ -41,10 +41,10 @@ from ..errors import InvalidParameterError, check_number
 from .base import (
     MAX_DIMENSION,
     Section,
-    _check_outer,
-    _circle,
-    _rectangle_points,
-    _trapezoid_points,
+    check_outer,
+    circle_points,
+    rectangle_points,
+    trapezoid_points,
 )
 
 __all__ = [
@@ -134,7 +134,7 @@ class SolidCircle(Section):
     _formula = staticmethod(_solid_circle)
 
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
-        return _circle(self.r, self.r, n_arc), None
+        return circle_points(self.r, self.r, n_arc), None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -150,7 +150,7 @@ class HollowCircle(Section):
     _formula = staticmethod(_hollow_circle)
 
     def _check_shape(self) -> None:
-        _check_outer(self, {"outer radius": self.r + self.t})
+        check_outer(self, {"outer radius": self.r + self.t})
 
     @classmethod
     def from_outer(cls, outer_radius: float, t: float) -> HollowCircle:
@@ -171,7 +171,7 @@ class HollowCircle(Section):
 
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
         outer = self.r + self.t
-        return _circle(outer, outer, n_arc), _circle(self.r, outer, n_arc)[::-1]
+        return circle_points(outer, outer, n_arc), circle_points(self.r, outer, n_arc)[::-1]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -187,7 +187,7 @@ class SolidRectangle(Section):
     _formula = staticmethod(_solid_rectangle)
 
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
-        return _rectangle_points(self.a, self.b), None
+        return rectangle_points(self.a, self.b), None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -212,7 +212,7 @@ class HollowRectangle(Section):
 
     def _check_shape(self) -> None:
         t = self.t
-        _check_outer(self, {"outer width": self.a + 2 * t, "outer height": self.b + 2 * t})
+        check_outer(self, {"outer width": self.a + 2 * t, "outer height": self.b + 2 * t})
 
     @classmethod
     def from_outer(cls, outer_width: float, outer_height: float, t: float) -> HollowRectangle:
@@ -238,8 +238,8 @@ class HollowRectangle(Section):
 
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
         t = self.t
-        outer = _rectangle_points(self.a + 2 * t, self.b + 2 * t)
-        return outer, _rectangle_points(self.a, self.b, base=t)[::-1]
+        outer = rectangle_points(self.a + 2 * t, self.b + 2 * t)
+        return outer, rectangle_points(self.a, self.b, base=t)[::-1]
 
 
 def _trapezoid_interval(
@@ -287,7 +287,7 @@ class SolidTrapezoid(Section):
         return _trapezoid_interval(self, name)
 
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
-        return _trapezoid_points(self.a, self.b, self.h), None
+        return trapezoid_points(self.a, self.b, self.h), None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -328,7 +328,7 @@ class HollowTrapezoid(Section):
                 f"(it is {outer_long:.4g} m)",
                 "The legs are nearly flat: make h larger relative to a - b, or t smaller.",
             )
-        _check_outer(self, {"outer height": outer_height})
+        check_outer(self, {"outer height": outer_height})
 
     @classmethod
     def from_outer(
@@ -363,5 +363,5 @@ class HollowTrapezoid(Section):
 
     def outline(self, n_arc: int = 96) -> tuple[np.ndarray, np.ndarray | None]:  # noqa: D102
         ao, bo, ho = _trapezoid_offset(self.a, self.b, self.h, self.t)
-        inner = _trapezoid_points(self.a, self.b, self.h, base=self.t)[::-1]
-        return _trapezoid_points(ao, bo, ho), inner
+        inner = trapezoid_points(self.a, self.b, self.h, base=self.t)[::-1]
+        return trapezoid_points(ao, bo, ho), inner

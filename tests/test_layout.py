@@ -1,0 +1,88 @@
+"""The house shows its seams: no module takes another's private names, no import cycle.
+
+Issue 21: 42 imports of another module's private names across ``crosslink/`` and
+``dashboard/`` (``study._options`` by 7 modules, ``_resolve_cases`` by 5, ...), and an import
+cycle ``propagation`` ↔ ``multilink``. These read every module's syntax tree (imports inside
+functions too, not a grep) and fail on the first of either.
+"""
+
+from __future__ import annotations
+
+import ast
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGES = ("crosslink", "dashboard")
+
+
+def modules() -> dict[str, Path]:
+    """Dotted name → file of every module of the packages."""
+    return {".".join(p.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__"): p
+            for base in PACKAGES for p in (ROOT / base).rglob("*.py")}  # fmt: skip
+
+
+def imports(name: str, path: Path, known: dict[str, Path]) -> list[tuple[str, str]]:
+    """(module imported, name taken from it) for every import of the packages in a module.
+
+    A name that is itself a module (``from . import planar``) is taken as that module.
+    """
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom):
+            parts = package.split(".")
+            base = (".".join(parts[: len(parts) - node.level + 1])
+                    + (f".{node.module}" if node.module else "")) if node.level else (
+                node.module or "")  # fmt: skip
+            for alias in node.names:
+                full = f"{base}.{alias.name}"
+                out.append((full, "") if full in known else (base, alias.name))
+        elif isinstance(node, ast.Import):
+            out += [(alias.name, "") for alias in node.names]
+    return [(m, n) for m, n in out if m.split(".")[0] in PACKAGES]
+
+
+def private_imports() -> list[str]:
+    """Every import of another module's private name, in words."""
+    known = modules()
+    return [f"{name} takes {module}.{taken}" for name, path in known.items()
+            for module, taken in imports(name, path, known)
+            if module != name and taken.startswith("_") and not taken.startswith("__")]  # fmt: skip
+
+
+def cycles() -> list[str]:
+    """Every module that imports, through others, itself."""
+    known = modules()
+    graph = {name: {m for m, _ in imports(name, path, known) if m in known and m != name}
+             for name, path in known.items()}  # fmt: skip
+    out = []
+    for start in graph:
+        seen, frontier = set(), set(graph[start])
+        while frontier:
+            seen |= frontier
+            frontier = {m for f in frontier for m in graph[f]} - seen
+        if start in seen:
+            out.append(start)
+    return out
+
+
+def test_no_module_takes_another_module_s_private_names():
+    assert private_imports() == []
+
+
+def test_there_is_no_import_cycle():
+    assert cycles() == []
+
+
+def test_the_checks_see_what_they_look_for(tmp_path, monkeypatch):
+    """A private import and a cycle, planted, are both found (the tests can fail)."""
+    pkg = tmp_path / "crosslink"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "a.py").write_text("from .b import _hidden\n")
+    (pkg / "b.py").write_text("def f():\n    from . import a\n")
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    monkeypatch.setattr(sys.modules[__name__], "PACKAGES", ("crosslink",))
+    assert private_imports() == ["crosslink.a takes crosslink.b._hidden"]
+    assert sorted(cycles()) == ["crosslink.a", "crosslink.b"]
