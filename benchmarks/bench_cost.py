@@ -9,7 +9,10 @@ asserts nothing.
 
 It also re-measures the two timing constants on this machine (seconds per evaluation of a
 1-run and of a 100,000-run batch), to compare with ``EVAL_SECONDS`` and
-``RUN_EVAL_SECONDS``.
+``RUN_EVAL_SECONDS``; and, for planar arms of one to three links in open loop and under
+PD, the estimate of :func:`crosslink.cost.arm_batch_cost` (from its probe's evaluations)
+against batches of 1, 1,000 and 20,000 runs, with their ratio (``ARM_EVAL_SECONDS`` and
+``ARM_RUN_EVAL_SECONDS``).
 
     python benchmarks/bench_cost.py
 """
@@ -127,5 +130,32 @@ def main() -> None:
                      f"{seconds / estimate.seconds:>6.2f}")  # fmt: skip
 
 
+def arms() -> None:
+    from crosslink import planar
+    from crosslink.control import Control, JointMotion
+    from crosslink.model import UncertainArm
+
+    print("\nplanar arms: the estimate (from the probe's evaluations) against the clock")
+    print(f"{'links':>5} {'control':9} {'runs':>6} {'evals':>6} {'probe':>6} {'est. s':>7} "
+          f"{'s':>7} {'est./s':>6}")  # fmt: skip
+    sec = crosslink.PAPER_SECTIONS["solid_circle"]
+    opts = crosslink.StudyOptions()
+    for n in (1, 2, 3):
+        for kind in ("open-loop", "pd"):
+            links = tuple(planar.Link(sec, 0.5 - 0.1 * k, "steel", 7850.0) for k in range(n))
+            model = UncertainArm.planar(planar.PlanarArm(links, 5.0, 9.81),
+                                        JointMotion((1.0,) * n, 0.5), opts,
+                                        Control(kind, 10 * math.pi))  # fmt: skip
+            mu, sd = model.distribution()
+            probe = cost.probe_evaluations(model)
+            for runs in (1, 1000, 20_000):
+                x = mu + sd * np.random.default_rng(0).standard_normal((runs, len(mu)))
+                evals, seconds = measured(lambda x=x, model=model: model.tips(x))
+                est = cost.arm_batch_cost(model, runs, evaluations=probe).seconds
+                print(f"{n:>5} {kind:9} {runs:>6} {evals:>6} {probe:>6} {est:>7.3f} "
+                      f"{seconds:>7.3f} {est / seconds:>6.2f}")  # fmt: skip
+
+
 if __name__ == "__main__":
     main()
+    arms()

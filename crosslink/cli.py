@@ -31,7 +31,7 @@ from typing import Any, cast, overload
 import numpy as np
 import pandas as pd
 
-from .allocate import MAX_WEIGHT, allocate_for_mpd, allocate_tolerances
+from .allocate import MAX_WEIGHT, allocate, allocate_mpd
 from .case import Case
 from .designfile import Design, load_design
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
@@ -44,10 +44,11 @@ from .gsa import (
     check_base_samples,
     check_control_samples,
     check_trajectories,
-    link_morris,
-    link_sobol,
+    morris,
+    sobol,
 )
 from .metrics import COVARIANCE_KINDS
+from .model import UncertainArm
 from .multilink import (
     arm_sensitivity_table,
     arm_table,
@@ -858,22 +859,25 @@ def _main(argv: Sequence[str] | None) -> int:
             design = load_design(args.design)
             if design.arm is not None:
                 return _report_arm(args, design)
+            models = _link_models(design.sections, design.cases, design.options)
             if args.command == "sobol":
-                return _report_sobol(args, design.sections, design.cases, design.options)
+                return _report_sobol(args, models)
             if args.command == "allocate":
-                return _report_allocate(args, design.sections, design.cases, design.options)
+                return _report_allocate(args, models)
             if args.command == "report":
                 return _report_html(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
             return _report(args, result)
         if args.command == "allocate":
-            return _report_allocate(args, _sections(args), _cases(args), _study_options(args))
+            return _report_allocate(args, _link_models(_sections(args), _cases(args),
+                                                       _study_options(args)))  # fmt: skip
         if args.command == "report":
             return _report_html(args, _sections(args), _cases(args), _study_options(args))
         if args.command == "sobol":
             if args.method:
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
-            return _report_sobol(args, _sections(args), _cases(args), _study_options(args))
+            return _report_sobol(args, _link_models(_sections(args), _cases(args),
+                                                    _study_options(args)))  # fmt: skip
         if args.method:
             if args.command != "study":
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
@@ -919,10 +923,15 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
     """`study`, `runs` and `sensitivity` of an arm design (:mod:`crosslink.multilink`)."""
     spec = design.arm
     assert spec is not None
+    if args.command == "sobol":
+        return _report_sobol(args, _arm_models(design))
+    if args.command == "allocate":
+        return _report_allocate(args, _arm_models(design))
     if args.command not in ("study", "runs", "sensitivity", "report"):
         raise InvalidParameterError(
-            "--design", args.design, "used with study, runs, sensitivity or report for an "
-            "[arm] design", "`crosslink paper` runs the paper's own one-link study.",
+            "--design", args.design, "used with study, runs, sensitivity, sobol, allocate or "
+            "report for an [arm] design", "`crosslink paper` runs the paper's own one-link "
+            "study.",
         )  # fmt: skip
     if args.command == "report":
         from .report import arm_report
@@ -1168,22 +1177,38 @@ def _report_sweep(args: argparse.Namespace) -> int:
     return _flushed(args)
 
 
-def _allocation_weights(
-    items: Sequence[str], sections: Mapping[str, Section], cases: Mapping[str, Case],
-    options: StudyOptions,
-) -> dict[str, dict[str, float]]:  # fmt: skip
-    """Each section's cost weights from ``--weight [SECTION.]PARAMETER=C`` items.
+def _link_models(sections: Mapping[str, Section], cases: Mapping[str, Case],
+                 options: StudyOptions) -> list[UncertainArm]:  # fmt: skip
+    """The paper's arm of every section × case, case by case (as the study's rows)."""
+    return [UncertainArm.link(section, case, options, name, case_name)
+            for case_name, case in cases.items() for name, section in sections.items()]  # fmt: skip
 
-    A plain PARAMETER=C weighs that parameter in every section that has it (and must name
-    a parameter of at least one); SECTION.PARAMETER=C in that section only. Later items win.
+
+def _arm_models(design: Design) -> list[UncertainArm]:
+    """An arm design's arm, or each compared section on its link in turn (``[arm]``)."""
+    spec = design.arm
+    assert spec is not None  # an [arm] design
+    move = spec.motion.name or "move"
+    if spec.compare_link is None:
+        return [UncertainArm.planar(spec.arm, spec.motion, design.options, spec.control,
+                                    case_name=move)]  # fmt: skip
+    arms = compared_arms(spec.arm, spec.compare_link, spec.compare)
+    return [UncertainArm.planar(arm, spec.motion, design.options, spec.control, name, move)
+            for name, arm in arms.items()]  # fmt: skip
+
+
+def _allocation_weights(items: Sequence[str], models: Sequence[UncertainArm]
+                        ) -> dict[str, dict[str, float]]:  # fmt: skip
+    """Each arm's cost weights from ``--weight [SECTION.]PARAMETER=C`` items.
+
+    A plain PARAMETER=C weighs that parameter in every arm that has it (and must name a
+    parameter of at least one); SECTION.PARAMETER=C in that arm only (SECTION is the name
+    the tables give it; an arm's parameters have dots of their own, ``link1.t``). Later
+    items win.
     """
-    from .model import UncertainArm
-
-    names = {}
-    for name, section in sections.items():
-        names[name] = set(UncertainArm.link(section, next(iter(cases.values())), options,
-                                            name).names)  # fmt: skip
-    out: dict[str, dict[str, float]] = {name: {} for name in sections}
+    names = {arm.name: set(arm.names) for arm in models}
+    by_length = sorted(names, key=len, reverse=True)
+    out: dict[str, dict[str, float]] = {name: {} for name in names}
     for item in items:
         key, sep, value = item.partition("=")
         key = key.strip()
@@ -1198,26 +1223,30 @@ def _allocation_weights(
         if not (math.isfinite(weight) and 0 < weight <= MAX_WEIGHT):
             raise InvalidParameterError("--weight", item, "a weight C that is a number > 0 "
                                         f"and <= {MAX_WEIGHT:g}")  # fmt: skip
-        section, dot, parameter = key.rpartition(".")
-        if dot and section not in sections:
-            raise InvalidParameterError("--weight", item, "SECTION.PARAMETER=C with one of the "
-                                        "sections " + ", ".join(sections))  # fmt: skip
-        targets = [section] if dot else [n for n in sections if parameter in names[n]]
-        if not targets or parameter not in names[targets[0]]:
-            known = sorted(set().union(*(names[n] for n in (targets or sections))))
+        prefixed = [n for n in by_length if key.startswith(n + ".")]
+        section = next((n for n in prefixed if key[len(n) + 1:] in names[n]), None)
+        if section is None and not any(key in names[n] for n in names) and prefixed:
+            section = prefixed[0]  # SECTION.PARAMETER, of a parameter that section lacks
+        parameter = key if section is None else key[len(section) + 1:]
+        targets = [section] if section is not None else [n for n in names if parameter in names[n]]
+        if section is not None and parameter not in names[section]:
+            raise InvalidParameterError("--weight", item, f"a weight of a parameter of {section}: "
+                                        + ", ".join(sorted(names[section])))  # fmt: skip
+        if not targets:
+            head = key.partition(".")[0]
+            if "." in key and not any(p.startswith(head + ".") for n in names for p in names[n]):
+                raise InvalidParameterError("--weight", item, "SECTION.PARAMETER=C with one of "
+                                            "the sections " + ", ".join(names))  # fmt: skip
+            known = sorted(set().union(*names.values()))
             raise InvalidParameterError("--weight", item, "a weight of a parameter of "
-                                        + (f"{section}: " if dot else "a section: ")
-                                        + ", ".join(known))  # fmt: skip
+                                        "a section: " + ", ".join(known))  # fmt: skip
         for target in targets:
             out[target][parameter] = weight
     return out
 
 
-def _report_allocate(
-    args: argparse.Namespace, sections: Mapping[str, Section], cases: Mapping[str, Case],
-    options: StudyOptions,
-) -> int:  # fmt: skip
-    """`crosslink allocate`: the widest tolerances per section × case."""
+def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -> int:
+    """`crosslink allocate`: the widest tolerances of every arm (section × case, or an arm)."""
     if args.method:
         raise InvalidParameterError("--method", args.method, "used with `study` only")
     if (args.epsilon is None) == (args.max_mpd is None):
@@ -1232,48 +1261,44 @@ def _report_allocate(
                 raise InvalidParameterError(flag, getattr(args, dest), "left out with --max-mpd "
                                             "(the MPD is computed, not sampled)")  # fmt: skip
     _refuse_unused(args, "samples", why="--confirm-samples sets the confirming Monte Carlo")
-    weights = _allocation_weights(args.weight, sections, cases, options)
+    weights = _allocation_weights(args.weight, models)
     seed = 0 if args.seed is None else args.seed
     normalise_seed(seed)
     flags = {"epsilon": "--epsilon", "target": "--target", "min_tolerance": "--min-tol",
              "max_tolerance": "--max-tol", "samples": "--confirm-samples",
              "max_mpd": "--max-mpd"}  # fmt: skip
     frames, lines = [], []
-    for case_name, case in cases.items():
-        for name, section in sections.items():
-            try:
-                a: Any
-                mine = weights[name]
-                if args.max_mpd is not None:
-                    a = allocate_for_mpd(section, case, args.max_mpd, options, weights=mine,
-                                         min_tolerance=args.min_tol,
-                                         max_tolerance=args.max_tol, name=name)  # fmt: skip
-                else:
-                    a = allocate_tolerances(section, case, args.epsilon, args.target, options,
-                                            weights=mine, min_tolerance=args.min_tol,
-                                            max_tolerance=args.max_tol,
-                                            samples=args.confirm_samples,
-                                            seed=_row_seed(seed, name, case_name, "allocate"),
-                                            name=name)  # fmt: skip
-            except InvalidParameterError as err:
-                head, _, key = err.parameter.partition(".")
-                if head == "weights":
-                    item = next(
-                        (
-                            i
-                            for i in reversed(args.weight)
-                            if i.partition("=")[0].strip().endswith(key)
-                        ),
-                        f"{key}={err.value}",
-                    )  # as the user wrote it
-                    raise InvalidParameterError("--weight", item, err.valid,
-                                                err.hint) from None  # fmt: skip
-                if head in flags:
-                    raise InvalidParameterError(flags[head], err.value, err.valid,
-                                                err.hint) from None  # fmt: skip
-                raise
-            frames.append(a.frame())
-            lines.append(a.summary())
+    for arm in models:
+        try:
+            a: Any
+            mine = weights[arm.name]
+            if args.max_mpd is not None:
+                a = allocate_mpd(arm, args.max_mpd, weights=mine, min_tolerance=args.min_tol,
+                                 max_tolerance=args.max_tol)  # fmt: skip
+            else:
+                a = allocate(arm, args.epsilon, args.target, weights=mine,
+                             min_tolerance=args.min_tol, max_tolerance=args.max_tol,
+                             samples=args.confirm_samples,
+                             seed=_row_seed(seed, arm.name, arm.case_name, "allocate"))
+        except InvalidParameterError as err:
+            head, _, key = err.parameter.partition(".")
+            if head == "weights":
+                item = next(
+                    (
+                        i
+                        for i in reversed(args.weight)
+                        if i.partition("=")[0].strip().endswith(key)
+                    ),
+                    f"{key}={err.value}",
+                )  # as the user wrote it
+                raise InvalidParameterError("--weight", item, err.valid,
+                                            err.hint) from None  # fmt: skip
+            if head in flags:
+                raise InvalidParameterError(flags[head], err.value, err.valid,
+                                            err.hint) from None  # fmt: skip
+            raise
+        frames.append(a.frame())
+        lines.append(a.summary())
     frame = pd.concat(frames, ignore_index=True)
     if args.out != "-":
         _say("\n".join(lines))
@@ -1281,11 +1306,8 @@ def _report_allocate(
     return _flushed(args)
 
 
-def _report_sobol(
-    args: argparse.Namespace, sections: Mapping[str, Section], cases: Mapping[str, Case],
-    options: StudyOptions,
-) -> int:  # fmt: skip
-    """`crosslink sobol`: Sobol' indices (or Morris screening) per section × case."""
+def _report_sobol(args: argparse.Namespace, models: Sequence[UncertainArm]) -> int:
+    """`crosslink sobol`: Sobol' indices (or Morris screening) of every arm."""
     _named(normalise_seed, {"seed": "--seed"}, args.seed)  # validate it once
     _refuse_unused(args, "epsilon", why="the indices are of the error itself, not of a "
                    "probability")  # fmt: skip
@@ -1317,25 +1339,24 @@ def _report_sobol(
             raise InvalidParameterError("--control-samples", args.control_samples,
                                         err.valid, err.hint) from None  # fmt: skip
     with _named_scheduler(args.scheduler) as client:
-        for case_name, case in cases.items():
-            for name, section in sections.items():
-                rng = _row_seed(args.seed, name, case_name, "sobol")
-                if args.morris is not None:
-                    screened = link_morris(section, case, args.morris, rng, options, name=name)
-                    frame = pd.concat([m.frame() for m in screened.values()], ignore_index=True)
-                    frame.insert(0, "case", case_name)
-                    frame.insert(0, "section", name)
-                    frames.append(frame)
-                    lines += [f"{name}, case {case_name}, {out}: by μ* "
-                              + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
-                    continue
-                study = link_sobol(section, case, args.samples, rng, options, name=name,
-                                   scheduler=client, control=args.control,
-                                   control_samples=args.control_samples)  # fmt: skip
-                frames.append(study.frame())
-                lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
-                             f"{study.seconds:.2f} s):")  # fmt: skip
-                lines += ["  " + s.summary() for s in study.indices.values()]
+        for arm in models:
+            name, case_name = arm.name, arm.case_name
+            rng = _row_seed(args.seed, name, case_name, "sobol")
+            if args.morris is not None:
+                screened = morris(arm, args.morris, rng)
+                frame = pd.concat([m.frame() for m in screened.values()], ignore_index=True)
+                frame.insert(0, "case", case_name)
+                frame.insert(0, "section", name)
+                frames.append(frame)
+                lines += [f"{name}, case {case_name}, {out}: by μ* "
+                          + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
+                continue
+            study = sobol(arm, args.samples, rng, scheduler=client, control=args.control,
+                          control_samples=args.control_samples)  # fmt: skip
+            frames.append(study.frame())
+            lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
+                         f"{study.seconds:.2f} s):")  # fmt: skip
+            lines += ["  " + s.summary() for s in study.indices.values()]
     frame = pd.concat(frames, ignore_index=True)
     if args.out != "-":
         _say("\n".join(lines))

@@ -276,7 +276,7 @@ def integrate_arm(
     dtype = np.result_type(runs.mu, errors, float)  # complex for a complex-step derivative
     y0 = np.concatenate([np.tile(start, n_runs), np.zeros(n_runs * n)]).astype(dtype)
     with np.errstate(all="ignore"):
-        end, history = step_through(rhs, y0, solver, grid, n_runs * n)
+        end, history = step_through(rhs, y0, solver, grid, n_runs * n, n_runs)
     end = end.reshape(n_runs, n)
     bad = ~np.all(np.isfinite(end), axis=1)
     if history is not None:

@@ -45,17 +45,23 @@ from .errors import InvalidParameterError, check_choice
 from .sections import Section
 
 __all__ = [
+    "ARM_EVAL_SECONDS",
+    "ARM_RUN_EVAL_SECONDS",
     "DESIGN_SECONDS",
     "EVAL_SECONDS",
     "MPD_ALLOCATION_ITERATIONS",
     "RUN_EVAL_SECONDS",
     "Cost",
     "allocation_cost",
+    "arm_allocation_cost",
+    "arm_batch_cost",
+    "arm_sobol_cost",
     "designs_cost",
     "evaluations",
     "history_cost",
     "longest_motion_time",
     "method_cost",
+    "probe_evaluations",
     "report_cost",
     "sobol_cost",
     "study_cost",
@@ -80,6 +86,12 @@ _ENVELOPES: dict[tuple[str, float], tuple[float, float, float]] = {
 }
 #: Order of each pair's propagated solution (the rtol scaling uses order + 1).
 _ORDERS = {"DOP853": 8, "RK45": 5, "RK23": 3}
+#: Interpreter overhead of one right-hand-side evaluation of a planar arm's batch, per
+#: joint [s] (measured 58-119 µs per joint on one to three links, open loop and PD).
+ARM_EVAL_SECONDS = 120e-6
+#: Array work of one run in one evaluation of a planar arm, per joint [s] (measured
+#: 38-87 ns per joint on one to three links at 2·10⁴ runs).
+ARM_RUN_EVAL_SECONDS = 100e-9
 
 
 @dataclasses.dataclass(frozen=True)
@@ -318,3 +330,79 @@ def longest_motion_time(cost_of: Callable[[Case], Cost], case: Case, budget: flo
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if fits(mid) else (lo, mid)
     return lo
+
+
+# -- any arm (crosslink.model.UncertainArm) ---------------------------------------------------
+def probe_evaluations(arm: Any) -> int:
+    """The evaluations one batch of ``arm``'s runs takes, measured on a probe batch.
+
+    The step size of a batch follows its stiffest run, so the probe holds the extremes a
+    sampling method reaches: the nominal run and each parameter alone at ±z σ, z the
+    larger of the worst-case level and √p (2p + 1 runs, as the unscented method's points).
+    A planar arm under PD has no one stiffness constant to read off, so it is measured;
+    the probe costs one batch of 2p + 1 runs (a fraction of a second).
+    """
+    from .dynamics import count_evaluations
+
+    mean, sigma = arm.distribution()
+    p = len(mean)
+    z = max(arm.options.tolerances.worst_case_level, math.sqrt(p))
+    steps = np.vstack([np.zeros(p), np.diag(sigma * z), -np.diag(sigma * z)])
+    values = mean + steps
+    values[:, ~arm.fraction] = np.maximum(values[:, ~arm.fraction],
+                                          1e-3 * np.abs(mean[~arm.fraction]))  # fmt: skip
+    with count_evaluations() as counts:
+        arm.tips(values, "the cost's probe runs")
+    return int(sum(counts))
+
+
+def arm_batch_cost(arm: Any, runs: int, batches: int = 1, weight: float = 1,
+                   evaluations: int | None = None) -> Cost:  # fmt: skip
+    """The cost of ``batches`` batches of ``runs`` runs of a planar arm [s].
+
+    ``evaluations`` per batch as :func:`probe_evaluations` measures them (measured here if
+    not given); each costs :data:`ARM_EVAL_SECONDS` × joints + runs × weight ×
+    :data:`ARM_RUN_EVAL_SECONDS` × joints² (``weight`` 4 for complex-step runs).
+    """
+    e = probe_evaluations(arm) if evaluations is None else int(evaluations)
+    assert arm.arm is not None  # a planar arm (the paper's has its own closed-form model)
+    n = arm.arm.n
+    seconds = e * (ARM_EVAL_SECONDS * n + weight * int(runs) * ARM_RUN_EVAL_SECONDS * n)
+    return _times(Cost(int(runs), e, seconds, math.nan), int(batches))
+
+
+def arm_sobol_cost(arm: Any, samples: int, control: str = "tangent",
+                   evaluations: int | None = None) -> Cost:  # fmt: skip
+    """The cost of :func:`crosslink.gsa.sobol` of any arm (as :func:`sobol_cost`).
+
+    The paper's arm by :func:`sobol_cost` (its stiffness in closed form); a planar arm by
+    its evaluations per batch (:func:`probe_evaluations`, measured if not given).
+    """
+    from .gsa import REPLICATES
+
+    if arm.runs is not None:
+        return sobol_cost(arm.runs.section, arm.runs.case, samples, arm.options, control)
+    d = len(arm.names)
+    runs = int(samples) * (d + 2)
+    e = probe_evaluations(arm) if evaluations is None else evaluations
+    cost = arm_batch_cost(arm, -(-runs // REPLICATES), REPLICATES, evaluations=e)
+    if control == "tangent":
+        cost = cost + arm_batch_cost(arm, d, 1, COMPLEX_RUN_WEIGHT, e)
+    return cost
+
+
+def arm_allocation_cost(arm: Any, samples: int | None = None,
+                        evaluations: int | None = None) -> Cost:  # fmt: skip
+    """The cost of an allocation of any arm (as :func:`allocation_cost`).
+
+    By probability (:func:`crosslink.allocate.allocate`) with ``samples``, else by the MPD
+    (:func:`~crosslink.allocate.allocate_mpd`); ``evaluations`` as :func:`arm_sobol_cost`.
+    """
+    if arm.runs is not None:
+        return allocation_cost(arm.runs.section, arm.runs.case, samples, arm.options)
+    d = len(arm.names)
+    e = probe_evaluations(arm) if evaluations is None else evaluations
+    if samples is None:  # a worst-case study per parameter and iteration
+        return arm_batch_cost(arm, 2**d, MPD_ALLOCATION_ITERATIONS * (d + 1), evaluations=e)
+    jacobian = arm_batch_cost(arm, d, 1, COMPLEX_RUN_WEIGHT, e)
+    return jacobian + arm_batch_cost(arm, int(samples), 2, evaluations=e)

@@ -348,7 +348,8 @@ def count_evaluations() -> Iterator[list[int]]:
 
 
 def step_through(
-    rhs: Any, y0: np.ndarray, solver: SolverOptions, grid: np.ndarray | None, n: int
+    rhs: Any, y0: np.ndarray, solver: SolverOptions, grid: np.ndarray | None, n: int,
+    runs: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """Step a Runge-Kutta solver over s ∈ [0, 1], keeping only what is asked for.
 
@@ -356,7 +357,9 @@ def step_through(
     tolerances (the same solver class, driven the same way), so the end state is the same
     to the last bit; but no step's state is kept beyond the current one, so memory is
     O(runs) however many steps the tolerances need. On ``grid`` (sorted, ending at 1) θ
-    is taken from each step's dense output, as ``solve_ivp(t_eval=grid)`` does.
+    is taken from each step's dense output, as ``solve_ivp(t_eval=grid)`` does. ``n`` is
+    how many leading states are positions (kept and returned); ``runs``, how many runs
+    they are, for the messages (``n`` if not given: one position per run).
 
     Raises
     ------
@@ -366,6 +369,7 @@ def step_through(
         If the solver fails.
     """
     stepper = None
+    runs = n if runs is None else runs
     try:
         stepper = _SOLVER_CLASSES[solver.method](
             rhs, 0.0, y0, 1.0, rtol=solver.rtol, atol=solver.atol
@@ -375,7 +379,7 @@ def step_through(
         while stepper.status == "running":
             if steps >= solver.max_steps:
                 raise ComputationTimeout(
-                    f"The forward dynamics of {n} runs needed more than {solver.max_steps:,} "
+                    f"The forward dynamics of {runs} runs needed more than {solver.max_steps:,} "
                     f"solver steps (solver.max_steps) and was stopped at s = {stepper.t:.3g} "
                     "of 1. Loosen the solver tolerances (rtol, atol), shorten the motion "
                     "time, or raise the cap."
@@ -392,7 +396,7 @@ def step_through(
                     done = upto
     except OutOfTime:
         raise ComputationTimeout(
-            f"The forward dynamics of {n} runs took longer than the time limit of "
+            f"The forward dynamics of {runs} runs took longer than the time limit of "
             f"{solver.time_limit:g} s (solver.time_limit) and was stopped. Shorten the motion "
             "time, loosen the solver tolerances, or raise the limit."
         ) from None

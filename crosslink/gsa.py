@@ -85,6 +85,7 @@ __all__ = [
     "check_trajectories",
     "link_morris",
     "link_sobol",
+    "morris",
     "morris_screening",
     "sobol",
     "sobol_indices",
@@ -679,12 +680,26 @@ def link_morris(
     name: str | None = None,
     **overrides: Any,
 ) -> dict[str, MorrisResult]:
-    """Morris screening of the one-link outputs over each parameter's band (uniform).
+    """:func:`morris` of the paper's arm: one section in one case."""
+    return morris(UncertainArm.link(section, case, options_from(options, overrides), name),
+                  trajectories, seed)
+
+
+def morris(
+    arm: UncertainArm, trajectories: int = 20, seed: int | np.random.Generator | None = None
+) -> dict[str, MorrisResult]:
+    """Morris screening of an arm's outputs over each parameter's band (uniform).
 
     From the band's lower to its upper edge, not to the worst-case corners (which
-    ``worst_case_level`` moves).
+    ``worst_case_level`` moves). Any arm (:class:`~crosslink.model.UncertainArm`).
+
+    Raises
+    ------
+    InvalidParameterError
+        As :func:`morris_screening`.
     """
-    arm = UncertainArm.link(section, case, options_from(options, overrides), name)
+    if not isinstance(arm, UncertainArm):
+        raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
     scale = np.where(arm.fraction, 1.0, arm.nominal)  # a torque error is a fraction itself
     bounds = [(b0 + s * band.lower, b0 + s * band.upper)
               for b0, s, band in zip(arm.nominal, scale, arm.bands, strict=True)]  # fmt: skip

@@ -31,11 +31,14 @@ from crosslink.figures import (
     sections_figure,
     sobol_figure,
 )
+from crosslink.model import UncertainArm
 from crosslink.presets import example_section
 from crosslink.sections import SECTION_TYPES, Polygon
+from crosslink.study import resolve_cases
 
 from . import custom, jobs, sessions, style, views
 from . import params as P
+from .arms import ArmInputs
 from .sidebar import Inputs
 
 MM = 1e3
@@ -79,27 +82,59 @@ class Context:
     case: crosslink.Case
     options: crosslink.StudyOptions
     area: float
+    arm: ArmInputs | None = None
 
     def key(self, section: str | None = None) -> str:
         """What a run depends on, as text: a run made with another key is out of date.
 
-        The case, the options and the common area; and for a run of one section (Sobol',
-        the allocation) that section. Not the other sections: adding the optimum or a
-        Pareto design to them does not make the run that found it stale.
+        The case, the options, the common area and the arm; and for a run of one section
+        (Sobol', the allocation) that section. Not the other sections: adding the optimum
+        or a Pareto design to them does not make the run that found it stale.
         """
         own = None if section is None else (section, self.sections.get(section))
-        return repr((self.case, self.options, self.area, own))
+        return repr((self.case, self.options, self.area, self.arm, own))
+
+    def model(self, section: str) -> UncertainArm:
+        """The sidebar's arm with ``section`` on link 1, as every question takes it.
+
+        The paper's one-link arm in open loop, or the sidebar's arm of several links or
+        under PD (:class:`crosslink.model.UncertainArm`).
+        """
+        sec = self.sections[section]
+        if self.arm is None:
+            return UncertainArm.link(sec, self.case, self.options, section)
+        [(case_name, _)] = resolve_cases([self.case])  # as the one-link arm names it
+        return UncertainArm.planar(self.arm.arm(sec, self.case, self.options),
+                                   self.arm.motion(self.case), self.options, self.arm.control,
+                                   section, case_name)  # fmt: skip
+
+    def arm_words(self) -> str:
+        """The arm the questions are asked of, in words (for the page's headings)."""
+        if self.arm is None:
+            return "the one-link arm in open loop"
+        control = "under joint PD" if self.arm.control.kind == "pd" else "in open loop"
+        return f"the {self.arm.n}-link arm {control} (link 1 takes the section)"
 
 
 def context(inputs: Inputs) -> Context:
-    """The sidebar's case, options, sections and (if kept equal) common area [m²]."""
+    """The sidebar's case, options, sections, arm and (if kept equal) common area [m²]."""
     assert inputs.case is not None  # valid: views.need_valid_inputs
     assert inputs.options is not None
     values = P.store()
     area = (
         P.to_si(values[P.AREA.key], 1_000_000) if values[P.EQUAL_AREA.key] else crosslink.PAPER_AREA
     )
-    return Context(dict(inputs.sections), inputs.case, inputs.options, area)
+    return Context(dict(inputs.sections), inputs.case, inputs.options, area, inputs.arm)
+
+
+def one_link_only(ctx: Context, what: str) -> bool:
+    """Say so and return True when ``what`` cannot yet take the sidebar's arm."""
+    if ctx.arm is None:
+        return False
+    st.info(f"{what} takes the one-link arm in open loop for now: set the arm back to one "
+            "link in open loop (sidebar, Arm) to use it. Sobol' indices and the tolerance "
+            "allocation take this arm.", icon=":material/info:")  # fmt: skip
+    return True
 
 
 # -- the run in progress ---------------------------------------------------------------------
@@ -289,13 +324,17 @@ def sobol_tab(ctx: Context) -> None:
         control = "tangent" if tangent else "none"
         label = (f"Sobol' indices of {style.name(name)}, N = {n:,}"
                  + (", tangent control" if tangent else ", plain"))  # fmt: skip
-        section = ctx.sections[name]
+        model = ctx.model(name)
+        try:
+            evaluations = _probe(model)
+        except crosslink.CrosslinkError as err:
+            st.error(views.in_mm(str(err)), icon=":material/warning:")
+            return
 
         def sobol_cost(samples: int) -> crosslink.cost.Cost:
-            return crosslink.cost.sobol_cost(section, ctx.case, samples, ctx.options, control)
+            return crosslink.cost.arm_sobol_cost(model, samples, control, evaluations)
 
-        _start(jobs.Job("sobol", label, gsa.link_sobol,
-                        (section, ctx.case, int(n), int(seed), ctx.options, name),
+        _start(jobs.Job("sobol", label, gsa.sobol, (model, int(n), int(seed)),
                         inputs=(ctx.key(name), label, name), kwargs={"control": control}),
                sobol_cost(int(n)),
                _advice("base samples N", SOBOL_SAMPLES, sobol_cost))  # fmt: skip
@@ -313,6 +352,14 @@ def sobol_tab(ctx: Context) -> None:
                        help="The file `crosslink sobol` writes for these settings.")  # fmt: skip
 
 
+def _probe(model: UncertainArm) -> int | None:
+    """A planar arm's evaluations per batch, measured once for every cost of a form.
+
+    None for the paper's arm, whose cost is in closed form.
+    """
+    return None if model.runs is not None else crosslink.cost.probe_evaluations(model)
+
+
 def _sobol_table(study: gsa.SobolStudy) -> pd.DataFrame:
     frame = study.frame()
     return pd.DataFrame({
@@ -325,6 +372,8 @@ def _sobol_table(study: gsa.SobolStudy) -> pd.DataFrame:
 # -- which dimensions are best: the optimiser ------------------------------------------------
 def optimise_tab(ctx: Context) -> None:
     """The optimiser: the form, the run, the optimum beside the paper's six."""
+    if one_link_only(ctx, "The optimiser"):
+        return
     st.markdown(
         "**Which dimensions are best?** Differential evolution over one family's dimensions "
         "(bounds: half to twice its example size), at the common area (one dimension "
@@ -436,6 +485,8 @@ def pareto_study(
 
 def pareto_tab(ctx: Context) -> None:
     """A sweep across families: the form, the run, the front (a click adds a design)."""
+    if one_link_only(ctx, "The sweep"):
+        return
     st.markdown(
         "**What does each family trade?** A sweep draws designs of each family (a scrambled "
         "Sobol' sample of its dimensions, in the optimiser's bounds) and evaluates them all: "
@@ -584,7 +635,9 @@ def allocate_tab(ctx: Context) -> None:
                                   key="design_alloc_mpd")  # fmt: skip
         weights_text = st.text_input(
             "Cost weights cᵢ (NAME=C, comma separated; others 1)", "",
-            key="design_alloc_weights", placeholder="e.g. link_length=5, torque_error=2",
+            key="design_alloc_weights",
+            placeholder=("e.g. link_length=5, torque_error=2" if ctx.arm is None
+                         else "e.g. link1.length=5, joint1.torque=2"),
         )  # fmt: skip
         go = st.form_submit_button("Allocate the tolerances", disabled=_busy(),
                                    icon=":material/play_arrow:")  # fmt: skip
@@ -599,24 +652,28 @@ def allocate_tab(ctx: Context) -> None:
                          f"narrowest, {t_min:g} %.", icon=":material/warning:")  # fmt: skip
                 return
             common = {"weights": weights or None, "min_tolerance": t_min / 100,
-                      "max_tolerance": t_max / 100, "name": name}  # fmt: skip
+                      "max_tolerance": t_max / 100}  # fmt: skip
             shown = style.name(name)
-            if REQUIREMENTS[requirement] == "mpd":
+            mpd = REQUIREMENTS[requirement] == "mpd"
+            model = ctx.model(name)
+            if mpd:
                 label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
-                job = jobs.Job("allocate", label, allocate.allocate_for_mpd,
-                               (ctx.sections[name], ctx.case, max_mpd / MM, ctx.options),
+                job = jobs.Job("allocate", label, allocate.allocate_mpd, (model, max_mpd / MM),
                                common, inputs=(ctx.key(name), label, name))  # fmt: skip
             else:
                 label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
-                job = jobs.Job("allocate", label, allocate.allocate_tolerances,
-                               (ctx.sections[name], ctx.case, eps / MM, float(target),
-                                ctx.options), {**common, "samples": int(samples)},
+                job = jobs.Job("allocate", label, allocate.allocate,
+                               (model, eps / MM, float(target)),
+                               {**common, "samples": int(samples)},
                                inputs=(ctx.key(name), label, name))  # fmt: skip
-            section = ctx.sections[name]
-            mpd = REQUIREMENTS[requirement] == "mpd"
+            try:
+                evaluations = _probe(model)
+            except crosslink.CrosslinkError as err:
+                st.error(views.in_mm(str(err)), icon=":material/warning:")
+                return
 
             def allocation_cost(n: int | None) -> crosslink.cost.Cost:
-                return crosslink.cost.allocation_cost(section, ctx.case, n, ctx.options)
+                return crosslink.cost.arm_allocation_cost(model, n, evaluations)
 
             _start(job, allocation_cost(None if mpd else int(samples)),
                    _advice("confirming samples", () if mpd else CONFIRM_SAMPLES,

@@ -9,23 +9,17 @@ legacy.leave()
 with sidebar.settings() as inputs:
     st.title("Design: which tolerance, which dimensions, how loose")
     st.markdown(
-        "The designer's next questions, for the **one-link arm** in the sidebar's case and "
-        "conventions. Each run takes seconds to a minute in a process of its own, so the "
-        "other pages (and everyone else on this server) keep answering while it runs; its "
-        "progress shows above the tabs, where it can be stopped."
+        "The designer's next questions, for the arm in the sidebar (its links, control, "
+        "case and conventions). Each run takes seconds to a minute in a process of its own, "
+        "so the other pages (and everyone else on this server) keep answering while it runs; "
+        "its progress shows above the tabs, where it can be stopped."
     )
     # before the inputs' check: a run already on stays in sight, and stoppable, while an
     # input is being fixed (it computes from the settings it was started with)
     design.progress_panel()
     if views.need_valid_inputs(inputs):
-        if inputs.arm is not None:
-            st.info(
-                "The design tools take the one-link arm: set the arm back to one link in open "
-                "loop (sidebar, Arm) to use them. The other pages study this arm.",
-                icon=":material/info:",
-            )
-            sidebar.stop_page()
         ctx = design.context(inputs)
+        st.caption(f"The questions are asked of {ctx.arm_words()}.")
         # bound to the URL: the open tab survives the reruns a run's end causes, and only
         # the open one is drawn
         tab = P.DESIGN_TAB

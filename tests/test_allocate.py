@@ -169,15 +169,6 @@ def test_the_allocate_command_runs_a_one_link_design_file(tmp_path):
     assert ref["round_tube", "torque_error"] == pytest.approx(0.005)
 
 
-def test_an_arm_design_is_refused_by_allocate(capsys):
-    from pathlib import Path
-
-    design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
-    assert main(["allocate", "--design", design, "--epsilon", "0.01"]) == 2
-    err = capsys.readouterr().err
-    assert "used with study, runs, sensitivity or report for an [arm] design" in err
-
-
 @pytest.mark.parametrize(
     ("args", "needle"),
     [

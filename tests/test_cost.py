@@ -201,3 +201,55 @@ def test_an_allocation_costs_its_confirmation_or_its_worst_case_iterations():
     by_probability = cost.allocation_cost(HT, CASE1, 10_000)
     confirm = cost.method_cost(HT, CASE1, "monte-carlo", 10_000)
     assert by_probability.runs == 2 * confirm.runs + (d + 1)
+
+
+# -- any arm: a planar arm's cost from its probe's evaluations --------------------------------
+def _two_link(kind: str = "pd"):
+    from crosslink import planar
+    from crosslink.control import Control, JointMotion
+    from crosslink.model import UncertainArm
+
+    links = (planar.Link(SOLID, 0.5, "steel", 7850.0), planar.Link(SOLID, 0.4, "steel", 7850.0))
+    return UncertainArm.planar(planar.PlanarArm(links, 5.0, 9.81), JointMotion((1.0, 0.5), 0.5),
+                               crosslink.StudyOptions(), Control(kind, 10 * math.pi))  # fmt: skip
+
+
+def test_an_arm_batch_costs_its_evaluations_times_the_per_joint_constants():
+    arm = _two_link()
+    got = cost.arm_batch_cost(arm, 1000, 3, 4.0, evaluations=2000)
+    per = cost.ARM_EVAL_SECONDS * 2 + 4.0 * 1000 * cost.ARM_RUN_EVAL_SECONDS * 2
+    assert got.seconds == pytest.approx(3 * 2000 * per, rel=1e-12)
+    assert (got.runs, got.evaluations) == (3000, 6000)
+
+
+@pytest.mark.parametrize("kind", ["open-loop", "pd"])
+def test_the_probe_sees_the_steps_a_sampled_batch_takes(kind):
+    """A batch's steps follow its stiffest run: the probe (2p + 1 runs at the extremes)
+    takes within 10 % of the evaluations of 2,000 sampled runs (measured: 1-6 %)."""
+    arm = _two_link(kind)
+    mean, sigma = arm.distribution()
+    values = mean + sigma * np.random.default_rng(1).standard_normal((2000, len(mean)))
+    with dynamics.count_evaluations() as counts:
+        arm.tips(values)
+    assert cost.probe_evaluations(arm) == pytest.approx(sum(counts), rel=0.1)
+
+
+def test_the_paper_s_arm_keeps_its_closed_form_cost():
+    from crosslink.model import UncertainArm
+
+    case = crosslink.PAPER_CASES[1]
+    arm = UncertainArm.link(SOLID, case, crosslink.StudyOptions())
+    assert cost.arm_sobol_cost(arm, 512) == cost.sobol_cost(SOLID, case, 512)
+    assert cost.arm_allocation_cost(arm, 10_000) == cost.allocation_cost(SOLID, case, 10_000)
+    assert cost.arm_allocation_cost(arm) == cost.allocation_cost(SOLID, case)
+
+
+def test_an_arm_s_question_costs_are_their_batches():
+    arm = _two_link()
+    d, e = len(arm.names), 2000
+    sobol = cost.arm_sobol_cost(arm, 256, "tangent", e)
+    batches = (cost.arm_batch_cost(arm, -(-256 * (d + 2) // 8), 8, evaluations=e)
+               + cost.arm_batch_cost(arm, d, 1, cost.COMPLEX_RUN_WEIGHT, e))  # fmt: skip
+    assert sobol == batches
+    mpd = cost.arm_allocation_cost(arm, None, e)
+    assert mpd.runs == 2**d * cost.MPD_ALLOCATION_ITERATIONS * (d + 1)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 import time
 from pathlib import Path
@@ -197,14 +198,19 @@ def test_the_design_page_opens_on_its_first_question_with_nothing_run():
     assert any(b.label == "Run the Sobol' analysis" for b in at.button)
 
 
-def test_a_sobol_run_from_the_page_shows_its_indices_and_its_csv(one_slot):
-    at = _design()
-    at.select_slider(key="design_sobol_samples").set_value(256)
+def _sobol_from_page(at: AppTest, samples: int = 256) -> tuple[AppTest, jobs.Job]:
+    """Run the Sobol' tab's form at ``samples`` base samples; the page and its finished run."""
+    at.select_slider(key="design_sobol_samples").set_value(samples)
     at.button[0].click().run()
     at = _wait(at, "sobol")
     assert not at.exception and not at.error
     job = at.session_state[design.RESULTS]["sobol"]
     assert job.state == jobs.DONE
+    return at, job
+
+
+def test_a_sobol_run_from_the_page_shows_its_indices_and_its_csv(one_slot):
+    at, job = _sobol_from_page(_design())
     assert any("drives the spread" in m.value for m in at.markdown)
     expected = gsa.link_sobol(SECTION, CASE, 256, 0, crosslink.StudyOptions(),
                               "hollow_trapezoid")  # fmt: skip
@@ -279,10 +285,66 @@ def test_bad_cost_weights_are_refused_at_the_form_and_nothing_runs(one_slot):
     assert design.JOB not in at.session_state
 
 
-def test_a_multi_link_arm_is_sent_to_the_one_link_tools():
-    at = _design({"links": "2"})
+@pytest.mark.parametrize("question", ["Best dimensions", "Pareto front"])
+def test_the_optimiser_and_sweep_say_they_take_the_one_link_arm_for_now(question):
+    at = _design({"links": "2", "question": question})
     assert not at.exception
-    assert any("take the one-link arm" in i.value for i in at.info)
+    assert any("takes the one-link arm in open loop for now" in i.value for i in at.info)
+    assert any("2-link arm in open loop" in c.value for c in at.caption)
+
+
+def _sidebar_two_link_pd_arm(name: str = "hollow_trapezoid"):
+    """The arm the sidebar's defaults give with two links under PD, ``name`` on link 1."""
+    from crosslink import planar
+    from crosslink.control import Control, JointMotion
+    from crosslink.model import UncertainArm
+
+    opts = crosslink.StudyOptions()
+    link = planar.Link(SECTION if name == "hollow_trapezoid" else crosslink.PAPER_SECTIONS[name],
+                       opts.link_length, opts.material, opts.density)  # fmt: skip
+    second = planar.Link(crosslink.PAPER_SECTIONS["solid_circle"], 0.4, opts.material,
+                         opts.density)  # fmt: skip
+    arm = planar.PlanarArm((link, second), CASE.payload_mass, CASE.gravity)
+    motion = JointMotion((CASE.theta_final, math.radians(30.0)), CASE.motion_time)
+    return UncertainArm.planar(arm, motion, opts, Control("pd", 2 * math.pi * 5.0), name, "1")
+
+
+def test_a_sobol_run_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot):
+    """Issue 21 item 3: the Design page asks its questions of the sidebar's arm."""
+    at = _design({"links": "2", "control": "pd"})
+    assert any("2-link arm under joint PD" in c.value for c in at.caption)
+    at, job = _sobol_from_page(at)
+    expected = gsa.sobol(_sidebar_two_link_pd_arm(), 256, 0)
+    assert job.result.frame().equals(expected.frame())
+    assert "joint2.torque" in set(job.result.frame()["parameter"])
+
+
+@pytest.mark.slow  # the confirmation scales the linear allocation down: 50 s
+def test_an_allocation_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot):
+    at = _design({"links": "2", "control": "pd", "question": "How loose"})
+    at.number_input(key="design_alloc_eps").set_value(0.5)
+    at.select_slider(key="design_alloc_samples").set_value(10_000)
+    at.number_input(key="design_alloc_target").set_value(0.99)
+    at.text_input(key="design_alloc_weights").set_value("link1.length=3")
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    at = _wait(at, "allocate")
+    assert not at.exception and not at.error
+    job = at.session_state[design.RESULTS]["allocate"]
+    expected = allocate.allocate(_sidebar_two_link_pd_arm(), 5e-4, 0.99,
+                                 weights={"link1.length": 3.0}, min_tolerance=1e-5,
+                                 max_tolerance=0.05, samples=10_000)  # fmt: skip
+    # the page's run is in a worker with one BLAS thread: the same to rounding
+    pd.testing.assert_frame_equal(job.result.frame(), expected.frame(), rtol=1e-9)
+
+
+def test_a_two_link_run_estimated_past_the_limit_is_not_started(monkeypatch):
+    monkeypatch.setenv(jobs.LIMIT_ENV, "1")
+    at = _design({"links": "2", "control": "pd"})
+    at.select_slider(key="design_sobol_samples").set_value(65536)
+    at.button[0].click().run()
+    assert design.JOB not in at.session_state and jobs.running() == 0
+    [error] = [e.value for e in at.error]
+    assert "not started: it would take up to about" in error
 
 
 def test_the_pareto_chart_is_a_selectable_plotly_chart(one_slot):

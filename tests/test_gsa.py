@@ -386,15 +386,6 @@ def test_bad_sobol_input_exits_2_with_one_line(args, needle, capsys):
     assert needle in err and err.count("\n") == 1 and "Traceback" not in err
 
 
-def test_an_arm_design_is_refused_by_sobol(capsys):
-    from crosslink.cli import main
-
-    design = str(Path(__file__).parents[1] / "examples" / "two_link_arm.toml")
-    assert main(["sobol", "--design", design]) == 2
-    err = capsys.readouterr().err
-    assert "used with study, runs, sensitivity or report for an [arm] design" in err
-
-
 def test_morris_screens_the_band_not_the_worst_case_corners():
     """Regression: the screening's ranges followed --worst-case-level (μ ± kσ), not the band."""
     sec, case = crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[1]

@@ -4,6 +4,7 @@ and another session's sliders answering while a run is on (issue 14 item 6)."""
 from __future__ import annotations
 
 import json
+import re
 import time
 from collections.abc import Iterator
 
@@ -248,3 +249,36 @@ def test_a_run_stays_in_sight_while_an_input_is_being_fixed(page, one_slot):
     page.keyboard.press("Home")  # −5 %: a valid band again
     expect(page.get_by_text("stopped after")).to_be_visible(timeout=30_000)
     no_error_elements(page)
+
+
+def test_sobol_and_an_allocation_answer_for_a_two_link_pd_arm_set_in_the_sidebar(page, server):
+    """Issue 21's done-when: the Design page's Sobol' analysis and allocation take the
+    sidebar's arm, here two links under joint PD (not only the paper's one link)."""
+    page.goto(f"{server}/design?links=2&control=pd")
+    expect(page.get_by_text("The questions are asked of the 2-link arm under joint PD")
+           ).to_be_visible(timeout=60_000)  # fmt: skip
+    settle(page)
+    page.get_by_role("slider", name="Base samples N").focus()
+    page.keyboard.press("Home")  # N = 256: 2,816 runs
+    page.get_by_role("button", name="Run the Sobol' analysis").click()
+    # under PD the joints hold their angles: a link's length moves the tip, not the torque
+    # (the page's plain text keeps a word joiner before each dot: no autolink)
+    expect(page.get_by_text(re.compile(r"link1\W?\.length drives the spread")).first
+           ).to_be_visible(timeout=180_000)  # fmt: skip
+    expect(page.get_by_text("joint2.torque").first).to_be_visible()  # the indices' table
+    expect(page.locator(CHART)).to_have_count(1)
+    no_error_elements(page)
+    page.screenshot(path=ARTIFACTS / "design-arm-sobol.png", full_page=True)
+
+    page.get_by_role("tab", name="How loose").click()
+    box = page.get_by_label("ε: accuracy radius [mm]", exact=True)
+    box.fill("0.5")
+    box.press("Tab")
+    page.get_by_role("slider", name="Confirming Monte Carlo samples").focus()
+    page.keyboard.press("Home")  # 10,000 samples
+    page.get_by_role("button", name="Allocate the tolerances").click()
+    expect(page.get_by_text("meets the target").first).to_be_visible(timeout=240_000)
+    expect(page.get_by_text("link2.length", exact=True).first).to_be_visible()  # the table
+    expect(page.locator(CHART)).to_have_count(1)
+    no_error_elements(page)
+    page.screenshot(path=ARTIFACTS / "design-arm-allocation.png", full_page=True)
