@@ -30,6 +30,12 @@ deflection back into the motion.
   :math:`f_1 = \lambda^2 \sqrt{EI/(\rho A l^4)}/(2\pi)` (Blevins, *Formulas for Natural
   Frequency and Mode Shape*, table 8-8; :math:`\lambda = 1.8751` without tip mass, and
   :math:`f_1 \to \sqrt{3EI/(m_p l^3)}/(2\pi)` for a heavy one).
+  :math:`I` here is that of the lowest bending mode the in-plane motion excites: a section
+  symmetric about the plane of motion (:math:`I_{yz} = 0`) vibrates in the plane with
+  :math:`I_y`, uncoupled from its out-of-plane mode; an unsymmetric one (an angle) vibrates
+  in its principal directions, each with an in-plane component, so the in-plane motion
+  excites the weaker, :math:`I_{min} = (I_y + I_z)/2 - \sqrt{((I_y - I_z)/2)^2 + I_{yz}^2}`
+  (:func:`vibration_moment`).
 * Its ratio to the motion's frequency content, :math:`f_1 T` (natural periods per motion
   time). crosslink's stated criterion: the rigid-link (quasi-static) reading of the
   deflection is sound for :math:`f_1 T \ge 10`; below that the move excites the link's
@@ -65,6 +71,7 @@ from .sections import IN_PLANE_AXES, Section, in_plane_moments
 
 __all__ = [
     "QUASI_STATIC_RATIO",
+    "UNCOUPLED",
     "BeamMeasures",
     "beam_measures",
     "bending_stiffness",
@@ -74,6 +81,7 @@ __all__ = [
     "measures_on_grid",
     "root_moment",
     "tip_deflection",
+    "vibration_moment",
 ]
 
 #: f₁ T at or above which the rigid-link (quasi-static) reading is taken as sound [–].
@@ -181,6 +189,24 @@ def gravity_sag(
     return gravity * (payload_mass * l**3 / 3 + density * props[0] * l**4 / 8) / stiffness
 
 
+#: |I_yz| below this share of √(I_y I_z) counts as no coupling (rounding of a symmetric
+#: section's product moment) [–].
+UNCOUPLED = 1e-9
+
+
+def vibration_moment(i_in: float, i_out: float, i_yz: float) -> float:
+    """The second moment of the lowest bending mode the in-plane motion excites [m⁴].
+
+    ``i_in`` and ``i_out`` are ∫y² dA and ∫z² dA (in and out of the plane of motion) and
+    ``i_yz`` the product moment [m⁴]. Uncoupled (:data:`UNCOUPLED`): the in-plane moment;
+    coupled: the smaller principal moment (module docstring).
+    """
+    if abs(i_yz) <= UNCOUPLED * math.sqrt(i_in * i_out):
+        return float(i_in)
+    mean, half = (i_in + i_out) / 2, (i_in - i_out) / 2
+    return float(mean - math.hypot(half, i_yz))
+
+
 def first_frequency(stiffness: float, line_mass: float, length: float, tip_mass: float) -> float:
     """First natural frequency of the cantilever with a tip mass [Hz].
 
@@ -274,7 +300,8 @@ class BeamMeasures:
     safety_factor : float
         Yield strength / peak stress [–] (inf without load).
     first_frequency : float
-        First natural frequency with the payload [Hz].
+        First natural frequency with the payload [Hz], of the lowest bending mode the
+        in-plane motion excites (:func:`vibration_moment`).
     frequency_ratio : float
         f₁ T, natural periods per motion time [–] (quasi-static if ≥ 10).
     """
@@ -346,14 +373,16 @@ def measures_on_grid(
         (props.area, props.centroid, props.second_moment_height, props.second_moment_width),
         in_plane_axis,
     )
-    ei = mat.youngs_modulus * (i_in * i_out - section.product_moment**2) / i_out
+    i_yz = section.product_moment
+    ei = mat.youngs_modulus * (i_in * i_out - i_yz**2) / i_out
     line = rho * props.area
     g, m_p = case.gravity, case.payload_mass
     inertia = joint_inertia(props.area, i_in, length, rho, m_p)
     gravity = gravity_coefficient(props.area, length, rho, m_p, g)
     moment = _peak_moment(grid, inertia, gravity)
     stress = moment * section.extreme_fibre(in_plane_axis) / i_in
-    f1 = first_frequency(ei, line, length, m_p)
+    f1 = first_frequency(mat.youngs_modulus * vibration_moment(i_in, i_out, i_yz), line,
+                         length, m_p)  # fmt: skip
     return BeamMeasures(
         mass=line * length,
         bending_stiffness=ei,

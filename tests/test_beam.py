@@ -554,3 +554,84 @@ def test_an_arm_refuses_the_elastic_end_position():
     with pytest.raises(crosslink.InvalidParameterError, match="elastic") as err:
         multilink.run_arm_study(arm, motion, crosslink.StudyOptions(elastic=True))
     assert "rigid" in str(err.value)
+
+
+# -- an unsymmetric section vibrates in its principal directions ------------------------------
+def fe_two_plane_frequency(modulus, moments, line_mass, length, tip_mass, elements=40):
+    """The first frequency [Hz] of a clamped-free beam bending in two planes, by FE.
+
+    The bending stiffness is the tensor E [[I_y, I_yz], [I_yz, I_z]] (y in the plane of
+    motion, z out of it); each plane has the Hermite elements of :func:`fe_beam`, the tip
+    mass acts in both. Written without principal axes: the eigenvalue problem finds them.
+    """
+    i_y, i_z, i_yz = moments
+    h = length / elements
+    hh = h * h
+    k = 1.0 / h**3 * np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * hh, -6 * h, 2 * hh],
+                               [-12, -6 * h, 12, -6 * h], [6 * h, 2 * hh, -6 * h, 4 * hh]])
+    m = line_mass * h / 420 * np.array([
+        [156, 22 * h, 54, -13 * h], [22 * h, 4 * hh, 13 * h, -3 * hh],
+        [54, 13 * h, 156, -22 * h], [-13 * h, -3 * hh, -22 * h, 4 * hh]])  # fmt: skip
+    n = 2 * (elements + 1)
+    K1, M1 = np.zeros((n, n)), np.zeros((n, n))
+    for e in range(elements):
+        idx = slice(2 * e, 2 * e + 4)
+        K1[idx, idx] += k
+        M1[idx, idx] += m
+    M1[-2, -2] += tip_mass
+    free = np.arange(2, n)
+    K1, M1 = K1[np.ix_(free, free)], M1[np.ix_(free, free)]
+    K = np.kron(modulus * np.array([[i_y, i_yz], [i_yz, i_z]]), K1)
+    M = np.kron(np.eye(2), M1)
+    size = len(K)
+    flexibility = scipy.linalg.eigh(M, K, eigvals_only=True,
+                                    subset_by_index=[size - 1, size - 1])[0]  # fmt: skip
+    return math.sqrt(1.0 / flexibility) / (2 * math.pi)
+
+
+@pytest.mark.parametrize("axis", ["height", "width"])
+def test_an_angle_vibrates_in_its_weaker_principal_direction(axis):
+    """Regression (issue 21): the angle 60×40×6 reported 54.6 Hz in the plane, from its
+    in-plane effective stiffness; the motion excites its weaker principal mode, 30.5 Hz,
+    which a two-plane finite-element beam finds without being told the principal axes."""
+    angle = Angle(0.06, 0.04, 0.006)
+    case = crosslink.PAPER_CASES[1]
+    m = beam.beam_measures(angle, case, 0.5, "steel", in_plane_axis=axis)
+    i_in, i_out = in_plane_moments(angle.properties, axis)
+    steel = material("steel")
+    line = steel.density * angle.area
+    fe = fe_two_plane_frequency(steel.youngs_modulus, (i_in, i_out, angle.product_moment),
+                                line, 0.5, case.payload_mass)  # fmt: skip
+    assert m.first_frequency == pytest.approx(fe, rel=1e-6)
+    assert m.first_frequency == pytest.approx(30.47, abs=0.01)
+    # and the static in-plane deflection keeps the effective in-plane stiffness
+    assert m.bending_stiffness == pytest.approx(
+        steel.youngs_modulus * (i_in - angle.product_moment**2 / i_out), rel=CLOSED)  # fmt: skip
+
+
+def test_a_symmetric_section_keeps_its_in_plane_mode():
+    """An I-beam with its web in the plane (I_yz = 0): the in-plane mode, uncoupled from the
+    weaker out-of-plane one, as a two-plane FE beam shows when loaded in the plane only."""
+    section = IBeam(0.05, 0.1, 0.008, 0.005)
+    p = section.properties
+    assert section.product_moment == 0.0
+    assert beam.vibration_moment(p.second_moment_height, p.second_moment_width, 0.0) == (
+        p.second_moment_height)  # fmt: skip
+    m = beam.beam_measures(section, crosslink.PAPER_CASES[1], 0.5, "steel")
+    steel = material("steel")
+    _, fe = fe_beam(steel.youngs_modulus * p.second_moment_height, steel.density * p.area, 0.5,
+                    5.0, 0.0, 0.0)  # fmt: skip
+    assert m.first_frequency == pytest.approx(fe, rel=FE_REL)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(1e-8, 1e-6), st.floats(1e-8, 1e-6), st.floats(-0.99, 0.99))
+def test_the_vibration_moment_is_the_smaller_principal_moment(i_y, i_z, share):
+    """Invariant: with coupling, the smallest eigenvalue of the moment tensor."""
+    i_yz = share * math.sqrt(i_y * i_z)
+    got = beam.vibration_moment(i_y, i_z, i_yz)
+    if abs(share) <= beam.UNCOUPLED:
+        assert got == i_y
+    else:
+        assert got == pytest.approx(np.linalg.eigvalsh([[i_y, i_yz], [i_yz, i_z]])[0],
+                                    rel=1e-9, abs=1e-9 * (i_y + i_z))  # fmt: skip
