@@ -79,6 +79,7 @@ __all__ = [
     "first_frequency",
     "gravity_sag",
     "measures_on_grid",
+    "peak_of",
     "root_moment",
     "tip_deflection",
     "vibration_moment",
@@ -189,8 +190,8 @@ def gravity_sag(
     return gravity * (payload_mass * l**3 / 3 + density * props[0] * l**4 / 8) / stiffness
 
 
-#: |I_yz| below this share of √(I_y I_z) counts as no coupling (rounding of a symmetric
-#: section's product moment) [–].
+#: A product moment whose size is below this share of √(I_y I_z) counts as no coupling
+#: (the rounding of a symmetric section's) [–].
 UNCOUPLED = 1e-9
 
 
@@ -270,7 +271,15 @@ def _peak_moment(grid: tuple[np.ndarray, np.ndarray], inertia: float, gravity: f
     200,000 points), ample for a stress and far cheaper than a bounded search.
     """
     acc, cos = grid
-    m = np.abs(inertia * acc + gravity * cos)
+    return peak_of(np.abs(inertia * acc + gravity * cos))
+
+
+def peak_of(m: np.ndarray) -> float:
+    """The peak of a smooth non-negative function sampled on an even grid.
+
+    The largest sample, refined by the parabola through it and its neighbours (within
+    about 1e-9 of the true peak of a root moment on :data:`PEAK_GRID` points).
+    """
     k = int(np.argmax(m))
     if k in (0, len(m) - 1):
         return float(m[k])

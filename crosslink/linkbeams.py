@@ -1,0 +1,243 @@
+r"""Every link of a planar arm as a beam: its mass, stiffness, root moment, stress and frequency.
+
+All quantities in SI: m, kg, s, N, N·m, Pa, Hz.
+
+The one-link model of :mod:`crosslink.beam`, link by link. Each link is an Euler--Bernoulli
+cantilever clamped at its joint, which holds (the joints are taken as far stiffer than the
+links: a servo holding its angle, or a brake), bending in the plane of motion; what lies
+beyond it (the later links and the payload) is a rigid body at its tip, in the pose of the
+moment. Stated, as for one link: no shear deformation or rotary inertia of the section in
+the vibration, no axial stiffening, no coupling of the deflection back into the motion,
+axially rigid links, the payload a point mass.
+
+* **Mass** ρ A l and **stiffness** E I of each link (:func:`crosslink.beam.bending_stiffness`:
+  an unsymmetric section, free to deflect out of the plane, bends in it with
+  (I_y I_z − I_yz²)/I_z).
+* **Peak root bending moment** of link k over the motion: the joint torque τ_k of the
+  nominal inverse dynamics (the moment joint k passes to link k and everything beyond, about
+  the joint axis), on :data:`crosslink.beam.PEAK_GRID` points refined by a parabola; the
+  **peak stress** M c / I_y and the **safety factor** yield / stress.
+* **First bending frequency of each link**, as a cantilever carrying the body beyond it at
+  the final pose: mass M, first moment S = M a and inertia J = Σ (J_c + m (a² + b²)) about
+  the tip, a and b the offsets of each part's centre along and across the link. The first
+  root λ of the 2 × 2 determinant of the clamped beam's free-end conditions
+  l² W'' = λ⁴ (σ W + j l W′), l³ W''' = −λ⁴ (μ W + σ l W′), with μ = M/ρAl, σ = S/ρAl²,
+  j = J/ρAl³, and f = λ² √(EI/ρAl⁴)/2π (:func:`cantilever_frequency`; with S = J = 0 it is
+  :func:`crosslink.beam.first_frequency`'s equation). Of the lowest mode the in-plane motion
+  excites: an unsymmetric section's weaker principal moment
+  (:func:`crosslink.beam.vibration_moment`).
+* **Static tip deflection of the arm** at the final pose, under gravity: each link bent by
+  its own weight (uniform load ρ A g cos φ_k across it), the weight of the body beyond (a tip
+  force M g cos φ_k and a tip moment −M g x̄, x̄ the body's horizontal lever), giving a tip
+  deflection w_k and slope ψ_k; each carried to the arm's tip, w_k n_k + ψ_k ẑ × (p_tip −
+  p_k). For one link, :func:`crosslink.beam.tip_deflection`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import cast
+
+import numpy as np
+
+from . import planar
+from .beam import PEAK_GRID, bending_stiffness, brentq, peak_of, vibration_moment
+from .control import JointMotion
+from .errors import InvalidParameterError
+from .materials import material
+from .sections import in_plane_moments
+
+__all__ = ["ArmBeam", "LinkBeam", "arm_beam_measures", "cantilever_frequency"]
+
+#: Points of the scan for the frequency determinant's first sign change, on (0, λ₁].
+_SCAN = 4000
+
+
+@dataclasses.dataclass(frozen=True)
+class LinkBeam:
+    """One link of an arm as a beam.
+
+    Attributes
+    ----------
+    link : int
+        Its number, from 1 at the base.
+    mass : float
+        ρ A l [kg].
+    bending_stiffness : float
+        E I in the plane of motion [N·m²].
+    peak_root_moment : float
+        Peak over the motion of the root bending moment: the joint torque's size [N·m].
+    peak_stress : float
+        M c / I_y at the root [Pa].
+    safety_factor : float
+        Yield strength / peak stress [–] (inf without load).
+    first_frequency : float
+        Its first bending frequency with the body beyond it at the final pose [Hz].
+    tip_deflection, tip_slope : float
+        Its own tip deflection across it [m] and slope [rad] under gravity at the final pose
+        (positive to the left of the link's direction, and anticlockwise).
+    """
+
+    link: int
+    mass: float
+    bending_stiffness: float
+    peak_root_moment: float
+    peak_stress: float
+    safety_factor: float
+    first_frequency: float
+    tip_deflection: float
+    tip_slope: float
+
+
+@dataclasses.dataclass(frozen=True)
+class ArmBeam:
+    """Every link of an arm as a beam, and the arm's static tip deflection.
+
+    Attributes
+    ----------
+    links : tuple of LinkBeam
+    displacement : numpy.ndarray
+        The arm tip's static displacement under gravity at the final pose, (x, y) [m].
+    """
+
+    links: tuple[LinkBeam, ...]
+    displacement: np.ndarray
+
+    @property
+    def static_deflection(self) -> float:
+        """The size of :attr:`displacement` [m]."""
+        return float(np.hypot(*self.displacement))
+
+    def columns(self) -> dict[str, float]:
+        """The measures as one row: ``static_deflection``, then ``link{k}_<measure>``."""
+        out = {"static_deflection": self.static_deflection}
+        for b in self.links:
+            for field in ("mass", "bending_stiffness", "peak_root_moment", "peak_stress",
+                          "safety_factor", "first_frequency"):  # fmt: skip
+                out[f"link{b.link}_{field}"] = float(getattr(b, field))
+        return out
+
+
+def _frequency_matrix(x: float, mu: float, sigma: float, j: float) -> np.ndarray:
+    """The free-end conditions on (A, B) at λ = x (module docstring)."""
+    c, s, ch, sh = math.cos(x), math.sin(x), math.cosh(x), math.sinh(x)
+    w = np.array([ch - c, sh - s])
+    w1 = x * np.array([sh + s, ch - c])
+    w2 = x**2 * np.array([ch + c, sh + s])
+    w3 = x**3 * np.array([sh - s, ch + c])
+    x4 = x**4
+    return np.array([w2 - x4 * (sigma * w + j * w1), w3 + x4 * (mu * w + sigma * w1)])
+
+
+def cantilever_frequency(stiffness: float, line_mass: float, length: float, mass: float = 0.0,
+                         moment: float = 0.0, inertia: float = 0.0) -> float:  # fmt: skip
+    """First frequency of a clamped-free beam carrying a rigid body at its free end [Hz].
+
+    Parameters
+    ----------
+    stiffness : float
+        E I [N·m²].
+    line_mass : float
+        ρ A [kg/m].
+    length : float
+        l [m].
+    mass, moment, inertia : float
+        The body's mass M [kg], first moment S = M a about the tip along the beam [kg·m]
+        and moment of inertia J about the tip [kg·m²] (J ≥ S²/M: a body's own inertia is
+        not negative).
+
+    Raises
+    ------
+    InvalidParameterError
+        For a body with J < S²/M, or a negative mass or inertia.
+    """
+    if mass < 0 or inertia < 0:
+        raise InvalidParameterError("tip body", (mass, inertia), "a mass and inertia >= 0")
+    if moment**2 > inertia * mass * (1 + 1e-12) + 1e-300:
+        raise InvalidParameterError("tip body", (mass, moment, inertia),
+                                    "J >= S²/M (a rigid body's own inertia is >= 0)")  # fmt: skip
+    base = line_mass * length
+    mu, sigma, j = mass / base, moment / (base * length), inertia / (base * length**2)
+
+    def det(x: float) -> float:
+        return float(np.linalg.det(_frequency_matrix(x, mu, sigma, j)) / x**5)
+
+    # the body only lowers the frequency (Rayleigh): the first root lies in (0, λ₁]
+    grid = np.linspace(1e-3, 1.8751040687119611 + 1e-9, _SCAN)
+    values = np.array([det(x) for x in grid])
+    change = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
+    if len(change) == 0:  # a root at the grid's end: no body at all
+        lam = 1.8751040687119611
+    else:
+        k = int(change[0])
+        lam = brentq(det, float(grid[k]), float(grid[k + 1]), xtol=1e-15, rtol=1e-15)
+    return float(lam**2 * math.sqrt(stiffness / (line_mass * length**4)) / (2 * math.pi))
+
+
+def _poses(lengths: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Absolute link angles φ [rad] and joint positions p_0 … p_n [m] at joint angles q."""
+    phi = np.cumsum(q)
+    steps = lengths[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
+    return phi, np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
+
+
+def arm_beam_measures(arm: planar.PlanarArm, motion: JointMotion) -> ArmBeam:
+    """Every link of ``arm`` as a beam over ``motion``, and the static tip deflection.
+
+    Raises
+    ------
+    InvalidParameterError
+        If ``arm`` is not a PlanarArm, ``motion`` not a JointMotion of its joints.
+    """
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm (crosslink.planar)")
+    if not isinstance(motion, JointMotion) or len(motion.targets) != arm.n:
+        raise InvalidParameterError("motion", motion, f"a JointMotion of {arm.n} joints")
+    p = arm.parameters()
+    s = np.linspace(0.0, 1.0, PEAK_GRID)
+    q, qd, qdd = motion.at(s)
+    torques = np.abs(planar.inverse_dynamics(p, q, qd, qdd))  # (grid, n)
+    lengths = np.array([link.length for link in arm.links])
+    phi, joints = _poses(lengths, np.array(motion.targets, dtype=float))
+    tip = joints[-1]
+    g = arm.gravity
+    # each part's mass, centre and own inertia about its centre, at the final pose
+    parts: list[tuple[int, float, np.ndarray, float]] = []  # (link, mass, centre, J_c)
+    for k, link in enumerate(arm.links):
+        centre = joints[k] + lengths[k] / 2 * np.array([math.cos(phi[k]), math.sin(phi[k])])
+        parts.append((k, link.mass, centre, link.rotary_inertia))
+    parts.append((arm.n, arm.payload_mass, tip, 0.0))
+    beams, displacement = [], np.zeros(2)
+    for k, link in enumerate(arm.links):
+        mat = material(link.material)
+        sec, axis = link.section, link.in_plane_axis
+        ei = bending_stiffness(sec, mat.youngs_modulus, axis)
+        i_in, i_out = in_plane_moments(sec.properties, axis)
+        ei_vib = mat.youngs_modulus * vibration_moment(i_in, i_out, sec.product_moment)
+        line = cast(float, link.density) * sec.area
+        l = lengths[k]
+        e = np.array([math.cos(phi[k]), math.sin(phi[k])])
+        n = np.array([-e[1], e[0]])
+        beyond = [(m, c, jc) for i, m, c, jc in parts if i > k]
+        mass = sum(m for m, _, _ in beyond)
+        offsets = [(m, c - joints[k + 1], jc) for m, c, jc in beyond]
+        moment = sum(m * float(r @ e) for m, r, _ in offsets)
+        inertia = sum(jc + m * float(r @ r) for m, r, jc in offsets)
+        f1 = cantilever_frequency(ei_vib, line, l, mass, moment, inertia)
+        # statics under gravity (0, −g): the load across the link, the body's weight
+        across = -g * n[1]  # the component of gravity along n, per unit mass
+        force = mass * across
+        lever = sum(m * float(r[0]) for m, r, _ in offsets)  # Σ m x̄ about the tip
+        tip_moment = -g * lever
+        q_line = line * across
+        w = force * l**3 / (3 * ei) + tip_moment * l**2 / (2 * ei) + q_line * l**4 / (8 * ei)
+        slope = force * l**2 / (2 * ei) + tip_moment * l / ei + q_line * l**3 / (6 * ei)
+        arm_r = tip - joints[k + 1]
+        displacement = displacement + w * n + slope * np.array([-arm_r[1], arm_r[0]])
+        peak = peak_of(torques[:, k])
+        stress = peak * sec.extreme_fibre(axis) / i_in
+        beams.append(LinkBeam(k + 1, link.mass, ei, peak, stress,
+                              mat.yield_strength / stress if stress > 0 else math.inf,
+                              f1, w, slope))  # fmt: skip
+    return ArmBeam(tuple(beams), displacement)
