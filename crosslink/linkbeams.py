@@ -119,15 +119,20 @@ class ArmBeam:
         return out
 
 
-def _frequency_matrix(x: float, mu: float, sigma: float, j: float) -> np.ndarray:
-    """The free-end conditions on (A, B) at λ = x (module docstring)."""
-    c, s, ch, sh = math.cos(x), math.sin(x), math.cosh(x), math.sinh(x)
-    w = np.array([ch - c, sh - s])
-    w1 = x * np.array([sh + s, ch - c])
-    w2 = x**2 * np.array([ch + c, sh + s])
-    w3 = x**3 * np.array([sh - s, ch + c])
+def _determinant(x: np.ndarray, mu: float, sigma: float, j: float) -> np.ndarray:
+    """The free-end conditions' determinant on (A, B) at λ = x, over λ⁵ (module docstring).
+
+    Vectorised over ``x``; the division by λ⁵ removes the root at λ = 0.
+    """
+    c, s, ch, sh = np.cos(x), np.sin(x), np.cosh(x), np.sinh(x)
+    w = (ch - c, sh - s)
+    w1 = (x * (sh + s), x * (ch - c))
+    w2 = (x**2 * (ch + c), x**2 * (sh + s))
+    w3 = (x**3 * (sh - s), x**3 * (ch + c))
     x4 = x**4
-    return np.array([w2 - x4 * (sigma * w + j * w1), w3 + x4 * (mu * w + sigma * w1)])
+    top = [w2[i] - x4 * (sigma * w[i] + j * w1[i]) for i in (0, 1)]
+    bottom = [w3[i] + x4 * (mu * w[i] + sigma * w1[i]) for i in (0, 1)]
+    return (top[0] * bottom[1] - top[1] * bottom[0]) / x**5
 
 
 def cantilever_frequency(stiffness: float, line_mass: float, length: float, mass: float = 0.0,
@@ -161,11 +166,11 @@ def cantilever_frequency(stiffness: float, line_mass: float, length: float, mass
     mu, sigma, j = mass / base, moment / (base * length), inertia / (base * length**2)
 
     def det(x: float) -> float:
-        return float(np.linalg.det(_frequency_matrix(x, mu, sigma, j)) / x**5)
+        return float(_determinant(np.array(x), mu, sigma, j))
 
     # the body only lowers the frequency (Rayleigh): the first root lies in (0, λ₁]
     grid = np.linspace(1e-3, 1.8751040687119611 + 1e-9, _SCAN)
-    values = np.array([det(x) for x in grid])
+    values = _determinant(grid, mu, sigma, j)
     change = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
     if len(change) == 0:  # a root at the grid's end: no body at all
         lam = 1.8751040687119611

@@ -47,6 +47,7 @@ from .control import (
     peak_torques,
 )
 from .errors import InvalidParameterError, check_choice
+from .linkbeams import arm_beam_measures
 from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
 from .model import UncertainArm, arm_corners, arm_parameter_names, check_planar, run_parameters
 from .propagation import (
@@ -154,7 +155,11 @@ class ArmResult:
         return m.semi_minor / m.semi_major if m.semi_major > 0 else math.nan
 
     def row(self, name: str = "") -> dict[str, Any]:
-        """One row of :func:`arm_table` (SI units): the arm, the control, the measures."""
+        """One row of :func:`arm_table` (SI units): the arm, the control, the measures.
+
+        Then each link's inertia sensitivity and its beam measures, and the arm's static
+        tip deflection (:func:`crosslink.linkbeams.arm_beam_measures`).
+        """
         n = self.arm.n
         ctrl = self.control
         out: dict[str, Any] = {"arm": name, "n_links": n}
@@ -181,6 +186,7 @@ class ArmResult:
         for k, sens in enumerate(link_sensitivity(self.arm), 1):
             out.update({f"link{k}_TI": sens.total_inertia, f"link{k}_K": sens.trace,
                         f"link{k}_L": sens.vector_length})  # fmt: skip
+        out.update(arm_beam_measures(self.arm, self.motion).columns())
         out["warning"] = self.validity.warning
         return out
 

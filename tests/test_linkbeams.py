@@ -247,3 +247,15 @@ def test_bad_arguments_are_named():
         arm_beam_measures("arm", MOTION)  # type: ignore[arg-type]
     with pytest.raises(InvalidParameterError, match="a JointMotion of 2 joints"):
         arm_beam_measures(_two_links(), JointMotion((1.0,), 0.5))
+
+
+def test_the_arm_study_s_row_carries_every_link_s_beam_measures():
+    """The arm CSV: the columns every arm has, then link{k}_… (issue 21 item 1's schema)."""
+    from crosslink.multilink import run_arm_study
+
+    arm = _two_links()
+    row = run_arm_study(arm, MOTION).row("x")
+    beams = arm_beam_measures(arm, MOTION).columns()
+    assert {k: row[k] for k in beams} == beams
+    assert list(row)[-1] == "warning"
+    assert row["link2_first_frequency"] == arm_beam_measures(arm, MOTION).links[1].first_frequency
