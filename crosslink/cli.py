@@ -56,7 +56,7 @@ from .multilink import (
     compared_arms,
     run_arm_study,
 )
-from .optimise import BOUND_FACTORS, OBJECTIVES, DesignConstraints, optimise_section
+from .optimise import BOUND_FACTORS, OBJECTIVES, ArmSlot, DesignConstraints, optimise_section
 from .paper import check_findings
 from .presets import (
     MATERIALS,
@@ -850,7 +850,7 @@ def _main(argv: Sequence[str] | None) -> int:
             _say(_families())
             return _flushed(args)
         _check_out(args.out, getattr(args, "design", None))
-        if args.command == "optimise":  # these two take no design file
+        if args.command == "optimise":  # these two read their design file themselves
             return _report_optimise(args)
         if args.command == "sweep":
             return _report_sweep(args)
@@ -982,11 +982,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
 
 
 def _report_optimise(args: argparse.Namespace) -> int:
-    """`crosslink optimise`: the best dimensions per family × case."""
-    if args.design is not None:
-        raise InvalidParameterError("--design", args.design, "used with study, runs, "
-                                    "sensitivity, sobol, allocate or report (optimise takes "
-                                    "its options)")  # fmt: skip
+    """`crosslink optimise`: the best dimensions per family × case (or on a link of an arm)."""
     for flag, value in (
         ("--method", args.method),
         ("--sections", args.sections != list(PAPER_SECTIONS) or None),
@@ -1033,11 +1029,11 @@ def _report_optimise(args: argparse.Namespace) -> int:
             raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
     if args.objective != "miss":
         _refuse_unused(args, "epsilon", "samples", why="only the miss objective samples")
-    options = _study_options(args)
+    options, cases, slot = _optimised_where(args)
     seed = 0 if args.seed is None else args.seed
     _named(normalise_seed, {"seed": "--seed"}, seed)
     rows, lines = [], []
-    for case_name, case in _cases(args).items():
+    for case_name, case in cases.items():
         for family in families:
             flags = {
                 "generations": "--generations",
@@ -1054,7 +1050,7 @@ def _report_optimise(args: argparse.Namespace) -> int:
                        constraints[family], options, epsilon=args.epsilon,
                        samples=args.samples, seed=seed, generations=args.generations,
                        population=args.population, scheduler=args.scheduler,
-                       chunk=args.chunk)  # fmt: skip
+                       chunk=args.chunk, slot=slot)  # fmt: skip
             rows.append({"case": case_name, **r.row()})
             lines.append(f"case {case_name}, {r.summary()}")
     frame = pd.DataFrame(rows)
@@ -1064,6 +1060,26 @@ def _report_optimise(args: argparse.Namespace) -> int:
         _say("\n".join(lines))
     _write(frame, args.out)
     return _flushed(args)
+
+
+def _optimised_where(
+    args: argparse.Namespace,
+) -> tuple[StudyOptions, dict[str, Case | None], ArmSlot | None]:
+    """The options, the cases and (for an ``[arm]`` design) the arm's link to design.
+
+    From the options on the command line, or from ``--design``: a one-link file's cases and
+    conventions, or an arm's motion (its case) with its ``compare_link`` (default link 1)
+    taking each design, the other links as the file gives them.
+    """
+    if args.design is None:
+        return _study_options(args), dict(_cases(args)), None
+    _check_design_alone(args)
+    design = load_design(args.design)
+    if design.arm is None:
+        return design.options, dict(design.cases), None
+    spec = design.arm
+    slot = ArmSlot(spec.arm, spec.compare_link or 1, spec.motion, spec.control)
+    return design.options, {spec.motion.name or "move": None}, slot
 
 
 def _named(fn: Any, flags: dict[str, str], *pos: Any, **kw: Any) -> Any:
@@ -1122,8 +1138,8 @@ def _area(value: str | None) -> float | None:
 
 
 def _report_sweep(args: argparse.Namespace) -> int:
-    """`crosslink sweep`: designs × cases × levels, with the Pareto front."""
-    for flag, value in (("--design", args.design), ("--method", args.method),
+    """`crosslink sweep`: designs × cases × levels (or on a link of an arm), with the front."""
+    for flag, value in (("--method", args.method),
                         ("--dim", args.dim), ("--equal-area", args.equal_area)):  # fmt: skip
         if value:
             raise InvalidParameterError(flag, value, "left out with sweep (--family names the "
@@ -1139,11 +1155,12 @@ def _report_sweep(args: argparse.Namespace) -> int:
     flags = {"designs": "--designs", "chunk": "--chunk", "levels": "--levels",
              "area": "--area", "scheduler": "--scheduler", "seed": "--seed",
              "section": "--family"}  # fmt: skip
+    options, cases, slot = _optimised_where(args)
     try:
-        result = sweep_designs(args.family, args.designs, _cases(args), args.levels,
-                               _study_options(args), area=_area(args.area), seed=seed,
-                               chunk=args.chunk, scheduler=args.scheduler,
-                               progress=print_progress)  # fmt: skip
+        result = sweep_designs(args.family, args.designs, None if slot else cases, args.levels,
+                               options, area=_area(args.area), seed=seed, chunk=args.chunk,
+                               scheduler=args.scheduler, progress=print_progress,
+                               slot=slot)  # fmt: skip
     except InvalidParameterError as err:
         end_progress()  # the error on a line of its own, not after the bar
         if err.parameter in flags:

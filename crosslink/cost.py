@@ -55,6 +55,7 @@ __all__ = [
     "allocation_cost",
     "arm_allocation_cost",
     "arm_batch_cost",
+    "arm_designs_cost",
     "arm_sobol_cost",
     "designs_cost",
     "evaluations",
@@ -406,3 +407,20 @@ def arm_allocation_cost(arm: Any, samples: int | None = None,
         return arm_batch_cost(arm, 2**d, MPD_ALLOCATION_ITERATIONS * (d + 1), evaluations=e)
     jacobian = arm_batch_cost(arm, d, 1, COMPLEX_RUN_WEIGHT, e)
     return jacobian + arm_batch_cost(arm, int(samples), 2, evaluations=e)
+
+
+def arm_designs_cost(arm: Any, designs: int, batches: int = 1,
+                     evaluations: int | None = None) -> Cost:  # fmt: skip
+    """The cost of ``batches`` batches of ``designs`` worst-case studies like ``arm``'s.
+
+    As :func:`designs_cost` for an optimiser's generations or a sweep's chunks on a link of
+    an arm (:class:`crosslink.optimise.ArmSlot`): each design 2^p corner runs, every design
+    taken as stiff as ``arm`` (the family's starting design on the link); ``evaluations`` as
+    :func:`arm_sobol_cost`.
+    """
+    if arm.runs is not None:
+        return designs_cost(arm.runs.section, arm.runs.case, designs, batches, arm.options)
+    e = probe_evaluations(arm) if evaluations is None else evaluations
+    batch = arm_batch_cost(arm, 2 ** len(arm.names) * int(designs), 1, evaluations=e)
+    work = dataclasses.replace(batch, seconds=batch.seconds + int(designs) * DESIGN_SECONDS)
+    return _times(work, int(batches))

@@ -27,6 +27,12 @@ Objectives (:data:`OBJECTIVES`, all minimised, SI):
 - ``mass``: ρ A l [kg];
 - ``miss``: 1 − P(‖e‖ ≤ ε), from a fixed scrambled Sobol' sample of the tolerances (the
   same points for every design, so the search compares designs, not samples) [–].
+
+Any arm: with an :class:`ArmSlot` (a planar arm of one to three links, which link takes the
+design, its motion and control: open loop or PD), each design goes on that link, the others
+fixed, and the measures are the arm's: the MPD and miss of its tip, the **arm tip's static
+deflection at the final pose** (every link's bending, :mod:`crosslink.linkbeams`), and the
+mass, safety factor and first frequency of the designed link (the others' are fixed).
 """
 
 from __future__ import annotations
@@ -42,6 +48,7 @@ import pandas as pd
 
 from .beam import beam_measures
 from .case import Case
+from .control import Control, JointMotion
 from .errors import (
     CrosslinkError,
     InvalidParameterError,
@@ -50,6 +57,8 @@ from .errors import (
     check_number,
     check_progress,
 )
+from .linkbeams import arm_beam_measures
+from .planar import PlanarArm
 from .presets import PAPER_AREA, PAPER_SECTIONS, example_section
 from .propagation import probability_within, propagate
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
@@ -62,8 +71,10 @@ __all__ = [
     "MEASURES",
     "OBJECTIVES",
     "OBJECTIVE_UNITS",
+    "ArmSlot",
     "DesignConstraints",
     "OptimumResult",
+    "check_slot",
     "evaluate_designs",
     "optimise_section",
 ]
@@ -216,24 +227,107 @@ class OptimumResult:
         return out
 
 
+@dataclasses.dataclass(frozen=True)
+class ArmSlot:
+    """A link of an arm whose section is chosen: the arm, the link, its motion and control.
+
+    Attributes
+    ----------
+    arm : PlanarArm
+        The arm; ``link`` takes each design in turn, the other links as they are.
+    link : int
+        Which link (1-based).
+    motion : JointMotion
+        The arm's motion (its targets and motion time: the arm's "case").
+    control : Control
+        Open loop (the paper's) or joint PD.
+    """
+
+    arm: PlanarArm
+    link: int
+    motion: JointMotion
+    control: Control = dataclasses.field(default_factory=Control)
+
+    def __post_init__(self) -> None:
+        from .model import check_planar
+
+        check_planar(self.arm, self.motion, None, self.control)
+        whole = isinstance(self.link, int) and not isinstance(self.link, bool)
+        if not whole or not 1 <= self.link <= self.arm.n:
+            raise InvalidParameterError("link", self.link, f"a link of the arm, 1 to {self.arm.n}")
+
+
+def check_slot(slot: object, what: str, cases: object) -> None:
+    """Refuse a slot that is not an :class:`ArmSlot`, or one given beside cases ``what``.
+
+    Raises
+    ------
+    InvalidParameterError
+        Naming ``slot``, or ``what`` (its motion is the arm's case).
+    """
+    if not isinstance(slot, ArmSlot):
+        raise InvalidParameterError("slot", slot, "an ArmSlot (crosslink.optimise)")
+    if cases is not None:
+        raise InvalidParameterError(what, cases, "None with a slot (its motion is the arm's "
+                                    "case)")  # fmt: skip
+
+
 # -- evaluating designs ------------------------------------------------------------------------
+def _evaluate_on_arm(
+    sections: Mapping[str, Section], slot: ArmSlot, opts: StudyOptions, mpd: bool,
+    epsilon: float | None, samples: int, seed: int,
+) -> pd.DataFrame:  # fmt: skip
+    """:func:`evaluate_designs` of designs on a link of an arm (:class:`ArmSlot`)."""
+    from .multilink import compare_link_sections, compared_arms, propagate_arm
+
+    rows = []
+    arms = compared_arms(slot.arm, slot.link, dict(sections))
+    for name, arm in arms.items():
+        beams = arm_beam_measures(arm, slot.motion)
+        own = beams.links[slot.link - 1]
+        rows.append({"section": name, "area": sections[name].area,
+                     "deflection": beams.static_deflection, "mass": own.mass,
+                     "safety_factor": own.safety_factor,
+                     "first_frequency": own.first_frequency})  # fmt: skip
+    frame = pd.DataFrame(rows)
+    if mpd and len(sections):
+        results = compare_link_sections(slot.arm, slot.link, dict(sections), slot.motion, opts,
+                                        slot.control)  # fmt: skip
+        frame["mpd"] = [results[name].measures.mpd for name in arms]
+    if epsilon is not None:
+        misses = []
+        for arm in arms.values():
+            r = propagate_arm(arm, slot.motion, "sobol", samples, seed, opts, slot.control)
+            assert r.points is not None
+            misses.append(1.0 - probability_within(r.points, r.measures.target, epsilon)[0])
+        frame["miss"] = misses
+    return frame
+
+
 def evaluate_designs(
     sections: Mapping[str, Section],
-    case: Case,
+    case: Case | None,
     options: StudyOptions | None = None,
     *,
     mpd: bool = True,
     epsilon: float | None = None,
     samples: int = 1024,
     seed: int = 0,
+    slot: ArmSlot | None = None,
 ) -> pd.DataFrame:
     """Every one of :data:`MEASURES` for each section in one case, batched.
 
     ``mpd`` runs the worst-case study (all sections' runs in one integration); ``epsilon``
     [m], if given, adds ``miss`` = 1 − P(‖e‖ ≤ ε) from ``samples`` scrambled Sobol'
-    points of the tolerances drawn with ``seed`` (the same draw for every section).
+    points of the tolerances drawn with ``seed`` (the same draw for every section). With
+    ``slot``, each section goes on that link of that arm (``case`` is then not used: the
+    slot's motion is the arm's case; the module docstring gives the measures).
     """
     opts = options_from(options, {})
+    if slot is not None:
+        return _evaluate_on_arm(sections, slot, opts, mpd, epsilon, samples, seed)
+    if not isinstance(case, Case):
+        raise InvalidParameterError("case", case, "a Case (or a slot, whose motion is its case)")
     rows = []
     for name, sec in sections.items():
         beam = beam_measures(sec, case, opts.link_length, opts.material, opts.density,
@@ -257,12 +351,12 @@ def evaluate_designs(
 
 
 def _evaluate(
-    sections: Mapping[str, Section], case: Case, options: StudyOptions, mpd: bool,
-    epsilon: float | None, samples: int, seed: int,
+    sections: Mapping[str, Section], case: Case | None, options: StudyOptions, mpd: bool,
+    epsilon: float | None, samples: int, seed: int, slot: ArmSlot | None = None,
 ) -> pd.DataFrame:  # fmt: skip
     """:func:`evaluate_designs` with positional arguments: one task of an optimisation."""
     return evaluate_designs(sections, case, options, mpd=mpd, epsilon=epsilon,
-                            samples=samples, seed=seed)  # fmt: skip
+                            samples=samples, seed=seed, slot=slot)  # fmt: skip
 
 
 class Designs:
@@ -338,7 +432,7 @@ def _any_valid(
 # -- the optimiser -----------------------------------------------------------------------------
 def optimise_section(
     family: str,
-    case: Case | int,
+    case: Case | int | None,
     objective: str = "mpd",
     constraints: DesignConstraints | None = None,
     options: StudyOptions | None = None,
@@ -351,6 +445,7 @@ def optimise_section(
     progress: Callable[[int, int], None] | None = None,
     scheduler: Any = "serial",
     chunk: int | None = None,
+    slot: ArmSlot | None = None,
 ) -> OptimumResult:
     """Minimise ``objective`` over the dimensions of ``family`` in ``case``.
 
@@ -385,6 +480,9 @@ def optimise_section(
     chunk : int, optional
         Designs per task (1 to 65,536); default one task per generation. The same
         ``chunk`` gives the same optimum on every scheduler.
+    slot : ArmSlot, optional
+        A link of an arm to design (the module docstring): ``case`` is then None (the
+        slot's motion is the arm's case), and the paper's six are compared on that link.
 
     Returns
     -------
@@ -409,7 +507,9 @@ def optimise_section(
     cons = DesignConstraints() if constraints is None else constraints
     if not isinstance(cons, DesignConstraints):
         raise InvalidParameterError("constraints", cons, "a DesignConstraints")
-    if not isinstance(case, Case):  # a paper case by its number, as link_sobol takes it
+    if slot is not None:
+        check_slot(slot, "case", case)
+    elif not isinstance(case, Case):  # a paper case by its number, as link_sobol takes it
         if isinstance(case, Mapping | list | tuple):
             raise InvalidParameterError("case", case, "a Case or a paper case's number")
         [(_, case)] = resolve_cases([case])
@@ -456,7 +556,7 @@ def optimise_section(
         valid = [(f"d{i}", s) for i, (key, s) in enumerate(todo.items()) if s is not None]
         size = chunk or max(1, len(valid))
         calls = [(_evaluate, dict(valid[i:i + size]), case, opts, objective == "mpd",
-                  epsilon if objective == "miss" else None, samples, seed)
+                  epsilon if objective == "miss" else None, samples, seed, slot)
                  for i in range(0, len(valid), size)]  # fmt: skip
         frames, _ = run_tasks(one_blas_thread, calls, target[0])
         rows = iter(r for f in frames for r in f.to_dict("records"))
@@ -508,7 +608,7 @@ def optimise_section(
         )
     best_m = {k: float(v) for k, v in best_m.items() if k in MEASURES}
     active = _active(space, best, best_m, limits)
-    paper = _paper(case, opts, objective, cons, epsilon, samples, seed, limits)
+    paper = _paper(case, opts, objective, cons, epsilon, samples, seed, limits, slot)
     if progress is not None:
         progress(steps, steps)
     feasible = cast(pd.DataFrame, paper[paper["feasible"].to_numpy()])
@@ -542,13 +642,14 @@ def _active(
 
 
 def _paper(
-    case: Case, opts: StudyOptions, objective: str, cons: DesignConstraints,
+    case: Any, opts: StudyOptions, objective: str, cons: DesignConstraints,
     epsilon: float | None, samples: int, seed: int, limits: dict[str, float],
+    slot: ArmSlot | None = None,
 ) -> pd.DataFrame:  # fmt: skip
-    """The paper's six (Table 2) on the same objective and constraints."""
+    """The paper's six (Table 2) on the same objective and constraints (on the slot)."""
     frame = evaluate_designs(dict(PAPER_SECTIONS), case, opts, mpd=objective == "mpd",
                              epsilon=epsilon if objective == "miss" else None, samples=samples,
-                             seed=seed)  # fmt: skip
+                             seed=seed, slot=slot)  # fmt: skip
     frame["value"] = frame[objective]
     ok = np.ones(len(frame), dtype=bool)
     if cons.area is not None:  # Table 2's sizes are rounded: its areas are within 0.1 %

@@ -32,7 +32,7 @@ import pandas as pd
 
 from .case import Case
 from .errors import InvalidParameterError, check_choice, check_number, check_progress
-from .optimise import Designs, evaluate_designs
+from .optimise import ArmSlot, Designs, check_slot, evaluate_designs
 from .presets import PAPER_AREA
 from .sections import SECTION_TYPES, Polygon
 from .study import StudyOptions, options_from, resolve_cases
@@ -120,10 +120,12 @@ def _scaled(options: StudyOptions, level: float) -> StudyOptions:
 
 
 def evaluate_chunk(
-    designs: Sequence[Mapping[str, Any]], case_name: str, case: Case, level: float,
-    options: StudyOptions,
+    designs: Sequence[Mapping[str, Any]], case_name: str, case: Case | None, level: float,
+    options: StudyOptions, slot: ArmSlot | None = None,
 ) -> pd.DataFrame:  # fmt: skip
     """One task of a sweep: the rows of these designs in one case at one tolerance level.
+
+    With ``slot``, on that link of that arm (:func:`crosslink.optimise.evaluate_designs`).
 
     ``designs`` are ``{"family", "design", <dimensions>}`` mappings [m]; one batched
     worst-case study for all of them, with one BLAS thread: the integrator's steps go
@@ -134,18 +136,18 @@ def evaluate_chunk(
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1, user_api="blas"):
-        return _evaluate_chunk(designs, case_name, case, level, options)
+        return _evaluate_chunk(designs, case_name, case, level, options, slot)
 
 
 def _evaluate_chunk(
-    designs: Sequence[Mapping[str, Any]], case_name: str, case: Case, level: float,
-    options: StudyOptions,
+    designs: Sequence[Mapping[str, Any]], case_name: str, case: Case | None, level: float,
+    options: StudyOptions, slot: ArmSlot | None,
 ) -> pd.DataFrame:  # fmt: skip
     sections = {}
     for d in designs:
         dims = {k: v for k, v in d.items() if k not in ("family", "design")}
         sections[f"{d['family']}#{d['design']}"] = SECTION_TYPES[d["family"]](**dims)
-    frame = evaluate_designs(sections, case, _scaled(options, level))
+    frame = evaluate_designs(sections, case, _scaled(options, level), slot=slot)
     frame.insert(0, "level", level)
     frame.insert(0, "case", case_name)
     ident = frame.pop("section").str.split("#", n=1, expand=True)
@@ -170,6 +172,7 @@ def sweep_designs(
     chunk: int = 256,
     scheduler: Any = "serial",
     progress: Callable[[int, int], None] | None = None,
+    slot: ArmSlot | None = None,
 ) -> SweepResult:
     """Evaluate ``designs`` drawn designs of each family in every case at every level.
 
@@ -198,6 +201,9 @@ def sweep_designs(
         an existing cluster's scheduler (``"tcp://host:8786"``); a client of your own.
     progress : callable, optional
         Called as ``progress(done, total)`` after each chunk.
+    slot : ArmSlot, optional
+        Sweep the designs on this link of this arm (:func:`crosslink.optimise.evaluate_designs`):
+        ``cases`` must then be None, and the rows' case is the arm's motion.
 
     Returns
     -------
@@ -222,7 +228,11 @@ def sweep_designs(
     if area is not None:
         area = check_number("area", area, low=0.0, unit="m²")
     opts = options_from(options, {})
-    case_items = resolve_cases(cases)
+    if slot is not None:
+        check_slot(slot, "cases", cases)
+        case_items: list[tuple[str, Case | None]] = [(slot.motion.name or "move", None)]
+    else:
+        case_items = list(resolve_cases(cases))
     drawn, skipped = [], {}
     for family in dict.fromkeys(families):
         # each family its own stream, from the seed and its name: the same designs whatever
@@ -233,18 +243,18 @@ def sweep_designs(
     tasks = [(drawn[i:i + chunk], name, case, level)
              for name, case in case_items for level in levels
              for i in range(0, len(drawn), chunk)]  # fmt: skip
-    frames, address = _run(tasks, opts, scheduler, progress)
+    frames, address = _run(tasks, opts, scheduler, progress, slot)
     empty = pd.DataFrame(columns=["family", "design", "case", "level", *_MEASURES])
     frame = pd.concat(frames, ignore_index=True) if frames else empty
     return SweepResult(frame, skipped, len(tasks), address, time.perf_counter() - started)
 
 
 def _run(
-    tasks: list[tuple[Any, str, Case, float]], opts: StudyOptions, scheduler: Any,
-    progress: Callable[[int, int], None] | None,
+    tasks: list[tuple[Any, str, Case | None, float]], opts: StudyOptions, scheduler: Any,
+    progress: Callable[[int, int], None] | None, slot: ArmSlot | None = None,
 ) -> tuple[list[pd.DataFrame], str]:  # fmt: skip
     """The chunks' frames, in the order of ``tasks``, and where they ran."""
-    calls = [(c, n, case, lv, opts) for c, n, case, lv in tasks]
+    calls = [(c, n, case, lv, opts, slot) for c, n, case, lv in tasks]
     return run_tasks(evaluate_chunk, calls, scheduler, progress)
 
 

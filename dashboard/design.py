@@ -108,12 +108,37 @@ class Context:
                                    self.arm.motion(self.case), self.options, self.arm.control,
                                    section, case_name)  # fmt: skip
 
+    def slot(self) -> optimise.ArmSlot | None:
+        """Link 1 of the sidebar's arm, for the optimiser and the sweep.
+
+        None for the paper's one-link arm, which they take by its case.
+        """
+        if self.arm is None:
+            return None
+        first = next(iter(self.sections.values()), crosslink.PAPER_SECTIONS["solid_circle"])
+        return optimise.ArmSlot(self.arm.arm(first, self.case, self.options), 1,
+                                self.arm.motion(self.case), self.arm.control)  # fmt: skip
+
+    def designs_cost(self, section: crosslink.Section, designs: int, batches: int,
+                     evaluations: int | None = None) -> crosslink.cost.Cost:  # fmt: skip
+        """The cost of ``batches`` batches of ``designs`` designs like ``section``."""
+        if self.arm is None:
+            return crosslink.cost.designs_cost(section, self.case, designs, batches,
+                                               self.options)  # fmt: skip
+        model = self.model_of(section)
+        return crosslink.cost.arm_designs_cost(model, designs, batches, evaluations)
+
+    def model_of(self, section: crosslink.Section, name: str = "design") -> UncertainArm:
+        """:meth:`model` of a section not (yet) among the sidebar's."""
+        return dataclasses.replace(self, sections={**self.sections, name: section}).model(name)
+
     def arm_words(self) -> str:
         """The arm the questions are asked of, in words (for the page's headings)."""
         if self.arm is None:
             return "the one-link arm in open loop"
         control = "under joint PD" if self.arm.control.kind == "pd" else "in open loop"
-        return f"the {self.arm.n}-link arm {control} (link 1 takes the section)"
+        return (f"the {self.arm.n}-link arm {control} (link 1 takes the section, or the "
+                "optimiser's and the sweep's designs)")
 
 
 def context(inputs: Inputs) -> Context:
@@ -125,16 +150,6 @@ def context(inputs: Inputs) -> Context:
         P.to_si(values[P.AREA.key], 1_000_000) if values[P.EQUAL_AREA.key] else crosslink.PAPER_AREA
     )
     return Context(dict(inputs.sections), inputs.case, inputs.options, area, inputs.arm)
-
-
-def one_link_only(ctx: Context, what: str) -> bool:
-    """Say so and return True when ``what`` cannot yet take the sidebar's arm."""
-    if ctx.arm is None:
-        return False
-    st.info(f"{what} takes the one-link arm in open loop for now: set the arm back to one "
-            "link in open loop (sidebar, Arm) to use it. Sobol' indices and the tolerance "
-            "allocation take this arm.", icon=":material/info:")  # fmt: skip
-    return True
 
 
 # -- the run in progress ---------------------------------------------------------------------
@@ -372,8 +387,6 @@ def _sobol_table(study: gsa.SobolStudy) -> pd.DataFrame:
 # -- which dimensions are best: the optimiser ------------------------------------------------
 def optimise_tab(ctx: Context) -> None:
     """The optimiser: the form, the run, the optimum beside the paper's six."""
-    if one_link_only(ctx, "The optimiser"):
-        return
     st.markdown(
         "**Which dimensions are best?** Differential evolution over one family's dimensions "
         "(bounds: half to twice its example size), at the common area (one dimension "
@@ -423,15 +436,18 @@ def optimise_tab(ctx: Context) -> None:
                      f"{OBJECTIVE_LABELS[objective]}")  # fmt: skip
             start = example_section(family)
             members = int(population) * len(start.dimension_names())
+            slot = ctx.slot()
+            evaluations = None if slot is None else _probe(ctx.model_of(start))
 
             def optimise_cost(g: int) -> crosslink.cost.Cost:  # a generation is one batch
-                return crosslink.cost.designs_cost(start, ctx.case, members, g + 1, ctx.options)
+                return ctx.designs_cost(start, members, g + 1, evaluations)
 
             _start(jobs.Job(
                 "optimise", label, optimise.optimise_section,
-                (family, ctx.case, objective, cons, ctx.options),
+                (family, None if slot else ctx.case, objective, cons, ctx.options),
                 {"epsilon": eps / MM if objective == "miss" else None,
-                 "generations": int(generations), "population": int(population)},
+                 "generations": int(generations), "population": int(population),
+                 "slot": slot},
                 inputs=(ctx.key(), label, None),
             ), optimise_cost(int(generations)),
                 _advice("generations", range(1, int(generations)), optimise_cost))  # fmt: skip
@@ -475,18 +491,21 @@ def _optimum_table(result: optimise.OptimumResult, name: str) -> pd.DataFrame:
 def pareto_study(
     families: list[str], designs: int, case: crosslink.Case, options: crosslink.StudyOptions,
     area: float | None, progress: Callable[[int, int], None] | None = None,
+    slot: optimise.ArmSlot | None = None,
 ) -> tuple[sweep.SweepResult, pd.DataFrame]:  # fmt: skip
-    """A one-case sweep and the paper's six on the same measures (a design run's task)."""
-    result = sweep.sweep_designs(families, designs, {"case": case}, options=options, area=area,
-                                 chunk=SWEEP_CHUNK, progress=progress)  # fmt: skip
-    paper = optimise.evaluate_designs(dict(crosslink.PAPER_SECTIONS), case, options)
+    """A one-case sweep and the paper's six on the same measures (a design run's task).
+
+    With ``slot``, the designs (and the six) on that link of the sidebar's arm.
+    """
+    result = sweep.sweep_designs(families, designs, None if slot else {"case": case},
+                                 options=options, area=area, chunk=SWEEP_CHUNK,
+                                 progress=progress, slot=slot)  # fmt: skip
+    paper = optimise.evaluate_designs(dict(crosslink.PAPER_SECTIONS), case, options, slot=slot)
     return result, paper
 
 
 def pareto_tab(ctx: Context) -> None:
     """A sweep across families: the form, the run, the front (a click adds a design)."""
-    if one_link_only(ctx, "The sweep"):
-        return
     st.markdown(
         "**What does each family trade?** A sweep draws designs of each family (a scrambled "
         "Sobol' sample of its dimensions, in the optimiser's bounds) and evaluates them all: "
@@ -523,16 +542,20 @@ def pareto_tab(ctx: Context) -> None:
         else:
             label = f"Sweep of {len(families)} families × {designs} designs"
 
+            slot = ctx.slot()
+            probes = {f: None if slot is None else _probe(ctx.model_of(example_section(f)))
+                      for f in families}  # fmt: skip
+
             def sweep_cost(n: int) -> crosslink.cost.Cost:  # chunks of SWEEP_CHUNK designs
-                chunks = [crosslink.cost.designs_cost(example_section(f), ctx.case,
-                                                      min(n, SWEEP_CHUNK), -(-n // SWEEP_CHUNK),
-                                                      ctx.options) for f in families]  # fmt: skip
+                chunks = [ctx.designs_cost(example_section(f), min(n, SWEEP_CHUNK),
+                                           -(-n // SWEEP_CHUNK), probes[f])
+                          for f in families]  # fmt: skip
                 return functools.reduce(operator.add, chunks)
 
             _start(jobs.Job("sweep", label, pareto_study,
                             (list(families), int(designs), ctx.case, ctx.options,
                              ctx.area if equal else None),
-                            inputs=(ctx.key(), label, None), kwargs={}),
+                            inputs=(ctx.key(), label, None), kwargs={"slot": slot}),
                    sweep_cost(int(designs)),
                    _advice("designs per family", SWEEP_DESIGNS, sweep_cost))  # fmt: skip
             st.session_state["design_sweep_axes"] = (x, y)

@@ -253,3 +253,12 @@ def test_an_arm_s_question_costs_are_their_batches():
     assert sobol == batches
     mpd = cost.arm_allocation_cost(arm, None, e)
     assert mpd.runs == 2**d * cost.MPD_ALLOCATION_ITERATIONS * (d + 1)
+
+
+def test_an_arm_s_designs_cost_their_corners_and_their_own_work():
+    arm = _two_link()
+    d, e = len(arm.names), 2000
+    got = cost.arm_designs_cost(arm, 16, 3, e)
+    one = cost.arm_batch_cost(arm, 2**d * 16, 1, evaluations=e)
+    assert got.seconds == pytest.approx(3 * (one.seconds + 16 * cost.DESIGN_SECONDS), rel=1e-12)
+    assert got.runs == 3 * 16 * 2**d

@@ -285,12 +285,25 @@ def test_bad_cost_weights_are_refused_at_the_form_and_nothing_runs(one_slot):
     assert design.JOB not in at.session_state
 
 
-@pytest.mark.parametrize("question", ["Best dimensions", "Pareto front"])
-def test_the_optimiser_and_sweep_say_they_take_the_one_link_arm_for_now(question):
-    at = _design({"links": "2", "question": question})
-    assert not at.exception
-    assert any("takes the one-link arm in open loop for now" in i.value for i in at.info)
-    assert any("2-link arm in open loop" in c.value for c in at.caption)
+def test_an_optimum_for_link_1_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot):
+    """Issue 21 item 3: the optimiser designs link 1 of the sidebar's arm."""
+    at = _design({"links": "2", "control": "pd", "question": "Best dimensions"})
+    assert any("2-link arm under joint PD" in c.value for c in at.caption)
+    at.selectbox(key="design_opt_family").set_value("hollow_circle")
+    at.selectbox(key="design_opt_objective").set_value("deflection")
+    at.number_input(key="design_opt_gen").set_value(2)
+    at.number_input(key="design_opt_pop").set_value(4)
+    at.button(key="FormSubmitter:design_opt_form-Run the optimiser").click().run()
+    at = _wait(at, "optimise")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    got = at.session_state[design.RESULTS]["optimise"].result
+    model = _sidebar_two_link_pd_arm()
+    slot = optimise.ArmSlot(model.arm, 1, model.motion, model.control)
+    want = optimise.optimise_section("hollow_circle", None, "deflection",
+                                     optimise.DesignConstraints(), crosslink.StudyOptions(),
+                                     generations=2, population=4, slot=slot)  # fmt: skip
+    assert got.section == want.section and got.value == pytest.approx(want.value, rel=1e-12)
+    assert got.paper_best == want.paper_best
 
 
 def _sidebar_two_link_pd_arm(name: str = "hollow_trapezoid"):
@@ -333,8 +346,10 @@ def test_an_allocation_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot)
     expected = allocate.allocate(_sidebar_two_link_pd_arm(), 5e-4, 0.99,
                                  weights={"link1.length": 3.0}, min_tolerance=1e-5,
                                  max_tolerance=0.05, samples=10_000)  # fmt: skip
-    # the page's run is in a worker with one BLAS thread: the same to rounding
-    pd.testing.assert_frame_equal(job.result.frame(), expected.frame(), rtol=1e-9)
+    # the page's run is in a worker with one BLAS thread: its Jacobian differs by rounding,
+    # which SLSQP carries into the allocated bands at a few parts in a million (measured
+    # 3e-6), and into P, which is counted on the same samples
+    pd.testing.assert_frame_equal(job.result.frame(), expected.frame(), rtol=1e-4)
 
 
 def test_a_two_link_run_estimated_past_the_limit_is_not_started(monkeypatch):
@@ -442,10 +457,11 @@ def test_a_run_estimated_past_the_limit_is_not_started_and_says_what_fits(monkey
     ("Pareto front", "Run the sweep", "design_sweep_designs", 4096),
     ("How loose", "Allocate the tolerances", None, None),
 ])  # fmt: skip
+@pytest.mark.parametrize("arm", [{}, {"links": "2", "control": "pd"}], ids=["one", "two"])
 def test_every_design_run_is_admitted_by_its_estimate(monkeypatch, question, button, field,
-                                                      value):  # fmt: skip
+                                                      value, arm):  # fmt: skip
     monkeypatch.setenv(jobs.LIMIT_ENV, "1")
-    at = _design({"question": question})
+    at = _design({"question": question, **arm})
     if field == "design_opt_gen":
         at.number_input(key=field).set_value(value)
     elif field is not None:

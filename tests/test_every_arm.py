@@ -228,3 +228,89 @@ def test_an_allocation_of_a_two_link_pd_arm_meets_its_target_in_100000_samples()
     p = float(np.mean(distance <= eps))
     noise = math.sqrt(2 * target * (1 - target) / 100_000)  # of the two estimates' difference
     assert abs(p - a.p) <= 4 * noise
+
+
+# -- the optimiser and the sweep on a link of an arm ------------------------------------------
+def _slot():
+    from crosslink.optimise import ArmSlot
+
+    spec = load_design(EXAMPLE).arm
+    return ArmSlot(spec.arm, 1, spec.motion, spec.control)
+
+
+def test_designs_on_a_link_of_an_arm_are_measured_as_that_arm():
+    from crosslink import PAPER_SECTIONS
+    from crosslink.linkbeams import arm_beam_measures
+    from crosslink.multilink import compare_link_sections, compared_arms
+    from crosslink.optimise import evaluate_designs
+
+    slot = _slot()
+    sections = {n: PAPER_SECTIONS[n] for n in ("solid_circle", "solid_rectangle")}
+    frame = evaluate_designs(sections, None, slot=slot).set_index("section")
+    studies = compare_link_sections(slot.arm, 1, sections, slot.motion, None, slot.control)
+    for name, arm in compared_arms(slot.arm, 1, sections).items():
+        beams = arm_beam_measures(arm, slot.motion)
+        assert frame.loc[name, "deflection"] == beams.static_deflection
+        assert frame.loc[name, "mass"] == beams.links[0].mass
+        assert frame.loc[name, "safety_factor"] == beams.links[0].safety_factor
+        assert frame.loc[name, "first_frequency"] == beams.links[0].first_frequency
+        assert frame.loc[name, "mpd"] == studies[name].measures.mpd
+
+
+def test_a_one_link_slot_measures_as_the_one_link_designs_do():
+    """The paper's arm as a slot: the same beam and, to the two integrations' agreement
+    (1e-6 here), the same MPD; its deflection at the final pose, not the horizontal."""
+    import math
+
+    import crosslink
+    from crosslink import planar
+    from crosslink.control import JointMotion
+    from crosslink.optimise import ArmSlot, evaluate_designs
+
+    case = crosslink.PAPER_CASES[1]
+    sec = crosslink.PAPER_SECTIONS["hollow_trapezoid"]
+    arm = planar.PlanarArm((planar.Link(sec, 0.5, "steel", 7850.0),), case.payload_mass,
+                           case.gravity)  # fmt: skip
+    slot = ArmSlot(arm, 1, JointMotion((case.theta_final,), case.motion_time))
+    got = evaluate_designs({"x": sec}, None, slot=slot).iloc[0]
+    want = evaluate_designs({"x": sec}, case).iloc[0]
+    for key in ("area", "mass", "safety_factor", "first_frequency"):
+        assert got[key] == pytest.approx(want[key], rel=1e-10), key
+    assert got["deflection"] == pytest.approx(want["deflection"] * math.cos(case.theta_final),
+                                              rel=1e-10)  # fmt: skip
+    assert got["mpd"] == pytest.approx(want["mpd"], rel=1e-6)
+
+
+def test_crosslink_optimise_and_sweep_design_link_1_of_a_two_link_pd_arm(tmp_path):
+    out = tmp_path / "optimum.csv"
+    assert main(["optimise", "--design", EXAMPLE, "--family", "i_beam", "--objective",
+                 "deflection", "--generations", "2", "--population", "4",
+                 "--out", str(out)]) == 0  # fmt: skip
+    row = pd.read_csv(out).iloc[0]
+    assert row["case"] == "move" and row["family"] == "i_beam"
+    assert row["value"] == row["deflection"] and row["paper_best"] == "hollow_rectangle"
+    out = tmp_path / "sweep.csv"
+    assert main(["sweep", "--design", EXAMPLE, "--family", "rectangular_tube", "--designs", "4",
+                 "--out", str(out)]) == 0  # fmt: skip
+    frame = pd.read_csv(out)
+    assert set(frame["case"]) == {"move"} and len(frame) >= 1
+    assert frame["mpd"].notna().all()
+
+
+def test_a_slot_is_checked_and_takes_no_case():
+    import crosslink
+    from crosslink.optimise import ArmSlot, evaluate_designs, optimise_section
+    from crosslink.sweep import sweep_designs
+
+    slot = _slot()
+    with pytest.raises(InvalidParameterError, match=r"link = 3 is invalid: must be a link of "
+                                                    r"the arm, 1 to 2"):
+        ArmSlot(slot.arm, 3, slot.motion, slot.control)
+    with pytest.raises(InvalidParameterError, match="None with a slot"):
+        optimise_section("i_beam", 1, slot=slot)
+    with pytest.raises(InvalidParameterError, match="None with a slot"):
+        sweep_designs(["i_beam"], 4, [1], slot=slot)
+    with pytest.raises(InvalidParameterError, match="an ArmSlot"):
+        optimise_section("i_beam", None, slot="link 1")  # type: ignore[arg-type]
+    with pytest.raises(InvalidParameterError, match="case = None is invalid: must be a Case"):
+        evaluate_designs({"s": crosslink.PAPER_SECTIONS["solid_circle"]}, None)
