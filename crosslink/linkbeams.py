@@ -26,6 +26,11 @@ axially rigid links, the payload a point mass.
   :func:`crosslink.beam.first_frequency`'s equation). Of the lowest mode the in-plane motion
   excites: an unsymmetric section's weaker principal moment
   (:func:`crosslink.beam.vibration_moment`).
+* **The arm's first in-plane frequency** at the final pose, the joints held: the arm as a
+  planar frame of Euler--Bernoulli elements (:data:`FRAME_ELEMENTS` Hermite bending and
+  linear axial elements per link, consistent masses, the payload a point mass at the tip),
+  clamped at the base, its lowest eigenfrequency (:func:`arm_frequency`). One link is the
+  cantilever's closed form to 2e-6 at 8 elements; 40 elements agree to 1e-7 (tests).
 * **Static tip deflection of the arm** at the final pose, under gravity: each link bent by
   its own weight (uniform load ρ A g cos φ_k across it), the weight of the body beyond (a tip
   force M g cos φ_k and a tip moment −M g x̄, x̄ the body's horizontal lever), giving a tip
@@ -48,10 +53,19 @@ from .errors import InvalidParameterError
 from .materials import material
 from .sections import in_plane_moments
 
-__all__ = ["ArmBeam", "LinkBeam", "arm_beam_measures", "cantilever_frequency"]
+__all__ = [
+    "FRAME_ELEMENTS",
+    "ArmBeam",
+    "LinkBeam",
+    "arm_beam_measures",
+    "arm_frequency",
+    "cantilever_frequency",
+]
 
 #: Points of the scan for the frequency determinant's first sign change, on (0, λ₁].
 _SCAN = 4000
+#: Elements per link of the frame model of :func:`arm_frequency`.
+FRAME_ELEMENTS = 8
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,10 +113,13 @@ class ArmBeam:
     links : tuple of LinkBeam
     displacement : numpy.ndarray
         The arm tip's static displacement under gravity at the final pose, (x, y) [m].
+    first_frequency : float
+        The arm's first in-plane frequency at the final pose, the joints held [Hz].
     """
 
     links: tuple[LinkBeam, ...]
     displacement: np.ndarray
+    first_frequency: float
 
     @property
     def static_deflection(self) -> float:
@@ -110,8 +127,12 @@ class ArmBeam:
         return float(np.hypot(*self.displacement))
 
     def columns(self) -> dict[str, float]:
-        """The measures as one row: ``static_deflection``, then ``link{k}_<measure>``."""
-        out = {"static_deflection": self.static_deflection}
+        """The measures as one row.
+
+        ``static_deflection``, ``first_frequency`` (the arm's), then ``link{k}_<measure>``.
+        """
+        out = {"static_deflection": self.static_deflection,
+               "first_frequency": self.first_frequency}
         for b in self.links:
             for field in ("mass", "bending_stiffness", "peak_root_moment", "peak_stress",
                           "safety_factor", "first_frequency"):  # fmt: skip
@@ -180,6 +201,66 @@ def cantilever_frequency(stiffness: float, line_mass: float, length: float, mass
     return float(lam**2 * math.sqrt(stiffness / (line_mass * length**4)) / (2 * math.pi))
 
 
+def _frame_element(ei: float, ea: float, line: float, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Local stiffness and consistent mass of a planar frame element (u, w, θ at each end)."""
+    hh = h * h
+    k, m = np.zeros((6, 6)), np.zeros((6, 6))
+    axial, bend = np.ix_([0, 3], [0, 3]), np.ix_([1, 2, 4, 5], [1, 2, 4, 5])
+    k[axial] = ea / h * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    m[axial] = line * h / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    k[bend] = ei / h**3 * np.array([
+        [12, 6 * h, -12, 6 * h], [6 * h, 4 * hh, -6 * h, 2 * hh],
+        [-12, -6 * h, 12, -6 * h], [6 * h, 2 * hh, -6 * h, 4 * hh]])  # fmt: skip
+    m[bend] = line * h / 420 * np.array([
+        [156, 22 * h, 54, -13 * h], [22 * h, 4 * hh, 13 * h, -3 * hh],
+        [54, 13 * h, 156, -22 * h], [-13 * h, -3 * hh, -22 * h, 4 * hh]])  # fmt: skip
+    return k, m
+
+
+def arm_frequency(arm: planar.PlanarArm, q: tuple[float, ...] | np.ndarray) -> float:
+    """The arm's first in-plane bending frequency at joint angles ``q`` [rad], joints held [Hz].
+
+    The frame model of the module docstring; each link's E I that of its lowest mode the
+    in-plane motion excites (:func:`crosslink.beam.vibration_moment`) and E A its own.
+    """
+    from scipy.linalg import eigh
+
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm (crosslink.planar)")
+    angles = np.asarray(q, dtype=float)
+    if angles.shape != (arm.n,) or not np.all(np.isfinite(angles)):
+        raise InvalidParameterError("q", q, f"{arm.n} finite joint angles [rad]")
+    e = FRAME_ELEMENTS
+    size = 3 * (1 + e * arm.n)
+    K, M = np.zeros((size, size)), np.zeros((size, size))
+    phi = 0.0
+    for j, link in enumerate(arm.links):
+        phi += float(angles[j])
+        mat = material(link.material)
+        sec = link.section
+        i_in, i_out = in_plane_moments(sec.properties, link.in_plane_axis)
+        ei = mat.youngs_modulus * vibration_moment(i_in, i_out, sec.product_moment)
+        line = cast(float, link.density) * sec.area
+        k, m = _frame_element(ei, mat.youngs_modulus * sec.area, line, link.length / e)
+        c, s = math.cos(phi), math.sin(phi)
+        r3 = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        t = np.zeros((6, 6))
+        t[:3, :3], t[3:, 3:] = r3, r3
+        kg, mg = t.T @ k @ t, t.T @ m @ t
+        for el in range(e):
+            idx = np.arange(3 * (j * e + el), 3 * (j * e + el) + 6)
+            K[np.ix_(idx, idx)] += kg
+            M[np.ix_(idx, idx)] += mg
+    M[size - 3, size - 3] += arm.payload_mass
+    M[size - 2, size - 2] += arm.payload_mass
+    free = np.arange(3, size)
+    # the first mode as the largest 1/ω² of M x = (1/ω²) K x: well conditioned (see the
+    # tests' finite-element beam)
+    flexibility = eigh(M[np.ix_(free, free)], K[np.ix_(free, free)], eigvals_only=True,
+                       subset_by_index=[len(free) - 1, len(free) - 1])[0]  # fmt: skip
+    return float(math.sqrt(1.0 / flexibility) / (2 * math.pi))
+
+
 def _poses(lengths: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Absolute link angles φ [rad] and joint positions p_0 … p_n [m] at joint angles q."""
     phi = np.cumsum(q)
@@ -245,4 +326,4 @@ def arm_beam_measures(arm: planar.PlanarArm, motion: JointMotion) -> ArmBeam:
         beams.append(LinkBeam(k + 1, link.mass, ei, peak, stress,
                               mat.yield_strength / stress if stress > 0 else math.inf,
                               f1, w, slope))  # fmt: skip
-    return ArmBeam(tuple(beams), displacement)
+    return ArmBeam(tuple(beams), displacement, arm_frequency(arm, motion.targets))

@@ -3,6 +3,7 @@ frame finite-element model of the whole arm written here."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -238,7 +239,7 @@ def test_each_link_s_root_moment_is_its_joint_s_peak_torque():
 
 def test_the_columns_name_each_link():
     cols = arm_beam_measures(_two_links(), MOTION).columns()
-    assert list(cols)[:2] == ["static_deflection", "link1_mass"]
+    assert list(cols)[:3] == ["static_deflection", "first_frequency", "link1_mass"]
     assert {"link2_first_frequency", "link2_safety_factor"} <= set(cols)
 
 
@@ -259,3 +260,50 @@ def test_the_arm_study_s_row_carries_every_link_s_beam_measures():
     assert {k: row[k] for k in beams} == beams
     assert list(row)[-1] == "warning"
     assert row["link2_first_frequency"] == arm_beam_measures(arm, MOTION).links[1].first_frequency
+
+
+# -- the arm's own first frequency -------------------------------------------------------------
+@pytest.mark.parametrize("tip_mass", [0.0, 5.0])
+def test_a_one_link_arm_s_frequency_is_the_cantilever_s(tip_mass):
+    """The core's frame model (8 elements) against the closed form: rel 1e-3 asked, 1e-5 held
+    (measured 2e-6 without a tip mass)."""
+    from crosslink.linkbeams import arm_frequency
+
+    sec = crosslink.PAPER_SECTIONS["solid_circle"]
+    arm = planar.PlanarArm((planar.Link(sec, 0.5, "steel", 7850.0),), tip_mass, 9.81)
+    want = beam.beam_measures(sec, dataclasses.replace(crosslink.PAPER_CASES[1],
+                                                       payload_mass=tip_mass),
+                              0.5, "steel", 7850.0).first_frequency  # fmt: skip
+    assert arm_frequency(arm, (0.7,)) == pytest.approx(want, rel=1e-5)
+
+
+@pytest.mark.parametrize("targets", [(math.pi / 3, math.pi / 6), (0.0, 0.0), (-0.4, 1.9)])
+def test_the_arm_s_frequency_is_the_fine_frame_model_s(targets):
+    """Against this file's frame model at 40 elements a link, axially as the links are."""
+    from crosslink.linkbeams import arm_frequency
+
+    arm = _two_links()
+    links = []
+    for link in arm.links:
+        mat = material(link.material)
+        i_in, i_out = in_plane_moments(link.section.properties, link.in_plane_axis)
+        links.append((mat.youngs_modulus * beam.vibration_moment(i_in, i_out,
+                                                                  link.section.product_moment),
+                      mat.youngs_modulus * link.section.area, link.density * link.section.area,
+                      link.length))  # fmt: skip
+    K, M, _, _ = frame_model(links, targets, arm.payload_mass, 0.0)
+    want = _first_frequency(K, M)
+    got = arm_frequency(arm, targets)
+    assert got == pytest.approx(want, rel=1e-3)  # the issue's tolerance; measured 3e-9-5e-8
+    assert arm_beam_measures(arm, JointMotion(targets, 0.5)).first_frequency == got
+    # the arm is softer than its first link alone carrying the rest as rigid
+    assert got < arm_beam_measures(arm, JointMotion(targets, 0.5)).links[0].first_frequency
+
+
+def test_the_arm_s_frequency_takes_only_its_angles():
+    from crosslink.linkbeams import arm_frequency
+
+    with pytest.raises(InvalidParameterError, match=r"2 finite joint angles"):
+        arm_frequency(_two_links(), (1.0,))
+    with pytest.raises(InvalidParameterError, match="a PlanarArm"):
+        arm_frequency("arm", (1.0,))  # type: ignore[arg-type]
