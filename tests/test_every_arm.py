@@ -3,6 +3,7 @@ arms under PD, from the library and from ``crosslink sobol/allocate --design``."
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -214,6 +215,9 @@ def test_an_allocation_of_a_two_link_pd_arm_meets_its_target_in_100000_samples()
     """Done-when: the allocation's own confirmation (10^5 samples) meets P(|e| <= ε), and an
     independent Monte Carlo of 10^5 other samples agrees with it to its binomial noise."""
     arm = _two_link_pd_arm()
+    # 10⁵ two-link PD runs take 32 s in one batch here: room for a busy machine
+    roomy = dataclasses.replace(arm.options.solver, time_limit=600.0)
+    arm = dataclasses.replace(arm, options=dataclasses.replace(arm.options, solver=roomy))
     eps, target = 5e-4, 0.9973
     a = al.allocate(arm, eps, target, seed=3)
     assert a.samples == 100_000 and a.p >= target
