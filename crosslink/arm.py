@@ -28,12 +28,20 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "MAX_LINK_LENGTH",
+    "MIN_LINK_LENGTH",
     "dh_transform",
     "gravity_coefficient",
     "joint_inertia",
     "joint_inertia_from_pseudo_inertia",
     "pseudo_inertia",
 ]
+
+#: Longest accepted link [m].
+MAX_LINK_LENGTH = 100.0
+#: Shortest accepted link [m] (as a section dimension, a micrometre): below it l⁴ in the
+#: beam measures underflows to 0 (a fuzz test found l = 3e-257 m, a ZeroDivisionError).
+MIN_LINK_LENGTH = 1e-6
 
 
 def pseudo_inertia(

@@ -29,7 +29,13 @@ from types import MappingProxyType
 
 from .errors import InvalidParameterError, check_number
 
-__all__ = ["NAMED_MATERIALS", "Material", "material"]
+__all__ = ["MAX_DENSITY", "MIN_DENSITY", "NAMED_MATERIALS", "Material", "material"]
+
+#: Lightest accepted density [kg/m³] (an aerogel is ~1): below it a link's mass and ρA l⁴
+#: underflow in the beam measures.
+MIN_DENSITY = 1e-3
+#: Densest accepted material [kg/m³] (osmium is 22 590).
+MAX_DENSITY = 50_000.0
 
 #: Stiffest accepted Young's modulus [Pa] (diamond is ~1.2e12).
 MAX_MODULUS = 2e12

@@ -49,10 +49,10 @@ from typing import Any, cast
 
 import numpy as np
 
+from .arm import MAX_LINK_LENGTH, MIN_LINK_LENGTH
 from .errors import InvalidParameterError, check_choice, check_number
-from .materials import Material, material
+from .materials import MAX_DENSITY, MIN_DENSITY, Material, material
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
-from .study import MAX_DENSITY, MIN_DENSITY, MIN_LINK_LENGTH
 
 __all__ = [
     "MAX_LINKS",
@@ -74,8 +74,6 @@ __all__ = [
 
 #: Most links of a planar arm.
 MAX_LINKS = 3
-#: Longest accepted link [m].
-MAX_LINK_LENGTH = 100.0
 
 
 @dataclasses.dataclass(frozen=True)

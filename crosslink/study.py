@@ -19,7 +19,7 @@ from typing import Any, cast
 import numpy as np
 import pandas as pd
 
-from .arm import gravity_coefficient, joint_inertia
+from .arm import MAX_LINK_LENGTH, MIN_LINK_LENGTH, gravity_coefficient, joint_inertia
 from .beam import BeamMeasures, gravity_sag, measures_on_grid, motion_grid
 from .case import Case
 from .dynamics import (
@@ -37,7 +37,7 @@ from .errors import (
     check_choice,
     check_number,
 )
-from .materials import Material, material
+from .materials import MAX_DENSITY, MIN_DENSITY, Material, material
 from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures, measure_columns
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
 from .sensitivity import Sensitivity, inertia_sensitivity
@@ -64,16 +64,6 @@ __all__ = [
     "validity_of",
 ]
 
-#: Longest accepted link [m].
-MAX_LINK_LENGTH = 100.0
-#: Shortest accepted link [m] (as a section dimension, a micrometre): below it l⁴ in the
-#: beam measures underflows to 0 (a fuzz test found l = 3e-257 m, a ZeroDivisionError).
-MIN_LINK_LENGTH = 1e-6
-#: Lightest accepted density [kg/m³] (an aerogel is ~1): below it a link's mass and ρA l⁴
-#: underflow in the beam measures in the same way.
-MIN_DENSITY = 1e-3
-#: Densest accepted material [kg/m³] (osmium is 22 590).
-MAX_DENSITY = 50_000.0
 
 LENGTH = "link_length"
 TORQUE = "torque_error"

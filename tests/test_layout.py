@@ -1,4 +1,4 @@
-"""The house shows its seams: no module takes another's private names, no import cycle.
+"""The house shows its seams: no private names taken, no import cycle, the dynamics below.
 
 Issue 21: 42 imports of another module's private names across ``crosslink/`` and
 ``dashboard/`` (``study._options`` by 7 modules, ``_resolve_cases`` by 5, ...), and an import
@@ -11,6 +11,8 @@ from __future__ import annotations
 import ast
 import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("crosslink", "dashboard")
@@ -86,3 +88,31 @@ def test_the_checks_see_what_they_look_for(tmp_path, monkeypatch):
     monkeypatch.setattr(sys.modules[__name__], "PACKAGES", ("crosslink",))
     assert private_imports() == ["crosslink.a takes crosslink.b._hidden"]
     assert sorted(cycles()) == ["crosslink.a", "crosslink.b"]
+
+
+#: The dynamics and what they stand on: below every study (issue 21 item 5).
+BELOW_THE_STUDIES = ("crosslink.dynamics", "crosslink.planar", "crosslink.control",
+                     "crosslink.trajectory", "crosslink.arm", "crosslink.materials",
+                     "crosslink.uncertainty", "crosslink.errors", "crosslink.case")  # fmt: skip
+#: The studies and what stands on them.
+STUDIES = ("crosslink.study", "crosslink.model", "crosslink.propagation",
+           "crosslink.multilink", "crosslink.gsa", "crosslink.allocate", "crosslink.optimise",
+           "crosslink.sweep", "crosslink.cost", "crosslink.report", "crosslink.cli")  # fmt: skip
+
+
+def reaches(start: str) -> set[str]:
+    """Every module ``start`` imports, directly or through others."""
+    known = modules()
+    graph = {name: {m for m, _ in imports(name, path, known) if m in known and m != name}
+             for name, path in known.items()}  # fmt: skip
+    seen, frontier = set(), set(graph[start])
+    while frontier:
+        seen |= frontier
+        frontier = {m for f in frontier for m in graph[f]} - seen
+    return seen
+
+
+@pytest.mark.parametrize("low", BELOW_THE_STUDIES)
+def test_the_dynamics_sit_below_the_studies(low):
+    """Regression: planar took its limits from study."""
+    assert reaches(low) & set(STUDIES) == set()
