@@ -318,3 +318,13 @@ def test_a_slot_is_checked_and_takes_no_case():
         optimise_section("i_beam", None, slot="link 1")  # type: ignore[arg-type]
     with pytest.raises(InvalidParameterError, match="case = None is invalid: must be a Case"):
         evaluate_designs({"s": crosslink.PAPER_SECTIONS["solid_circle"]}, None)
+
+
+def test_crosslink_optimise_takes_a_one_link_design_file_s_cases_and_conventions(tmp_path):
+    design = str(Path(__file__).parents[1] / "examples" / "aluminium_arm.toml")
+    out = tmp_path / "o.csv"
+    assert main(["optimise", "--design", design, "--family", "hollow_circle", "--objective",
+                 "deflection", "--generations", "2", "--population", "4",
+                 "--out", str(out)]) == 0  # fmt: skip
+    frame = pd.read_csv(out)
+    assert list(frame["case"]) == ["pick"] and list(frame["family"]) == ["hollow_circle"]

@@ -178,7 +178,9 @@ def test_the_optimise_command_writes_one_row_per_family_and_case(tmp_path, capsy
         (["--sections", "solid_circle"], "--sections = ['solid_circle'] is invalid: must be "
                                           "left out with optimise"),
         (["--method", "sobol"], "--method"),
-        (["--design", "examples/catalogue.toml"], "--design"),
+        # a design file gives the optimiser its cases and conventions: not beside --cases
+        (["--design", "examples/catalogue.toml"], "--cases = [1] is invalid: must be left out "
+                                                  "with --design"),
         (["--max-mass", "0.01", "--area", "free", "--generations", "2"], "meets the constraints"),
     ],
 )  # fmt: skip

@@ -147,7 +147,9 @@ def test_bad_input_names_the_parameter(kwargs, needle):
         (["--scheduler", "nowhere"], "--scheduler = 'nowhere' is invalid"),
         (["--seed", "-2"], "--seed = -2 is invalid"),
         (["--sections", "solid_circle"], "--sections = ['solid_circle'] is invalid"),
-        (["--design", "examples/catalogue.toml"], "--design = 'examples/catalogue.toml'"),
+        # a design file gives the sweep its cases and conventions: not beside --cases
+        (["--design", "examples/catalogue.toml"], "--cases = [1] is invalid: must be left out "
+                                                  "with --design"),
         # review findings: a repeated level swept every design twice, all on the front;
         # an area no design reaches wrote an empty CSV with status 0
         (["--levels", "1", "1"], "--levels = [1.0, 1.0] is invalid: must be distinct"),
