@@ -58,6 +58,8 @@ OBJECTIVE_LABELS = {
     "area": "area (free area only)",
     "miss": "miss probability 1 − P(|e| ≤ ε)",
 }
+#: What the deflection objective means on a link of an arm (crosslink.optimise's module).
+ARM_DEFLECTION = "the arm tip's static deflection, final pose"
 #: The allocation's requirements, in words → kind.
 REQUIREMENTS = {"P(|e| ≤ ε) ≥ target": "probability", "worst-case MPD ≤ X": "mpd"}
 #: Sobol' base samples offered (powers of two; N (D + 2) runs).
@@ -398,8 +400,10 @@ def optimise_tab(ctx: Context) -> None:
         c1, c2 = st.columns(2)
         family = c1.selectbox("Family", FAMILIES, index=FAMILIES.index("i_beam"),
                               format_func=_family_label, key="design_opt_family")  # fmt: skip
-        objective = c2.selectbox("Objective (minimised)", tuple(OBJECTIVE_LABELS),
-                                 format_func=lambda o: OBJECTIVE_LABELS[o],
+        labels = (OBJECTIVE_LABELS if ctx.arm is None
+                  else {**OBJECTIVE_LABELS, "deflection": ARM_DEFLECTION})  # fmt: skip
+        objective = c2.selectbox("Objective (minimised)", tuple(labels),
+                                 format_func=lambda o: labels[o],
                                  key="design_opt_objective")  # fmt: skip
         equal = st.checkbox(f"Equal area: A = {ctx.area * 1e6:.2f} mm² (the sidebar's "
                             "common area)", value=True, key="design_opt_equal")  # fmt: skip
@@ -433,7 +437,7 @@ def optimise_tab(ctx: Context) -> None:
             st.error(views.in_mm(str(err)), icon=":material/warning:")
         else:
             label = (f"Optimum {SECTION_TYPES[family].label} for "
-                     f"{OBJECTIVE_LABELS[objective]}")  # fmt: skip
+                     f"{labels[objective]}")  # fmt: skip
             start = example_section(family)
             members = int(population) * len(start.dimension_names())
             slot = ctx.slot()
