@@ -10,8 +10,10 @@ import dataclasses
 import pandas as pd
 
 import crosslink
+import crosslink.cost
 from crosslink import multilink, planar
 from crosslink.control import Control, JointMotion
+from crosslink.model import UncertainArm
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,6 +45,29 @@ class ArmInputs:
     def motion(self, case: crosslink.Case) -> JointMotion:
         """Every joint from 0 to its target in the case's motion time."""
         return JointMotion(self.targets, case.motion_time)
+
+    def model(
+        self, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
+    ) -> UncertainArm:
+        """The uncertain arm with ``section`` on link 1 (:class:`crosslink.model.UncertainArm`)."""
+        return UncertainArm.planar(self.arm(section, case, options), self.motion(case), options,
+                                   self.control)  # fmt: skip
+
+
+def probe(arm: ArmInputs, section: crosslink.Section, case: crosslink.Case,
+          options: crosslink.StudyOptions, limit: float) -> int | None:  # fmt: skip
+    """The solver evaluations one batch of the arm takes, or None past ``limit`` [s].
+
+    :func:`crosslink.cost.probe_evaluations`, stopped if the probe alone takes longer than
+    ``limit`` seconds. What the pages' admission of an arm's computation rests on: the
+    probe costs at most ``limit``, and a batch of more runs costs more than its probe.
+    """
+    capped = dataclasses.replace(options, solver=dataclasses.replace(options.solver,
+                                                                     time_limit=limit))
+    try:
+        return crosslink.cost.probe_evaluations(arm.model(section, case, capped))
+    except crosslink.ComputationTimeout:
+        return None
 
 
 def compare(

@@ -12,14 +12,17 @@ import math
 import pandas as pd
 import streamlit as st
 
+import crosslink
+import crosslink.cost
 from crosslink.designfile import write_arm_design
 from crosslink.export import table_csv
+from crosslink.model import arm_parameter_names
 from crosslink.multilink import ArmMethodResult, arm_table
 
 from . import compute, style, views
 from . import params as P
 from .arms import ArmInputs
-from .sidebar import Inputs
+from .sidebar import Inputs, stop_page
 
 MM, MM2 = 1e3, 1e6
 
@@ -65,6 +68,49 @@ def results_table(table: pd.DataFrame) -> pd.DataFrame:
     })  # fmt: skip
 
 
+def corners(inputs: Inputs, section: crosslink.Section) -> int:
+    """Runs of the worst-case design of the arm with ``section`` on link 1 (2^p)."""
+    arm, case, options = inputs.arm, inputs.case, inputs.options
+    assert arm is not None
+    assert case is not None
+    assert options is not None
+    return 2 ** len(arm_parameter_names(arm.arm(section, case, options)))
+
+
+def affordable(inputs: Inputs, runs: int, batches: int = 1, what: str = "") -> None:
+    """Refuse, before it starts, an arm's computation estimated past the budget.
+
+    ``batches`` batches of ``runs`` runs of the arm (:func:`crosslink.cost.arm_batch_cost`),
+    from a probe of the arm with the first section on link 1 (cached per settings, itself
+    stopped at ``params.PROBE_SHARE`` of the budget). The error stands where the results
+    would be and says what would fit; the page ends there, the sidebar drawn.
+    """
+    arm, case, options = inputs.arm, inputs.case, inputs.options
+    assert arm is not None
+    assert case is not None
+    assert options is not None
+    first = next(iter(inputs.sections.values()))
+    limit = P.PROBE_SHARE * P.BUDGET
+    evaluations = views.computed(lambda: compute.arm_probe(arm, first, case, options, limit))
+    if evaluations is not None:
+        model = arm.model(first, case, options)
+        cost = crosslink.cost.arm_batch_cost(model, runs, batches, evaluations=evaluations)
+        if cost.seconds <= P.BUDGET:
+            return
+        size = (f"up to about {cost.seconds:.0f} s ({cost.runs:,} runs × ~"
+                f"{evaluations:,} solver evaluations)")  # fmt: skip
+    else:
+        size = f"more than {P.BUDGET:g} s (a probe of a few runs alone took over {limit:g} s)"
+    st.error(
+        f"Not started: {what or 'these settings'} would take {size} to compute, more than "
+        f"the {P.BUDGET:g} s this shared server gives one computation. What would fit: a "
+        "shorter motion time (Case), a looser solver preset (Conventions), a lower PD "
+        "bandwidth or fewer links (Arm), or fewer sections.",
+        icon=":material/timer_off:",
+    )
+    stop_page()
+
+
 def explore(inputs: Inputs) -> None:
     """Explore for the arm: every section's tip runs, MPP and ellipse, bars and table."""
     arm, case, options = inputs.arm, inputs.case, inputs.options
@@ -72,6 +118,7 @@ def explore(inputs: Inputs) -> None:
     assert case is not None
     assert options is not None
     st.markdown(describe(arm))
+    affordable(inputs, sum(corners(inputs, s) for s in inputs.sections.values()))
     with st.spinner("Integrating the arm's worst-case runs…"):
         results = views.computed(lambda: compute.arm_study(arm, inputs.sections, case, options))
     _warnings(results)
@@ -141,6 +188,7 @@ def motion(inputs: Inputs) -> None:
     st.markdown(describe(arm))
     name = _section_choice(inputs, "motion_section")
     deviation = P.page_number(st, P.DEVIATION)
+    affordable(inputs, corners(inputs, inputs.sections[name]))
     with st.spinner("Integrating the runs' time histories…"):
         charts = views.computed(lambda: compute.arm_motion_charts(
             arm, inputs.sections[name], case, options, deviation))  # fmt: skip
@@ -156,6 +204,11 @@ def method_results(inputs: Inputs, name: str, methods: list, samples: int, seed:
     assert case is not None
     assert options is not None
     section = inputs.sections[name]
+    p = len(arm_parameter_names(arm.arm(section, case, options)))
+    # each method is one batch: the worst case its 2^p corners, the unscented 2p + 1 sigma
+    # points, the first-order p complex-step runs (about 4 real ones each) and one
+    sizes = {"worst-case": 2**p, "unscented": 2 * p + 1, "linear": 4 * p + 1}
+    affordable(inputs, max(sizes.get(m, samples) for m in methods), what="these methods")
     results = []
     bar = st.progress(0.0, text="Propagating…")
     for k, method in enumerate(methods):
@@ -172,5 +225,6 @@ def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> Ar
     assert arm is not None
     assert case is not None
     assert options is not None
+    affordable(inputs, samples, what=f"a Monte Carlo of {samples:,} samples")
     return views.computed(lambda: compute.arm_method_result(
         arm, inputs.sections[name], case, options, "monte-carlo", samples, seed))  # fmt: skip

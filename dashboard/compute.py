@@ -156,6 +156,15 @@ def _arm_study(
     return workers.run(arms.compare, arm, dict(sections), case, options)
 
 
+@st.cache_data(max_entries=256, show_spinner=False, hash_funcs=HASH)
+def arm_probe(
+    arm: arms.ArmInputs, section: crosslink.Section, case: crosslink.Case,
+    options: crosslink.StudyOptions, limit: float,
+) -> int | None:  # fmt: skip
+    """:func:`dashboard.arms.probe`, in a worker, once per settings."""
+    return workers.run(arms.probe, arm, section, case, options, limit)
+
+
 def arm_study(
     arm: arms.ArmInputs,
     sections: dict[str, crosslink.Section],

@@ -25,6 +25,7 @@ import streamlit as st
 import crosslink
 from crosslink import plain, planar
 from crosslink.control import Control
+from crosslink.model import arm_parameter_names
 from crosslink.presets import case_label
 from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
@@ -190,6 +191,35 @@ def _sections(
             )
         sections[name] = section
     return sections
+
+
+def _arm_report_refusal(arm: ArmInputs, sections: dict[str, crosslink.Section],
+                        case: crosslink.Case | None, options: crosslink.StudyOptions | None
+                        ) -> str:  # fmt: skip
+    """Why an arm's report cannot start ("" if it can): its runs past the budget.
+
+    The report integrates what Explore does (every section on link 1, one batch): estimated
+    from the probe the arm pages share (:func:`dashboard.compute.arm_probe`, cached).
+    """
+    from . import compute
+
+    assert case is not None  # ready
+    assert options is not None
+    first = next(iter(sections.values()))
+    limit = P.PROBE_SHARE * P.BUDGET  # as the pages' probe
+    try:
+        evaluations = compute.arm_probe(arm, first, case, options, limit)
+    except crosslink.CrosslinkError:
+        return ""  # the page says why the arm cannot run
+    runs = sum(2 ** len(arm_parameter_names(arm.arm(s, case, options)))
+               for s in sections.values())  # fmt: skip
+    if evaluations is not None:
+        cost = crosslink.cost.arm_batch_cost(arm.model(first, case, options), runs,
+                                             evaluations=evaluations)  # fmt: skip
+        if cost.seconds <= P.BUDGET:
+            return ""
+    return (f"Not available: the report would take more than the {P.BUDGET:g} s this shared "
+            "server gives one computation; the page says what would fit.")
 
 
 def _arm(
@@ -622,6 +652,8 @@ def _report_button(box: Any, inputs: Inputs) -> None:
                    f"({cost.runs:,} runs, its study and the paper's), more than the "
                    f"{P.BUDGET:g} s this shared server gives one computation; the page says "
                    "what would fit.")  # fmt: skip
+    if not why and arm is not None:
+        why = _arm_report_refusal(arm, sections, case, options)
 
     def build() -> str:
         assert case is not None  # ready

@@ -112,3 +112,59 @@ def test_a_session_with_a_run_going_is_offered_no_second_one(monkeypatch):
     at = page("pages/explore.py", {})
     button = _report_button(at)
     assert button.disabled and "one long computation per session at a time" in button.help
+
+
+# -- an arm of several links: the same admission (issue 24 item 4) -----------------------------
+#: Three links under stiff PD over a long motion: about 90,000 solver evaluations a batch
+HEAVY_ARM = {"links": "3", "control": "pd", "bw": "20", "T": "10"}
+
+
+@pytest.mark.parametrize("path", ["pages/explore.py", "pages/motion.py", "pages/methods.py"])
+def test_a_heavy_arm_is_refused_before_it_starts_and_the_page_says_what_fits(path):
+    """Regression: an arm's first draw went straight to the integration, stopped only by
+    the solver's time limit (20 s of a worker per settings)."""
+    at = page(path, HEAVY_ARM)
+    error = refusal(at)
+    assert f"more than the {P.BUDGET:g} s this shared server gives" in error
+    assert "shorter motion time" in error
+    assert at.sidebar.slider(key="T").value == 10.0  # the sidebar is there, settings kept
+
+
+def test_an_arm_within_the_budget_runs():
+    at = page("pages/explore.py", {"links": "2", "control": "pd"})
+    assert not at.exception
+    assert not [e.value for e in at.error if e.value.startswith("Not started")]
+
+
+def test_the_arm_s_estimate_is_its_batch_cost_from_the_probe():
+    import crosslink
+    import crosslink.cost
+    from dashboard import arms, armviews
+    from dashboard.sidebar import build
+
+    values = {key: s.default for key, s in P.SETTINGS.items()}
+    inputs, _ = build({**values, "links": "2", "control": "pd"})
+    assert inputs.arm is not None and inputs.case is not None and inputs.options is not None
+    first = next(iter(inputs.sections.values()))
+    e = arms.probe(inputs.arm, first, inputs.case, inputs.options, 60.0)
+    model = inputs.arm.model(first, inputs.case, inputs.options)
+    assert e == crosslink.cost.probe_evaluations(model)
+    assert armviews.corners(inputs, first) == 2 ** len(model.names)
+    assert arms.probe(inputs.arm, first, crosslink.Case(10.0, 5.0, 9.81), inputs.options,
+                      1e-3) is None  # a probe stopped at its limit says so
+
+
+@pytest.mark.parametrize("path", ["pages/explore.py", "pages/sensitivity.py"])
+def test_the_report_of_a_heavy_arm_is_refused_too(path):
+    """Regression: the report of an arm was offered with no estimate at all."""
+    at = page(path, HEAVY_ARM)
+    assert not at.exception
+    button = _report_button(at)
+    assert button.disabled
+    assert button.help.startswith("Not available: the report would take more than")
+
+
+def test_the_report_of_an_arm_that_fits_is_offered():
+    at = page("pages/sensitivity.py", {"links": "2", "control": "pd"})
+    button = _report_button(at)
+    assert not button.disabled and "self-contained HTML" in button.help
