@@ -97,13 +97,14 @@ def affordable(inputs: Inputs, runs: int, batches: int = 1, what: str = "") -> N
         cost = crosslink.cost.arm_batch_cost(model, runs, batches, evaluations=evaluations)
         if cost.seconds <= P.BUDGET:
             return
-        size = (f"up to about {cost.seconds:.0f} s ({cost.runs:,} runs × ~"
-                f"{evaluations:,} solver evaluations)")  # fmt: skip
+        head = (f"{what or 'these settings'} would take up to about {cost.seconds:.0f} s "
+                f"({cost.runs:,} runs × ~{evaluations:,} solver evaluations) to compute, more "
+                f"than the {P.BUDGET:g} s")  # fmt: skip
     else:
-        size = f"more than {P.BUDGET:g} s (a probe of a few runs alone took over {limit:g} s)"
+        head = (f"a probe of a few runs of {what or 'these settings'} alone took over {limit:g} "
+                f"s, so all of them would take more than the {P.BUDGET:g} s")  # fmt: skip
     st.error(
-        f"Not started: {what or 'these settings'} would take {size} to compute, more than "
-        f"the {P.BUDGET:g} s this shared server gives one computation. What would fit: a "
+        f"Not started: {head} this shared server gives one computation. What would fit: a "
         "shorter motion time (Case), a looser solver preset (Conventions), a lower PD "
         "bandwidth or fewer links (Arm), or fewer sections.",
         icon=":material/timer_off:",
