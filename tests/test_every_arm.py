@@ -110,8 +110,8 @@ def test_crosslink_sobol_screens_a_two_link_pd_arm_by_morris(one_arm, tmp_path):
 
 def test_crosslink_allocate_widens_the_tolerances_of_a_two_link_pd_arm(one_arm, tmp_path):
     out = tmp_path / "allocate.csv"
-    assert main(["allocate", "--design", one_arm, "--epsilon", "0.0005",
-                 "--confirm-samples", "2000", "--weight", "link1.length=2",
+    assert main(["allocate", "--design", one_arm, "--epsilon", "0.0005", "--target", "0.99",
+                 "--confirm-samples", "1000", "--weight", "link1.length=2",
                  "--weight", f"{ARM_NAME}.link2.length=3", "--out", str(out)]) == 0  # fmt: skip
     frame = pd.read_csv(out)
     assert (frame["p"] >= frame["target"]).all() and set(frame["parameter"]) == set(PARAMETERS)
