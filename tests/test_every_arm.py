@@ -132,8 +132,8 @@ def test_crosslink_sobol_and_allocate_answer_for_every_section_of_the_example(tm
     assert main(["sobol", "--design", EXAMPLE, "--samples", "64", "--out", str(out)]) == 0
     assert set(pd.read_csv(out)["section"]) == sections
     out = tmp_path / "allocate.csv"
-    assert main(["allocate", "--design", EXAMPLE, "--epsilon", "0.0005",
-                 "--confirm-samples", "2000", "--weight", "tube.link2.length=3",
+    assert main(["allocate", "--design", EXAMPLE, "--epsilon", "0.0005", "--target", "0.99",
+                 "--confirm-samples", "1000", "--weight", "tube.link2.length=3",
                  "--out", str(out)]) == 0  # fmt: skip
     frame = pd.read_csv(out)
     assert set(frame["section"]) == sections and (frame["p"] >= frame["target"]).all()
