@@ -8,14 +8,8 @@ torques τ_nom(t). Each run perturbs every link's dimensions and length and ever
 torque to a corner of its tolerance band (all 2^n combinations, as the paper's worst-case
 technique does for one link) and drives the perturbed arm:
 
-* ``open-loop`` (the paper): τ_j = (1 + δ_j) τ_nom,j(t) (``torque_error="relative"``) or
-  τ_nom,j + δ_j max|τ_nom,j| (``"peak"``);
-* ``pd``: the actuator delivers the same error on the command
-  u = τ_ff + K_p (q_d − q) + K_d (q̇_d − q̇), with τ_ff = τ_nom (feed-forward, the default) or
-  0, and gains from a stated closed-loop bandwidth ω and damping ζ, shaped by the nominal
-  arm's mass matrix at the start: K_p = ω² M(q₀), K_d = 2 ζ ω M(q₀) (so that every mode of
-  the linearised loop at q₀ has ω and ζ; diagonal gains ω² M_jj would leave a stretched arm,
-  whose M is nearly singular, a mode many times faster than ω).
+open loop (the paper's drive) or under joint PD, with the actuator's error on the command
+as :mod:`crosslink.control` states it (the gains K_p = ω² M(q₀), K_d = 2 ζ ω M(q₀)).
 
 The uncertain parameters are named, never positional: ``link1.r``, ``link1.length``,
 ``joint1.torque``, … Every run of a study is integrated in one batch, in normalised time
