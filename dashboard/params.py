@@ -414,9 +414,11 @@ TIME_LIMIT = 20.0
 #: half the limit, so that a computation admitted on a conservative estimate still
 #: finishes within the limit on a busy machine.
 BUDGET = TIME_LIMIT / 2
-#: Share of the budget the probe of an arm's cost may take (a batch costs more than its
-#: probe, so a probe stopped here means the batch is past the budget).
-PROBE_SHARE = 0.25
+#: Share of the budget the probe of an arm's cost may take. A batch costs more than its
+#: probe, so a probe stopped at the budget means the batch is past it. Not less: a probe's
+#: wall time follows the machine's load, and at a quarter of the budget a two-link PD arm in
+#: case 2 (T = 2 s, estimated 8 s, admissible) was refused on a busy machine.
+PROBE_SHARE = 1.0
 #: Solver presets (label → SolverOptions).
 SOLVERS = {
     "DOP853, rtol 1e-12 (default)": crosslink.SolverOptions(time_limit=TIME_LIMIT),

@@ -130,8 +130,11 @@ def test_a_heavy_arm_is_refused_before_it_starts_and_the_page_says_what_fits(pat
     assert at.sidebar.slider(key="T").value == 10.0  # the sidebar is there, settings kept
 
 
-def test_an_arm_within_the_budget_runs():
-    at = page("pages/explore.py", {"links": "2", "control": "pd"})
+@pytest.mark.parametrize("motion_time", ["0.5", "2"])
+def test_an_arm_within_the_budget_runs(motion_time):
+    """Regression: in case 2 (T = 2 s) a two-link PD arm, estimated within the budget, was
+    refused on a busy machine because its probe had to finish in a quarter of it."""
+    at = page("pages/explore.py", {"links": "2", "control": "pd", "T": motion_time})
     assert not at.exception
     assert not [e.value for e in at.error if e.value.startswith("Not started")]
 
