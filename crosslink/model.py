@@ -100,8 +100,11 @@ def arm_nominal(arm: planar.PlanarArm) -> np.ndarray:
 def arm_bands(arm: planar.PlanarArm, options: StudyOptions) -> list[Band]:
     """Each parameter's band, in the order of :func:`arm_parameter_names`."""
     tol = options.tolerances
-    n_dims = sum(len(link.section.dimension_names()) for link in arm.links)
-    return [tol.dimension] * n_dims + [tol.length] * arm.n + [tol.torque] * arm.n
+    links = list(enumerate(arm.links, 1))
+    return [*(tol.band_for("dimension", d, v, k) for k, link in links
+              for d, v in link.section.dimensions.items()),
+            *(tol.band_for("length", "length", link.length, k) for k, link in links),
+            *(tol.band_for("torque", "torque", 0.0, k) for k, _ in links)]  # fmt: skip
 
 
 def _values(arm: planar.PlanarArm, nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:
@@ -167,6 +170,11 @@ def check_planar(arm: object, motion: object, options: object, control: object
             "The elastic end position is the one-link study's: run_study, or crosslink study "
             "without [arm].",
         )  # fmt: skip
+    links = list(enumerate(arm.links, 1))
+    opts.tolerances.check_drawing([
+        *(("dimension", d, k) for k, link in links for d in link.section.dimension_names()),
+        *(("length", "length", k) for k, _ in links), *(("torque", "torque", k) for k, _ in links),
+    ])  # fmt: skip
     return opts, ctrl
 
 

@@ -52,6 +52,7 @@ __all__ = [
     "StudyOptions",
     "StudyResult",
     "Validity",
+    "check_drawing",
     "combined_warning",
     "options_from",
     "parameter_names",
@@ -612,6 +613,16 @@ def parameter_names(section: Section, tolerances: Tolerances) -> tuple[str, ...]
     return (*section.dimension_names(), LENGTH, *young, TORQUE)
 
 
+def check_drawing(opts: StudyOptions, sections: Iterable[Section]) -> None:
+    """Raise if a key of the tolerances' drawing names no parameter of one link of these
+    sections (:meth:`crosslink.Tolerances.check_drawing`).
+    """  # noqa: D205
+    opts.tolerances.check_drawing([
+        *(("dimension", d, 1) for s in sections for d in s.dimension_names()),
+        ("length", LENGTH, 1), ("torque", TORQUE, 1),
+    ])  # fmt: skip
+
+
 def _layout(
     section: Section, opts: StudyOptions
 ) -> tuple[tuple[str, ...], np.ndarray, tuple[Band, ...]]:
@@ -619,11 +630,12 @@ def _layout(
     tol = opts.tolerances
     names = parameter_names(section, tol)
     nominal = [*section.dimensions.values(), opts.link_length]
-    bands = [tol.dimension] * len(section.dimension_names()) + [tol.length]
+    bands = [tol.band_for("dimension", d, v) for d, v in section.dimensions.items()]
+    bands.append(tol.band_for("length", LENGTH, opts.link_length))
     if tol.youngs_modulus is not None:
         nominal.append(material(opts.material).youngs_modulus)
         bands.append(tol.youngs_modulus)
-    return names, np.array([*nominal, 0.0]), (*bands, tol.torque)
+    return names, np.array([*nominal, 0.0]), (*bands, tol.band_for("torque", TORQUE, 0.0))
 
 
 def prepare_runs(
@@ -854,6 +866,7 @@ def run_study(
     opts = options_from(options, overrides)
     section_items = resolve_sections(sections)
     case_items = resolve_cases(cases)
+    check_drawing(opts, [section for _, section in section_items])
     groups = [
         prepare_runs(name, section, case_name, case, opts)
         for case_name, case in case_items

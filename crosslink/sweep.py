@@ -37,7 +37,6 @@ from .presets import PAPER_AREA
 from .sections import SECTION_TYPES, Polygon
 from .study import StudyOptions, options_from, resolve_cases
 from .tasks import local_cluster, run_tasks
-from .uncertainty import Band
 
 __all__ = [
     "MAX_DESIGNS",
@@ -109,14 +108,7 @@ def _draw(
 
 def _scaled(options: StudyOptions, level: float) -> StudyOptions:
     """The options with every band times ``level``."""
-    tol = options.tolerances
-
-    def times(b: Band | None) -> Band | None:
-        return None if b is None else Band(b.lower * level, b.upper * level)
-
-    bands = {f: times(getattr(tol, f)) for f in ("dimension", "length", "torque",
-                                                 "youngs_modulus")}  # fmt: skip
-    return dataclasses.replace(options, tolerances=dataclasses.replace(tol, **bands))
+    return dataclasses.replace(options, tolerances=options.tolerances.scaled(level))
 
 
 def evaluate_chunk(

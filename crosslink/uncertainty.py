@@ -12,12 +12,22 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import re
+from collections.abc import Iterable, Mapping
 
 import numpy as np
 
+from .drawing import Spec, format_spec, parse_spec
 from .errors import InvalidParameterError, check_number
 
-__all__ = ["MAX_WORST_CASE_PARAMETERS", "Band", "Tolerances", "worst_case_levels"]
+__all__ = [
+    "DRAWING_KEYS",
+    "MAX_WORST_CASE_PARAMETERS",
+    "Band",
+    "Tolerances",
+    "drawing_keys",
+    "worst_case_levels",
+]
 
 #: Most parameters a worst-case design accepts (2^n runs).
 MAX_WORST_CASE_PARAMETERS = 16
@@ -92,6 +102,16 @@ class Tolerances:
         How many standard deviations the band's half-width spans (default 3).
     worst_case_level : float
         The worst-case corners sit at μ ± ``worst_case_level`` σ (default 3).
+    drawing : mapping or tuple of (key, Spec or str), optional
+        Bands as a drawing gives them, overriding the fractions above for the parameters
+        their keys name (:data:`DRAWING_KEYS`): e.g. ``{"dimension": "IT9",
+        "link1.t": "±0.05 mm", "length": "ISO 2768-m"}``. Text is read by
+        :func:`crosslink.drawing.parse_spec`; a band in mm or as a grade becomes a fraction
+        of each parameter's own nominal size. The most specific key wins:
+        ``link1.t`` over ``link1.dimension`` over ``t`` over ``dimension``, and
+        ``link1.length`` over ``length``, ``joint1.torque`` over ``torque``; a torque's band
+        is a fraction only. Stored sorted by key, so equal drawings hash alike. Default
+        none: the paper's bands.
     """
 
     dimension: Band = Band(-0.001, 0.001)
@@ -100,8 +120,10 @@ class Tolerances:
     sigma_level: float = 3.0
     worst_case_level: float = 3.0
     youngs_modulus: Band | None = None
+    drawing: tuple[tuple[str, Spec], ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "drawing", _drawing(self.drawing))
         for name in ("dimension", "length", "torque"):
             if not isinstance(getattr(self, name), Band):
                 raise InvalidParameterError(f"tolerances.{name}", getattr(self, name), "a Band")
@@ -125,6 +147,81 @@ class Tolerances:
                     "Lower worst_case_level, raise sigma_level or narrow the band.",
                 )
 
+    def band_for(self, kind: str, name: str, nominal: float, link: int = 1) -> Band:
+        """The band of one parameter: its :attr:`drawing` entry, else the fraction above.
+
+        Parameters
+        ----------
+        kind : str
+            ``"dimension"``, ``"length"`` or ``"torque"``.
+        name : str
+            The dimension's name (``"t"``); ignored for the others.
+        nominal : float
+            The parameter's nominal value [m; 0 for a torque error].
+        link : int
+            The link (or joint) it belongs to, 1-based.
+
+        Raises
+        ------
+        InvalidParameterError
+            Naming the drawing's key, when its band leaves ±100 % of the nominal size at
+            the worst-case corners, or cannot be read for that size.
+        """
+        base = getattr(self, kind)
+        if not self.drawing:
+            return base
+        given = dict(self.drawing)
+        key = next((k for k in drawing_keys(kind, name, link) if k in given), None)
+        if key is None:
+            return base
+        spec = given[key]
+        if kind == "torque" and not spec.relative:
+            raise InvalidParameterError(key, format_spec(spec), "a fraction of the command "
+                                        "(e.g. ±0.2 %): a torque error has no size")  # fmt: skip
+        where = f"{key} (a size of {nominal * 1e3:.6g} mm)" if kind != "torque" else key
+        try:
+            band = Band(*spec.fractions(nominal))
+        except InvalidParameterError as err:
+            raise InvalidParameterError(where, format_spec(spec), err.valid,
+                                        err.hint) from None  # fmt: skip
+        low, high = self.corner_fractions(band)
+        if low <= -1 or high >= 1:
+            raise InvalidParameterError(
+                where, format_spec(spec), "a band whose worst-case corners stay within ±100 % "
+                f"of the size (they reach {low:+.3g} and {high:+.3g})", "Narrow the band.",
+            )  # fmt: skip
+        return band
+
+    def check_drawing(self, parameters: Iterable[tuple[str, str, int]]) -> None:
+        """Raise if a :attr:`drawing` key names none of ``parameters`` (kind, name, link).
+
+        Raises
+        ------
+        InvalidParameterError
+            Naming the key and the keys the study's parameters answer to.
+        """
+        known: dict[str, None] = {}
+        for kind, name, link in parameters:
+            known.update(dict.fromkeys(drawing_keys(kind, name, link)))
+        for key, spec in self.drawing:
+            if key not in known:
+                raise InvalidParameterError(
+                    f"tolerance {key}", format_spec(spec), "given for a parameter of the "
+                    "study: one of " + ", ".join(known),
+                )  # fmt: skip
+
+    def scaled(self, level: float) -> Tolerances:
+        """Every band times ``level`` [–] (a sweep's tolerance level)."""
+
+        def times(b: Band | None) -> Band | None:
+            return None if b is None else Band(b.lower * level, b.upper * level)
+
+        bands = {f: times(getattr(self, f)) for f in ("dimension", "length", "torque",
+                                                      "youngs_modulus")}  # fmt: skip
+        drawing = tuple((k, dataclasses.replace(v, scale=v.scale * level))
+                        for k, v in self.drawing)  # fmt: skip
+        return dataclasses.replace(self, **bands, drawing=drawing)
+
     def sigma(self, band: Band) -> float:
         """Standard deviation of a parameter with this band [fraction of nominal]."""
         return band.half_width / self.sigma_level
@@ -133,6 +230,47 @@ class Tolerances:
         """The worst-case levels μ ∓ k σ of a band [fractions of nominal]."""
         spread = self.worst_case_level * self.sigma(band)
         return band.centre - spread, band.centre + spread
+
+
+#: The forms of a :attr:`Tolerances.drawing` key, in words.
+DRAWING_KEYS = ("dimension, length, torque, a dimension's name (t), linkK.<dimension>, "
+                "linkK.dimension, linkK.length or jointK.torque")  # fmt: skip
+_KEY = re.compile(r"^(?:dimension|length|torque|[A-Za-z_]\w{0,31}|link[1-9]\.(?:dimension|length|"
+                  r"[A-Za-z_]\w{0,31})|joint[1-9]\.torque)$")  # fmt: skip
+_MAX_DRAWING = 64
+
+
+def drawing_keys(kind: str, name: str, link: int) -> tuple[str, ...]:
+    """The :attr:`Tolerances.drawing` keys that apply to one parameter, most specific first."""
+    if kind == "dimension":
+        return (f"link{link}.{name}", f"link{link}.dimension", name, "dimension")
+    if kind == "length":
+        return (f"link{link}.length", "length")
+    return (f"joint{link}.torque", "torque")
+
+
+def _drawing(given: object) -> tuple[tuple[str, Spec], ...]:
+    """A drawing's entries as sorted (key, Spec) pairs, each key and spec checked."""
+    if isinstance(given, Mapping):
+        items = list(given.items())
+    elif isinstance(given, tuple | list):
+        items = list(given)
+    else:
+        raise InvalidParameterError("tolerances.drawing", given, "a mapping of key to tolerance")
+    if len(items) > _MAX_DRAWING:
+        raise InvalidParameterError("tolerances.drawing", f"{len(items)} entries",
+                                    f"at most {_MAX_DRAWING}")  # fmt: skip
+    out: dict[str, Spec] = {}
+    for item in items:
+        if not (isinstance(item, tuple | list) and len(item) == 2):
+            raise InvalidParameterError("tolerances.drawing", item, "(key, tolerance) pairs")
+        key, spec = item
+        if not isinstance(key, str) or not _KEY.match(key) or key == "youngs_modulus":
+            raise InvalidParameterError("tolerance key", key, DRAWING_KEYS)
+        if key in out:
+            raise InvalidParameterError(f"tolerance {key}", spec, "given once")
+        out[key] = spec if isinstance(spec, Spec) else parse_spec(spec, f"tolerance {key}")
+    return tuple(sorted(out.items()))
 
 
 def worst_case_levels(n_parameters: int) -> np.ndarray:
