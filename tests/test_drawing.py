@@ -21,6 +21,7 @@ from crosslink.drawing import (
 )
 from crosslink.errors import InvalidParameterError
 from crosslink.model import arm_bands, arm_parameter_names
+from crosslink.multilink import run_arm_study
 from crosslink.presets import example_section
 
 REL = 1e-12  # a band in mm that is 0.1 % of the size: the same fraction to round-off
@@ -233,12 +234,12 @@ def test_each_link_of_an_arm_takes_its_own_band():
     assert bands["joint2.torque"] == crosslink.Band(-0.01, 0.01)
     assert bands["joint1.torque"] == tol.torque
     motion = JointMotion((1.0, 0.5), 1.0)
-    result = crosslink.run_arm_study(arm, motion, opts)
+    result = run_arm_study(arm, motion, opts)
     spread = result.parameter_values.max(axis=0) - result.parameter_values.min(axis=0)
     k = result.parameter_names.index("link2.length")
     assert spread[k] == pytest.approx(0.4e-3, rel=1e-9)
     with pytest.raises(InvalidParameterError, match=r"tolerance link3\.length"):
-        crosslink.run_arm_study(arm, motion, crosslink.StudyOptions(
+        run_arm_study(arm, motion, crosslink.StudyOptions(
             tolerances=crosslink.Tolerances(drawing={"link3.length": "IT7"})))  # fmt: skip
 
 
