@@ -211,6 +211,16 @@ def _options_parser() -> _Parser:
         help="Young's modulus E: asymmetric band as two signed fractions (needs --elastic)",
     )
     g.add_argument(
+        "--tol",
+        action="append",
+        default=None,
+        metavar="KEY=TOL",
+        help="a band as a drawing gives it, repeatable; KEY is dimension, length, torque, a "
+        "dimension's name (t), link1.t, link1.dimension, link1.length or joint1.torque (the "
+        "most specific wins) and TOL ±0.05mm, +0.05/-0.02mm, ±20um, ±0.1%%, IT7 (±IT/2), "
+        "h7 (-IT/0), H7 (0/+IT) or 2768-m; e.g. --tol dimension=IT9 --tol link1.t=±0.05mm",
+    )
+    g.add_argument(
         "--sigma-level",
         type=_finite,
         default=3.0,
@@ -454,7 +464,7 @@ _DESIGNED = ("sections", "cases", "dim", "equal_area", "motion_time", "payload",
              "dim_band", "length_tol", "length_band", "torque_tol", "torque_band",
              "sigma_level", "worst_case_level", "torque_error", "covariance", "ellipse_scale",
              "include_length", "elastic", "solver", "rtol", "atol", "time_limit", "max_steps",
-             "method", "youngs_tol", "youngs_band")  # fmt: skip
+             "method", "youngs_tol", "youngs_band", "tol")  # fmt: skip
 
 
 def _check_design_alone(args: argparse.Namespace) -> None:
@@ -484,6 +494,18 @@ def _families() -> str:
         start = ", ".join(f"{n}={v:g}" for n, v in example_section(kind).dimensions.items())
         lines.append(f"{kind:18} {cls.label}: {dims}{extra}; --sections starts at {start}")
     return "\n".join(lines)
+
+
+def _drawing(given: list[str] | None) -> tuple[tuple[str, str], ...]:
+    """``--tol KEY=TOL`` flags as (key, text) pairs (:attr:`Tolerances.drawing` reads them)."""
+    pairs = []
+    for item in given or ():
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise InvalidParameterError("--tol", item, "KEY=TOL, e.g. link1.t=±0.05mm or "
+                                        "dimension=IT9")  # fmt: skip
+        pairs.append((key.strip(), text.strip()))
+    return tuple(pairs)
 
 
 @overload
@@ -609,6 +631,7 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         youngs_modulus=_band(args, "youngs", None),
         sigma_level=args.sigma_level,
         worst_case_level=args.worst_case_level,
+        drawing=_drawing(args.tol),
     )
     return StudyOptions(
         link_length=args.link_length,

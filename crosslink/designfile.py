@@ -54,6 +54,11 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     sigma_level = 3.0
     worst_case_level = 3.0
 
+    [tolerances.drawing]           # bands as a drawing gives them (override the fractions)
+    dimension = "IT9"              # ISO 286-1 IT5–IT14 (IT9: ±IT/2; h9: -IT/0; H9: 0/+IT)
+    length = "ISO 2768-m"          # ISO 2768-1 general class f, m, c or v
+    link1.t = "+0.05/-0.02 mm"     # per link and dimension; also ±0.05 mm, ±20 µm, ±0.1 %
+
     [solver]
     method = "DOP853"
     rtol = 1e-12
@@ -118,6 +123,7 @@ from typing import Any, cast
 
 from .case import Case
 from .control import Control, JointMotion, elbow_angles
+from .drawing import format_spec
 from .dynamics import SolverOptions
 from .errors import CrosslinkError, InvalidParameterError
 from .materials import NAMED_MATERIALS, Material
@@ -196,6 +202,24 @@ CASE_NUMBERS = Kind(f"a list of the paper's case numbers {sorted(PAPER_CASES)}",
                     lambda v: isinstance(v, list) and all(_is_integer(n) and n in PAPER_CASES
                                                           for n in v))  # fmt: skip
 
+
+def _drawing_entries(v: Any) -> list[tuple[str, Any]] | None:
+    """A [tolerances.drawing] table as (key, text) pairs, ``link1.t`` written bare or quoted
+    (TOML reads a bare dotted key as a nested table), or None if it is not one.
+    """  # noqa: D205
+    if not isinstance(v, dict):
+        return None
+    out: list[tuple[str, Any]] = []
+    for key, value in v.items():
+        if isinstance(value, dict):
+            out += [(f"{key}.{k}", x) for k, x in value.items()]
+        else:
+            out.append((key, value))
+    return out if all(isinstance(x, str) for _, x in out) else None
+
+
+DRAWING = Kind('a table of KEY = "TOL" (e.g. dimension = "IT9", link1.t = "±0.05 mm")',
+               lambda v: _drawing_entries(v) is not None)
 #: The kind of a dataclass field of each type, as a design file writes it.
 _KIND_OF_TYPE: dict[Any, Kind] = {
     float: NUMBER, float | None: NUMBER, int: INTEGER, bool: FLAG, str: TEXT,
@@ -229,7 +253,7 @@ SCHEMA: dict[str, dict[str, Kind]] = {
     "[[case]]": _schema(Case),
     "[options]": _schema(StudyOptions, tolerances=None, solver=None, material=TEXT),
     "[material]": _schema(Material),
-    "[tolerances]": _schema(Tolerances),
+    "[tolerances]": _schema(Tolerances, drawing=DRAWING),
     "[solver]": _schema(SolverOptions),
     "[arm]": {**_schema(PlanarArm, links=TABLES), "compare_link": INTEGER, "motion": TABLE,
               "control": TABLE},
@@ -580,6 +604,8 @@ def _read_options(where: str, data: dict[str, Any]) -> StudyOptions:
         for key, value in spec.items():
             if BAND is SCHEMA["[tolerances]"][key]:
                 spec[key] = _build(where, "[tolerances]", Band, *value)
+        if "drawing" in spec:
+            spec["drawing"] = _drawing_entries(spec["drawing"])
         options["tolerances"] = _build(where, "[tolerances]", Tolerances, **spec)
     if "solver" in data:
         spec = _checked(where, "[solver]", data["solver"], SCHEMA["[solver]"])
@@ -682,8 +708,12 @@ def _option_tables(options: StudyOptions, per_link: bool = False) -> list[str]:
         lines += _table("[material]", dataclasses.asdict(chosen))
     tol = options.tolerances
     bands = {f.name: getattr(tol, f.name) for f in dataclasses.fields(tol)}
+    drawing = bands.pop("drawing")
     lines += _table("[tolerances]", {key: [v.lower, v.upper] if isinstance(v, Band) else v
                                      for key, v in bands.items() if v is not None})  # fmt: skip
+    if drawing:
+        lines += ["", "[tolerances.drawing]",
+                  *(f"{_toml(key)} = {_toml(format_spec(spec))}" for key, spec in drawing)]
     lines += _table("[solver]", dataclasses.asdict(options.solver))
     return lines
 

@@ -29,6 +29,7 @@ import pandas as pd
 from . import __version__
 from .case import Case
 from .designfile import write_design
+from .drawing import Spec, format_spec
 from .errors import CrosslinkError, InvalidParameterError, check_progress
 from .paper import check_findings
 from .sections import Section
@@ -51,6 +52,7 @@ CONVENTIONS = {
     "tolerances.youngs_modulus": "Young's modulus band [fraction]",
     "tolerances.sigma_level": "a band's half-width is this many σ",
     "tolerances.worst_case_level": "worst-case corners at μ ± this many σ",
+    "tolerances.drawing": "bands as a drawing gives them (in mm, IT grades, ISO 2768)",
     "torque_error": "how the torque error is applied",
     "covariance": "covariance of the runs (sample or population)",
     "ellipse_scale": "ellipse size [σ]",
@@ -71,6 +73,11 @@ def _field(options: Any, path: str) -> Any:
 
 
 def _text(value: Any) -> str:
+    if value is None:
+        return "none"
+    if isinstance(value, tuple) and all(isinstance(v, tuple) and len(v) == 2 and
+                                        isinstance(v[1], Spec) for v in value):  # fmt: skip
+        return "; ".join(f"{key} {format_spec(spec)}" for key, spec in value) or "none"
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         fields = dataclasses.fields(value)
         return ", ".join(f"{f.name} {getattr(value, f.name)!r}" for f in fields)

@@ -180,10 +180,16 @@ class Tolerances:
                                         "(e.g. ±0.2 %): a torque error has no size")  # fmt: skip
         where = f"{key} (a size of {nominal * 1e3:.6g} mm)" if kind != "torque" else key
         try:
-            band = Band(*spec.fractions(nominal))
+            low, high = spec.fractions(nominal)
         except InvalidParameterError as err:
             raise InvalidParameterError(where, format_spec(spec), err.valid,
                                         err.hint) from None  # fmt: skip
+        if not -1 < low <= high < 1:
+            raise InvalidParameterError(
+                where, format_spec(spec), f"a band within ±100 % of the size (it spans "
+                f"{low:+.3g} to {high:+.3g} of it)", "Narrow the band.",
+            )  # fmt: skip
+        band = Band(low, high)
         low, high = self.corner_fractions(band)
         if low <= -1 or high >= 1:
             raise InvalidParameterError(

@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import numpy as np
+import pandas as pd
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 import crosslink
 from crosslink import planar
+from crosslink.cli import main
 from crosslink.control import JointMotion
+from crosslink.designfile import DesignFileError, read_design, write_design
 from crosslink.drawing import (
     Spec,
     coarsest_class,
@@ -23,6 +27,7 @@ from crosslink.errors import InvalidParameterError
 from crosslink.model import arm_bands, arm_parameter_names
 from crosslink.multilink import run_arm_study
 from crosslink.presets import example_section
+from crosslink.report import conventions_table
 
 REL = 1e-12  # a band in mm that is 0.1 % of the size: the same fraction to round-off
 
@@ -127,7 +132,8 @@ def test_grades_and_classes_resolve_on_the_size():
 
 def test_the_most_specific_key_wins():
     tol = crosslink.Tolerances(drawing={"dimension": "±0.1 mm", "t": "±0.01 mm",
-                                        "link2.dimension": "±0.2 mm", "link2.t": "IT7"})  # fmt: skip
+                                        "link2.dimension": "±0.2 mm",
+                                        "link2.t": "IT7"})  # fmt: skip
     assert tol.band_for("dimension", "t", 0.004, 2) == crosslink.Band(-6e-6 / 0.004,
                                                                        6e-6 / 0.004)  # fmt: skip
     assert tol.band_for("dimension", "b", 0.04, 2).upper == pytest.approx(0.2e-3 / 0.04)
@@ -162,7 +168,7 @@ def test_bad_drawings_are_refused(drawing, match):
 
 def test_a_torque_band_in_mm_is_refused():
     tol = crosslink.Tolerances(drawing={"torque": "±0.05 mm"})
-    with pytest.raises(InvalidParameterError, match="torque = '±0.05 mm'.*a fraction"):
+    with pytest.raises(InvalidParameterError, match=r"torque = '±0\.05 mm'.*a fraction"):
         crosslink.run_study("solid_circle", 1, tolerances=tol)
 
 
@@ -249,3 +255,80 @@ def test_a_sweep_level_scales_a_drawing_s_bands_too():
     assert twice.band_for("dimension", "r", 0.02, 1).upper == pytest.approx(
         2 * tol.band_for("dimension", "r", 0.02, 1).upper, rel=1e-12)  # fmt: skip
     assert twice.length == crosslink.Band(-0.002, 0.002)
+
+
+# --- the faces: the command line, design files, the report ----------------------------
+
+
+def test_the_command_line_takes_a_drawing_s_tolerances(tmp_path, capsys):
+    out = tmp_path / "runs.csv"
+    args = ["runs", "--sections", "hollow_rectangle", "--cases", "1", "--tol",
+            "dimension=±0.05mm", "--tol", "link1.t=IT9", "--tol", "length=2768-m"]  # fmt: skip
+    assert main([*args, "--out", str(out)]) == 0
+    tol = crosslink.Tolerances(drawing={"dimension": "±0.05 mm", "link1.t": "IT9",
+                                        "length": "ISO 2768-m"})  # fmt: skip
+    expected = crosslink.run_study("hollow_rectangle", 1, tolerances=tol).runs_dataframe()
+    got = pd.read_csv(out)
+    for name in ("a", "b", "t", "link_length"):
+        np.testing.assert_allclose(got[name], expected[name], rtol=1e-15)
+    # 6 mm is in the step "over 3 up to 6 mm": IT9 = 30 µm
+    assert got["t"].max() - got["t"].min() == pytest.approx(30e-6, rel=1e-9)
+    assert got["a"].max() - got["a"].min() == pytest.approx(0.1e-3, rel=1e-9)
+    assert got["link_length"].max() - got["link_length"].min() == pytest.approx(1.6e-3)
+
+
+@pytest.mark.parametrize(("flag", "match"), [
+    ("t", r"--tol = 't' is invalid: must be KEY=TOL"),
+    ("=IT7", r"--tol = '=IT7' is invalid"),
+    ("link1.t=±9mm", r"link1\.t \(a size of 6 mm\) = '±9 mm' is invalid: must be a band "
+                     r"within ±100 % of the size \(it spans -1\.5 to \+1\.5"),
+    ("link4.t=IT7", r"tolerance link4\.t = 'IT7' is invalid: must be given for a parameter"),
+    ("t=0.05", r"tolerance t = '0\.05' is invalid: must be a tolerance with its unit"),
+    ("torque=±1mm", r"torque = '±0\.001 mm'|torque = '±1 mm'"),
+])  # fmt: skip
+def test_a_bad_tol_flag_exits_2_with_a_clear_message(flag, match, capsys):
+    assert main(["study", "--sections", "hollow_rectangle", "--cases", "1", "--tol", flag]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+    assert re.search(match, err), err
+
+
+def test_a_design_file_s_drawing_reads_back_to_the_same_study():
+    tol = crosslink.Tolerances(drawing={"dimension": "IT9", "link1.t": "+0.05/-0.02 mm",
+                                        "length": "2768-m", "torque": "±0.5 %"})  # fmt: skip
+    opts = crosslink.StudyOptions(tolerances=tol)
+    sections = {"hr": crosslink.PAPER_SECTIONS["hollow_rectangle"]}
+    cases = {"1": crosslink.PAPER_CASES[1]}
+    text = write_design(sections, cases, opts)
+    assert '"link1.t" = "+0.05/-0.02 mm"' in text
+    design = read_design(text)
+    assert design.options == opts
+    bare = text.replace('"link1.t" = ', "link1.t = ")  # TOML: a nested table
+    assert read_design(bare).options == opts
+
+
+@pytest.mark.parametrize(("table", "match"), [
+    ('[tolerances.drawing]\nt = 0.05', r"drawing = .* is invalid: must be a table of KEY"),
+    ('[tolerances.drawing]\nt = "0.05"', r"tolerance t = '0\.05' is invalid"),
+    ('[tolerances.drawing]\nlink9.t = "IT7"', r"tolerance link9\.t = 'IT7' is invalid: must "
+                                              r"be given for a parameter"),
+])  # fmt: skip
+def test_a_bad_drawing_in_a_design_file_is_placed_in_the_file(table, match):
+    text = 'paper_sections = true\ncases = [1]\n' + table
+    with pytest.raises((DesignFileError, InvalidParameterError), match=match):
+        crosslink.run_study(**_study_args(read_design(text)))
+
+
+def _study_args(design):
+    return {"sections": design.sections, "cases": design.cases, "options": design.options}
+
+
+def test_the_report_lists_the_drawing_s_bands():
+    tol = crosslink.Tolerances(drawing={"dimension": "IT9", "link1.t": "±0.05 mm"})
+    table = conventions_table(crosslink.StudyOptions(tolerances=tol)).set_index("convention")
+    row = table.loc["bands as a drawing gives them (in mm, IT grades, ISO 2768)"]
+    assert (row["value"], row["default"], row["changed"]) == (
+        "dimension IT9; link1.t ±0.05 mm", "none", "changed")  # fmt: skip
+    young = table.loc["Young's modulus band [fraction]"]
+    assert young["value"] == "none"
