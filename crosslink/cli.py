@@ -34,6 +34,7 @@ import pandas as pd
 from .allocate import MAX_WEIGHT, allocate, allocate_mpd
 from .case import Case
 from .designfile import Design, load_design
+from .drawing import Spec, parse_spec
 from .dynamics import MAX_TIME_LIMIT, SOLVER_METHODS, TORQUE_ERROR_MODELS, SolverOptions
 from .errors import CrosslinkError, InvalidParameterError, NoSolutionError
 from .export import table_csv
@@ -496,15 +497,15 @@ def _families() -> str:
     return "\n".join(lines)
 
 
-def _drawing(given: list[str] | None) -> tuple[tuple[str, str], ...]:
-    """``--tol KEY=TOL`` flags as (key, text) pairs (:attr:`Tolerances.drawing` reads them)."""
+def _drawing(given: list[str] | None) -> tuple[tuple[str, Spec], ...]:
+    """``--tol KEY=TOL`` flags as (key, spec) pairs for :attr:`Tolerances.drawing`."""
     pairs = []
     for item in given or ():
         key, sep, text = item.partition("=")
         if not sep or not key.strip():
             raise InvalidParameterError("--tol", item, "KEY=TOL, e.g. link1.t=±0.05mm or "
                                         "dimension=IT9")  # fmt: skip
-        pairs.append((key.strip(), text.strip()))
+        pairs.append((key.strip(), parse_spec(text.strip(), f"tolerance {key.strip()}")))
     return tuple(pairs)
 
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -37,6 +37,7 @@ from . import planar
 from .beam import gravity_sag
 from .case import Case
 from .control import Control, JointMotion, integrate_arm, pd_gains, peak_torques
+from .drawing import Spec, format_spec
 from .dynamics import integrate_batch
 from .errors import InvalidParameterError
 from .materials import material
@@ -65,6 +66,7 @@ __all__ = [
     "arm_corners",
     "arm_nominal",
     "arm_parameter_names",
+    "band_rows",
     "check_planar",
     "run_parameters",
 ]
@@ -105,6 +107,56 @@ def arm_bands(arm: planar.PlanarArm, options: StudyOptions) -> list[Band]:
               for d, v in link.section.dimensions.items()),
             *(tol.band_for("length", "length", link.length, k) for k, link in links),
             *(tol.band_for("torque", "torque", 0.0, k) for k, _ in links)]  # fmt: skip
+
+
+def band_rows(
+    options: StudyOptions, links: Sequence[tuple[int, str, Section, float]], joints: int
+) -> list[dict[str, object]]:
+    """Each uncertain parameter's band as it is given and as it resolves, one row each.
+
+    Parameters
+    ----------
+    options : StudyOptions
+    links : sequence of (link, label, Section, length [m])
+        The links (1-based) and the sections they take; one link may take several
+        sections in turn (the paper's comparison), each its own rows.
+    joints : int
+        How many joints have a torque error.
+
+    Returns
+    -------
+    list of dict
+        ``link``, ``section`` (the label; "" for a joint), ``parameter`` (``link1.t``,
+        ``link1.length``, ``joint1.torque``), ``nominal`` [m; NaN for a torque],
+        ``given`` (the drawing's text and key, or the band in %), ``lower``, ``upper``
+        [m; NaN for a torque] and ``lower_fraction``, ``upper_fraction`` [–].
+
+    Raises
+    ------
+    InvalidParameterError
+        As :meth:`crosslink.Tolerances.band_for`, for a band that cannot apply to its size.
+    """
+    tol = options.tolerances
+    rows: list[dict[str, object]] = []
+
+    def row(kind: str, name: str, link: int, label: str, nominal: float) -> None:
+        band = tol.band_for(kind, name, nominal, link)
+        entry = tol.drawing_for(kind, name, link)
+        given = (f"{format_spec(entry[1])} ({entry[0]})" if entry is not None else
+                 format_spec(Spec("fraction", band.lower, band.upper)))  # fmt: skip
+        size = math.nan if kind == "torque" else nominal
+        parameter = f"joint{link}.torque" if kind == "torque" else f"link{link}.{name}"
+        rows.append({"link": link, "section": label, "parameter": parameter, "nominal": size,
+                     "given": given, "lower": band.lower * size, "upper": band.upper * size,
+                     "lower_fraction": band.lower, "upper_fraction": band.upper})  # fmt: skip
+
+    for k, label, section, length in links:
+        for d, v in section.dimensions.items():
+            row("dimension", d, k, label, v)
+        row("length", "length", k, label, length)
+    for k in range(1, joints + 1):
+        row("torque", "torque", k, "", 0.0)
+    return rows
 
 
 def _values(arm: planar.PlanarArm, nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:

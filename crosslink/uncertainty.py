@@ -25,7 +25,9 @@ __all__ = [
     "MAX_WORST_CASE_PARAMETERS",
     "Band",
     "Tolerances",
+    "drawing_from_text",
     "drawing_keys",
+    "drawing_text",
     "worst_case_levels",
 ]
 
@@ -167,14 +169,10 @@ class Tolerances:
             Naming the drawing's key, when its band leaves ±100 % of the nominal size at
             the worst-case corners, or cannot be read for that size.
         """
-        base = getattr(self, kind)
-        if not self.drawing:
-            return base
-        given = dict(self.drawing)
-        key = next((k for k in drawing_keys(kind, name, link) if k in given), None)
-        if key is None:
-            return base
-        spec = given[key]
+        entry = self.drawing_for(kind, name, link)
+        if entry is None:
+            return getattr(self, kind)
+        key, spec = entry
         if kind == "torque" and not spec.relative:
             raise InvalidParameterError(key, format_spec(spec), "a fraction of the command "
                                         "(e.g. ±0.2 %): a torque error has no size")  # fmt: skip
@@ -197,6 +195,14 @@ class Tolerances:
                 f"of the size (they reach {low:+.3g} and {high:+.3g})", "Narrow the band.",
             )  # fmt: skip
         return band
+
+    def drawing_for(self, kind: str, name: str, link: int = 1) -> tuple[str, Spec] | None:
+        """The :attr:`drawing` entry (key, spec) that gives one parameter its band, if any."""
+        if not self.drawing:
+            return None
+        given = dict(self.drawing)
+        key = next((k for k in drawing_keys(kind, name, link) if k in given), None)
+        return None if key is None else (key, given[key])
 
     def check_drawing(self, parameters: Iterable[tuple[str, str, int]]) -> None:
         """Raise if a :attr:`drawing` key names none of ``parameters`` (kind, name, link).
@@ -253,6 +259,34 @@ def drawing_keys(kind: str, name: str, link: int) -> tuple[str, ...]:
     if kind == "length":
         return (f"link{link}.length", "length")
     return (f"joint{link}.torque", "torque")
+
+
+def drawing_from_text(text: str) -> tuple[tuple[str, Spec], ...]:
+    """A drawing written as ``"dimension=IT9; link1.t=±0.05mm"`` (``;``, ``,`` or new lines
+    between entries), checked and sorted as :attr:`Tolerances.drawing` keeps it.
+
+    Raises
+    ------
+    InvalidParameterError
+        Naming the entry that is not ``KEY=TOL``, its key or its tolerance.
+    """  # noqa: D205
+    if not isinstance(text, str) or len(text) > 2000:
+        raise InvalidParameterError("tolerances", text, "text of at most 2000 characters")
+    pairs = []
+    for item in re.split(r"[;,\n]", text):
+        if not item.strip():
+            continue
+        key, sep, tol = item.partition("=")
+        if not sep or not key.strip():
+            raise InvalidParameterError("tolerance entry", item.strip(), "KEY=TOL, e.g. "
+                                        "link1.t=±0.05mm or dimension=IT9")  # fmt: skip
+        pairs.append((key.strip(), tol.strip()))
+    return _drawing(pairs)
+
+
+def drawing_text(drawing: tuple[tuple[str, Spec], ...]) -> str:
+    """:func:`drawing_from_text`'s text of a drawing (``"dimension=IT9; t=±0.05 mm"``)."""
+    return "; ".join(f"{key}={format_spec(spec)}" for key, spec in drawing)
 
 
 def _drawing(given: object) -> tuple[tuple[str, Spec], ...]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from decimal import Decimal
 from typing import Any
 
@@ -22,6 +23,7 @@ import streamlit as st
 import crosslink
 from crosslink.presets import example_section
 from crosslink.sections import SECTION_TYPES
+from crosslink.uncertainty import drawing_from_text
 
 from . import custom
 
@@ -79,7 +81,20 @@ class Custom:
     default: str = ""
 
 
-Setting = Param | Choice | Flag | Custom
+@dataclasses.dataclass(frozen=True)
+class Text:
+    """A line of text a core reader checks (:func:`parse`), kept in the URL as it is."""
+
+    key: str
+    label: str
+    read: Callable[[str], object]
+    default: str = ""
+    max_chars: int = 400
+    placeholder: str = ""
+    help: str | None = None
+
+
+Setting = Param | Choice | Flag | Custom | Text
 
 #: Where a session keeps its settings (URL key → value, in display units).
 STORE = "crosslink_settings"
@@ -112,6 +127,14 @@ def parse(setting: Setting, text: str) -> float | str | bool:
     if isinstance(setting, Custom):
         if text:
             custom.parse(text)  # a ValueError says what is valid
+        return text
+    if isinstance(setting, Text):
+        if len(text) > setting.max_chars:
+            raise ValueError(f"text of at most {setting.max_chars} characters")
+        try:
+            setting.read(text)
+        except crosslink.InvalidParameterError as err:
+            raise ValueError(str(err)) from None
         return text
     if text.lower() not in ("true", "false"):
         raise ValueError("true or false")
@@ -177,7 +200,7 @@ def settings_from_url(
         try:
             value = parse(setting, text)
         except ValueError as err:
-            instead = ("it is left out" if isinstance(setting, Custom)
+            instead = ("it is left out" if isinstance(setting, Custom | Text)
                        else f"using {url_text(setting.default)}")  # fmt: skip
             notes.append(f"{key}={quote(text)!r} is not valid here (expected {err}); {instead}")
             continue
@@ -289,6 +312,15 @@ def choice(container: Any, c: Choice, on_change: Any = None) -> str:
     return value
 
 
+def text(container: Any, t: Text) -> str:
+    """A text box showing the stored text; returns it."""
+    value = store()[t.key]
+    _prime(t.key, value)
+    container.text_input(t.label, key=t.key, max_chars=t.max_chars, placeholder=t.placeholder,
+                         help=t.help, on_change=_commit, args=(t.key, t.key))  # fmt: skip
+    return str(value)
+
+
 def flag(container: Any, f: Flag) -> bool:
     """A toggle showing the stored switch; returns it."""
     value = store()[f.key]
@@ -391,6 +423,17 @@ SIGMA_LEVEL = Param(
     help="How many standard deviations the tolerance band spans (paper: 3).",
 )
 WORST_CASE_LEVEL = Param("wc", "Worst-case corners at μ ± K σ, K [–]", 0.5, 6.0, 3.0, 0.1, "%.1f")
+DRAWING = Text(
+    "drawing",
+    "Bands as on the drawing (override the % above)",
+    drawing_from_text,
+    placeholder="dimension=IT9; link1.t=±0.05mm",
+    help="KEY=TOL entries, separated by ; — KEY: dimension, length, torque, a dimension's "
+    "name (t), link1.t, link1.dimension, link2.length, joint1.torque (the most specific "
+    "wins); TOL: ±0.05mm, +0.05/-0.02mm, ±20um, ±0.1%, an ISO 286-1 grade IT5–IT14 (IT7: "
+    "±IT/2; h7: −IT/0; H7: 0/+IT) or an ISO 2768-1 class (2768-f, -m, -c, -v). A torque "
+    "band is a % of the command.",
+)
 
 # -- conventions ---------------------------------------------------------------------------
 LINK_LENGTH = Param(
@@ -537,7 +580,7 @@ SETTINGS: dict[str, Setting] = {
         *(d[k] for k in (2, 3) for d in (LINK_SECTIONS, LINK_LENGTHS, JOINT_TARGETS)),
         CONTROL, BANDWIDTH, FEEDFORWARD,
         *(p for pair in TOLERANCES.values() for p in pair), YOUNGS_TOL, SIGMA_LEVEL,
-        WORST_CASE_LEVEL,
+        WORST_CASE_LEVEL, DRAWING,
         LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,
         ELASTIC, EQUAL_AREA, AREA,
         *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),

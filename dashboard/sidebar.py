@@ -25,10 +25,11 @@ import streamlit as st
 import crosslink
 from crosslink import plain, planar
 from crosslink.control import Control
-from crosslink.model import arm_parameter_names
+from crosslink.model import arm_parameter_names, band_rows
 from crosslink.presets import case_label
 from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
+from crosslink.uncertainty import drawing_from_text
 
 from . import custom, style
 from . import params as P
@@ -116,7 +117,13 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
     if v[P.YOUNGS_TOL.key] > 0:
         bands["youngs_modulus"] = crosslink.Band.symmetric(P.to_si(v[P.YOUNGS_TOL.key], 100))
     try:
-        tolerances = crosslink.Tolerances(**bands, sigma_level=v["sigma"], worst_case_level=v["wc"])
+        drawing = drawing_from_text(v[P.DRAWING.key])
+    except crosslink.InvalidParameterError as err:
+        errors[P.DRAWING.key] = f"**Bands as on the drawing** — {plain.markdown(str(err))}"
+        return None
+    try:
+        tolerances = crosslink.Tolerances(**bands, sigma_level=v["sigma"], worst_case_level=v["wc"],
+                                          drawing=drawing)  # fmt: skip
         return crosslink.StudyOptions(
             link_length=v["l"],
             density=v["rho"],
@@ -260,6 +267,38 @@ def _arm(
     return ArmInputs(tuple(others), targets, control)
 
 
+def _band_links(
+    options: crosslink.StudyOptions, sections: dict[str, crosslink.Section],
+    arm: ArmInputs | None, v: dict[str, Any],
+) -> list[tuple[int, str, crosslink.Section, float]]:  # fmt: skip
+    """(link, label, section, length [m]) of every link the study gives a band to."""
+    links = [(1, name, section, options.link_length) for name, section in sections.items()]
+    for k, link in enumerate(arm.others if arm is not None else (), 2):
+        links.append((k, v[P.LINK_SECTIONS[k].key], link.section, link.length))
+    return links
+
+
+def _drawing_fits(
+    options: crosslink.StudyOptions, sections: dict[str, crosslink.Section],
+    arm: ArmInputs | None, v: dict[str, Any], errors: dict[str, str],
+) -> bool:  # fmt: skip
+    """Whether every drawing entry names a parameter and fits its size; else say why."""
+    links = _band_links(options, sections, arm, v)
+    joints = 1 if arm is None else len(arm.others) + 1
+    tol = options.tolerances
+    try:
+        tol.check_drawing([
+            *(("dimension", d, k) for k, _, s, _ in links for d in s.dimension_names()),
+            *(("length", "length", k) for k in {k for k, *_ in links}),
+            *(("torque", "torque", k) for k in range(1, joints + 1)),
+        ])  # fmt: skip
+        band_rows(options, links, joints)
+    except crosslink.InvalidParameterError as err:
+        errors[P.DRAWING.key] = f"**Bands as on the drawing** — {plain.markdown(str(err))}"
+        return False
+    return True
+
+
 def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     """The core objects the settings describe, and the text of each solved dimension."""
     errors: dict[str, str] = {}
@@ -269,6 +308,9 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     left_out: dict[str, str] = {}
     sections = _sections(values, errors, solved, left_out)
     arm = _arm(values, errors, sections, options)
+    if options is not None and options.tolerances.drawing and not _drawing_fits(
+            options, sections, arm, values, errors):  # fmt: skip
+        options = None
     mine = {key: values[key] for key in custom.KEYS if values[key]}
     paper_groups = {n.replace("_", " "): f"sec_{P.prefix(n)}" for n in crosslink.PAPER_SECTIONS}
     groups = {name: paper_groups.get(name, "custom") for name in left_out}
@@ -339,6 +381,27 @@ def _arm_inputs(box: Any, errors: dict[str, str]) -> None:
         P.flag(box, P.FEEDFORWARD)
 
 
+def _band_table(box: Any, inputs: Inputs, v: dict[str, Any]) -> None:
+    """What every band becomes for its size, per link: nominal, band as given, ± in mm."""
+    options = inputs.options
+    if options is None or not options.tolerances.drawing:
+        return
+    links = _band_links(options, inputs.sections, inputs.arm, v)
+    joints = 1 if inputs.arm is None else inputs.arm.n
+    rows = band_rows(options, links, joints)
+    box.caption("What each band becomes for its size (link 1 takes each section in turn):")
+    box.dataframe(
+        [{"parameter": f"{r['section']} · {r['parameter']}" if r["section"] else r["parameter"],
+          "nominal [mm]": cast(float, r["nominal"]) * 1e3, "band": r["given"],
+          "lower [mm]": cast(float, r["lower"]) * 1e3, "upper [mm]": cast(float, r["upper"]) * 1e3,
+          "lower [%]": cast(float, r["lower_fraction"]) * 100,
+          "upper [%]": cast(float, r["upper_fraction"]) * 100} for r in rows],
+        hide_index=True, height=min(36 * (len(rows) + 1) + 2, 300),
+        column_config={k: st.column_config.NumberColumn(format="%.4g") for k in (
+            "nominal [mm]", "lower [mm]", "upper [mm]", "lower [%]", "upper [%]")},
+    )  # fmt: skip
+
+
 def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:
     for lo, hi in P.TOLERANCES.values():
         P.number(box, lo)
@@ -349,6 +412,8 @@ def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:
     P.number(box, P.SIGMA_LEVEL)
     P.number(box, P.WORST_CASE_LEVEL)
     _show_error(box, errors, P.WORST_CASE_LEVEL.key)
+    P.text(box, P.DRAWING)
+    _show_error(box, errors, P.DRAWING.key)
 
 
 def _convention_inputs(box: Any, errors: dict[str, str]) -> None:
@@ -583,6 +648,10 @@ def settings() -> Iterator[Inputs]:
         _IN_SETTINGS.reset(token)
 
 
+#: The tolerances group's label (fixed: Streamlit closes an expander whose label changes).
+TOLERANCES_LABEL = "Tolerances [% of nominal, or as drawn]"
+
+
 def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str]) -> None:
     errors = inputs.errors
     sb.header("Settings")
@@ -595,12 +664,16 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
                    icon=":material/link:")  # fmt: skip
         sb.text("\n".join(f"• {note}" for note in notes))
     tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), P.YOUNGS_TOL.key,
-                      "sigma", "wc")  # fmt: skip
+                      "sigma", "wc", P.DRAWING.key)  # fmt: skip
     _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)
     # a fixed label: Streamlit closes an expander whose label changes
     _group(sb, "arm", "Arm: links and control", False, P.ARM_KEYS, errors, _arm_inputs)
-    _group(sb, "tolerances", "Tolerances [% of nominal]", False, tolerance_keys, errors,
-           _tolerance_inputs)  # fmt: skip
+
+    def tolerances(box: Any, errors: dict[str, str]) -> None:
+        _tolerance_inputs(box, errors)
+        _band_table(box, inputs, values)
+
+    _group(sb, "tolerances", TOLERANCES_LABEL, False, tolerance_keys, errors, tolerances)
     _group(sb, "conventions", "Conventions the paper leaves open", False, ("l",), errors,
            _convention_inputs)  # fmt: skip
     sb.subheader("Sections")

@@ -32,11 +32,14 @@ def test_defaults_come_from_the_declarations_and_build_the_paper_study():
         ("theta", "181", "a number from -180 to 180"),
         ("axis", "diagonal", "one of height, width"),
         ("gravity_on", "yes", "true or false"),
+        ("drawing", "t=0.05", "tolerance t = '0.05' is invalid: must be a tolerance with its"),
+        ("drawing", "t", "tolerance entry = 't' is invalid: must be KEY=TOL"),
+        ("drawing", "x" * 401, "text of at most 400 characters"),
     ],
 )
 def test_an_invalid_url_value_is_named_with_what_would_be_valid(key, text, expected):
     values, [note], kept = P.settings_from_url({key: [text]})
-    assert f"{key}={text!r} is not valid here" in note and expected in note
+    assert f"{key}={P.quote(text)!r} is not valid here" in note and expected in note
     assert values[key] == P.SETTINGS[key].default and key not in kept
 
 
@@ -55,6 +58,8 @@ def test_every_valid_value_round_trips_through_its_url_text(key, data):
         value = data.draw(st.sampled_from(setting.options))
     elif isinstance(setting, P.Custom):
         value = data.draw(st.sampled_from(["", "i_beam;I;b=50;h=100;tf=8;tw=5"]))
+    elif isinstance(setting, P.Text):
+        value = data.draw(st.sampled_from(["", "dimension=IT9; link1.t=±0.05mm"]))
     else:
         value = data.draw(st.booleans())
     assert P.parse(setting, P.url_text(value)) == value
@@ -211,3 +216,37 @@ def test_a_link_with_a_thousand_unknown_keys_opens_with_a_short_notice():
     [plain] = [t.value for t in at.sidebar.text]
     assert "999 keys are not settings of this app" in plain and len(plain) < 300
     assert at.slider(key="T").value == 2.0
+
+
+# -- bands as on the drawing ---------------------------------------------------------------
+def test_bands_as_drawn_reach_the_study_and_their_sizes_are_shown():
+    at = explore({"drawing": "dimension=±0.05mm; link1.t=IT9"}, open_groups=("tolerances",))
+    assert not at.exception and not at.sidebar.error
+    inputs, _ = build(P.settings_from_url({"drawing": ["dimension=±0.05mm; link1.t=IT9"]})[0])
+    assert inputs.options is not None
+    assert dict(inputs.options.tolerances.drawing).keys() == {"dimension", "link1.t"}
+    table = next(d.value for d in at.sidebar.dataframe if "band" in d.value.columns)
+    row = table.set_index("parameter").loc["hollow_rectangle · link1.t"]
+    assert row["band"] == "IT9 (link1.t)"
+    assert row["nominal [mm]"] == pytest.approx(6.0)
+    assert row["upper [mm]"] == pytest.approx(0.015)  # IT9 at 6 mm: 30 µm, ±IT/2
+    row = table.set_index("parameter").loc["solid_circle · link1.r"]
+    assert (row["lower [mm]"], row["upper [mm]"]) == pytest.approx((-0.05, 0.05))
+    assert row["upper [%]"] == pytest.approx(0.25)
+    assert at.query_params["drawing"] == "dimension=±0.05mm; link1.t=IT9"
+    default = explore()
+    assert [m.value for m in at.metric] != [m.value for m in default.metric]
+
+
+@pytest.mark.parametrize(("text", "shown"), [
+    ("link2.t=IT7", "tolerance link2.t = 'IT7' is invalid: must be given for a parameter"),
+    ("t=±12mm", "t (a size of 10 mm) = '±12 mm' is invalid: must be a band within ±100 %"),
+    ("length=IT7", "length (a size of 600 mm) = 'IT7' is invalid: must be a size in (0, 500] mm"),
+])  # fmt: skip
+def test_a_drawing_that_cannot_apply_is_shown_at_its_input_and_the_page_waits(text, shown):
+    at = explore({"drawing": text, "l": "0.6"})
+    assert not at.exception
+    [error] = [e.value for e in at.sidebar.error]
+    assert shown in error.replace("\\", "").replace("\u2060", "")  # markdown's escapes
+    assert "open “Tolerances [% of nominal, or as drawn]” to change it" in error
+    assert not at.metric  # nothing computed from bands that cannot apply

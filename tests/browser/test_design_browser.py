@@ -237,7 +237,7 @@ def test_a_run_stays_in_sight_while_an_input_is_being_fixed(page, one_slot):
     page.get_by_role("button", name="Run the optimiser").click()
     expect(page.locator(PROGRESS)).to_be_visible(timeout=30_000)
     # the band made impossible in this session's sidebar: lower deviation above the upper
-    page.get_by_text("Tolerances [% of nominal]", exact=True).click()
+    page.get_by_text("Tolerances [% of nominal, or as drawn]", exact=True).click()
     page.get_by_role("slider", name="Dimensions: lower deviation [%]").focus()
     page.keyboard.press("End")  # +5 %, above the upper deviation's +0.1 %
     expect(page.get_by_text("Fix the setting").first).to_be_visible(timeout=30_000)
