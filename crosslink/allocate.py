@@ -41,11 +41,15 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
+from .drawing import IT_STEPS_MM, coarsest_class, coarsest_grade
 from .errors import InvalidParameterError, NoSolutionError, check_number, check_progress
 from .model import UncertainArm
 from .propagation import normalise_seed, probability_within
 from .sections import Section
-from .study import StudyOptions, options_from
+from .study import YOUNGS, StudyOptions, options_from
+
+#: The largest size crosslink has ISO 286-1 grades for [m].
+IT_MAX_SIZE = IT_STEPS_MM[-1] * 1e-3
 
 __all__ = [
     "MAX_CONFIRM_SAMPLES",
@@ -150,6 +154,10 @@ class _Bands:
         The cost weights c_i [–].
     cost, reference_cost : float
         Σ c_i / t_i of the allocation and of the reference [–].
+    nominal : numpy.ndarray
+        Each parameter's nominal value [m; Pa for E; 0 for a torque error].
+    sizes : numpy.ndarray of bool
+        Which parameters are lengths, whose bands a drawing states in mm and grades.
     """
 
     section_name: str
@@ -160,6 +168,29 @@ class _Bands:
     weights: np.ndarray
     cost: float
     reference_cost: float
+    nominal: np.ndarray
+    sizes: np.ndarray
+
+    def drawn(self) -> pd.DataFrame:
+        """Each allocated band in a drawing's terms, one row per parameter.
+
+        ``nominal`` [SI], ``allowed`` (± t_i x_i [m]; NaN for a parameter that is not a
+        length), ``it_grade`` (the coarsest ISO 286-1 grade whose ±IT/2 stays within it:
+        ``"IT9"``; "" beyond IT5–IT14 or for a size over 500 mm) and ``iso2768`` (the
+        coarsest ISO 2768-1 class within it, ``"m"``; "" if none is). Grades and classes
+        are read off the continuous allocation; each is at most as wide as allowed.
+        """
+        allowed = np.where(self.sizes, self.tolerances * np.abs(self.nominal), np.nan)
+        grades, classes = [], []
+        for size, x, a in zip(self.sizes, self.nominal, allowed, strict=True):
+            grade = (coarsest_grade(float(x), float(a)) if size and 0 < x <= IT_MAX_SIZE
+                     else None)  # fmt: skip
+            klass = coarsest_class(float(x), float(a)) if size else None
+            grades.append("" if grade is None else f"IT{grade}")
+            classes.append(klass or "")
+        return pd.DataFrame({"parameter": list(self.names), "nominal": self.nominal,
+                             "allowed": allowed, "it_grade": grades,
+                             "iso2768": classes})  # fmt: skip
 
     @property
     def widening(self) -> np.ndarray:
@@ -167,14 +198,35 @@ class _Bands:
         return self.tolerances / self.reference
 
     def _columns(self) -> dict[str, Any]:
+        drawn = self.drawn()
         return {"section": self.section_name, "case": self.case_name,
                 "parameter": list(self.names), "tolerance": self.tolerances,
                 "reference": self.reference, "widening": self.widening,
-                "weight": self.weights}  # fmt: skip
+                "weight": self.weights, "nominal": self.nominal,
+                **{k: drawn[k].to_numpy() for k in ("allowed", "it_grade",
+                                                    "iso2768")}}  # fmt: skip
 
     def _bands_text(self) -> str:
-        return ", ".join(f"{n} ±{t:.3%} ({w:.3g}x)" for n, t, w in
-                         zip(self.names, self.tolerances, self.widening, strict=True))  # fmt: skip
+        drawn = self.drawn()
+        parts = []
+        for k, (n, t, w) in enumerate(zip(self.names, self.tolerances, self.widening,
+                                          strict=True)):  # fmt: skip
+            part = f"{n} ±{t:.3%} ({w:.3g}x"
+            if self.sizes[k]:
+                grade = drawn["it_grade"][k]
+                part += f"; ±{drawn['allowed'][k] * 1e3:.4g} mm" + (f", {grade}" if grade else "")
+            parts.append(part + ")")
+        return ", ".join(parts)
+
+
+def _sizes(arm: UncertainArm) -> tuple[np.ndarray, np.ndarray]:
+    """The arm's nominal values, and which of its parameters are lengths [m]."""
+    sizes = ~np.asarray(arm.fraction, dtype=bool) & np.array(
+        [not n.endswith(YOUNGS) for n in arm.names])  # fmt: skip
+    nominal = np.array(arm.nominal, dtype=float)
+    for arr in (nominal, sizes):
+        arr.setflags(write=False)
+    return nominal, sizes
 
 
 def _stopped_short(message: str) -> str:
@@ -450,7 +502,8 @@ def allocate(
     p_ref = p_mc(reference)[0]
     report(4)
     return Allocation(arm.name, arm.case_name, names, t, reference, c,
-                      float(np.sum(c / t)), float(np.sum(c / reference)), eps, p_target,
+                      float(np.sum(c / t)), float(np.sum(c / reference)), *_sizes(arm),
+                      eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
                       time.perf_counter() - started,
                       "" if res.success else str(res.message))  # fmt: skip
@@ -637,6 +690,7 @@ def allocate_mpd(
     ref = mpd(reference)
     report(3)
     return MpdAllocation(arm.name, arm.case_name, names, t, reference, c,
-                         float(np.sum(c / t)), float(np.sum(c / reference)), limit, final, ref,
+                         float(np.sum(c / t)), float(np.sum(c / reference)), *_sizes(arm),
+                         limit, final, ref,
                          len(levels), scale, time.perf_counter() - started,
                          "" if res.success else str(res.message))  # fmt: skip

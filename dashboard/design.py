@@ -17,6 +17,7 @@ import operator
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import streamlit as st
 
@@ -711,11 +712,18 @@ def allocate_tab(ctx: Context) -> None:
         return
     st.markdown(plain.markdown(views.in_mm(result.summary())))
     style.chart(st, allocation_figure(result), "fig_design_allocation")
+    drawn = result.drawn()
     views.numbers_table(pd.DataFrame({
         "parameter": list(result.names), "allocated ± [%]": result.tolerances * 100,
         "reference ± [%]": result.reference * 100, "times wider [–]": result.widening,
-        "cost weight cᵢ [–]": result.weights,
+        "nominal [mm]": np.where(result.sizes, result.nominal * 1e3, np.nan),
+        "allowed ± [mm]": drawn["allowed"] * 1e3, "coarsest IT grade": drawn["it_grade"],
+        "ISO 2768 class": drawn["iso2768"], "cost weight cᵢ [–]": result.weights,
     }), "design_alloc_table")  # fmt: skip
+    st.caption("The grade and the class are the coarsest whose band (±IT/2; ± the class's "
+               "deviation) stays within the allowed ±, read off this allocation; its "
+               "confirmation above is for the allowed bands, which are at least as "
+               "wide.")  # fmt: skip
     st.download_button("Download the allocation (CSV)", table_csv(result.frame()),
                        file_name="crosslink-allocation.csv", mime="text/csv",
                        key="dl_design_alloc", icon=":material/download:",

@@ -332,3 +332,29 @@ def test_the_report_lists_the_drawing_s_bands():
         "dimension IT9; link1.t ±0.05 mm", "none", "changed")  # fmt: skip
     young = table.loc["Young's modulus band [fraction]"]
     assert young["value"] == "none"
+
+
+# --- an allocation in a drawing's terms -----------------------------------------------
+
+
+def test_an_allocation_reads_in_mm_and_in_grades():
+    from crosslink.allocate import allocate_tolerances
+    from crosslink.drawing import GENERAL_CLASSES, IT_GRADES, general_deviation, it_tolerance
+
+    section = crosslink.PAPER_SECTIONS["hollow_rectangle"]
+    a = allocate_tolerances(section, crosslink.PAPER_CASES[1], epsilon=0.006, samples=2000)
+    drawn = a.drawn().set_index("parameter")
+    nominal = {**section.dimensions, "link_length": 0.5}
+    for name, x in nominal.items():
+        k = a.names.index(name)
+        allowed = a.tolerances[k] * x
+        assert drawn.loc[name, "allowed"] == allowed
+        grade = max(g for g in IT_GRADES if it_tolerance(x, g) / 2 <= allowed)
+        assert drawn.loc[name, "it_grade"] == f"IT{grade}"
+        fits = [c for c in GENERAL_CLASSES if general_deviation(x, c) <= allowed]
+        assert drawn.loc[name, "iso2768"] == (fits[-1] if fits else "")
+    assert np.isnan(drawn.loc["torque_error", "allowed"])
+    assert drawn.loc["torque_error", "it_grade"] == ""
+    frame = a.frame()
+    assert list(frame["it_grade"]) == list(drawn["it_grade"])
+    assert "IT" in a.summary() and " mm" in a.summary()
