@@ -40,6 +40,9 @@ def _value(setting: P.Setting) -> st.SearchStrategy:
         return st.sampled_from(setting.options)
     if isinstance(setting, P.Custom):
         return st.sampled_from(["", *CUSTOM_TEXTS])
+    if isinstance(setting, P.Text):  # bands as drawn: valid text, some that cannot apply
+        return st.sampled_from(["", "dimension=IT9", "link1.t=±0.05mm; length=2768-m",
+                                "link2.length=±0.2mm", "t=±30mm", "torque=±1%"])  # fmt: skip
     return st.booleans()
 
 

@@ -48,6 +48,9 @@ def check_link(raw: dict[str, list[str]]) -> None:
             assert value in setting.options
         elif isinstance(setting, P.Custom):
             assert value == "" or custom.parse(value)
+        elif isinstance(setting, P.Text):
+            assert isinstance(value, str) and len(value) <= setting.max_chars
+            setting.read(value)  # raises if the link's text were taken unchecked
         else:
             assert isinstance(value, bool)
     for key, text in kept.items():
