@@ -47,6 +47,7 @@ from .model import UncertainArm
 from .propagation import normalise_seed, probability_within
 from .sections import Section
 from .study import YOUNGS, StudyOptions, options_from
+from .uncertainty import JOINT_ERRORS
 
 #: The largest size crosslink has ISO 286-1 grades for [m].
 IT_MAX_SIZE = IT_STEPS_MM[-1] * 1e-3
@@ -208,15 +209,25 @@ class _Bands:
 
     def _bands_text(self) -> str:
         drawn = self.drawn()
+        grades = drawn["it_grade"].tolist()
+        allowed = drawn["allowed"].to_numpy()
         parts = []
         for k, (n, t, w) in enumerate(zip(self.names, self.tolerances, self.widening,
                                           strict=True)):  # fmt: skip
+            if _is_angle(n):  # a joint's angle error [rad], read in arcseconds
+                parts.append(f"{n} ±{math.degrees(t) * 3600:.4g} arcsec ({w:.3g}x)")
+                continue
             part = f"{n} ±{t:.3%} ({w:.3g}x"
             if self.sizes[k]:
-                grade = drawn["it_grade"][k]
-                part += f"; ±{drawn['allowed'][k] * 1e3:.4g} mm" + (f", {grade}" if grade else "")
+                part += f"; ±{allowed[k] * 1e3:.4g} mm" + (f", {grades[k]}" if grades[k] else "")
             parts.append(part + ")")
         return ", ".join(parts)
+
+
+def _is_angle(name: str) -> bool:
+    """Whether a parameter is a joint's angle error [rad] (:class:`~crosslink.JointErrors`)."""
+    head, _, tail = name.partition(".")
+    return head.startswith("joint") and tail in JOINT_ERRORS
 
 
 def _sizes(arm: UncertainArm) -> tuple[np.ndarray, np.ndarray]:
@@ -474,7 +485,7 @@ def allocate(
     z = rng.standard_normal((int(samples), len(names)))
 
     def p_mc(tol: np.ndarray) -> tuple[float, float, float]:
-        x = mean + z * (unit * tol)
+        x = arm.values_at(z, tol / reference)  # a uniform parameter stays uniform
         out = arm.evaluate(x)
         return probability_within(out[:, 1:3], (0.0, 0.0), eps)
 
@@ -646,7 +657,8 @@ def allocate_mpd(
                                     "for every parameter (the reference to compare "
                                     "with)")  # fmt: skip
     unit = sigma_ref / reference  # σ_i per unit of t_i
-    k = arm.options.tolerances.worst_case_level
+    # the corners: μ ± kσ, a uniform parameter's at its band's edges (h = √3 σ)
+    k = np.where(arm.uniforms, math.sqrt(3), arm.options.tolerances.worst_case_level)
     levels, _ = arm.corners()
 
     def mpd(t: np.ndarray) -> float:

@@ -291,7 +291,8 @@ def method_cost(section: Section, case: Case, method: str = "monte-carlo",
         z = max(opts.tolerances.worst_case_level, math.sqrt(n))
     mean, sigma = arm.distribution()
     values = mean + sigma * z * group.levels
-    values[:, :-1] = np.maximum(values[:, :-1], 1e-3 * np.abs(mean[:-1]))  # stay physical
+    sizes = ~group.absolute
+    values[:, sizes] = np.maximum(values[:, sizes], 1e-3 * np.abs(mean[sizes]))  # physical
     stiffness = max(_stiffness(group.coefficients(values, opts)), _stiffness(group.coeffs))
     if method == "linear":
         return Cost.of_batch(n, stiffness, opts.solver, COMPLEX_RUN_WEIGHT) + Cost.of_batch(

@@ -59,6 +59,11 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     length = "ISO 2768-m"          # ISO 2768-1 general class f, m, c or v
     link1.t = "+0.05/-0.02 mm"     # per link and dimension; also ±0.05 mm, ±20 µm, ±0.1 %
 
+    [[tolerances.joints]]          # a joint's own angle errors (one table: every joint; or
+    offset = 4.85e-5               # one per joint): zero offset ± [rad] (here 10 arcsec),
+    counts = 4096                  # encoder counts per turn (0: perfect; ±½ count, uniform),
+    backlash = 2.91e-4             # backlash dead band [rad] (here 1 arcmin; ±½, uniform)
+
     [solver]
     method = "DOP853"
     rtol = 1e-12
@@ -131,7 +136,7 @@ from .planar import Link, PlanarArm
 from .presets import PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions
-from .uncertainty import Band, Tolerances
+from .uncertainty import Band, JointErrors, Tolerances
 
 __all__ = [
     "MAX_BYTES",
@@ -253,7 +258,8 @@ SCHEMA: dict[str, dict[str, Kind]] = {
     "[[case]]": _schema(Case),
     "[options]": _schema(StudyOptions, tolerances=None, solver=None, material=TEXT),
     "[material]": _schema(Material),
-    "[tolerances]": _schema(Tolerances, drawing=DRAWING),
+    "[tolerances]": _schema(Tolerances, drawing=DRAWING, joints=TABLES),
+    "[[tolerances.joints]]": _schema(JointErrors),
     "[solver]": _schema(SolverOptions),
     "[arm]": {**_schema(PlanarArm, links=TABLES), "compare_link": INTEGER, "motion": TABLE,
               "control": TABLE},
@@ -606,6 +612,12 @@ def _read_options(where: str, data: dict[str, Any]) -> StudyOptions:
                 spec[key] = _build(where, "[tolerances]", Band, *value)
         if "drawing" in spec:
             spec["drawing"] = _drawing_entries(spec["drawing"])
+        if "joints" in spec:
+            table = "[[tolerances.joints]]"
+            spec["joints"] = tuple(
+                _build(where, f"{table} #{k}", JointErrors,
+                       **_checked(where, f"{table} #{k}", j, SCHEMA[table]))
+                for k, j in enumerate(spec["joints"], 1))  # fmt: skip
         options["tolerances"] = _build(where, "[tolerances]", Tolerances, **spec)
     if "solver" in data:
         spec = _checked(where, "[solver]", data["solver"], SCHEMA["[solver]"])
@@ -709,11 +721,14 @@ def _option_tables(options: StudyOptions, per_link: bool = False) -> list[str]:
     tol = options.tolerances
     bands = {f.name: getattr(tol, f.name) for f in dataclasses.fields(tol)}
     drawing = bands.pop("drawing")
+    joints = bands.pop("joints")
     lines += _table("[tolerances]", {key: [v.lower, v.upper] if isinstance(v, Band) else v
                                      for key, v in bands.items() if v is not None})  # fmt: skip
     if drawing:
         lines += ["", "[tolerances.drawing]",
                   *(f"{_toml(key)} = {_toml(format_spec(spec))}" for key, spec in drawing)]
+    for joint in joints:
+        lines += _table("[[tolerances.joints]]", dataclasses.asdict(joint))
     lines += _table("[solver]", dataclasses.asdict(options.solver))
     return lines
 

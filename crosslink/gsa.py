@@ -626,8 +626,9 @@ def sobol(
     """Sobol' indices of every output of an arm, over all its uncertain parameters.
 
     Any arm (:class:`~crosslink.model.UncertainArm`: the paper's, or a planar arm of up
-    to three links, open loop or under PD). The parameters are normal, as in
-    :func:`crosslink.propagation.propagate`. ``samples`` is N, a power of two: N (D + 2)
+    to three links, open loop or under PD). The parameters are distributed as in
+    :func:`crosslink.propagation.propagate` (normal; a joint's encoder and backlash errors
+    uniform on their bands). ``samples`` is N, a power of two: N (D + 2)
     runs of the batched forward dynamics, in :data:`REPLICATES` batches, each one task on
     ``scheduler`` (as :func:`sobol_indices`); ``progress(done, total)`` is called after
     each.
@@ -662,7 +663,9 @@ def sobol(
     n = check_base_samples(samples)
     if control_samples is not None:
         check_control_samples(control_samples, n)
-    dists = [("norm", m, s) for m, s in zip(mean, sigma, strict=True)]
+    # normal, or uniform on its band (a joint's encoder and backlash errors: h = √3 σ)
+    dists = [("unif", m - math.sqrt(3) * s, m + math.sqrt(3) * s) if u else ("norm", m, s)
+             for m, s, u in zip(mean, sigma, arm.uniforms, strict=True)]  # fmt: skip
     model = arm.model()
     tangent = _tangent(model, mean, sigma) if control == "tangent" else None
     indices = sobol_indices(model, arm.names, dists, samples, seed, arm.outputs, progress,

@@ -32,6 +32,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
+from scipy.special import ndtr
 
 from . import planar
 from .beam import gravity_sag
@@ -44,7 +45,6 @@ from .materials import material
 from .sections import Section, in_plane_moments
 from .study import (
     LENGTH,
-    TORQUE,
     YOUNGS,
     LinkRuns,
     StudyOptions,
@@ -56,7 +56,7 @@ from .study import (
     resolve_sections,
     validity_of,
 )
-from .uncertainty import Band, worst_case_levels
+from .uncertainty import JOINT_ERRORS, Band, worst_case_levels
 
 __all__ = [
     "LINK_OUTPUTS",
@@ -68,7 +68,9 @@ __all__ = [
     "arm_parameter_names",
     "band_rows",
     "check_planar",
+    "joint_errors",
     "run_parameters",
+    "torque_columns",
 ]
 
 #: The outputs of the paper's arm: the tip's distance from the target [m], its error in x
@@ -80,23 +82,29 @@ PLANAR_OUTPUTS = ("distance", "error_x", "error_y")
 _STEP = 1e-20
 
 
-def arm_parameter_names(arm: planar.PlanarArm) -> tuple[str, ...]:
+def arm_parameter_names(arm: planar.PlanarArm, options: StudyOptions | None = None
+                        ) -> tuple[str, ...]:  # fmt: skip
     """The uncertain parameters of a planar arm, by name.
 
-    Each link's dimensions, the lengths, the joints' torque errors: ``link1.r``, …,
-    ``link1.length``, …, ``joint1.torque``, ….
+    Each link's dimensions, the lengths, the joints' torque errors, then the joints' own
+    angle errors that ``options`` gives them (:class:`~crosslink.JointErrors`): ``link1.r``,
+    …, ``link1.length``, …, ``joint1.torque``, …, ``joint1.offset``, ….
     """
     names = [f"link{k}.{d}" for k, link in enumerate(arm.links, 1)
              for d in link.section.dimension_names()]  # fmt: skip
     names += [f"link{k}.length" for k in range(1, arm.n + 1)]
     names += [f"joint{k}.torque" for k in range(1, arm.n + 1)]
+    if options is not None:
+        names += [name for name, _, _ in options.tolerances.joint_bands(arm.n)]
     return tuple(names)
 
 
-def arm_nominal(arm: planar.PlanarArm) -> np.ndarray:
-    """The nominal values of :func:`arm_parameter_names` [m; the torque errors 0]."""
+def arm_nominal(arm: planar.PlanarArm, options: StudyOptions | None = None) -> np.ndarray:
+    """The nominal values of :func:`arm_parameter_names` [m; the torque and joint errors 0]."""
     dims = [v for link in arm.links for v in link.section.dimensions.values()]
-    return np.array([*dims, *(link.length for link in arm.links), *([0.0] * arm.n)])
+    joint = [] if options is None else options.tolerances.joint_bands(arm.n)
+    return np.array([*dims, *(link.length for link in arm.links),
+                     *([0.0] * (arm.n + len(joint)))])  # fmt: skip
 
 
 def arm_bands(arm: planar.PlanarArm, options: StudyOptions) -> list[Band]:
@@ -106,7 +114,39 @@ def arm_bands(arm: planar.PlanarArm, options: StudyOptions) -> list[Band]:
     return [*(tol.band_for("dimension", d, v, k) for k, link in links
               for d, v in link.section.dimensions.items()),
             *(tol.band_for("length", "length", link.length, k) for k, link in links),
-            *(tol.band_for("torque", "torque", 0.0, k) for k, _ in links)]  # fmt: skip
+            *(tol.band_for("torque", "torque", 0.0, k) for k, _ in links),
+            *(band for _, band, _ in tol.joint_bands(arm.n))]  # fmt: skip
+
+
+def _absolute(names: Sequence[str]) -> np.ndarray:
+    """Which parameters are not fractions of a nominal size: the joints' (torque errors as
+    fractions of the command, angle errors in rad).
+    """  # noqa: D205
+    return np.array([n.startswith("joint") for n in names])
+
+
+def _uniform(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
+    """Which of :func:`arm_parameter_names` are uniform (encoder and backlash errors)."""
+    joint = options.tolerances.joint_bands(arm.n)
+    n = len(arm_parameter_names(arm))
+    return np.array([False] * n + [u for _, _, u in joint], dtype=bool)
+
+
+def torque_columns(names: Sequence[str], joints: int) -> list[int]:
+    """The columns of ``joint1.torque``, … among the parameters."""
+    return [list(names).index(f"joint{k}.torque") for k in range(1, joints + 1)]
+
+
+def joint_errors(names: Sequence[str], values: np.ndarray, joints: int) -> np.ndarray:
+    """Each run's angle error of each joint [rad], shape (runs, joints): the sum of its
+    offset, encoder and backlash errors (0 where it has none).
+    """  # noqa: D205
+    out = np.zeros((len(values), joints), dtype=values.dtype)
+    for c, name in enumerate(names):
+        head, _, tail = name.partition(".")
+        if head.startswith("joint") and tail in JOINT_ERRORS:
+            out[:, int(head[5:]) - 1] += values[:, c]
+    return out
 
 
 def band_rows(
@@ -159,20 +199,29 @@ def band_rows(
     return rows
 
 
-def _values(arm: planar.PlanarArm, nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:
-    """Runs' parameter values from fractions of nominal (the torque errors as they are)."""
+def _values(names: Sequence[str], nominal: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+    """Runs' parameter values from fractions of nominal (the joints' errors as they are)."""
     values = nominal * (1 + fractions)
-    values[:, -arm.n :] = fractions[:, -arm.n :]
+    absolute = _absolute(names)
+    values[:, absolute] = fractions[:, absolute]
     return values
 
 
 def arm_corners(arm: planar.PlanarArm, options: StudyOptions) -> tuple[np.ndarray, ...]:
-    """The worst-case design: coded levels, nominal values and every run's values."""
-    levels = worst_case_levels(len(arm_parameter_names(arm)))
-    corners = [options.tolerances.corner_fractions(b) for b in arm_bands(arm, options)]
+    """The worst-case design: coded levels, nominal values and every run's values.
+
+    Each normal parameter at μ ± kσ (``worst_case_level``), each uniform one (a joint's
+    encoder and backlash errors) at its band's edges.
+    """
+    names = arm_parameter_names(arm, options)
+    levels = worst_case_levels(len(names))
+    tol = options.tolerances
+    uniform = _uniform(arm, options)
+    corners = [tol.corners_of(b, u)
+               for b, u in zip(arm_bands(arm, options), uniform, strict=True)]  # fmt: skip
     low, high = (np.array(x) for x in zip(*corners, strict=True))
-    nominal = arm_nominal(arm)
-    return levels, nominal, _values(arm, nominal, np.where(levels < 0, low, high))
+    nominal = arm_nominal(arm, options)
+    return levels, nominal, _values(names, nominal, np.where(levels < 0, low, high))
 
 
 def run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParameters:
@@ -260,8 +309,12 @@ class UncertainArm:
     bands : tuple of Band
         Their tolerance bands [fractions of nominal; a torque error's of the command].
     fraction : numpy.ndarray of bool, shape (p,)
-        Which parameters are themselves fractions (the torque errors): their spread is not
-        scaled by a nominal value.
+        Which parameters are not fractions of a nominal size — the torque errors (fractions
+        of the command) and the joints' angle errors [rad]: their spread is not scaled by
+        a nominal value.
+    uniform : numpy.ndarray of bool, shape (p,)
+        Which parameters are uniform on their band (a joint's encoder and backlash
+        errors); the others are normal (default: none).
     target : numpy.ndarray, shape (2,)
         Where the nominal arm's tip aims at the end of the motion [m].
     options : StudyOptions
@@ -287,6 +340,7 @@ class UncertainArm:
     reach: float
     unstable: bool
     runs: LinkRuns | None = dataclasses.field(default=None, repr=False)
+    uniform: np.ndarray | None = dataclasses.field(default=None, repr=False)
     arm: planar.PlanarArm | None = dataclasses.field(default=None, repr=False)
     motion: JointMotion | None = dataclasses.field(default=None, repr=False)
     control: Control | None = dataclasses.field(default=None, repr=False)
@@ -328,7 +382,7 @@ class UncertainArm:
         l0, tf = opts.link_length, cas.theta_final
         return cls(
             name=label, case_name=case_label, names=runs.names, nominal=runs.nominal,
-            bands=runs.bands, fraction=np.array([n == TORQUE for n in runs.names]),
+            bands=runs.bands, fraction=runs.absolute, uniform=runs.uniform,
             target=np.array([l0 * math.cos(tf), l0 * math.sin(tf)]), options=opts,
             outputs=LINK_OUTPUTS, reach=l0, unstable=cas.gravity > 0, runs=runs,
         )  # fmt: skip
@@ -366,12 +420,12 @@ class UncertainArm:
             an arm are rigid).
         """
         opts, ctrl = check_planar(arm, motion, options, control)
-        names = arm_parameter_names(arm)
+        names = arm_parameter_names(arm, opts)
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         return cls(
             name=name or "+".join(link.section.kind for link in arm.links), case_name=case_name,
-            names=names, nominal=arm_nominal(arm), bands=tuple(arm_bands(arm, opts)),
-            fraction=np.array([n.endswith(".torque") for n in names]),
+            names=names, nominal=arm_nominal(arm, opts), bands=tuple(arm_bands(arm, opts)),
+            fraction=_absolute(names), uniform=_uniform(arm, opts),
             target=np.asarray(target, dtype=float), options=opts, outputs=PLANAR_OUTPUTS,
             reach=float(sum(link.length for link in arm.links)),
             unstable=ctrl.kind == "open-loop" and arm.gravity > 0,
@@ -379,17 +433,41 @@ class UncertainArm:
         )  # fmt: skip
 
     # -- what every method asks of it ----------------------------------------------------------
-    def distribution(self) -> tuple[np.ndarray, np.ndarray]:
-        """Mean and σ of each parameter [m; a torque error as a fraction].
+    @property
+    def uniforms(self) -> np.ndarray:
+        """:attr:`uniform`, all False when not given."""
+        if self.uniform is None:
+            return np.zeros(len(self.names), dtype=bool)
+        return np.asarray(self.uniform, dtype=bool)
 
-        Normal, centred in its band, σ = half-width / σ-level, both scaled by the nominal
-        value (a torque error's by 1: it is itself a fraction).
+    def distribution(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mean and σ of each parameter [m; a torque error as a fraction; rad].
+
+        Centred in its band, both scaled by the nominal value (a joint's errors by 1: they
+        are not fractions of a size). A normal parameter's σ is half-width / σ-level; a
+        uniform one's (:attr:`uniform`) half-width / √3.
         """
         tol = self.options.tolerances
         centre = np.array([b.centre for b in self.bands])
-        sigma = np.array([tol.sigma(b) for b in self.bands])
+        sigma = np.array([b.half_width / math.sqrt(3) if u else tol.sigma(b)
+                          for b, u in zip(self.bands, self.uniforms, strict=True)])  # fmt: skip
         scale = np.where(self.fraction, 1.0, self.nominal)
         return self.nominal + scale * centre, scale * sigma
+
+    def values_at(self, z: np.ndarray, widen: np.ndarray | float = 1.0) -> np.ndarray:
+        """Parameter values from standard normal draws ``z`` (rows: runs; columns: names).
+
+        A normal parameter at μ + σ z; a uniform one at μ + h (2 Φ(z) − 1), h its
+        half-width, so that Φ maps a normal draw (or a Sobol' point through the normal
+        quantile) to the uniform. ``widen`` multiplies every spread (σ and h) [–].
+        """
+        mean, sigma = self.distribution()
+        spread = sigma * widen
+        uniform = self.uniforms
+        if not uniform.any():
+            return mean + spread * z
+        u = np.where(uniform, math.sqrt(3) * (2 * ndtr(z) - 1), z)  # h = √3 σ
+        return mean + spread * u
 
     def corners(self) -> tuple[np.ndarray, np.ndarray]:
         """The worst-case design: every run's coded levels (±1) and values."""
@@ -420,6 +498,7 @@ class UncertainArm:
         if self.runs is not None:
             runs = self.runs
             angles, _ = integrate_batch(runs.coefficients(values, opts), opts.solver)
+            angles = angles + runs.joint_error(values)  # the joint's true angle
             length = values[:, runs.names.index(LENGTH)]
             ends = np.column_stack([length * np.cos(angles), length * np.sin(angles)])
             if opts.elastic:
@@ -429,8 +508,10 @@ class UncertainArm:
         params = run_parameters(arm, values)
         p_nom = arm.parameters()
         peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
-        q_end = integrate_arm(params, p_nom, motion, values[:, -arm.n :], opts.solver, ctrl,
+        torques = values[:, torque_columns(self.names, arm.n)]
+        q_end = integrate_arm(params, p_nom, motion, torques, opts.solver, ctrl,
                               pd_gains(p_nom, motion, ctrl), peaks)  # fmt: skip
+        q_end = q_end + joint_errors(self.names, values, arm.n)  # the joints' true angles
         return planar.tip_position(params.lengths, q_end), q_end
 
     def evaluate(self, values: np.ndarray) -> np.ndarray:

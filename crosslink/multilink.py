@@ -43,7 +43,15 @@ from .control import (
 from .errors import InvalidParameterError, check_choice
 from .linkbeams import arm_beam_measures
 from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
-from .model import UncertainArm, arm_corners, arm_parameter_names, check_planar, run_parameters
+from .model import (
+    UncertainArm,
+    arm_corners,
+    arm_parameter_names,
+    check_planar,
+    joint_errors,
+    run_parameters,
+    torque_columns,
+)
 from .propagation import (
     METHODS,
     UnscentedParameters,
@@ -230,7 +238,7 @@ def run_arm_study(
     started = time.perf_counter()
     opts, ctrl = check_planar(arm, motion, options, control)
     if _is_papers(arm, motion, ctrl):
-        return _one_link(arm, motion, opts, ctrl, arm_parameter_names(arm), started)
+        return _one_link(arm, motion, opts, ctrl, arm_parameter_names(arm, opts), started)
     return _studies([arm], motion, opts, ctrl, started)[0]
 
 
@@ -268,7 +276,9 @@ def _studies(
     sizes = [len(d[2]) for d in designs]
     nominals = [a.parameters() for a in arms]
     n = arms[0].n
-    errors = np.vstack([d[2][:, -n:] for d in designs])
+    names = [arm_parameter_names(a, opts) for a in arms]
+    errors = np.vstack([d[2][:, torque_columns(k, n)] for d, k in zip(designs, names,
+                                                                       strict=True)])  # fmt: skip
     gains = [pd_gains(p, motion, ctrl) for p in nominals]
     peaks = ([peak_torques(p, motion) for p in nominals] if opts.torque_error == "peak"
              else None)  # fmt: skip
@@ -286,9 +296,11 @@ def _studies(
         peak = None if peaks is None else np.repeat(np.array(peaks), sizes, axis=0)
     q_all = integrate_arm(runs, p_nom, motion, errors, opts.solver, ctrl, gain, peak)
     results = []
-    for arm, (levels, nominal, values), params, q_end, own_gains in zip(
-        arms, designs, run_params, np.split(q_all, np.cumsum(sizes)[:-1]), gains, strict=True
-    ):
+    for arm, arm_names, (levels, nominal, values), params, q_end, own_gains in zip(
+        arms, names, designs, run_params, np.split(q_all, np.cumsum(sizes)[:-1]), gains,
+        strict=True,
+    ):  # fmt: skip
+        q_end = q_end + joint_errors(arm_names, values, n)  # the joints' true angles
         positions = planar.tip_position(params.lengths, q_end)
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
@@ -296,7 +308,7 @@ def _studies(
         for arr in (nominal, levels, values, q_end, positions):
             arr.setflags(write=False)
         results.append(ArmResult(
-            arm=arm, motion=motion, control=ctrl, parameter_names=arm_parameter_names(arm),
+            arm=arm, motion=motion, control=ctrl, parameter_names=arm_names,
             nominal_values=nominal, levels=levels, parameter_values=values,
             end_joint_angles=q_end, end_positions=positions,
             target=(float(target[0]), float(target[1])), measures=measures, validity=validity,
@@ -363,8 +375,11 @@ def arm_history(
     p_nom = arm.parameters()
     peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
     s = np.linspace(0.0, 1.0, n_points)
-    _, history = integrate_arm(runs, p_nom, motion, values[:, -arm.n :], opts.solver, ctrl,
-                            pd_gains(p_nom, motion, ctrl), peaks, grid=s)  # fmt: skip
+    names = arm_parameter_names(arm, opts)
+    _, history = integrate_arm(runs, p_nom, motion, values[:, torque_columns(names, arm.n)],
+                               opts.solver, ctrl, pd_gains(p_nom, motion, ctrl), peaks,
+                               grid=s)  # fmt: skip
+    history = history + joint_errors(names, values, arm.n)[:, :, None]  # the true angles
     q_d, qd_d, qdd_d = motion.at(s)
     return ArmHistory(arm=arm, motion=motion, control=ctrl, times=s * motion.motion_time,
                       planned=q_d, torque=planar.inverse_dynamics(p_nom, q_d, qd_d, qdd_d),
@@ -599,7 +614,7 @@ def propagate_arm(
     std_error, points, z, joints = None, None, None, None
     if method in ("monte-carlo", "sobol"):
         z = standard_draws(method, samples, p, rng)
-        points, joints = model.ends(mean + sigma * z, "samples")
+        points, joints = model.ends(model.values_at(z), "samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
         std_error = sample_error(method, points, measures)
     elif method == "unscented":

@@ -363,7 +363,7 @@ def propagate(
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
     elif method in ("monte-carlo", "sobol"):
         z = standard_draws(method, samples, n, rng)
-        points, angles = arm.ends(mean + sigma * z, "model samples")
+        points, angles = arm.ends(arm.values_at(z), "model samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
         std_error = sample_error(method, points, measures)
     elif method == "unscented":

@@ -68,6 +68,8 @@ __all__ = [
 
 LENGTH = "link_length"
 TORQUE = "torque_error"
+#: The prefix of the joint's own angle errors among the parameters (``joint1.offset``).
+JOINT = "joint1."
 #: The name of the link's Young's modulus E [Pa] among the uncertain parameters, when
 #: :attr:`Tolerances.youngs_modulus <crosslink.Tolerances>` gives it a band.
 YOUNGS = "youngs_modulus"
@@ -227,7 +229,8 @@ class CaseResult:
     parameter_values : numpy.ndarray, shape (N, n)
         Actual values [m; the torque error as a fraction].
     end_angles : numpy.ndarray, shape (N,)
-        θ(T) of each run [rad].
+        θ(T) of each run [rad]: the joint's true angle, with its own angle errors when it
+        has them (:class:`~crosslink.JointErrors`).
     end_positions : numpy.ndarray, shape (N, 2)
         l' (cos θ(T), sin θ(T)) of each run [m].
     target : tuple of float
@@ -368,11 +371,14 @@ class StudyResult:
         """Every run of every section × case (parameters and end position)."""
         frames = [r.runs_frame() for r in self.results]
         dims: list[str] = []
+        joint: list[str] = []
         for r in self.results:
-            dims += [n for n in r.parameter_names if n not in (*dims, LENGTH, YOUNGS, TORQUE)]
+            joint += [n for n in r.parameter_names if n.startswith(JOINT) and n not in joint]
+            dims += [n for n in r.parameter_names
+                     if n not in (*dims, *joint, LENGTH, YOUNGS, TORQUE)]  # fmt: skip
         young = [YOUNGS] if any(YOUNGS in r.parameter_names for r in self.results) else []
-        order = ["section", "case", "run", *dims, LENGTH, *young, TORQUE, "end_angle", "end_x",
-                 "end_y"]  # fmt: skip
+        order = ["section", "case", "run", *dims, LENGTH, *young, TORQUE, *joint, "end_angle",
+                 "end_x", "end_y"]  # fmt: skip
         return pd.concat(frames, ignore_index=True).reindex(columns=order)
 
     def sensitivity_dataframe(self) -> pd.DataFrame:
@@ -568,11 +574,24 @@ class LinkRuns:
     gravity: float
     torque_peak: float | None
     coeffs: RunCoefficients
+    uniform: np.ndarray
+
+    @property
+    def absolute(self) -> np.ndarray:
+        """Which parameters are not scaled by a nominal size: the torque error (a fraction
+        of the command) and the joint's angle errors [rad].
+        """  # noqa: D205
+        return np.array([n == TORQUE or n.startswith(JOINT) for n in self.names])
+
+    def joint_error(self, values: np.ndarray) -> np.ndarray:
+        """Each run's joint angle error [rad] (:class:`~crosslink.JointErrors`; 0 if none)."""
+        columns = [k for k, n in enumerate(self.names) if n.startswith(JOINT)]
+        return values[:, columns].sum(axis=1) if columns else np.zeros(len(values))
 
     def coefficients(self, values: np.ndarray, opts: StudyOptions) -> RunCoefficients:
         """Forward-dynamics coefficients of runs with any parameter values (rows)."""
         return _coefficients(self.section, self.case, opts, values, self.inertia, self.gravity,
-                             self.torque_peak)  # fmt: skip
+                             self.torque_peak, self.names.index(TORQUE))  # fmt: skip
 
 
 def _coefficients(
@@ -583,11 +602,14 @@ def _coefficients(
     inertia: float,
     gravity: float,
     torque_peak: float | None,
+    torque: int,
 ) -> RunCoefficients:
-    """Coefficients of runs (rows of ``values``) driven by the nominal arm's torque."""
+    """Coefficients of runs (rows of ``values``; the torque error in column ``torque``)
+    driven by the nominal arm's torque.
+    """  # noqa: D205
     run_inertia, run_gravity = _arm_terms(section, case, opts, values)
     return run_coefficients(case.trajectory, inertia, gravity, run_inertia, run_gravity,
-                            values[:, -1], opts.torque_error, torque_peak)  # fmt: skip
+                            values[:, torque], opts.torque_error, torque_peak)  # fmt: skip
 
 
 def _arm_terms(
@@ -606,11 +628,13 @@ def _arm_terms(
 def parameter_names(section: Section, tolerances: Tolerances) -> tuple[str, ...]:
     """The uncertain parameters of a one-link study, in the order of its runs' columns.
 
-    The section's dimensions, :data:`LENGTH`, :data:`YOUNGS` when E has a band, and
-    :data:`TORQUE` last.
+    The section's dimensions, :data:`LENGTH`, :data:`YOUNGS` when E has a band,
+    :data:`TORQUE`, then the joint's angle errors it has (``joint1.offset``,
+    ``joint1.encoder``, ``joint1.backlash``; :class:`~crosslink.JointErrors`).
     """
     young = (YOUNGS,) if tolerances.youngs_modulus is not None else ()
-    return (*section.dimension_names(), LENGTH, *young, TORQUE)
+    joint = tuple(name for name, _, _ in tolerances.joint_bands(1))
+    return (*section.dimension_names(), LENGTH, *young, TORQUE, *joint)
 
 
 def check_drawing(opts: StudyOptions, sections: Iterable[Section]) -> None:
@@ -626,7 +650,9 @@ def check_drawing(opts: StudyOptions, sections: Iterable[Section]) -> None:
 def _layout(
     section: Section, opts: StudyOptions
 ) -> tuple[tuple[str, ...], np.ndarray, tuple[Band, ...]]:
-    """Names, nominal values [SI; the torque error 0] and bands of the uncertain parameters."""
+    """Names, nominal values [SI; the torque and joint errors 0] and bands of the uncertain
+    parameters.
+    """  # noqa: D205
     tol = opts.tolerances
     names = parameter_names(section, tol)
     nominal = [*section.dimensions.values(), opts.link_length]
@@ -635,7 +661,9 @@ def _layout(
     if tol.youngs_modulus is not None:
         nominal.append(material(opts.material).youngs_modulus)
         bands.append(tol.youngs_modulus)
-    return names, np.array([*nominal, 0.0]), (*bands, tol.band_for("torque", TORQUE, 0.0))
+    joint = [band for _, band, _ in tol.joint_bands(1)]
+    return (names, np.array([*nominal, 0.0, *([0.0] * len(joint))]),
+            (*bands, tol.band_for("torque", TORQUE, 0.0), *joint))  # fmt: skip
 
 
 def prepare_runs(
@@ -644,21 +672,29 @@ def prepare_runs(
     """The worst-case runs of ``section`` in ``case`` under ``opts`` (:class:`LinkRuns`)."""
     tol = opts.tolerances
     names, nominal, bands = _layout(section, opts)
+    joint = tol.joint_bands(1)  # last, after the torque error
+    uniform = np.array([False] * (len(names) - len(joint)) + [u for _, _, u in joint])
     levels = worst_case_levels(len(names))
-    low = np.array([tol.corner_fractions(b)[0] for b in bands])
-    high = np.array([tol.corner_fractions(b)[1] for b in bands])
+    corners = [tol.corners_of(b, u) for b, u in zip(bands, uniform, strict=True)]
+    low = np.array([c[0] for c in corners])
+    high = np.array([c[1] for c in corners])
     fractions = np.where(levels < 0, low, high)
     fractions = np.vstack([fractions, np.zeros(len(names))])  # the nominal run, last
     values = nominal * (1 + fractions)
-    values[:, -1] = fractions[:, -1]  # the torque error is itself a fraction
+    absolute = np.array([n == TORQUE or n.startswith(JOINT) for n in names])
+    # the torque error is itself a fraction, a joint's angle errors are in rad
+    values[:, absolute] = fractions[:, absolute]
 
     inertia, gravity = (float(x[0]) for x in _arm_terms(section, case, opts, values[-1:]))
     # max|τ_nom| is needed only when the torque error is a fraction of it.
     torque_peak = (peak_torque(case.trajectory, inertia, gravity)
                    if opts.torque_error == "peak" else None)  # fmt: skip
-    coeffs = _coefficients(section, case, opts, values, inertia, gravity, torque_peak)
+    coeffs = _coefficients(section, case, opts, values, inertia, gravity, torque_peak,
+                           names.index(TORQUE))  # fmt: skip
+    for arr in (uniform,):
+        arr.setflags(write=False)
     return LinkRuns(name, case_name, section, case, names, bands, nominal, levels, values[:-1],
-                    inertia, gravity, torque_peak, coeffs)  # fmt: skip
+                    inertia, gravity, torque_peak, coeffs, uniform)  # fmt: skip
 
 
 def _integrate(groups: list[LinkRuns], solver: SolverOptions) -> list[np.ndarray]:
@@ -770,7 +806,8 @@ def _finish(
 ) -> CaseResult:
     """The result of one group; ``grids`` shares each case's motion grid between sections."""
     l_run = g.values[:, g.names.index(LENGTH)]
-    angles, nominal_angle = end_angles[:-1], end_angles[-1]
+    # the joint's true angle: the dynamics' plus its own angle errors (JointErrors)
+    angles, nominal_angle = end_angles[:-1] + g.joint_error(g.values), end_angles[-1]
     positions = np.column_stack([l_run * np.cos(angles), l_run * np.sin(angles)])
     l, tf = opts.link_length, g.case.theta_final
     nominal_end = np.array([l * np.cos(nominal_angle), l * np.sin(nominal_angle)])
@@ -975,5 +1012,5 @@ def run_history(
         velocity=traj.velocity(t),
         acceleration=traj.acceleration(t),
         torque=nominal_torque(traj, m11, g, t),
-        run_angles=history[:-1],
+        run_angles=history[:-1] + group.joint_error(group.values)[:, None],
     )

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 import re
 from collections.abc import Iterable, Mapping
 
@@ -22,8 +23,10 @@ from .errors import InvalidParameterError, check_number
 
 __all__ = [
     "DRAWING_KEYS",
+    "JOINT_ERRORS",
     "MAX_WORST_CASE_PARAMETERS",
     "Band",
+    "JointErrors",
     "Tolerances",
     "drawing_from_text",
     "drawing_keys",
@@ -82,6 +85,69 @@ class Band:
         return (self.upper - self.lower) / 2
 
 
+#: The angle errors of a joint, in the order of its parameters (``joint1.offset``, ...).
+JOINT_ERRORS = ("offset", "encoder", "backlash")
+#: Largest zero offset or backlash a joint takes [rad] (10°).
+MAX_JOINT_ANGLE = math.pi / 18
+#: Fewest encoder counts per turn a joint takes (0: a perfect encoder).
+MIN_COUNTS = 16
+
+
+@dataclasses.dataclass(frozen=True)
+class JointErrors:
+    """A joint's own angle errors, besides its torque error.
+
+    Each is an error of the joint's angle against the angle the drive believes: the arm's
+    true joint angle at the end of the motion is the one the dynamics give plus these
+    errors, so the tip is computed there. Open loop, the arm starts where the joint's
+    sensor says it is; under PD, the loop brings the sensed angle to its target: either way
+    a sensed angle error passes straight to the tip. Their effect on the dynamics (gravity
+    at an angle off by the error, second order in it) is left out.
+
+    Parameters
+    ----------
+    offset : float
+        Zero offset (calibration): the band ± [rad] of a normal error, centred, σ =
+        offset / σ-level, as every other band (default 0: calibrated). At most 10°.
+    counts : int
+        Encoder counts per turn (default 0: a perfect encoder). Quantisation: the sensed
+        angle is off by a uniform error within ±½ count, ±π/counts [rad]. At least 16.
+    backlash : float
+        Dead band of the joint's gear [rad] (default 0: none): the output rests anywhere
+        within it, a uniform error within ±backlash/2 (which flank the load presses
+        against is not modelled). At most 10°.
+    """
+
+    offset: float = 0.0
+    counts: int = 0
+    backlash: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("offset", "backlash"):
+            value = check_number(f"joint.{name}", getattr(self, name), low=0.0,
+                                 high=MAX_JOINT_ANGLE, low_open=False, unit="rad")  # fmt: skip
+            object.__setattr__(self, name, value)
+        counts = self.counts
+        if (isinstance(counts, bool) or not isinstance(counts, int)
+                or not (counts == 0 or MIN_COUNTS <= counts <= 2**32)):  # fmt: skip
+            raise InvalidParameterError(
+                "joint.counts", counts, f"0 (a perfect encoder) or an integer from "
+                f"{MIN_COUNTS} to 2^32 counts per turn",
+            )  # fmt: skip
+
+    def bands(self) -> list[tuple[str, Band, bool]]:
+        """(error, band [rad], uniform) of each error the joint has (:data:`JOINT_ERRORS`)."""
+        out = []
+        if self.offset > 0:
+            out.append(("offset", Band(-self.offset, self.offset), False))
+        if self.counts:
+            q = math.pi / self.counts
+            out.append(("encoder", Band(-q, q), True))
+        if self.backlash > 0:
+            out.append(("backlash", Band(-self.backlash / 2, self.backlash / 2), True))
+        return out
+
+
 @dataclasses.dataclass(frozen=True)
 class Tolerances:
     """Tolerance bands of the uncertain parameters and how to read them.
@@ -123,9 +189,17 @@ class Tolerances:
     worst_case_level: float = 3.0
     youngs_modulus: Band | None = None
     drawing: tuple[tuple[str, Spec], ...] = ()
+    joints: tuple[JointErrors, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "drawing", _drawing(self.drawing))
+        joints = tuple(self.joints) if isinstance(self.joints, list | tuple) else self.joints
+        if (not isinstance(joints, tuple) or len(joints) > 6
+                or not all(isinstance(j, JointErrors) for j in joints)):  # fmt: skip
+            raise InvalidParameterError("tolerances.joints", self.joints, "a tuple of "
+                                        "JointErrors: none, one for every joint, or one per "
+                                        "joint")  # fmt: skip
+        object.__setattr__(self, "joints", joints)
         for name in ("dimension", "length", "torque"):
             if not isinstance(getattr(self, name), Band):
                 raise InvalidParameterError(f"tolerances.{name}", getattr(self, name), "a Band")
@@ -195,6 +269,31 @@ class Tolerances:
                 f"of the size (they reach {low:+.3g} and {high:+.3g})", "Narrow the band.",
             )  # fmt: skip
         return band
+
+    def joint_bands(self, joints: int) -> list[tuple[str, Band, bool]]:
+        """(name, band [rad], uniform) of every joint's angle errors, joint by joint.
+
+        Names ``joint1.offset``, ``joint1.encoder``, ``joint1.backlash``, ``joint2...``:
+        only the errors a joint has.
+
+        Raises
+        ------
+        InvalidParameterError
+            If :attr:`joints` holds neither one entry (for every joint) nor ``joints``.
+        """
+        if not self.joints:
+            return []
+        if len(self.joints) not in (1, joints):
+            raise InvalidParameterError("tolerances.joints", f"{len(self.joints)} entries",
+                                        f"1 (for every joint) or {joints} (one per joint) "
+                                        f"for an arm of {joints}")  # fmt: skip
+        every = self.joints * joints if len(self.joints) == 1 else self.joints
+        return [(f"joint{k}.{name}", band, uniform) for k, j in enumerate(every, 1)
+                for name, band, uniform in j.bands()]  # fmt: skip
+
+    def corners_of(self, band: Band, uniform: bool) -> tuple[float, float]:
+        """The worst-case levels of a band: μ ∓ kσ, or a uniform error's band edges."""
+        return (band.lower, band.upper) if uniform else self.corner_fractions(band)
 
     def drawing_for(self, kind: str, name: str, link: int = 1) -> tuple[str, Spec] | None:
         """The :attr:`drawing` entry (key, spec) that gives one parameter its band, if any."""
