@@ -175,13 +175,16 @@ class _Bands:
     def drawn(self) -> pd.DataFrame:
         """Each allocated band in a drawing's terms, one row per parameter.
 
-        ``nominal`` [SI], ``allowed`` (± t_i x_i [m]; NaN for a parameter that is not a
-        length), ``it_grade`` (the coarsest ISO 286-1 grade whose ±IT/2 stays within it:
-        ``"IT9"``; "" beyond IT5–IT14 or for a size over 500 mm) and ``iso2768`` (the
-        coarsest ISO 2768-1 class within it, ``"m"``; "" if none is). Grades and classes
+        ``nominal`` [SI], ``allowed`` (± t_i x_i [m] for a length, ± t_i [rad] for a
+        joint's angle error; NaN for the others), ``it_grade`` (the coarsest ISO 286-1
+        grade whose ±IT/2 stays within it: ``"IT9"``; "" beyond IT5–IT14 or for a size
+        over 500 mm) and ``iso2768`` (the coarsest ISO 2768-1 class within it, ``"m"``;
+        "" if none is). Grades and classes
         are read off the continuous allocation; each is at most as wide as allowed.
         """
-        allowed = np.where(self.sizes, self.tolerances * np.abs(self.nominal), np.nan)
+        angles = np.array([_is_angle(n) for n in self.names], dtype=bool)
+        allowed = np.where(self.sizes, self.tolerances * np.abs(self.nominal),
+                           np.where(angles, self.tolerances, np.nan))  # fmt: skip
         grades, classes = [], []
         for size, x, a in zip(self.sizes, self.nominal, allowed, strict=True):
             grade = (coarsest_grade(float(x), float(a)) if size and 0 < x <= IT_MAX_SIZE
@@ -215,7 +218,11 @@ class _Bands:
         for k, (n, t, w) in enumerate(zip(self.names, self.tolerances, self.widening,
                                           strict=True)):  # fmt: skip
             if _is_angle(n):  # a joint's angle error [rad], read in arcseconds
-                parts.append(f"{n} ±{math.degrees(t) * 3600:.4g} arcsec ({w:.3g}x)")
+                what = (f"; at least {math.ceil(math.pi / t):,} counts per turn"
+                        if n.endswith(".encoder") else
+                        f"; a dead band of at most {math.degrees(2 * t) * 60:.4g} arcmin"
+                        if n.endswith(".backlash") else "")  # fmt: skip
+                parts.append(f"{n} ±{math.degrees(t) * 3600:.4g} arcsec ({w:.3g}x{what})")
                 continue
             part = f"{n} ±{t:.3%} ({w:.3g}x"
             if self.sizes[k]:

@@ -79,7 +79,7 @@ from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equa
 from .study import StudyOptions, StudyResult, run_study
 from .sweep import end_progress, pareto_front, print_progress, sweep_designs
 from .tasks import connected
-from .uncertainty import Band, Tolerances
+from .uncertainty import Band, JointErrors, Tolerances
 
 __all__ = ["build_parser", "main"]
 
@@ -221,6 +221,15 @@ def _options_parser() -> _Parser:
         "most specific wins) and TOL ±0.05mm, +0.05/-0.02mm, ±20um, ±0.1%%, IT7 (±IT/2), "
         "h7 (-IT/0), H7 (0/+IT) or 2768-m; e.g. --tol dimension=IT9 --tol link1.t=±0.05mm",
     )
+    g.add_argument("--joint-offset", type=_finite, default=0.0, metavar="RAD",
+                   help="every joint's zero offset: a band ±RAD, normal (default 0: "
+                   "calibrated; 1 arcsec = 4.848e-6 rad)")  # fmt: skip
+    g.add_argument("--encoder-counts", type=int, default=0, metavar="N",
+                   help="every joint's encoder counts per turn: a uniform error within ±½ "
+                   "count, ±pi/N rad (default 0: a perfect encoder)")  # fmt: skip
+    g.add_argument("--backlash", type=_finite, default=0.0, metavar="RAD",
+                   help="every joint's backlash dead band [rad]: a uniform error within "
+                   "±RAD/2 (default 0: none; 1 arcmin = 2.909e-4 rad)")  # fmt: skip
     g.add_argument(
         "--sigma-level",
         type=_finite,
@@ -465,7 +474,8 @@ _DESIGNED = ("sections", "cases", "dim", "equal_area", "motion_time", "payload",
              "dim_band", "length_tol", "length_band", "torque_tol", "torque_band",
              "sigma_level", "worst_case_level", "torque_error", "covariance", "ellipse_scale",
              "include_length", "elastic", "solver", "rtol", "atol", "time_limit", "max_steps",
-             "method", "youngs_tol", "youngs_band", "tol")  # fmt: skip
+             "method", "youngs_tol", "youngs_band", "tol", "joint_offset", "encoder_counts",
+             "backlash")  # fmt: skip
 
 
 def _check_design_alone(args: argparse.Namespace) -> None:
@@ -495,6 +505,20 @@ def _families() -> str:
         start = ", ".join(f"{n}={v:g}" for n, v in example_section(kind).dimensions.items())
         lines.append(f"{kind:18} {cls.label}: {dims}{extra}; --sections starts at {start}")
     return "\n".join(lines)
+
+
+def _joints(args: argparse.Namespace) -> tuple[JointErrors, ...]:
+    """``--joint-offset``, ``--encoder-counts``, ``--backlash``: every joint's, or none."""
+    flags = {"offset": "--joint-offset", "counts": "--encoder-counts", "backlash": "--backlash"}
+    given = {"offset": args.joint_offset, "counts": args.encoder_counts,
+             "backlash": args.backlash}  # fmt: skip
+    if not any(given.values()):
+        return ()
+    try:
+        return (JointErrors(**given),)
+    except InvalidParameterError as err:
+        name = err.parameter.removeprefix("joint.")
+        raise InvalidParameterError(flags[name], err.value, err.valid, err.hint) from None
 
 
 def _drawing(given: list[str] | None) -> tuple[tuple[str, Spec], ...]:
@@ -633,6 +657,7 @@ def _study_options(args: argparse.Namespace) -> StudyOptions:
         sigma_level=args.sigma_level,
         worst_case_level=args.worst_case_level,
         drawing=_drawing(args.tol),
+        joints=_joints(args),
     )
     return StudyOptions(
         link_length=args.link_length,

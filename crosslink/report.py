@@ -34,6 +34,7 @@ from .errors import CrosslinkError, InvalidParameterError, check_progress
 from .paper import check_findings
 from .sections import Section
 from .study import StudyOptions, StudyResult, options_from, run_study
+from .uncertainty import JointErrors
 
 __all__ = ["CONVENTIONS", "REPORT_STEPS", "arm_report", "conventions_table", "results_table",
            "study_report"]
@@ -53,6 +54,7 @@ CONVENTIONS = {
     "tolerances.sigma_level": "a band's half-width is this many σ",
     "tolerances.worst_case_level": "worst-case corners at μ ± this many σ",
     "tolerances.drawing": "bands as a drawing gives them (in mm, IT grades, ISO 2768)",
+    "tolerances.joints": "the joints' own angle errors (offset, encoder, backlash)",
     "torque_error": "how the torque error is applied",
     "covariance": "covariance of the runs (sample or population)",
     "ellipse_scale": "ellipse size [σ]",
@@ -72,12 +74,23 @@ def _field(options: Any, path: str) -> Any:
     return value
 
 
+def _joint_text(joint: JointErrors) -> str:
+    """A joint's angle errors in the units people give them (arcsec, counts, arcmin)."""
+    arcsec = 180 / math.pi * 3600
+    parts = [f"offset ±{joint.offset * arcsec:.4g} arcsec" if joint.offset else "",
+             f"encoder {joint.counts} counts/turn" if joint.counts else "",
+             f"backlash {joint.backlash * arcsec / 60:.4g} arcmin" if joint.backlash else ""]
+    return ", ".join(p for p in parts if p) or "none"
+
+
 def _text(value: Any) -> str:
     if value is None:
         return "none"
     if isinstance(value, tuple) and all(isinstance(v, tuple) and len(v) == 2 and
                                         isinstance(v[1], Spec) for v in value):  # fmt: skip
         return "; ".join(f"{key} {format_spec(spec)}" for key, spec in value) or "none"
+    if isinstance(value, tuple) and all(isinstance(v, JointErrors) for v in value):
+        return "; ".join(_joint_text(v) for v in value) or "none"
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         fields = dataclasses.fields(value)
         return ", ".join(f"{f.name} {getattr(value, f.name)!r}" for f in fields)
