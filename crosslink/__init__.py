@@ -72,7 +72,7 @@ from .study import (
     run_study,
     sensitivity_table,
 )
-from .uncertainty import Band, Tolerances
+from .uncertainty import Band, JointErrors, Tolerances
 
 __version__ = "0.1.0"
 
@@ -97,6 +97,7 @@ __all__ = [
     "IBeam",
     "IntegrationError",
     "InvalidParameterError",
+    "JointErrors",
     "Material",
     "NoSolutionError",
     "Polygon",

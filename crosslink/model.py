@@ -56,7 +56,7 @@ from .study import (
     resolve_sections,
     validity_of,
 )
-from .uncertainty import JOINT_ERRORS, Band, worst_case_levels
+from .uncertainty import JOINT_ERRORS, Band, check_worst_case, worst_case_levels
 
 __all__ = [
     "LINK_OUTPUTS",
@@ -214,6 +214,7 @@ def arm_corners(arm: planar.PlanarArm, options: StudyOptions) -> tuple[np.ndarra
     encoder and backlash errors) at its band's edges.
     """
     names = arm_parameter_names(arm, options)
+    check_worst_case(names)
     levels = worst_case_levels(len(names))
     tol = options.tolerances
     uniform = _uniform(arm, options)

@@ -28,6 +28,7 @@ __all__ = [
     "Band",
     "JointErrors",
     "Tolerances",
+    "check_worst_case",
     "drawing_from_text",
     "drawing_keys",
     "drawing_text",
@@ -410,6 +411,26 @@ def _drawing(given: object) -> tuple[tuple[str, Spec], ...]:
             raise InvalidParameterError(f"tolerance {key}", spec, "given once")
         out[key] = spec if isinstance(spec, Spec) else parse_spec(spec, f"tolerance {key}")
     return tuple(sorted(out.items()))
+
+
+def check_worst_case(names: Iterable[str]) -> None:
+    """Raise unless the worst case of these parameters fits the cap of 2^16 runs.
+
+    Raises
+    ------
+    InvalidParameterError
+        Naming the count, the cap and what to leave out.
+    """
+    names = list(names)
+    if len(names) > MAX_WORST_CASE_PARAMETERS:
+        joints = [n for n in names if n.partition(".")[2] in JOINT_ERRORS]
+        raise InvalidParameterError(
+            "uncertain parameters", f"{len(names)} (2^{len(names)} worst-case runs)",
+            f"at most {MAX_WORST_CASE_PARAMETERS} for the worst case",
+            ("Leave out some of the joints' errors (" + ", ".join(joints) + "), or "
+             if joints else "Fewer links or dimensions, or ")
+            + "use a sampling method (Monte Carlo, Sobol', unscented, linear) instead.",
+        )  # fmt: skip
 
 
 def worst_case_levels(n_parameters: int) -> np.ndarray:

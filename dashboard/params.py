@@ -423,6 +423,25 @@ SIGMA_LEVEL = Param(
     help="How many standard deviations the tolerance band spans (paper: 3).",
 )
 WORST_CASE_LEVEL = Param("wc", "Worst-case corners at μ ± K σ, K [–]", 0.5, 6.0, 3.0, 0.1, "%.1f")
+JOINT_OFFSET = Param(
+    "j_off", "Joints: zero offset ± [arcsec]", 0.0, 3600.0, 0.0, 1.0, "%.0f",
+    help="Every joint's calibration error: a normal band (its half-width is K σ, as every "
+    "band's). Under PD a sensed angle error passes straight to the tip. 0: calibrated.",
+)
+#: Encoder resolutions offered [counts per turn] (0: a perfect encoder).
+ENCODER_COUNTS = (0, 1024, 4096, 16384, 65536, 131072, 1048576, 8388608)
+ENCODER = Choice(
+    "enc", "Joints: encoder counts per turn", tuple(str(n) for n in ENCODER_COUNTS), "0",
+    labels={str(n): (f"{n:,} (±{180 * 3600 / n:.3g} arcsec)" if n else "perfect")
+            for n in ENCODER_COUNTS},
+    widget="selectbox",
+    help="Quantisation: the sensed angle is off by a uniform error within ±½ count.",
+)  # fmt: skip
+BACKLASH = Param(
+    "backlash", "Joints: backlash dead band [arcmin]", 0.0, 60.0, 0.0, 0.1, "%.1f",
+    help="The output rests anywhere within the gear's dead band: a uniform error within "
+    "±½ of it (which flank the load presses against is not modelled). 0: none.",
+)
 DRAWING = Text(
     "drawing",
     "Bands as on the drawing (override the % above)",
@@ -580,7 +599,7 @@ SETTINGS: dict[str, Setting] = {
         *(d[k] for k in (2, 3) for d in (LINK_SECTIONS, LINK_LENGTHS, JOINT_TARGETS)),
         CONTROL, BANDWIDTH, FEEDFORWARD,
         *(p for pair in TOLERANCES.values() for p in pair), YOUNGS_TOL, SIGMA_LEVEL,
-        WORST_CASE_LEVEL, DRAWING,
+        WORST_CASE_LEVEL, DRAWING, JOINT_OFFSET, ENCODER, BACKLASH,
         LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,
         ELASTIC, EQUAL_AREA, AREA,
         *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),

@@ -29,7 +29,8 @@ from crosslink.model import arm_parameter_names, band_rows
 from crosslink.presets import case_label
 from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
-from crosslink.uncertainty import drawing_from_text
+from crosslink.study import parameter_names
+from crosslink.uncertainty import check_worst_case, drawing_from_text
 
 from . import custom, style
 from . import params as P
@@ -121,9 +122,14 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
     except crosslink.InvalidParameterError as err:
         errors[P.DRAWING.key] = f"**Bands as on the drawing** — {plain.markdown(str(err))}"
         return None
+    arcsec = math.pi / 180 / 3600
+    joint = crosslink.JointErrors(offset=v[P.JOINT_OFFSET.key] * arcsec,
+                                  counts=int(v[P.ENCODER.key]),
+                                  backlash=v[P.BACKLASH.key] * 60 * arcsec)  # fmt: skip
+    joints = (joint,) if joint != crosslink.JointErrors() else ()
     try:
         tolerances = crosslink.Tolerances(**bands, sigma_level=v["sigma"], worst_case_level=v["wc"],
-                                          drawing=drawing)  # fmt: skip
+                                          drawing=drawing, joints=joints)  # fmt: skip
         return crosslink.StudyOptions(
             link_length=v["l"],
             density=v["rho"],
@@ -299,6 +305,21 @@ def _drawing_fits(
     return True
 
 
+def _joint_count(
+    options: crosslink.StudyOptions, case: crosslink.Case,
+    sections: dict[str, crosslink.Section], arm: ArmInputs | None, errors: dict[str, str],
+) -> None:  # fmt: skip
+    """Say at the joints' inputs when their errors take the worst case over its cap."""
+    for section in sections.values():
+        names = (parameter_names(section, options.tolerances) if arm is None
+                 else arm_parameter_names(arm.arm(section, case, options), options))  # fmt: skip
+        try:
+            check_worst_case(names)
+        except crosslink.InvalidParameterError as err:
+            errors[P.JOINT_OFFSET.key] = f"**Joint errors** — {plain.markdown(str(err))}"
+            return
+
+
 def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     """The core objects the settings describe, and the text of each solved dimension."""
     errors: dict[str, str] = {}
@@ -311,6 +332,8 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     if options is not None and options.tolerances.drawing and not _drawing_fits(
             options, sections, arm, values, errors):  # fmt: skip
         options = None
+    if options is not None and case is not None and options.tolerances.joints:
+        _joint_count(options, case, sections, arm, errors)
     mine = {key: values[key] for key in custom.KEYS if values[key]}
     paper_groups = {n.replace("_", " "): f"sec_{P.prefix(n)}" for n in crosslink.PAPER_SECTIONS}
     groups = {name: paper_groups.get(name, "custom") for name in left_out}
@@ -414,6 +437,10 @@ def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:
     _show_error(box, errors, P.WORST_CASE_LEVEL.key)
     P.text(box, P.DRAWING)
     _show_error(box, errors, P.DRAWING.key)
+    P.number(box, P.JOINT_OFFSET)
+    P.choice(box, P.ENCODER)
+    P.number(box, P.BACKLASH)
+    _show_error(box, errors, P.JOINT_OFFSET.key)
 
 
 def _convention_inputs(box: Any, errors: dict[str, str]) -> None:
@@ -664,7 +691,8 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
                    icon=":material/link:")  # fmt: skip
         sb.text("\n".join(f"• {note}" for note in notes))
     tolerance_keys = (*(p.key for pair in P.TOLERANCES.values() for p in pair), P.YOUNGS_TOL.key,
-                      "sigma", "wc", P.DRAWING.key)  # fmt: skip
+                      "sigma", "wc", P.DRAWING.key, P.JOINT_OFFSET.key, P.ENCODER.key,
+                      P.BACKLASH.key)  # fmt: skip
     _group(sb, "case", "Case: motion, payload, gravity", True, _CASE_KEYS, errors, _case_inputs)
     # a fixed label: Streamlit closes an expander whose label changes
     _group(sb, "arm", "Arm: links and control", False, P.ARM_KEYS, errors, _arm_inputs)

@@ -250,3 +250,29 @@ def test_a_drawing_that_cannot_apply_is_shown_at_its_input_and_the_page_waits(te
     assert shown in error.replace("\\", "").replace("\u2060", "")  # markdown's escapes
     assert "open “Tolerances [% of nominal, or as drawn]” to change it" in error
     assert not at.metric  # nothing computed from bands that cannot apply
+
+
+def test_the_joints_errors_reach_the_study_in_the_units_people_give():
+    import math
+
+    import crosslink
+
+    query = {"j_off": "10", "enc": "4096", "backlash": "1"}
+    inputs, _ = build(P.settings_from_url({k: [v] for k, v in query.items()})[0])
+    assert inputs.options is not None
+    [joint] = inputs.options.tolerances.joints
+    arcsec = math.pi / 180 / 3600
+    assert joint == crosslink.JointErrors(offset=10 * arcsec, counts=4096, backlash=60 * arcsec)
+    at = explore(query)
+    assert not at.exception and not at.sidebar.error
+    default = explore()
+    assert [m.value for m in at.metric] != [m.value for m in default.metric]
+
+
+def test_too_many_joint_errors_for_the_worst_case_are_said_on_the_page():
+    at = explore({"links": "3", "j_off": "10", "enc": "4096", "backlash": "1"})
+    assert not at.exception
+    shown = " ".join(e.value for e in at.error)
+    assert "must be at most 16 for the worst case. Leave out some of the joints' errors" in shown
+    [at_input] = [e.value for e in at.sidebar.error]  # and at the joints' inputs
+    assert "Joint errors" in at_input and "open “Tolerances" in at_input
