@@ -11,13 +11,17 @@ at 3σ, as every other band.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import crosslink
 from crosslink import planar
+from crosslink.cli import main
 from crosslink.control import Control, JointMotion
+from crosslink.designfile import load_design
 from crosslink.errors import InvalidParameterError
 from crosslink.model import UncertainArm
 from crosslink.multilink import propagate_arm, run_arm_study
@@ -183,3 +187,38 @@ def test_bad_joint_errors_are_refused(kwargs, match):
 def test_joints_must_be_joint_errors():
     with pytest.raises(InvalidParameterError, match=r"tolerances\.joints"):
         crosslink.Tolerances(joints=({"offset": 1e-5},))
+
+
+# --- the designer's question, in the examples -------------------------------------------
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+@pytest.mark.parametrize("name", ["drawing.toml", "drawing_two_link.toml"])
+def test_the_examples_give_the_drawing_s_tolerances(name):
+    design = load_design(EXAMPLES / name)
+    tol = design.options.tolerances
+    assert dict(tol.drawing).keys() >= {"dimension", "length"}
+    [joint] = tol.joints
+    assert joint.offset == pytest.approx(10 * ARCSEC) and joint.counts == 131072
+
+
+def test_the_one_link_example_answers_its_study(capsys):
+    assert main(["study", "--design", str(EXAMPLES / "drawing.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "hollow_rectangle designer   256" in out  # 5 parameters + 3 joint errors
+
+
+@pytest.mark.slow
+def test_the_one_link_example_answers_how_loose_in_mm_and_grades(tmp_path):
+    out = tmp_path / "allocation.csv"
+    assert main(["allocate", "--design", str(EXAMPLES / "drawing.toml"), "--epsilon", "0.002",
+                 "--out", str(out)]) == 0  # fmt: skip
+    frame = pd.read_csv(out, keep_default_na=False)
+    assert set(frame["section"]) == set(crosslink.PAPER_SECTIONS)
+    assert {"nominal", "allowed", "it_grade", "iso2768"} <= set(frame.columns)
+    assert (frame["p"] >= frame["target"]).all() and (frame["samples"] == 100_000).all()
+    rect = frame[frame["section"] == "hollow_rectangle"].set_index("parameter")
+    for dim in ("a", "b", "t"):
+        assert float(rect.loc[dim, "allowed"]) == pytest.approx(
+            float(rect.loc[dim, "tolerance"]) * float(rect.loc[dim, "nominal"]), rel=1e-12)
+    assert {"joint1.offset", "joint1.encoder", "joint1.backlash"} <= set(rect.index)

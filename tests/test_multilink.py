@@ -142,7 +142,8 @@ def test_elbow_angles_put_the_tip_on_the_point():
         (lambda: ml.run_arm_study("arm", ml.JointMotion((1.0,))), "arm = 'arm'"),
         (lambda: ml.run_arm_study(arm_of("hollow_trapezoid", "hollow_trapezoid",
                                          "hollow_trapezoid"), ml.JointMotion((1.0, 0.0, 0.0))),
-         "n_parameters = 18 is invalid: must be an integer from 1 to 16"),
+         "uncertain parameters = '18 (2^18 worst-case runs)' is invalid: must be at most 16 "
+         "for the worst case. Fewer links or dimensions, or use a sampling method"),
         (lambda: ml.compare_link_sections(arm_of("tee"), 2, SIX, ml.JointMotion((1.0,))),
          "link = 2 is invalid: must be a link number from 1 to 1"),
     ],

@@ -224,7 +224,11 @@ def test_bands_as_drawn_reach_the_study_and_their_sizes_are_shown():
     assert not at.exception and not at.sidebar.error
     inputs, _ = build(P.settings_from_url({"drawing": ["dimension=±0.05mm; link1.t=IT9"]})[0])
     assert inputs.options is not None
-    assert dict(inputs.options.tolerances.drawing).keys() == {"dimension", "link1.t"}
+    import crosslink
+
+    # the same tolerances as the API's, the CLI's --tol and a design file's (test_drawing.py)
+    assert inputs.options.tolerances == crosslink.Tolerances(
+        drawing={"dimension": "±0.05 mm", "link1.t": "IT9"})
     table = next(d.value for d in at.sidebar.dataframe if "band" in d.value.columns)
     row = table.set_index("parameter").loc["hollow_rectangle · link1.t"]
     assert row["band"] == "IT9 (link1.t)"
