@@ -5,8 +5,9 @@ All quantities in SI: m, kg, s, rad, N·m.
 An :class:`UncertainArm` is what every propagation method and every design question
 (Sobol' indices, tolerance allocation) needs of an arm, whatever its links and its
 control: its uncertain parameters by name, their nominal values and tolerance bands,
-their distribution (each normal, centred in its band, σ = half-width / σ-level), the
-worst-case design (every corner at μ ± kσ), and the tip at the end of the motion for any
+their distribution (each normal, centred in its band, σ = half-width / σ-level; a joint's
+encoder and backlash errors uniform on theirs), the worst-case design (every corner at
+μ ± kσ, a uniform one's at its band's edges), and the tip at the end of the motion for any
 parameter values, through the batched forward dynamics, beside the target it aims at.
 
 Two doors lead to it:

@@ -3,8 +3,12 @@
 All quantities in SI: m, kg, s, rad.
 
 Every method works on the same model, tolerance bands and options as the worst-case study.
-Each uncertain parameter (every section dimension, the link length, the torque error) is
-normal with its mean at the centre of its band and σ = half-width / ``sigma_level``:
+Each uncertain parameter (every section dimension, the link length, the torque error, a
+joint's zero offset) is normal with its mean at the centre of its band and σ = half-width /
+``sigma_level``; a joint's encoder and backlash errors are uniform on their bands (σ =
+half-width / √3), a standard normal draw z mapped to them through Φ(z)
+(:meth:`crosslink.model.UncertainArm.values_at`); the unscented and linear methods use their
+σ, the worst case their band's edges:
 
 * ``"worst-case"`` -- the paper's 2^n corners at μ ± ``worst_case_level`` σ;
 * ``"monte-carlo"`` -- N pseudo-random normal samples (``numpy.random.Generator``);

@@ -260,7 +260,7 @@ class Tolerances:
         if not -1 < low <= high < 1:
             raise InvalidParameterError(
                 where, format_spec(spec), f"a band within ±100 % of the size (it spans "
-                f"{low:+.3g} to {high:+.3g} of it)", "Narrow the band.",
+                f"{low * 100:+.4g} % to {high * 100:+.4g} %)", "Narrow the band.",
             )  # fmt: skip
         band = Band(low, high)
         low, high = self.corner_fractions(band)

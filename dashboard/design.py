@@ -314,7 +314,8 @@ def sobol_tab(ctx: Context) -> None:
     st.markdown(
         "**Which tolerance drives the miss?** Sobol' indices split the variance of the tip's "
         "error among the uncertain parameters, each normal, centred in its band, with σ = "
-        "half-width / σ-level (as the propagation methods take them). First-order S₁: the "
+        "half-width / σ-level (a joint's encoder and backlash errors uniform on theirs), as "
+        "the propagation methods take them. First-order S₁: the "
         "share a parameter causes alone; total S_T: with all its interactions. The 95 % "
         "intervals come from 8 independent scramblings of the sample (SALib), narrowed by a "
         "control variate: the arm's tangent model."

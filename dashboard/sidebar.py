@@ -405,24 +405,30 @@ def _arm_inputs(box: Any, errors: dict[str, str]) -> None:
 
 
 def _band_table(box: Any, inputs: Inputs, v: dict[str, Any]) -> None:
-    """What every band becomes for its size, per link: nominal, band as given, ± in mm."""
+    """What every band becomes for its size, per link and section: nominal, band, ± in mm."""
     options = inputs.options
     if options is None or not options.tolerances.drawing:
         return
     links = _band_links(options, inputs.sections, inputs.arm, v)
     joints = 1 if inputs.arm is None else inputs.arm.n
-    rows = band_rows(options, links, joints)
+    groups: dict[tuple[object, object], list[str]] = {}
+    for r in band_rows(options, links, joints):
+        low, high = cast(float, r["lower_fraction"]), cast(float, r["upper_fraction"])
+        share = f"±{high:.3%}" if low == -high else f"{high:+.3%}/{low:+.3%}"
+        name = str(r["parameter"]).split(".", 1)[1]
+        if r["section"]:
+            lo_mm, hi_mm = cast(float, r["lower"]) * 1e3, cast(float, r["upper"]) * 1e3
+            mm = f"±{hi_mm:.4g} mm" if low == -high else f"{hi_mm:+.4g}/{lo_mm:+.4g} mm"
+            text = (f"{name} {cast(float, r['nominal']) * 1e3:.4g} mm: {r['given']} = {mm} "
+                    f"({share})")  # fmt: skip
+        else:
+            text = f"{name}: {share} of the command"
+        head = (f"{str(r['section']).replace('_', ' ')} (link {r['link']})" if r["section"]
+                else f"joint {r['link']}")  # fmt: skip
+        groups.setdefault(head, []).append(text)
     box.caption("What each band becomes for its size (link 1 takes each section in turn):")
-    box.dataframe(
-        [{"parameter": f"{r['section']} · {r['parameter']}" if r["section"] else r["parameter"],
-          "nominal [mm]": cast(float, r["nominal"]) * 1e3, "band": r["given"],
-          "lower [mm]": cast(float, r["lower"]) * 1e3, "upper [mm]": cast(float, r["upper"]) * 1e3,
-          "lower [%]": cast(float, r["lower_fraction"]) * 100,
-          "upper [%]": cast(float, r["upper_fraction"]) * 100} for r in rows],
-        hide_index=True, height=min(36 * (len(rows) + 1) + 2, 300),
-        column_config={k: st.column_config.NumberColumn(format="%.4g") for k in (
-            "nominal [mm]", "lower [mm]", "upper [mm]", "lower [%]", "upper [%]")},
-    )  # fmt: skip
+    box.markdown("\n".join(f"- **{plain.markdown(head)}**: {plain.markdown('; '.join(texts))}"
+                            for head, texts in groups.items()))  # fmt: skip
 
 
 def _tolerance_inputs(box: Any, errors: dict[str, str]) -> None:

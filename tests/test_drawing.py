@@ -281,7 +281,7 @@ def test_the_command_line_takes_a_drawing_s_tolerances(tmp_path, capsys):
     ("t", r"--tol = 't' is invalid: must be KEY=TOL"),
     ("=IT7", r"--tol = '=IT7' is invalid"),
     ("link1.t=±9mm", r"link1\.t \(a size of 6 mm\) = '±9 mm' is invalid: must be a band "
-                     r"within ±100 % of the size \(it spans -1\.5 to \+1\.5"),
+                     r"within ±100 % of the size \(it spans -150 % to \+150 %"),
     ("link4.t=IT7", r"tolerance link4\.t = 'IT7' is invalid: must be given for a parameter"),
     ("t=0.05", r"tolerance t = '0\.05' is invalid: must be a tolerance with its unit"),
     ("torque=±1mm", r"torque = '±0\.001 mm'|torque = '±1 mm'"),

@@ -229,14 +229,12 @@ def test_bands_as_drawn_reach_the_study_and_their_sizes_are_shown():
     # the same tolerances as the API's, the CLI's --tol and a design file's (test_drawing.py)
     assert inputs.options.tolerances == crosslink.Tolerances(
         drawing={"dimension": "±0.05 mm", "link1.t": "IT9"})
-    table = next(d.value for d in at.sidebar.dataframe if "band" in d.value.columns)
-    row = table.set_index("parameter").loc["hollow_rectangle · link1.t"]
-    assert row["band"] == "IT9 (link1.t)"
-    assert row["nominal [mm]"] == pytest.approx(6.0)
-    assert row["upper [mm]"] == pytest.approx(0.015)  # IT9 at 6 mm: 30 µm, ±IT/2
-    row = table.set_index("parameter").loc["solid_circle · link1.r"]
-    assert (row["lower [mm]"], row["upper [mm]"]) == pytest.approx((-0.05, 0.05))
-    assert row["upper [%]"] == pytest.approx(0.25)
+    shown = " ".join(m.value for m in at.sidebar.markdown).replace("\\", "").replace(
+        "\u2060", "")  # markdown's escapes
+    # IT9 at 6 mm: 30 µm, ±IT/2; ±0.05 mm on the solid circle's 20 mm radius: 0.25 %
+    assert "t 6 mm: IT9 (link1.t) = ±0.015 mm (±0.250%)" in shown
+    assert "solid circle (link 1)**: r 20 mm: ±0.05 mm (dimension) = ±0.05 mm (±0.250%)" in shown
+    assert "joint 1**: torque: ±0.200% of the command" in shown
     assert at.query_params["drawing"] == "dimension=±0.05mm; link1.t=IT9"
     default = explore()
     assert [m.value for m in at.metric] != [m.value for m in default.metric]
