@@ -588,7 +588,8 @@ def propagate_arm(
 
     Every parameter is normal, its mean at the centre of its band and σ = half-width /
     ``sigma_level`` (a joint's encoder and backlash errors uniform on their bands, as
-    :mod:`crosslink.propagation` states). "worst-case" is :func:`run_arm_study`; "monte-carlo" N normal samples;
+    :mod:`crosslink.propagation` states). "worst-case" is :func:`run_arm_study`;
+    "monte-carlo" N normal samples;
     "sobol" N scrambled Sobol' points through the normal quantile, as
     :data:`~crosslink.propagation.SOBOL_REPLICATES` scramblings (N a multiple of it, a power of two
     best); "unscented" the 2p + 1 sigma points (α = 1, β = 2, κ = 0); "linear" f(μ) and
