@@ -41,7 +41,7 @@ import numpy as np
 import pandas as pd
 
 from .case import Case
-from .drawing import IT_STEPS_MM, coarsest_class, coarsest_grade
+from .drawing import IT_GRADES, IT_STEPS_MM, coarsest_class, coarsest_grade, it_tolerance
 from .errors import InvalidParameterError, NoSolutionError, check_number, check_progress
 from .model import UncertainArm
 from .propagation import normalise_seed, probability_within
@@ -290,16 +290,31 @@ class Allocation(_Bands):
     scale: float
     seconds: float
     optimiser: str = ""
+    graded: GradeSearch | None = None
 
     def frame(self) -> pd.DataFrame:
-        """One row per parameter (the CSV of ``crosslink allocate``)."""
-        return pd.DataFrame({
+        """One row per parameter (the CSV of ``crosslink allocate``).
+
+        With a grade search (:attr:`graded`), also ``grade`` (the ISO 286-1 grade chosen
+        for each size; "" for the others and for a size finer than IT5), ``grade_allowed``
+        (± [m] of the chosen grade, IT/2; the continuous allocation's for the others),
+        ``grade_cost_share`` and ``p_grades``, ``p_grades_low``, ``p_grades_high``.
+        """
+        out = pd.DataFrame({
             **self._columns(), "epsilon": self.epsilon,
             "target": self.target, "p": self.p, "p_low": self.p_low, "p_high": self.p_high,
             "p_reference": self.p_reference, "p_linear": self.p_linear,
             "cost": self.cost, "reference_cost": self.reference_cost,
             "samples": self.samples, "scale": self.scale, "converged": not self.optimiser,
         })  # fmt: skip
+        g = self.graded
+        if g is not None:
+            size = np.where(self.sizes, np.abs(self.nominal), 1.0)
+            out["grade"] = list(g.grades)
+            out["grade_allowed"] = g.tolerances * size
+            out["grade_cost_share"] = g.shares
+            out["p_grades"], out["p_grades_low"], out["p_grades_high"] = g.p, g.p_low, g.p_high
+        return out
 
     def summary(self) -> str:
         """A paragraph: the bands, the confirmation, and what each widening buys."""
@@ -316,7 +331,106 @@ class Allocation(_Bands):
         if self.scale < 1:
             text += (f" The linear model's allocation was scaled by {self.scale:.4f} to meet "
                      "the target in the full model.")  # fmt: skip
+        g = self.graded
+        if g is not None:
+            pairs = zip(self.names, g.grades, strict=True)
+            chosen = ", ".join(f"{n} {grade}" for n, grade in pairs if grade)
+            met = "meets" if g.p >= self.target else "does NOT meet"
+            text += (f" On ISO 286-1 grades (a discrete search, the others as allocated): "
+                     f"{chosen or 'no size takes a grade from IT5 to IT14'}; the same samples "
+                     f"give P = {g.p:.5f} [{g.p_low:.5f}, {g.p_high:.5f}], {met} the target; "
+                     f"cost {g.cost:.4g}.")  # fmt: skip
         return text + _stopped_short(self.optimiser)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class GradeSearch:
+    """The allocation on ISO 286-1 grades: the coarsest grades that still meet the target.
+
+    Attributes
+    ----------
+    grades : tuple of str
+        The grade of each size parameter (``"IT9"``); "" for a parameter that is not a
+        size, a size over 500 mm, or one whose allowed band is finer than IT5 (those keep
+        the continuous allocation's band).
+    tolerances : numpy.ndarray
+        Each parameter's half-width [fractions of nominal; a joint's own unit]: IT/2 over
+        the size for a graded one.
+    cost : float
+        Σ c_i / t_i of these bands [–].
+    shares : numpy.ndarray
+        Each parameter's share of that cost [–], summing to 1.
+    p, p_low, p_high : float
+        The confirming Monte Carlo's P (the allocation's own samples) and its 95 % interval.
+    steps : int
+        How many single-grade moves the search made (coarser, then back finer if the
+        confirmation asked).
+    """
+
+    grades: tuple[str, ...]
+    tolerances: np.ndarray
+    cost: float
+    shares: np.ndarray
+    p: float
+    p_low: float
+    p_high: float
+    steps: int
+
+
+def _grade_search(
+    names: tuple[str, ...], nominal: np.ndarray, sizes: np.ndarray, t: np.ndarray,
+    c: np.ndarray, target: float, p_lin: Callable[[np.ndarray], float],
+    p_mc: Callable[[np.ndarray], tuple[float, float, float]],
+) -> GradeSearch:  # fmt: skip
+    """The coarsest ISO grades that keep P ≥ ``target``: from the continuous allocation
+    ``t``, every size at the coarsest grade within its band; then, greedily, the one-grade
+    coarsening that saves the most cost while the linear model still meets the target,
+    until none does; then the Monte Carlo confirms, undoing the last moves while it misses.
+    """  # noqa: D205
+    step: dict[int, int] = {}  # parameter → grade
+    t_of: dict[int, list[float]] = {}  # parameter → half-width of each grade [fraction]
+    for k, (x, is_size) in enumerate(zip(nominal, sizes, strict=True)):
+        if not is_size or not 0 < x <= IT_MAX_SIZE:
+            continue
+        t_of[k] = [it_tolerance(float(x), g) / 2 / float(x) for g in IT_GRADES]
+        start = coarsest_grade(float(x), float(t[k] * x))
+        if start is not None:
+            step[k] = start
+    t = t.copy()
+
+    def bands(grades: dict[int, int]) -> np.ndarray:
+        out = t.copy()
+        for k, g in grades.items():
+            out[k] = t_of[k][g - IT_GRADES[0]]
+        return out
+
+    history: list[dict[int, int]] = [dict(step)]
+    while True:
+        current = bands(step)
+        best, saving = None, 0.0
+        for k, g in step.items():
+            if g == IT_GRADES[-1]:
+                continue
+            wider = t_of[k][g + 1 - IT_GRADES[0]]
+            trial = current.copy()
+            trial[k] = wider
+            gain = c[k] / current[k] - c[k] / wider
+            if gain > saving and p_lin(trial) >= target:
+                best, saving = k, gain
+        if best is None:
+            break
+        step = {**step, best: step[best] + 1}
+        history.append(dict(step))
+    moves = len(history) - 1
+    p, lo, hi = p_mc(bands(history[-1]))
+    while p < target and len(history) > 1:  # the full model asks for finer: undo moves
+        history.pop()
+        moves += 1
+        p, lo, hi = p_mc(bands(history[-1]))
+    final = bands(history[-1])
+    costs = c / final
+    grades = tuple(f"IT{history[-1][k]}" if k in history[-1] else "" for k in range(len(names)))
+    return GradeSearch(grades, final, float(costs.sum()), costs / costs.sum(), p, lo, hi, moves)
 
 
 #: Heaviest cost weight accepted [–]: with tolerances down to 1e-5, c/t stays far from
@@ -353,6 +467,7 @@ def allocate_tolerances(
     seed: int | np.random.Generator | None = 0,
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    grades: bool = False,
 ) -> Allocation:
     """:func:`allocate` for the paper's arm: one section in one case (``name`` in tables).
 
@@ -364,7 +479,7 @@ def allocate_tolerances(
     arm = UncertainArm.link(section, case, options_from(options, {}), name)
     return allocate(arm, epsilon, target, weights=weights, min_tolerance=min_tolerance,
                     max_tolerance=max_tolerance, samples=samples, seed=seed,
-                    progress=progress)  # fmt: skip
+                    progress=progress, grades=grades)  # fmt: skip
 
 
 def allocate(
@@ -378,6 +493,7 @@ def allocate(
     samples: int = 100_000,
     seed: int | np.random.Generator | None = 0,
     progress: Callable[[int, int], None] | None = None,
+    grades: bool = False,
 ) -> Allocation:
     """The widest tolerances, by Σ c_i / t_i, such that P(‖e‖ ≤ ε) ≥ ``target``.
 
@@ -402,6 +518,10 @@ def allocate(
         Called as ``progress(done, total)`` after each of the four stages: the linear
         allocation, the confirming Monte Carlo (with the scaling it may need), its final
         run, and the reference bands' run.
+    grades : bool
+        Also search the ISO 286-1 grades (:class:`GradeSearch`, in
+        :attr:`Allocation.graded`): the coarsest grade of each size, confirmed on the same
+        samples (default False).
 
     Raises
     ------
@@ -411,6 +531,9 @@ def allocate(
         If even ``min_tolerance`` everywhere cannot meet the target.
     """
     from scipy.optimize import minimize
+
+    if not isinstance(grades, bool):
+        raise InvalidParameterError("grades", grades, "True or False")
 
     started = time.perf_counter()
     eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
@@ -519,12 +642,15 @@ def allocate(
     report(3)
     p_ref = p_mc(reference)[0]
     report(4)
+    nominal, sizes = _sizes(arm)
+    graded = (_grade_search(names, nominal, sizes, t, c, p_target, p_lin, p_mc) if grades
+              else None)  # fmt: skip
     return Allocation(arm.name, arm.case_name, names, t, reference, c,
-                      float(np.sum(c / t)), float(np.sum(c / reference)), *_sizes(arm),
+                      float(np.sum(c / t)), float(np.sum(c / reference)), nominal, sizes,
                       eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
                       time.perf_counter() - started,
-                      "" if res.success else str(res.message))  # fmt: skip
+                      "" if res.success else str(res.message), graded)  # fmt: skip
 
 
 # -- the other requirement: the worst-case MPD ------------------------------------------------

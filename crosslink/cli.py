@@ -429,6 +429,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--max-mpd", type=_finite, metavar="M",
                    help="the other requirement, instead of --epsilon: the worst-case MPD at "
                         "most M [m], computed with the full model at every step")  # fmt: skip
+    g.add_argument("--grades", action="store_true",
+                   help="also search the ISO 286-1 grades: the coarsest IT grade of each "
+                        "size that still meets the target, confirmed on the same samples "
+                        "(columns grade, grade_allowed, grade_cost_share, p_grades)")  # fmt: skip
     text = ("a design sweep: many drawn designs of each family × cases × tolerance levels, "
             "serial or on Dask, with the Pareto front; one row per design × case × "
             "level")  # fmt: skip
@@ -1322,7 +1326,7 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
     if args.max_mpd is not None:
         defaults = build_parser().parse_args(["allocate", "--max-mpd", "1"])
         for dest, flag in (("target", "--target"), ("confirm_samples", "--confirm-samples"),
-                           ("seed", "--seed")):  # fmt: skip
+                           ("seed", "--seed"), ("grades", "--grades")):  # fmt: skip
             if getattr(args, dest) != getattr(defaults, dest):
                 raise InvalidParameterError(flag, getattr(args, dest), "left out with --max-mpd "
                                             "(the MPD is computed, not sampled)")  # fmt: skip
@@ -1345,7 +1349,8 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
                 a = allocate(arm, args.epsilon, args.target, weights=mine,
                              min_tolerance=args.min_tol, max_tolerance=args.max_tol,
                              samples=args.confirm_samples,
-                             seed=_row_seed(seed, arm.name, arm.case_name, "allocate"))
+                             seed=_row_seed(seed, arm.name, arm.case_name, "allocate"),
+                             grades=args.grades)
         except InvalidParameterError as err:
             head, _, key = err.parameter.partition(".")
             if head == "weights":

@@ -236,11 +236,12 @@ MPD_ALLOCATION_ITERATIONS = 30
 
 
 def allocation_cost(section: Section, case: Case, samples: int | None = None,
-                    options: Any = None) -> Cost:  # fmt: skip
+                    options: Any = None, grades: bool = False) -> Cost:  # fmt: skip
     """The cost of an allocation: by probability with ``samples``, else by the MPD.
 
     By probability (:func:`crosslink.allocate.allocate_tolerances`): the linear model's
-    Jacobian and the confirming Monte Carlo, counted twice (a scaled-down confirmation).
+    Jacobian and the confirming Monte Carlo, counted twice (a scaled-down confirmation),
+    and once more with ``grades`` (the grade search's confirmation).
     By the MPD (:func:`~crosslink.allocate.allocate_for_mpd`): a worst-case study per
     parameter and iteration, :data:`MPD_ALLOCATION_ITERATIONS` iterations.
     """
@@ -248,7 +249,7 @@ def allocation_cost(section: Section, case: Case, samples: int | None = None,
     if samples is None:
         return designs_cost(section, case, 1, MPD_ALLOCATION_ITERATIONS * (d + 1), options)
     confirm = method_cost(section, case, "monte-carlo", int(samples), options)
-    return method_cost(section, case, "linear", 2, options) + _times(confirm, 2)
+    return method_cost(section, case, "linear", 2, options) + _times(confirm, 2 + grades)
 
 
 def _solver(options: Any) -> SolverOptions:
@@ -394,20 +395,20 @@ def arm_sobol_cost(arm: Any, samples: int, control: str = "tangent",
 
 
 def arm_allocation_cost(arm: Any, samples: int | None = None,
-                        evaluations: int | None = None) -> Cost:  # fmt: skip
-    """The cost of an allocation of any arm (as :func:`allocation_cost`).
+                        evaluations: int | None = None, grades: bool = False) -> Cost:  # fmt: skip
+    """The cost of an allocation of any arm (as :func:`allocation_cost`, ``grades`` too).
 
     By probability (:func:`crosslink.allocate.allocate`) with ``samples``, else by the MPD
     (:func:`~crosslink.allocate.allocate_mpd`); ``evaluations`` as :func:`arm_sobol_cost`.
     """
     if arm.runs is not None:
-        return allocation_cost(arm.runs.section, arm.runs.case, samples, arm.options)
+        return allocation_cost(arm.runs.section, arm.runs.case, samples, arm.options, grades)
     d = len(arm.names)
     e = probe_evaluations(arm) if evaluations is None else evaluations
     if samples is None:  # a worst-case study per parameter and iteration
         return arm_batch_cost(arm, 2**d, MPD_ALLOCATION_ITERATIONS * (d + 1), evaluations=e)
     jacobian = arm_batch_cost(arm, d, 1, COMPLEX_RUN_WEIGHT, e)
-    return jacobian + arm_batch_cost(arm, int(samples), 2, evaluations=e)
+    return jacobian + arm_batch_cost(arm, int(samples), 2 + grades, evaluations=e)
 
 
 def arm_designs_cost(arm: Any, designs: int, batches: int = 1,

@@ -668,6 +668,12 @@ def allocate_tab(ctx: Context) -> None:
             placeholder=("e.g. link_length=5, torque_error=2" if ctx.arm is None
                          else "e.g. link1.length=5, joint1.torque=2"),
         )  # fmt: skip
+        grades = st.checkbox(
+            "Search the ISO 286-1 grades too (by probability)", False,
+            key="design_alloc_grades",
+            help="The coarsest IT grade of each size that still meets the target, from the "
+                 "allocation; confirmed by Monte Carlo on the same samples (one more "
+                 "run).")  # fmt: skip
         go = st.form_submit_button("Allocate the tolerances", disabled=_busy(),
                                    icon=":material/play_arrow:")  # fmt: skip
     if go and name in ctx.sections:
@@ -693,7 +699,7 @@ def allocate_tab(ctx: Context) -> None:
                 label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
                 job = jobs.Job("allocate", label, allocate.allocate,
                                (model, eps / MM, float(target)),
-                               {**common, "samples": int(samples)},
+                               {**common, "samples": int(samples), "grades": bool(grades)},
                                inputs=(ctx.key(name), label, name))  # fmt: skip
             try:
                 evaluations = _probe(model)
@@ -702,7 +708,8 @@ def allocate_tab(ctx: Context) -> None:
                 return
 
             def allocation_cost(n: int | None) -> crosslink.cost.Cost:
-                return crosslink.cost.arm_allocation_cost(model, n, evaluations)
+                return crosslink.cost.arm_allocation_cost(model, n, evaluations,
+                                                          grades and not mpd)  # fmt: skip
 
             _start(job, allocation_cost(None if mpd else int(samples)),
                    _advice("confirming samples", () if mpd else CONFIRM_SAMPLES,
@@ -714,13 +721,21 @@ def allocate_tab(ctx: Context) -> None:
     st.markdown(plain.markdown(views.in_mm(result.summary())))
     style.chart(st, allocation_figure(result), "fig_design_allocation")
     drawn = result.drawn()
-    views.numbers_table(pd.DataFrame({
+    table = pd.DataFrame({
         "parameter": list(result.names), "allocated ± [%]": result.tolerances * 100,
         "reference ± [%]": result.reference * 100, "times wider [–]": result.widening,
         "nominal [mm]": np.where(result.sizes, result.nominal * 1e3, np.nan),
-        "allowed ± [mm]": drawn["allowed"] * 1e3, "coarsest IT grade": drawn["it_grade"],
-        "ISO 2768 class": drawn["iso2768"], "cost weight cᵢ [–]": result.weights,
-    }), "design_alloc_table")  # fmt: skip
+        "allowed ± [mm]": np.where(result.sizes, drawn["allowed"] * 1e3, np.nan),
+        "coarsest IT grade": drawn["it_grade"], "ISO 2768 class": drawn["iso2768"],
+        "cost weight cᵢ [–]": result.weights,
+    })  # fmt: skip
+    graded = getattr(result, "graded", None)
+    if graded is not None:
+        table["searched grade"] = list(graded.grades)
+        table["grade's ± [mm]"] = np.where(result.sizes, graded.tolerances * result.nominal
+                                           * 1e3, np.nan)  # fmt: skip
+        table["share of the cost [%]"] = graded.shares * 100
+    views.numbers_table(table, "design_alloc_table")
     st.caption("The grade and the class are the coarsest whose band (±IT/2; ± the class's "
                "deviation) stays within the allowed ±, read off this allocation; its "
                "confirmation above is for the allowed bands, which are at least as "

@@ -411,7 +411,7 @@ def _band_table(box: Any, inputs: Inputs, v: dict[str, Any]) -> None:
         return
     links = _band_links(options, inputs.sections, inputs.arm, v)
     joints = 1 if inputs.arm is None else inputs.arm.n
-    groups: dict[tuple[object, object], list[str]] = {}
+    groups: dict[str, list[str]] = {}
     for r in band_rows(options, links, joints):
         low, high = cast(float, r["lower_fraction"]), cast(float, r["upper_fraction"])
         share = f"±{high:.3%}" if low == -high else f"{high:+.3%}/{low:+.3%}"

@@ -358,3 +358,43 @@ def test_an_allocation_reads_in_mm_and_in_grades():
     frame = a.frame()
     assert list(frame["it_grade"]) == list(drawn["it_grade"])
     assert "IT" in a.summary() and " mm" in a.summary()
+
+
+def test_a_grade_search_takes_each_size_to_an_iso_grade_that_still_meets_the_target():
+    from crosslink.allocate import allocate_tolerances
+    from crosslink.drawing import it_tolerance
+
+    section = crosslink.PAPER_SECTIONS["hollow_rectangle"]
+    a = allocate_tolerances(section, crosslink.PAPER_CASES[1], epsilon=0.006, samples=20_000,
+                            grades=True)  # fmt: skip
+    g = a.graded
+    assert g is not None
+    drawn = a.drawn()
+    nominal = {**section.dimensions, "link_length": 0.5}
+    for k, name in enumerate(a.names):
+        if name not in nominal:  # the torque error keeps its allocated band
+            assert g.grades[k] == "" and g.tolerances[k] == a.tolerances[k]
+            continue
+        grade = int(g.grades[k].removeprefix("IT"))
+        x = nominal[name]
+        assert g.tolerances[k] == it_tolerance(x, grade) / 2 / x  # the grade's own band
+        start = drawn["it_grade"][k]
+        assert grade >= int(start.removeprefix("IT"))  # from the coarsest within, coarser
+    assert g.p >= a.target  # confirmed on the allocation's own samples
+    assert g.cost == pytest.approx(float(np.sum(a.weights / g.tolerances)), rel=1e-12)
+    assert g.shares.sum() == pytest.approx(1.0, rel=1e-12)
+    frame = a.frame()
+    assert list(frame["grade"]) == list(g.grades)
+    assert "On ISO 286-1 grades" in a.summary()
+
+
+def test_the_command_line_searches_grades_and_refuses_them_with_an_mpd(tmp_path, capsys):
+    out = tmp_path / "a.csv"
+    args = ["allocate", "--sections", "solid_circle", "--cases", "1", "--epsilon", "0.006",
+            "--confirm-samples", "5000", "--grades", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    frame = pd.read_csv(out, keep_default_na=False)
+    assert {"grade", "grade_allowed", "grade_cost_share", "p_grades"} <= set(frame.columns)
+    assert frame.set_index("parameter").loc["r", "grade"].startswith("IT")
+    assert main(["allocate", "--cases", "1", "--max-mpd", "1e-4", "--grades"]) == 2
+    assert "--grades = True is invalid: must be left out with --max-mpd" in capsys.readouterr().err
