@@ -509,7 +509,8 @@ def allocate(
     weights : mapping, optional
         c_i by parameter name (default 1 each).
     min_tolerance, max_tolerance : float
-        Bounds of every allocated half-width [fractions] (default 1e-5 and 0.05).
+        Bounds of every allocated half-width [fractions; a joint's angle errors in rad]
+        (default 1e-5 and 0.05).
     samples : int
         The confirming Monte Carlo's samples (1000 to :data:`MAX_CONFIRM_SAMPLES`).
     seed : int, Generator or None

@@ -76,7 +76,7 @@ from .propagation import (
     propagate,
 )
 from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
-from .study import StudyOptions, StudyResult, run_study
+from .study import StudyOptions, StudyResult, check_drawing, run_study
 from .sweep import end_progress, pareto_front, print_progress, sweep_designs
 from .tasks import connected
 from .uncertainty import Band, JointErrors, Tolerances
@@ -840,6 +840,7 @@ def _row_seed(seed: int | None, *names: str) -> np.random.Generator | None:
 def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
     """One row per section × case × method (``study --method ...``)."""
     sections, cases, options = _sections(args), _cases(args), _study_options(args)
+    check_drawing(options, sections.values())  # each key names a parameter of some section
     _named(normalise_seed, {"seed": "--seed"}, args.seed)  # validate it once
     rows = []
     for case_name, case in cases.items():
@@ -1250,6 +1251,7 @@ def _report_sweep(args: argparse.Namespace) -> int:
 def _link_models(sections: Mapping[str, Section], cases: Mapping[str, Case],
                  options: StudyOptions) -> list[UncertainArm]:  # fmt: skip
     """The paper's arm of every section × case, case by case (as the study's rows)."""
+    check_drawing(options, sections.values())  # each key names a parameter of some section
     return [UncertainArm.link(section, case, options, name, case_name)
             for case_name, case in cases.items() for name, section in sections.items()]  # fmt: skip
 

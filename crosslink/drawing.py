@@ -33,7 +33,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-from decimal import Decimal
+from decimal import Decimal, DecimalException
 
 from .errors import InvalidParameterError, check_number
 
@@ -141,6 +141,9 @@ def it_tolerance(size: float, grade: int) -> float:
         raise InvalidParameterError("grade", grade, f"an ISO 286-1 grade IT{IT_GRADES[0]} to "
                                     f"IT{IT_GRADES[-1]}")  # fmt: skip
     k = _it_step(size, "size")
+    if grade >= 14 and size <= 1e-3:
+        raise InvalidParameterError("grade", f"IT{grade}", "IT5 to IT13 for a size up to 1 mm "
+                                    "(ISO 286-1 does not use IT14–IT18 there)")  # fmt: skip
     return _IT_TABLE_UM[grade][k] * 1e-6
 
 
@@ -217,7 +220,8 @@ class Spec:
                 raise InvalidParameterError("fraction", (self.lower, self.upper),
                                             "deviations within ±100 % of nominal")  # fmt: skip
         if self.kind == "grade":
-            if self.grade not in IT_GRADES:
+            if isinstance(self.grade, bool) or not isinstance(self.grade, int) or (
+                    self.grade not in IT_GRADES):  # fmt: skip
                 raise InvalidParameterError("grade", self.grade, "an ISO 286-1 grade IT5 to IT14")
             if self.position not in ("js", "h", "H"):
                 raise InvalidParameterError("position", self.position,
@@ -259,19 +263,22 @@ class Spec:
         return low / nominal, high / nominal
 
 
-_NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
+_NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?"
 #: Each unit in m (or, for %, in fractions), exact, so "0.1 %" reads as the double nearest
 #: 0.001, as Band(-0.001, 0.001) does.
 _UNITS = {"%": Decimal("1e-2"), "mm": Decimal("1e-3"), "um": Decimal("1e-6"),
           "µm": Decimal("1e-6"), "μm": Decimal("1e-6")}  # fmt: skip
-_AMOUNT = re.compile(rf"^(?:±|\+-|\+/-)?\s*({_NUMBER})\s*(%|mm|um|µm|μm)$")
+_AMOUNT = re.compile(rf"^(±|\+-|\+/-)?\s*({_NUMBER})\s*(%|mm|um|µm|μm)$")
 _PAIR = re.compile(rf"^({_NUMBER})\s*(%|mm|um|µm|μm)?\s*/\s*({_NUMBER})\s*(%|mm|um|µm|μm)$")
 _GRADE = re.compile(r"^(IT|it|js|JS|h|H)\s*(\d{1,2})$")
-_GENERAL = re.compile(r"^(?:ISO\s*)?2768\s*-?\s*([fmcvFMCV])$", re.IGNORECASE)
+#: ISO 2768-1's class, with ISO 2768-2's geometric class after it if given ("2768-mK"): the
+#: geometric tolerances (straightness, flatness, ...) are not modelled, so that is ignored.
+_GENERAL = re.compile(r"^(?:ISO\s*)?2768\s*-?\s*([fmcvFMCV])\s*[HKLhkl]?$", re.IGNORECASE)
 #: What :func:`parse_spec` accepts, in words (for error messages and help texts).
 SPEC_FORMS = ("a tolerance with its unit — ±0.1 %, +0.2/-0.1 %, ±0.05 mm, +0.05/-0.02 mm, "
-              "±20 µm — an ISO 286-1 grade IT5–IT14 (IT7 or js7: ±IT/2; h7: −IT/0; H7: 0/+IT) "
-              "or an ISO 2768-1 class (2768-f, 2768-m, 2768-c, 2768-v)")  # fmt: skip
+              "+0.05 mm (one-sided: +0.05/0), ±20 µm — an ISO 286-1 grade IT5–IT14 (IT7 or "
+              "js7: ±IT/2; h7: −IT/0; H7: 0/+IT) or an ISO 2768-1 class (2768-f, 2768-m, "
+              "2768-c, 2768-v)")  # fmt: skip
 
 
 def parse_spec(text: object, parameter: str = "tolerance") -> Spec:
@@ -287,11 +294,13 @@ def parse_spec(text: object, parameter: str = "tolerance") -> Spec:
     s = text.strip().replace("−", "-").replace("–", "-")
     try:
         if m := _AMOUNT.match(s):
-            value = float(Decimal(m[1]) * _UNITS[m[2]])
+            value = float(Decimal(m[2]) * _UNITS[m[3]])
+            kind = "fraction" if m[3] == "%" else "absolute"
+            if m[1] is None and m[2][0] in "+-":  # one deviation as a drawing writes it
+                return Spec(kind, min(value, 0.0), max(value, 0.0))
             if value < 0:
                 raise InvalidParameterError(parameter, text, "a width ≥ 0 (the sign goes in "
                                             "front of each deviation: +0.05/-0.02 mm)")  # fmt: skip
-            kind = "fraction" if m[2] == "%" else "absolute"
             return Spec(kind, -value, value)
         if m := _PAIR.match(s):
             unit_a, unit_b = m[2] or m[4], m[4]
@@ -310,11 +319,14 @@ def parse_spec(text: object, parameter: str = "tolerance") -> Spec:
         if err.parameter == parameter:
             raise
         raise InvalidParameterError(parameter, text, err.valid) from None
-    raise InvalidParameterError(parameter, text, SPEC_FORMS)
+    except DecimalException:  # an exponent too large even for Decimal
+        raise InvalidParameterError(parameter, text, "a finite deviation") from None
+    hint = "Write decimals with a point: 0.05, not 0,05." if re.search(r"\d,\d", s) else ""
+    raise InvalidParameterError(parameter, text, SPEC_FORMS, hint)
 
 
 def _number(x: float) -> str:
-    return f"{x:.6g}"
+    return f"{x:.12g}"  # a design file reads it back to the band, not to 6 digits of it
 
 
 def format_spec(spec: Spec) -> str:
@@ -336,7 +348,7 @@ def _format(spec: Spec) -> str:
     low, high = spec.lower * scale, spec.upper * scale
     if math.isclose(-low, high, rel_tol=1e-12, abs_tol=0.0) or low == high == 0:
         return f"±{_number(high)} {unit}"
-    return f"{high:+.6g}/{low:+.6g} {unit}"
+    return f"{high:+.12g}/{low:+.12g} {unit}"
 
 
 def coarsest_grade(size: float, deviation: float) -> int | None:
@@ -354,7 +366,8 @@ def coarsest_grade(size: float, deviation: float) -> int | None:
     int or None
         5 to 14, or None when even IT5 is wider than allowed.
     """
-    fits = [g for g in IT_GRADES if it_tolerance(size, g) / 2 <= deviation * (1 + 1e-12)]
+    usable = [g for g in IT_GRADES if g < 14 or size > 1e-3]
+    fits = [g for g in usable if it_tolerance(size, g) / 2 <= deviation * (1 + 1e-12)]
     return max(fits) if fits else None
 
 

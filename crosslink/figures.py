@@ -26,6 +26,7 @@ from .multilink import ArmHistory, ArmMethodResult, ArmResult
 from .planar import tip_position as planar_tip
 from .sections import SECTION_TYPES, Section
 from .study import CaseResult, RunHistory
+from .uncertainty import JOINT_ERRORS
 
 __all__ = [
     "COLOURS",
@@ -1129,16 +1130,19 @@ def allocation_figure(allocation: Any) -> go.Figure:
         requirement = f"worst-case MPD ≤ {allocation.max_mpd * MM:.4g} mm"
     else:
         requirement = f"P(‖e‖ ≤ {allocation.epsilon * MM:g} mm) ≥ {allocation.target:g}"
-    names = list(allocation.names)
-    every = np.concatenate([allocation.reference, allocation.tolerances])
+    # a joint's angle errors are in rad, not fractions of a size: the table has them (arcsec)
+    keep = np.array([n.partition(".")[2] not in JOINT_ERRORS for n in allocation.names])
+    names = [n for n, k in zip(allocation.names, keep, strict=True) if k]
+    reference, tolerances = allocation.reference[keep], allocation.tolerances[keep]
+    every = np.concatenate([reference, tolerances])
     log = bool(every.min() > 0 and every.max() / every.min() > LOG_SPAN)
     fig = go.Figure([
-        go.Bar(x=names, y=allocation.reference * 100, name="reference (the paper's bands)",
+        go.Bar(x=names, y=reference * 100, name="reference (the paper's bands)",
                marker={"color": NEUTRAL},
                hovertemplate="%{x}: ±%{y:.4g} % (reference)<extra></extra>"),
-        go.Bar(x=names, y=allocation.tolerances * 100, name="allocated",
+        go.Bar(x=names, y=tolerances * 100, name="allocated",
                marker={"color": "#009E73"},
-               text=[f"×{w:.3g}" for w in allocation.widening], textposition="outside",
+               text=[f"×{w:.3g}" for w in allocation.widening[keep]], textposition="outside",
                # a readable size, not shrunk to the bar's width (a phone's bars are narrow)
                constraintext="none", cliponaxis=False, textfont={"size": 11},
                hovertemplate="%{x}: ±%{y:.4g} % (allocated, %{text})<extra></extra>"),

@@ -83,27 +83,30 @@ PLANAR_OUTPUTS = ("distance", "error_x", "error_y")
 _STEP = 1e-20
 
 
-def arm_parameter_names(arm: planar.PlanarArm, options: StudyOptions | None = None
-                        ) -> tuple[str, ...]:  # fmt: skip
+def arm_parameter_names(arm: planar.PlanarArm, options: StudyOptions) -> tuple[str, ...]:
     """The uncertain parameters of a planar arm, by name.
 
     Each link's dimensions, the lengths, the joints' torque errors, then the joints' own
     angle errors that ``options`` gives them (:class:`~crosslink.JointErrors`): ``link1.r``,
     …, ``link1.length``, …, ``joint1.torque``, …, ``joint1.offset``, ….
     """
+    joint = [name for name, _, _ in options.tolerances.joint_bands(arm.n)]
+    return (*_link_names(arm), *joint)
+
+
+def _link_names(arm: planar.PlanarArm) -> tuple[str, ...]:
+    """:func:`arm_parameter_names` before the joints' angle errors."""
     names = [f"link{k}.{d}" for k, link in enumerate(arm.links, 1)
              for d in link.section.dimension_names()]  # fmt: skip
     names += [f"link{k}.length" for k in range(1, arm.n + 1)]
     names += [f"joint{k}.torque" for k in range(1, arm.n + 1)]
-    if options is not None:
-        names += [name for name, _, _ in options.tolerances.joint_bands(arm.n)]
     return tuple(names)
 
 
-def arm_nominal(arm: planar.PlanarArm, options: StudyOptions | None = None) -> np.ndarray:
+def arm_nominal(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
     """The nominal values of :func:`arm_parameter_names` [m; the torque and joint errors 0]."""
     dims = [v for link in arm.links for v in link.section.dimensions.values()]
-    joint = [] if options is None else options.tolerances.joint_bands(arm.n)
+    joint = options.tolerances.joint_bands(arm.n)
     return np.array([*dims, *(link.length for link in arm.links),
                      *([0.0] * (arm.n + len(joint)))])  # fmt: skip
 
@@ -129,7 +132,7 @@ def _absolute(names: Sequence[str]) -> np.ndarray:
 def _uniform(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
     """Which of :func:`arm_parameter_names` are uniform (encoder and backlash errors)."""
     joint = options.tolerances.joint_bands(arm.n)
-    n = len(arm_parameter_names(arm))
+    n = len(_link_names(arm))
     return np.array([False] * n + [u for _, _, u in joint], dtype=bool)
 
 
@@ -464,12 +467,17 @@ class UncertainArm:
         quantile) to the uniform. ``widen`` multiplies every spread (σ and h) [–].
         """
         mean, sigma = self.distribution()
-        spread = sigma * widen
+        return mean + sigma * widen * self.standardised(z)
+
+    def standardised(self, z: np.ndarray) -> np.ndarray:
+        """Standard normal draws as each parameter's deviation in σ: z itself for a normal
+        parameter, √3 (2 Φ(z) − 1) for a uniform one (linear in its value, as the validity
+        test's levels must be).
+        """  # noqa: D205
         uniform = self.uniforms
         if not uniform.any():
-            return mean + spread * z
-        u = np.where(uniform, math.sqrt(3) * (2 * ndtr(z) - 1), z)  # h = √3 σ
-        return mean + spread * u
+            return z
+        return np.where(uniform, math.sqrt(3) * (2 * ndtr(z) - 1), z)  # h = √3 σ
 
     def corners(self) -> tuple[np.ndarray, np.ndarray]:
         """The worst-case design: every run's coded levels (±1) and values."""

@@ -632,7 +632,9 @@ def propagate_arm(
     # z and points: both None ("linear") or neither
     validity = None
     if points is not None:  # with its draws and joint angles
-        validity = model.validity(cast(np.ndarray, z), points, cast(np.ndarray, joints))
+        draws = cast(np.ndarray, z)
+        levels = model.standardised(draws) if method in ("monte-carlo", "sobol") else draws
+        validity = model.validity(levels, points, cast(np.ndarray, joints))
     notes = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None and (
         noise := noise_warning(measures, std_error, len(cast(np.ndarray, points)))

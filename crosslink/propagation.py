@@ -384,7 +384,8 @@ def propagate(
     if points is not None:
         assert z is not None  # every method with points has their draws and end angles
         assert angles is not None
-        validity = arm.validity(z, points, angles)
+        levels = arm.standardised(z) if method in ("monte-carlo", "sobol") else z
+        validity = arm.validity(levels, points, angles)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None:  # a sampling method's: it has points
         warnings_.append(noise_warning(measures, std_error, len(cast(np.ndarray, points))))

@@ -117,13 +117,17 @@ class JointErrors:
         Dead band of the joint's gear [rad] (default 0: none): the output rests anywhere
         within it, a uniform error within ±backlash/2 (which flank the load presses
         against is not modelled). At most 10°.
+    scale : float
+        Every band above times this [–] (default 1; a sweep's tolerance level), in (0, 100].
     """
 
     offset: float = 0.0
     counts: int = 0
     backlash: float = 0.0
+    scale: float = 1.0
 
     def __post_init__(self) -> None:
+        check_number("joint.scale", self.scale, low=0.0, high=100.0)
         for name in ("offset", "backlash"):
             value = check_number(f"joint.{name}", getattr(self, name), low=0.0,
                                  high=MAX_JOINT_ANGLE, low_open=False, unit="rad")  # fmt: skip
@@ -139,13 +143,15 @@ class JointErrors:
     def bands(self) -> list[tuple[str, Band, bool]]:
         """(error, band [rad], uniform) of each error the joint has (:data:`JOINT_ERRORS`)."""
         out = []
+        k = self.scale
         if self.offset > 0:
-            out.append(("offset", Band(-self.offset, self.offset), False))
+            out.append(("offset", Band(-self.offset * k, self.offset * k), False))
         if self.counts:
-            q = math.pi / self.counts
+            q = math.pi / self.counts * k
             out.append(("encoder", Band(-q, q), True))
         if self.backlash > 0:
-            out.append(("backlash", Band(-self.backlash / 2, self.backlash / 2), True))
+            half = self.backlash / 2 * k
+            out.append(("backlash", Band(-half, half), True))
         return out
 
 
@@ -249,8 +255,9 @@ class Tolerances:
             return getattr(self, kind)
         key, spec = entry
         if kind == "torque" and not spec.relative:
-            raise InvalidParameterError(key, format_spec(spec), "a fraction of the command "
-                                        "(e.g. ±0.2 %): a torque error has no size")  # fmt: skip
+            raise InvalidParameterError(f"tolerance {key}", format_spec(spec), "a fraction of "
+                                        "the command (e.g. ±0.2 %): a torque error has no "
+                                        "size")  # fmt: skip
         where = f"{key} (a size of {nominal * 1e3:.6g} mm)" if kind != "torque" else key
         try:
             low, high = spec.fractions(nominal)
@@ -332,7 +339,8 @@ class Tolerances:
                                                       "youngs_modulus")}  # fmt: skip
         drawing = tuple((k, dataclasses.replace(v, scale=v.scale * level))
                         for k, v in self.drawing)  # fmt: skip
-        return dataclasses.replace(self, **bands, drawing=drawing)
+        joints = tuple(dataclasses.replace(j, scale=j.scale * level) for j in self.joints)
+        return dataclasses.replace(self, **bands, drawing=drawing, joints=joints)
 
     def sigma(self, band: Band) -> float:
         """Standard deviation of a parameter with this band [fraction of nominal]."""
@@ -373,7 +381,8 @@ def drawing_from_text(text: str) -> tuple[tuple[str, Spec], ...]:
     if not isinstance(text, str) or len(text) > 2000:
         raise InvalidParameterError("tolerances", text, "text of at most 2000 characters")
     pairs = []
-    for item in re.split(r"[;,\n]", text):
+    # a comma separates entries only before the next KEY=, so that 0,05 stays one number
+    for item in re.split(r"[;\n]|,(?=\s*[A-Za-z_][\w.]*\s*=)", text):
         if not item.strip():
             continue
         key, sep, tol = item.partition("=")
@@ -408,7 +417,8 @@ def _drawing(given: object) -> tuple[tuple[str, Spec], ...]:
         if not isinstance(key, str) or not _KEY.match(key) or key == "youngs_modulus":
             raise InvalidParameterError("tolerance key", key, DRAWING_KEYS)
         if key in out:
-            raise InvalidParameterError(f"tolerance {key}", spec, "given once")
+            shown = format_spec(spec) if isinstance(spec, Spec) else spec
+            raise InvalidParameterError(f"tolerance {key}", shown, "given once")
         out[key] = spec if isinstance(spec, Spec) else parse_spec(spec, f"tolerance {key}")
     return tuple(sorted(out.items()))
 

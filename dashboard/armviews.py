@@ -74,7 +74,7 @@ def corners(inputs: Inputs, section: crosslink.Section) -> int:
     assert arm is not None
     assert case is not None
     assert options is not None
-    return 2 ** len(arm_parameter_names(arm.arm(section, case, options)))
+    return 2 ** len(arm_parameter_names(arm.arm(section, case, options), options))
 
 
 def affordable(inputs: Inputs, runs: int, batches: int = 1, what: str = "") -> None:
@@ -205,7 +205,7 @@ def method_results(inputs: Inputs, name: str, methods: list, samples: int, seed:
     assert case is not None
     assert options is not None
     section = inputs.sections[name]
-    p = len(arm_parameter_names(arm.arm(section, case, options)))
+    p = len(arm_parameter_names(arm.arm(section, case, options), options))
     # each method is one batch: the worst case its 2^p corners, the unscented 2p + 1 sigma
     # points, the first-order p complex-step runs (about 4 real ones each) and one
     sizes = {"worst-case": 2**p, "unscented": 2 * p + 1, "linear": 4 * p + 1}

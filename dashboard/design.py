@@ -36,6 +36,7 @@ from crosslink.model import UncertainArm
 from crosslink.presets import example_section
 from crosslink.sections import SECTION_TYPES, Polygon
 from crosslink.study import resolve_cases
+from crosslink.uncertainty import JOINT_ERRORS
 
 from . import custom, jobs, sessions, style, views
 from . import params as P
@@ -721,9 +722,13 @@ def allocate_tab(ctx: Context) -> None:
     st.markdown(plain.markdown(views.in_mm(result.summary())))
     style.chart(st, allocation_figure(result), "fig_design_allocation")
     drawn = result.drawn()
+    angle = np.array([n.partition(".")[2] in JOINT_ERRORS for n in result.names])
     table = pd.DataFrame({
-        "parameter": list(result.names), "allocated ± [%]": result.tolerances * 100,
-        "reference ± [%]": result.reference * 100, "times wider [–]": result.widening,
+        "parameter": list(result.names),
+        "allocated ± [%]": np.where(angle, np.nan, result.tolerances * 100),
+        "reference ± [%]": np.where(angle, np.nan, result.reference * 100),
+        "allocated ± [arcsec]": np.where(angle, np.degrees(result.tolerances) * 3600, np.nan),
+        "times wider [–]": result.widening,
         "nominal [mm]": np.where(result.sizes, result.nominal * 1e3, np.nan),
         "allowed ± [mm]": np.where(result.sizes, drawn["allowed"] * 1e3, np.nan),
         "coarsest IT grade": drawn["it_grade"], "ISO 2768 class": drawn["iso2768"],

@@ -224,7 +224,7 @@ def _arm_report_refusal(arm: ArmInputs, sections: dict[str, crosslink.Section],
         evaluations = compute.arm_probe(arm, first, case, options, limit)
     except crosslink.CrosslinkError:
         return ""  # the page says why the arm cannot run
-    runs = sum(2 ** len(arm_parameter_names(arm.arm(s, case, options)))
+    runs = sum(2 ** len(arm_parameter_names(arm.arm(s, case, options), options))
                for s in sections.values())  # fmt: skip
     if evaluations is not None:
         cost = crosslink.cost.arm_batch_cost(arm.model(first, case, options), runs,

@@ -233,7 +233,7 @@ def test_each_link_of_an_arm_takes_its_own_band():
     tol = crosslink.Tolerances(drawing={"link2.length": "±0.2 mm", "link1.r": "IT7",
                                         "joint2.torque": "±1 %"})  # fmt: skip
     opts = crosslink.StudyOptions(tolerances=tol)
-    bands = dict(zip(arm_parameter_names(arm), arm_bands(arm, opts), strict=True))
+    bands = dict(zip(arm_parameter_names(arm, opts), arm_bands(arm, opts), strict=True))
     assert bands["link2.length"].upper == pytest.approx(0.2e-3 / 0.4)
     assert bands["link1.length"] == tol.length
     assert bands["link1.r"].upper == pytest.approx(10.5e-6 / 0.02)  # IT7 at 20 mm: 21 µm
@@ -398,3 +398,58 @@ def test_the_command_line_searches_grades_and_refuses_them_with_an_mpd(tmp_path,
     assert frame.set_index("parameter").loc["r", "grade"].startswith("IT")
     assert main(["allocate", "--cases", "1", "--max-mpd", "1e-4", "--grades"]) == 2
     assert "--grades = True is invalid: must be left out with --max-mpd" in capsys.readouterr().err
+
+
+# --- regressions from the review of this change -------------------------------------------
+
+
+@pytest.mark.parametrize("text", ["±1e9999999999 mm", "1e99999 mm", "+1e99999/-1 mm",
+                                  "±1e999 mm"])  # fmt: skip
+def test_a_huge_exponent_is_refused_not_a_traceback(text, capsys):
+    with pytest.raises(InvalidParameterError, match=r"^t = .* is invalid"):
+        parse_spec(text, "t")
+    assert main(["study", "--cases", "1", "--tol", f"t={text}"]) == 2
+    assert "Traceback" not in capsys.readouterr().err
+    from dashboard import params as P
+
+    values, [note], kept = P.settings_from_url({"drawing": [f"t={text}"]})
+    assert "drawing" not in kept and values["drawing"] == "" and "is not valid here" in note
+
+
+@pytest.mark.parametrize(("text", "band"), [("+0.05 mm", (0.0, 5e-5)),
+                                            ("-0.02 mm", (-2e-5, 0.0)),
+                                            ("0.05 mm", (-5e-5, 5e-5))])  # fmt: skip
+def test_a_signed_single_deviation_is_one_sided_as_a_drawing_writes_it(text, band):
+    spec = parse_spec(text)
+    assert (spec.lower, spec.upper) == pytest.approx(band)
+    assert parse_spec(format_spec(spec)) == spec
+
+
+def test_keys_that_name_no_parameter_are_refused_by_every_command(capsys):
+    for args in (["study", "--method", "linear", "--sections", "hollow_circle", "--cases", "1",
+                  "--tol", "tt=IT7"],
+                 ["allocate", "--cases", "1", "--epsilon", "0.006", "--tol", "link2.t=IT7"],
+                 ["sobol", "--cases", "1", "--tol", "link2.t=IT7"]):  # fmt: skip
+        assert main(args) == 2
+        assert "must be given for a parameter of the study" in capsys.readouterr().err
+
+
+def test_small_faults_the_review_found():
+    with pytest.raises(InvalidParameterError, match=r"tolerance t = 'IT8' is invalid: must "
+                       r"be given once"):  # fmt: skip
+        crosslink.Tolerances(drawing=[("t", "IT7"), ("t", parse_spec("IT8"))])
+    tol = crosslink.Tolerances(drawing={"torque": "±1 mm"})
+    with pytest.raises(InvalidParameterError, match=r"^tolerance torque = '±1 mm'"):
+        tol.band_for("torque", "torque", 0.0, 1)
+    with pytest.raises(InvalidParameterError, match="IT5 to IT13 for a size up to 1 mm"):
+        parse_spec("IT14").deviations(0.8e-3)
+    from crosslink.drawing import coarsest_grade
+
+    assert coarsest_grade(0.8e-3, 1.0) == 13
+    assert parse_spec("2768-mK") == parse_spec("ISO 2768-m")
+    with pytest.raises(InvalidParameterError, match="Write decimals with a point"):
+        parse_spec("±0,05 mm")
+    spec = parse_spec("±0.1234567 mm")
+    assert parse_spec(format_spec(spec)) == spec  # 12 digits, not 6
+    with pytest.raises(InvalidParameterError, match="grade"):
+        Spec("grade", grade=7.0)

@@ -222,3 +222,42 @@ def test_the_one_link_example_answers_how_loose_in_mm_and_grades(tmp_path):
         assert float(rect.loc[dim, "allowed"]) == pytest.approx(
             float(rect.loc[dim, "tolerance"]) * float(rect.loc[dim, "nominal"]), rel=1e-12)
     assert {"joint1.offset", "joint1.encoder", "joint1.backlash"} <= set(rect.index)
+
+
+# --- regressions from the review of this change -------------------------------------------
+
+
+def test_a_dominant_uniform_error_does_not_read_as_non_linear_in_monte_carlo():
+    # fitted in z, a uniform error (√3(2Φ(z) − 1)) left up to 4.5 % of the variance
+    # unexplained and raised the ellipse warning; fitted in its own deviation it is linear
+    from crosslink.propagation import propagate
+
+    tol = crosslink.Tolerances(joints=(JointErrors(backlash=math.radians(1.0)),))
+    r = propagate(crosslink.PAPER_SECTIONS["solid_circle"], crosslink.PAPER_CASES[3],
+                  "monte-carlo", 4096, 1, crosslink.StudyOptions(tolerances=tol))  # fmt: skip
+    assert r.validity.nonlinearity < 1e-3
+    assert not r.validity.warning
+
+
+def test_the_dashboard_counts_the_joints_errors_in_its_runs():
+    from dashboard import params as P
+    from dashboard.armviews import corners
+    from dashboard.sidebar import build
+
+    query = {"links": ["2"], "j_off": ["10"], "enc": ["4096"], "backlash": ["1"]}
+    inputs, _ = build(P.settings_from_url(query)[0])
+    section = crosslink.PAPER_SECTIONS["solid_circle"]
+    # 1 + 4 dimensions (the default link 2 is a solid circle), 2 lengths, 2 torques, 6
+    # joint errors
+    assert corners(inputs, section) == 2 ** (1 + 1 + 2 + 2 + 6)
+
+
+def test_a_sweep_level_scales_the_joints_errors_too():
+    joint = JointErrors(offset=1e-4, counts=4096, backlash=3e-4)
+    twice = crosslink.Tolerances(joints=(joint,)).scaled(2.0)
+    bands = {name: band for name, band, _ in twice.joint_bands(1)}
+    assert bands["joint1.offset"].upper == pytest.approx(2e-4)
+    assert bands["joint1.encoder"].upper == pytest.approx(2 * math.pi / 4096)
+    assert bands["joint1.backlash"].upper == pytest.approx(3e-4)
+    with pytest.raises(InvalidParameterError, match=r"joint\.scale = 0 is invalid"):
+        JointErrors(scale=0.0)

@@ -171,7 +171,7 @@ def test_the_methods_agree_on_a_nearly_linear_arm():
     n = got["worst-case"].n_runs
     scale = 0.05 * 9 * np.abs(linear).max()
     assert np.allclose(worst, 9 * linear * n / (n - 1), rtol=0.05, atol=scale)
-    p = len(arm_parameter_names(TWO))  # 3 + 4 dimensions, 2 lengths, 2 torques
+    p = len(arm_parameter_names(TWO, crosslink.StudyOptions()))  # 3 + 4 dims, 2 lengths, 2 torques
     assert p == 11 and got["linear"].n_runs == p + 1 and got["unscented"].n_runs == 2 * p + 1
 
 
