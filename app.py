@@ -2,7 +2,7 @@
 
 import math
 from pathlib import Path
-from typing import cast
+from typing import Any, cast
 
 import pandas as pd
 import streamlit as st
@@ -11,6 +11,7 @@ import crosslink
 from crosslink.export import study_csv
 from crosslink.figures import case_bars_figure, sections_figure
 from crosslink.paper import check_findings
+from crosslink.verdict import candidates_of_study, verdict
 from dashboard import compute, legacy, sidebar, style, views
 
 # The icon is a file served by this server: a ":material/…:" icon would make every browser
@@ -21,10 +22,25 @@ st.set_page_config(
 )
 
 
+def first_verdict(box: Any, result: crosslink.StudyResult) -> None:
+    """The verdict of the first case in full, then the other cases' choices in a line."""
+    verdicts = {case: verdict(candidates_of_study([r for r in result.results
+                                                   if r.case_name == case]))
+                for case in result.case_names}  # fmt: skip
+    first, *others = result.case_names
+    views.show_verdict(box, verdicts[first], first)
+    if others:
+        chosen = {c: verdicts[c].chosen for c in others}
+        box.caption("The other cases: " + "; ".join(
+            f"case {c}: {style.name(name) if name else 'none stands out'}"
+            for c, name in chosen.items()) + ". Explore gives each case's reasons.")  # fmt: skip
+
+
 def overview() -> None:
     """The paper's study at a glance, under the conventions set in the sidebar."""
     with sidebar.settings() as inputs:
         st.title("crosslink: which cross section reaches its target best?")
+        verdict_box = st.container()  # the answer first, once the study below has run
         st.markdown(
             "A one-link arm moves from 0 to θf along a quintic, driven **open loop** by the torque "
             "that inverse dynamics computes for the nominal arm. Its link's dimensions, its length "
@@ -75,6 +91,7 @@ def overview() -> None:
             result = views.computed(
                 lambda: compute.paper_study(cast(crosslink.StudyOptions, inputs.options))
             )
+        first_verdict(verdict_box, result)
         table = result.to_dataframe()
         warned = sorted({r.case_name for r in result.results if r.validity.warning})
         for case in warned:

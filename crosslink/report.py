@@ -35,6 +35,7 @@ from .paper import check_findings
 from .sections import Section
 from .study import StudyOptions, StudyResult, options_from, run_study
 from .uncertainty import JointErrors
+from .verdict import candidates_of_arms, candidates_of_study, verdict
 
 __all__ = ["CONVENTIONS", "REPORT_STEPS", "arm_report", "conventions_table", "results_table",
            "study_report"]
@@ -162,6 +163,7 @@ h1 { font-size: 1.8rem; } h2 { margin-top: 2.2rem; border-bottom: 1px solid #ccc
 .table th, .table td { border-bottom: 1px solid #ddd; padding: 0.25rem 0.6rem;
                        text-align: left; vertical-align: top; }
 .warning { background: #fff4e5; border-left: 4px solid #e69f00; padding: 0.5rem 0.8rem; }
+.verdict { background: #e8f5ee; border-left: 4px solid #009e73; padding: 0.5rem 0.8rem; }
 pre { background: #f4f4f4; padding: 0.8rem; overflow-x: auto; font-size: 0.85rem; }
 .figure { margin: 1rem 0; }
 @media print { .figure { break-inside: avoid; } }
@@ -221,6 +223,11 @@ def study_report(
     doc = _Document(f"{len(study_sections)} sections, {len(study_cases)} "
                     f"case{'s' if len(study_cases) > 1 else ''}", generated, how, link)  # fmt: skip
     e, parts, figure = html.escape, doc.parts, doc.figure
+    parts.append("<h2>Verdict</h2>")  # the answer first
+    for case_name in study_cases:
+        found = verdict(candidates_of_study([r for r in result.results
+                                             if r.case_name == case_name]))  # fmt: skip
+        parts.append(f'<p class="verdict"><b>Case {e(case_name)}:</b> {e(found.text)}</p>')
     parts.append("<h2>Cases</h2>")
     parts.append(_table_html(pd.DataFrame([{
         "case": name, "motion time T [s]": c.motion_time, "payload [kg]": c.payload_mass,
@@ -262,9 +269,9 @@ def study_report(
         parts.append(f"<p>Not evaluated: the paper's own study did not run under these "
                      f"conventions ({e(str(err))}).</p>")  # fmt: skip
     else:
-        verdict = {True: "reproduced", False: "not reproduced", None: "not evaluated"}
+        held = {True: "reproduced", False: "not reproduced", None: "not evaluated"}
         parts.append(_table_html(pd.DataFrame([
-            {"": f.key, "the paper states": f.claim, "our result": verdict[f.reproduced],
+            {"": f.key, "the paper states": f.claim, "our result": held[f.reproduced],
              "our numbers": f.evidence} for f in findings])))  # fmt: skip
         parts.append("<p>We report what our model gives and do not tune toward the paper.</p>")
     step()
@@ -327,6 +334,9 @@ def arm_report(
     doc = _Document(f"an arm of {n} link{'s' if n > 1 else ''}, {len(results)} "
                     f"design{'s' if len(results) > 1 else ''}", generated, how, link)  # fmt: skip
     e = html.escape
+    if len(results) > 1:  # the answer first: which section on the compared link
+        found = verdict(candidates_of_arms(results))
+        doc.parts.append(f'<h2>Verdict</h2><p class="verdict">{html.escape(found.text)}</p>')
     doc.parts.append("<h2>The arm, its motion and its control</h2>")
     doc.parts.append(_table_html(pd.DataFrame([{
         "link": k, "section": ("each compared section" if compare is not None

@@ -18,6 +18,7 @@ from crosslink.designfile import write_arm_design
 from crosslink.export import table_csv
 from crosslink.model import arm_parameter_names
 from crosslink.multilink import ArmMethodResult, arm_table
+from crosslink.verdict import candidates_of_arms, verdict
 
 from . import compute, style, views
 from . import params as P
@@ -122,6 +123,7 @@ def explore(inputs: Inputs) -> None:
     affordable(inputs, sum(corners(inputs, s) for s in inputs.sections.values()))
     with st.spinner("Integrating the arm's worst-case runs…"):
         results = views.computed(lambda: compute.arm_study(arm, inputs.sections, case, options))
+    views.show_verdict(st, verdict(candidates_of_arms(results)))
     _warnings(results)
     left, right = st.columns(2)
     overlay = P.page_flag(left, P.OVERLAY)

@@ -18,6 +18,7 @@ from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
 from crosslink.report import results_table as report_results_table
 from crosslink.study import combined_warning
+from crosslink.verdict import Verdict
 
 from . import compute, style
 from . import params as P
@@ -56,6 +57,16 @@ def show_warnings(result: crosslink.StudyResult) -> None:
         names = [style.name(r.section_name) for r in result.results if r.validity.warning]
         case = plain.markdown(result.results[0].case_name)
         st.warning(f"**{', '.join(names)}** (case {case}): {text}", icon=":material/warning:")
+
+
+def show_verdict(box: object, found: Verdict, case: str = "") -> None:
+    """The verdict, first on the page: which section and why (:mod:`crosslink.verdict`)."""
+    where = f" (case {plain.markdown(case)})" if case else ""
+    text = plain.markdown(found.text)
+    label = "**Verdict**" + where
+    show = getattr(box, "success" if found.chosen is not None else "info")
+    show(f"{label}: {text}", icon=":material/verified:" if found.chosen is not None
+         else ":material/balance:")  # fmt: skip
 
 
 def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:

@@ -2,6 +2,7 @@
 
 import streamlit as st
 
+from crosslink.verdict import candidates_of_study, verdict
 from dashboard import armviews, compute, legacy, sidebar, style, views
 from dashboard import params as P
 
@@ -14,6 +15,7 @@ def one_link(inputs: sidebar.Inputs) -> None:
     views.affordable_study(sections, case, options)
     with st.spinner("Integrating the worst-case runs…"):
         result = views.computed(lambda: compute.study(sections, case, options))
+    views.show_verdict(st, verdict(candidates_of_study(result.results)))
     views.show_warnings(result)
     left, right = st.columns(2)
     overlay = P.page_flag(left, P.OVERLAY)

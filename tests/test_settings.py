@@ -274,7 +274,8 @@ def test_the_joints_errors_reach_the_study_in_the_units_people_give():
 def test_too_many_joint_errors_for_the_worst_case_are_said_on_the_page():
     at = explore({"links": "3", "j_off": "10", "enc": "4096", "backlash": "1"})
     assert not at.exception
-    shown = " ".join(e.value for e in at.error)
-    assert "must be at most 16 for the worst case. Leave out some of the joints' errors" in shown
-    [at_input] = [e.value for e in at.sidebar.error]  # and at the joints' inputs
+    shown = " ".join(e.value for e in at.error)  # refused before it starts (2^18 runs)
+    assert "Not started: these settings would take" in shown
+    [at_input] = [e.value.replace("\\", "") for e in at.sidebar.error]  # and at the joints
     assert "Joint errors" in at_input and "open “Tolerances" in at_input
+    assert "must be at most 16 for the worst case" in at_input.replace("\u2060", "")
