@@ -327,6 +327,9 @@ def _options_parser() -> _Parser:
     p.add_argument("--out", metavar="FILE",
                    help="write the output here: the CSV (report: the HTML file); '-' for "
                         "standard output")  # fmt: skip
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar on standard error (it shows only on a terminal, "
+                        "never in a file or a pipe)")  # fmt: skip
     return p
 
 
@@ -682,6 +685,47 @@ class _OutputError(Exception):
     """Standard output cannot be written (closed, or its device is full)."""
 
 
+class _Bar:
+    """A progress bar on standard error, for a terminal only (never in a file or a pipe).
+
+    Called as ``bar(done, total)`` (the core's progress callbacks); :meth:`end` closes a
+    line left part way, so an error or the summary starts on its own.
+    """
+
+    def __init__(self, what: str) -> None:
+        self.what = what
+        self.open = False
+
+    def __call__(self, done: int, total: int) -> None:
+        width = 30
+        filled = int(width * done / total) if total else width
+        sys.stderr.write(f"\r{self.what} [{'#' * filled}{'.' * (width - filled)}] "
+                         f"{done}/{total}")  # fmt: skip
+        self.open = done != total
+        if not self.open:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    def end(self) -> None:
+        if self.open:
+            self.open = False
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def _bar(args: argparse.Namespace, what: str) -> _Bar | None:
+    """A :class:`_Bar` when standard error is a terminal and ``--quiet`` is not given."""
+    stream = sys.stderr
+    if getattr(args, "quiet", False) or stream is None or not stream.isatty():
+        return None
+    return _Bar(what)
+
+
+def _ended(bar: _Bar | None) -> None:
+    if bar is not None:
+        bar.end()
+
+
 def _say(text: str) -> None:
     """Print a line to standard output, or raise :class:`_OutputError` if it cannot be."""
     if sys.stdout is None:  # started with its descriptor closed (`crosslink ... >&-`)
@@ -993,9 +1037,13 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         _refuse_report_options(args)
         how = "crosslink " + " ".join(map(shlex.quote, args.argv))
         compare = None if spec.compare_link is None else spec.compare
-        text = _named(arm_report, {"link": "--link"}, spec.arm, spec.motion, design.options,
-                      spec.control, compare, spec.compare_link or 1, link=args.link,
-                      how=how)  # fmt: skip
+        bar = _bar(args, "report")
+        try:
+            text = _named(arm_report, {"link": "--link"}, spec.arm, spec.motion,
+                          design.options, spec.control, compare, spec.compare_link or 1,
+                          link=args.link, how=how, progress=bar)  # fmt: skip
+        finally:
+            _ended(bar)
         out = "crosslink-report.html" if args.out is None else args.out
         _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
         return _flushed(args)
@@ -1100,11 +1148,15 @@ def _report_optimise(args: argparse.Namespace) -> int:
                 "objective": "--objective",
                 "section": "--family",
             }
-            r = _named(optimise_section, flags, family, case, args.objective,
-                       constraints[family], options, epsilon=args.epsilon,
-                       samples=args.samples, seed=seed, generations=args.generations,
-                       population=args.population, scheduler=args.scheduler,
-                       chunk=args.chunk, slot=slot)  # fmt: skip
+            bar = _bar(args, f"optimise {family}, case {case_name}")
+            try:
+                r = _named(optimise_section, flags, family, case, args.objective,
+                           constraints[family], options, epsilon=args.epsilon,
+                           samples=args.samples, seed=seed, generations=args.generations,
+                           population=args.population, scheduler=args.scheduler,
+                           chunk=args.chunk, slot=slot, progress=bar)  # fmt: skip
+            finally:
+                _ended(bar)
             rows.append({"case": case_name, **r.row()})
             lines.append(f"case {case_name}, {r.summary()}")
     frame = pd.DataFrame(rows)
@@ -1156,8 +1208,12 @@ def _report_html(
 
     _refuse_report_options(args)
     how = "crosslink " + " ".join(map(shlex.quote, args.argv))
-    text = _named(study_report, {"link": "--link"}, sections, cases, options, link=args.link,
-                  how=how)  # fmt: skip
+    bar = _bar(args, "report")
+    try:
+        text = _named(study_report, {"link": "--link"}, sections, cases, options,
+                      link=args.link, how=how, progress=bar)  # fmt: skip
+    finally:
+        _ended(bar)
     out = "crosslink-report.html" if args.out is None else args.out
     _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
     return _flushed(args)
@@ -1213,7 +1269,8 @@ def _report_sweep(args: argparse.Namespace) -> int:
     try:
         result = sweep_designs(args.family, args.designs, None if slot else cases, args.levels,
                                options, area=_area(args.area), seed=seed, chunk=args.chunk,
-                               scheduler=args.scheduler, progress=print_progress,
+                               scheduler=args.scheduler,
+                               progress=None if args.quiet else print_progress,
                                slot=slot)  # fmt: skip
     except InvalidParameterError as err:
         end_progress()  # the error on a line of its own, not after the bar
@@ -1341,18 +1398,19 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
              "max_mpd": "--max-mpd"}  # fmt: skip
     frames, lines = [], []
     for arm in models:
+        bar = _bar(args, f"allocate {arm.name}, case {arm.case_name}")
         try:
             a: Any
             mine = weights[arm.name]
             if args.max_mpd is not None:
                 a = allocate_mpd(arm, args.max_mpd, weights=mine, min_tolerance=args.min_tol,
-                                 max_tolerance=args.max_tol)  # fmt: skip
+                                 max_tolerance=args.max_tol, progress=bar)  # fmt: skip
             else:
                 a = allocate(arm, args.epsilon, args.target, weights=mine,
                              min_tolerance=args.min_tol, max_tolerance=args.max_tol,
                              samples=args.confirm_samples,
                              seed=_row_seed(seed, arm.name, arm.case_name, "allocate"),
-                             grades=args.grades)
+                             grades=args.grades, progress=bar)
         except InvalidParameterError as err:
             head, _, key = err.parameter.partition(".")
             if head == "weights":
@@ -1370,6 +1428,8 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
                 raise InvalidParameterError(flags[head], err.value, err.valid,
                                             err.hint) from None  # fmt: skip
             raise
+        finally:
+            _ended(bar)  # an error, or the summary, on a line of its own
         frames.append(a.frame())
         lines.append(a.summary())
     frame = pd.concat(frames, ignore_index=True)
@@ -1424,8 +1484,13 @@ def _report_sobol(args: argparse.Namespace, models: Sequence[UncertainArm]) -> i
                 lines += [f"{name}, case {case_name}, {out}: by μ* "
                           + " > ".join(m.order) for out, m in screened.items()]  # fmt: skip
                 continue
-            study = sobol(arm, args.samples, rng, scheduler=client, control=args.control,
-                          control_samples=args.control_samples)  # fmt: skip
+            bar = _bar(args, f"sobol {name}, case {case_name}")
+            try:
+                study = sobol(arm, args.samples, rng, progress=bar, scheduler=client,
+                              control=args.control,
+                              control_samples=args.control_samples)  # fmt: skip
+            finally:
+                _ended(bar)
             frames.append(study.frame())
             lines.append(f"{name}, case {case_name} ({study.runs:,} runs in "
                          f"{study.seconds:.2f} s):")  # fmt: skip
