@@ -472,6 +472,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "the report as a link")  # fmt: skip
     text = "list the section families, their dimensions and units (for design files)"
     sub.add_parser("sections", help=text, description=text)
+    text = "list every column of the CSVs crosslink writes, with its unit and meaning"
+    sub.add_parser("columns", help=text, description=text)
     return parser
 
 
@@ -946,6 +948,12 @@ def _main(argv: Sequence[str] | None) -> int:
     try:
         if args.command == "sections":
             _say(_families())
+            return _flushed(args)
+        if args.command == "columns":
+            from .columns import table
+
+            _say("\n".join(f"{name:32} {unit:20} {meaning}" for name, unit, meaning
+                            in [("column", "unit", "meaning"), *table()]))  # fmt: skip
             return _flushed(args)
         _check_out(args.out, getattr(args, "design", None))
         if args.command == "optimise":  # these two read their design file themselves

@@ -168,6 +168,7 @@ class ArmResult:
         for k, link in enumerate(self.arm.links, 1):
             out[f"link{k}_section"] = link.section.kind
             out[f"link{k}_length"] = link.length
+            out[f"link{k}_section_area"] = link.section.properties.area
         out.update({"payload_mass": self.arm.payload_mass, "gravity": self.arm.gravity,
                     "motion_time": self.motion.motion_time})  # fmt: skip
         out.update({f"target_q{k}": q for k, q in enumerate(self.motion.targets, 1)})

@@ -221,6 +221,8 @@ class OptimumResult:
                                "value": self.value}  # fmt: skip
         out.update({f"dim_{n}": v for n, v in self.section.dimensions.items()})
         out.update(self.measures)
+        if "area" in self.measures:  # "area" kept as it was: the section's
+            out["section_area"] = self.measures["area"]
         out.update(active=";".join(self.active), paper_best=self.paper_best,
                    improvement=self.improvement, evaluations=self.evaluations,
                    seconds=self.seconds)  # fmt: skip

@@ -304,6 +304,7 @@ class CaseResult:
             "peak_stress": self.beam.peak_stress,
             "safety_factor": self.beam.safety_factor,
             "first_frequency": self.beam.first_frequency,
+            "section_area": self.section.properties.area,  # "area" is the ellipse's
         }
 
     def runs_frame(self) -> pd.DataFrame:

@@ -147,7 +147,8 @@ def _evaluate_chunk(
     frame.insert(0, "family", ident[0])
     for name in sorted({k for d in designs for k in d} - {"family", "design"}):
         frame[f"dim_{name}"] = [d.get(name, np.nan) for d in designs]
-    columns = ["family", "design", "case", "level", *_MEASURES,
+    frame["section_area"] = frame["area"]  # "area" kept as it was: the section's
+    columns = ["family", "design", "case", "level", *_MEASURES, "section_area",
                *[c for c in frame.columns if c.startswith("dim_")]]  # fmt: skip
     return cast(pd.DataFrame, frame[columns])
 
@@ -236,7 +237,8 @@ def sweep_designs(
              for name, case in case_items for level in levels
              for i in range(0, len(drawn), chunk)]  # fmt: skip
     frames, address = _run(tasks, opts, scheduler, progress, slot)
-    empty = pd.DataFrame(columns=["family", "design", "case", "level", *_MEASURES])
+    empty = pd.DataFrame(columns=["family", "design", "case", "level", *_MEASURES,
+                                  "section_area"])
     frame = pd.concat(frames, ignore_index=True) if frames else empty
     return SweepResult(frame, skipped, len(tasks), address, time.perf_counter() - started)
 

@@ -240,7 +240,8 @@ def test_bad_input_names_the_parameter(call, match):
 # -- in the study ------------------------------------------------------------------------
 
 BEAM_COLUMNS = ["mass", "EI", "static_deflection", "worst_static_deflection",
-                "peak_root_moment", "peak_stress", "safety_factor", "first_frequency"]  # fmt: skip
+                "peak_root_moment", "peak_stress", "safety_factor", "first_frequency",
+                "section_area"]  # fmt: skip
 
 
 #: The study CSV's columns before the beam measures (those of the paper's reference study).
