@@ -83,14 +83,17 @@ with sidebar.settings() as inputs:
             shown = pd.DataFrame({
                 "method": table["method"], "runs": table["n_runs"],
                 "MPD [mm]": table["mpd"] * 1e3,
-                "± SE of MPP [mm]": table["mpp_std_error"].astype(float) * 1e3,
+                # a dash and the reason, not "None": only sampling has a standard error
+                "± SE of MPP [mm]": [f"{v * 1e3:.4g}" if v is not None and v == v else
+                                     "— (not sampled)" for v in table["mpp_std_error"]],
                 "semi-major [mm]": table["semi_major"] * 1e3,
                 "semi-minor [mm]": table["semi_minor"] * 1e3, "area [mm²]": table["area"] * 1e6,
                 "time [s]": table["seconds"],
             })  # fmt: skip
             st.dataframe(shown, hide_index=True, key="methods_table",
                          column_config={c: st.column_config.NumberColumn(format="%.4g")
-                                        for c in shown.columns if "[" in c})  # fmt: skip
+                                        for c in shown.columns
+                                        if "[" in c and not c.startswith("±")})  # fmt: skip
             by_method = {r.method: r for r in results}
             sample = by_method.get("monte-carlo") or by_method.get("sobol")
             if sample is not None:

@@ -70,3 +70,19 @@ def test_the_study_csv_has_the_section_s_area(capsys):
                                       crosslink.PAPER_SECTIONS.values()]).all()  # fmt: skip
     assert main(["columns"]) == 0
     assert "section_area" in capsys.readouterr().out
+
+
+def test_methods_says_why_a_method_has_no_standard_error_instead_of_none():
+    from streamlit.testing.v1 import AppTest
+
+    from tests.test_app import ROOT, TIMEOUT
+
+    at = AppTest.from_file(str(ROOT / "pages" / "methods.py"), default_timeout=TIMEOUT)
+    at.query_params["samples"] = "256"
+    at.run()
+    assert not at.exception
+    table = next(d.value for d in at.dataframe if "± SE of MPP [mm]" in d.value.columns)
+    shown = dict(zip(table["method"], table["± SE of MPP [mm]"], strict=True))
+    assert shown["worst-case"] == shown["linear"] == "— (not sampled)"
+    assert float(shown["monte-carlo"]) > 0
+    assert "None" not in table.to_string()
