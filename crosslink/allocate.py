@@ -47,7 +47,7 @@ from .model import UncertainArm
 from .propagation import normalise_seed, probability_within
 from .sections import Section
 from .study import YOUNGS, StudyOptions, options_from
-from .uncertainty import JOINT_ERRORS
+from .uncertainty import is_joint_angle
 
 #: The largest size crosslink has ISO 286-1 grades for [m].
 IT_MAX_SIZE = IT_STEPS_MM[-1] * 1e-3
@@ -61,6 +61,7 @@ __all__ = [
     "allocate_for_mpd",
     "allocate_mpd",
     "allocate_tolerances",
+    "check_allocation",
     "probability_linear",
 ]
 
@@ -182,7 +183,7 @@ class _Bands:
         "" if none is). Grades and classes
         are read off the continuous allocation; each is at most as wide as allowed.
         """
-        angles = np.array([_is_angle(n) for n in self.names], dtype=bool)
+        angles = np.array([is_joint_angle(n) for n in self.names], dtype=bool)
         allowed = np.where(self.sizes, self.tolerances * np.abs(self.nominal),
                            np.where(angles, self.tolerances, np.nan))  # fmt: skip
         grades, classes = [], []
@@ -217,7 +218,7 @@ class _Bands:
         parts = []
         for k, (n, t, w) in enumerate(zip(self.names, self.tolerances, self.widening,
                                           strict=True)):  # fmt: skip
-            if _is_angle(n):  # a joint's angle error [rad], read in arcseconds
+            if is_joint_angle(n):  # a joint's angle error [rad], read in arcseconds
                 what = (f"; at least {math.ceil(math.pi / t):,} counts per turn"
                         if n.endswith(".encoder") else
                         f"; a dead band of at most {math.degrees(2 * t) * 60:.4g} arcmin"
@@ -229,12 +230,6 @@ class _Bands:
                 part += f"; ±{allowed[k] * 1e3:.4g} mm" + (f", {grades[k]}" if grades[k] else "")
             parts.append(part + ")")
         return ", ".join(parts)
-
-
-def _is_angle(name: str) -> bool:
-    """Whether a parameter is a joint's angle error [rad] (:class:`~crosslink.JointErrors`)."""
-    head, _, tail = name.partition(".")
-    return head.startswith("joint") and tail in JOINT_ERRORS
 
 
 def _sizes(arm: UncertainArm) -> tuple[np.ndarray, np.ndarray]:
@@ -482,6 +477,46 @@ def allocate_tolerances(
                     progress=progress, grades=grades)  # fmt: skip
 
 
+def check_allocation(
+    arm: UncertainArm,
+    epsilon: float,
+    target: float = 0.9973,
+    *,
+    min_tolerance: float = 1e-5,
+    max_tolerance: float = 0.05,
+    samples: int = 100_000,
+) -> tuple[float, float, float, float]:
+    """Check :func:`allocate`'s requirement and bounds; return ε [m], the target, t_min, t_max.
+
+    Raises
+    ------
+    InvalidParameterError
+        For a bad argument (named, with its valid range).
+    """
+    eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
+    t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
+    t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
+    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not (
+            1000 <= samples <= MAX_CONFIRM_SAMPLES):  # fmt: skip
+        raise InvalidParameterError("samples", samples,
+                                    f"an integer from 1000 to {MAX_CONFIRM_SAMPLES:,}")  # fmt: skip
+    # below one half, the "requirement" is that most arms miss; above 1 − 1/samples, the
+    # confirmation expects no miss at all and cannot tell the target from 1
+    highest = 1 - MIN_MISSES / int(samples)
+    p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
+    if not 0.5 <= p_target <= highest:
+        shown = math.floor(highest * 1e6) / 1e6  # rounded down: a limit the check accepts
+        hint = ("" if p_target < 0.5 else
+                f"A confirmation of {int(samples):,} samples could not tell a higher target "
+                f"from 1 (it would expect fewer than {MIN_MISSES} miss): raise the samples "
+                "for one.")  # fmt: skip
+        raise InvalidParameterError("target", target, f"a probability from 0.5 to {shown:g}",
+                                    hint)  # fmt: skip
+    if not isinstance(arm, UncertainArm):
+        raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
+    return eps, p_target, t_min, t_max
+
+
 def allocate(
     arm: UncertainArm,
     epsilon: float,
@@ -537,29 +572,11 @@ def allocate(
         raise InvalidParameterError("grades", grades, "True or False")
 
     started = time.perf_counter()
-    eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
-    t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
-    t_max = check_number("max_tolerance", max_tolerance, low=t_min, high=0.5)
-    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not (
-            1000 <= samples <= MAX_CONFIRM_SAMPLES):  # fmt: skip
-        raise InvalidParameterError("samples", samples,
-                                    f"an integer from 1000 to {MAX_CONFIRM_SAMPLES:,}")  # fmt: skip
-    # below one half, the "requirement" is that most arms miss; above 1 − 1/samples, the
-    # confirmation expects no miss at all and cannot tell the target from 1
-    highest = 1 - MIN_MISSES / int(samples)
-    p_target = check_number("target", target, low=0.0, high=1.0, high_open=True)
-    if not 0.5 <= p_target <= highest:
-        shown = math.floor(highest * 1e6) / 1e6  # rounded down: a limit the check accepts
-        hint = ("" if p_target < 0.5 else
-                f"A confirmation of {int(samples):,} samples could not tell a higher target "
-                f"from 1 (it would expect fewer than {MIN_MISSES} miss): raise the samples "
-                "for one.")  # fmt: skip
-        raise InvalidParameterError("target", target, f"a probability from 0.5 to {shown:g}",
-                                    hint)  # fmt: skip
+    eps, p_target, t_min, t_max = check_allocation(
+        arm, epsilon, target, min_tolerance=min_tolerance, max_tolerance=max_tolerance,
+        samples=samples)  # fmt: skip
     check_progress(progress)
     rng = normalise_seed(seed)
-    if not isinstance(arm, UncertainArm):
-        raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
 
     def report(done: int) -> None:
         if progress is not None:

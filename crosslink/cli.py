@@ -31,7 +31,8 @@ from typing import Any, cast, overload
 import numpy as np
 import pandas as pd
 
-from .allocate import MAX_WEIGHT, allocate, allocate_mpd
+from .allocate import MAX_WEIGHT, allocate, allocate_mpd, check_allocation
+from .answer import answer
 from .case import Case
 from .designfile import Design, load_design
 from .drawing import Spec, parse_spec
@@ -80,6 +81,7 @@ from .study import StudyOptions, StudyResult, check_drawing, run_study
 from .sweep import end_progress, pareto_front, print_progress, sweep_designs
 from .tasks import connected
 from .uncertainty import Band, JointErrors, Tolerances
+from .verdict import Verdict, candidates_of_arms, candidates_of_study, verdict
 
 __all__ = ["build_parser", "main"]
 
@@ -333,6 +335,22 @@ def _options_parser() -> _Parser:
     return p
 
 
+def _allocation_arguments(g: Any) -> None:
+    """The options `allocate` and `answer` share: the requirement, the weights, the bounds."""
+    g.add_argument("--target", type=_finite, default=0.9973, metavar="P",
+                   help="the probability to meet (default 0.9973)")  # fmt: skip
+    g.add_argument("--weight", action="append", default=[], metavar="[SECTION.]PARAMETER=C",
+                   help="cost weight c_i of a parameter, e.g. torque_error=4, in every "
+                        "section that has it, or hollow_circle.t=2 in one (repeatable; "
+                        "default 1 each)")  # fmt: skip
+    g.add_argument("--min-tol", type=_finite, default=1e-5, metavar="FRAC",
+                   help="narrowest allocated half-width (default 1e-5)")  # fmt: skip
+    g.add_argument("--max-tol", type=_finite, default=0.05, metavar="FRAC",
+                   help="widest allocated half-width (default 0.05)")  # fmt: skip
+    g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
+                   help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``crosslink`` command."""
     common = _options_parser()
@@ -417,18 +435,7 @@ def build_parser() -> argparse.ArgumentParser:
             "bands")  # fmt: skip
     alloc = sub.add_parser("allocate", parents=[common], help=text, description=text)
     g = alloc.add_argument_group("tolerance allocation")
-    g.add_argument("--target", type=_finite, default=0.9973, metavar="P",
-                   help="the probability to meet (default 0.9973)")  # fmt: skip
-    g.add_argument("--weight", action="append", default=[], metavar="[SECTION.]PARAMETER=C",
-                   help="cost weight c_i of a parameter, e.g. torque_error=4, in every "
-                        "section that has it, or hollow_circle.t=2 in one (repeatable; "
-                        "default 1 each)")  # fmt: skip
-    g.add_argument("--min-tol", type=_finite, default=1e-5, metavar="FRAC",
-                   help="narrowest allocated half-width (default 1e-5)")  # fmt: skip
-    g.add_argument("--max-tol", type=_finite, default=0.05, metavar="FRAC",
-                   help="widest allocated half-width (default 0.05)")  # fmt: skip
-    g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
-                   help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
+    _allocation_arguments(g)
     g.add_argument("--max-mpd", type=_finite, metavar="M",
                    help="the other requirement, instead of --epsilon: the worst-case MPD at "
                         "most M [m], computed with the full model at every step")  # fmt: skip
@@ -436,6 +443,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also search the ISO 286-1 grades: the coarsest IT grade of each "
                         "size that still meets the target, confirmed on the same samples "
                         "(columns grade, grade_allowed, grade_cost_share, p_grades)")  # fmt: skip
+    text = ("the designer's question in one command: which section (the verdict), which "
+            "tolerance matters (Sobol' total indices of the tip's distance, --samples N) and "
+            "how loose each may be for P(|end - target| <= --epsilon) >= --target, in mm and "
+            "ISO 286-1 grades, confirmed by a Monte Carlo; one row per parameter of the chosen "
+            "section (or arm) in each case, the most important first")  # fmt: skip
+    ans = sub.add_parser("answer", parents=[common], help=text, description=text)
+    _allocation_arguments(ans.add_argument_group("tolerance allocation"))
     text = ("a design sweep: many drawn designs of each family × cases × tolerance levels, "
             "serial or on Dask, with the Pareto front; one row per design × case × "
             "level")  # fmt: skip
@@ -970,6 +984,9 @@ def _main(argv: Sequence[str] | None) -> int:
                 return _report_sobol(args, models)
             if args.command == "allocate":
                 return _report_allocate(args, models)
+            if args.command == "answer":
+                return _report_answer(args, models, lambda: _link_verdicts(
+                    design.sections, design.cases, design.options))  # fmt: skip
             if args.command == "report":
                 return _report_html(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
@@ -977,6 +994,10 @@ def _main(argv: Sequence[str] | None) -> int:
         if args.command == "allocate":
             return _report_allocate(args, _link_models(_sections(args), _cases(args),
                                                        _study_options(args)))  # fmt: skip
+        if args.command == "answer":
+            sections, cases, opts = _sections(args), _cases(args), _study_options(args)
+            return _report_answer(args, _link_models(sections, cases, opts),
+                                  lambda: _link_verdicts(sections, cases, opts))  # fmt: skip
         if args.command == "report":
             return _report_html(args, _sections(args), _cases(args), _study_options(args))
         if args.command == "sobol":
@@ -1033,6 +1054,17 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         return _report_sobol(args, _arm_models(design))
     if args.command == "allocate":
         return _report_allocate(args, _arm_models(design))
+    if args.command == "answer":
+        models = _arm_models(design)
+
+        def compared() -> dict[str, Verdict]:
+            if spec.compare_link is None:
+                return {}
+            results = compare_link_sections(spec.arm, spec.compare_link, spec.compare,
+                                            spec.motion, design.options, spec.control)  # fmt: skip
+            return {models[0].case_name: verdict(candidates_of_arms(results))}
+
+        return _report_answer(args, models, compared)
     if args.command not in ("study", "runs", "sensitivity", "report"):
         raise InvalidParameterError(
             "--design", args.design, "used with study, runs, sensitivity, sobol, allocate or "
@@ -1443,6 +1475,97 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
     frame = pd.concat(frames, ignore_index=True)
     if args.out != "-":
         _say("\n".join(lines))
+    _write(frame, args.out)
+    return _flushed(args)
+
+
+def _link_verdicts(sections: Mapping[str, Section], cases: Mapping[str, Case],
+                   options: StudyOptions) -> dict[str, Verdict]:  # fmt: skip
+    """The verdict of every case of the paper's arm (:mod:`crosslink.verdict`)."""
+    result = run_study(sections, cases, options)
+    return {case: verdict(candidates_of_study([r for r in result.results
+                                               if r.case_name == case]))
+            for case in cases}  # fmt: skip
+
+
+def _answered(models: Sequence[UncertainArm], verdicts: Mapping[str, Verdict]
+              ) -> list[tuple[UncertainArm, str]]:  # fmt: skip
+    """The arm to answer for in each case, and why: the verdict's choice; where none
+    stands out, the least MPD among those it does not separate; a lone arm as it is.
+    """  # noqa: D205
+    out = []
+    for case in dict.fromkeys(m.case_name for m in models):
+        arms = [m for m in models if m.case_name == case]
+        found = verdicts.get(case)
+        if found is None or len(arms) == 1:
+            out.append((arms[0], "" if found is None else found.text))
+            continue
+        name = found.chosen or (found.tied[0] if found.tied else None)
+        why = found.text
+        if found.chosen is None:
+            pick = next((m for m in arms if m.name == name), None)
+            if pick is None:  # none qualifies: answer for the first, and say so
+                pick = arms[0]
+            why += (f" The answer below is for {pick.name.replace('_', ' ')}"
+                    + (", the least MPD." if pick.name == name else "."))  # fmt: skip
+            out.append((pick, why))
+            continue
+        out.append((next(m for m in arms if m.name == name), why))
+    return out
+
+
+def _report_answer(args: argparse.Namespace, models: Sequence[UncertainArm],
+                   verdicts_of: Callable[[], Mapping[str, Verdict]]) -> int:  # fmt: skip
+    """`crosslink answer`: the verdict, the ranking and the allowance, case by case (the
+    verdicts are computed once the arguments have been checked).
+    """  # noqa: D205
+    if args.method:
+        raise InvalidParameterError("--method", args.method, "used with `study` only")
+    if args.epsilon is None:
+        raise InvalidParameterError("--epsilon", None, "an accuracy radius > 0 m for answer")
+    try:
+        check_base_samples(args.samples)
+    except InvalidParameterError as err:
+        raise InvalidParameterError("--samples", args.samples, err.valid, err.hint) from None
+    weights = _allocation_weights(args.weight, models)
+    seed = 0 if args.seed is None else args.seed
+    normalise_seed(seed)
+    flags = {"epsilon": "--epsilon", "target": "--target", "min_tolerance": "--min-tol",
+             "max_tolerance": "--max-tol", "samples": "--confirm-samples"}  # fmt: skip
+    for arm in models:  # the allocation's own checks, before the study and its minute
+        try:
+            check_allocation(arm, args.epsilon, args.target, min_tolerance=args.min_tol,
+                             max_tolerance=args.max_tol, samples=args.confirm_samples)
+        except InvalidParameterError as err:
+            raise InvalidParameterError(flags.get(err.parameter, err.parameter), err.value,
+                                        err.valid, err.hint) from None  # fmt: skip
+    frames, lines = [], []
+    for arm, why in _answered(models, verdicts_of()):
+        bar = _bar(args, f"answer {arm.name}, case {arm.case_name}")
+        try:
+            found = answer(arm, args.epsilon, args.target, samples=args.samples,
+                           confirm_samples=args.confirm_samples, weights=weights[arm.name],
+                           min_tolerance=args.min_tol, max_tolerance=args.max_tol,
+                           seed=_row_seed(seed, arm.name, arm.case_name, "answer"),
+                           progress=bar)  # fmt: skip
+        except InvalidParameterError as err:
+            head = err.parameter.partition(".")[0]
+            if head in flags:
+                raise InvalidParameterError(flags[head], err.value, err.valid,
+                                            err.hint) from None  # fmt: skip
+            raise
+        finally:
+            _ended(bar)
+        frames.append(found.frame())
+        if why:
+            lines.append(f"Case {arm.case_name}: {why}")
+        lines.append(found.summary())
+        table = found.table()
+        lines.append(table.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.4g}"))
+        lines.append("")
+    frame = pd.concat(frames, ignore_index=True)
+    if args.out != "-":
+        _say("\n".join(lines).rstrip())
     _write(frame, args.out)
     return _flushed(args)
 

@@ -20,8 +20,8 @@ _DIMENSIONS = frozenset(d for cls in SECTION_TYPES.values() for d in cls.dimensi
 __all__ = ["COLUMNS", "FILES", "PATTERNS", "describe", "table"]
 
 #: The CSVs, by the command that writes them.
-FILES = ("study", "runs", "sensitivity", "methods", "sobol", "morris", "allocate", "optimise",
-         "sweep", "arm", "arm-runs")  # fmt: skip
+FILES = ("study", "runs", "sensitivity", "methods", "sobol", "morris", "allocate", "answer",
+         "optimise", "sweep", "arm", "arm-runs")  # fmt: skip
 
 #: Column → (unit, meaning), wherever it appears (see :data:`BY_FILE` for the exceptions).
 COLUMNS: dict[str, tuple[str, str]] = {
@@ -114,6 +114,9 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "p_grades_low": ("–", "its 95 % interval's low end"),
     "p_grades_high": ("–", "its high end"),
     "max_mpd": ("m", "the worst-case MPD allowed"),
+    "rank": ("", "the parameter's rank by total index of the tip's distance (1: first)"),
+    "kind": ("", "size, angle (a joint's), torque or modulus"),
+    "reference_allowed": ("m (rad)", "today's ± of a size (of a joint's angle error)"),
     "mpd_reference": ("m", "the worst-case MPD with the reference bands"),
     "objective": ("", "what the optimiser minimised"),
     "value": ("as the objective", "its value at the optimum"),

@@ -32,6 +32,7 @@ __all__ = [
     "drawing_from_text",
     "drawing_keys",
     "drawing_text",
+    "is_joint_angle",
     "worst_case_levels",
 ]
 
@@ -88,6 +89,18 @@ class Band:
 
 #: The angle errors of a joint, in the order of its parameters (``joint1.offset``, ...).
 JOINT_ERRORS = ("offset", "encoder", "backlash")
+
+
+def is_joint_angle(name: str) -> bool:
+    """Whether a parameter is a joint's own angle error [rad] (``joint1.offset``, …).
+
+    >>> is_joint_angle("joint2.encoder"), is_joint_angle("joint2.torque")
+    (True, False)
+    """
+    head, _, tail = name.partition(".")
+    return head.startswith("joint") and tail in JOINT_ERRORS
+
+
 #: Largest zero offset or backlash a joint takes [rad] (10°).
 MAX_JOINT_ANGLE = math.pi / 18
 #: Fewest encoder counts per turn a joint takes (0: a perfect encoder).

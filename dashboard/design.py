@@ -23,7 +23,7 @@ import streamlit as st
 
 import crosslink
 import crosslink.cost
-from crosslink import allocate, gsa, optimise, plain, sweep
+from crosslink import allocate, answer, gsa, optimise, plain, sweep
 from crosslink.export import table_csv
 from crosslink.figures import (
     DESIGN_AXES,
@@ -36,7 +36,7 @@ from crosslink.model import UncertainArm
 from crosslink.presets import example_section
 from crosslink.sections import SECTION_TYPES, Polygon
 from crosslink.study import resolve_cases
-from crosslink.uncertainty import JOINT_ERRORS
+from crosslink.uncertainty import is_joint_angle
 
 from . import custom, jobs, sessions, style, views
 from . import params as P
@@ -70,6 +70,8 @@ SOBOL_SAMPLES = tuple(2**k for k in range(8, 17))
 SWEEP_CHUNK = 128
 #: The allocation's choices of confirming Monte Carlo samples.
 CONFIRM_SAMPLES = (10_000, 30_000, 100_000)
+#: Sobol' base samples of the whole answer's ranking (the How loose tab's "Rank them too").
+ANSWER_SOBOL = 512
 #: Designs per family offered to the sweep.
 SWEEP_DESIGNS = (32, 64, 128, 256, 512, 1024, 2048)
 
@@ -675,6 +677,14 @@ def allocate_tab(ctx: Context) -> None:
             help="The coarsest IT grade of each size that still meets the target, from the "
                  "allocation; confirmed by Monte Carlo on the same samples (one more "
                  "run).")  # fmt: skip
+        rank = st.checkbox(
+            f"Rank them too: the whole answer (Sobol' total indices, N = {ANSWER_SOBOL:,}, "
+            "and the grades)", False, key="design_alloc_rank",
+            help="Which tolerance matters and how loose each may be, in one table: the "
+                 "parameters ranked by their total index of the tip's distance, each with "
+                 "today's band, the allowed one in mm (arcsec for a joint's angle) and its "
+                 "grade, MC-confirmed (by probability). `crosslink answer` gives the "
+                 "same.")  # fmt: skip
         go = st.form_submit_button("Allocate the tolerances", disabled=_busy(),
                                    icon=":material/play_arrow:")  # fmt: skip
     if go and name in ctx.sections:
@@ -696,6 +706,14 @@ def allocate_tab(ctx: Context) -> None:
                 label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
                 job = jobs.Job("allocate", label, allocate.allocate_mpd, (model, max_mpd / MM),
                                common, inputs=(ctx.key(name), label, name))  # fmt: skip
+            elif rank:
+                grades = True
+                label = (f"Ranked tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ "
+                         f"{target:g}")  # fmt: skip
+                job = jobs.Job("allocate", label, answer.answer, (model, eps / MM, float(target)),
+                               {**common, "confirm_samples": int(samples),
+                                "samples": ANSWER_SOBOL},
+                               inputs=(ctx.key(name), label, name))  # fmt: skip
             else:
                 label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
                 job = jobs.Job("allocate", label, allocate.allocate,
@@ -709,8 +727,13 @@ def allocate_tab(ctx: Context) -> None:
                 return
 
             def allocation_cost(n: int | None) -> crosslink.cost.Cost:
-                return crosslink.cost.arm_allocation_cost(model, n, evaluations,
+                cost = crosslink.cost.arm_allocation_cost(model, n, evaluations,
                                                           grades and not mpd)  # fmt: skip
+                if rank and not mpd:
+                    ranking = crosslink.cost.arm_sobol_cost(model, ANSWER_SOBOL,
+                                                            evaluations=evaluations)  # fmt: skip
+                    cost = cost + ranking
+                return cost
 
             _start(job, allocation_cost(None if mpd else int(samples)),
                    _advice("confirming samples", () if mpd else CONFIRM_SAMPLES,
@@ -719,10 +742,13 @@ def allocate_tab(ctx: Context) -> None:
     result = _outcome("allocate", ctx)
     if result is None:
         return
+    if isinstance(result, answer.ToleranceAnswer):
+        _answer_table(result)
+        result = result.allocation
     st.markdown(plain.markdown(views.in_mm(result.summary())))
     style.chart(st, allocation_figure(result), "fig_design_allocation")
     drawn = result.drawn()
-    angle = np.array([n.partition(".")[2] in JOINT_ERRORS for n in result.names])
+    angle = np.array([is_joint_angle(n) for n in result.names])
     table = pd.DataFrame({
         "parameter": list(result.names),
         "allocated ± [%]": np.where(angle, np.nan, result.tolerances * 100),
@@ -749,6 +775,31 @@ def allocate_tab(ctx: Context) -> None:
                        file_name="crosslink-allocation.csv", mime="text/csv",
                        key="dl_design_alloc", icon=":material/download:",
                        help="The file `crosslink allocate` writes for these settings.")  # fmt: skip
+
+
+def _answer_table(found: answer.ToleranceAnswer) -> None:
+    """The whole answer first: the parameters ranked, each with its band and its grade."""
+    r = found.ranking
+    st.markdown(f"**Ranked by their total index of the tip's distance** (N = "
+                f"{r.base_samples:,}; the interval is 95 %), with today's band and the "
+                "allowed one:")  # fmt: skip
+    table = found.table()
+    shown = pd.DataFrame({
+        "rank": table["rank"], "parameter": table["parameter"],
+        "total index S_T": table["total index"], "unit": table["unit"],
+        "today ±": table["today ±"], "allowed ±": table["allowed ±"],
+        "coarsest IT grade": table["coarsest IT"], "searched grade": table["searched grade"],
+        "grade's ±": table["grade's ±"], "share of the cost [%]": table["share of the cost [%]"],
+    })  # fmt: skip
+    views.numbers_table(shown, "design_answer_table")
+    ties = r.unranked()
+    if ties:
+        st.caption("Not ranked at this N (their intervals overlap): "
+                   + "; ".join(f"{a} and {b}" for a, b in ties) + ".")  # fmt: skip
+    st.download_button("Download the whole answer (CSV)", table_csv(found.frame()),
+                       file_name="crosslink-answer.csv", mime="text/csv",
+                       key="dl_design_answer", icon=":material/download:",
+                       help="The file `crosslink answer` writes for these settings.")  # fmt: skip
 
 
 def parse_weights(text: str) -> dict[str, float]:

@@ -29,6 +29,8 @@ WRITERS = {
     "allocate": ["allocate", *SMALL, "--epsilon", "0.006", "--confirm-samples", "1000",
                  "--grades"],
     "allocate-mpd": ["allocate", *SMALL, "--max-mpd", "0.001"],
+    "answer": ["answer", *SMALL, "--epsilon", "0.006", "--confirm-samples", "1000",
+               "--samples", "64"],
     "optimise": ["optimise", "--family", "hollow_circle", "--cases", "3", "--generations",
                  "2", "--population", "4"],
     "sweep": ["sweep", "--family", "hollow_circle", "--designs", "16", "--cases", "3"],

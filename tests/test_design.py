@@ -352,6 +352,31 @@ def test_an_allocation_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot)
     pd.testing.assert_frame_equal(job.result.frame(), expected.frame(), rtol=1e-4)
 
 
+def test_the_whole_answer_from_the_page_is_the_api_s(one_slot):
+    """Issue 22: on one page, the parameters ranked and each allowed band in mm and grade,
+    MC-confirmed; the numbers are :func:`crosslink.answer.answer`'s for the sidebar's arm.
+    """
+    from crosslink import answer
+    from crosslink.model import UncertainArm
+
+    at = _design({"question": "How loose"})
+    at.select_slider(key="design_alloc_samples").set_value(10_000)
+    at.checkbox(key="design_alloc_rank").check()
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    at = _wait(at, "allocate")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    got = at.session_state[design.RESULTS]["allocate"].result
+    assert isinstance(got, answer.ToleranceAnswer)
+    arm = UncertainArm.link(SECTION, CASE, crosslink.StudyOptions(), "hollow_trapezoid", "1")
+    expected = answer.answer(arm, 6e-3, 0.9973, samples=design.ANSWER_SOBOL,
+                             confirm_samples=10_000)  # fmt: skip
+    # a worker's one BLAS thread moves the Jacobian by rounding (as the allocation's test)
+    pd.testing.assert_frame_equal(got.frame(), expected.frame(), rtol=1e-4)
+    shown = [d for d in at.dataframe if "total index S_T" in d.value.columns]
+    assert len(shown) == 1 and list(shown[0].value["rank"]) == list(range(1, 7))
+    assert any(b.label == "Download the whole answer (CSV)" for b in at.get("download_button"))
+
+
 def test_a_two_link_run_estimated_past_the_limit_is_not_started(monkeypatch):
     monkeypatch.setenv(jobs.LIMIT_ENV, "1")
     at = _design({"links": "2", "control": "pd"})
