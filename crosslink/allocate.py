@@ -8,8 +8,10 @@ Method
 Each uncertain parameter i (every section dimension on its own, the link length, E where
 it has a band, the torque error) gets a symmetric half-width t_i, a fraction of its
 nominal value, read as the study reads a band (normal, σ_i = t_i x_i / σ-level). The cost
-is the reciprocal model Σ c_i / t_i (Chase & Greenwood; weights c_i as inputs, default 1):
-a tolerance twice as tight costs twice as much. The requirement is
+is stated and selectable (:class:`CostModel`): the reciprocal Σ c_i / t_i by default (Chase &
+Greenwood; weights c_i as inputs, default 1: a tolerance twice as tight costs twice as much),
+the exponential Σ c_i e^(−k t_i / r_i) (Speckhart; r_i today's band), and for the grade
+search a cost per ISO 286-1 grade as a table. The requirement is
 P(‖e‖ ≤ ε) ≥ p (e: the tip's miss of the target, ε a radius, p e.g. 0.9973).
 
 1. Linearise the tip at the nominal design (the complex-step Jacobian J of the first-order
@@ -32,6 +34,7 @@ step (the 2ⁿ corners), so it needs no linearisation and no confirming sample.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import time
 from collections.abc import Callable, Mapping
@@ -53,9 +56,11 @@ from .uncertainty import is_joint_angle
 IT_MAX_SIZE = IT_STEPS_MM[-1] * 1e-3
 
 __all__ = [
+    "COST_MODELS",
     "MAX_CONFIRM_SAMPLES",
     "MAX_WEIGHT",
     "Allocation",
+    "CostModel",
     "MpdAllocation",
     "allocate",
     "allocate_for_mpd",
@@ -139,6 +144,102 @@ def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> floa
     return float(np.clip(np.sum(weight * density * inner), 0.0, 1.0))
 
 
+#: The continuous cost models of an allocation (:class:`CostModel`).
+COST_MODELS = ("reciprocal", "exponential")
+#: Largest rate of the exponential cost model [–]: e^(−100) is 4e-44 of the weight.
+MAX_RATE = 100.0
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class CostModel:
+    """What a tolerance costs, as a function of its half-width: stated and selectable.
+
+    Parameters
+    ----------
+    kind : {"reciprocal", "exponential"}
+        The continuous model of every parameter's cost (:data:`COST_MODELS`):
+        ``"reciprocal"`` (default; Chase & Greenwood), c_i / t_i, a tolerance twice as
+        tight costs twice as much; ``"exponential"`` (Speckhart), c_i e^(−k_i t_i) with
+        k_i = ``rate`` / r_i, r_i today's half-width: the cost falls e-fold (at the default
+        rate 1) each time the band widens by today's band.
+    rate : float
+        The exponential model's rate per today's band [–] (default 1; ``kind``
+        "exponential" only).
+    grades : mapping, optional
+        A cost per ISO 286-1 grade for the sizes, ``{7: 5.0, 9: 3.0, 11: 2.0}`` (or
+        ``"IT7"`` keys), times each size's weight c_i: the grade search then coarsens where
+        this table saves most, offers only the grades it lists, and states its cost in the
+        table's own unit (the sizes' shares of it; a parameter that takes no grade has
+        none). A finer grade may not cost less than a coarser one. The continuous
+        allocation it starts from uses ``kind``.
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown kind, a rate out of range, or a grade table that is not one.
+    """
+
+    kind: str = "reciprocal"
+    rate: float = 1.0
+    grades: Mapping[Any, float] | None = None
+
+    def __post_init__(self) -> None:
+        from .errors import check_choice
+
+        check_choice("cost.model", self.kind, COST_MODELS)
+        rate = check_number("cost.rate", self.rate, low=0.0, high=MAX_RATE)
+        if self.kind != "exponential" and rate != 1.0:
+            raise InvalidParameterError("cost.rate", self.rate, "left at 1 with the "
+                                        f"{self.kind} cost model (a rate is the exponential "
+                                        "model's)")  # fmt: skip
+        object.__setattr__(self, "rate", rate)
+        if self.grades is not None:
+            object.__setattr__(self, "grades", _grade_table(self.grades))
+
+    @property
+    def words(self) -> str:
+        """The model as a formula, for tables and summaries."""
+        if self.kind == "exponential":
+            text = f"exponential Σ cᵢ·exp(−{self.rate:g}·tᵢ/rᵢ)"
+        else:
+            text = "reciprocal Σ cᵢ/tᵢ"
+        if self.grades:
+            text += "; grades by the table " + ", ".join(
+                f"IT{g} {v:g}" for g, v in self.grades.items())  # fmt: skip
+        return text
+
+    def costs(self, t: np.ndarray, c: np.ndarray, reference: np.ndarray) -> np.ndarray:
+        """Each parameter's cost at half-widths ``t`` (weights ``c``, today's ``reference``)."""
+        if self.kind == "exponential":
+            return c * np.exp(-self.rate * t / reference)
+        return c / t
+
+
+def _grade_table(table: Any) -> dict[int, float]:
+    """``{"IT7": 5, 9: 3}`` → ``{7: 5.0, 9: 3.0}``, checked (grades IT5–IT14, costs > 0 that
+    do not fall towards finer grades).
+    """  # noqa: D205
+    if not isinstance(table, Mapping) or not table:
+        raise InvalidParameterError("cost.grades", table, "a table {grade: cost} of one or "
+                                    "more ISO 286-1 grades, e.g. {'IT7': 5, 'IT9': 3}")  # fmt: skip
+    out: dict[int, float] = {}
+    for key, value in table.items():
+        text = str(key).strip().upper().removeprefix("IT")
+        grade = int(text) if text.isdigit() else None
+        if isinstance(key, bool) or grade not in IT_GRADES:
+            raise InvalidParameterError("cost.grades", key, f"an ISO 286-1 grade from "
+                                        f"IT{IT_GRADES[0]} to IT{IT_GRADES[-1]}")  # fmt: skip
+        if grade in out:
+            raise InvalidParameterError("cost.grades", key, "each grade once")
+        out[grade] = check_number(f"cost.grades.IT{grade}", value, low=0.0, high=MAX_WEIGHT)
+    ordered = dict(sorted(out.items()))
+    for (g1, v1), (g2, v2) in itertools.pairwise(ordered.items()):
+        if v2 > v1:
+            raise InvalidParameterError(f"cost.grades.IT{g2}", v2, f"at most IT{g1}'s cost, "
+                                        f"{v1:g} (a coarser grade may not cost more)")  # fmt: skip
+    return ordered
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class _Bands:
     """What every allocation gives: the bands, the reference, the weights and the costs.
@@ -155,11 +256,13 @@ class _Bands:
     weights : numpy.ndarray
         The cost weights c_i [–].
     cost, reference_cost : float
-        Σ c_i / t_i of the allocation and of the reference [–].
+        The cost model's Σ of the allocation and of the reference [as the weights].
     nominal : numpy.ndarray
         Each parameter's nominal value [m; Pa for E; 0 for a torque error].
     sizes : numpy.ndarray of bool
         Which parameters are lengths, whose bands a drawing states in mm and grades.
+    cost_model : CostModel
+        What the cost is (:class:`CostModel`).
     """
 
     section_name: str
@@ -172,6 +275,13 @@ class _Bands:
     reference_cost: float
     nominal: np.ndarray
     sizes: np.ndarray
+    cost_model: CostModel
+
+    @property
+    def cost_shares(self) -> np.ndarray:
+        """Each parameter's share of the allocation's cost [–], summing to 1."""
+        costs = self.cost_model.costs(self.tolerances, self.weights, self.reference)
+        return costs / costs.sum()
 
     def drawn(self) -> pd.DataFrame:
         """Each allocated band in a drawing's terms, one row per parameter.
@@ -207,7 +317,8 @@ class _Bands:
         return {"section": self.section_name, "case": self.case_name,
                 "parameter": list(self.names), "tolerance": self.tolerances,
                 "reference": self.reference, "widening": self.widening,
-                "weight": self.weights, "nominal": self.nominal,
+                "weight": self.weights, "cost_share": self.cost_shares,
+                "cost_model": self.cost_model.words, "nominal": self.nominal,
                 **{k: drawn[k].to_numpy() for k in ("allowed", "it_grade",
                                                     "iso2768")}}  # fmt: skip
 
@@ -319,7 +430,8 @@ class Allocation(_Bands):
                 f"({self.samples:,} samples): P(|e| <= {self.epsilon * 1e3:g} mm) = "
                 f"{self.p:.5f} [{self.p_low:.5f}, {self.p_high:.5f}], {met} the target "
                 f"{self.target:g} (the reference bands: {self.p_reference:.5f}). Cost "
-                f"{self.cost:.4g} vs {self.reference_cost:.4g}.")  # fmt: skip
+                f"({self.cost_model.words}) {self.cost:.4g} vs "
+                f"{self.reference_cost:.4g}.")  # fmt: skip
         if self.p >= self.target > self.p_low:
             text += (" Its estimate meets the target; the 95 % interval reaches below it, so "
                      "more samples would tell whether the truth does.")  # fmt: skip
@@ -352,9 +464,11 @@ class GradeSearch:
         Each parameter's half-width [fractions of nominal; a joint's own unit]: IT/2 over
         the size for a graded one.
     cost : float
-        Σ c_i / t_i of these bands [–].
+        The cost model's Σ of these bands [as the weights]; with a grade table, the graded
+        sizes' table costs alone (in the table's unit).
     shares : numpy.ndarray
-        Each parameter's share of that cost [–], summing to 1.
+        Each parameter's share of that cost [–], summing to 1 (NaN, with a grade table, for
+        a parameter that takes no grade).
     p, p_low, p_high : float
         The confirming Monte Carlo's P (the allocation's own samples) and its 95 % interval.
     steps : int
@@ -374,42 +488,54 @@ class GradeSearch:
 
 def _grade_search(
     names: tuple[str, ...], nominal: np.ndarray, sizes: np.ndarray, t: np.ndarray,
-    c: np.ndarray, target: float, p_lin: Callable[[np.ndarray], float],
+    c: np.ndarray, reference: np.ndarray, model: CostModel, target: float,
+    p_lin: Callable[[np.ndarray], float],
     p_mc: Callable[[np.ndarray], tuple[float, float, float]],
 ) -> GradeSearch:  # fmt: skip
     """The coarsest ISO grades that keep P ≥ ``target``: from the continuous allocation
-    ``t``, every size at the coarsest grade within its band; then, greedily, the one-grade
-    coarsening that saves the most cost while the linear model still meets the target,
-    until none does; then the Monte Carlo confirms, undoing the last moves while it misses.
+    ``t``, every size at the coarsest grade within its band (of those the model's grade
+    table offers, if it has one); then, greedily, the one-grade coarsening that saves the
+    most cost while the linear model still meets the target, until none does; then the
+    Monte Carlo confirms, undoing the last moves while it misses.
     """  # noqa: D205
-    step: dict[int, int] = {}  # parameter → grade
+    offered = tuple(int(g) for g in model.grades) if model.grades else IT_GRADES
+    step: dict[int, int] = {}  # parameter → index into its grades
+    g_of: dict[int, list[int]] = {}  # parameter → the grades it may take
     t_of: dict[int, list[float]] = {}  # parameter → half-width of each grade [fraction]
     for k, (x, is_size) in enumerate(zip(nominal, sizes, strict=True)):
         if not is_size or not 0 < x <= IT_MAX_SIZE:
             continue
-        t_of[k] = [it_tolerance(float(x), g) / 2 / float(x) for g in IT_GRADES]
-        start = coarsest_grade(float(x), float(t[k] * x))
-        if start is not None:
-            step[k] = start
+        size = float(x)
+        g_of[k] = [g for g in offered if g < 14 or size > 1e-3]  # no IT14 at 1 mm or under
+        it = [it_tolerance(size, g) / 2 for g in g_of[k]]
+        t_of[k] = [h / size for h in it]
+        within = [i for i, h in enumerate(it) if h <= t[k] * size * (1 + 1e-12)]
+        if within:  # the coarsest within the continuous band (drawing.coarsest_grade's test)
+            step[k] = within[-1]
     t = t.copy()
 
     def bands(grades: dict[int, int]) -> np.ndarray:
         out = t.copy()
-        for k, g in grades.items():
-            out[k] = t_of[k][g - IT_GRADES[0]]
+        for k, i in grades.items():
+            out[k] = t_of[k][i]
         return out
+
+    def cost_of(k: int, i: int, band: float) -> float:
+        if model.grades:
+            return float(c[k] * model.grades[g_of[k][i]])
+        return float(model.costs(np.array([band]), c[k:k + 1], reference[k:k + 1])[0])
 
     history: list[dict[int, int]] = [dict(step)]
     while True:
         current = bands(step)
         best, saving = None, 0.0
-        for k, g in step.items():
-            if g == IT_GRADES[-1]:
+        for k, i in step.items():
+            if i == len(g_of[k]) - 1:
                 continue
-            wider = t_of[k][g + 1 - IT_GRADES[0]]
+            wider = t_of[k][i + 1]
             trial = current.copy()
             trial[k] = wider
-            gain = c[k] / current[k] - c[k] / wider
+            gain = cost_of(k, i, current[k]) - cost_of(k, i + 1, wider)
             if gain > saving and p_lin(trial) >= target:
                 best, saving = k, gain
         if best is None:
@@ -423,9 +549,16 @@ def _grade_search(
         moves += 1
         p, lo, hi = p_mc(bands(history[-1]))
     final = bands(history[-1])
-    costs = c / final
-    grades = tuple(f"IT{history[-1][k]}" if k in history[-1] else "" for k in range(len(names)))
-    return GradeSearch(grades, final, float(costs.sum()), costs / costs.sum(), p, lo, hi, moves)
+    chosen = history[-1]
+    if model.grades:  # the table's own unit: the graded sizes' costs alone
+        costs = np.array([cost_of(k, chosen[k], final[k]) if k in chosen else np.nan
+                          for k in range(len(names))])  # fmt: skip
+    else:
+        costs = model.costs(final, c, reference)
+    total = float(np.nansum(costs))
+    shares = costs / total if total > 0 else np.full(len(names), np.nan)
+    grades = tuple(f"IT{g_of[k][chosen[k]]}" if k in chosen else "" for k in range(len(names)))
+    return GradeSearch(grades, final, total, shares, p, lo, hi, moves)
 
 
 #: Heaviest cost weight accepted [–]: with tolerances down to 1e-5, c/t stays far from
@@ -448,6 +581,34 @@ def _check_weights(weights: Mapping[str, float] | None, names: tuple[str, ...]) 
     return out
 
 
+def _check_cost(cost: Any) -> CostModel:
+    if cost is None:
+        return CostModel()
+    if not isinstance(cost, CostModel):
+        raise InvalidParameterError("cost", cost, "a CostModel (crosslink.allocate)")
+    return cost
+
+
+def _minimise_cost(model: CostModel, c: np.ndarray, reference: np.ndarray, x0: np.ndarray,
+                   bounds: list[tuple[float, float]], margin: Callable[[np.ndarray], float]
+                   ) -> Any:  # fmt: skip
+    """SLSQP over x = log t: the model's cost, as a share of the reference's (O(1), which
+    SLSQP's tolerances expect), under ``margin(x) >= 0``.
+    """  # noqa: D205
+    from scipy.optimize import minimize
+
+    scale = float(np.sum(model.costs(reference, c, reference)))
+    if model.kind == "reciprocal":  # c e^(−x), as it always was: the same bits
+        def objective(x: np.ndarray) -> float:
+            return float(np.sum(c * np.exp(-x))) / scale
+    else:
+        def objective(x: np.ndarray) -> float:
+            return float(np.sum(model.costs(np.exp(x), c, reference))) / scale
+    return minimize(objective, x0, method="SLSQP", bounds=bounds,
+                    constraints=[{"type": "ineq", "fun": margin}],
+                    options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
+
+
 def allocate_tolerances(
     section: Section,
     case: Case,
@@ -463,6 +624,7 @@ def allocate_tolerances(
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
     grades: bool = False,
+    cost: CostModel | None = None,
 ) -> Allocation:
     """:func:`allocate` for the paper's arm: one section in one case (``name`` in tables).
 
@@ -474,7 +636,7 @@ def allocate_tolerances(
     arm = UncertainArm.link(section, case, options_from(options, {}), name)
     return allocate(arm, epsilon, target, weights=weights, min_tolerance=min_tolerance,
                     max_tolerance=max_tolerance, samples=samples, seed=seed,
-                    progress=progress, grades=grades)  # fmt: skip
+                    progress=progress, grades=grades, cost=cost)  # fmt: skip
 
 
 def check_allocation(
@@ -529,8 +691,9 @@ def allocate(
     seed: int | np.random.Generator | None = 0,
     progress: Callable[[int, int], None] | None = None,
     grades: bool = False,
+    cost: CostModel | None = None,
 ) -> Allocation:
-    """The widest tolerances, by Σ c_i / t_i, such that P(‖e‖ ≤ ε) ≥ ``target``.
+    """The widest tolerances, by the cost model, such that P(‖e‖ ≤ ε) ≥ ``target``.
 
     Parameters
     ----------
@@ -558,6 +721,9 @@ def allocate(
         Also search the ISO 286-1 grades (:class:`GradeSearch`, in
         :attr:`Allocation.graded`): the coarsest grade of each size, confirmed on the same
         samples (default False).
+    cost : CostModel, optional
+        What a tolerance costs (default :class:`CostModel`: the reciprocal Σ c_i / t_i).
+        A grade table in it needs ``grades``.
 
     Raises
     ------
@@ -566,8 +732,6 @@ def allocate(
     NoSolutionError
         If even ``min_tolerance`` everywhere cannot meet the target.
     """
-    from scipy.optimize import minimize
-
     if not isinstance(grades, bool):
         raise InvalidParameterError("grades", grades, "True or False")
 
@@ -577,6 +741,10 @@ def allocate(
         samples=samples)  # fmt: skip
     check_progress(progress)
     rng = normalise_seed(seed)
+    model = _check_cost(cost)
+    if model.grades and not grades:
+        raise InvalidParameterError("cost.grades", dict(model.grades), "given with grades="
+                                    "True (a cost per grade prices the grade search)")  # fmt: skip
 
     def report(done: int) -> None:
         if progress is not None:
@@ -616,11 +784,7 @@ def allocate(
         p = min(max(p_lin(np.exp(x)), 1e-300), 1 - 1e-16)
         return math.log(p / (1 - p)) - goal
 
-    scale_cost = float(np.sum(c / reference))  # the cost as a share of the reference's:
-    res = minimize(lambda x: float(np.sum(c * np.exp(-x))) / scale_cost, x0,  # O(1) for SLSQP
-                   method="SLSQP", bounds=bounds,
-                   constraints=[{"type": "ineq", "fun": margin}],
-                   options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
+    res = _minimise_cost(model, c, reference, x0, bounds, margin)
     t = np.exp(np.clip(res.x, *bounds[0]))
     if margin(np.log(t)) < -1e-6:  # SLSQP stopped short: scale down onto the requirement
         lo, hi = 0.0, 1.0
@@ -661,11 +825,12 @@ def allocate(
     p_ref = p_mc(reference)[0]
     report(4)
     nominal, sizes = _sizes(arm)
-    graded = (_grade_search(names, nominal, sizes, t, c, p_target, p_lin, p_mc) if grades
-              else None)  # fmt: skip
+    graded = (_grade_search(names, nominal, sizes, t, c, reference, model, p_target, p_lin,
+                            p_mc) if grades else None)  # fmt: skip
     return Allocation(arm.name, arm.case_name, names, t, reference, c,
-                      float(np.sum(c / t)), float(np.sum(c / reference)), nominal, sizes,
-                      eps, p_target,
+                      float(np.sum(model.costs(t, c, reference))),
+                      float(np.sum(model.costs(reference, c, reference))), nominal, sizes,
+                      model, eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
                       time.perf_counter() - started,
                       "" if res.success else str(res.message), graded)  # fmt: skip
@@ -719,7 +884,8 @@ class MpdAllocation(_Bands):
         text = (f"{self.section_name}, case {self.case_name}: {bands}. Worst-case MPD "
                 f"({self.runs} corners, the full model) {self.mpd:.4g} m, {met} MPD <= "
                 f"{self.max_mpd:.4g} m (the reference bands: {self.mpd_reference:.4g} m). Cost "
-                f"{self.cost:.4g} vs {self.reference_cost:.4g}.")  # fmt: skip
+                f"({self.cost_model.words}) {self.cost:.4g} vs "
+                f"{self.reference_cost:.4g}.")  # fmt: skip
         if self.scale < 1:
             text += (f" The optimiser's allocation was scaled by {self.scale:.6g} to meet the "
                      "requirement.")  # fmt: skip
@@ -737,6 +903,7 @@ def allocate_for_mpd(
     max_tolerance: float = 0.05,
     name: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    cost: CostModel | None = None,
 ) -> MpdAllocation:
     """:func:`allocate_mpd` for the paper's arm: one section in one case (``name`` in tables).
 
@@ -747,7 +914,7 @@ def allocate_for_mpd(
     """
     arm = UncertainArm.link(section, case, options_from(options, {}), name)
     return allocate_mpd(arm, max_mpd, weights=weights, min_tolerance=min_tolerance,
-                        max_tolerance=max_tolerance, progress=progress)  # fmt: skip
+                        max_tolerance=max_tolerance, progress=progress, cost=cost)  # fmt: skip
 
 
 def allocate_mpd(
@@ -758,8 +925,9 @@ def allocate_mpd(
     min_tolerance: float = 1e-5,
     max_tolerance: float = 0.05,
     progress: Callable[[int, int], None] | None = None,
+    cost: CostModel | None = None,
 ) -> MpdAllocation:
-    """The widest tolerances, by Σ c_i / t_i, whose worst-case MPD is at most ``max_mpd``.
+    """The widest tolerances, by the cost model, whose worst-case MPD is at most ``max_mpd``.
 
     "At most" to :data:`_MET` (1e-6) relative: the optimiser's own precision.
 
@@ -781,6 +949,8 @@ def allocate_mpd(
         As :func:`allocate`.
     progress : callable, optional
         ``progress(done, 3)`` after the optimiser, the check, and the reference's MPD.
+    cost : CostModel, optional
+        As :func:`allocate`, without a grade table (there is no grade search here).
 
     Raises
     ------
@@ -790,8 +960,6 @@ def allocate_mpd(
         If even ``min_tolerance`` everywhere gives an MPD above ``max_mpd`` (the nominal
         arm's own miss, an elastic link's sag, decides that floor).
     """
-    from scipy.optimize import minimize
-
     started = time.perf_counter()
     limit = check_number("max_mpd", max_mpd, low=0.0, high=MAX_EPSILON, unit="m")
     t_min = check_number("min_tolerance", min_tolerance, low=0.0, high=0.5)
@@ -799,6 +967,10 @@ def allocate_mpd(
     check_progress(progress)
     if not isinstance(arm, UncertainArm):
         raise InvalidParameterError("arm", arm, "an UncertainArm (crosslink.model)")
+    model = _check_cost(cost)
+    if model.grades:
+        raise InvalidParameterError("cost.grades", dict(model.grades), "left out with an MPD "
+                                    "requirement (it has no grade search)")  # fmt: skip
     names = tuple(arm.names)
     c = _check_weights(weights, names)
     mean, sigma_ref = arm.distribution()
@@ -833,11 +1005,7 @@ def allocate_mpd(
     def margin(x: np.ndarray) -> float:  # ≥ 0 where met, in log terms: well scaled
         return math.log(limit) - math.log(max(mpd(np.exp(x)), 1e-300))
 
-    scale_cost = float(np.sum(c / reference))  # the cost as a share of the reference's:
-    res = minimize(lambda x: float(np.sum(c * np.exp(-x))) / scale_cost, x0,  # O(1) for SLSQP
-                   method="SLSQP", bounds=bounds,
-                   constraints=[{"type": "ineq", "fun": margin}],
-                   options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
+    res = _minimise_cost(model, c, reference, x0, bounds, margin)
     t = np.exp(np.clip(res.x, *bounds[0]))
     report(1)
     scale = 1.0
@@ -853,7 +1021,8 @@ def allocate_mpd(
     ref = mpd(reference)
     report(3)
     return MpdAllocation(arm.name, arm.case_name, names, t, reference, c,
-                         float(np.sum(c / t)), float(np.sum(c / reference)), *_sizes(arm),
-                         limit, final, ref,
+                         float(np.sum(model.costs(t, c, reference))),
+                         float(np.sum(model.costs(reference, c, reference))), *_sizes(arm),
+                         model, limit, final, ref,
                          len(levels), scale, time.perf_counter() - started,
                          "" if res.success else str(res.message))  # fmt: skip

@@ -26,7 +26,7 @@ from collections.abc import Callable, Mapping
 import numpy as np
 import pandas as pd
 
-from .allocate import Allocation, allocate
+from .allocate import Allocation, CostModel, allocate
 from .errors import InvalidParameterError
 from .gsa import REPLICATES, SobolIndices, SobolStudy, check_base_samples, sobol
 from .model import UncertainArm
@@ -150,6 +150,7 @@ def answer(
     max_tolerance: float = 0.05,
     seed: int | np.random.Generator | None = 0,
     progress: Callable[[int, int], None] | None = None,
+    cost: CostModel | None = None,
 ) -> ToleranceAnswer:
     """Rank an arm's tolerances and allocate them on ISO grades, for P(‖e‖ ≤ ε) ≥ target.
 
@@ -165,8 +166,9 @@ def answer(
         Sobol' base samples N, a power of two (default 1024: N (D + 2) runs).
     confirm_samples : int
         Samples of the confirming Monte Carlo (default 100,000).
-    weights, min_tolerance, max_tolerance
-        As :func:`crosslink.allocate.allocate`.
+    weights, min_tolerance, max_tolerance, cost
+        As :func:`crosslink.allocate.allocate` (a cost model's grade table prices the
+        grade search).
     seed : int, Generator or None
         Of both samplings (default 0: the answer repeats). The confirmation and the
         ranking draw from two independent streams spawned from it.
@@ -196,6 +198,6 @@ def answer(
 
     alloc = allocate(arm, epsilon, target, weights=weights, min_tolerance=min_tolerance,
                      max_tolerance=max_tolerance, samples=confirm_samples, seed=confirm_rng,
-                     progress=first, grades=True)  # fmt: skip
+                     progress=first, grades=True, cost=cost)  # fmt: skip
     study = sobol(arm, samples, ranking_rng, progress=second)
     return ToleranceAnswer(study, alloc)

@@ -31,7 +31,14 @@ from typing import Any, cast, overload
 import numpy as np
 import pandas as pd
 
-from .allocate import MAX_WEIGHT, allocate, allocate_mpd, check_allocation
+from .allocate import (
+    COST_MODELS,
+    MAX_WEIGHT,
+    CostModel,
+    allocate,
+    allocate_mpd,
+    check_allocation,
+)
 from .answer import answer
 from .case import Case
 from .designfile import Design, load_design
@@ -349,6 +356,17 @@ def _allocation_arguments(g: Any) -> None:
                    help="widest allocated half-width (default 0.05)")  # fmt: skip
     g.add_argument("--confirm-samples", type=int, default=100_000, metavar="N",
                    help="samples of the confirming Monte Carlo (default 100,000)")  # fmt: skip
+    g.add_argument("--cost", choices=COST_MODELS, default="reciprocal",
+                   help="the cost model: reciprocal (default), Σ c_i/t_i; exponential, "
+                        "Σ c_i exp(-K t_i/r_i) with r_i today's band and K --cost-rate "
+                        "(a design file's [cost] table instead)")  # fmt: skip
+    g.add_argument("--cost-rate", type=_finite, default=1.0, metavar="K",
+                   help="the exponential model's rate per today's band (default 1)")
+    g.add_argument("--grade-costs", metavar="FILE",
+                   help="a CSV of a cost per ISO 286-1 grade (columns grade,cost; rows such "
+                        "as IT7,5), times each size's weight: the grade search coarsens "
+                        "where it saves most and offers only its grades (allocate: with "
+                        "--grades)")  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -429,8 +447,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--chunk", type=int, metavar="C",
                    help="designs per task (default: one task per generation); the same C "
                         "gives the same optimum on every scheduler")  # fmt: skip
-    text = ("how loose may each tolerance be: the widest bands, by the reciprocal cost "
-            "Σ c_i/t_i, with P(|end - target| <= --epsilon) >= --target, confirmed by a Monte "
+    text = ("how loose may each tolerance be: the widest bands, by the cost model (--cost; "
+            "the reciprocal Σ c_i/t_i by default), with P(|end - target| <= --epsilon) >= --target, confirmed by a Monte "
             "Carlo; one row per section × case × parameter, beside the options' own "
             "bands")  # fmt: skip
     alloc = sub.add_parser("allocate", parents=[common], help=text, description=text)
@@ -983,10 +1001,10 @@ def _main(argv: Sequence[str] | None) -> int:
             if args.command == "sobol":
                 return _report_sobol(args, models)
             if args.command == "allocate":
-                return _report_allocate(args, models)
+                return _report_allocate(args, models, design.cost)
             if args.command == "answer":
                 return _report_answer(args, models, lambda: _link_verdicts(
-                    design.sections, design.cases, design.options))  # fmt: skip
+                    design.sections, design.cases, design.options), design.cost)  # fmt: skip
             if args.command == "report":
                 return _report_html(args, design.sections, design.cases, design.options)
             result = run_study(design.sections, design.cases, design.options)
@@ -1053,7 +1071,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
     if args.command == "sobol":
         return _report_sobol(args, _arm_models(design))
     if args.command == "allocate":
-        return _report_allocate(args, _arm_models(design))
+        return _report_allocate(args, _arm_models(design), design.cost)
     if args.command == "answer":
         models = _arm_models(design)
 
@@ -1064,7 +1082,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
                                             spec.motion, design.options, spec.control)  # fmt: skip
             return {models[0].case_name: verdict(candidates_of_arms(results))}
 
-        return _report_answer(args, models, compared)
+        return _report_answer(args, models, compared, design.cost)
     if args.command not in ("study", "runs", "sensitivity", "report"):
         raise InvalidParameterError(
             "--design", args.design, "used with study, runs, sensitivity, sobol, allocate or "
@@ -1414,8 +1432,11 @@ def _allocation_weights(items: Sequence[str], models: Sequence[UncertainArm]
     return out
 
 
-def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -> int:
-    """`crosslink allocate`: the widest tolerances of every arm (section × case, or an arm)."""
+def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm],
+                     designed: CostModel | None = None) -> int:  # fmt: skip
+    """`crosslink allocate`: the widest tolerances of every arm (section × case, or an arm);
+    ``designed``: the design file's cost model.
+    """  # noqa: D205
     if args.method:
         raise InvalidParameterError("--method", args.method, "used with `study` only")
     if (args.epsilon is None) == (args.max_mpd is None):
@@ -1430,6 +1451,11 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
                 raise InvalidParameterError(flag, getattr(args, dest), "left out with --max-mpd "
                                             "(the MPD is computed, not sampled)")  # fmt: skip
     _refuse_unused(args, "samples", why="--confirm-samples sets the confirming Monte Carlo")
+    cost = _cost_model(args, designed)
+    if cost.grades and not args.grades:
+        raise InvalidParameterError("--grade-costs", args.grade_costs or "[cost.grades]",
+                                    "used with --grades (a cost per grade prices the grade "
+                                    "search)")  # fmt: skip
     weights = _allocation_weights(args.weight, models)
     seed = 0 if args.seed is None else args.seed
     normalise_seed(seed)
@@ -1444,13 +1470,13 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
             mine = weights[arm.name]
             if args.max_mpd is not None:
                 a = allocate_mpd(arm, args.max_mpd, weights=mine, min_tolerance=args.min_tol,
-                                 max_tolerance=args.max_tol, progress=bar)  # fmt: skip
+                                 max_tolerance=args.max_tol, progress=bar, cost=cost)  # fmt: skip
             else:
                 a = allocate(arm, args.epsilon, args.target, weights=mine,
                              min_tolerance=args.min_tol, max_tolerance=args.max_tol,
                              samples=args.confirm_samples,
                              seed=_row_seed(seed, arm.name, arm.case_name, "allocate"),
-                             grades=args.grades, progress=bar)
+                             grades=args.grades, progress=bar, cost=cost)
         except InvalidParameterError as err:
             head, _, key = err.parameter.partition(".")
             if head == "weights":
@@ -1477,6 +1503,73 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm]) -
         _say("\n".join(lines))
     _write(frame, args.out)
     return _flushed(args)
+
+
+#: Largest --grade-costs file read [bytes]: ten grades need a few hundred.
+MAX_GRADE_COSTS_BYTES = 65_536
+
+
+def _read_grade_costs(path: str) -> dict[str, float]:
+    """A --grade-costs CSV (header ``grade,cost``; a row per grade, ``IT7,5``) → a table."""
+    import csv
+    import io
+
+    valid = ("a CSV file of a cost per ISO 286-1 grade: the header grade,cost, then a row "
+             "per grade such as IT7,5")  # fmt: skip
+
+    def bad(why: str) -> InvalidParameterError:
+        return InvalidParameterError("--grade-costs", path, valid, why)
+
+    if not os.path.isfile(path):  # before opening: a FIFO would block, a device never end
+        raise bad("It is not a file (or does not exist).")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_GRADE_COSTS_BYTES + 1)
+    except OSError as err:
+        raise bad(f"It cannot be read ({err.strerror}).") from None
+    if len(data) > MAX_GRADE_COSTS_BYTES:
+        raise bad(f"It is larger than {MAX_GRADE_COSTS_BYTES:,} bytes.")
+    try:
+        rows = list(csv.reader(io.StringIO(data.decode("utf-8-sig"))))
+    except (UnicodeDecodeError, csv.Error):
+        raise bad("It is not UTF-8 CSV text.") from None
+    rows = [r for r in rows if any(c.strip() for c in r)]
+    if not rows or [c.strip().lower() for c in rows[0]] != ["grade", "cost"]:
+        raise bad("Its first line must be grade,cost.")
+    out: dict[str, float] = {}
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            grade, value = (c.strip() for c in row)
+            cost = float(value)
+        except ValueError:
+            raise bad(f"Line {number} is {','.join(row)!r}.") from None
+        if grade in out:
+            raise bad(f"Line {number} gives {grade} a second time.")
+        out[grade] = cost
+    return out
+
+
+def _cost_model(args: argparse.Namespace, designed: CostModel | None) -> CostModel:
+    """The cost model from --cost, --cost-rate and --grade-costs, or the design file's."""
+    given = [flag for flag, value, default in (
+        ("--cost", args.cost, "reciprocal"), ("--cost-rate", args.cost_rate, 1.0),
+        ("--grade-costs", args.grade_costs, None)) if value != default]  # fmt: skip
+    if designed is not None:
+        if given:
+            raise InvalidParameterError(given[0], getattr(args, given[0][2:].replace("-", "_")),
+                                        "left out with a design file's [cost] table (it "
+                                        "states the cost model)")  # fmt: skip
+        return designed
+    table = None if args.grade_costs is None else _read_grade_costs(args.grade_costs)
+    try:
+        return CostModel(args.cost, args.cost_rate, table)
+    except InvalidParameterError as err:
+        flag = {"cost.model": "--cost", "cost.rate": "--cost-rate"}.get(err.parameter)
+        if flag is None:  # a grade or its cost, as the file writes it
+            where = f"{err.parameter} = {err.value!r} in it."
+            raise InvalidParameterError("--grade-costs", args.grade_costs, err.valid,
+                                        where) from None  # fmt: skip
+        raise InvalidParameterError(flag, err.value, err.valid, err.hint) from None
 
 
 def _link_verdicts(sections: Mapping[str, Section], cases: Mapping[str, Case],
@@ -1515,7 +1608,8 @@ def _answered(models: Sequence[UncertainArm], verdicts: Mapping[str, Verdict]
 
 
 def _report_answer(args: argparse.Namespace, models: Sequence[UncertainArm],
-                   verdicts_of: Callable[[], Mapping[str, Verdict]]) -> int:  # fmt: skip
+                   verdicts_of: Callable[[], Mapping[str, Verdict]],
+                   designed: CostModel | None = None) -> int:  # fmt: skip
     """`crosslink answer`: the verdict, the ranking and the allowance, case by case (the
     verdicts are computed once the arguments have been checked).
     """  # noqa: D205
@@ -1527,6 +1621,7 @@ def _report_answer(args: argparse.Namespace, models: Sequence[UncertainArm],
         check_base_samples(args.samples)
     except InvalidParameterError as err:
         raise InvalidParameterError("--samples", args.samples, err.valid, err.hint) from None
+    cost = _cost_model(args, designed)
     weights = _allocation_weights(args.weight, models)
     seed = 0 if args.seed is None else args.seed
     normalise_seed(seed)
@@ -1547,7 +1642,7 @@ def _report_answer(args: argparse.Namespace, models: Sequence[UncertainArm],
                            confirm_samples=args.confirm_samples, weights=weights[arm.name],
                            min_tolerance=args.min_tol, max_tolerance=args.max_tol,
                            seed=_row_seed(seed, arm.name, arm.case_name, "answer"),
-                           progress=bar)  # fmt: skip
+                           progress=bar, cost=cost)  # fmt: skip
         except InvalidParameterError as err:
             head = err.parameter.partition(".")[0]
             if head in flags:

@@ -126,6 +126,7 @@ import typing
 from collections.abc import Callable, Mapping
 from typing import Any, cast
 
+from .allocate import CostModel
 from .case import Case
 from .control import Control, JointMotion, elbow_angles
 from .drawing import format_spec
@@ -254,7 +255,7 @@ _PER_LINK = {"link_length", "density", "material", "in_plane_axis"}
 SCHEMA: dict[str, dict[str, Kind]] = {
     "the top level": {"paper_sections": FLAG, "cases": CASE_NUMBERS, "case": TABLES,
                       "sections": TABLE, "options": TABLE, "material": TABLE,
-                      "tolerances": TABLE, "solver": TABLE, "arm": TABLE},
+                      "tolerances": TABLE, "solver": TABLE, "arm": TABLE, "cost": TABLE},
     "[[case]]": _schema(Case),
     "[options]": _schema(StudyOptions, tolerances=None, solver=None, material=TEXT),
     "[material]": _schema(Material),
@@ -266,6 +267,7 @@ SCHEMA: dict[str, dict[str, Kind]] = {
     "[[arm.links]]": _schema(Link, section=TEXT, material=TEXT),
     "[arm.motion]": {**_schema(JointMotion), "tip": POINT, "elbow": TEXT},
     "[arm.control]": _schema(Control),
+    "[cost]": {"model": TEXT, "rate": NUMBER, "grades": TABLE},
 }  # fmt: skip
 """Every table's keys and their kinds; a section's table is :func:`section_schema`'s."""
 #: The keys a table must give (fields without a default); the others have defaults.
@@ -345,6 +347,8 @@ class Design:
     cases: dict[str, Case]
     options: StudyOptions
     arm: ArmDesign | None = None
+    cost: CostModel | None = None
+    """The ``[cost]`` table: the allocation's cost model (``allocate``, ``answer``)."""
 
 
 # -- reading --------------------------------------------------------------------------------
@@ -457,10 +461,22 @@ def read_design(text: str, where: str = "<design>") -> Design:
     except RecursionError:  # pragma: no cover - MAX_DEPTH is far below the reader's limit
         raise DesignFileError(f"{where}: nested too deeply to read") from None
     _checked(where, "the top level", data, SCHEMA["the top level"])
+    cost = _read_cost(where, data)
     if "arm" in data:
-        return _read_arm_design(where, data)
+        return dataclasses.replace(_read_arm_design(where, data), cost=cost)
     return Design(_read_sections(where, data), _read_cases(where, data),
-                  _read_options(where, data))  # fmt: skip
+                  _read_options(where, data), cost=cost)  # fmt: skip
+
+
+def _read_cost(where: str, data: dict[str, Any]) -> CostModel | None:
+    """The ``[cost]`` table: ``model`` (reciprocal or exponential), ``rate`` and a
+    ``[cost.grades]`` table of a cost per ISO 286-1 grade (``IT7 = 5.0``).
+    """  # noqa: D205
+    if "cost" not in data:
+        return None
+    spec = _checked(where, "[cost]", data["cost"], SCHEMA["[cost]"])
+    return _build(where, "[cost]", CostModel, spec.get("model", "reciprocal"),
+                  spec.get("rate", 1.0), spec.get("grades"))  # fmt: skip
 
 
 def _read_arm_design(where: str, data: dict[str, Any]) -> Design:

@@ -635,7 +635,8 @@ def allocate_tab(ctx: Context) -> None:
     """Tolerance allocation: the form, the run, the bands beside the reference."""
     st.markdown(
         "**How loose may each tolerance be?** The widest symmetric tolerances under the "
-        "reciprocal cost Σ cᵢ/tᵢ such that the tip lands within ε of the target with "
+        "cost model (the reciprocal Σ cᵢ/tᵢ unless you choose another) such that the tip "
+        "lands within ε of the target with "
         "probability at least the target, allocated on the linearised tip and **confirmed by "
         "a Monte Carlo** of the full model (with its 95 % interval), or such that the "
         "worst-case MPD stays at most X (computed with the full model at every step), beside "
@@ -671,6 +672,20 @@ def allocate_tab(ctx: Context) -> None:
             placeholder=("e.g. link_length=5, torque_error=2" if ctx.arm is None
                          else "e.g. link1.length=5, joint1.torque=2"),
         )  # fmt: skip
+        c1, c2, c3 = st.columns([1, 1, 2])
+        cost_kind = c1.selectbox("Cost model", allocate.COST_MODELS, key="design_alloc_cost",
+                                 help="Reciprocal: cᵢ/tᵢ, a band twice as tight costs twice "
+                                      "as much. Exponential: cᵢ·exp(−k·tᵢ/rᵢ), rᵢ the "
+                                      "sidebar's band: the cost falls e-fold (k = 1) with "
+                                      "each widening by it.")  # fmt: skip
+        rate = c2.number_input("Rate k (exponential) [–]", 0.01, allocate.MAX_RATE, 1.0, 0.5,
+                               key="design_alloc_rate")  # fmt: skip
+        grade_text = c3.text_input(
+            "Cost per IT grade (the grade search; empty: by the model)", "",
+            key="design_alloc_grade_costs", placeholder="e.g. IT6=8, IT7=5, IT9=2.5, IT11=1.6",
+            help="A size's cost at each ISO 286-1 grade (times its weight): the grade search "
+                 "then coarsens where this table saves most and offers only these "
+                 "grades.")  # fmt: skip
         grades = st.checkbox(
             "Search the ISO 286-1 grades too (by probability)", False,
             key="design_alloc_grades",
@@ -687,58 +702,75 @@ def allocate_tab(ctx: Context) -> None:
                  "same.")  # fmt: skip
         go = st.form_submit_button("Allocate the tolerances", disabled=_busy(),
                                    icon=":material/play_arrow:")  # fmt: skip
-    if go and name in ctx.sections:
+    def submit() -> None:  # a bad input says so here and keeps the last result below
         try:
             weights = parse_weights(weights_text)
         except ValueError as err:
             st.error(f"Cost weights: {err}", icon=":material/warning:")
+            return
+        try:
+            cost = allocate.CostModel(cost_kind, rate if cost_kind == "exponential" else 1.0,
+                                      parse_weights(grade_text) or None)  # fmt: skip
+        except (ValueError, crosslink.CrosslinkError) as err:
+            st.error(f"Cost per IT grade: {err}", icon=":material/warning:")
+            return
+        if cost.grades and not (grades or rank):
+            st.error("Cost per IT grade: it prices the grade search; tick \"Search the ISO "
+                     "286-1 grades too\" (or \"Rank them too\"), or leave it empty.",
+                     icon=":material/warning:")  # fmt: skip
+            return
+        if cost.grades and REQUIREMENTS[requirement] == "mpd":
+            st.error("Cost per IT grade: an MPD requirement has no grade search; leave it "
+                     "empty.", icon=":material/warning:")  # fmt: skip
+            return
+        if t_max < t_min:
+            st.error(f"Widest tolerance = {t_max:g} % is invalid: must be at least the "
+                     f"narrowest, {t_min:g} %.", icon=":material/warning:")  # fmt: skip
+            return
+        common = {"weights": weights or None, "min_tolerance": t_min / 100,
+                  "max_tolerance": t_max / 100, "cost": cost}  # fmt: skip
+        shown = style.name(name)
+        mpd = REQUIREMENTS[requirement] == "mpd"
+        graded = grades or rank  # the whole answer searches the grades
+        model = ctx.model(name)
+        if mpd:
+            label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
+            job = jobs.Job("allocate", label, allocate.allocate_mpd, (model, max_mpd / MM),
+                           common, inputs=(ctx.key(name), label, name))  # fmt: skip
+        elif rank:
+            label = (f"Ranked tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ "
+                     f"{target:g}")  # fmt: skip
+            job = jobs.Job("allocate", label, answer.answer, (model, eps / MM, float(target)),
+                           {**common, "confirm_samples": int(samples),
+                            "samples": ANSWER_SOBOL},
+                           inputs=(ctx.key(name), label, name))  # fmt: skip
         else:
-            if t_max < t_min:
-                st.error(f"Widest tolerance = {t_max:g} % is invalid: must be at least the "
-                         f"narrowest, {t_min:g} %.", icon=":material/warning:")  # fmt: skip
-                return
-            common = {"weights": weights or None, "min_tolerance": t_min / 100,
-                      "max_tolerance": t_max / 100}  # fmt: skip
-            shown = style.name(name)
-            mpd = REQUIREMENTS[requirement] == "mpd"
-            model = ctx.model(name)
-            if mpd:
-                label = f"Tolerances of {shown} for a worst-case MPD ≤ {max_mpd:g} mm"
-                job = jobs.Job("allocate", label, allocate.allocate_mpd, (model, max_mpd / MM),
-                               common, inputs=(ctx.key(name), label, name))  # fmt: skip
-            elif rank:
-                grades = True
-                label = (f"Ranked tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ "
-                         f"{target:g}")  # fmt: skip
-                job = jobs.Job("allocate", label, answer.answer, (model, eps / MM, float(target)),
-                               {**common, "confirm_samples": int(samples),
-                                "samples": ANSWER_SOBOL},
-                               inputs=(ctx.key(name), label, name))  # fmt: skip
-            else:
-                label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
-                job = jobs.Job("allocate", label, allocate.allocate,
-                               (model, eps / MM, float(target)),
-                               {**common, "samples": int(samples), "grades": bool(grades)},
-                               inputs=(ctx.key(name), label, name))  # fmt: skip
-            try:
-                evaluations = _probe(model)
-            except crosslink.CrosslinkError as err:
-                st.error(views.in_mm(str(err)), icon=":material/warning:")
-                return
+            label = f"Tolerances of {shown} for P(|e| ≤ {eps:g} mm) ≥ {target:g}"
+            job = jobs.Job("allocate", label, allocate.allocate,
+                           (model, eps / MM, float(target)),
+                           {**common, "samples": int(samples), "grades": bool(grades)},
+                           inputs=(ctx.key(name), label, name))  # fmt: skip
+        try:
+            evaluations = _probe(model)
+        except crosslink.CrosslinkError as err:
+            st.error(views.in_mm(str(err)), icon=":material/warning:")
+            return
 
-            def allocation_cost(n: int | None) -> crosslink.cost.Cost:
-                cost = crosslink.cost.arm_allocation_cost(model, n, evaluations,
-                                                          grades and not mpd)  # fmt: skip
-                if rank and not mpd:
-                    ranking = crosslink.cost.arm_sobol_cost(model, ANSWER_SOBOL,
-                                                            evaluations=evaluations)  # fmt: skip
-                    cost = cost + ranking
-                return cost
+        def allocation_cost(n: int | None) -> crosslink.cost.Cost:
+            estimate = crosslink.cost.arm_allocation_cost(model, n, evaluations,
+                                                          graded and not mpd)  # fmt: skip
+            if rank and not mpd:
+                estimate = estimate + crosslink.cost.arm_sobol_cost(
+                    model, ANSWER_SOBOL, evaluations=evaluations)  # fmt: skip
+            return estimate
 
-            _start(job, allocation_cost(None if mpd else int(samples)),
-                   _advice("confirming samples", () if mpd else CONFIRM_SAMPLES,
-                           allocation_cost))  # fmt: skip
-            st.rerun()
+        _start(job, allocation_cost(None if mpd else int(samples)),
+               _advice("confirming samples", () if mpd else CONFIRM_SAMPLES,
+                       allocation_cost))  # fmt: skip
+        st.rerun()
+
+    if go and name in ctx.sections:
+        submit()
     result = _outcome("allocate", ctx)
     if result is None:
         return
@@ -759,13 +791,14 @@ def allocate_tab(ctx: Context) -> None:
         "allowed ± [mm]": np.where(result.sizes, drawn["allowed"] * 1e3, np.nan),
         "coarsest IT grade": drawn["it_grade"], "ISO 2768 class": drawn["iso2768"],
         "cost weight cᵢ [–]": result.weights,
+        "share of the cost [%]": result.cost_shares * 100,
     })  # fmt: skip
     graded = getattr(result, "graded", None)
     if graded is not None:
         table["searched grade"] = list(graded.grades)
         table["grade's ± [mm]"] = np.where(result.sizes, graded.tolerances * result.nominal
                                            * 1e3, np.nan)  # fmt: skip
-        table["share of the cost [%]"] = graded.shares * 100
+        table["share of the grades' cost [%]"] = graded.shares * 100
     views.numbers_table(table, "design_alloc_table")
     st.caption("The grade and the class are the coarsest whose band (±IT/2; ± the class's "
                "deviation) stays within the allowed ±, read off this allocation; its "
