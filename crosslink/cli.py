@@ -448,9 +448,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="designs per task (default: one task per generation); the same C "
                         "gives the same optimum on every scheduler")  # fmt: skip
     text = ("how loose may each tolerance be: the widest bands, by the cost model (--cost; "
-            "the reciprocal Σ c_i/t_i by default), with P(|end - target| <= --epsilon) >= --target, confirmed by a Monte "
-            "Carlo; one row per section × case × parameter, beside the options' own "
-            "bands")  # fmt: skip
+            "the reciprocal Σ c_i/t_i by default), with P(|end - target| <= --epsilon) >= "
+            "--target, confirmed by a Monte Carlo; one row per section × case × parameter, "
+            "beside the options' own bands")  # fmt: skip
     alloc = sub.add_parser("allocate", parents=[common], help=text, description=text)
     g = alloc.add_argument_group("tolerance allocation")
     _allocation_arguments(g)

@@ -73,7 +73,8 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "payload_mass": ("kg", "the payload"), "gravity": ("m/s²", "gravity"),
     "motion_time": ("s", "the motion time T"),
     "link_length": ("m", "the link's length"),
-    "torque_error": ("–", "the torque error, a fraction of the command"),
+    "torque_error": ("–", "the torque error, a fraction of the command (of the peak torque "
+                     "for a band in N·m)"),
     "youngs_modulus": ("Pa", "the link's Young's modulus"),
     "end_angle": ("rad", "the joint's angle at T"),
     "end_x": ("m", "the tip's x at T"), "end_y": ("m", "the tip's y at T"),
@@ -162,7 +163,8 @@ PATTERNS: tuple[tuple[str, str, str], ...] = (
     (r"link(\d)_first_frequency", "Hz", "link {}'s first frequency, as a cantilever"),
     (r"link(\d)\.length", "m", "link {}'s length (a parameter)"),
     (r"link(\d)\.\w+", "m", "a dimension of link {} (a parameter)"),
-    (r"joint(\d)\.torque", "–", "joint {}'s torque error, a fraction of the command"),
+    (r"joint(\d)\.torque", "–", "joint {}'s torque error, a fraction of the command (of its "
+     "peak torque for a band in N·m)"),
     (r"joint(\d)\.(offset|encoder|backlash)", "rad", "joint {}'s angle error"),
     (r"target_q(\d)", "rad", "joint {}'s target angle"),
     (r"q(\d)", "rad", "joint {}'s angle at T"),

@@ -218,12 +218,14 @@ def integrate_arm(
     runs: planar.ArmParameters, p_nom: planar.ArmParameters, motion: JointMotion,
     errors: np.ndarray, solver: SolverOptions, ctrl: Control,
     gains: tuple[np.ndarray, np.ndarray] | None, peaks: np.ndarray | None, grid: None = None,
+    relative: np.ndarray | None = None,
 ) -> np.ndarray: ...  # fmt: skip
 @overload
 def integrate_arm(
     runs: planar.ArmParameters, p_nom: planar.ArmParameters, motion: JointMotion,
     errors: np.ndarray, solver: SolverOptions, ctrl: Control,
     gains: tuple[np.ndarray, np.ndarray] | None, peaks: np.ndarray | None, grid: np.ndarray,
+    relative: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]: ...  # fmt: skip
 def integrate_arm(
     runs: planar.ArmParameters,
@@ -235,21 +237,33 @@ def integrate_arm(
     gains: tuple[np.ndarray, np.ndarray] | None,
     peaks: np.ndarray | None,
     grid: np.ndarray | None = None,
+    relative: np.ndarray | None = None,
 ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """q(T) of every run, integrated in one batch in normalised time [rad], shape (N, n).
 
     With ``grid`` (sorted normalised times ending at 1), also q at those times, shape
-    (N, n, len(grid)).
+    (N, n, len(grid)). ``peaks`` None: every joint's error δ scales its command,
+    (1 + δ) τ; else each joint's max|τ_nom| [N·m] and its error an offset, τ + δ peak —
+    except the joints ``relative`` marks (bool per joint), which scale theirs.
     """
     n_runs, n = errors.shape
     t_motion = motion.motion_time
     deadline = time.perf_counter() + solver.time_limit
     start = np.array(motion.start)
-    scale = 1.0 + errors if peaks is None else None
-    offset = None if peaks is None else errors * peaks
+    if peaks is not None and relative is not None and np.any(relative):
+        # some joints scale their command, the others (a torque error in N·m) offset it
+        mask = np.asarray(relative, dtype=bool)
+        scale = 1.0 + errors * mask
+        offset = errors * np.where(mask, 0.0, peaks)
 
-    def actuator(command: np.ndarray) -> np.ndarray:
-        return command * scale if offset is None else command + offset
+        def actuator(command: np.ndarray) -> np.ndarray:
+            return command * scale + offset
+    else:
+        scale = 1.0 + errors if peaks is None else None
+        offset = None if peaks is None else errors * peaks
+
+        def actuator(command: np.ndarray) -> np.ndarray:
+            return command * scale if offset is None else command + offset
 
     def feedback(error: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """K_p e + K_d ė, with one gain matrix for all runs or one per run."""

@@ -52,7 +52,7 @@ __all__ = [
 ]
 
 #: The kinds of :class:`Spec`.
-KINDS = ("fraction", "absolute", "grade", "general")
+KINDS = ("fraction", "absolute", "grade", "general", "torque")
 #: The ISO 286-1 grades crosslink takes.
 IT_GRADES = tuple(range(5, 15))
 #: The ISO 2768-1 classes, finest first.
@@ -186,7 +186,8 @@ class Spec:
         One of :data:`KINDS`.
     lower, upper : float
         For ``"fraction"``: the signed deviations as fractions of nominal [–]; for
-        ``"absolute"``: the signed deviations [m]; unused otherwise.
+        ``"absolute"``: the signed deviations [m]; for ``"torque"`` (an actuator's error
+        as ± N·m): the signed deviations [N·m]; unused otherwise.
     grade : int
         For ``"grade"``: the ISO 286-1 grade, 5 to 14.
     position : str
@@ -208,7 +209,7 @@ class Spec:
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise InvalidParameterError("kind", self.kind, "one of " + ", ".join(KINDS))
-        if self.kind in ("fraction", "absolute"):
+        if self.kind in ("fraction", "absolute", "torque"):
             for name in ("lower", "upper"):
                 v = getattr(self, name)
                 if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
@@ -236,15 +237,20 @@ class Spec:
         """Whether the spec is a fraction of nominal (needs no size to resolve)."""
         return self.kind == "fraction"
 
+    @property
+    def is_length(self) -> bool:
+        """Whether the spec states a length's band (mm, a grade, a class), not a torque's."""
+        return self.kind in ("absolute", "grade", "general")
+
     def deviations(self, nominal: float) -> tuple[float, float]:
-        """The signed lower and upper deviations [m] of a size ``nominal`` [m]."""
+        """The signed lower and upper deviations [m; N·m for a torque] of ``nominal``."""
         low, high = self._deviations(nominal)
         return low * self.scale, high * self.scale
 
     def _deviations(self, nominal: float) -> tuple[float, float]:
         if self.kind == "fraction":
             return self.lower * nominal, self.upper * nominal
-        if self.kind == "absolute":
+        if self.kind in ("absolute", "torque"):
             return self.lower, self.upper
         if self.kind == "grade":
             it = it_tolerance(nominal, self.grade)
@@ -257,8 +263,9 @@ class Spec:
         if self.kind == "fraction":
             return self.lower * self.scale, self.upper * self.scale
         if not nominal > 0:
-            raise InvalidParameterError("nominal", nominal, "a size > 0 m for a tolerance "
-                                        f"given as {format_spec(self)}")  # fmt: skip
+            unit = "N·m" if self.kind == "torque" else "m"
+            raise InvalidParameterError("nominal", nominal, f"a size > 0 {unit} for a "
+                                        f"tolerance given as {format_spec(self)}")  # fmt: skip
         low, high = self.deviations(nominal)
         return low / nominal, high / nominal
 
@@ -267,9 +274,11 @@ _NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?"
 #: Each unit in m (or, for %, in fractions), exact, so "0.1 %" reads as the double nearest
 #: 0.001, as Band(-0.001, 0.001) does.
 _UNITS = {"%": Decimal("1e-2"), "mm": Decimal("1e-3"), "um": Decimal("1e-6"),
-          "µm": Decimal("1e-6"), "μm": Decimal("1e-6")}  # fmt: skip
-_AMOUNT = re.compile(rf"^(±|\+-|\+/-)?\s*({_NUMBER})\s*(%|mm|um|µm|μm)$")
-_PAIR = re.compile(rf"^({_NUMBER})\s*(%|mm|um|µm|μm)?\s*/\s*({_NUMBER})\s*(%|mm|um|µm|μm)$")
+          "µm": Decimal("1e-6"), "μm": Decimal("1e-6"), "N·m": Decimal(1), "N⋅m": Decimal(1),
+          "N*m": Decimal(1), "N.m": Decimal(1), "Nm": Decimal(1), "N m": Decimal(1)}  # fmt: skip
+_UNIT = r"(%|mm|um|µm|μm|N·m|N⋅m|N\*m|N\.m|Nm|N m)"
+_AMOUNT = re.compile(rf"^(±|\+-|\+/-)?\s*({_NUMBER})\s*{_UNIT}$")
+_PAIR = re.compile(rf"^({_NUMBER})\s*{_UNIT}?\s*/\s*({_NUMBER})\s*{_UNIT}$")
 _GRADE = re.compile(r"^(IT|it|js|JS|h|H)\s*(\d{1,2})$")
 #: ISO 2768-1's class, with ISO 2768-2's geometric class after it if given ("2768-mK"): the
 #: geometric tolerances (straightness, flatness, ...) are not modelled, so that is ignored.
@@ -277,8 +286,12 @@ _GENERAL = re.compile(r"^(?:ISO\s*)?2768\s*-?\s*([fmcvFMCV])\s*[HKLhkl]?$", re.I
 #: What :func:`parse_spec` accepts, in words (for error messages and help texts).
 SPEC_FORMS = ("a tolerance with its unit — ±0.1 %, +0.2/-0.1 %, ±0.05 mm, +0.05/-0.02 mm, "
               "+0.05 mm (one-sided: +0.05/0), ±20 µm — an ISO 286-1 grade IT5–IT14 (IT7 or "
-              "js7: ±IT/2; h7: −IT/0; H7: 0/+IT) or an ISO 2768-1 class (2768-f, 2768-m, "
-              "2768-c, 2768-v)")  # fmt: skip
+              "js7: ±IT/2; h7: −IT/0; H7: 0/+IT), an ISO 2768-1 class (2768-f, 2768-m, "
+              "2768-c, 2768-v), or for a torque ±0.5 N·m")  # fmt: skip
+
+
+def _kind_of(unit: str) -> str:
+    return "fraction" if unit == "%" else "torque" if unit.startswith("N") else "absolute"
 
 
 def parse_spec(text: object, parameter: str = "tolerance") -> Spec:
@@ -295,7 +308,7 @@ def parse_spec(text: object, parameter: str = "tolerance") -> Spec:
     try:
         if m := _AMOUNT.match(s):
             value = float(Decimal(m[2]) * _UNITS[m[3]])
-            kind = "fraction" if m[3] == "%" else "absolute"
+            kind = _kind_of(m[3])
             if m[1] is None and m[2][0] in "+-":  # one deviation as a drawing writes it
                 return Spec(kind, min(value, 0.0), max(value, 0.0))
             if value < 0:
@@ -307,7 +320,7 @@ def parse_spec(text: object, parameter: str = "tolerance") -> Spec:
             if unit_a != unit_b:
                 raise InvalidParameterError(parameter, text, "both deviations in one unit")
             a, b = (float(Decimal(x) * _UNITS[unit_b]) for x in (m[1], m[3]))
-            kind = "fraction" if unit_b == "%" else "absolute"
+            kind = _kind_of(unit_b)
             return Spec(kind, min(a, b), max(a, b))
         if m := _GRADE.match(s):
             position = {"it": "js", "js": "js", "h": "h"}.get(m[1].lower(), "js")
@@ -344,7 +357,8 @@ def _format(spec: Spec) -> str:
         return f"IT{spec.grade}" if spec.position == "js" else f"{spec.position}{spec.grade}"
     if spec.kind == "general":
         return f"ISO 2768-{spec.general}"
-    scale, unit = (100.0, "%") if spec.kind == "fraction" else (1e3, "mm")
+    scale, unit = {"fraction": (100.0, "%"), "torque": (1.0, "N·m")}.get(spec.kind,
+                                                                        (1e3, "mm"))  # fmt: skip
     low, high = spec.lower * scale, spec.upper * scale
     if math.isclose(-low, high, rel_tol=1e-12, abs_tol=0.0) or low == high == 0:
         return f"±{_number(high)} {unit}"

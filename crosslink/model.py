@@ -71,6 +71,7 @@ __all__ = [
     "check_planar",
     "joint_errors",
     "run_parameters",
+    "torque_actuation",
     "torque_columns",
 ]
 
@@ -111,15 +112,43 @@ def arm_nominal(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
                      *([0.0] * (arm.n + len(joint)))])  # fmt: skip
 
 
-def arm_bands(arm: planar.PlanarArm, options: StudyOptions) -> list[Band]:
-    """Each parameter's band, in the order of :func:`arm_parameter_names`."""
+def arm_bands(arm: planar.PlanarArm, options: StudyOptions,
+              motion: JointMotion | None = None) -> list[Band]:  # fmt: skip
+    """Each parameter's band, in the order of :func:`arm_parameter_names`.
+
+    A joint's torque band in N·m becomes a fraction of its peak nominal torque over
+    ``motion`` (:meth:`crosslink.Tolerances.torque_offset`), which it then needs.
+    """
     tol = options.tolerances
     links = list(enumerate(arm.links, 1))
+    peaks = np.zeros(arm.n)
+    if any(tol.torque_offset(k) for k, _ in links):
+        if motion is None:
+            raise InvalidParameterError("motion", None, "the arm's motion, to read a torque "
+                                        "band in N·m against its peak nominal torque")  # fmt: skip
+        peaks = peak_torques(arm.parameters(), motion)
     return [*(tol.band_for("dimension", d, v, k) for k, link in links
               for d, v in link.section.dimensions.items()),
             *(tol.band_for("length", "length", link.length, k) for k, link in links),
-            *(tol.band_for("torque", "torque", 0.0, k) for k, _ in links),
+            *(tol.band_for("torque", "torque", float(peaks[k - 1]), k) for k, _ in links),
             *(band for _, band, _ in tol.joint_bands(arm.n))]  # fmt: skip
+
+
+def torque_actuation(p_nom: planar.ArmParameters, motion: JointMotion, options: StudyOptions,
+                     joints: int) -> tuple[np.ndarray | None, np.ndarray | None]:  # fmt: skip
+    """How each joint's torque error acts, as :func:`crosslink.control.integrate_arm` takes
+    it: ``(peaks, relative)``.
+
+    ``(None, None)`` where every error scales its command (``torque_error="relative"``,
+    none in N·m); else each joint's peak nominal torque [N·m] (its error an offset δ peak),
+    and which joints still scale theirs (None: none does).
+    """  # noqa: D205
+    tol = options.tolerances
+    offset = np.array([tol.torque_offset(k) for k in range(1, joints + 1)])
+    if options.torque_error != "peak" and not offset.any():
+        return None, None
+    relative = None if options.torque_error == "peak" else ~offset
+    return peak_torques(p_nom, motion), relative
 
 
 def _absolute(names: Sequence[str]) -> np.ndarray:
@@ -173,7 +202,9 @@ def band_rows(
         ``link``, ``section`` (the label; "" for a joint), ``parameter`` (``link1.t``,
         ``link1.length``, ``joint1.torque``), ``nominal`` [m; NaN for a torque],
         ``given`` (the drawing's text and key, or the band in %), ``lower``, ``upper``
-        [m; NaN for a torque] and ``lower_fraction``, ``upper_fraction`` [–].
+        [m; NaN for a torque as a fraction, N·m for one in N·m] and ``lower_fraction``,
+        ``upper_fraction`` [–; NaN for a torque in N·m, whose fraction is of the peak
+        torque, which takes the motion].
 
     Raises
     ------
@@ -184,8 +215,16 @@ def band_rows(
     rows: list[dict[str, object]] = []
 
     def row(kind: str, name: str, link: int, label: str, nominal: float) -> None:
-        band = tol.band_for(kind, name, nominal, link)
         entry = tol.drawing_for(kind, name, link)
+        if kind == "torque" and tol.torque_offset(link):  # ± N·m: an offset of the command
+            assert entry is not None
+            spec = entry[1]
+            rows.append({"link": link, "section": label, "parameter": f"joint{link}.torque",
+                         "nominal": math.nan, "given": f"{format_spec(spec)} ({entry[0]})",
+                         "lower": spec.lower, "upper": spec.upper,
+                         "lower_fraction": math.nan, "upper_fraction": math.nan})  # fmt: skip
+            return
+        band = tol.band_for(kind, name, nominal, link)
         given = (f"{format_spec(entry[1])} ({entry[0]})" if entry is not None else
                  format_spec(Spec("fraction", band.lower, band.upper)))  # fmt: skip
         size = math.nan if kind == "torque" else nominal
@@ -211,7 +250,8 @@ def _values(names: Sequence[str], nominal: np.ndarray, fractions: np.ndarray) ->
     return values
 
 
-def arm_corners(arm: planar.PlanarArm, options: StudyOptions) -> tuple[np.ndarray, ...]:
+def arm_corners(arm: planar.PlanarArm, options: StudyOptions,
+                motion: JointMotion | None = None) -> tuple[np.ndarray, ...]:  # fmt: skip
     """The worst-case design: coded levels, nominal values and every run's values.
 
     Each normal parameter at μ ± kσ (``worst_case_level``), each uniform one (a joint's
@@ -223,7 +263,8 @@ def arm_corners(arm: planar.PlanarArm, options: StudyOptions) -> tuple[np.ndarra
     tol = options.tolerances
     uniform = _uniform(arm, options)
     corners = [tol.corners_of(b, u)
-               for b, u in zip(arm_bands(arm, options), uniform, strict=True)]  # fmt: skip
+               for b, u in zip(arm_bands(arm, options, motion), uniform,
+                               strict=True)]  # fmt: skip
     low, high = (np.array(x) for x in zip(*corners, strict=True))
     nominal = arm_nominal(arm, options)
     return levels, nominal, _values(names, nominal, np.where(levels < 0, low, high))
@@ -429,7 +470,8 @@ class UncertainArm:
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         return cls(
             name=name or "+".join(link.section.kind for link in arm.links), case_name=case_name,
-            names=names, nominal=arm_nominal(arm, opts), bands=tuple(arm_bands(arm, opts)),
+            names=names, nominal=arm_nominal(arm, opts),
+            bands=tuple(arm_bands(arm, opts, motion)),
             fraction=_absolute(names), uniform=_uniform(arm, opts),
             target=np.asarray(target, dtype=float), options=opts, outputs=PLANAR_OUTPUTS,
             reach=float(sum(link.length for link in arm.links)),
@@ -483,7 +525,8 @@ class UncertainArm:
         """The worst-case design: every run's coded levels (±1) and values."""
         if self.runs is not None:
             return self.runs.levels, self.runs.values
-        levels, _, values = arm_corners(self._planar()[0], self.options)
+        arm, motion, _ = self._planar()
+        levels, _, values = arm_corners(arm, self.options, motion)
         return levels, values
 
     def tips(self, values: np.ndarray, what: str = "runs") -> np.ndarray:
@@ -517,10 +560,11 @@ class UncertainArm:
         arm, motion, ctrl = self._planar()
         params = run_parameters(arm, values)
         p_nom = arm.parameters()
-        peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
+        peaks, relative = torque_actuation(p_nom, motion, opts, arm.n)
         torques = values[:, torque_columns(self.names, arm.n)]
         q_end = integrate_arm(params, p_nom, motion, torques, opts.solver, ctrl,
-                              pd_gains(p_nom, motion, ctrl), peaks)  # fmt: skip
+                              pd_gains(p_nom, motion, ctrl), peaks,
+                              relative=relative)  # fmt: skip
         q_end = q_end + joint_errors(self.names, values, arm.n)  # the joints' true angles
         return planar.tip_position(params.lengths, q_end), q_end
 

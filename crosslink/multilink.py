@@ -38,7 +38,6 @@ from .control import (
     elbow_angles,
     integrate_arm,
     pd_gains,
-    peak_torques,
 )
 from .errors import InvalidParameterError, check_choice
 from .linkbeams import arm_beam_measures
@@ -50,6 +49,7 @@ from .model import (
     check_planar,
     joint_errors,
     run_parameters,
+    torque_actuation,
     torque_columns,
 )
 from .propagation import (
@@ -272,7 +272,7 @@ def _studies(
     Each run is driven by its own arm's nominal torque (and gains), so a run's motion is
     what it is in a study of its arm alone; the batch shares only the solver's steps.
     """
-    designs = [arm_corners(a, opts) for a in arms]
+    designs = [arm_corners(a, opts, motion) for a in arms]
     run_params = [run_parameters(a, d[2]) for a, d in zip(arms, designs, strict=True)]
     sizes = [len(d[2]) for d in designs]
     nominals = [a.parameters() for a in arms]
@@ -281,8 +281,9 @@ def _studies(
     errors = np.vstack([d[2][:, torque_columns(k, n)] for d, k in zip(designs, names,
                                                                        strict=True)])  # fmt: skip
     gains = [pd_gains(p, motion, ctrl) for p in nominals]
-    peaks = ([peak_torques(p, motion) for p in nominals] if opts.torque_error == "peak"
-             else None)  # fmt: skip
+    actuation = [torque_actuation(p, motion, opts, n) for p in nominals]
+    relative = actuation[0][1]  # the options' own, the same for every arm
+    peaks = None if actuation[0][0] is None else [a[0] for a in actuation]
     if len(arms) == 1:
         runs, p_nom = run_params[0], nominals[0]
         gain, peak = gains[0], None if peaks is None else peaks[0]
@@ -295,7 +296,8 @@ def _studies(
                                                                               strict=True)])
             for i in (0, 1)))  # fmt: skip
         peak = None if peaks is None else np.repeat(np.array(peaks), sizes, axis=0)
-    q_all = integrate_arm(runs, p_nom, motion, errors, opts.solver, ctrl, gain, peak)
+    q_all = integrate_arm(runs, p_nom, motion, errors, opts.solver, ctrl, gain, peak,
+                          relative=relative)  # fmt: skip
     results = []
     for arm, arm_names, (levels, nominal, values), params, q_end, own_gains in zip(
         arms, names, designs, run_params, np.split(q_all, np.cumsum(sizes)[:-1]), gains,
@@ -371,15 +373,15 @@ def arm_history(
     if isinstance(n_points, bool) or not isinstance(n_points, int) or not 2 <= n_points <= 5000:
         raise InvalidParameterError("n_points", n_points, "an integer from 2 to 5000")
     opts, ctrl = check_planar(arm, motion, options, control)
-    _, _, values = arm_corners(arm, opts)
+    _, _, values = arm_corners(arm, opts, motion)
     runs = run_parameters(arm, values)
     p_nom = arm.parameters()
-    peaks = peak_torques(p_nom, motion) if opts.torque_error == "peak" else None
+    peaks, relative = torque_actuation(p_nom, motion, opts, arm.n)
     s = np.linspace(0.0, 1.0, n_points)
     names = arm_parameter_names(arm, opts)
     _, history = integrate_arm(runs, p_nom, motion, values[:, torque_columns(names, arm.n)],
                                opts.solver, ctrl, pd_gains(p_nom, motion, ctrl), peaks,
-                               grid=s)  # fmt: skip
+                               grid=s, relative=relative)  # fmt: skip
     history = history + joint_errors(names, values, arm.n)[:, :, None]  # the true angles
     q_d, qd_d, qdd_d = motion.at(s)
     return ArmHistory(arm=arm, motion=motion, control=ctrl, times=s * motion.motion_time,

@@ -62,6 +62,7 @@ __all__ = [
     "run_history",
     "run_study",
     "sensitivity_table",
+    "torque_model",
     "validity_of",
 ]
 
@@ -610,7 +611,15 @@ def _coefficients(
     """  # noqa: D205
     run_inertia, run_gravity = _arm_terms(section, case, opts, values)
     return run_coefficients(case.trajectory, inertia, gravity, run_inertia, run_gravity,
-                            values[:, torque], opts.torque_error, torque_peak)  # fmt: skip
+                            values[:, torque], torque_model(opts), torque_peak)  # fmt: skip
+
+
+def torque_model(opts: StudyOptions, joint: int = 1) -> str:
+    """How joint ``joint``'s torque error acts: ``opts.torque_error``, or ``"peak"`` (an
+    offset δ max|τ_nom| [N·m]) where its band is in N·m
+    (:meth:`crosslink.Tolerances.torque_offset`).
+    """  # noqa: D205
+    return "peak" if opts.tolerances.torque_offset(joint) else opts.torque_error
 
 
 def _arm_terms(
@@ -649,10 +658,10 @@ def check_drawing(opts: StudyOptions, sections: Iterable[Section]) -> None:
 
 
 def _layout(
-    section: Section, opts: StudyOptions
+    section: Section, opts: StudyOptions, torque_peak: float = 0.0
 ) -> tuple[tuple[str, ...], np.ndarray, tuple[Band, ...]]:
     """Names, nominal values [SI; the torque and joint errors 0] and bands of the uncertain
-    parameters.
+    parameters (``torque_peak`` [N·m] reads a torque band in N·m).
     """  # noqa: D205
     tol = opts.tolerances
     names = parameter_names(section, tol)
@@ -664,7 +673,7 @@ def _layout(
         bands.append(tol.youngs_modulus)
     joint = [band for _, band, _ in tol.joint_bands(1)]
     return (names, np.array([*nominal, 0.0, *([0.0] * len(joint))]),
-            (*bands, tol.band_for("torque", TORQUE, 0.0), *joint))  # fmt: skip
+            (*bands, tol.band_for("torque", TORQUE, torque_peak), *joint))  # fmt: skip
 
 
 def prepare_runs(
@@ -672,7 +681,13 @@ def prepare_runs(
 ) -> LinkRuns:
     """The worst-case runs of ``section`` in ``case`` under ``opts`` (:class:`LinkRuns`)."""
     tol = opts.tolerances
-    names, nominal, bands = _layout(section, opts)
+    # the nominal arm's M11 and G [N·m] (of the dimensions and length alone), and
+    # max|τ_nom| where the torque error is a fraction of it or a torque in N·m
+    shape = np.array([[*section.dimensions.values(), opts.link_length]])
+    inertia, gravity = (float(x[0]) for x in _arm_terms(section, case, opts, shape))
+    torque_peak = (peak_torque(case.trajectory, inertia, gravity)
+                   if torque_model(opts) == "peak" else None)  # fmt: skip
+    names, nominal, bands = _layout(section, opts, torque_peak or 0.0)
     joint = tol.joint_bands(1)  # last, after the torque error
     uniform = np.array([False] * (len(names) - len(joint)) + [u for _, _, u in joint])
     check_worst_case(names)
@@ -687,10 +702,6 @@ def prepare_runs(
     # the torque error is itself a fraction, a joint's angle errors are in rad
     values[:, absolute] = fractions[:, absolute]
 
-    inertia, gravity = (float(x[0]) for x in _arm_terms(section, case, opts, values[-1:]))
-    # max|τ_nom| is needed only when the torque error is a fraction of it.
-    torque_peak = (peak_torque(case.trajectory, inertia, gravity)
-                   if opts.torque_error == "peak" else None)  # fmt: skip
     coeffs = _coefficients(section, case, opts, values, inertia, gravity, torque_peak,
                            names.index(TORQUE))  # fmt: skip
     for arr in (uniform,):

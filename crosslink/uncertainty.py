@@ -198,7 +198,8 @@ class Tolerances:
         of each parameter's own nominal size. The most specific key wins:
         ``link1.t`` over ``link1.dimension`` over ``t`` over ``dimension``, and
         ``link1.length`` over ``length``, ``joint1.torque`` over ``torque``; a torque's band
-        is a fraction only. Stored sorted by key, so equal drawings hash alike. Default
+        is a fraction of the command or ± N·m (``"±0.5 N·m"``: an offset of the command,
+        :meth:`torque_offset`). Stored sorted by key, so equal drawings hash alike. Default
         none: the paper's bands.
     """
 
@@ -253,7 +254,8 @@ class Tolerances:
         name : str
             The dimension's name (``"t"``); ignored for the others.
         nominal : float
-            The parameter's nominal value [m; 0 for a torque error].
+            The parameter's nominal value [m]; for a torque error, the joint's peak nominal
+            torque [N·m] where its band is in N·m (:meth:`torque_offset`), else unused.
         link : int
             The link (or joint) it belongs to, 1-based.
 
@@ -267,11 +269,18 @@ class Tolerances:
         if entry is None:
             return getattr(self, kind)
         key, spec = entry
-        if kind == "torque" and not spec.relative:
+        if kind == "torque" and spec.is_length:
             raise InvalidParameterError(f"tolerance {key}", format_spec(spec), "a fraction of "
-                                        "the command (e.g. ±0.2 %): a torque error has no "
-                                        "size")  # fmt: skip
-        where = f"{key} (a size of {nominal * 1e3:.6g} mm)" if kind != "torque" else key
+                                        "the command (e.g. ±0.2 %) or a torque (±0.5 N·m): a "
+                                        "torque error has no length")  # fmt: skip
+        if kind != "torque" and spec.kind == "torque":
+            raise InvalidParameterError(f"tolerance {key}", format_spec(spec), "a length's "
+                                        "band: a fraction, mm or µm, an IT grade or an ISO "
+                                        "2768 class (N·m is a torque's)")  # fmt: skip
+        if kind == "torque" and spec.kind == "torque":
+            where = f"{key} (a peak nominal torque of {nominal:.6g} N·m)"
+        else:
+            where = f"{key} (a size of {nominal * 1e3:.6g} mm)" if kind != "torque" else key
         try:
             low, high = spec.fractions(nominal)
         except InvalidParameterError as err:
@@ -290,6 +299,17 @@ class Tolerances:
                 f"of the size (they reach {low:+.3g} and {high:+.3g})", "Narrow the band.",
             )  # fmt: skip
         return band
+
+    def torque_offset(self, joint: int = 1) -> bool:
+        """Whether joint ``joint``'s torque error is given in N·m (its drawing entry).
+
+        Such a joint's error is an offset of the command, τ = τ_nom + δ, whatever
+        ``torque_error`` says; its band is carried as a fraction of the joint's peak nominal
+        torque max|τ_nom| over the motion (the ``"peak"`` model's form, which is exactly that
+        offset: δ max|τ_nom| [N·m]).
+        """
+        entry = self.drawing_for("torque", "torque", joint)
+        return entry is not None and entry[1].kind == "torque"
 
     def joint_bands(self, joints: int) -> list[tuple[str, Band, bool]]:
         """(name, band [rad], uniform) of every joint's angle errors, joint by joint.

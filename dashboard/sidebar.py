@@ -421,6 +421,8 @@ def _band_table(box: Any, inputs: Inputs, v: dict[str, Any]) -> None:
             mm = f"±{hi_mm:.4g} mm" if low == -high else f"{hi_mm:+.4g}/{lo_mm:+.4g} mm"
             text = (f"{name} {cast(float, r['nominal']) * 1e3:.4g} mm: {r['given']} = {mm} "
                     f"({share})")  # fmt: skip
+        elif math.isnan(high):  # a torque in N·m: an offset of the command
+            text = f"{name}: {r['given']}, an offset of the command"
         else:
             text = f"{name}: {share} of the command"
         head = (f"{str(r['section']).replace('_', ' ')} (link {r['link']})" if r["section"]
