@@ -32,7 +32,7 @@ from crosslink.sections import SECTION_TYPES
 from crosslink.study import parameter_names
 from crosslink.uncertainty import check_worst_case, drawing_from_text
 
-from . import custom, style
+from . import bandtable, custom, style
 from . import params as P
 from .arms import ArmInputs
 
@@ -708,6 +708,11 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
     def tolerances(box: Any, errors: dict[str, str]) -> None:
         _tolerance_inputs(box, errors)
         _band_table(box, inputs, values)
+        if inputs.options is not None:
+            joints = 1 if inputs.arm is None else inputs.arm.n
+            bandtable.draw(box, inputs.options,
+                           _band_links(inputs.options, inputs.sections, inputs.arm, values),
+                           joints)  # fmt: skip
 
     _group(sb, "tolerances", TOLERANCES_LABEL, False, tolerance_keys, errors, tolerances)
     _group(sb, "conventions", "Conventions the paper leaves open", False, ("l",), errors,
