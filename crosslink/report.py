@@ -21,24 +21,25 @@ import datetime as dt
 import html
 import json
 import math
-from collections.abc import Callable, Mapping
-from typing import Any
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, cast
 
 import pandas as pd
 
 from . import __version__
 from .case import Case
 from .designfile import write_design
-from .drawing import Spec, format_spec
+from .drawing import IT_STEPS_MM, Spec, coarsest_class, coarsest_grade, format_spec
 from .errors import CrosslinkError, InvalidParameterError, check_progress
+from .model import band_rows
 from .paper import check_findings
 from .sections import Section
 from .study import StudyOptions, StudyResult, options_from, run_study
 from .uncertainty import JointErrors
 from .verdict import candidates_of_arms, candidates_of_study, verdict
 
-__all__ = ["CONVENTIONS", "REPORT_STEPS", "arm_report", "conventions_table", "results_table",
-           "study_report"]
+__all__ = ["CONVENTIONS", "REPORT_STEPS", "arm_report", "bands_table", "conventions_table",
+           "results_table", "study_report"]
 
 MM, MM2 = 1e3, 1e6
 
@@ -146,6 +147,46 @@ def _beam_table(result: StudyResult) -> pd.DataFrame:
     })  # fmt: skip
 
 
+def bands_table(options: StudyOptions, links: Sequence[tuple[int, str, Section, float]],
+                joints: int) -> pd.DataFrame:  # fmt: skip
+    """Every band in a drawing's terms, one row per parameter of each link and section.
+
+    ``links`` as :func:`crosslink.model.band_rows` takes them. Columns: link, section,
+    parameter, nominal [mm], the band as given, ± in % and in mm [mm], the coarsest ISO
+    286-1 grade and ISO 2768-1 class whose band stays within it ("" where none does, or
+    for a size over 500 mm); a torque's band in % of the command or in N·m.
+    """
+    out = []
+    for r in band_rows(options, links, joints):
+        low_f, high_f = cast(float, r["lower_fraction"]), cast(float, r["upper_fraction"])
+        size = cast(float, r["nominal"])
+        sized = not math.isnan(size)
+        grade = klass = ""
+        if sized:
+            half = min(-cast(float, r["lower"]), cast(float, r["upper"]))
+            g = coarsest_grade(size, half) if 0 < size <= IT_STEPS_MM[-1] * 1e-3 else None
+            grade = "" if g is None else f"IT{g}"
+            klass = coarsest_class(size, half) or ""
+        pct = ("" if math.isnan(high_f) else f"±{high_f * 100:.4g}" if low_f == -high_f
+               else f"{high_f * 100:+.4g}/{low_f * 100:+.4g}")  # fmt: skip
+        lo_mm, hi_mm = cast(float, r["lower"]) * 1e3, cast(float, r["upper"]) * 1e3
+        mm = ("" if not sized else f"±{hi_mm:.4g}" if lo_mm == -hi_mm
+              else f"{hi_mm:+.4g}/{lo_mm:+.4g}")  # fmt: skip
+        out.append({"link": r["link"], "section": str(r["section"]).replace("_", " "),
+                    "parameter": r["parameter"],
+                    "nominal [mm]": round(size * 1e3, 6) if sized else "",
+                    "given": r["given"], "band [%]": pct, "band [mm]": mm,
+                    "coarsest IT grade": grade, "ISO 2768 class": klass})  # fmt: skip
+    return pd.DataFrame(out)
+
+
+def _bands_html(frame: pd.DataFrame) -> str:
+    return ("<h2>Every band in a drawing's terms</h2><p>Each parameter's band as given, in % "
+            "and in mm, with the coarsest ISO 286-1 grade and ISO 2768-1 class whose band "
+            "stays within it; a torque's in % of the command or in N·m.</p>"
+            + _table_html(frame))  # fmt: skip
+
+
 def _table_html(frame: pd.DataFrame) -> str:
     def number(x: float) -> str:
         return f"{x:.4g}"
@@ -237,6 +278,9 @@ def study_report(
                  "it; <i>changed</i> marks a value that differs from crosslink's "
                  "default.</p>")  # fmt: skip
     parts.append(_table_html(conventions_table(opts)))
+    parts.append(_bands_html(bands_table(opts, [(1, name, section, opts.link_length)
+                                                for name, section in study_sections.items()],
+                                         1)))  # fmt: skip
     parts.append("<h2>The sections</h2>")
     parts.append(figure(sections_figure(study_sections)))
 
@@ -351,6 +395,10 @@ def arm_report(
     doc.parts.append("<h2>Conventions</h2><p><i>changed</i> marks a value that differs from "
                      "crosslink's default.</p>")  # fmt: skip
     doc.parts.append(_table_html(conventions_table(opts)))
+    links = [(k, name, sec, lk.length) for k, lk in enumerate(arm.links, 1)
+             for name, sec in ((compare or {}).items() if compare and k == compare_link
+                               else [(lk.section.kind, lk.section)])]  # fmt: skip
+    doc.parts.append(_bands_html(bands_table(opts, links, len(arm.links))))
     rows = list(results.values())
     warned = next((r.validity.warning for r in rows if r.validity.warning), "")
     if warned:

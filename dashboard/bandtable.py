@@ -20,7 +20,7 @@ import streamlit as st
 
 import crosslink
 from crosslink import plain
-from crosslink.drawing import Spec, format_spec, parse_spec
+from crosslink.drawing import IT_STEPS_MM, Spec, coarsest_grade, format_spec, parse_spec
 from crosslink.uncertainty import drawing_from_text
 
 from . import params as P
@@ -32,7 +32,7 @@ KIND_WORDS = {"fraction": "± % of nominal", "absolute": "± mm", "grade": "ISO 
               "general": "ISO 2768-1 class", "torque": "± N·m"}  # fmt: skip
 #: The kind of a row that has no drawing entry.
 DEFAULT_KIND = "the % above"
-COLUMNS = ("dimension", "tolerance", "kind", "nominal [mm]", "given by")
+COLUMNS = ("dimension", "tolerance", "kind", "becomes", "nominal [mm]", "given by")
 
 
 def rows_of(links: Sequence[tuple[int, str, crosslink.Section, float]], joints: int
@@ -40,29 +40,56 @@ def rows_of(links: Sequence[tuple[int, str, crosslink.Section, float]], joints: 
     """Each link's rows: (kind, name, nominal text) — its dimensions (over every section it
     takes, each nominal in mm by section), its length, and its joint's torque.
     """  # noqa: D205
-    out: dict[int, list[tuple[str, str, str]]] = {}
-    sizes: dict[tuple[int, str], list[str]] = {}
+    return {k: [(kind, name, ", ".join(f"{x * 1e3:.6g}" + (f" ({label})" if label else "")
+                                       for label, x in sizes) or "—")
+                for kind, name, sizes in rows]
+            for k, rows in _sized_rows(links, joints).items()}  # fmt: skip
+
+
+def _sized_rows(links: Sequence[tuple[int, str, crosslink.Section, float]], joints: int
+                ) -> dict[int, list[tuple[str, str, list[tuple[str, float]]]]]:  # fmt: skip
+    """Each link's rows: (kind, name, [(section label or "", nominal [m])])."""
+    out: dict[int, list[tuple[str, str, list[tuple[str, float]]]]] = {}
+    sizes: dict[tuple[int, str], list[tuple[str, float]]] = {}
     lengths: dict[int, float] = {}
     many = {k: sum(1 for j, *_ in links if j == k) > 1 for k, *_ in links}
     for k, label, section, length in links:
         lengths[k] = length
         for d, x in section.dimensions.items():
-            shown = f"{x * 1e3:.4g}" + (f" ({label.replace('_', ' ')})" if many[k] else "")
-            sizes.setdefault((k, d), []).append(shown)
+            sizes.setdefault((k, d), []).append((label.replace("_", " ") if many[k] else "", x))
     for (k, d), shown in sizes.items():
-        out.setdefault(k, []).append(("dimension", d, ", ".join(shown)))
+        out.setdefault(k, []).append(("dimension", d, shown))
     for k, length in lengths.items():
-        out.setdefault(k, []).append(("length", "length", f"{length * 1e3:.6g}"))
+        out.setdefault(k, []).append(("length", "length", [("", length)]))
     for k in range(1, joints + 1):
-        out.setdefault(k, []).append(("torque", "torque", "—"))
+        out.setdefault(k, []).append(("torque", "torque", []))
     return out
 
 
+def _becomes(tolerances: crosslink.Tolerances, kind: str, name: str, link: int,
+             sizes: Sequence[tuple[str, float]]) -> str:  # fmt: skip
+    """What the row's band is for each size: ± mm and the coarsest IT grade within it."""
+    parts = []
+    for label, x in sizes:
+        band = tolerances.band_for(kind, name, x, link)
+        low, high = band.lower * x * 1e3, band.upper * x * 1e3
+        mm = f"±{high:.3g} mm" if low == -high else f"{high:+.3g}/{low:+.3g} mm"
+        half = min(-low, high) * 1e-3  # the symmetric band a grade must stay within [m]
+        grade = coarsest_grade(x, half) if 0 < x <= IT_STEPS_MM[-1] * 1e-3 else None
+        shown = mm + (f", IT{grade}" if grade is not None else "")
+        parts.append(f"{shown} ({label})" if label else shown)
+    return "; ".join(parts)
+
+
 def frame_of(tolerances: crosslink.Tolerances, link: int,
-             rows: Sequence[tuple[str, str, str]]) -> pd.DataFrame:  # fmt: skip
-    """A link's table as the editor shows it (:data:`COLUMNS`)."""
+             rows: Sequence[tuple[str, str, str]],
+             sized: Sequence[tuple[str, str, list[tuple[str, float]]]] | None = None,
+             ) -> pd.DataFrame:  # fmt: skip
+    """A link's table as the editor shows it (:data:`COLUMNS`); ``sized`` (the rows with
+    their sizes) fills ``becomes``: each size's band in mm and its coarsest IT grade.
+    """  # noqa: D205
     records = []
-    for kind, name, nominal in rows:
+    for i, (kind, name, nominal) in enumerate(rows):
         entry = tolerances.drawing_for(kind, name, link)
         spec_text, source, what = "", "", DEFAULT_KIND
         if entry is not None:
@@ -72,8 +99,11 @@ def frame_of(tolerances: crosslink.Tolerances, link: int,
             band = getattr(tolerances, kind)
             spec_text = format_spec(Spec("fraction", band.lower, band.upper))
         shown = f"torque (joint {link})" if kind == "torque" else name
+        becomes = ("" if sized is None or kind == "torque" else
+                   _becomes(tolerances, kind, name, link, sized[i][2]))  # fmt: skip
         records.append({"dimension": shown, "nominal [mm]": nominal, "kind": what,
-                        "tolerance": spec_text, "given by": source or "the % above"})  # fmt: skip
+                        "tolerance": spec_text, "becomes": becomes,
+                        "given by": source or "the % above"})  # fmt: skip
     return pd.DataFrame(records, columns=list(COLUMNS))
 
 
@@ -124,10 +154,11 @@ def draw(box: Any, options: crosslink.StudyOptions,
                 and not str(k).endswith(f"_{stamp}")]:  # fmt: skip
         del st.session_state[old]  # an editor of an earlier drawing
     error = st.session_state.get(ERROR)
+    sized = _sized_rows(links, joints)
     for link, rows in rows_of(links, joints).items():
         editor = f"band_table_{link}_{stamp}"
         box.data_editor(
-            frame_of(options.tolerances, link, rows), key=editor, hide_index=True,
+            frame_of(options.tolerances, link, rows, sized[link]), key=editor, hide_index=True,
             width="stretch", disabled=[c for c in COLUMNS if c != "tolerance"],
             column_config={"tolerance": st.column_config.TextColumn(
                 f"tolerance (link {link})", max_chars=64,

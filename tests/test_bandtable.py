@@ -38,6 +38,20 @@ def test_a_row_shows_the_tolerance_that_applies_and_where_it_comes_from():
                                                                              "± N·m"]  # fmt: skip
 
 
+def test_a_row_says_what_its_band_becomes_for_each_size_in_mm_and_grade():
+    """ISO 286-1: IT10 of 18–30 mm is 84 µm (±0.042 mm within ±0.05), IT11 130 µm is not;
+    IT9 of 6–10 mm is 36 µm; IT13 of 400–500 mm is 970 µm (±0.485 within ±0.5 mm).
+    """
+    tol = Tolerances(drawing={"dimension": "±0.05 mm", "link1.t": "IT9"})
+    sized = B._sized_rows(LINKS, 2)
+    frame = B.frame_of(tol, 1, B.rows_of(LINKS, 2)[1], sized[1]).set_index("dimension")
+    assert frame.loc["r", "becomes"] == "±0.05 mm, IT10 (hollow circle)"
+    assert frame.loc["t", "becomes"] == ("±0.018 mm, IT9 (hollow circle); ±0.015 mm, IT9 "
+                                         "(hollow rectangle)")  # fmt: skip
+    assert frame.loc["length", "becomes"] == "±0.5 mm, IT13"
+    assert frame.loc["torque (joint 1)", "becomes"] == ""
+
+
 def test_an_edit_writes_the_row_s_own_key_and_an_empty_one_removes_it():
     rows = B.rows_of(LINKS, 2)[1]
     text = "dimension=±0.05 mm; link1.t=IT9"
@@ -77,3 +91,24 @@ def test_the_sidebar_draws_one_table_per_link():
     two = explore({"links": "2"}, open_groups=("tolerances",))
     assert not two.exception
     assert len(two.sidebar.dataframe) == 2  # link 1 and link 2 with their joints
+
+
+def test_the_report_s_band_table_gives_each_band_in_mm_and_its_grade():
+    """ISO 286-1: at 10 mm IT7 is 15 µm (±0.0075 within ±0.01 mm), IT8 22 µm is not; at
+    15 mm IT8 is 27 µm (±0.0135 within ±0.015); at 500 mm IT13 is 970 µm. ISO 2768-1 f over
+    400 up to 1000 mm is ±0.3 mm, m ±0.8 mm.
+    """
+    from crosslink.report import bands_table
+
+    section = crosslink.PAPER_SECTIONS["hollow_circle"]
+    frame = bands_table(crosslink.StudyOptions(), [(1, "hollow_circle", section, 0.5)], 1)
+    rows = frame.set_index("parameter")
+    assert rows.loc["link1.t", ["band [%]", "band [mm]", "coarsest IT grade"]].tolist() == [
+        "±0.1", "±0.01", "IT7"]
+    assert rows.loc["link1.r", ["band [mm]", "coarsest IT grade"]].tolist() == ["±0.015", "IT8"]
+    assert rows.loc["link1.length", ["band [mm]", "coarsest IT grade", "ISO 2768 class"]
+                    ].tolist() == ["±0.5", "IT13", "f"]  # fmt: skip
+    assert rows.loc["joint1.torque", ["band [%]", "band [mm]"]].tolist() == ["±0.2", ""]
+    newton = crosslink.StudyOptions(tolerances=Tolerances(drawing={"torque": "±0.5 N·m"}))
+    torque = bands_table(newton, [(1, "s", section, 0.5)], 1).set_index("parameter")
+    assert torque.loc["joint1.torque", "given"] == "±0.5 N·m (torque)"

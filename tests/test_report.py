@@ -32,7 +32,8 @@ def report() -> str:
 def test_a_report_holds_the_figures_tables_findings_and_design_file(report):
     figures, tables = contents(report)
     assert len(figures) == 1 + 4  # the sections, then per case: runs, close-up, MPD, area
-    assert len(tables) == 5  # cases, conventions, results, beam, findings
+    assert len(tables) == 6  # cases, conventions, bands, results, beam, findings
+    assert "Every band in a drawing's terms" in report
     assert "Made 2026-12-17 12:00 UTC by crosslink" in report
     assert "The paper's findings, under these conventions" in report
     assert report.count("reproduced") >= 6
@@ -125,7 +126,7 @@ def test_an_arm_design_gets_its_report_from_the_command_line(tmp_path):
     text = out.read_text()
     figures, tables = contents(text)
     assert len(figures) == 4  # the tip's runs, the close-up, MPD and area bars
-    assert len(tables) == 3  # the links, the conventions, the results
+    assert len(tables) == 4  # the links, the conventions, the bands, the results
     assert "crosslink report: an arm of 2 links" in text
     design = read_design(html.unescape(re.search(r"<pre>(.*?)</pre>", text, re.DOTALL)[1]))
     assert design.arm is not None  # the file that computes it again
