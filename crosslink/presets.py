@@ -78,8 +78,8 @@ def case_label(case: Case) -> str:
 
     Its :attr:`~crosslink.Case.name` if it has one; else the paper's case number ("1" to
     "4") if it is one of Table 3; else its parameters in SI, e.g.
-    ``"T=3 m_p=5 g=9.81 θf=1.0472"`` (s, kg, m/s², rad), so a custom case never takes
-    a paper case's number.
+    ``"T=3 m_p=5 g=9.81 θf=60°"`` (s, kg, m/s², and the angle in degrees, as a person
+    reads it), so a custom case never takes a paper case's number.
     """
     if case.name:
         return case.name
@@ -88,7 +88,7 @@ def case_label(case: Case) -> str:
             return str(number)
     return (
         f"T={case.motion_time:g} m_p={case.payload_mass:g} g={case.gravity:g} "
-        f"θf={case.theta_final:.5g}"
+        f"θf={math.degrees(case.theta_final):.6g}°"
     )
 
 

@@ -22,7 +22,7 @@ with sidebar.settings() as inputs:
         "peak stress and the **safety factor** to yield, and its **first natural frequency** "
         "with the payload — beside the rigid-body MPD and ellipse area of the worst-case study. "
         "Ignored: shear deformation, rotary inertia in the vibration, the deflection's effect "
-        "on the motion (see the README's beam model)."
+        "on the motion (see the model guide's *The link as a beam*, `docs/guide/model.md`)."
     )
 
     if views.need_valid_inputs(inputs):

@@ -250,7 +250,7 @@ def test_explore_csv_with_changed_settings_equals_the_cli(capsys):
         "hollow_circle.t=0.008",
     )
     assert pd.read_csv(io.StringIO(text))["case"].unique().tolist() == [
-        "T=0.5 m_p=2.5 g=9.81 θf=1.0472"
+        "T=0.5 m_p=2.5 g=9.81 θf=60°"
     ]
 
 

@@ -104,7 +104,7 @@ def test_case_overrides(capsys):
     case = crosslink.Case(1.0, 2.0, 0.0, 1.0)
     expected = crosslink.run_study(["solid_circle"], [case]).to_dataframe()
     # an overridden case is no longer the paper's: it is named by its parameters
-    assert df["case"].tolist() == ["T=1 m_p=2 g=0 θf=1"] == expected["case"].tolist()
+    assert df["case"].tolist() == ["T=1 m_p=2 g=0 θf=57.2958°"] == expected["case"].tolist()
     assert df["mpd"].iloc[0] == pytest.approx(expected["mpd"].iloc[0], rel=1e-14)
 
 
@@ -209,7 +209,7 @@ def test_overrides_that_make_cases_alike_keep_them_apart(capsys):
             "--out", "-"]  # fmt: skip
     assert main(args) == 0
     df = pd.read_csv(__import__("io").StringIO(capsys.readouterr().out))
-    assert df["case"].tolist() == ["T=1 m_p=0 g=0 θf=1.0472-3", "T=1 m_p=0 g=0 θf=1.0472-4"]
+    assert df["case"].tolist() == ["T=1 m_p=0 g=0 θf=60°-3", "T=1 m_p=0 g=0 θf=60°-4"]
 
 
 def test_an_override_equal_to_the_paper_keeps_the_paper_case_number(capsys):

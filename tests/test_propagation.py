@@ -258,7 +258,7 @@ def test_fraction_inside_refuses_bad_points():
 
 def test_propagate_names_a_custom_case_by_its_parameters():
     r = propagate(SECTION, crosslink.Case(motion_time=3.0), "linear")
-    assert r.case_name == "T=3 m_p=5 g=9.81 θf=1.0472"
+    assert r.case_name == "T=3 m_p=5 g=9.81 θf=60°"
     assert propagate(SECTION, crosslink.PAPER_CASES[2], "linear").case_name == "2"
 
 

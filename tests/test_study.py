@@ -81,7 +81,7 @@ def test_overrides_replace_options():
 def test_sections_and_cases_in_every_accepted_form():
     custom = {"thin tube": crosslink.HollowCircle(0.018, 0.002)}
     r = crosslink.run_study(custom, crosslink.Case(1.0, 1.0, 0.0))
-    assert r.section_names == ("thin tube",) and r.case_names == ("T=1 m_p=1 g=0 θf=1.0472",)
+    assert r.section_names == ("thin tube",) and r.case_names == ("T=1 m_p=1 g=0 θf=60°",)
     r = crosslink.run_study(crosslink.SolidCircle(0.02), {"slow": crosslink.Case(3.0, 0, 0)})
     assert r.section_names == ("solid_circle",) and r.case_names == ("slow",)
     r = crosslink.run_study("solid_circle", "2")
@@ -319,7 +319,7 @@ def test_run_history_matches_the_study_end_angles():
 def test_a_custom_case_never_takes_a_paper_case_number():
     """`cases=[1, Case(motion_time=3)]` labelled the custom case "2", the paper's T = 2 s."""
     r = crosslink.run_study(["solid_circle"], [1, crosslink.Case(motion_time=3.0)])
-    assert r.case_names == ("1", "T=3 m_p=5 g=9.81 θf=1.0472")
+    assert r.case_names == ("1", "T=3 m_p=5 g=9.81 θf=60°")
     named = crosslink.run_study(["solid_circle"], [crosslink.Case(name="fast"), 1])
     assert named.case_names == ("fast", "1")
 
