@@ -122,6 +122,15 @@ function fitted(figure, width) {
   return { ...figure, layout };
 }
 
+// Plotly's mode bar sits over the chart's title on a phone: none on a narrow column or a
+// touch screen (no hover to call it), on hover elsewhere.
+const NARROW = 640;  // [px]
+
+function configFor(config, width) {
+  const touch = window.matchMedia && window.matchMedia("(hover: none)").matches;
+  return { ...config, displayModeBar: width < NARROW || touch ? false : "hover" };
+}
+
 export default function ({ parentElement, data }) {
   let div = parentElement.querySelector(".crosslink-chart");
   if (!div) {
@@ -144,7 +153,8 @@ export default function ({ parentElement, data }) {
       // none once the chart has left the page.
       if (div.latest === figure && div.isConnected) {
         div.fitWidth = parentElement.clientWidth;
-        return Plotly.react(div, { ...fitted(figure, div.fitWidth), config: data.config });
+        return Plotly.react(div, { ...fitted(figure, div.fitWidth),
+                                   config: configFor(data.config, div.fitWidth) });
       }
     })
     .catch((err) => {
@@ -161,7 +171,8 @@ export default function ({ parentElement, data }) {
       const width = parentElement.clientWidth;
       if (window.Plotly && div.latest && Math.abs(width - (div.fitWidth || 0)) > 40) {
         div.fitWidth = width;
-        window.Plotly.react(div, { ...fitted(div.latest, width), config: data.config });
+        window.Plotly.react(div, { ...fitted(div.latest, width),
+                                   config: configFor(data.config, width) });
       }
     });
     div.resizer.observe(parentElement);
