@@ -36,6 +36,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import re
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -148,6 +149,8 @@ def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> floa
 COST_MODELS = ("reciprocal", "exponential")
 #: Largest rate of the exponential cost model [–]: e^(−100) is 4e-44 of the weight.
 MAX_RATE = 100.0
+#: Smallest rate [–]: below, widening a band by today's changes its cost by under 0.1 %.
+MIN_RATE = 1e-3
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -188,6 +191,10 @@ class CostModel:
 
         check_choice("cost.model", self.kind, COST_MODELS)
         rate = check_number("cost.rate", self.rate, low=0.0, high=MAX_RATE)
+        if rate < MIN_RATE:
+            raise InvalidParameterError("cost.rate", self.rate, f"a number from {MIN_RATE:g} "
+                                        f"to {MAX_RATE:g} (below, the cost hardly changes "
+                                        "with the band: every band would do)")  # fmt: skip
         if self.kind != "exponential" and rate != 1.0:
             raise InvalidParameterError("cost.rate", self.rate, "left at 1 with the "
                                         f"{self.kind} cost model (a rate is the exponential "
@@ -225,7 +232,7 @@ def _grade_table(table: Any) -> dict[int, float]:
     out: dict[int, float] = {}
     for key, value in table.items():
         text = str(key).strip().upper().removeprefix("IT")
-        grade = int(text) if text.isdigit() else None
+        grade = int(text) if re.fullmatch(r"[0-9]{1,2}", text) else None
         if isinstance(key, bool) or grade not in IT_GRADES:
             raise InvalidParameterError("cost.grades", key, f"an ISO 286-1 grade from "
                                         f"IT{IT_GRADES[0]} to IT{IT_GRADES[-1]}")  # fmt: skip
@@ -261,6 +268,9 @@ class _Bands:
         Each parameter's nominal value [m; Pa for E; 0 for a torque error].
     sizes : numpy.ndarray of bool
         Which parameters are lengths, whose bands a drawing states in mm and grades.
+    newton : numpy.ndarray
+        The N·m per unit of each torque error given in N·m (its joint's peak nominal
+        torque); NaN for the others.
     cost_model : CostModel
         What the cost is (:class:`CostModel`).
     """
@@ -275,7 +285,17 @@ class _Bands:
     reference_cost: float
     nominal: np.ndarray
     sizes: np.ndarray
+    newton: np.ndarray
     cost_model: CostModel
+
+    @property
+    def units(self) -> np.ndarray:
+        """What one unit of each half-width is in a drawing's terms: the nominal size [m]
+        for a length, the peak torque [N·m] for a torque in N·m, 1 otherwise (a joint's
+        angle in rad, a fraction).
+        """  # noqa: D205
+        return np.where(self.sizes, np.abs(self.nominal),
+                        np.where(np.isfinite(self.newton), self.newton, 1.0))  # fmt: skip
 
     @property
     def cost_shares(self) -> np.ndarray:
@@ -287,15 +307,15 @@ class _Bands:
         """Each allocated band in a drawing's terms, one row per parameter.
 
         ``nominal`` [SI], ``allowed`` (± t_i x_i [m] for a length, ± t_i [rad] for a
-        joint's angle error; NaN for the others), ``it_grade`` (the coarsest ISO 286-1
-        grade whose ±IT/2 stays within it: ``"IT9"``; "" beyond IT5–IT14 or for a size
-        over 500 mm) and ``iso2768`` (the coarsest ISO 2768-1 class within it, ``"m"``;
-        "" if none is). Grades and classes
+        joint's angle error, ± [N·m] for a torque error given in N·m; NaN for the
+        others), ``it_grade`` (the coarsest ISO 286-1 grade whose ±IT/2 stays within it:
+        ``"IT9"``; "" beyond IT5–IT14 or for a size over 500 mm) and ``iso2768`` (the
+        coarsest ISO 2768-1 class within it, ``"m"``; "" if none is). Grades and classes
         are read off the continuous allocation; each is at most as wide as allowed.
         """
         angles = np.array([is_joint_angle(n) for n in self.names], dtype=bool)
-        allowed = np.where(self.sizes, self.tolerances * np.abs(self.nominal),
-                           np.where(angles, self.tolerances, np.nan))  # fmt: skip
+        drawn = self.sizes | angles | np.isfinite(self.newton)
+        allowed = np.where(drawn, self.tolerances * self.units, np.nan)
         grades, classes = [], []
         for size, x, a in zip(self.sizes, self.nominal, allowed, strict=True):
             grade = (coarsest_grade(float(x), float(a)) if size and 0 < x <= IT_MAX_SIZE
@@ -336,6 +356,9 @@ class _Bands:
                         if n.endswith(".backlash") else "")  # fmt: skip
                 parts.append(f"{n} ±{math.degrees(t) * 3600:.4g} arcsec ({w:.3g}x{what})")
                 continue
+            if np.isfinite(self.newton[k]):  # a torque error given in N·m, read in N·m
+                parts.append(f"{n} ±{allowed[k]:.4g} N·m ({w:.3g}x)")
+                continue
             part = f"{n} ±{t:.3%} ({w:.3g}x"
             if self.sizes[k]:
                 part += f"; ±{allowed[k] * 1e3:.4g} mm" + (f", {grades[k]}" if grades[k] else "")
@@ -343,14 +366,17 @@ class _Bands:
         return ", ".join(parts)
 
 
-def _sizes(arm: UncertainArm) -> tuple[np.ndarray, np.ndarray]:
-    """The arm's nominal values, and which of its parameters are lengths [m]."""
+def _sizes(arm: UncertainArm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The arm's nominal values, which of its parameters are lengths [m], and the N·m per
+    unit of each torque error given in N·m (NaN for the others).
+    """  # noqa: D205
     sizes = ~np.asarray(arm.fraction, dtype=bool) & np.array(
         [not n.endswith(YOUNGS) for n in arm.names])  # fmt: skip
     nominal = np.array(arm.nominal, dtype=float)
-    for arr in (nominal, sizes):
+    newton = arm.torque_units()
+    for arr in (nominal, sizes, newton):
         arr.setflags(write=False)
-    return nominal, sizes
+    return nominal, sizes, newton
 
 
 def _stopped_short(message: str) -> str:
@@ -415,9 +441,8 @@ class Allocation(_Bands):
         })  # fmt: skip
         g = self.graded
         if g is not None:
-            size = np.where(self.sizes, np.abs(self.nominal), 1.0)
             out["grade"] = list(g.grades)
-            out["grade_allowed"] = g.tolerances * size
+            out["grade_allowed"] = g.tolerances * self.units
             out["grade_cost_share"] = g.shares
             out["p_grades"], out["p_grades_low"], out["p_grades_high"] = g.p, g.p_low, g.p_high
         return out
@@ -597,13 +622,30 @@ def _minimise_cost(model: CostModel, c: np.ndarray, reference: np.ndarray, x0: n
     """  # noqa: D205
     from scipy.optimize import minimize
 
-    scale = float(np.sum(model.costs(reference, c, reference)))
     if model.kind == "reciprocal":  # c e^(−x), as it always was: the same bits
+        scale = float(np.sum(c / reference))
+
         def objective(x: np.ndarray) -> float:
             return float(np.sum(c * np.exp(-x))) / scale
     else:
+        # the log of the cost (log-sum-exp of log c − k t / r), less the reference's: the
+        # cost itself falls by e^(−k·widening), below SLSQP's ftol long before the optimum
+        from scipy.special import logsumexp
+
+        log_c = np.log(np.where(c > 0, c, 1.0))
+        live = c > 0  # a weight of 0 costs nothing
+
+        def log_cost(t: np.ndarray) -> float:
+            if not live.any():
+                return 0.0
+            terms = np.asarray((log_c - model.rate * t / reference)[live], dtype=float)
+            return float(np.asarray(logsumexp(terms)))
+
+        base = log_cost(reference)
+        per = model.rate  # O(1) slopes for SLSQP at any rate: d(log cost)/d(t/r) is ~ −rate
+
         def objective(x: np.ndarray) -> float:
-            return float(np.sum(model.costs(np.exp(x), c, reference))) / scale
+            return (log_cost(np.exp(x)) - base) / per
     return minimize(objective, x0, method="SLSQP", bounds=bounds,
                     constraints=[{"type": "ineq", "fun": margin}],
                     options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
@@ -824,13 +866,13 @@ def allocate(
     report(3)
     p_ref = p_mc(reference)[0]
     report(4)
-    nominal, sizes = _sizes(arm)
+    nominal, sizes, newton = _sizes(arm)
     graded = (_grade_search(names, nominal, sizes, t, c, reference, model, p_target, p_lin,
                             p_mc) if grades else None)  # fmt: skip
     return Allocation(arm.name, arm.case_name, names, t, reference, c,
                       float(np.sum(model.costs(t, c, reference))),
                       float(np.sum(model.costs(reference, c, reference))), nominal, sizes,
-                      model, eps, p_target,
+                      newton, model, eps, p_target,
                       p_lin(t), p, lo_p, hi_p, p_ref, int(samples), scale,
                       time.perf_counter() - started,
                       "" if res.success else str(res.message), graded)  # fmt: skip

@@ -76,7 +76,8 @@ class ToleranceAnswer:
         (:meth:`crosslink.allocate.Allocation.frame`: ``nominal``, ``reference`` and
         ``tolerance`` [fractions; rad], ``allowed`` [m; rad], ``it_grade``, ``iso2768``,
         ``grade``, ``grade_allowed``, ``grade_cost_share``, ``p`` … ``p_grades_high``),
-        and ``reference_allowed``, the band of today [m; rad; NaN for the others].
+        and ``reference_allowed``, the band of today [m; rad; N·m for a torque error given
+        in N·m; NaN for the others].
         """
         a = self.allocation
         r = self.ranking
@@ -86,8 +87,8 @@ class ToleranceAnswer:
         rank[order] = np.arange(1, len(order) + 1)
         index = [r.names.index(n) for n in a.names]
         angles = np.array([is_joint_angle(n) for n in a.names], dtype=bool)
-        today = np.where(a.sizes, a.reference * np.abs(a.nominal),
-                         np.where(angles, a.reference, np.nan))  # fmt: skip
+        drawn = a.sizes | angles | np.isfinite(a.newton)
+        today = np.where(drawn, a.reference * a.units, np.nan)
         ranked = pd.DataFrame({
             "rank": rank[index],
             "kind": [_kind(n, bool(s)) for n, s in zip(a.names, a.sizes, strict=True)],
@@ -100,14 +101,18 @@ class ToleranceAnswer:
         return out.sort_values("rank", kind="stable").reset_index(drop=True)
 
     def table(self) -> pd.DataFrame:
-        """:meth:`frame` in a reader's units: ± in mm or arcsec, shares in %, one row each."""
+        """:meth:`frame` in a reader's units: ± in mm, arcsec or N·m, a fraction's in %,
+        shares in %, one row each.
+        """  # noqa: D205
         f = self.frame()
         to_arcsec = math.degrees(1) * 3600
         rows = []
         for row in f.to_dict("records"):
             kind = row["kind"]
-            if kind in ("size", "angle"):
-                unit, factor = ("mm", 1e3) if kind == "size" else ("arcsec", to_arcsec)
+            newton = kind == "torque" and not math.isnan(row["reference_allowed"])
+            if kind in ("size", "angle") or newton:  # mm, arcsec, or a torque's N·m
+                unit, factor = {"size": ("mm", 1e3), "angle": ("arcsec", to_arcsec)}.get(
+                    kind, ("N·m", 1.0))  # fmt: skip
                 today, allowed = row["reference_allowed"], row["allowed"]
             else:  # a fraction (of the command, of E): in %
                 unit, factor, today, allowed = "%", 100.0, row["reference"], row["tolerance"]

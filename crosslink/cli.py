@@ -1452,6 +1452,10 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm],
                                             "(the MPD is computed, not sampled)")  # fmt: skip
     _refuse_unused(args, "samples", why="--confirm-samples sets the confirming Monte Carlo")
     cost = _cost_model(args, designed)
+    if cost.grades and args.max_mpd is not None:
+        raise InvalidParameterError("--grade-costs", args.grade_costs or "[cost.grades]",
+                                    "left out with --max-mpd (an MPD requirement has no "
+                                    "grade search)")  # fmt: skip
     if cost.grades and not args.grades:
         raise InvalidParameterError("--grade-costs", args.grade_costs or "[cost.grades]",
                                     "used with --grades (a cost per grade prices the grade "
@@ -1507,6 +1511,8 @@ def _report_allocate(args: argparse.Namespace, models: Sequence[UncertainArm],
 
 #: Largest --grade-costs file read [bytes]: ten grades need a few hundred.
 MAX_GRADE_COSTS_BYTES = 65_536
+#: A cost as a person writes it: 5, 2.5, 1e3 (not 1_000, nan or inf).
+_PLAIN_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,3})?")
 
 
 def _read_grade_costs(path: str) -> dict[str, float]:
@@ -1533,13 +1539,15 @@ def _read_grade_costs(path: str) -> dict[str, float]:
         rows = list(csv.reader(io.StringIO(data.decode("utf-8-sig"))))
     except (UnicodeDecodeError, csv.Error):
         raise bad("It is not UTF-8 CSV text.") from None
-    rows = [r for r in rows if any(c.strip() for c in r)]
-    if not rows or [c.strip().lower() for c in rows[0]] != ["grade", "cost"]:
+    numbered = [(k, r) for k, r in enumerate(rows, start=1) if any(c.strip() for c in r)]
+    if not numbered or [c.strip().lower() for c in numbered[0][1]] != ["grade", "cost"]:
         raise bad("Its first line must be grade,cost.")
     out: dict[str, float] = {}
-    for number, row in enumerate(rows[1:], start=2):
+    for number, row in numbered[1:]:
         try:
             grade, value = (c.strip() for c in row)
+            if not _PLAIN_NUMBER.fullmatch(value):
+                raise ValueError(value)
             cost = float(value)
         except ValueError:
             raise bad(f"Line {number} is {','.join(row)!r}.") from None

@@ -94,7 +94,8 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "widening": ("–", "tolerance / reference"),
     "weight": ("–", "the cost weight c_i"),
     "nominal": ("SI", "the parameter's nominal value"),
-    "allowed": ("m (rad)", "the allowed ± of a size (of a joint's angle error)"),
+    "allowed": ("m (rad; N·m)", "the allowed ± of a size (of a joint's angle error; of a "
+                "torque error given in N·m)"),
     "it_grade": ("", "the coarsest ISO 286-1 grade within the allowed band"),
     "iso2768": ("", "the coarsest ISO 2768-1 class within it"),
     "epsilon": ("m", "the accuracy radius ε"),
@@ -111,7 +112,7 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "scale": ("–", "the common factor the confirmation applied"),
     "converged": ("", "whether the optimiser converged"),
     "grade": ("", "the ISO 286-1 grade the grade search chose"),
-    "grade_allowed": ("m (rad)", "± of that grade (IT/2)"),
+    "grade_allowed": ("m (rad; N·m)", "± of that grade (IT/2); the others' allocated ±"),
     "grade_cost_share": ("–", "the parameter's share of the graded cost"),
     "p_grades": ("–", "P with the grades, on the same samples"),
     "p_grades_low": ("–", "its 95 % interval's low end"),
@@ -119,7 +120,8 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "max_mpd": ("m", "the worst-case MPD allowed"),
     "rank": ("", "the parameter's rank by total index of the tip's distance (1: first)"),
     "kind": ("", "size, angle (a joint's), torque or modulus"),
-    "reference_allowed": ("m (rad)", "today's ± of a size (of a joint's angle error)"),
+    "reference_allowed": ("m (rad; N·m)", "today's ± of a size (of a joint's angle error; of "
+                          "a torque error given in N·m)"),
     "mpd_reference": ("m", "the worst-case MPD with the reference bands"),
     "objective": ("", "what the optimiser minimised"),
     "value": ("as the objective", "its value at the optimum"),

@@ -46,6 +46,7 @@ from .materials import material
 from .sections import Section, in_plane_moments
 from .study import (
     LENGTH,
+    TORQUE,
     YOUNGS,
     LinkRuns,
     StudyOptions,
@@ -68,6 +69,7 @@ __all__ = [
     "arm_nominal",
     "arm_parameter_names",
     "band_rows",
+    "check_bands",
     "check_planar",
     "joint_errors",
     "run_parameters",
@@ -180,6 +182,26 @@ def joint_errors(names: Sequence[str], values: np.ndarray, joints: int) -> np.nd
         if head.startswith("joint") and tail in JOINT_ERRORS:
             out[:, int(head[5:]) - 1] += values[:, c]
     return out
+
+
+def check_bands(
+    options: StudyOptions, links: Sequence[tuple[int, str, Section, float]], joints: int
+) -> None:
+    """Raise if a key of the options' drawing names no parameter of these links (and
+    joints), or a band cannot apply to its size (:func:`band_rows`' links).
+
+    Raises
+    ------
+    InvalidParameterError
+        As :meth:`crosslink.Tolerances.check_drawing` and
+        :meth:`crosslink.Tolerances.band_for`.
+    """  # noqa: D205
+    options.tolerances.check_drawing([
+        *(("dimension", d, k) for k, _, s, _ in links for d in s.dimension_names()),
+        *(("length", "length", k) for k in {k for k, *_ in links}),
+        *(("torque", "torque", k) for k in range(1, joints + 1)),
+    ])  # fmt: skip
+    band_rows(options, links, joints)
 
 
 def band_rows(
@@ -618,6 +640,24 @@ class UncertainArm:
                   else np.arctan2(tips[:, 1], tips[:, 0]))  # fmt: skip
         return validity_of(levels, tips, angles, self.options.nonlinearity_limit, self.reach,
                            self.unstable)  # fmt: skip
+
+    def torque_units(self) -> np.ndarray:
+        """N·m per unit of each parameter that is a torque error given in N·m (the joint's
+        peak nominal torque, :meth:`crosslink.Tolerances.torque_offset`); NaN elsewhere.
+        """  # noqa: D205
+        out = np.full(len(self.names), np.nan)
+        tol = self.options.tolerances
+        if self.runs is not None:
+            if tol.torque_offset(1) and self.runs.torque_peak is not None:
+                out[list(self.names).index(TORQUE)] = self.runs.torque_peak
+            return out
+        arm, motion, _ = self._planar()
+        joints = [k for k in range(1, arm.n + 1) if tol.torque_offset(k)]
+        if joints:
+            peaks = peak_torques(arm.parameters(), motion)
+            for k in joints:
+                out[list(self.names).index(f"joint{k}.torque")] = peaks[k - 1]
+        return out
 
     def _planar(self) -> tuple[planar.PlanarArm, JointMotion, Control]:
         arm, motion, ctrl = self.arm, self.motion, self.control

@@ -286,17 +286,22 @@ class Tolerances:
         except InvalidParameterError as err:
             raise InvalidParameterError(where, format_spec(spec), err.valid,
                                         err.hint) from None  # fmt: skip
+        newton = kind == "torque" and spec.kind == "torque"
         if not -1 < low <= high < 1:
             raise InvalidParameterError(
-                where, format_spec(spec), f"a band within ±100 % of the size (it spans "
-                f"{low * 100:+.4g} % to {high * 100:+.4g} %)", "Narrow the band.",
+                where, format_spec(spec), f"a torque within ±{nominal:.4g} N·m, the joint's "
+                "peak nominal torque" if newton else "a band within ±100 % of the size (it "
+                f"spans {low * 100:+.4g} % to {high * 100:+.4g} %)", "Narrow the band.",
             )  # fmt: skip
         band = Band(low, high)
         low, high = self.corner_fractions(band)
         if low <= -1 or high >= 1:
+            reach = (f"{low * nominal:+.4g} and {high * nominal:+.4g} N·m, beyond the joint's "
+                     f"peak nominal torque ±{nominal:.4g} N·m" if newton else
+                     f"{low:+.3g} and {high:+.3g} of the size")  # fmt: skip
             raise InvalidParameterError(
                 where, format_spec(spec), "a band whose worst-case corners stay within ±100 % "
-                f"of the size (they reach {low:+.3g} and {high:+.3g})", "Narrow the band.",
+                f"of its reference (they reach {reach})", "Narrow the band.",
             )  # fmt: skip
         return band
 

@@ -11,6 +11,7 @@ table, with the core's message, and the drawing is left as it was.
 
 from __future__ import annotations
 
+import dataclasses
 import zlib
 from collections.abc import Sequence
 from typing import Any
@@ -21,6 +22,7 @@ import streamlit as st
 import crosslink
 from crosslink import plain
 from crosslink.drawing import IT_STEPS_MM, Spec, coarsest_grade, format_spec, parse_spec
+from crosslink.model import check_bands
 from crosslink.uncertainty import drawing_from_text
 
 from . import params as P
@@ -129,14 +131,23 @@ def edited_text(text: str, link: int, rows: Sequence[tuple[str, str, str]],
     return "; ".join(f"{k}={format_spec(s)}" for k, s in sorted(entries.items()))
 
 
-def _apply(editor: str, link: int, rows: list[tuple[str, str, str]], text: str) -> None:
-    """The editor's callback: write its edits into the drawing, or keep the error."""
+def _apply(editor: str, link: int, rows: list[tuple[str, str, str]], stamp: int,
+           options: crosslink.StudyOptions, links: list[tuple[int, str, crosslink.Section, float]],
+           joints: int) -> None:  # fmt: skip
+    """The editor's callback: write its edits into the drawing, or keep the error.
+
+    The new drawing is checked as the sidebar checks it — every key names a parameter,
+    every band fits its size — so a tolerance that reads but cannot apply (N·m on a wall,
+    ±50 mm on a 10 mm one) is refused here, at the table, and the drawing is kept.
+    """
     state = st.session_state.get(editor) or {}
+    text = str(P.store()[P.DRAWING.key])  # now: a text-box edit of this same rerun stays
     try:
         new = edited_text(text, link, rows, state.get("edited_rows", {}))
-        drawing_from_text(new)  # the whole drawing, as the sidebar will read it
+        tolerances = dataclasses.replace(options.tolerances, drawing=drawing_from_text(new))
+        check_bands(dataclasses.replace(options, tolerances=tolerances), links, joints)
     except crosslink.InvalidParameterError as err:
-        st.session_state[ERROR] = (link, str(err))
+        st.session_state[ERROR] = (link, stamp, str(err))
         return
     st.session_state.pop(ERROR, None)
     P.store()[P.DRAWING.key] = new
@@ -147,14 +158,19 @@ def draw(box: Any, options: crosslink.StudyOptions,
          joints: int) -> None:  # fmt: skip
     """Every link's table, under the drawing's text box."""
     text = str(P.store()[P.DRAWING.key])
-    stamp = zlib.crc32(text.encode())  # a fresh editor when the drawing changes elsewhere
+    sized = _sized_rows(links, joints)
+    # a fresh editor when the drawing or the rows change elsewhere (the text box, the
+    # sections, the links): its edits are by row number
+    stamp = zlib.crc32(repr((text, sorted(sized.items()))).encode())
     box.caption("Or per link: type a tolerance as a drawing gives it (±0.05 mm, IT7, 2768-m, "
                 "±0.1 %; a torque ±0.2 % or ±0.5 N·m); empty it to take the % above.")  # fmt: skip
     for old in [k for k in st.session_state if str(k).startswith("band_table_")
                 and not str(k).endswith(f"_{stamp}")]:  # fmt: skip
         del st.session_state[old]  # an editor of an earlier drawing
     error = st.session_state.get(ERROR)
-    sized = _sized_rows(links, joints)
+    if error is not None and error[1] != stamp:  # about a drawing or rows no longer shown
+        st.session_state.pop(ERROR, None)
+        error = None
     for link, rows in rows_of(links, joints).items():
         editor = f"band_table_{link}_{stamp}"
         box.data_editor(
@@ -163,8 +179,9 @@ def draw(box: Any, options: crosslink.StudyOptions,
             column_config={"tolerance": st.column_config.TextColumn(
                 f"tolerance (link {link})", max_chars=64,
                 help="As a drawing writes it; empty: the % above.")},
-            on_change=_apply, args=(editor, link, list(rows), text),
+            on_change=_apply,
+            args=(editor, link, list(rows), stamp, options, list(links), joints),
         )  # fmt: skip
         if error is not None and error[0] == link:
-            box.error(f"**Link {link}'s table** — {plain.markdown(error[1])}",
+            box.error(f"**Link {link}'s table** — {plain.markdown(error[2])}",
                       icon=":material/warning:")  # fmt: skip

@@ -705,14 +705,20 @@ def allocate_tab(ctx: Context) -> None:
     def submit() -> None:  # a bad input says so here and keeps the last result below
         try:
             weights = parse_weights(weights_text)
-        except ValueError as err:
-            st.error(f"Cost weights: {err}", icon=":material/warning:")
+        except ValueError as err:  # the user's own text, shown as text
+            st.error(f"Cost weights: {plain.markdown(str(err))}", icon=":material/warning:")
             return
         try:
             cost = allocate.CostModel(cost_kind, rate if cost_kind == "exponential" else 1.0,
                                       parse_weights(grade_text) or None)  # fmt: skip
         except (ValueError, crosslink.CrosslinkError) as err:
-            st.error(f"Cost per IT grade: {err}", icon=":material/warning:")
+            st.error(f"Cost per IT grade: {plain.markdown(str(err))}",
+                     icon=":material/warning:")  # fmt: skip
+            return
+        if rank and REQUIREMENTS[requirement] == "mpd":
+            st.error("Rank them too: the whole answer is by probability (P(|e| ≤ ε)); choose "
+                     "that requirement, or untick it for an MPD allocation.",
+                     icon=":material/warning:")  # fmt: skip
             return
         if cost.grades and not (grades or rank):
             st.error("Cost per IT grade: it prices the grade search; tick \"Search the ISO "

@@ -25,7 +25,7 @@ import streamlit as st
 import crosslink
 from crosslink import plain, planar
 from crosslink.control import Control
-from crosslink.model import arm_parameter_names, band_rows
+from crosslink.model import arm_parameter_names, band_rows, check_bands
 from crosslink.presets import case_label
 from crosslink.report import arm_report, study_report
 from crosslink.sections import SECTION_TYPES
@@ -291,14 +291,8 @@ def _drawing_fits(
     """Whether every drawing entry names a parameter and fits its size; else say why."""
     links = _band_links(options, sections, arm, v)
     joints = 1 if arm is None else len(arm.others) + 1
-    tol = options.tolerances
     try:
-        tol.check_drawing([
-            *(("dimension", d, k) for k, _, s, _ in links for d in s.dimension_names()),
-            *(("length", "length", k) for k in {k for k, *_ in links}),
-            *(("torque", "torque", k) for k in range(1, joints + 1)),
-        ])  # fmt: skip
-        band_rows(options, links, joints)
+        check_bands(options, links, joints)
     except crosslink.InvalidParameterError as err:
         errors[P.DRAWING.key] = f"**Bands as on the drawing** — {plain.markdown(str(err))}"
         return False

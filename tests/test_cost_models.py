@@ -35,8 +35,16 @@ def test_the_models_cost_what_their_formulas_say():
     assert al.CostModel().words == "reciprocal Σ cᵢ/tᵢ"
 
 
+#: The allocation of the hollow trapezoid in case 1 (ε = 6 mm, 2000 samples, seed 0) as
+#: crosslink gave it before the cost models (commit 91da70c), to the bit.
+BEFORE = [0.0038105493717234405, 0.03579385589959268, 0.015175221566254806,
+          0.002547076770900164, 0.0009623880319393245, 0.001336903199051085]
+
+
 def test_the_default_is_the_reciprocal_model_bit_for_bit():
     a = al.allocate(ARM, 6e-3, samples=2000)
+    assert a.tolerances.tolist() == BEFORE and a.p == 0.999
+    assert a.cost == 2535.950164899603
     b = al.allocate(ARM, 6e-3, samples=2000, cost=al.CostModel())
     assert np.array_equal(a.tolerances, b.tolerances)
     assert a.cost == float(np.sum(1 / a.tolerances))
@@ -79,11 +87,16 @@ def _multipliers(a: al.Allocation, model: al.CostModel) -> np.ndarray:
 
 
 @pytest.mark.parametrize("model", [al.CostModel(), al.CostModel("exponential", 1.0),
-                                   al.CostModel("exponential", 5.0)])  # fmt: skip
+                                   al.CostModel("exponential", 5.0),
+                                   al.CostModel("exponential", 50.0)])  # fmt: skip
 def test_each_model_s_allocation_is_its_own_constrained_optimum(model):
     """The KKT condition of min cost s.t. P_linear ≥ p, checked from outside the optimiser."""
     a = al.allocate(ARM, 6e-3, samples=20_000, cost=model)
     assert a.scale == 1.0  # the linear allocation itself, not scaled by the confirmation
+    # the requirement is active: a review found that at a rate of 50 the cost fell below
+    # SLSQP's ftol and it stopped at P = 0.99999967, far tighter than needed
+    assert a.p_linear == pytest.approx(a.target, abs=1e-9)
+    assert not a.optimiser
     ratios = _multipliers(a, model)
     assert len(ratios) >= 3
     assert ratios == pytest.approx(np.full(len(ratios), ratios.mean()), rel=LAGRANGE)
@@ -125,7 +138,7 @@ def test_a_grade_table_prices_the_grade_search_and_offers_only_its_grades():
     assert g.p >= a.target
 
 
-def test_a_flat_table_coarsens_every_size_it_can():
+def test_a_flat_table_makes_no_coarsening():
     """Where every grade costs the same, no coarsening saves anything: none is made."""
     table = {g: 1.0 for g in range(5, 15)}
     a = al.allocate(ARM, 6e-3, samples=20_000, grades=True, cost=al.CostModel(grades=table))
@@ -136,6 +149,9 @@ def test_a_flat_table_coarsens_every_size_it_can():
     ({"kind": "cubic"}, "cost.model = 'cubic'"),
     ({"kind": "exponential", "rate": -1.0}, "cost.rate = -1"),
     ({"kind": "exponential", "rate": 1e9}, r"cost.rate = 1e\+09"),
+    ({"kind": "exponential", "rate": 1e-300}, "a number from 0.001 to 100"),
+    ({"grades": {"IT²": 1.0}}, "cost.grades = 'IT²'"),
+    ({"grades": {"IT٧": 1.0}}, "cost.grades = 'IT٧'"),
     ({"rate": 2.0}, "left at 1 with the reciprocal"),
     ({"grades": {}}, "a table {grade: cost}"),
     ({"grades": [5, 1.0]}, "a table {grade: cost}"),
@@ -212,6 +228,14 @@ def test_bad_cost_input_on_the_cli_is_one_line_and_exit_2(extra, needle, tmp_pat
     assert len(err) == 1 and needle in err[-1], err
 
 
+def test_a_grade_table_with_an_mpd_requirement_names_the_conflict(tmp_path, capsys):
+    good = tmp_path / "good.csv"
+    good.write_text("grade,cost\nIT7,2\nIT9,1\n")
+    assert main(["allocate", "--sections", "solid_circle", "--cases", "3", "--max-mpd", "0.01",
+                 "--grade-costs", str(good)]) == 2  # fmt: skip
+    assert "left out with --max-mpd" in capsys.readouterr().err
+
+
 def test_an_unknown_cost_model_is_refused_by_the_parser():
     with pytest.raises(SystemExit) as stop:
         main(["allocate", *SMALL, "--cost", "cubic"])
@@ -224,6 +248,10 @@ def test_an_unknown_cost_model_is_refused_by_the_parser():
     ("grade,cost\nIT7,x\n", "Line 2 is 'IT7,x'"),
     ("grade,cost\nIT7,1\nIT7,1\n", "Line 3 gives IT7 a second time"),
     ("grade,cost\nIT4,1\n", "IT5 to IT14"),
+    ("grade,cost\n\n\nIT7,x\n", "Line 4 is 'IT7,x'"),  # blank lines counted
+    ("grade,cost\nIT7,1_000\n", "Line 2 is 'IT7,1_000'"),
+    ("grade,cost\nIT7,nan\n", "Line 2 is 'IT7,nan'"),
+    ("grade,cost\nIT²,5\n", "IT5 to IT14"),  # a review's traceback: int('²')
 ])  # fmt: skip
 def test_a_bad_grade_costs_file_says_what_is_wrong(text, needle, tmp_path, capsys):
     grades = tmp_path / "g.csv"
@@ -278,6 +306,8 @@ def test_the_page_s_exponential_model_is_the_api_s(monkeypatch):
     ("IT99=1", True, "Cost per IT grade: cost.grades = 'IT99'"),
     ("IT7", True, "Cost per IT grade: 'IT7' must be NAME=C"),
     ("IT7=5", False, "it prices the grade search"),
+    ("[click me](https://evil.example)=5", True, "Cost per IT grade: cost.grades = "
+     "'[click me](https://evil.example)' is invalid"),
 ])  # fmt: skip
 def test_a_bad_grade_cost_on_the_page_is_said_at_the_form_and_nothing_runs(text, grades, needle):
     from dashboard import design
@@ -289,5 +319,20 @@ def test_a_bad_grade_cost_on_the_page_is_said_at_the_form_and_nothing_runs(text,
     at.text_input(key="design_alloc_grade_costs").set_value(text)
     at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
     assert not at.exception
-    assert any(needle in e.value for e in at.error), [e.value for e in at.error]
+    shown = [e.value.replace("\\", "").replace("\u2060", "") for e in at.error]  # escapes
+    assert any(needle in e for e in shown), shown
+    # the user's text is escaped: no markdown link can be made of it
+    assert not any("](https" in e.value for e in at.error)
+    assert design.JOB not in at.session_state
+
+
+def test_the_whole_answer_with_an_mpd_requirement_is_refused_at_the_form():
+    from dashboard import design
+    from tests.test_design import _design
+
+    at = _design({"question": "How loose"})
+    at.radio(key="design_alloc_requirement").set_value("worst-case MPD ≤ X")
+    at.checkbox(key="design_alloc_rank").check()
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    assert any("Rank them too: the whole answer is by probability" in e.value for e in at.error)
     assert design.JOB not in at.session_state

@@ -140,3 +140,28 @@ def test_the_sidebar_says_what_a_torque_in_newton_metres_is():
     shown = " ".join(m.value for m in at.sidebar.markdown).replace("\\", "").replace(
         "\u2060", "")  # markdown's escapes
     assert "joint 1**: torque: ±0.5 N·m (torque), an offset of the command" in shown
+
+
+def test_an_allocation_gives_a_torque_in_newton_metres_back_in_newton_metres():
+    """A review found the N·m band shown back as a % of an unstated peak torque."""
+    from crosslink import allocate as al
+    from crosslink.answer import answer
+
+    opts = _opts({"torque": "±0.5 N·m"})
+    arm = UncertainArm.link(SECTION, crosslink.PAPER_CASES[3], opts)
+    runs = arm.runs
+    assert runs is not None and runs.torque_peak is not None
+    a = al.allocate(arm, 6e-3, samples=1000)
+    k = a.names.index("torque_error")
+    assert a.drawn()["allowed"][k] == pytest.approx(a.tolerances[k] * runs.torque_peak,
+                                                   rel=1e-15)  # fmt: skip
+    assert f"torque_error ±{a.drawn()['allowed'][k]:.4g} N·m" in a.summary()
+    table = answer(arm, 6e-3, samples=64, confirm_samples=1000).table().set_index("parameter")
+    assert table.loc["torque_error", "unit"] == "N·m"
+    assert table.loc["torque_error", "today ±"] == pytest.approx(0.5, rel=1e-12)
+
+
+def test_a_torque_band_past_the_peak_torque_is_refused_in_newton_metres():
+    with pytest.raises(InvalidParameterError, match=r"must be a torque within ±\d.* N·m, the "
+                       "joint's peak nominal torque"):  # fmt: skip
+        crosslink.run_study({"s": SECTION}, [1], _opts({"torque": "±1e300 N·m"}))

@@ -79,10 +79,15 @@ def _typed(page: Page, server: str) -> None:
     assert "link1.t=±0.02 mm" in unquote_plus(page.url)
     after = page.locator(CHART).first.evaluate("el => JSON.stringify(el.data[0].x)")
     assert after != before  # the study follows the new band
-    # a tolerance the core cannot read: said at the table, the drawing kept
-    _edit(page, "r", "±mm")
     refused = sidebar.locator('[data-testid="stAlertContentError"]')
-    expect(refused).to_contain_text("table", timeout=30_000)
-    expect(refused).to_contain_text("is invalid")
+    # one that reads but cannot apply (a review: it reached the drawing and hid the tables)
+    _edit(page, "t", "±50 mm")
+    expect(refused).to_contain_text("100", timeout=30_000)
+    expect(sidebar.locator(DRAWING)).to_have_value("link1.t=±0.02 mm")
+    expect(sidebar.locator('[data-testid="stDataFrame"]')).to_have_count(1)
+    # one the core cannot read: said at the table (the cell keeps what was typed, the
+    # first refused cell is named first), the drawing kept
+    _edit(page, "r", "±mm")
+    expect(refused).to_contain_text("'±mm' is invalid", timeout=30_000)
     expect(sidebar.locator(DRAWING)).to_have_value("link1.t=±0.02 mm")
     expect(page.locator('[data-testid="stException"]')).to_have_count(0)
