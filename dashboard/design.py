@@ -787,10 +787,11 @@ def allocate_tab(ctx: Context) -> None:
     style.chart(st, allocation_figure(result), "fig_design_allocation")
     drawn = result.drawn()
     angle = np.array([is_joint_angle(n) for n in result.names])
+    newton = np.isfinite(result.newton)  # a torque error given in N·m: read in N·m
     table = pd.DataFrame({
         "parameter": list(result.names),
-        "allocated ± [%]": np.where(angle, np.nan, result.tolerances * 100),
-        "reference ± [%]": np.where(angle, np.nan, result.reference * 100),
+        "allocated ± [%]": np.where(angle | newton, np.nan, result.tolerances * 100),
+        "reference ± [%]": np.where(angle | newton, np.nan, result.reference * 100),
         "allocated ± [arcsec]": np.where(angle, np.degrees(result.tolerances) * 3600, np.nan),
         "times wider [–]": result.widening,
         "nominal [mm]": np.where(result.sizes, result.nominal * 1e3, np.nan),
@@ -799,6 +800,10 @@ def allocate_tab(ctx: Context) -> None:
         "cost weight cᵢ [–]": result.weights,
         "share of the cost [%]": result.cost_shares * 100,
     })  # fmt: skip
+    if newton.any():
+        table.insert(4, "allowed ± [N·m]", np.where(newton, drawn["allowed"], np.nan))
+        table.insert(5, "reference ± [N·m]", np.where(newton, result.reference * result.newton,
+                                                      np.nan))  # fmt: skip
     graded = getattr(result, "graded", None)
     if graded is not None:
         table["searched grade"] = list(graded.grades)
