@@ -281,7 +281,8 @@ def test_bad_cost_weights_are_refused_at_the_form_and_nothing_runs(one_slot):
     at = _design({"question": "How loose"})
     at.text_input(key="design_alloc_weights").set_value("torque_error=-1")
     at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
-    assert any("Cost weights: 'torque_error=-1' must be NAME=C" in e.value for e in at.error)
+    shown = [e.value.replace("\\", "").replace("\u2060", "") for e in at.error]  # escapes
+    assert any("Cost weights: 'torque_error=-1' must be NAME=C" in e for e in shown), shown
     assert design.JOB not in at.session_state
 
 
