@@ -145,3 +145,25 @@ def test_bad_answer_input_exits_2_with_one_line(args, needle, capsys):
     assert main(["answer", "--sections", "solid_circle", "--cases", "3", *args]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and needle in err[0], err
+
+
+@pytest.mark.slow  # a two-link arm under PD: its confirming runs take the time
+def test_the_answer_command_answers_for_a_two_link_arm_under_pd(tmp_path, capsys):
+    """Issue 22's designer's question again for the arm that gets built: the joints' and
+    the machining's errors ranked together, each allowed band in mm or arcsec.
+    """
+    import pandas as pd
+
+    out = tmp_path / "answer.csv"
+    assert main(["answer", "--design", "examples/drawing_two_link.toml", "--epsilon", "0.0002",
+                 "--samples", "64", "--confirm-samples", "1000", "--out", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    text = capsys.readouterr().out
+    assert "Monte Carlo (1,000 samples)" in text and "arcsec" in text and "mm" in text
+    frame = pd.read_csv(out)
+    kinds = set(frame["kind"])
+    assert {"size", "angle", "torque"} <= kinds  # machining and joints in one ranking
+    assert list(frame["rank"]) == list(range(1, len(frame) + 1))
+    assert (frame["ST"].diff().dropna() <= 0).all()
+    sizes = frame[frame["kind"] == "size"]
+    assert (sizes["allowed"] > 0).all() and sizes["it_grade"].notna().any()

@@ -40,7 +40,7 @@ def test_the_report_button_gives_the_cli_s_report_which_opens_offline(
         report.on("pageerror", lambda e: errors.append(str(e)))
         report.goto(path.as_uri())
         expect(report.locator(".js-plotly-plot")).to_have_count(5, timeout=60_000)
-        expect(report.locator("table")).to_have_count(5)
+        expect(report.locator("table")).to_have_count(6)  # and every band in mm and grade
         assert [u for u in requests if not u.startswith("file:")] == []
         assert errors == []
         report.screenshot(path=ARTIFACTS / "report.png")
@@ -55,5 +55,5 @@ def test_the_report_button_reports_an_arm_of_two_links(page, server, tmp_path):
     text = path.read_text()
     figures, tables = contents(text)
     assert "crosslink report: an arm of 2 links, 6 designs" in text
-    assert (len(figures), len(tables)) == (4, 3)
+    assert (len(figures), len(tables)) == (4, 4)  # the links, conventions, bands, results
     assert "links=2" in text  # the link back
