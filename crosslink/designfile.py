@@ -102,6 +102,7 @@ tolerances, solver and conventions come from ``[options]``, ``[tolerances]`` and
     [arm.control]                  # optional; default open loop (the paper)
     kind = "pd"
     bandwidth = 31.41592653589793  # ω [rad/s]: K_p = ω² M(q0), K_d = 2ζω M(q0)
+    # bandwidth_hz = 5.0           # or ω/2π [Hz], the sidebar's unit (one of the two)
     damping = 1.0                  # ζ
     feedforward = true             # add the nominal torque to the PD command
 
@@ -250,6 +251,8 @@ def _schema(cls: type, **given: Kind | None) -> dict[str, Kind]:
     return out
 
 
+#: The largest ``bandwidth_hz`` [Hz]: Control's ω limit, 10⁴ rad/s, over 2π.
+MAX_BANDWIDTH_HZ = 1e4 / (2 * math.pi)
 #: StudyOptions fields that an arm gives per link, not in [options].
 _PER_LINK = {"link_length", "density", "material", "in_plane_axis"}
 SCHEMA: dict[str, dict[str, Kind]] = {
@@ -266,7 +269,7 @@ SCHEMA: dict[str, dict[str, Kind]] = {
               "control": TABLE},
     "[[arm.links]]": _schema(Link, section=TEXT, material=TEXT),
     "[arm.motion]": {**_schema(JointMotion), "tip": POINT, "elbow": TEXT},
-    "[arm.control]": _schema(Control),
+    "[arm.control]": {**_schema(Control), "bandwidth_hz": NUMBER},
     "[cost]": {"model": TEXT, "rate": NUMBER, "grades": TABLE},
 }  # fmt: skip
 """Every table's keys and their kinds; a section's table is :func:`section_schema`'s."""
@@ -526,8 +529,17 @@ def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
     motion = _build(where, "[arm.motion]", JointMotion, **motion_spec)
     if motion.n != arm.n:
         raise _fail(where, "[arm.motion]", f"targets has {motion.n} angles for {arm.n} links")
-    control_spec = _checked(where, "[arm.control]", spec.get("control", {}),
-                          SCHEMA["[arm.control]"])  # fmt: skip
+    control_spec = dict(_checked(where, "[arm.control]", spec.get("control", {}),
+                               SCHEMA["[arm.control]"]))  # fmt: skip
+    if "bandwidth_hz" in control_spec:
+        if "bandwidth" in control_spec:
+            raise _fail(where, "[arm.control]", "give bandwidth [rad/s] or bandwidth_hz [Hz], "
+                        "not both")  # fmt: skip
+        hz = control_spec.pop("bandwidth_hz")
+        if not (math.isfinite(hz) and 0 < hz <= MAX_BANDWIDTH_HZ):
+            raise _fail(where, "[arm.control]", f"bandwidth_hz = {_shown(hz)} is invalid: must "
+                        f"be in (0, {MAX_BANDWIDTH_HZ:.6g}] Hz, ω/2π")  # fmt: skip
+        control_spec["bandwidth"] = 2 * math.pi * hz
     control = _build(where, "[arm.control]", Control, **control_spec)
     compare_link = spec.get("compare_link")
     if compare_link is not None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import math
 from pathlib import Path
 
 import pandas as pd
@@ -224,6 +225,14 @@ def test_the_two_link_example_compares_the_papers_six_on_link_1(capsys):
     assert list(design.arm.compare) == [*crosslink.PAPER_SECTIONS, "tube"]
 
 
+def test_the_pd_bandwidth_is_taken_in_hz_or_in_rad_per_s():
+    # the sidebar's unit (Hz) and Control's (rad/s) name the same loop: ω = 2π f
+    pd_file = ARM.replace("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nkind = 'pd'")
+    in_hz = read_design(pd_file + "bandwidth_hz = 7.5\n").arm.control
+    in_rad = read_design(pd_file + f"bandwidth = {2 * math.pi * 7.5!r}\n").arm.control
+    assert in_hz == in_rad and in_hz.bandwidth == 2 * math.pi * 7.5
+
+
 def test_a_tip_target_chooses_the_joint_angles():
     from crosslink import multilink
 
@@ -252,6 +261,14 @@ def test_a_tip_target_chooses_the_joint_angles():
         (("payload_mass = 2.0", "payload_mass = 2.0\ncompare_link = 3"),
          "compare_link = 3 is invalid: must be a link number from 1 to 2"),
         (("payload_mass = 2.0", "payload_mass = -2.0"), "arm.payload_mass = -2"),
+        (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth = 30.0\n"
+          "bandwidth_hz = 5.0"), r"give bandwidth \[rad/s\] or bandwidth_hz \[Hz\], not both"),
+        (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth_hz = 0.0"),
+         r"bandwidth_hz = 0.0 is invalid: must be in \(0, 1591.55\] Hz"),
+        (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth_hz = nan"),
+         r"bandwidth_hz = nan is invalid"),
+        (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth_hz = 'x'"),
+         r"bandwidth_hz = 'x' is invalid"),
     ],
 )  # fmt: skip
 def test_every_arm_mistake_names_the_table_and_the_key(change, match):
