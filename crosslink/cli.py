@@ -142,8 +142,8 @@ def _options_parser() -> _Parser:
         choices=list(SECTION_TYPES),
         default=list(PAPER_SECTIONS),
         help="section families (default: the paper's six, at its Table 2 sizes; the others "
-        "start from a catalogue-like size: `crosslink sections` lists them and --dim "
-        "changes them)",
+        "start from a catalogue-like size re-solved to the equal area, see --area: "
+        "`crosslink sections` lists them and --dim changes them)",
     )
     g.add_argument(
         "--cases",
@@ -166,8 +166,19 @@ def _options_parser() -> _Parser:
         action="append",
         default=[],
         metavar="SECTION.NAME",
-        help="after --dim, re-solve this dimension so the section keeps the "
-        "paper's area π·0.02² m² (repeatable)",
+        help="after --dim, re-solve this dimension (instead of the family's own, see "
+        "`crosslink sections`) so the section keeps the equal area of --area (repeatable)",
+    )
+    g.add_argument(
+        "--area",
+        metavar="M2",
+        help="the equal area [m²] of the sections compared: by default the paper's "
+        "π·0.02², at which every family starts (the paper's six at their Table 2 sizes, its "
+        "own rounding of it; any other family's start re-solved to it through the dimension "
+        "`crosslink sections` names), --dim then setting what it says; a number re-solves "
+        "every section to it (through its --equal-area dimension or its family's); 'free' "
+        "keeps the start sizes (the verdict compares only the sections of equal area); "
+        "optimise and sweep hold it exactly",
     )
     g.add_argument("--motion-time", type=_finite, metavar="S", help="override T in every case [s]")
     g.add_argument("--payload", type=_finite, metavar="KG", help="override the payload [kg]")
@@ -425,9 +436,6 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--objective", choices=OBJECTIVES, default="mpd",
                    help="minimise the worst-case MPD (default), the area, the worst static "
                         "deflection, the mass or the miss 1 - P(|e| <= --epsilon)")  # fmt: skip
-    g.add_argument("--area", metavar="M2",
-                   help="equal area [m²] held exactly by re-solving the family's wall/web/side "
-                        "(default the paper's π·0.02²; 'free' leaves it free)")  # fmt: skip
     g.add_argument("--max-mass", type=_finite, metavar="KG", help="the link's mass at most [kg]")
     g.add_argument("--min-safety-factor", type=_finite, metavar="S",
                    help="yield / peak root stress at least S")  # fmt: skip
@@ -481,11 +489,6 @@ def build_parser() -> argparse.ArgumentParser:
                         "optimise; default 1024)")  # fmt: skip
     g.add_argument("--levels", type=_finite, nargs="+", default=[1.0], metavar="K",
                    help="tolerance levels: every band times K (default 1)")  # fmt: skip
-    g.add_argument(
-        "--area",
-        metavar="M2",
-        help="equal area [m²] (default the paper's π·0.02²; 'free' draws freely)",
-    )
     g.add_argument("--chunk", type=int, default=256, metavar="C",
                    help="designs per task, each one batched call (default 256)")  # fmt: skip
     g.add_argument("--scheduler", default="serial", metavar="WHERE",
@@ -543,8 +546,14 @@ def _families() -> str:
         dims = ", ".join(f"{n} ({cls.descriptions[n]}) [m]" for n in cls.dimension_names())
         extra = "; outer = [[w, v], ...], holes = [[[w, v], ...], ...] [m]"
         extra = extra if cls is Polygon else ""
-        start = ", ".join(f"{n}={v:g}" for n, v in example_section(kind).dimensions.items())
-        lines.append(f"{kind:18} {cls.label}: {dims}{extra}; --sections starts at {start}")
+        example = example_section(kind)
+        start = ", ".join(f"{n}={v:g}" for n, v in example.dimensions.items())
+        free = cls.equal_area_dimension
+        if kind not in PAPER_SECTIONS:
+            solved = solve_equal_area(example, PAPER_AREA, free).dimensions[free]
+            start += f" with {free}={solved:.6g} for the equal area"
+        lines.append(f"{kind:18} {cls.label}: {dims}{extra}; --sections starts at {start} "
+                     f"(--area re-solves {free})")
     return "\n".join(lines)
 
 
@@ -602,8 +611,32 @@ def _once(option: str, values: list) -> None:
 
 
 def _sections(args: argparse.Namespace) -> dict[str, Section]:
+    """The ``--sections`` at equal area unless said (``--area``, ``--dim``, ``--equal-area``).
+
+    By default each family starts at the paper's area: the paper's six at their Table 2
+    sizes (its own rounding of π·(20 mm)²), every other family's start size re-solved to it
+    through the family's equal-area dimension. ``--dim`` then sets what it says (the area
+    follows, as a slider does) and ``--equal-area`` re-solves the dimension it names. A number
+    for ``--area`` re-solves every section to that area; ``free`` keeps every start size.
+    Each re-solved dimension is said on standard error (not with ``--quiet``).
+    """
     _once("--sections", args.sections)
-    sections = {name: example_section(name) for name in args.sections}
+    area = _area(args.area)
+
+    def note(kind: str, free: str, section: Section, why: str) -> None:
+        if not args.quiet:  # standard error: a CSV on standard output stays clean
+            _complain(f"{kind}: {free} = {section.dimensions[free] * 1e3:.4g} mm, {why} the "
+                      f"equal area {area * 1e6:.5g} mm² (--area free keeps its own)")
+
+    sections = {}
+    for name in args.sections:
+        start = example_section(name)
+        if args.area is None and name not in PAPER_SECTIONS:
+            free = start.equal_area_dimension
+            start = solve_equal_area(start, PAPER_AREA, free)
+            note(name, free, start, "starts re-solved to")
+        sections[name] = start
+    given: dict[str, dict[str, str]] = {name: {} for name in args.sections}
     for item in args.dim:
         target, sep, raw = item.partition("=")
         kind, dot, dim = target.partition(".")
@@ -620,6 +653,8 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
         except ValueError:
             raise InvalidParameterError(f"{kind}.{dim}", raw, "a number [m]") from None
         sections[kind] = sections[kind].replace(**{dim: value})
+        given[kind][dim] = item
+    chosen: dict[str, str] = {}
     for item in args.equal_area:
         kind, dot, dim = item.partition(".")
         if not dot or kind not in sections:
@@ -628,7 +663,25 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
                 item,
                 "SECTION.NAME for a section among --sections: " + ", ".join(sections),
             )
-        sections[kind] = solve_equal_area(sections[kind], PAPER_AREA, dim)
+        if area is None:
+            raise InvalidParameterError("--equal-area", item, "left out with --area free "
+                                        "(which keeps every section's own area)")  # fmt: skip
+        chosen[kind] = dim
+    if area is None:
+        return sections
+    for kind, section in sections.items():
+        if kind not in chosen and args.area is None:
+            continue  # the default: only the starts, above, and what --equal-area names
+        free = chosen.get(kind, section.equal_area_dimension)
+        if kind not in chosen and free in given[kind]:
+            raise InvalidParameterError(
+                "--dim", given[kind][free],
+                f"a dimension other than {kind}.{free}, which --area {args.area} re-solves: "
+                f"name another with --equal-area {kind}.NAME, or keep the section's own area "
+                "with --area free",
+            )  # fmt: skip
+        sections[kind] = solved = solve_equal_area(section, area, free)
+        note(kind, free, solved, "re-solved to")
     return sections
 
 
@@ -994,6 +1047,11 @@ def _main(argv: Sequence[str] | None) -> int:
             return _report_sweep(args)
         if args.design is not None:
             _check_design_alone(args)
+            if args.area is not None:  # optimise and sweep, above, take it for their family
+                raise InvalidParameterError(
+                    "--area", args.area, "left out with --design",
+                    "A [sections.NAME] table gives its own equal_area and area (see "
+                    "examples/).")  # fmt: skip
             design = load_design(args.design)
             if design.arm is not None:
                 return _report_arm(args, design)
@@ -1299,10 +1357,15 @@ def _area(value: str | None) -> float | None:
     """--area: the paper's by default, a number [m²], or 'free'."""
     if value is None:
         return PAPER_AREA
+    if value == "free":
+        return None
     try:
-        return None if value == "free" else float(value)
+        area = float(value)
     except ValueError:
         raise InvalidParameterError("--area", value, "an area > 0 m² or 'free'") from None
+    if not (math.isfinite(area) and area > 0):
+        raise InvalidParameterError("--area", area, "a finite area > 0 m² or 'free'")
+    return area
 
 
 def _report_sweep(args: argparse.Namespace) -> int:

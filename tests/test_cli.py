@@ -452,16 +452,102 @@ def test_ctrl_c_during_a_long_run_is_one_line_and_status_130(tmp_path):
 
 
 def test_any_family_from_its_start_on_the_command_line(capsys):
-    """--sections takes the core's families (not only the paper's six), --dim changes them."""
+    """--sections takes the core's families (not only the paper's six), each starting at the
+    paper's area (issue 23: equal area unless said), and --dim changes them."""
+    from crosslink.export import study_csv
+    from crosslink.presets import example_section
+    from crosslink.sections import solve_equal_area
+
+    args = ["study", "--sections", "i_beam", "polygon", "solid_circle", "--dim",
+            "i_beam.b=0.06", "--cases", "1", "--out", "-"]  # fmt: skip
+    assert main(args) == 0
+    out, err = capsys.readouterr()
+    starts = {k: example_section(k) for k in ("i_beam", "polygon", "solid_circle")}
+    starts["i_beam"] = solve_equal_area(starts["i_beam"], crosslink.PAPER_AREA, "tw")
+    starts["polygon"] = solve_equal_area(starts["polygon"], crosslink.PAPER_AREA, "height")
+    for section in starts.values():
+        assert section.properties.area == pytest.approx(crosslink.PAPER_AREA, rel=1e-9)
+    sections = {**starts, "i_beam": starts["i_beam"].replace(b=0.06)}
+    assert out == study_csv(crosslink.run_study(sections, [1]))
+    # the paper's solid circle is its own (its Table 2 size); the other two are said
+    assert err.splitlines() == [
+        f"i_beam: tw = {starts['i_beam'].dimensions['tw'] * 1e3:.4g} mm, starts re-solved to "
+        "the equal area 1256.6 mm² (--area free keeps its own)",
+        f"polygon: height = {starts['polygon'].dimensions['height'] * 1e3:.4g} mm, starts "
+        "re-solved to the equal area 1256.6 mm² (--area free keeps its own)"]  # fmt: skip
+    # --quiet: the CSV alone, nothing on standard error
+    assert main([*args, "--quiet"]) == 0
+    assert capsys.readouterr() == (out, "")
+
+
+def test_the_papers_six_with_every_default_are_the_papers_own(capsys):
+    from crosslink.export import study_csv
+
+    assert main(["study", "--out", "-"]) == 0
+    out, err = capsys.readouterr()
+    assert out == study_csv(crosslink.run_study()) and err == ""
+
+
+def test_equal_area_re_solves_a_changed_section_to_the_papers_area(capsys):
+    from crosslink.export import study_csv
+    from crosslink.sections import solve_equal_area
+
+    assert main(["study", "--sections", "hollow_circle", "--dim", "hollow_circle.t=0.008",
+                 "--equal-area", "hollow_circle.r", "--cases", "1", "--out", "-"]) == 0
+    section = solve_equal_area(crosslink.HollowCircle(0.015, 0.008), crosslink.PAPER_AREA, "r")
+    out, err = capsys.readouterr()
+    assert out == study_csv(crosslink.run_study({"hollow_circle": section}, [1]))
+    assert err == (f"hollow_circle: r = {section.r * 1e3:.4g} mm, re-solved to the equal area "
+                   "1256.6 mm² (--area free keeps its own)\n")  # fmt: skip
+
+
+def test_area_free_keeps_each_sections_own_size(capsys):
     from crosslink.export import study_csv
     from crosslink.presets import example_section
 
-    args = ["study", "--sections", "i_beam", "polygon", "solid_circle", "--dim",
-            "i_beam.tw=0.006", "--cases", "1", "--out", "-"]  # fmt: skip
+    args = ["study", "--sections", "i_beam", "solid_circle", "--dim", "i_beam.tw=0.006",
+            "--cases", "1", "--area", "free", "--out", "-"]  # fmt: skip
     assert main(args) == 0
-    sections = {k: example_section(k) for k in ("i_beam", "polygon", "solid_circle")}
+    sections = {k: example_section(k) for k in ("i_beam", "solid_circle")}
     sections["i_beam"] = sections["i_beam"].replace(tw=0.006)
-    assert capsys.readouterr().out == study_csv(crosslink.run_study(sections, [1]))
+    out, err = capsys.readouterr()
+    assert out == study_csv(crosslink.run_study(sections, [1])) and err == ""
+
+
+def test_a_given_area_re_solves_the_papers_six_too(capsys):
+    from crosslink.export import study_csv
+    from crosslink.sections import solve_equal_area
+
+    assert main(["study", "--sections", "hollow_circle", "--equal-area", "hollow_circle.r",
+                 "--area", "0.001", "--cases", "1", "--out", "-", "--quiet"]) == 0
+    section = solve_equal_area(crosslink.PAPER_SECTIONS["hollow_circle"], 0.001, "r")
+    expected = study_csv(crosslink.run_study({"hollow_circle": section}, [1]))
+    assert capsys.readouterr().out == expected
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--dim", "i_beam.tw=0.006", "--area", "1e-3"], "--dim = 'i_beam.tw=0.006' is "
+         "invalid: must be a dimension other than i_beam.tw, which --area 1e-3 re-solves: name "
+         "another with --equal-area i_beam.NAME, or keep the section's own area with --area "
+         "free"),
+        (["--equal-area", "i_beam.b", "--area", "free"], "--equal-area = 'i_beam.b' is "
+         "invalid: must be left out with --area free"),
+        (["--area", "big"], "--area = 'big' is invalid: must be an area > 0 m² or 'free'"),
+        (["--area", "nan"], "--area = nan is invalid: must be a finite area > 0 m² or 'free'"),
+        (["--area", "0"], "--area = 0 is invalid"),
+        (["--area", "1e-3", "--design", "examples/catalogue.toml"], "--area = '1e-3' is "
+         "invalid: must be left out with --design"),
+    ],
+)  # fmt: skip
+def test_bad_area_input_exits_2_with_one_line(args, needle, capsys):
+    base = ["study", "--sections", "i_beam", "--out", "-"]
+    if "--design" in args:
+        base = ["study", "--out", "-"]
+    assert main([*base, *args]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1
 
 
 def test_the_families_list_says_where_each_starts(capsys):
@@ -469,7 +555,10 @@ def test_the_families_list_says_where_each_starts(capsys):
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == len(crosslink.sections.SECTION_TYPES)
     assert any(line.startswith("i_beam") and line.endswith(
-        "--sections starts at b=0.05, h=0.1, tf=0.008, tw=0.005") for line in lines)  # fmt: skip
+        "--sections starts at b=0.05, h=0.1, tf=0.008, tw=0.005 with tw=0.00543616 for the "
+        "equal area (--area re-solves tw)") for line in lines)  # fmt: skip
+    assert any(line.startswith("hollow_circle") and line.endswith(
+        "--sections starts at r=0.015, t=0.01 (--area re-solves t)") for line in lines)
 
 
 def test_help_prints_percent_signs_once(capsys):
