@@ -18,7 +18,7 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from . import plain
+from . import plain, verdict
 from .beam import deflection_curve
 from .errors import InvalidParameterError
 from .metrics import ellipse_outline
@@ -291,8 +291,13 @@ def bar_figure(
     mark_best: bool = True,
     kinds: Sequence[str] | None = None,
     relative: bool | None = None,
+    areas: Sequence[float] | None = None,
 ) -> go.Figure:
     """Bars of one measure across sections, the best one outlined and labelled.
+
+    ``areas``: the sections' cross-section areas [m²]. "Best" is then awarded only among
+    those of equal area (:func:`crosslink.verdict.equal_area`, the verdict's rule 1); each
+    other bar is hatched and labelled with its area beside the common one.
 
     ``mark_best=False`` for a measure with no better direction (e.g. the sum of inertias
     TI, which the paper only ranks): then no bar is outlined. ``kinds`` are the sections'
@@ -312,7 +317,15 @@ def bar_figure(
     if len(vals) != len(names) or (kinds is not None and len(kinds) != len(names)):
         raise InvalidParameterError("values", f"{len(vals)} values for {len(names)} names",
                                     "one value (and kind) per name")  # fmt: skip
-    best = _best(vals, lower_is_better) if len(vals) and mark_best else -1
+    if areas is not None and len(areas) != len(names):
+        raise InvalidParameterError("areas", f"{len(areas)} areas for {len(names)} names",
+                                    "one area per name")  # fmt: skip
+    equal = (verdict.equal_area(areas) if areas is not None and len(names)
+             else (True,) * len(names))  # fmt: skip
+    best = -1
+    if len(vals) and mark_best and any(equal):
+        among = np.where(equal, vals, np.inf if lower_is_better else -np.inf)
+        best = _best(among, lower_is_better)
     if relative is None:
         spread = float(np.max(np.abs(vals - vals[best]))) if best >= 0 else math.inf
         relative = (best >= 0 and len(vals) > 1 and bool(np.all(vals > 0))
@@ -322,26 +335,34 @@ def bar_figure(
                                     "(mark_best) and every value is positive")  # fmt: skip
     colours = [_colour(n) for n in (names if kinds is None else kinds)]
     if relative:
-        worse = np.abs(vals / vals[best] - 1) * 100
+        # how much worse than the best [%]; one of unequal area may be better (negative)
+        worse = (vals / vals[best] - 1) * 100 * (1 if lower_is_better else -1)
         heights = worse
-        labels = [f"{v:.4g}" if i == best else f"{v:.4g}<br>+{w:.2g} %"
+        labels = [f"{v:.4g}" if i == best else f"{v:.4g}<br>{w:+.2g} %"
                   for i, (v, w) in enumerate(zip(vals, worse, strict=True))]  # fmt: skip
         name = axis_title.split(" [")[0]
         y_title = f"{name}: {'above' if lower_is_better else 'below'} the best [%]"
-        title = f"{title} (relative to the best: {worse.max():.2g} % apart)"
+        title = f"{title} (relative to the best: {np.abs(worse).max():.2g} % apart)"
         hover = "%{x}: %{customdata:.6g}, %{y:.3g} % from the best<extra></extra>"
     else:
         heights, labels = vals, [f"{v:.4g}" for v in vals]
         y_title, hover = axis_title, "%{x}: %{y:.6g}<extra></extra>"
+    xs = [_label(n) for n in names]
+    if not all(equal):
+        assert areas is not None
+        common = verdict.common_area(areas)
+        xs = [x if same else f"{x}<br>({a * 1e6:.4g} mm², not {common * 1e6:.4g})"
+              for x, same, a in zip(xs, equal, areas, strict=True)]  # fmt: skip
     bar = {
         "type": "bar",
-        "x": [_label(n) for n in names],
+        "x": xs,
         "y": heights,
         "customdata": vals,
         "marker": {
             "color": colours,
             "line": {"width": [4 if i == best else 0 for i in range(len(vals))],
                      "color": NEUTRAL},
+            "pattern": {"shape": ["" if same else "/" for same in equal]},
         },
         "text": labels,
         "textposition": "outside",
@@ -355,7 +376,8 @@ def bar_figure(
     }
     if best >= 0:
         layout["annotations"] = [{
-            "x": _label(names[best]), "y": heights[best], "text": "best", "showarrow": True,
+            "x": xs[best], "y": heights[best],
+            "text": "best" if all(equal) else "best of equal area", "showarrow": True,
             "arrowhead": 2, "ay": -40, "yshift": 14 if not relative else 30,
             "arrowcolor": NEUTRAL,
         }]  # fmt: skip

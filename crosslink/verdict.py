@@ -42,6 +42,8 @@ __all__ = [
     "Verdict",
     "candidates_of_arms",
     "candidates_of_study",
+    "common_area",
+    "equal_area",
     "verdict",
 ]
 
@@ -159,6 +161,35 @@ def candidates_of_arms(results: dict[str, Any]) -> list[Candidate]:
     return out
 
 
+def common_area(areas: Sequence[float]) -> float:
+    """The most common area among ``areas`` [m²] (rule 1).
+
+    The one the most others are within :data:`AREA_TOLERANCE` of, the first such on a tie.
+
+    Raises
+    ------
+    InvalidParameterError
+        For no areas.
+    """
+    areas = [float(a) for a in areas]
+    if not areas:
+        raise InvalidParameterError("areas", areas, "at least one area")
+    return max(areas, key=lambda a: sum(_alike(b, a) for b in areas))
+
+
+def equal_area(areas: Sequence[float]) -> tuple[bool, ...]:
+    """Which of ``areas`` [m²] count as equal to their :func:`common_area` (rule 1).
+
+    Only these are compared for "best".
+    """
+    common = common_area(areas)
+    return tuple(_alike(float(a), common) for a in areas)
+
+
+def _alike(area: float, common: float) -> bool:
+    return abs(area - common) <= AREA_TOLERANCE * common
+
+
 def verdict(candidates: Sequence[Candidate]) -> Verdict:
     """Apply the module's rules to the sections of one case.
 
@@ -170,9 +201,8 @@ def verdict(candidates: Sequence[Candidate]) -> Verdict:
     if not candidates:
         raise InvalidParameterError("candidates", candidates, "at least one section")
     reasons: list[str] = []
-    areas = [c.area for c in candidates]
-    common = max(areas, key=lambda a: sum(abs(b - a) <= AREA_TOLERANCE * a for b in areas))
-    equal = [c for c in candidates if abs(c.area - common) <= AREA_TOLERANCE * common]
+    common = common_area([c.area for c in candidates])
+    equal = [c for c in candidates if _alike(c.area, common)]
     other = [c for c in candidates if c not in equal]
     if other:
         reasons.append(

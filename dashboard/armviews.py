@@ -136,11 +136,10 @@ def explore(inputs: Inputs) -> None:
     names = list(results)
     mpd = [r.measures.mpd for r in results.values()]
     area = [r.measures.area for r in results.values()]
+    sizes = [r.section.properties.area for r in results.values()]
     col1, col2 = st.columns(2)
-    col1.metric("Least MPD", f"{min(mpd) * MM:.4g} mm")
-    col1.caption(f"best: **{style.name(names[mpd.index(min(mpd))])}**")
-    col2.metric("Least ellipse area", f"{min(area) * MM2:.4g} mm²")
-    col2.caption(f"best: **{style.name(names[area.index(min(area))])}**")
+    views.least_metric(col1, "Least MPD", names, mpd, sizes, MM, "mm")
+    views.least_metric(col2, "Least ellipse area", names, area, sizes, MM2, "mm²")
     style.chart(col1, mpd_bars, "fig_mpd")
     style.chart(col2, area_bars, "fig_area")
 

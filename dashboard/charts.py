@@ -78,13 +78,14 @@ def tip_charts(results: Any, overlay: bool, equal_axes: bool) -> tuple[str, str,
     kinds = tuple(r.section.kind for r in results)
     mpd = tuple(r.measures.mpd for r in results)
     area = tuple(r.measures.area for r in results)
+    sizes = tuple(r.section.properties.area for r in results)  # best among equal area only
     return (
         figure_json(end_effector_figure(results, overlay=overlay, equal_axes=equal_axes)),
         figure_json(mpp_figure(results)),
         figure_json(bar_figure(names, mpd, "Most Probable Distance", "MPD [mm]", scale=1e3,
-                               kinds=kinds)),
+                               kinds=kinds, areas=sizes)),
         figure_json(bar_figure(names, area, "Performance-ellipse area", "area [mm²]", scale=1e6,
-                               kinds=kinds)),
+                               kinds=kinds, areas=sizes)),
     )  # fmt: skip
 
 
@@ -111,13 +112,15 @@ def stiffness_charts(
     """
     names = tuple(r.section_name for r in result.results)
     kinds = tuple(r.section.kind for r in result.results)
+    sizes = tuple(r.section.properties.area for r in result.results)
     bars = []
     with unvalidated():
         for attr, title, axis, scale, lower in BEAM_BARS:
             values = [getattr(r.beam if hasattr(r.beam, attr) else r.measures, attr)
                       for r in result.results]  # fmt: skip
             bars.append(figure_json(bar_figure(names, values, title, axis, lower_is_better=lower,
-                                               scale=scale, kinds=kinds)))  # fmt: skip
+                                               scale=scale, kinds=kinds,
+                                               areas=sizes)))  # fmt: skip
     try:
         shape = figure_json(deflection_figure(result.results, result.options.link_length, pose,
                                               exaggeration))  # fmt: skip

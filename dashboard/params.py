@@ -549,6 +549,15 @@ EQUAL_AREA = Flag(
     help="Re-solve one dimension of each section so that all six keep the common area as "
     "you move a slider.",
 )
+CUSTOM_EQUAL = Flag(
+    "cs_equal",
+    "Re-solve them to the common area",
+    True,
+    help="On (the default), each of your sections is compared at the paper's area (or the "
+    "common area above): one dimension of it, the one its family names, is re-solved. Off, "
+    "each keeps its own area; the verdict then compares only the sections of equal area and "
+    "names the others with their areas.",
+)
 MATERIAL = Choice(
     "material",
     "Material (sets the density)",
@@ -601,7 +610,7 @@ SETTINGS: dict[str, Setting] = {
         *(p for pair in TOLERANCES.values() for p in pair), YOUNGS_TOL, SIGMA_LEVEL,
         WORST_CASE_LEVEL, DRAWING, JOINT_OFFSET, ENCODER, BACKLASH,
         LINK_LENGTH, MATERIAL, DENSITY, TORQUE, COVARIANCE, AXIS, ELLIPSE_SCALE, SOLVER,
-        ELASTIC, EQUAL_AREA, AREA,
+        ELASTIC, EQUAL_AREA, AREA, CUSTOM_EQUAL,
         *(p for name in crosslink.PAPER_SECTIONS for p in dimension_params(name).values()),
         *CUSTOM,
     )

@@ -191,16 +191,22 @@ def _sections(
                            "another section. Remove it and add it under another name.")  # fmt: skip
             left_out[name] = "its name is taken by another section"
             continue
-        if v["equal"]:
+        if v["equal"] or v["cs_equal"]:
+            # the common area of the six when they are kept equal, else the paper's own
+            common = area if v["equal"] else crosslink.PAPER_AREA
             free = section.equal_area_dimension
             try:
-                section = crosslink.solve_equal_area(section, area, free)
+                section = crosslink.solve_equal_area(section, common, free)
             except crosslink.CrosslinkError as err:
-                errors[key] = f"**{plain.markdown(name)}** is left out: {custom.in_mm(err)}"
-                left_out[name] = custom.in_mm(err)
+                reason = custom.in_mm(err)
+                errors[key] = (f"**{plain.markdown(name)}** is left out: it cannot be "
+                               f"re-solved to the common area ({reason}). Change it, or turn "
+                               f"off \"{P.CUSTOM_EQUAL.label}\" to keep its own area.")  # fmt: skip
+                left_out[name] = reason
                 continue
             solved[key] = (
-                f"{free} = {section.dimensions[free] * 1e3:.3f} mm (solved for equal area)"
+                f"{free} = {section.dimensions[free] * 1e3:.3f} mm (re-solved to the common "
+                f"area, {common * 1e6:.6g} mm²)"
             )
         sections[name] = section
     return sections
@@ -563,6 +569,7 @@ def _custom_inputs(
             "with the paper's six on every page but the Overview (the paper's own study). "
             "Adding a name again replaces that section."
         )
+        P.flag(box, P.CUSTOM_EQUAL)
         for key in custom.KEYS:
             if not values[key]:
                 continue
@@ -720,7 +727,8 @@ def _draw(sb: Any, values: dict[str, Any], inputs: Inputs, solved: dict[str, str
                errors, _section_inputs(name, solved))  # fmt: skip
     mine = sum(bool(values[key]) for key in custom.KEYS)
     _group(sb, "custom", f"Your sections ({mine} of {custom.MAX_CUSTOM})", False,
-           (*custom.KEYS, _FORM_ERROR), errors, _custom_inputs(values, solved))  # fmt: skip
+           (*custom.KEYS, P.CUSTOM_EQUAL.key, _FORM_ERROR), errors,
+           _custom_inputs(values, solved))  # fmt: skip
     P.sync_url(values)
     _report_button(report_slot, inputs)
 

@@ -18,7 +18,7 @@ from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
 from crosslink.report import results_table as report_results_table
 from crosslink.study import combined_warning
-from crosslink.verdict import Verdict
+from crosslink.verdict import Verdict, common_area, equal_area
 
 from . import compute, style
 from . import params as P
@@ -67,6 +67,28 @@ def show_verdict(box: object, found: Verdict, case: str = "") -> None:
     show = getattr(box, "success" if found.chosen is not None else "info")
     show(f"{label}: {text}", icon=":material/verified:" if found.chosen is not None
          else ":material/balance:")  # fmt: skip
+
+
+def least_metric(box: object, label: str, names: list[str], values: list[float],
+                 areas: list[float], scale: float, unit: str) -> None:
+    """The least of a measure as a metric, the section that has it named under it.
+
+    Awarded only among the sections of equal area (the verdict's rule 1,
+    :func:`crosslink.verdict.equal_area`): a section of another area is said to be left
+    out, never crowned for being larger.
+    """
+    equal = equal_area(areas)
+    among = [k for k in range(len(values)) if equal[k]]
+    best = min(among, key=lambda k: values[k])
+    name = style.name(names[best])
+    box.metric(label, f"{values[best] * scale:.4g} {unit}", help=name)  # type: ignore[attr-defined]
+    note = ""
+    if len(among) < len(values):
+        other = ", ".join(f"{style.name(names[k])} ({areas[k] * 1e6:.4g} mm²)"
+                          for k in range(len(values)) if not equal[k])  # fmt: skip
+        note = (f", among the {len(among)} of equal area ({common_area(areas) * 1e6:.4g} "
+                f"mm²); left out: {other}")
+    box.caption(f"best: **{name}**{note}")  # type: ignore[attr-defined]
 
 
 def download_buttons(make: Callable[[], crosslink.StudyResult], stem: str) -> None:

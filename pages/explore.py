@@ -34,12 +34,10 @@ def one_link(inputs: sidebar.Inputs) -> None:
     names = [r.section_name for r in result.results]
     mpd = [r.measures.mpd for r in result.results]
     area = [r.measures.area for r in result.results]
-    best_mpd = style.name(names[mpd.index(min(mpd))])
+    sizes = [r.section.properties.area for r in result.results]
     col1, col2 = st.columns(2)
-    col1.metric("Least MPD", f"{min(mpd) * 1e3:.4g} mm", help=best_mpd)
-    col1.caption(f"best: **{best_mpd}**")
-    col2.metric("Least ellipse area", f"{min(area) * 1e6:.4g} mm²")
-    col2.caption(f"best: **{style.name(names[area.index(min(area))])}**")
+    views.least_metric(col1, "Least MPD", names, mpd, sizes, 1e3, "mm")
+    views.least_metric(col2, "Least ellipse area", names, area, sizes, 1e6, "mm²")
     style.chart(col1, mpd_bars, "fig_mpd")
     style.chart(col2, area_bars, "fig_area")
 

@@ -14,7 +14,7 @@ from crosslink.designfile import read_design
 from crosslink.export import study_csv
 from crosslink.presets import example_section
 from crosslink.sections import SECTION_TYPES, Polygon
-from dashboard import compute, custom, views
+from dashboard import compute, custom, style, views
 from dashboard import params as P
 from dashboard.sidebar import build
 from tests.test_app import ROOT, TIMEOUT, cli_csv
@@ -144,7 +144,28 @@ def test_keep_equal_area_solves_ones_own_sections_too():
     values, _, _ = P.settings_from_url({"cs1": ["i_beam;I;b=10;h=20;tf=2;tw=1"],
                                         "equal": ["true"]})  # fmt: skip
     inputs, _ = build(values)
-    assert "I" not in inputs.sections and "is left out: No i_beam.tw" in inputs.errors["cs1"]
+    assert "I" not in inputs.sections
+    assert inputs.errors["cs1"].startswith("**I** is left out: it cannot be re-solved to the "
+                                           "common area (No i_beam.tw in (0, 0.01) m gives")
+    assert inputs.errors["cs1"].endswith('turn off "Re-solve them to the common area" to keep '
+                                         "its own area.")  # fmt: skip
+    assert inputs.left_out["I"].startswith("No i_beam.tw")
+
+
+def test_ones_own_sections_are_re_solved_to_the_papers_area_by_default():
+    """Issue 23: a 672 mm² I-beam was crowned beside the paper's 1257 mm² sections."""
+    values, _, _ = P.settings_from_url({"cs1": [IBEAM]})
+    inputs, solved = build(values)
+    own = custom.parse(IBEAM)[1]
+    expected = crosslink.solve_equal_area(own, crosslink.PAPER_AREA, "tw")
+    assert inputs.sections["I 100"] == expected  # the paper's own area, not the slider's
+    assert solved["cs1"] == (f"tw = {expected.tw * 1e3:.3f} mm (re-solved to the common area, "
+                             "1256.64 mm²)")  # fmt: skip
+    # the paper's six are untouched: their Table 2 sizes
+    assert {k: inputs.sections[k] for k in crosslink.PAPER_SECTIONS} == crosslink.PAPER_SECTIONS
+    values, _, _ = P.settings_from_url({"cs1": [IBEAM], "cs_equal": ["false"]})
+    inputs, solved = build(values)
+    assert inputs.sections["I 100"] == own and "cs1" not in solved
 
 
 # -- the form --------------------------------------------------------------------------------
@@ -311,3 +332,28 @@ def test_any_section_name_survives_a_design_file(name):
     design = read_design(write_design(sections, {"1": crosslink.PAPER_CASES[1]},
                                       crosslink.StudyOptions()))  # fmt: skip
     assert list(design.sections) == [name]
+
+
+def test_a_section_of_another_area_is_never_crowned_on_explore():
+    """Issue 23: with its own area kept (1220 mm²), the I-beam is not among the sections of
+    equal area: "best" goes to one of the paper's six, and the I-beam is named with its
+    area."""
+    at = page({"cs1": IBEAM, "cs_equal": "false"})
+    assert not at.exception and at.toggle(key="cs_equal").value is False
+    table = at.dataframe[0].value
+    paper = table[table["section"] != "I 100"]
+    captions = [c.value for c in at.caption if c.value.startswith("best: ")]
+    mpd_best = paper.loc[paper["MPD [mm]"].idxmin(), "section"]
+    area_best = paper.loc[paper["area [mm²]"].idxmin(), "section"]
+    own = custom.parse(IBEAM)[1].properties.area
+    common = crosslink.verdict.common_area([s.properties.area
+                                            for s in crosslink.PAPER_SECTIONS.values()])
+    left = (f", among the 6 of equal area ({common * 1e6:.4g} mm²); left out: I 100 "
+            f"({own * 1e6:.4g} mm²)")
+    assert captions == [f"best: **{style.name(mpd_best)}**{left}",
+                        f"best: **{style.name(area_best)}**{left}"]  # fmt: skip
+    least = {m.label: m.value for m in at.metric}
+    assert least["Least MPD"] == f"{paper['MPD [mm]'].min():.4g} mm"
+    # by default it is re-solved to the paper's area and may be crowned
+    at = page({"cs1": IBEAM})
+    assert not any("left out" in c.value for c in at.caption if c.value.startswith("best: "))

@@ -112,6 +112,29 @@ def test_bars_of_near_equal_values_are_drawn_relative_to_the_best():
         figures.bar_figure(["a", "b"], [1.0, -1.0], "t", "y", relative=True)
 
 
+def test_best_is_awarded_only_among_sections_of_equal_area():
+    """Issue 23: a 672 mm² I-beam was crowned "best" beside the paper's 1257 mm² six."""
+    areas = [1.2566e-3, 1.2570e-3, 0.672e-3]  # the third is lighter, so it deflects less
+    fig = figures.bar_figure(["a", "b", "I 100"], [2.0, 2.004, 1.9], "MPD", "MPD [mm]",
+                             areas=areas)  # fmt: skip
+    bar = fig.data[0]
+    assert list(bar.marker.line.width) == [4, 0, 0]  # a, not the smaller I-beam
+    assert list(bar.marker.pattern.shape) == ["", "", "/"]
+    assert bar.x[2] == "I 100<br>(672 mm², not 1257)" and bar.x[:2] == ("a", "b")
+    assert fig.layout.annotations[0].text == "best of equal area"
+    assert fig.layout.annotations[0].x == "a"
+    # relative to a: the I-beam's is 5 % below it, signed, not "+5 %"
+    assert list(bar.y) == pytest.approx([0.0, 0.2, -5.0], abs=1e-12)
+    assert bar.text[2] == "1.9<br>-5 %"
+    # all of one area: as without areas
+    same = figures.bar_figure(["a", "b"], [2.0, 2.004], "MPD", "MPD [mm]", areas=[1e-3, 1e-3])
+    plain = figures.bar_figure(["a", "b"], [2.0, 2.004], "MPD", "MPD [mm]")
+    assert list(same.data[0].x) == list(plain.data[0].x) == ["a", "b"]
+    assert same.layout.annotations[0].text == "best"
+    with pytest.raises(crosslink.InvalidParameterError, match="areas = '1 areas for 2 names'"):
+        figures.bar_figure(["a", "b"], [1.0, 2.0], "t", "y", areas=[1e-3])
+
+
 def _contrast(colour: str, background: str) -> float:
     """WCAG 2 contrast ratio of two sRGB colours."""
 

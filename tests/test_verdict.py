@@ -111,3 +111,14 @@ def test_the_report_opens_with_the_verdict():
     text = study_report(None, [1])
     assert text.index("<h2>Verdict</h2>") < text.index("<h2>Cases</h2>")
     assert '<p class="verdict"><b>Case 1:</b> Hollow rectangle:' in text
+
+
+def test_equal_area_is_the_verdicts_rule_one():
+    from crosslink.verdict import AREA_TOLERANCE, common_area, equal_area
+
+    areas = [1.0e-3, 1.0e-3 * (1 + 0.9 * AREA_TOLERANCE), 0.5e-3, 0.5e-3]
+    assert common_area(areas) == 1.0e-3  # a tie of two and two: the first such
+    assert equal_area(areas) == (True, True, False, False)
+    assert equal_area([1.0e-3, 1.0e-3 * (1 + 1.1 * AREA_TOLERANCE)]) == (True, False)
+    with pytest.raises(crosslink.InvalidParameterError, match="areas = \\[\\] is invalid"):
+        common_area([])
