@@ -626,7 +626,8 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
     def note(kind: str, free: str, section: Section, why: str) -> None:
         if not args.quiet:  # standard error: a CSV on standard output stays clean
             _complain(f"{kind}: {free} = {section.dimensions[free] * 1e3:.4g} mm, {why} the "
-                      f"equal area {area * 1e6:.5g} mm² (--area free keeps its own)")
+                      f"equal area {section.properties.area * 1e6:.5g} mm² (--area free "
+                      "keeps its own)")  # fmt: skip
 
     sections = {}
     for name in args.sections:
@@ -672,7 +673,7 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
     for kind, section in sections.items():
         if kind not in chosen and args.area is None:
             continue  # the default: only the starts, above, and what --equal-area names
-        free = chosen.get(kind, section.equal_area_dimension)
+        free = chosen[kind] if kind in chosen else str(section.equal_area_dimension)
         if kind not in chosen and free in given[kind]:
             raise InvalidParameterError(
                 "--dim", given[kind][free],
