@@ -191,22 +191,36 @@ def _table_html(frame: pd.DataFrame) -> str:
     def number(x: float) -> str:
         return f"{x:.4g}"
 
-    return frame.to_html(index=False, escape=True, border=0, float_format=number,
-                         classes="table", na_rep="")  # fmt: skip
+    # in a box of its own that scrolls sideways when the table is wider than the screen
+    # (focusable, so a keyboard scrolls it too), never the page
+    table = frame.to_html(index=False, escape=True, border=0, float_format=number,
+                          classes="table", na_rep="")  # fmt: skip
+    return f'<div class="table-box" tabindex="0">{table}</div>'
 
 
+#: The page's style: one column of text, figures and tables that fits any screen (issue 23
+#: item 5: at 390 px a long address widened the page, tables and figures were cut): long
+#: words and addresses break, a table or the design file scrolls sideways in a box of its
+#: own, and figures side by side stack when there is no room for two.
 _STYLE = """
 body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 0 auto;
-       max-width: 1200px; padding: 1rem 1.5rem; color: #1b1b1b; line-height: 1.45; }
+       max-width: 1200px; padding: 1rem 1.5rem; color: #1b1b1b; line-height: 1.45;
+       overflow-wrap: anywhere; -webkit-text-size-adjust: 100%; text-size-adjust: 100%; }
 h1 { font-size: 1.8rem; } h2 { margin-top: 2.2rem; border-bottom: 1px solid #ccc; }
-.table { border-collapse: collapse; font-size: 0.9rem; margin: 0.5rem 0; display: block;
-         overflow-x: auto; }
+.table-box { max-width: 100%; overflow-x: auto; margin: 0.5rem 0; }
+.table { border-collapse: collapse; font-size: 0.9rem; }
 .table th, .table td { border-bottom: 1px solid #ddd; padding: 0.25rem 0.6rem;
-                       text-align: left; vertical-align: top; }
+                       text-align: left; vertical-align: top; overflow-wrap: normal; }
 .warning { background: #fff4e5; border-left: 4px solid #e69f00; padding: 0.5rem 0.8rem; }
 .verdict { background: #e8f5ee; border-left: 4px solid #009e73; padding: 0.5rem 0.8rem; }
-pre { background: #f4f4f4; padding: 0.8rem; overflow-x: auto; font-size: 0.85rem; }
-.figure { margin: 1rem 0; }
+pre { background: #f4f4f4; padding: 0.8rem; overflow-x: auto; font-size: 0.85rem;
+      max-width: 100%; overflow-wrap: normal; }
+.figure { margin: 1rem 0; min-width: 0; max-width: 100%; }
+.figures { display: grid; gap: 0 1.5rem;
+           grid-template-columns: repeat(auto-fit, minmax(min(100%, 480px), 1fr)); }
+@media (max-width: 600px) {
+  body { padding: 0.75rem; } h1 { font-size: 1.45rem; } h2 { font-size: 1.25rem; }
+}
 @media print { .figure { break-inside: avoid; } }
 """
 
@@ -292,13 +306,14 @@ def study_report(
             parts.append(f'<p class="warning">{e(warned)}</p>')
         names = [r.section_name for r in rows]
         kinds = [r.section.kind for r in rows]
+        sizes = [r.section.properties.area for r in rows]  # "best" among equal area only
         parts.append(figure(end_effector_figure(rows)))
         parts.append(figure(mpp_figure(rows)))
-        parts.append(figure(bar_figure(names, [r.measures.mpd for r in rows],
-                                       "Most Probable Distance", "MPD [mm]", scale=MM,
-                                       kinds=kinds)))  # fmt: skip
-        parts.append(figure(bar_figure(names, [r.measures.area for r in rows], "Ellipse area",
-                                       "area [mm²]", scale=MM2, kinds=kinds)))  # fmt: skip
+        parts.append(_side_by_side(
+            figure(bar_figure(names, [r.measures.mpd for r in rows], "Most Probable Distance",
+                              "MPD [mm]", scale=MM, kinds=kinds, areas=sizes)),
+            figure(bar_figure(names, [r.measures.area for r in rows], "Ellipse area",
+                              "area [mm²]", scale=MM2, kinds=kinds, areas=sizes))))  # fmt: skip
 
     parts.append("<h2>Results</h2>")
     parts.append(_table_html(results_table(result)))
@@ -405,15 +420,17 @@ def arm_report(
         doc.parts.append(f'<p class="warning">{e(warned)}</p>')
     names = list(results)
     kinds = [r.arm.links[compare_link - 1].section.kind for r in rows]
+    sizes = [r.arm.links[compare_link - 1].section.properties.area for r in rows]
     doc.parts.append("<h2>The tip's worst-case runs</h2>")
     doc.parts.append(doc.figure(end_effector_figure(rows)))
     doc.parts.append(doc.figure(mpp_figure(rows)))
-    doc.parts.append(doc.figure(bar_figure(names, [r.measures.mpd for r in rows],
-                                           "Most Probable Distance of the tip", "MPD [mm]",
-                                           scale=MM, kinds=kinds)))  # fmt: skip
-    doc.parts.append(doc.figure(bar_figure(names, [r.measures.area for r in rows],
-                                           "Ellipse area of the tip", "area [mm²]", scale=MM2,
-                                           kinds=kinds)))  # fmt: skip
+    doc.parts.append(_side_by_side(
+        doc.figure(bar_figure(names, [r.measures.mpd for r in rows],
+                              "Most Probable Distance of the tip", "MPD [mm]", scale=MM,
+                              kinds=kinds, areas=sizes)),
+        doc.figure(bar_figure(names, [r.measures.area for r in rows],
+                              "Ellipse area of the tip", "area [mm²]", scale=MM2,
+                              kinds=kinds, areas=sizes))))  # fmt: skip
     doc.parts.append("<h2>Results</h2>")
     doc.parts.append(_table_html(pd.DataFrame({
         "design": [k.replace("_", " ") for k in names],
@@ -464,6 +481,117 @@ def _check_common(link: Any, generated: Any, how: Any) -> None:
         raise InvalidParameterError("generated", generated, "None or a datetime")
 
 
+def _side_by_side(*figures: str) -> str:
+    """Figures side by side where two fit (at least 480 px each), one above the other else."""
+    return '<div class="figures">' + "".join(figures) + "</div>"
+
+
+#: The script that draws the figures, before its ``Plotly.newPlot(id, figure, config);``
+#: lines: there ``Plotly`` is :data:`_FIT`'s, which fits each figure to its box before
+#: drawing it, and again when the box changes width (a rotated phone, a resized window).
+#: Plotly neither wraps titles nor re-grids small multiples: at 390 px the sections and the
+#: runs were three panels to a row of 100 px, their titles over each other, and the
+#: figures' titles ran off the screen. As the dashboard's charts (``dashboard/livechart.py``
+#: does the same): a figure whose ``layout.meta.grid`` is ``{n, columns, min_width,
+#: row_height, gap, h_space}`` gets as many columns as fit at ``min_width`` px each; every
+#: title wider than its room is broken at spaces into lines; no mode bar on a narrow box
+#: or a touch screen (it covered the title), on hover elsewhere. Written without a closing
+#: tag's ``<`` and ``/`` side by side, so that no text can end the script early.
+_FIT = """
+const CHAR = 0.56;  // average glyph width in em of the sans-serif font Plotly uses
+const NARROW = 640;  // [px] narrower than this: no mode bar
+function wrap(text, room, size) {
+  if (typeof text !== "string" || text.includes("<")) return text;
+  const fit = Math.max(8, Math.floor(room / (CHAR * size)));
+  if (text.length <= fit) return text;
+  const lines = [];
+  let line = "";
+  for (const word of text.split(" ")) {
+    if (line && (line + " " + word).length > fit) { lines.push(line); line = word; }
+    else line = line ? line + " " + word : word;
+  }
+  lines.push(line);
+  return lines.join("<br>");
+}
+function regrid(layout, g, width) {
+  const columns = Math.max(1, Math.min(g.columns, Math.floor(width / g.min_width)));
+  const rows = Math.ceil(g.n / columns);
+  const margin = layout.margin || {};
+  const top = margin.t === undefined ? 80 : margin.t;
+  const bottom = margin.b === undefined ? 80 : margin.b;
+  const plot = rows * g.row_height + (rows - 1) * g.gap;
+  layout.height = plot + top + bottom;
+  const hs = columns > 1 ? g.h_space : 0;
+  const w = (1 - (columns - 1) * hs) / columns;
+  const cells = [];
+  for (let k = 0; k < g.n; k++) {
+    const row = Math.floor(k / columns), col = k % columns;
+    const x0 = col * (w + hs), y1 = 1 - row * (g.row_height + g.gap) / plot;
+    const cell = { x: [Math.max(0, x0), Math.min(1, x0 + w)],
+                   y: [Math.max(0, y1 - g.row_height / plot), Math.min(1, y1)] };
+    cells.push(cell);
+    const s = k === 0 ? "" : String(k + 1);
+    if (layout["xaxis" + s]) layout["xaxis" + s].domain = cell.x;
+    if (layout["yaxis" + s]) layout["yaxis" + s].domain = cell.y;
+  }
+  (layout.annotations || []).slice(0, g.n).forEach((a, k) => {
+    a.x = (cells[k].x[0] + cells[k].x[1]) / 2;
+    a.y = cells[k].y[1];
+    a.xref = "paper"; a.yref = "paper"; a.xanchor = "center"; a.yanchor = "bottom";
+  });
+  return columns;
+}
+function fitted(figure, width) {
+  const layout = JSON.parse(JSON.stringify(figure.layout || {}));
+  delete layout.width;  // the box's width, whatever it is
+  layout.autosize = true;
+  const title = layout.title;
+  if (title && title.text) {
+    const size = (title.font && title.font.size) || 17;
+    title.text = wrap(title.text, width - 40, size);
+    const extra = (title.text.split("<br>").length - 1) * Math.ceil(1.3 * size);
+    if (extra) {  // room for the title's further lines, above the plot
+      layout.margin = { ...(layout.margin || {}) };
+      layout.margin.t = (layout.margin.t === undefined ? 80 : layout.margin.t) + extra;
+      layout.height = (layout.height || 450) + extra;
+    }
+  }
+  const g = layout.meta && layout.meta.grid;
+  const columns = g ? regrid(layout, g, width) : 1;
+  if (g) {
+    const room = width / columns - 20;
+    (layout.annotations || []).slice(0, g.n).forEach((a) => {
+      a.text = wrap(a.text, room, (a.font && a.font.size) || 14);
+    });
+  }
+  return { ...figure, layout };
+}
+function configFor(config, width) {
+  const touch = window.matchMedia && window.matchMedia("(hover: none)").matches;
+  return { ...config, displayModeBar: width < NARROW || touch ? false : "hover" };
+}
+function draw(div) {
+  div.fitWidth = div.clientWidth;
+  return window.Plotly.react(div, { ...fitted(div.figure, div.fitWidth),
+                                   config: configFor(div.config, div.fitWidth) });
+}
+const resized = window.ResizeObserver && new ResizeObserver((entries) => {
+  for (const { target } of entries) {
+    if (Math.abs(target.clientWidth - target.fitWidth) > 40) draw(target);
+  }
+});
+const Plotly = {
+  newPlot(id, figure, config) {
+    const div = document.getElementById(id);
+    div.figure = figure;
+    div.config = config;
+    draw(div);
+    if (resized) resized.observe(div);
+  },
+};
+"""
+
+
 def _script_json(fig: Any) -> str:
     r"""A figure's JSON for an inline script: ``</`` written ``<\/``, which JSON reads alike."""
     return fig.to_json().replace("</", "<\\/")
@@ -496,7 +624,10 @@ class _Document:
         return f'<div class="figure" id="{self.figures[-1][0]}"></div>'
 
     def html(self) -> str:
-        """The whole file: the parts, plotly.js, and one script drawing every figure."""
+        """The whole file: the parts, plotly.js, and one script drawing every figure.
+
+        Each figure is fitted to its box before it is drawn (see :data:`_FIT`).
+        """
         from plotly.offline import get_plotlyjs
 
         config = {"displaylogo": False, "responsive": True}
@@ -509,5 +640,7 @@ class _Document:
             f"<title>crosslink report</title><style>{_STYLE}</style>"
             f"<script>{get_plotlyjs()}</script></head><body>\n"
             + "\n".join(self.parts)
-            + "\n<script>\n" + "\n".join(scripts) + "\n</script>\n</body></html>\n"
+            # the drawing in a function of its own, where Plotly is _FIT's
+            + '\n<script>\n(() => {\n"use strict";' + _FIT + "\n".join(scripts)
+            + "\n})();\n</script>\n</body></html>\n"
         )  # fmt: skip
