@@ -8,6 +8,7 @@ import pandas as pd
 import streamlit as st
 
 import crosslink
+from crosslink import plain
 from crosslink.export import study_csv
 from crosslink.figures import case_bars_figure, sections_figure
 from crosslink.paper import check_findings
@@ -105,6 +106,7 @@ def overview() -> None:
                 "mpd",
                 "MPD [mm]",
                 scale=1e3,
+                relative=True,  # the paper's 1-33 % differences, readable
                 title="Most Probable Distance per section (outlined: least)",
             ),
             "fig_mpd_cases",
@@ -116,6 +118,7 @@ def overview() -> None:
                 "area",
                 "area [mm²]",
                 scale=1e6,
+                relative=True,  # the paper's 1-33 % differences, readable
                 title="Ellipse area per section (outlined: least)",
             ),
             "fig_area_cases",
@@ -127,25 +130,13 @@ def overview() -> None:
         findings = check_findings(result)
         # Words, not ✅/❌: those print as empty boxes where no emoji font is installed.
         verdict = {True: "reproduced", False: "not reproduced", None: "not evaluated"}
-        st.dataframe(
-            pd.DataFrame(
-                [
-                    {
-                        "": f.key,
-                        "the paper states": f.claim,
-                        "our result": verdict[f.reproduced],
-                        "our numbers": f.evidence,
-                    }
-                    for f in findings
-                ]
-            ),
-            hide_index=True,
-            key="findings",
-            column_config={
-                "the paper states": st.column_config.TextColumn(width="large"),
-                "our numbers": st.column_config.TextColumn(width="large"),
-            },
-        )
+        # One block per finding, its text wrapped (a table cut each claim to a line, and at
+        # 390 px showed one column of it): the claim, our verdict, then our numbers.
+        for f in findings:
+            with st.container(border=True, key=f"finding_{f.key}"):
+                st.markdown(f"**({f.key}) {verdict[f.reproduced]}.** The paper states: "
+                            f"{plain.markdown(f.claim)}")  # fmt: skip
+                st.caption(f"Our numbers: {plain.markdown(f.evidence)}")
         held = sum(f.reproduced is True for f in findings)
         st.caption(
             f"{held} of {len(findings)} findings reproduced. We report what our model gives "

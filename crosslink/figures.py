@@ -273,6 +273,11 @@ def sections_figure(sections: Mapping[str, Section], columns: int = 3) -> go.Fig
     return fig
 
 
+#: The share of a panel's data span left free on each side of the end-point panels [–].
+PANEL_MARGIN = 0.08
+#: The gap [px] between an animation's plot area and its time slider: room for the x axis's
+#: tick labels and title (Plotly's default of 20 px put the slider over "x [m]").
+SLIDER_BELOW_TITLE = 64
 #: Bars whose values all lie within this fraction of the best are drawn relative to it.
 RELATIVE_BELOW = 0.10
 
@@ -385,43 +390,73 @@ def bar_figure(
 
 
 def case_bars_figure(
-    table: pd.DataFrame, measure: str, axis_title: str, scale: float = 1.0, title: str = ""
+    table: pd.DataFrame, measure: str, axis_title: str, scale: float = 1.0, title: str = "",
+    relative: bool | None = None,
 ) -> go.Figure:
     """One panel per case of a measure across sections (each panel its own y scale).
 
     ``table`` is a study table (``StudyResult.to_dataframe()``) with columns ``section``,
     ``case`` and ``measure``; the best (lowest) section of each case is outlined.
+
+    ``relative``, as in :func:`bar_figure`: each bar drawn as how much above its case's
+    lowest it is [%], its label keeping the value, so that the paper's 0.2-3 % differences
+    show. Default (None): relative when in every case every value is positive and within
+    :data:`RELATIVE_BELOW` of the lowest.
     """
     _table_with("table", table, ["section", "case", measure])
     cases = list(dict.fromkeys(table["case"]))
+    panels = [table[table["case"] == c][measure].to_numpy(dtype=float) * scale for c in cases]
+    if relative is None:
+        relative = all(len(v) > 1 and bool(np.all(v > 0))
+                       and np.max(v) < (1 + RELATIVE_BELOW) * np.min(v)
+                       for v in panels)  # fmt: skip
+    elif relative and not all(len(v) and bool(np.all(v > 0)) for v in panels):
+        raise InvalidParameterError("relative", relative, "False unless every value is "
+                                    "positive")  # fmt: skip
     fig = make_subplots(
         rows=1,
         cols=len(cases),
         subplot_titles=[f"case {_case(c)}" for c in cases],
         horizontal_spacing=0.06,
     )
-    for k, c in enumerate(cases):
+    name = axis_title.split(" [")[0]
+    y_title = f"{name}: above the least [%]" if relative else axis_title
+    for k, (c, vals) in enumerate(zip(cases, panels, strict=True)):
         sub = cast(pd.DataFrame, table[table["case"] == c])
-        vals = sub[measure].to_numpy(dtype=float) * scale
         best = _best(vals, True)
+        if relative:
+            heights = (vals / vals[best] - 1) * 100
+            text = [f"{v:.4g}" if i == best else f"+{h:.2g} %" for i, (v, h) in
+                    enumerate(zip(vals, heights, strict=True))]  # fmt: skip
+            hover = "%{x}: %{customdata:.6g}, +%{y:.3g} %<extra>case " + _case(c) + "</extra>"
+        else:
+            heights, text = vals, None
+            hover = "%{x}: %{y:.6g}<extra>case " + _case(c) + "</extra>"
         fig.add_trace(
             go.Bar(
                 x=[_label(n) for n in sub["section"]],
-                y=vals,
+                y=heights,
+                customdata=vals,
+                text=text,
+                textposition="outside" if relative else None,
+                cliponaxis=False,
                 marker_color=[_colour(n) for n in sub["section"]],
                 marker_line_width=[4 if i == best else 0 for i in range(len(vals))],
                 marker_line_color=NEUTRAL,
                 showlegend=False,
                 name=f"case {_case(c)}",
-                hovertemplate="%{x}: %{y:.6g}<extra>case " + _case(c) + "</extra>",
+                hovertemplate=hover,
             ),
             row=1,
             col=k + 1,
         )
         fig.update_yaxes(
-            rangemode="tozero", row=1, col=k + 1, title_text=axis_title if k == 0 else None
+            rangemode="tozero", row=1, col=k + 1, title_text=y_title if k == 0 else None
         )
     fig.update_xaxes(tickangle=-45)
+    if relative:
+        title = (title or f"{axis_title} per section (outlined: lowest)") + (
+            ", as % above each case's least")
     fig.update_layout(
         title=title or f"{axis_title} per section (outlined: lowest)",
         height=420,
@@ -534,6 +569,16 @@ def end_effector_figure(
                 "marker": {"symbol": "star", "size": 13, "color": "#D62728"},
                 "hovertemplate": "target<extra></extra>", **axes,
             })  # fmt: skip
+    # each panel's range: its runs, ellipse, MPP and target with a margin on every side
+    # (autorange pads markers but not lines, so an ellipse's tips touched the frame)
+    for k in range(n_panels):
+        suffix = "" if k == 0 else str(k + 1)
+        mine = [d for d in data if d["xaxis"] == f"x{suffix}"]
+        for axis, key in (("xaxis", "x"), ("yaxis", "y")):
+            values = np.concatenate([np.asarray(d[key], dtype=float) for d in mine])
+            low, high = float(np.min(values)), float(np.max(values))
+            pad = PANEL_MARGIN * max(high - low, 1e-9)
+            layout[f"{axis}{suffix}"]["range"] = [low - pad, high + pad]
     if not layout["annotations"]:
         del layout["annotations"]  # as plotly.py's validation would drop it
     if not overlay:
@@ -755,6 +800,7 @@ def planar_arm_animation(
         }],
         "sliders": [{
             "currentvalue": {"prefix": "t = ", "suffix": " s"},
+            "pad": {"t": SLIDER_BELOW_TITLE},  # under the x axis's title, not over it
             "steps": [{"label": f"{history.times[k]:.2f}", "method": "animate",
                        "args": [[label], {"mode": "immediate", "frame": {"duration": 0}}]}
                       for k, label in zip(idx, labels, strict=True)],
@@ -853,6 +899,7 @@ def arm_animation(history: RunHistory, frames: int = 40, exaggeration: float = 1
         sliders=[
             {
                 "currentvalue": {"prefix": "t = ", "suffix": " s"},
+                "pad": {"t": SLIDER_BELOW_TITLE},  # under the x axis's title, not over it
                 "steps": [
                     {
                         "label": f"{history.times[k]:.2f}",
@@ -1136,7 +1183,7 @@ LOG_SPAN = 20.0
 
 
 def allocation_figure(allocation: Any) -> go.Figure:
-    """The allocated tolerances beside the reference bands (the paper's), per parameter [%].
+    """The allocated tolerances beside today's bands (the options' own), per parameter [%].
 
     ``allocation`` is a :class:`crosslink.allocate.Allocation` or
     :class:`~crosslink.allocate.MpdAllocation`. The axis is logarithmic
@@ -1159,9 +1206,9 @@ def allocation_figure(allocation: Any) -> go.Figure:
     every = np.concatenate([reference, tolerances])
     log = bool(every.min() > 0 and every.max() / every.min() > LOG_SPAN)
     fig = go.Figure([
-        go.Bar(x=names, y=reference * 100, name="reference (the paper's bands)",
+        go.Bar(x=names, y=reference * 100, name="today's bands (the settings' own)",
                marker={"color": NEUTRAL},
-               hovertemplate="%{x}: ±%{y:.4g} % (reference)<extra></extra>"),
+               hovertemplate="%{x}: ±%{y:.4g} % (today)<extra></extra>"),
         go.Bar(x=names, y=tolerances * 100, name="allocated",
                marker={"color": "#009E73"},
                text=[f"×{w:.3g}" for w in allocation.widening[keep]], textposition="outside",

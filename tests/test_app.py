@@ -16,6 +16,7 @@ import crosslink
 from crosslink import plain
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
+from crosslink.paper import check_findings
 from dashboard import compute, livechart
 from dashboard.params import prefix, settings_from_url
 
@@ -78,8 +79,15 @@ def test_overview_runs_with_defaults():
     no_trouble(at)
     assert not at.error
     assert len(charts(at)) == 5  # sections, MPD, area, TI, L
-    findings = at.dataframe[-1].value
-    assert list(findings[""]) == list("abcdef")
+    # one block per finding, its whole text (a table cut it to a line; issue 23)
+    found = [m.value for m in at.markdown if m.value.startswith("**(")]
+    expected = check_findings(crosslink.run_study())
+    words = {True: "reproduced", False: "not reproduced", None: "not evaluated"}
+    assert found == [f"**({f.key}) {words[f.reproduced]}.** The paper states: "
+                     f"{plain.markdown(f.claim)}" for f in expected]  # fmt: skip
+    evidence = [c.value for c in at.caption if c.value.startswith("Our numbers: ")]
+    assert evidence == [f"Our numbers: {plain.markdown(f.evidence)}" for f in expected]
+    assert [f.key for f in expected] == list("abcdef")
     assert any("Case 2" in w.value for w in at.warning)  # the validity warning
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -160,3 +161,26 @@ def test_the_blue_lines_read_on_both_themes():
     for colour in {nominal, arm, figures.COLOURS["solid_circle"]}:
         for background in BACKGROUNDS:
             assert _contrast(colour, background) >= 4.0, (colour, background)
+
+
+@pytest.mark.parametrize("overlay", [False, True])
+def test_every_ellipse_and_run_sits_inside_its_panel_with_a_margin(overlay):
+    """Issue 23: autorange pads markers, not lines, so the ellipses' tips touched the frame."""
+    from crosslink.metrics import ellipse_outline
+
+    result = crosslink.run_study(None, [1])
+    fig = figures.end_effector_figure(result.results, overlay=overlay)
+    for k, r in enumerate(result.results):
+        suffix = "" if overlay or k == 0 else str(k + 1)
+        (x0, x1), (y0, y1) = fig.layout[f"xaxis{suffix}"].range, fig.layout[f"yaxis{suffix}"].range
+        ell = (ellipse_outline(r.measures) - r.target) * 1e3
+        pts = (r.end_positions - r.target) * 1e3
+        both = np.vstack([ell, pts, [[0.0, 0.0]]])
+        for axis, low, high in ((0, x0, x1), (1, y0, y1)):
+            gap = figures.PANEL_MARGIN / (1 + 2 * figures.PANEL_MARGIN) * (high - low)
+            assert both[:, axis].min() - low >= gap * (1 - 1e-9) or overlay
+            assert high - both[:, axis].max() >= gap * (1 - 1e-9) or overlay
+            assert both[:, axis].min() > low and both[:, axis].max() < high
+        if not overlay:  # its own panel: the margin is exactly PANEL_MARGIN of its span
+            span = both[:, 0].max() - both[:, 0].min()
+            assert x1 - both[:, 0].max() == pytest.approx(figures.PANEL_MARGIN * span, rel=1e-9)

@@ -9,6 +9,8 @@ import sys
 import pytest
 from playwright.sync_api import Page, expect
 
+import crosslink
+
 from .conftest import ARTIFACTS, ROOT
 
 #: A chart drawn by dashboard.livechart (the <div> Plotly draws into).
@@ -223,8 +225,8 @@ def test_a_section_added_in_the_sidebar_is_compared_everywhere(page, server, tmp
     sidebar.get_by_text("Your sections (0 of 6)").click()
     settle(page)
     sidebar.get_by_label("Name").fill("My I-beam")
-    box = sidebar.get_by_label("tw: web thickness [mm]")
-    box.fill("6")
+    box = sidebar.get_by_label("b: flange width [mm]")  # tw is re-solved to the equal area
+    box.fill("60")
     box.press("Tab")
     sidebar.get_by_role("button", name="Add section").click()
     expect(sidebar.get_by_text("Your sections (1 of 6)")).to_be_visible(timeout=30_000)
@@ -244,7 +246,11 @@ def test_a_section_added_in_the_sidebar_is_compared_everywhere(page, server, tmp
          "--out", "-"], cwd=ROOT, capture_output=True, text=True, check=True,
     )  # fmt: skip
     assert path_text(tmp_path / "dashboard.csv") == cli.stdout
-    assert "My I-beam" in cli.stdout and "tw = 0.006" in path_text(tmp_path / "design.toml")
+    design = path_text(tmp_path / "design.toml")
+    assert "My I-beam" in cli.stdout and "b = 0.06\n" in design
+    solved = crosslink.solve_equal_area(crosslink.IBeam(b=0.06, h=0.1, tf=0.008, tw=0.005),
+                                        crosslink.PAPER_AREA, "tw")  # fmt: skip
+    assert f"tw = {solved.tw!r}\n" in design
 
     page.locator('[data-testid="stSidebarNavLink"]').filter(has_text="Stiffness").click()
     expect(page.locator(CHART)).to_have_count(7, timeout=60_000)

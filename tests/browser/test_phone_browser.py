@@ -47,3 +47,35 @@ def test_a_desktop_shows_the_mode_bar_on_hover(browser, server):
         expect(page.locator(CHART).first.locator(".modebar-btn").first).to_be_visible()
     finally:
         context.close()
+
+
+SLIDER_UNDER_TITLES = """() => {
+  const out = [];
+  for (const chart of document.querySelectorAll('.crosslink-chart')) {
+    const slider = chart.querySelector('.slider-container');
+    if (!slider) continue;
+    const top = slider.getBoundingClientRect().top;
+    for (const t of chart.querySelectorAll('.xtitle, .x2title, .x3title')) {
+      const box = t.getBoundingClientRect();
+      if (box.height > 0) out.push([t.textContent, box.bottom, top]);
+    }
+  }
+  return out;
+}"""
+
+
+def test_no_axis_title_sits_under_an_animations_time_slider(browser, server):
+    """Issue 23: Motion's "x [m]" title was printed over by the time slider."""
+    for width in (390, 1440):
+        context = browser.new_context(viewport={"width": width, "height": 900})
+        try:
+            page = context.new_page()
+            for path in ("motion", "motion?links=2"):
+                open_page(page, f"{server}/{path}", charts=2)
+                page.wait_for_timeout(500)
+                found = page.evaluate(SLIDER_UNDER_TITLES)
+                assert found, (path, width)  # the animation has its slider and x title
+                for title, bottom, top in found:
+                    assert bottom <= top, (path, width, title, bottom, top)
+        finally:
+            context.close()
