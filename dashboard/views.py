@@ -6,7 +6,7 @@ import dataclasses
 import math
 import re
 from collections.abc import Callable, Iterable
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import pandas as pd
 import streamlit as st
@@ -34,16 +34,31 @@ def results_table(result: crosslink.StudyResult) -> pd.DataFrame:
     return report_results_table(result)
 
 
+#: What a table shows where a number does not apply to its row (Streamlit shows "None").
+NOT_APPLICABLE = "–"
+
+
 def numbers_table(table: pd.DataFrame, key: str) -> None:
-    """A table whose columns with a unit (``[…]`` in the name) show four significant figures."""
-    st.dataframe(
-        table,
-        hide_index=True,
-        key=key,
-        column_config={
-            c: st.column_config.NumberColumn(format="%.4g") for c in table.columns if "[" in c
-        },
-    )
+    """A table whose columns with a unit (``[…]`` in the name) show four significant figures.
+
+    A unit column with missing values (e.g. one family's dimension in a row of another) is
+    shown as text, each number to four significant figures and each missing one as
+    :data:`NOT_APPLICABLE` with the reason in the column's help, never as "None".
+    """
+    shown = table.copy()
+    config: dict[str, Any] = {}
+    for c in table.columns:
+        if "[" not in c:
+            continue
+        numeric = pd.api.types.is_numeric_dtype(table[c])
+        values = [float(v) for v in table[c]] if numeric else []
+        if any(v != v for v in values):  # NaN
+            shown[c] = [NOT_APPLICABLE if v != v else f"{v:.4g}" for v in values]
+            config[c] = st.column_config.TextColumn(
+                help=f"{NOT_APPLICABLE}: does not apply to this row")
+        else:
+            config[c] = st.column_config.NumberColumn(format="%.4g")
+    st.dataframe(shown, hide_index=True, key=key, column_config=config)
 
 
 def show_warnings(result: crosslink.StudyResult) -> None:

@@ -17,7 +17,7 @@ from crosslink import plain
 from crosslink.cli import main as cli_main
 from crosslink.export import runs_csv, study_csv
 from crosslink.paper import check_findings
-from dashboard import compute, livechart
+from dashboard import compute, livechart, views
 from dashboard.params import prefix, settings_from_url
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -597,3 +597,27 @@ def test_the_sensitivity_page_gives_each_link_of_the_arm():
     assert len(per_link) == 2 * 6 and per_link["link"].tolist() == [1, 2] * 6
     assert set(per_link[per_link["link"] == 2]["section"]) == {"hollow circle"}
     assert "" in per_link["c_t"].tolist()  # a solid circle on link 1 has no wall
+
+
+def test_a_number_that_does_not_apply_is_a_dash_not_none():
+    """Issue 23: the Pareto table showed "None" where a dimension is another family's."""
+
+    def script():
+        import math
+
+        import pandas as pd
+
+        from dashboard import views
+
+        views.numbers_table(pd.DataFrame({
+            "family": ["hollow_circle", "i_beam"], "t [mm]": [2.0, math.nan],
+            "tw [mm]": [math.nan, 5.4361], "mass [kg]": [1.0, 2.0],
+            "label [mm]": ["a", "b"]}), "t")  # fmt: skip
+
+    at = AppTest.from_function(script, default_timeout=TIMEOUT).run()
+    no_trouble(at)
+    shown = at.dataframe[0].value
+    assert shown["t [mm]"].tolist() == ["2", views.NOT_APPLICABLE]
+    assert shown["tw [mm]"].tolist() == [views.NOT_APPLICABLE, "5.436"]
+    assert shown["mass [kg]"].tolist() == [1.0, 2.0]  # numbers stay numbers
+    assert shown["label [mm]"].tolist() == ["a", "b"]  # text stays text

@@ -168,7 +168,7 @@ def test_a_torque_band_past_the_peak_torque_is_refused_in_newton_metres():
 
 
 def test_the_how_loose_table_gives_a_torque_in_newton_metres_in_newton_metres(monkeypatch):
-    from dashboard import design, jobs
+    from dashboard import design, jobs, views
     from tests.test_design import _design, _wait
 
     monkeypatch.setenv(jobs.JOBS_ENV, "1")
@@ -184,7 +184,9 @@ def test_the_how_loose_table_gives_a_torque_in_newton_metres_in_newton_metres(mo
     [table] = [d.value for d in at.dataframe if "allowed ± [N·m]" in d.value.columns]
     row = table.set_index("parameter").loc["torque_error"]
     k = result.names.index("torque_error")
-    assert row["allowed ± [N·m]"] == pytest.approx(result.tolerances[k] * result.newton[k],
-                                                  rel=1e-12)  # fmt: skip
-    assert row["reference ± [N·m]"] == pytest.approx(0.5, rel=1e-12)
-    assert math.isnan(row["allocated ± [%]"])
+    # a column that applies to some rows only is text: four figures, or a dash (not "None")
+    assert row["allowed ± [N·m]"] == f"{result.tolerances[k] * result.newton[k]:.4g}"
+    assert row["reference ± [N·m]"] == "0.5"
+    assert row["allocated ± [%]"] == views.NOT_APPLICABLE
+    others = table.set_index("parameter").drop(index="torque_error")
+    assert set(others["allowed ± [N·m]"]) == {views.NOT_APPLICABLE}
