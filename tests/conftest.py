@@ -31,3 +31,13 @@ def pytest_collection_modifyitems(config, items):
         path = item.nodeid.split("::", 1)[0]
         if path.startswith(SLOW_FILES):
             item.add_marker(pytest.mark.slow)
+
+
+@pytest.fixture
+def one_slot(monkeypatch):
+    """One long-run slot for the dashboard's jobs (:mod:`dashboard.jobs`), stopped after."""
+    from dashboard import jobs
+
+    monkeypatch.setenv(jobs.JOBS_ENV, "1")
+    yield
+    jobs.stop_all()

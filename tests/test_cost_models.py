@@ -274,24 +274,20 @@ def test_a_design_file_s_cost_table_is_checked_where_it_is(tmp_path, capsys):
 
 
 # -- the Design page's How loose tab ----------------------------------------------------------
-def test_the_page_s_exponential_model_is_the_api_s(monkeypatch):
-    from dashboard import design, jobs
+def test_the_page_s_exponential_model_is_the_api_s(one_slot):
+    from dashboard import design
     from tests.test_design import _design, _wait
 
-    monkeypatch.setenv(jobs.JOBS_ENV, "1")
-    try:
-        at = _design({"question": "How loose"})
-        at.select_slider(key="design_alloc_samples").set_value(10_000)
-        at.selectbox(key="design_alloc_cost").set_value("exponential")
-        at.number_input(key="design_alloc_rate").set_value(2.0)
-        at.checkbox(key="design_alloc_grades").check()
-        at.text_input(key="design_alloc_grade_costs").set_value("IT7=5, IT9=3, IT11=2")
-        at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
-        at = _wait(at, "allocate")
-        assert not at.exception and not at.error, [e.value for e in at.error]
-        got = at.session_state[design.RESULTS]["allocate"].result
-    finally:
-        jobs.stop_all()
+    at = _design({"question": "How loose"})
+    at.select_slider(key="design_alloc_samples").set_value(10_000)
+    at.selectbox(key="design_alloc_cost").set_value("exponential")
+    at.number_input(key="design_alloc_rate").set_value(2.0)
+    at.checkbox(key="design_alloc_grades").check()
+    at.text_input(key="design_alloc_grade_costs").set_value("IT7=5, IT9=3, IT11=2")
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    at = _wait(at, "allocate")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    got = at.session_state[design.RESULTS]["allocate"].result
     model = al.CostModel("exponential", 2.0, {"IT7": 5.0, "IT9": 3.0, "IT11": 2.0})
     expected = al.allocate(UncertainArm.link(SECTION, CASE, crosslink.StudyOptions(),
                                              "hollow_trapezoid", "1"), 6e-3, 0.9973,

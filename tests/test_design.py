@@ -183,13 +183,6 @@ def _wait(at: AppTest, kind: str) -> AppTest:
     return at
 
 
-@pytest.fixture
-def one_slot(monkeypatch):
-    monkeypatch.setenv(jobs.JOBS_ENV, "1")
-    yield
-    jobs.stop_all()
-
-
 def test_the_design_page_opens_on_its_first_question_with_nothing_run():
     at = _design()
     assert not at.exception

@@ -167,20 +167,16 @@ def test_a_torque_band_past_the_peak_torque_is_refused_in_newton_metres():
         crosslink.run_study({"s": SECTION}, [1], _opts({"torque": "±1e300 N·m"}))
 
 
-def test_the_how_loose_table_gives_a_torque_in_newton_metres_in_newton_metres(monkeypatch):
-    from dashboard import design, jobs, views
+def test_the_how_loose_table_gives_a_torque_in_newton_metres_in_newton_metres(one_slot):
+    from dashboard import design, views
     from tests.test_design import _design, _wait
 
-    monkeypatch.setenv(jobs.JOBS_ENV, "1")
-    try:
-        at = _design({"question": "How loose", "drawing": "torque=±0.5 N·m"})
-        at.select_slider(key="design_alloc_samples").set_value(10_000)
-        at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
-        at = _wait(at, "allocate")
-        assert not at.exception and not at.error, [e.value for e in at.error]
-        result = at.session_state[design.RESULTS]["allocate"].result
-    finally:
-        jobs.stop_all()
+    at = _design({"question": "How loose", "drawing": "torque=±0.5 N·m"})
+    at.select_slider(key="design_alloc_samples").set_value(10_000)
+    at.button(key="FormSubmitter:design_alloc_form-Allocate the tolerances").click().run()
+    at = _wait(at, "allocate")
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    result = at.session_state[design.RESULTS]["allocate"].result
     [table] = [d.value for d in at.dataframe if "allowed ± [N·m]" in d.value.columns]
     row = table.set_index("parameter").loc["torque_error"]
     k = result.names.index("torque_error")
