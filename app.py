@@ -106,7 +106,8 @@ def overview() -> None:
                 "mpd",
                 "MPD [mm]",
                 scale=1e3,
-                relative=True,  # the paper's 1-33 % differences, readable
+                # the paper's 1-33 % differences, readable; from zero if one is 0 (no bands)
+                relative=bool((table["mpd"] > 0).all()),
                 title="Most Probable Distance per section (outlined: least)",
             ),
             "fig_mpd_cases",
@@ -118,7 +119,7 @@ def overview() -> None:
                 "area",
                 "area [mm²]",
                 scale=1e6,
-                relative=True,  # the paper's 1-33 % differences, readable
+                relative=bool((table["area"] > 0).all()),
                 title="Ellipse area per section (outlined: least)",
             ),
             "fig_area_cases",

@@ -142,7 +142,7 @@ def _options_parser() -> _Parser:
         choices=list(SECTION_TYPES),
         default=list(PAPER_SECTIONS),
         help="section families (default: the paper's six, at its Table 2 sizes; the others "
-        "start from a catalogue-like size re-solved to the equal area, see --area: "
+        "start from a catalogue-like size and are re-solved to the equal area, see --area: "
         "`crosslink sections` lists them and --dim changes them)",
     )
     g.add_argument(
@@ -173,12 +173,11 @@ def _options_parser() -> _Parser:
         "--area",
         metavar="M2",
         help="the equal area [m²] of the sections compared: by default the paper's "
-        "π·0.02², at which every family starts (the paper's six at their Table 2 sizes, its "
-        "own rounding of it; any other family's start re-solved to it through the dimension "
-        "`crosslink sections` names), --dim then setting what it says; a number re-solves "
-        "every section to it (through its --equal-area dimension or its family's); 'free' "
-        "keeps the start sizes (the verdict compares only the sections of equal area); "
-        "optimise and sweep hold it exactly",
+        "π·0.02² (the paper's six as --dim leaves them, at their Table 2 sizes its own "
+        "rounding of it; every other family, after --dim, re-solved to it through the "
+        "dimension `crosslink sections` names or the one --equal-area names); a number "
+        "re-solves every section to it; 'free' keeps every size as given (the verdict then "
+        "compares only the sections of equal area); optimise and sweep hold it exactly",
     )
     g.add_argument("--motion-time", type=_finite, metavar="S", help="override T in every case [s]")
     g.add_argument("--payload", type=_finite, metavar="KG", help="override the payload [kg]")
@@ -613,30 +612,18 @@ def _once(option: str, values: list) -> None:
 def _sections(args: argparse.Namespace) -> dict[str, Section]:
     """The ``--sections`` at equal area unless said (``--area``, ``--dim``, ``--equal-area``).
 
-    By default each family starts at the paper's area: the paper's six at their Table 2
-    sizes (its own rounding of π·(20 mm)²), every other family's start size re-solved to it
-    through the family's equal-area dimension. ``--dim`` then sets what it says (the area
-    follows, as a slider does) and ``--equal-area`` re-solves the dimension it names. A number
-    for ``--area`` re-solves every section to that area; ``free`` keeps every start size.
-    Each re-solved dimension is said on standard error (not with ``--quiet``).
+    By default the sections are compared at the paper's area: the paper's six as ``--dim``
+    leaves them (at their Table 2 sizes, its own rounding of π·(20 mm)²; changed, as a
+    slider changes them), every other family, after ``--dim``, re-solved to it through the
+    family's equal-area dimension (as the dashboard's "Your sections"); ``--equal-area
+    SECTION.NAME`` re-solves any section through the dimension it names. A number for
+    ``--area`` re-solves every section to that area; ``free`` keeps every size as given.
+    A dimension both given by ``--dim`` and re-solved is refused. Each re-solved dimension
+    is said on standard error once every section is solved (not with ``--quiet``).
     """
     _once("--sections", args.sections)
     area = _area(args.area)
-
-    def note(kind: str, free: str, section: Section, why: str) -> None:
-        if not args.quiet:  # standard error: a CSV on standard output stays clean
-            _complain(f"{kind}: {free} = {section.dimensions[free] * 1e3:.4g} mm, {why} the "
-                      f"equal area {section.properties.area * 1e6:.5g} mm² (--area free "
-                      "keeps its own)")  # fmt: skip
-
-    sections = {}
-    for name in args.sections:
-        start = example_section(name)
-        if args.area is None and name not in PAPER_SECTIONS:
-            free = start.equal_area_dimension
-            start = solve_equal_area(start, PAPER_AREA, free)
-            note(name, free, start, "starts re-solved to")
-        sections[name] = start
+    sections = {name: example_section(name) for name in args.sections}
     given: dict[str, dict[str, str]] = {name: {} for name in args.sections}
     for item in args.dim:
         target, sep, raw = item.partition("=")
@@ -667,22 +654,41 @@ def _sections(args: argparse.Namespace) -> dict[str, Section]:
         if area is None:
             raise InvalidParameterError("--equal-area", item, "left out with --area free "
                                         "(which keeps every section's own area)")  # fmt: skip
+        if kind in chosen:
+            raise InvalidParameterError("--equal-area", item, f"one dimension per section "
+                                        f"({kind}.{chosen[kind]} is given already)")  # fmt: skip
+        if dim in given[kind]:
+            raise InvalidParameterError("--equal-area", item, f"a dimension that --dim does "
+                                        f"not set ({given[kind][dim]})")  # fmt: skip
         chosen[kind] = dim
     if area is None:
         return sections
+    notes = []
     for kind, section in sections.items():
-        if kind not in chosen and args.area is None:
-            continue  # the default: only the starts, above, and what --equal-area names
+        if kind not in chosen and args.area is None and kind in PAPER_SECTIONS:
+            continue  # the paper's own: its Table 2 size, or what --dim made of it
         free = chosen[kind] if kind in chosen else str(section.equal_area_dimension)
-        if kind not in chosen and free in given[kind]:
+        if free in given[kind]:
             raise InvalidParameterError(
                 "--dim", given[kind][free],
-                f"a dimension other than {kind}.{free}, which --area {args.area} re-solves: "
-                f"name another with --equal-area {kind}.NAME, or keep the section's own area "
-                "with --area free",
+                f"a dimension other than {kind}.{free}, which is re-solved for the equal "
+                f"area {area * 1e6:.5g} mm²: name another with --equal-area {kind}.NAME, or "
+                "keep the section's own area with --area free",
             )  # fmt: skip
-        sections[kind] = solved = solve_equal_area(section, area, free)
-        note(kind, free, solved, "re-solved to")
+        try:
+            sections[kind] = solved = solve_equal_area(section, area, free)
+        except CrosslinkError as err:
+            flag = "--area" if args.area is not None else "the equal area (--area)"
+            raise NoSolutionError(
+                f"{kind} cannot be re-solved to {flag} {area * 1e6:.5g} mm² through {free}: "
+                f"{err} Or name another dimension with --equal-area {kind}.NAME, or keep "
+                "its own area with --area free.") from None  # fmt: skip
+        notes.append(f"{kind}: {free} = {solved.dimensions[free] * 1e3:.4g} mm, re-solved to "
+                     f"the equal area {solved.properties.area * 1e6:.5g} mm² (--area free "
+                     "keeps its own)")  # fmt: skip
+    if not args.quiet:  # standard error: a CSV on standard output stays clean
+        for note in notes:
+            _complain(note)
     return sections
 
 

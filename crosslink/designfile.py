@@ -538,7 +538,7 @@ def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
         hz = control_spec.pop("bandwidth_hz")
         if not (math.isfinite(hz) and 0 < hz <= MAX_BANDWIDTH_HZ):
             raise _fail(where, "[arm.control]", f"bandwidth_hz = {_shown(hz)} is invalid: must "
-                        f"be in (0, {MAX_BANDWIDTH_HZ:.6g}] Hz, ω/2π")  # fmt: skip
+                        f"be in (0, {MAX_BANDWIDTH_HZ!r}] Hz, ω/2π")  # fmt: skip
         control_spec["bandwidth"] = 2 * math.pi * hz
     control = _build(where, "[arm.control]", Control, **control_spec)
     compare_link = spec.get("compare_link")

@@ -44,7 +44,10 @@ class InvalidParameterError(CrosslinkError):
         self.value = value
         self.valid = valid
         self.hint = hint
-        message = f"{parameter} = {_show(value)} is invalid: must be {valid}."
+        if value is None and parameter.startswith("--"):  # a flag not given, not "None"
+            message = f"{parameter} is missing: it must be {valid}."
+        else:
+            message = f"{parameter} = {_show(value)} is invalid: must be {valid}."
         if hint:
             message += f" {hint}"
         super().__init__(message)

@@ -399,9 +399,9 @@ def case_bars_figure(
     ``case`` and ``measure``; the best (lowest) section of each case is outlined.
 
     ``relative``, as in :func:`bar_figure`: each bar drawn as how much above its case's
-    lowest it is [%], its label keeping the value, so that the paper's 0.2-3 % differences
-    show. Default (None): relative when in every case every value is positive and within
-    :data:`RELATIVE_BELOW` of the lowest.
+    lowest it is [%] (labelled so; the lowest labelled with its value, every value on
+    hover), so that the paper's 0.2-3 % differences show. Default (None): relative when in
+    every case every value is positive and within :data:`RELATIVE_BELOW` of the lowest.
     """
     _table_with("table", table, ["section", "case", measure])
     cases = list(dict.fromkeys(table["case"]))

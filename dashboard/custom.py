@@ -153,6 +153,35 @@ def _parse(text: str) -> tuple[str, Section]:
     return name, section
 
 
+_NUMBER = r"(-?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?)"
+_METRES = re.compile(rf"(?<![\w.]){_NUMBER} m(²?)(?![³\w])")
+#: "(0, 0.028) m" and "0.00026 to 0.0028 m²": both ends take the unit.
+_RANGES = re.compile(rf"(?<![\w.])(\(?){_NUMBER}(, | to ){_NUMBER}(\)?) m(²?)(?![³\w])")
+
+
+def lengths_in_mm(text: str) -> str:
+    """A core message's lengths in mm and areas in mm², as the page's tables give them.
+
+    The core speaks SI ("the MPD (2.32e-05 m)", "the area 0.003 m²"); the dashboard,
+    millimetres ("0.0232 mm", "3e+03 mm²"). Other units are left as they are.
+    """
+
+    def shown(value: str, square: str) -> str:
+        return f"{float(value) * 1e6:.4g}" if square else f"{float(value) * 1e3:.3g}"
+
+    def one(m: re.Match[str]) -> str:
+        return f"{shown(m.group(1), m.group(2))} mm{m.group(2)}"
+
+    def pair(m: re.Match[str]) -> str:
+        opening, low, between, high, closing, square = m.groups()
+        if bool(opening) != bool(closing):  # not a bracketed pair: leave it to one()
+            return m.group(0)
+        return (f"{opening}{shown(low, square)}{between}{shown(high, square)}{closing} "
+                f"mm{square}")  # fmt: skip
+
+    return _METRES.sub(one, _RANGES.sub(pair, text))
+
+
 def in_mm(err: crosslink.CrosslinkError) -> str:
     """A core error about a size, with its value in mm as the form shows it."""
     parameter = getattr(err, "parameter", None)
@@ -161,7 +190,7 @@ def in_mm(err: crosslink.CrosslinkError) -> str:
         bad = cast(crosslink.InvalidParameterError, err)  # the one error with a parameter
         hint = f" {bad.hint}" if bad.hint else ""
         return f"{parameter} = {value * 1e3:g} mm is invalid: must be {_valid_mm(bad.valid)}.{hint}"
-    return str(err)
+    return lengths_in_mm(str(err))  # e.g. the equal-area solver's reachable areas
 
 
 def _valid_mm(valid: str) -> str:

@@ -287,15 +287,17 @@ def _add_section(name: str, section: crosslink.Section) -> str:
         return (f"Not added: you already have {custom.MAX_CUSTOM} sections of your own; "
                 "remove one in the sidebar first.")  # fmt: skip
     values[(same or free)[0]] = text
-    if values[P.EQUAL_AREA.key]:
-        common = P.to_si(values[P.AREA.key], 1_000_000)
+    if values[P.CUSTOM_EQUAL.key]:
+        # the area the sidebar re-solves your sections to (dashboard.sidebar._sections)
+        common = (P.to_si(values[P.AREA.key], 1_000_000) if values[P.EQUAL_AREA.key]
+                  else crosslink.PAPER_AREA)  # fmt: skip
         if not math.isclose(section.area, common, rel_tol=1e-6):
             # review finding: a free-area design was said to be compared, then re-solved to
             # the common area (or left out) by the sidebar without a word here
             return (f"{style.name(name)} is among your sections, at {section.area * 1e6:.1f} "
-                    f"mm²; but the sidebar's \"{P.EQUAL_AREA.label}\" re-solves every section to "
-                    f"{common * 1e6:.1f} mm², which changes it (or leaves it out). Turn "
-                    f"\"{P.EQUAL_AREA.label}\" off in the sidebar to compare it as "
+                    f"mm²; but the sidebar's \"{P.CUSTOM_EQUAL.label}\" (under Your sections) "
+                    f"re-solves it to {common * 1e6:.1f} mm², which changes it (or leaves it "
+                    f"out). Turn \"{P.CUSTOM_EQUAL.label}\" off to compare it as "
                     "found.")  # fmt: skip
     return f"{style.name(name)} is among your sections now: every page compares it."
 

@@ -191,7 +191,7 @@ def _sections(
                            "another section. Remove it and add it under another name.")  # fmt: skip
             left_out[name] = "its name is taken by another section"
             continue
-        if v["equal"] or v["cs_equal"]:
+        if v["cs_equal"]:  # off: its own area, whatever the paper's six do
             # the common area of the six when they are kept equal, else the paper's own
             common = area if v["equal"] else crosslink.PAPER_AREA
             free = section.equal_area_dimension

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import re
 from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
@@ -20,7 +19,7 @@ from crosslink.report import results_table as report_results_table
 from crosslink.study import combined_warning
 from crosslink.verdict import Verdict, common_area, equal_area
 
-from . import compute, style
+from . import compute, custom, style
 from . import params as P
 from .sidebar import Inputs, open_group, stop_page
 
@@ -162,33 +161,8 @@ def inertia_bars(
     style.chart(right, l_bars, f"fig_{key}_l")
 
 
-_NUMBER = r"(-?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?)"
-_METRES = re.compile(rf"(?<![\w.]){_NUMBER} m(²?)(?![³\w])")
-#: "(0, 0.028) m" and "0.00026 to 0.0028 m²": both ends take the unit.
-_RANGES = re.compile(rf"(?<![\w.])(\(?){_NUMBER}(, | to ){_NUMBER}(\)?) m(²?)(?![³\w])")
-
-
-def in_mm(text: str) -> str:
-    """A core message's lengths in mm and areas in mm², as the page's tables give them.
-
-    The core speaks SI ("the MPD (2.32e-05 m)", "the area 0.003 m²"); the dashboard,
-    millimetres ("0.0232 mm", "3e+03 mm²"). Other units are left as they are.
-    """
-
-    def shown(value: str, square: str) -> str:
-        return f"{float(value) * 1e6:.4g}" if square else f"{float(value) * 1e3:.3g}"
-
-    def one(m: re.Match[str]) -> str:
-        return f"{shown(m.group(1), m.group(2))} mm{m.group(2)}"
-
-    def pair(m: re.Match[str]) -> str:
-        opening, low, between, high, closing, square = m.groups()
-        if bool(opening) != bool(closing):  # not a bracketed pair: leave it to one()
-            return m.group(0)
-        return (f"{opening}{shown(low, square)}{between}{shown(high, square)}{closing} "
-                f"mm{square}")  # fmt: skip
-
-    return _METRES.sub(one, _RANGES.sub(pair, text))
+#: A core message's lengths in mm (:func:`dashboard.custom.lengths_in_mm`).
+in_mm = custom.lengths_in_mm
 
 
 def need_valid_inputs(inputs: Inputs) -> bool:

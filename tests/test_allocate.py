@@ -172,7 +172,7 @@ def test_the_allocate_command_runs_a_one_link_design_file(tmp_path):
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        ([], "--epsilon = None is invalid: must be an accuracy radius > 0 m"),
+        ([], "--epsilon is missing: it must be an accuracy radius > 0 m"),
         (["--epsilon", "-1"], "--epsilon = -1"),
         (["--epsilon", "0.006", "--target", "2"], "--target = 2"),
         (["--epsilon", "0.006", "--weight", "t"], "--weight = 't' is invalid: must be "
@@ -292,7 +292,7 @@ def test_a_bad_max_mpd_is_named(value):
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
-        (["allocate", "--cases", "1"], "--epsilon = None is invalid"),
+        (["allocate", "--cases", "1"], "--epsilon is missing"),
         (["allocate", "--cases", "1", "--epsilon", "0.006", "--max-mpd", "1e-4"],
          "--max-mpd M instead (one of the two)"),
         (["allocate", "--cases", "1", "--max-mpd", "1e-4", "--target", "0.9"],

@@ -621,3 +621,13 @@ def test_a_number_that_does_not_apply_is_a_dash_not_none():
     assert shown["tw [mm]"].tolist() == [views.NOT_APPLICABLE, "5.436"]
     assert shown["mass [kg]"].tolist() == [1.0, 2.0]  # numbers stay numbers
     assert shown["label [mm]"].tolist() == ["a", "b"]  # text stays text
+
+
+def test_the_overview_with_no_bands_draws_its_bars_from_zero():
+    """Review finding: with every band 0 the ellipses' areas are 0, and the Overview's bars,
+    forced relative to the least, raised a traceback."""
+    zero = {k: "0" for k in ("dim_lo", "dim_hi", "len_lo", "len_hi", "tq_lo", "tq_hi")}
+    at = fresh(zero)
+    no_trouble(at)
+    assert not at.error
+    assert len(charts(at)) == 5

@@ -1,5 +1,6 @@
 """The ``crosslink`` command: CSV exports, readable output and bad input (exit status 2)."""
 
+import io
 import subprocess
 import sys
 from pathlib import Path
@@ -452,8 +453,9 @@ def test_ctrl_c_during_a_long_run_is_one_line_and_status_130(tmp_path):
 
 
 def test_any_family_from_its_start_on_the_command_line(capsys):
-    """--sections takes the core's families (not only the paper's six), each starting at the
-    paper's area (issue 23: equal area unless said), and --dim changes them."""
+    """--sections takes the core's families (not only the paper's six); --dim changes them,
+    and each but the paper's six is then re-solved to the paper's area (issue 23: equal area
+    unless said), as the dashboard's "Your sections" are."""
     from crosslink.export import study_csv
     from crosslink.presets import example_section
     from crosslink.sections import solve_equal_area
@@ -462,19 +464,21 @@ def test_any_family_from_its_start_on_the_command_line(capsys):
             "i_beam.b=0.06", "--cases", "1", "--out", "-"]  # fmt: skip
     assert main(args) == 0
     out, err = capsys.readouterr()
-    starts = {k: example_section(k) for k in ("i_beam", "polygon", "solid_circle")}
-    starts["i_beam"] = solve_equal_area(starts["i_beam"], crosslink.PAPER_AREA, "tw")
-    starts["polygon"] = solve_equal_area(starts["polygon"], crosslink.PAPER_AREA, "height")
-    for section in starts.values():
+    sections = {k: example_section(k) for k in ("i_beam", "polygon", "solid_circle")}
+    sections["i_beam"] = solve_equal_area(sections["i_beam"].replace(b=0.06),
+                                          crosslink.PAPER_AREA, "tw")  # fmt: skip
+    sections["polygon"] = solve_equal_area(sections["polygon"], crosslink.PAPER_AREA, "height")
+    for section in sections.values():
         assert section.properties.area == pytest.approx(crosslink.PAPER_AREA, rel=1e-9)
-    sections = {**starts, "i_beam": starts["i_beam"].replace(b=0.06)}
     assert out == study_csv(crosslink.run_study(sections, [1]))
     # the paper's solid circle is its own (its Table 2 size); the other two are said
     assert err.splitlines() == [
-        f"i_beam: tw = {starts['i_beam'].dimensions['tw'] * 1e3:.4g} mm, starts re-solved to "
-        "the equal area 1256.6 mm² (--area free keeps its own)",
-        f"polygon: height = {starts['polygon'].dimensions['height'] * 1e3:.4g} mm, starts "
+        f"i_beam: tw = {sections['i_beam'].dimensions['tw'] * 1e3:.4g} mm, re-solved to the "
+        "equal area 1256.6 mm² (--area free keeps its own)",
+        f"polygon: height = {sections['polygon'].dimensions['height'] * 1e3:.4g} mm, "
         "re-solved to the equal area 1256.6 mm² (--area free keeps its own)"]  # fmt: skip
+    frame = pd.read_csv(io.StringIO(out))
+    assert frame["section_area"].tolist() == pytest.approx([crosslink.PAPER_AREA] * 3)
     # --quiet: the CSV alone, nothing on standard error
     assert main([*args, "--quiet"]) == 0
     assert capsys.readouterr() == (out, "")
@@ -528,10 +532,22 @@ def test_a_given_area_re_solves_the_papers_six_too(capsys):
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
+        (["--dim", "i_beam.tw=0.006"], "--dim = 'i_beam.tw=0.006' is invalid: must be a "
+         "dimension other than i_beam.tw, which is re-solved for the equal area 1256.6 mm²: "
+         "name another with --equal-area i_beam.NAME, or keep the section's own area with "
+         "--area free"),
+        (["--equal-area", "i_beam.h", "--equal-area", "i_beam.b"], "--equal-area = 'i_beam.b' "
+         "is invalid: must be one dimension per section (i_beam.h is given already)"),
+        (["--dim", "i_beam.h=0.12", "--equal-area", "i_beam.h"], "--equal-area = 'i_beam.h' "
+         "is invalid: must be a dimension that --dim does not set (i_beam.h=0.12)"),
+        (["--area", "1e300"], "i_beam cannot be re-solved to --area 1e+306 mm² through tw: No "
+         "i_beam.tw in"),
+        (["--dim", "i_beam.b=2"], "i_beam cannot be re-solved to the equal area (--area) "
+         "1256.6 mm² through tw"),
         (["--dim", "i_beam.tw=0.006", "--area", "1e-3"], "--dim = 'i_beam.tw=0.006' is "
-         "invalid: must be a dimension other than i_beam.tw, which --area 1e-3 re-solves: name "
-         "another with --equal-area i_beam.NAME, or keep the section's own area with --area "
-         "free"),
+         "invalid: must be a dimension other than i_beam.tw, which is re-solved for the equal "
+         "area 1000 mm²: name another with --equal-area i_beam.NAME, or keep the section's own "
+         "area with --area free"),
         (["--equal-area", "i_beam.b", "--area", "free"], "--equal-area = 'i_beam.b' is "
          "invalid: must be left out with --area free"),
         (["--area", "big"], "--area = 'big' is invalid: must be an area > 0 m² or 'free'"),
@@ -567,3 +583,14 @@ def test_help_prints_percent_signs_once(capsys):
         main(["study", "--help"])
     out = capsys.readouterr().out
     assert "0.001 = 0.1 %)" in out and "%%" not in out
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["answer"], ["allocate"], ["optimise", "--family", "hollow_circle", "--objective", "miss"]],
+)
+def test_a_flag_not_given_is_said_missing_not_none(args, capsys):
+    """Issue 23: "--epsilon = None is invalid" printed the literal None for a flag not given."""
+    assert main([*args, "--cases", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "--epsilon is missing: it must be" in err and "None" not in err

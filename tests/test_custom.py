@@ -145,8 +145,9 @@ def test_keep_equal_area_solves_ones_own_sections_too():
                                         "equal": ["true"]})  # fmt: skip
     inputs, _ = build(values)
     assert "I" not in inputs.sections
-    assert inputs.errors["cs1"].startswith("**I** is left out: it cannot be re-solved to the "
-                                           "common area (No i_beam.tw in (0, 0.01) m gives")
+    assert inputs.errors["cs1"].startswith(
+        "**I** is left out: it cannot be re-solved to the common area (No i_beam.tw in (0, 10) "
+        "mm gives the area 1257 mm²")
     assert inputs.errors["cs1"].endswith('turn off "Re-solve them to the common area" to keep '
                                          "its own area.")  # fmt: skip
     assert inputs.left_out["I"].startswith("No i_beam.tw")
@@ -166,6 +167,37 @@ def test_ones_own_sections_are_re_solved_to_the_papers_area_by_default():
     values, _, _ = P.settings_from_url({"cs1": [IBEAM], "cs_equal": ["false"]})
     inputs, solved = build(values)
     assert inputs.sections["I 100"] == own and "cs1" not in solved
+    # off is off, also while the paper's six are kept at equal area (review finding)
+    values, _, _ = P.settings_from_url({"cs1": [IBEAM], "cs_equal": ["false"],
+                                        "equal": ["true"]})  # fmt: skip
+    inputs, solved = build(values)
+    assert inputs.sections["I 100"] == own and "cs1" not in solved
+    assert "hollow_circle" in solved  # the six are re-solved
+
+
+def test_a_free_area_design_added_from_the_design_page_says_it_will_be_re_solved():
+    """Review finding: the toast said "every page compares it" while the sidebar re-solved it
+    to the paper's area."""
+    small = crosslink.IBeam(b=0.05, h=0.1, tf=0.006, tw=0.004)
+    texts = {}
+    for label, query in (("default", {}), ("off", {"cs_equal": "false"})):
+        at = AppTest.from_string(
+            "import crosslink\nimport streamlit as st\nfrom dashboard import design\n"
+            "SECTION = crosslink.IBeam(b=0.05, h=0.1, tf=0.006, tw=0.004)\n"
+            "st.session_state['toast'] = design._add_section('optimum I-beam', SECTION)\n",
+            default_timeout=TIMEOUT)  # fmt: skip
+        for k, v in query.items():
+            at.query_params[k] = v
+        at.run()
+        assert not at.exception, [e.value for e in at.exception]
+        texts[label] = at.session_state["toast"]
+    assert texts["default"] == (
+        f"optimum I\\-beam is among your sections, at {small.area * 1e6:.1f} mm²; but the "
+        "sidebar's \"Re-solve them to the common area\" (under Your sections) re-solves it to "
+        "1256.6 mm², which changes it (or leaves it out). Turn \"Re-solve them to the common "
+        "area\" off to compare it as found.")  # fmt: skip
+    assert texts["off"] == ("optimum I\\-beam is among your sections now: every page compares "
+                            "it.")  # fmt: skip
 
 
 # -- the form --------------------------------------------------------------------------------

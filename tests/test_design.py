@@ -257,7 +257,8 @@ def test_a_free_area_optimum_added_under_equal_area_says_what_the_sidebar_does(o
     assert not at.exception and not at.error, [e.value for e in at.error]
     at.button(key="design_opt_add").click().run()
     [toast] = [t.value for t in at.toast]
-    assert "re-solves every section to 3000.0 mm²" in toast and "Keep equal area" in toast
+    # your sections follow the common area of Keep equal area, 3000 mm² here
+    assert "re-solves it to 3000.0 mm²" in toast and "Re-solve them to the common area" in toast
     assert "every page compares it" not in toast
 
 

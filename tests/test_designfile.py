@@ -264,7 +264,7 @@ def test_a_tip_target_chooses_the_joint_angles():
         (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth = 30.0\n"
           "bandwidth_hz = 5.0"), r"give bandwidth \[rad/s\] or bandwidth_hz \[Hz\], not both"),
         (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth_hz = 0.0"),
-         r"bandwidth_hz = 0.0 is invalid: must be in \(0, 1591.55\] Hz"),
+         r"bandwidth_hz = 0.0 is invalid: must be in \(0, 1591.5494309189535\] Hz"),
         (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth_hz = nan"),
          r"bandwidth_hz = nan is invalid"),
         (("motion_time = 0.5", "motion_time = 0.5\n[arm.control]\nbandwidth_hz = 'x'"),

@@ -173,7 +173,7 @@ def test_the_optimise_command_writes_one_row_per_family_and_case(tmp_path, capsy
         (["--bound", "hollow_circle.t=0.01,0.001"], "--bound = 0.001 is invalid"),
         (["--bound", "hollow_circle.q=0.01,0.02"], "must be a dimension of hollow_circle: r, t"),
         (["--bound", "i_beam.h=0.01,0.02"], "must be for a family of --family: hollow_circle"),
-        (["--objective", "miss"], "epsilon = None"),
+        (["--objective", "miss"], "--epsilon is missing: it must be a radius > 0 m"),
         (["--generations", "0"], "generations = 0"),
         (["--sections", "solid_circle"], "--sections = ['solid_circle'] is invalid: must be "
                                           "left out with optimise"),

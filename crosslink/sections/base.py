@@ -354,9 +354,12 @@ def solve_equal_area(section: Section, target_area: float, free: str) -> Section
     dims = section.dimensions
     low, high = section.free_interval(free)
 
-    def residual(x: float) -> float:
+    def area(x: float) -> float:
         values = [x if n == free else dims[n] for n in names]
-        return float(section.formula(*values)[0]) - target
+        return float(section.formula(*values)[0])
+
+    def residual(x: float) -> float:
+        return area(x) - target
 
     # The area is monotonic in every dimension except the hollow trapezoid's b and h,
     # so scan a log-spaced grid over the open interval for sign changes.
@@ -369,12 +372,17 @@ def solve_equal_area(section: Section, target_area: float, free: str) -> Section
         roots.append(brentq(residual, grid[k], grid[k + 1], xtol=1e-15, rtol=1e-14))
     roots += [float(x) for x in grid[values == 0]]
     if not roots:
-        reach_lo, reach_hi = float(values.min()) + target, float(values.max()) + target
+        # from the areas themselves: residual + target loses them to rounding when the
+        # target is far larger (review finding: "0 to 0 m²" for a target of 1e300 m²)
+        areas = np.array([area(x) for x in grid])
+        reach_lo, reach_hi = float(areas.min()), float(areas.max())
         others = ", ".join(f"{n} = {dims[n]:g} m" for n in names if n != free)
         raise NoSolutionError(
             f"No {section.kind}.{free} in ({low:g}, {high:g}) m gives the area {target:.6g} m²"
-            f" with {others}: the reachable areas are {reach_lo:.6g} to {reach_hi:.6g} m²."
-            f" Change the other dimensions (a thinner wall or smaller sides) or the target."
+            + (f" with {others}" if others else "")
+            + f": the reachable areas are {reach_lo:.6g} to {reach_hi:.6g} m². Change "
+            + ("the other dimensions (a thinner wall or smaller sides) or " if others else "")
+            + "the target."
         )
     valid = []
     for x in sorted(roots, key=lambda x: abs(x - dims[free])):
