@@ -135,7 +135,7 @@ def test_the_answer_command_gives_the_verdict_the_ranking_and_the_grades(tmp_pat
 
 
 @pytest.mark.parametrize(("args", "needle"), [
-    (["--samples", "64"], "--epsilon = None"),
+    (["--samples", "64"], "--epsilon is missing"),
     (["--epsilon", "0.006", "--samples", "100"], "--samples = 100"),
     (["--epsilon", "0.006", "--samples", "64", "--target", "2"], "--target = 2 "),
     (["--epsilon", "0.006", "--samples", "64", "--weight", "nope=2"], "--weight = 'nope=2'"),
