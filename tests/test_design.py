@@ -317,6 +317,7 @@ def _sidebar_two_link_pd_arm(name: str = "hollow_trapezoid"):
     return UncertainArm.planar(arm, motion, opts, Control("pd", 2 * math.pi * 5.0), name, "1")
 
 
+@pytest.mark.slow  # two Sobol' analyses of a PD arm, the page's and the API's: 35-75 s
 def test_a_sobol_run_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot):
     """Issue 21 item 3: the Design page asks its questions of the sidebar's arm."""
     at = _design({"links": "2", "control": "pd"})
@@ -347,6 +348,9 @@ def test_an_allocation_of_a_two_link_pd_arm_from_the_page_is_the_api_s(one_slot)
     pd.testing.assert_frame_equal(job.result.frame(), expected.frame(), rtol=1e-4)
 
 
+@pytest.mark.slow  # the page's answer and the API's, each a Sobol' analysis, an allocation
+# and a confirming Monte Carlo: 25-45 s (the one-link Sobol' and allocation from the page
+# stay in the fast lane)
 def test_the_whole_answer_from_the_page_is_the_api_s(one_slot):
     """Issue 22: on one page, the parameters ranked and each allowed band in mm and grade,
     MC-confirmed; the numbers are :func:`crosslink.answer.answer`'s for the sidebar's arm.
