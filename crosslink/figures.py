@@ -405,7 +405,8 @@ def case_bars_figure(
     """
     _table_with("table", table, ["section", "case", measure])
     cases = list(dict.fromkeys(table["case"]))
-    panels = [table[table["case"] == c][measure].to_numpy(dtype=float) * scale for c in cases]
+    panels = [cast(pd.DataFrame, table[table["case"] == c])[measure].to_numpy(dtype=float)
+              * scale for c in cases]  # fmt: skip
     if relative is None:
         relative = all(len(v) > 1 and bool(np.all(v > 0))
                        and np.max(v) < (1 + RELATIVE_BELOW) * np.min(v)
