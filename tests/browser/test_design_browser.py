@@ -17,8 +17,8 @@ from .test_browser import CHART, FIRST_CHART_X, no_error_elements, open_page, se
 PROGRESS = '[data-testid="stProgress"]'
 
 
-def _design(page: Page, server: str, question: str) -> None:
-    page.goto(f"{server}/design?question={question.replace(' ', '+')}")
+def _design(page: Page, server: str, question: str, query: str = "") -> None:
+    page.goto(f"{server}/design?question={question.replace(' ', '+')}{query}")
     expect(page.get_by_role("tab", name=question)).to_have_attribute("aria-selected", "true",
                                                                      timeout=60_000)  # fmt: skip
     settle(page)
@@ -98,7 +98,9 @@ FRONT_POINT = """() => {
 
 
 def test_a_click_on_the_pareto_front_adds_that_design_to_the_comparison(page, server):
-    _design(page, server, "Pareto front")
+    # the sweep draws at free area: your sections keep their own (the toggle's default
+    # re-solves them to the paper's, and the toast says so: tests/test_custom.py)
+    _design(page, server, "Pareto front", "&cs_equal=false")
     page.get_by_role("button", name="Run the sweep").click()
     chart = page.locator(".stPlotlyChart .js-plotly-plot")
     expect(chart).to_be_visible(timeout=120_000)
