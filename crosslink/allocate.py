@@ -87,6 +87,8 @@ _TAIL = 9.0
 _MET = 1e-6
 #: Bisection steps of the confirming scale-down.
 _SCALE_STEPS = 8
+#: The forward-difference step of an MPD allocation's gradient, in log t: SLSQP's default.
+_FD_STEP = float(np.sqrt(np.finfo(float).eps))
 
 
 def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> float:
@@ -629,10 +631,14 @@ def _check_cost(cost: Any) -> CostModel:
 
 
 def _minimise_cost(model: CostModel, c: np.ndarray, reference: np.ndarray, x0: np.ndarray,
-                   bounds: list[tuple[float, float]], margin: Callable[[np.ndarray], float]
+                   bounds: list[tuple[float, float]], margin: Callable[[np.ndarray], float],
+                   margin_gradient: Callable[[np.ndarray], np.ndarray] | None = None
                    ) -> Any:  # fmt: skip
     """SLSQP over x = log t: the model's cost, as a share of the reference's (O(1), which
     SLSQP's tolerances expect), under ``margin(x) >= 0``.
+
+    ``margin_gradient(x)`` is the margin's gradient; without it SLSQP takes forward
+    differences, one call of ``margin`` per parameter.
     """  # noqa: D205
     from scipy.optimize import minimize
 
@@ -661,7 +667,7 @@ def _minimise_cost(model: CostModel, c: np.ndarray, reference: np.ndarray, x0: n
         def objective(x: np.ndarray) -> float:
             return (log_cost(np.exp(x)) - base) / per
     return minimize(objective, x0, method="SLSQP", bounds=bounds,
-                    constraints=[{"type": "ineq", "fun": margin}],
+                    constraints=[{"type": "ineq", "fun": margin, "jac": margin_gradient}],
                     options={"maxiter": 300, "ftol": 1e-12})  # fmt: skip
 
 
@@ -1040,9 +1046,14 @@ def allocate_mpd(
     k = np.where(arm.uniforms, math.sqrt(3), arm.options.tolerances.worst_case_level)
     levels, _ = arm.corners()
 
+    def mpds(ts: np.ndarray) -> np.ndarray:
+        """The MPD of each row of bands ``ts``, every row's corners in one batch."""
+        values = mean + (levels * (k * unit))[None, :, :] * ts[:, None, :]
+        ends = arm.tips(values.reshape(-1, len(names)), "model samples")
+        return np.hypot(*(ends.reshape(len(ts), len(levels), 2).mean(axis=1) - arm.target).T)
+
     def mpd(t: np.ndarray) -> float:
-        ends = arm.tips(mean + levels * (k * unit * t), "model samples")
-        return float(np.hypot(*(ends.mean(axis=0) - arm.target)))
+        return float(mpds(t[None, :])[0])
 
     def report(done: int) -> None:
         if progress is not None:
@@ -1058,10 +1069,22 @@ def allocate_mpd(
     bounds = [(math.log(t_min), math.log(t_max))] * len(names)
     x0 = np.log(np.clip(reference, t_min, t_max))
 
-    def margin(x: np.ndarray) -> float:  # ≥ 0 where met, in log terms: well scaled
-        return math.log(limit) - math.log(max(mpd(np.exp(x)), 1e-300))
+    def margins(ts: np.ndarray) -> np.ndarray:  # ≥ 0 where met, in log terms: well scaled
+        return math.log(limit) - np.log(np.maximum(mpds(ts), 1e-300))
 
-    res = _minimise_cost(model, c, reference, x0, bounds, margin)
+    def margin(x: np.ndarray) -> float:
+        return float(margins(np.exp(x)[None, :])[0])
+
+    def margin_gradient(x: np.ndarray) -> np.ndarray:
+        # SLSQP's own forward differences (its step, turned back at an upper bound), with the
+        # point and its p neighbours in one batch: one integration instead of p + 1, and the
+        # differences taken on one solver's steps
+        step = np.where(x + _FD_STEP <= bounds[0][1], _FD_STEP, -_FD_STEP)
+        points = np.vstack([x, x + np.diag(step)])
+        at = margins(np.exp(points))
+        return (at[1:] - at[0]) / step
+
+    res = _minimise_cost(model, c, reference, x0, bounds, margin, margin_gradient)
     t = np.exp(np.clip(res.x, *bounds[0]))
     report(1)
     scale = 1.0

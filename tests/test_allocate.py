@@ -278,6 +278,45 @@ def test_an_mpd_allocation_meets_its_requirement_in_the_worst_case_study():
     assert np.any(a.widening > 1)
 
 
+def test_an_mpd_allocation_is_an_optimum_of_its_cost_on_the_requirement():
+    """At the optimum every band inside its bounds trades cost for MPD at one rate (the
+    Lagrange condition): ∂cost/∂log t_i = λ ∂MPD/∂log t_i, the MPD's derivatives taken by
+    central differences of the worst-case study itself. Regression: with SLSQP's own
+    differences, one integration each, the rates differed by 2.1 % (cost 1913.2, not
+    1912.3); the gradient is now one batch of the point and its neighbours, each an
+    integration of (n + 1)·2ⁿ runs."""
+    from unittest import mock
+
+    from crosslink.model import UncertainArm
+
+    circle = crosslink.PAPER_SECTIONS["solid_circle"]
+    batches: list[int] = []
+    tips = UncertainArm.tips
+
+    def counted(self, values, *args, **kwargs):
+        batches.append(len(values))
+        return tips(self, values, *args, **kwargs)
+
+    with mock.patch.object(UncertainArm, "tips", counted):
+        a = al.allocate_for_mpd(circle, CASE, 6e-5, name="solid_circle")
+    assert (3 + 1) * 2**3 in batches  # the gradients: the point and its 3 neighbours' corners
+    assert set(batches) == {2**3, 4 * 2**3}
+
+    def mpd(t: np.ndarray) -> float:
+        bands = crosslink.Tolerances(dimension=crosslink.Band(-t[0], t[0]),
+                                     length=crosslink.Band(-t[1], t[1]),
+                                     torque=crosslink.Band(-t[2], t[2]))  # fmt: skip
+        options = crosslink.StudyOptions(tolerances=bands)
+        return crosslink.run_study({"solid_circle": circle}, [1], options).results[0].measures.mpd
+
+    t, h = a.tolerances, 1e-4
+    assert np.all((t > 1e-5) & (t < 0.05))  # every band inside its bounds
+    slopes = np.array([(mpd(t * np.exp(h * e)) - mpd(t * np.exp(-h * e))) / (2 * h)
+                       for e in np.eye(3)])  # fmt: skip
+    rates = a.cost_model.costs(t, a.weights, a.reference) / slopes  # reciprocal: -∂cost/∂log t
+    assert np.ptp(rates) / np.mean(rates) <= 1e-3  # measured 8e-5
+
+
 def test_an_mpd_below_the_narrowest_bands_floor_is_no_solution():
     with pytest.raises(NoSolutionError, match=r"worst-case MPD of .* > 1e-09 m"):
         al.allocate_for_mpd(SECTION, CASE, 1e-9)
