@@ -1,5 +1,11 @@
 """crosslink's dashboard: the Overview page and the navigation (run: streamlit run app.py)."""
 
+# First, the worker pool starts in the background (dashboard.workers imports only the standard
+# library): its processes import the core on the other core while this script imports the rest.
+from dashboard import workers
+
+workers.warm()
+
 import math
 from pathlib import Path
 from typing import Any, cast

@@ -9,6 +9,12 @@ Debian's Chromium and measures:
   * cached: >= 20 moves back and forth between two values already computed.
 
     python benchmarks/bench_browser.py [--moves 20] [--query overlay=true]
+    python benchmarks/bench_browser.py --floor [--moves 20]
+
+``--floor`` measures, in one run and in turn: Streamlit's floor (``benchmarks/floor_app.py``,
+one slider and one small Plotly chart, the same Streamlit and browser), the dashboard's
+Explore with one link (the paper's arm), and Explore with two links (``links=2``), then
+prints each figure's ratio to the floor's, and the two links' to one link's.
 
 Prints figures (p50, p95) and asserts nothing about time.
 """
@@ -67,42 +73,81 @@ def move(page, key: str) -> tuple[float, float]:
     return drawn, time.perf_counter() - released
 
 
+def measure(browser, app: str, view: str, moves: int) -> dict[str, float | list]:
+    """Serve ``app`` on a free port; its cold start and its slider moves on ``view``."""
+    port = free_port()
+    page = browser.new_page(viewport={"width": 1400, "height": 1600})
+    launched = time.perf_counter()
+    server = start_server(port, app=app)
+    try:
+        wait_healthy(port, server)
+        healthy = time.perf_counter() - launched
+        page.goto(f"http://127.0.0.1:{port}/{view}")
+        page.wait_for_function(f"() => ({SIGNATURE})() !== null", polling="raf",
+                               timeout=120_000)  # fmt: skip
+        cold = time.perf_counter() - launched
+        slider = page.get_by_role("slider", name="Payload m_p [kg]")
+        slider.focus()
+        uncached = [move(page, "ArrowLeft") for _ in range(moves)]
+        cached = [move(page, "ArrowRight" if k % 2 == 0 else "ArrowLeft")
+                  for k in range(moves)]  # fmt: skip
+    finally:
+        page.close()
+        stop(server)
+    return {"healthy": healthy, "cold": cold, "uncached": uncached, "cached": cached}
+
+
+def report(m: dict, view: str) -> None:
+    """The figures of one :func:`measure`."""
+    print(f"server healthy after      : {m['healthy']:6.2f} s")
+    print(f"cold: launch → first chart: {m['cold']:6.2f} s  (view: /{view})")
+    for label in ("uncached", "cached"):
+        for i, what in enumerate(("chart drawn", "run finished")):
+            times = [pair[i] for pair in m[label]]
+            print(f"{label:8s} slider → {what:12s}: p50 {statistics.median(times) * 1e3:5.0f} ms,"
+                  f" p95 {percentile(times, 0.95) * 1e3:5.0f} ms, max {max(times) * 1e3:5.0f} ms"
+                  f" ({len(times)} moves)")  # fmt: skip
+
+
+def p95(m: dict, label: str) -> float:
+    """The p95 of a kind of move, to the chart drawn [s]."""
+    return percentile([drawn for drawn, _ in m[label]], 0.95)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--moves", type=int, default=20)
     parser.add_argument("--query", default="", help="query string of Explore, e.g. overlay=true")
+    parser.add_argument("--floor", action="store_true",
+                        help="also Streamlit's floor app and two links, with the ratios")
     args = parser.parse_args()
-    port = free_port()
+    runs = [("app.py", f"explore?{args.query}")]
+    if args.floor:
+        two = "&".join(q for q in (args.query, "links=2") if q)
+        runs = [("benchmarks/floor_app.py", ""), *runs, ("app.py", f"explore?{two}")]
+    results = []
     with sync_playwright() as p:
         # The browser is already running, as a student's is; the cold time is the server's.
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        page = browser.new_page(viewport={"width": 1400, "height": 1600})
-        launched = time.perf_counter()
-        server = start_server(port)
         try:
-            wait_healthy(port, server)
-            healthy = time.perf_counter() - launched
-            page.goto(f"http://127.0.0.1:{port}/explore?{args.query}")
-            page.wait_for_function(f"() => ({SIGNATURE})() !== null", polling="raf",
-                                   timeout=120_000)  # fmt: skip
-            cold = time.perf_counter() - launched
-            slider = page.get_by_role("slider", name="Payload m_p [kg]")
-            slider.focus()
-            uncached = [move(page, "ArrowLeft") for _ in range(args.moves)]
-            cached = [move(page, "ArrowRight" if k % 2 == 0 else "ArrowLeft")
-                      for k in range(args.moves)]  # fmt: skip
+            for app, view in runs:
+                results.append(measure(browser, app, view, args.moves))
         finally:
             browser.close()
-            stop(server)
-
-    print(f"server healthy after      : {healthy:6.2f} s")
-    print(f"cold: launch → first chart: {cold:6.2f} s  (view: /explore?{args.query})")
-    for label, pairs in (("uncached", uncached), ("cached", cached)):
-        for what, times in (("chart drawn", [d for d, _ in pairs]),
-                            ("run finished", [f for _, f in pairs])):  # fmt: skip
-            print(f"{label:8s} slider → {what:12s}: p50 {statistics.median(times) * 1e3:5.0f} ms,"
-                  f" p95 {percentile(times, 0.95) * 1e3:5.0f} ms, max {max(times) * 1e3:5.0f} ms"
-                  f" ({len(times)} moves)")  # fmt: skip
+    for (app, view), m in zip(runs, results, strict=True):
+        print(f"\n-- {app} /{view}")
+        report(m, view)
+    if args.floor:
+        floor, one, two = results
+        print("\n-- ratios (to the chart drawn)")
+        print(f"cold start        : one link {one['cold'] / floor['cold']:.2f}x the floor "
+              f"(goal <= 1.3x), two links {two['cold'] / floor['cold']:.2f}x")
+        for label, goal in (("uncached", 1.5), ("cached", 1.2)):
+            print(f"{label:8s} move p95: one link {p95(one, label) / p95(floor, label):.2f}x the "
+                  f"floor (goal <= {goal}x), two links "
+                  f"{p95(two, label) / p95(floor, label):.2f}x")  # fmt: skip
+        print(f"two links / one link, uncached p95: "
+              f"{p95(two, 'uncached') / p95(one, 'uncached'):.2f}x (goal <= 1.2x)")
 
 
 if __name__ == "__main__":

@@ -42,6 +42,9 @@ PRELOAD = ["crosslink", "crosslink.propagation", "scipy.stats"]
 
 _lock = threading.Lock()
 _pool: cf.ProcessPoolExecutor | None = None
+#: How long each worker's first task keeps it busy [s], so that each submit at the pool's
+#: start finds no idle worker and starts one: the next submit follows within microseconds.
+_BARRIER = 0.05
 
 
 def cpu_count() -> int:
@@ -127,13 +130,14 @@ def _start(n: int) -> cf.ProcessPoolExecutor:
     first imports the parent's ``__main__`` from its file, and while a page runs,
     Streamlit's ``__main__`` *is* the page script: each worker would run the page. So the
     workers are started with a stand-in ``__main__`` that has no file, all at once here
-    (each submit below finds no idle worker and starts one), never lazily later.
+    (each submit below finds no idle worker and starts one: the first task of each keeps
+    it busy for :data:`_BARRIER`), never lazily later.
     """
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(PRELOAD)
     pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context, initializer=lifeline)
     with stand_in_main():
-        started = [pool.submit(time.sleep, 0.5) for _ in range(n)]
+        started = [pool.submit(time.sleep, _BARRIER) for _ in range(n)]
     cf.wait(started)
     return pool
 
@@ -145,6 +149,22 @@ def _get_pool() -> cf.ProcessPoolExecutor:
             _pool = _start(worker_count())
             atexit.register(shutdown)  # before the interpreter's teardown (once per pool)
         return _pool
+
+
+def warm() -> None:
+    """Start the pool in the background, if it is not running, and return at once.
+
+    The server's first page calls this before it imports the core, so the forkserver
+    imports :data:`PRELOAD` on the other core while the page's own imports run, instead of
+    after them, when the page asks for its first computation. :func:`run` then waits for
+    the pool only as long as it is still starting. Nothing to do without workers.
+    """
+    try:
+        if worker_count() == 0 or _pool is not None:
+            return
+    except ValueError:  # a bad CROSSLINK_WORKERS: said where the page first computes
+        return
+    threading.Thread(target=_get_pool, name="crosslink-warm-workers", daemon=True).start()
 
 
 def _discard(broken: cf.ProcessPoolExecutor) -> None:

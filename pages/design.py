@@ -1,11 +1,16 @@
 """Design: which tolerance matters, which dimensions are best, how loose each may be."""
 
-import streamlit as st
-
-from dashboard import design, legacy, sidebar, views
-from dashboard import params as P
+# Out of Streamlit's legacy mode before anything heavy is imported: on a fresh server's
+# first run this page runs alone and reruns at once (dashboard/legacy.py).
+from dashboard import legacy
 
 legacy.leave()
+
+import streamlit as st
+
+from dashboard import design, sidebar, views
+from dashboard import params as P
+
 with sidebar.settings() as inputs:
     st.title("Design: which tolerance, which dimensions, how loose")
     st.markdown(

@@ -1,9 +1,15 @@
 """Explore: move the sliders, see every worst-case run, the MPP and the ellipses."""
 
+# Out of Streamlit's legacy mode before anything heavy is imported: on a fresh server's
+# first run this page runs alone and reruns at once (dashboard/legacy.py).
+from dashboard import legacy
+
+legacy.leave()
+
 import streamlit as st
 
 from crosslink.verdict import candidates_of_study, verdict
-from dashboard import armviews, compute, legacy, sidebar, style, views
+from dashboard import armviews, compute, sidebar, style, views
 from dashboard import params as P
 
 
@@ -52,7 +58,6 @@ def one_link(inputs: sidebar.Inputs) -> None:
     views.download_buttons(lambda: compute.study(sections, case, options), "crosslink-explore")
 
 
-legacy.leave()
 with sidebar.settings() as inputs:
     st.title("Explore")
     st.caption(

@@ -1,5 +1,11 @@
 """Methods: what the worst case, Monte Carlo, Sobol', unscented and first order each say."""
 
+# Out of Streamlit's legacy mode before anything heavy is imported: on a fresh server's
+# first run this page runs alone and reruns at once (dashboard/legacy.py).
+from dashboard import legacy
+
+legacy.leave()
+
 from typing import cast
 
 import pandas as pd
@@ -10,10 +16,8 @@ import crosslink.cost
 from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
-from dashboard import armviews, compute, legacy, sidebar, style, views
+from dashboard import armviews, compute, sidebar, style, views
 from dashboard import params as P
-
-legacy.leave()
 
 with sidebar.settings() as inputs:
     st.title("Methods")

@@ -1,14 +1,19 @@
 """Motion: the quintic trajectory, its torque, and the worst-case runs drifting open loop."""
 
+# Out of Streamlit's legacy mode before anything heavy is imported: on a fresh server's
+# first run this page runs alone and reruns at once (dashboard/legacy.py).
+from dashboard import legacy
+
+legacy.leave()
+
 from typing import cast
 
 import streamlit as st
 
 import crosslink
-from dashboard import armviews, compute, legacy, sidebar, style, views
+from dashboard import armviews, compute, sidebar, style, views
 from dashboard import params as P
 
-legacy.leave()
 with sidebar.settings() as inputs:
     st.title("Motion")
     st.caption(

@@ -1,5 +1,11 @@
 """Sensitivity: how strongly the inertia matrix reacts to each section dimension."""
 
+# Out of Streamlit's legacy mode before anything heavy is imported: on a fresh server's
+# first run this page runs alone and reruns at once (dashboard/legacy.py).
+from dashboard import legacy
+
+legacy.leave()
+
 import dataclasses
 from typing import cast
 
@@ -9,10 +15,9 @@ import streamlit as st
 import crosslink
 from crosslink.export import table_csv
 from crosslink.figures import sensitivity_figure
-from dashboard import arms, compute, legacy, sidebar, style, views
+from dashboard import arms, compute, sidebar, style, views
 from dashboard import params as P
 
-legacy.leave()
 with sidebar.settings() as inputs:
     st.title("Sensitivity")
     st.markdown(

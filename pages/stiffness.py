@@ -1,5 +1,11 @@
 """Stiffness and strength: the link as an elastic beam, beside its rigid-body accuracy."""
 
+# Out of Streamlit's legacy mode before anything heavy is imported: on a fresh server's
+# first run this page runs alone and reruns at once (dashboard/legacy.py).
+from dashboard import legacy
+
+legacy.leave()
+
 import math
 from typing import cast
 
@@ -7,10 +13,9 @@ import pandas as pd
 import streamlit as st
 
 import crosslink
-from dashboard import compute, legacy, sidebar, style, views
+from dashboard import compute, sidebar, style, views
 from dashboard import params as P
 
-legacy.leave()
 with sidebar.settings() as inputs:
     st.title("Stiffness and strength")
     st.markdown(

@@ -134,8 +134,10 @@ def _main_file() -> str | None:
     return getattr(sys.modules["__main__"], "__file__", None)
 
 
-def test_workers_do_not_run_the_page_script(monkeypatch, tmp_path):
-    """While a page runs, Streamlit's ``__main__`` is the page; a worker must not import it."""
+@pytest.fixture
+def page_script(monkeypatch, tmp_path):
+    """A page script as Streamlit's ``__main__`` (two workers, none running yet); the file
+    that exists once the page has run."""
     script = tmp_path / "page.py"
     marker = tmp_path / "ran"
     script.write_text(f"open({str(marker)!r}, 'w').close()\n")
@@ -144,8 +146,66 @@ def test_workers_do_not_run_the_page_script(monkeypatch, tmp_path):
     monkeypatch.setenv(workers.WORKERS_ENV, "2")
     workers.shutdown()
     monkeypatch.setitem(sys.modules, "__main__", page)
+    yield marker
+    workers.shutdown()
+
+
+def test_workers_do_not_run_the_page_script(page_script):
+    """While a page runs, Streamlit's ``__main__`` is the page; a worker must not import it."""
+    assert workers.run(_main_file) is None
+    assert not page_script.exists()
+
+
+def _started_pool(limit: float = 60.0):
+    """The pool once :func:`workers.warm`'s thread has started it."""
+    deadline = time.monotonic() + limit
+    while workers._pool is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    return workers._pool
+
+
+def test_warm_starts_every_worker_in_the_background(page_script):
+    """The first page calls warm() before its imports: it returns at once, the pool starts
+    with all its workers (none lazily later, which would import the page script), and a
+    run then uses them."""
+    workers.warm()
+    pool = _started_pool()
+    assert pool is not None and len(pool._processes) == 2
+    pids = {workers.run(os.getpid) for _ in range(8)}
+    assert pids <= set(pool._processes) and os.getpid() not in pids
+    workers.warm()  # a running pool is left as it is
+    assert workers._pool is pool
+    assert not page_script.exists()
+
+
+def test_warm_without_workers_or_with_a_bad_count_starts_nothing(monkeypatch):
+    workers.shutdown()
+    for raw in ("0", "many"):
+        monkeypatch.setenv(workers.WORKERS_ENV, raw)
+        workers.warm()  # a bad count is said where the page first computes, not here
+        time.sleep(0.2)
+        assert workers._pool is None
+    with pytest.raises(ValueError, match=f"{workers.WORKERS_ENV} = 'many' is invalid"):
+        workers.run(os.getpid)
+
+
+def test_warm_returns_while_the_pool_is_still_starting(monkeypatch):
+    release, entered = threading.Event(), threading.Event()
+    real = workers._start
+
+    def slow_start(n: int):
+        entered.set()
+        release.wait(60)
+        return real(n)
+
+    monkeypatch.setenv(workers.WORKERS_ENV, "1")
+    monkeypatch.setattr(workers, "_start", slow_start)
+    workers.shutdown()
     try:
-        assert workers.run(_main_file) is None
-        assert not marker.exists()
+        workers.warm()  # returns although the pool cannot start until released
+        assert entered.wait(60) and workers._pool is None
+        release.set()
+        assert workers.run(os.getpid) != os.getpid()  # waits for the start, then uses it
     finally:
+        release.set()
         workers.shutdown()

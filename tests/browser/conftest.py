@@ -39,15 +39,17 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def start_server(port: int, env: dict[str, str] | None = None) -> subprocess.Popen:
+def start_server(port: int, env: dict[str, str] | None = None, app: str = "app.py"
+                 ) -> subprocess.Popen:  # fmt: skip
     """The README's run command (`streamlit run app.py`), on a free loopback port.
 
-    ``env``: variables to set for this server (e.g. ``CROSSLINK_DESIGN_JOBS``).
+    ``env``: variables to set for this server (e.g. ``CROSSLINK_DESIGN_JOBS``); ``app``:
+    another script to serve, relative to the project (the benchmarks' floor app).
     """
     ARTIFACTS.mkdir(exist_ok=True)
     log = (ARTIFACTS / f"server-{port}.log").open("w")
     return subprocess.Popen(
-        [sys.executable, "-m", "streamlit", "run", "app.py", "--server.port", str(port),
+        [sys.executable, "-m", "streamlit", "run", app, "--server.port", str(port),
          "--server.address", "127.0.0.1"],
         cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, env={**os.environ, **(env or {})},
     )  # fmt: skip
