@@ -1,10 +1,12 @@
 """crosslink's dashboard: the Overview page and the navigation (run: streamlit run app.py)."""
 
 # First, the worker pool starts in the background (dashboard.workers imports only the standard
-# library): its processes import the core on the other core while this script imports the rest.
-from dashboard import workers
+# library): its processes import the core on the other core while this script imports the rest;
+# and the browser starts loading plotly.js (dashboard.livechart imports only Streamlit).
+from dashboard import livechart, workers
 
 workers.warm()
+livechart.preload()
 
 import math
 from pathlib import Path

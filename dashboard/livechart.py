@@ -29,11 +29,9 @@ CHUNK: str | None = next(
     None,
 )
 
-#: The component's browser side: load Streamlit's plotly.js once, then update in place.
-JS = """
+#: Loading Streamlit's plotly.js once (shared by both components' browser sides).
+LOADER = """
 let plotly = null;
-let queue = Promise.resolve();
-const afterPaint = () => new Promise((done) => requestAnimationFrame(() => setTimeout(done, 0)));
 function loadPlotly(chunk) {
   if (window.Plotly) return Promise.resolve(window.Plotly);
   if (!plotly) {
@@ -49,7 +47,12 @@ function loadPlotly(chunk) {
   }
   return plotly;
 }
+"""
 
+#: The chart's browser side: load plotly.js once, then update in place.
+JS = LOADER + """
+let queue = Promise.resolve();
+const afterPaint = () => new Promise((done) => requestAnimationFrame(() => setTimeout(done, 0)));
 // -- fitting a figure to its column (issue 13: titles cut, panels squeezed on a phone) ----
 // Plotly neither wraps titles nor re-grids small multiples. A figure whose layout.meta has
 // a `grid` ({n, columns, min_width, row_height, gap, h_space}) gets as many columns as fit
@@ -190,8 +193,19 @@ export default function ({ parentElement, data }) {
 }
 """
 
+#: :func:`preload`'s browser side: load plotly.js now, draw nothing, take no space.
+PRELOAD_JS = LOADER + """
+export default function ({ parentElement, data }) {
+  const box = parentElement.closest('[data-testid="stElementContainer"]');
+  if (box) box.style.display = "none";
+  loadPlotly(data.chunk).catch((err) => console.error("crosslink chart:", err));
+}
+"""
+
 # streamlit imports components.v2 itself; pyright knows only the submodules imported here
 _COMPONENT = st.components.v2.component("crosslink_livechart", js=JS, isolate_styles=False)  # pyright: ignore[reportAttributeAccessIssue]
+_PRELOAD = st.components.v2.component("crosslink_plotly_preload", js=PRELOAD_JS,  # pyright: ignore[reportAttributeAccessIssue]
+                                      isolate_styles=False)  # fmt: skip
 
 #: Plotly's options for every chart: follows its column's width (a browser test checks it
 #: when the sidebar closes), no Plotly logo.
@@ -201,6 +215,22 @@ CONFIG = {"responsive": True, "displaylogo": False}
 def available() -> bool:
     """True when Streamlit's Plotly chunk was found and charts update in place."""
     return CHUNK is not None
+
+
+#: The key of :func:`preload`'s element (``st-key-…`` is its container's class).
+PRELOAD_KEY = "crosslink_plotly_preload"
+
+
+def preload() -> None:
+    """Have the browser load Streamlit's plotly.js now, before any chart arrives.
+
+    On a fresh page the chunk (4.7 MB) is fetched and run only once the first chart's
+    element arrives, which is after the server's imports and the page's first computation;
+    called first thing in ``app.py``, the browser loads it meanwhile, and the first chart
+    is only drawn. The element draws nothing and hides its container.
+    """
+    if CHUNK is not None:
+        _PRELOAD(key=PRELOAD_KEY, data={"chunk": CHUNK})
 
 
 def chart(container: Any, text: str, key: str) -> None:

@@ -32,6 +32,7 @@ CSS = """<style>
   fill: currentColor !important;
 }
 :is(.stPlotlyChart, .crosslink-chart) .annotation-arrow-g path { stroke: currentColor !important; }
+.st-key-crosslink_plotly_preload { display: none; }
 </style>"""
 
 

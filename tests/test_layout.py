@@ -116,3 +116,42 @@ def reaches(start: str) -> set[str]:
 def test_the_dynamics_sit_below_the_studies(low):
     """Regression: planar took its limits from study."""
     assert reaches(low) & set(STUDIES) == set()
+
+
+ROOT = Path(__file__).resolve().parent.parent
+#: What the server's first page imports before the core, and must stay light.
+EARLY = ["dashboard.legacy", "dashboard.livechart", "dashboard.workers"]
+
+
+def test_what_a_page_does_before_importing_the_core_imports_no_core():
+    """Issue 25's cold start: app.py starts the worker pool and plotly.js's load, and each
+    page leaves Streamlit's legacy mode, before importing the core (~1 s); so those modules
+    add to Streamlit's own imports none of crosslink, numpy, pandas, scipy or plotly."""
+    import subprocess
+
+    code = ("import sys, streamlit; before = set(sys.modules); import " + ", ".join(EARLY) +
+            "; print(sorted(m for m in set(sys.modules) - before if m.split('.')[0] in "
+            "{'crosslink', 'numpy', 'pandas', 'scipy', 'plotly'}))")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         check=True).stdout  # fmt: skip
+    assert out.strip() == "[]"
+
+
+def _first_statements(path: Path) -> list[str]:
+    body = ast.parse(path.read_text()).body
+    if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+        body = body[1:]  # the docstring
+    return [ast.unparse(node) for node in body]
+
+
+@pytest.mark.parametrize("page", sorted((ROOT / "pages").glob("*.py")), ids=lambda p: p.name)
+def test_every_page_leaves_the_legacy_mode_before_anything_else(page):
+    """On a fresh server's first visit by a deep link the page runs alone (legacy mode) and
+    reruns from legacy.leave(): importing the core first made that run cost 1.2 s."""
+    assert _first_statements(page)[:2] == ["from dashboard import legacy", "legacy.leave()"]
+
+
+def test_app_starts_the_pool_and_plotly_before_its_imports():
+    first = _first_statements(ROOT / "app.py")
+    assert first[:3] == ["from dashboard import livechart, workers", "workers.warm()",
+                         "livechart.preload()"]  # fmt: skip
