@@ -46,27 +46,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
-
-if TYPE_CHECKING:
-    from collections.abc import Callable
-
-    # scipy has no annotations; inferred from its code, brentq would take numpy float64
-    # tolerances only and return float | tuple (the tuple for full_output=True).
-    def brentq(
-        f: Callable[[float], float], a: float, b: float, *, xtol: float, rtol: float
-    ) -> float:
-        """scipy.optimize.brentq as called here (full_output=False): the root."""
-        ...
-else:
-    from scipy.optimize import brentq
 
 from .arm import gravity_coefficient, joint_inertia
 from .case import Case
 from .errors import InvalidParameterError, check_number
 from .materials import Material, material
+from .roots import brentq
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
 
 __all__ = [

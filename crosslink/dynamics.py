@@ -31,8 +31,6 @@ from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
-from scipy.integrate import DOP853, RK23, RK45
-from scipy.optimize import minimize_scalar
 
 from .errors import (
     ComputationTimeout,
@@ -61,7 +59,16 @@ __all__ = [
 #: Dormand-Prince 5(4), the pair of MATLAB's ``ode45``.
 SOLVER_METHODS = ("DOP853", "RK45", "RK23")
 
-_SOLVER_CLASSES = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23}
+
+
+def _solver_class(method: str) -> Any:
+    """SciPy's stepper of that name (imported at the first integration: SciPy's integrate
+    and optimize take 0.4 s to import, which a command's --help or a page's first draw in
+    the server, whose workers integrate, need not wait for).
+    """  # noqa: D205
+    from scipy.integrate import DOP853, RK23, RK45
+
+    return {"DOP853": DOP853, "RK45": RK45, "RK23": RK23}[method]
 
 #: Highest accepted time limit [s]: a shared server should not hold a core longer.
 MAX_TIME_LIMIT = 600.0
@@ -157,6 +164,8 @@ def peak_torque(trajectory: QuinticTrajectory, inertia: float, gravity_coeff: fl
     mag = np.abs(nominal_torque(trajectory, inertia, gravity_coeff, s * T))
     k = int(np.argmax(mag))
     lo, hi = s[max(k - 1, 0)], s[min(k + 1, len(s) - 1)]
+    from scipy.optimize import minimize_scalar
+
     res = minimize_scalar(
         lambda x: -abs(float(nominal_torque(trajectory, inertia, gravity_coeff, x * T))),
         bounds=(lo, hi),
@@ -371,7 +380,7 @@ def step_through(
     stepper = None
     runs = n if runs is None else runs
     try:
-        stepper = _SOLVER_CLASSES[solver.method](
+        stepper = _solver_class(solver.method)(
             rhs, 0.0, y0, 1.0, rtol=solver.rtol, atol=solver.atol
         )
         history = None if grid is None else np.empty((n, len(grid)), dtype=y0.dtype)

@@ -47,10 +47,11 @@ from typing import cast
 import numpy as np
 
 from . import planar
-from .beam import PEAK_GRID, bending_stiffness, brentq, peak_of, vibration_moment
+from .beam import PEAK_GRID, bending_stiffness, peak_of, vibration_moment
 from .control import JointMotion
 from .errors import InvalidParameterError
 from .materials import material
+from .roots import brentq
 from .sections import in_plane_moments
 
 __all__ = [

@@ -33,7 +33,6 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
-from scipy.special import ndtr
 
 from . import planar
 from .beam import gravity_sag
@@ -541,6 +540,8 @@ class UncertainArm:
         uniform = self.uniforms
         if not uniform.any():
             return z
+        from scipy.special import ndtr
+
         return np.where(uniform, math.sqrt(3) * (2 * ndtr(z) - 1), z)  # h = √3 σ
 
     def corners(self) -> tuple[np.ndarray, np.ndarray]:

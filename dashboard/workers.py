@@ -37,8 +37,10 @@ T = TypeVar("T")
 
 #: Environment variable: number of worker processes (0: compute in the calling thread).
 WORKERS_ENV = "CROSSLINK_WORKERS"
-#: Modules a new worker imports before its first task (the forkserver preloads them once).
-PRELOAD = ["crosslink", "crosslink.propagation", "scipy.stats"]
+#: Modules a new worker imports before its first task (the forkserver preloads them once):
+#: the core, and the SciPy it imports only when it first integrates, solves or samples.
+PRELOAD = ["crosslink", "crosslink.propagation", "scipy.integrate", "scipy.optimize",
+           "scipy.stats"]  # fmt: skip
 
 _lock = threading.Lock()
 _pool: cf.ProcessPoolExecutor | None = None

@@ -187,9 +187,11 @@ def _solver_patched(monkeypatch, step):
     """Replace DOP853 in crosslink's solver table by a subclass whose step() is ``step``."""
     import crosslink.dynamics as dyn
 
-    real = dyn._SOLVER_CLASSES["DOP853"]
+    real = dyn._solver_class("DOP853")
     patched = type("Patched", (real,), {"step": lambda self: step(self, real)})
-    monkeypatch.setitem(dyn._SOLVER_CLASSES, "DOP853", patched)
+    own = dyn._solver_class
+    monkeypatch.setattr(dyn, "_solver_class",
+                        lambda method: patched if method == "DOP853" else own(method))  # fmt: skip
 
 
 def test_integration_failure_names_the_section_and_case(monkeypatch):

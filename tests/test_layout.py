@@ -155,3 +155,20 @@ def test_app_starts_the_pool_and_plotly_before_its_imports():
     first = _first_statements(ROOT / "app.py")
     assert first[:3] == ["from dashboard import livechart, workers", "workers.warm()",
                          "livechart.preload()"]  # fmt: skip
+
+
+def test_import_crosslink_leaves_scipy_to_the_first_computation():
+    """Issue 25: SciPy's integrate, optimize and special took 0.3-0.4 s of ``import
+    crosslink`` (a command's --help, the server's first page, whose workers compute); the
+    workers' forkserver imports them before the first task instead."""
+    import subprocess
+
+    from dashboard.workers import PRELOAD
+
+    code = ("import sys, crosslink, crosslink.figures, crosslink.report, dashboard.views, "
+            "dashboard.sidebar, dashboard.compute; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'scipy'))")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                         check=True).stdout  # fmt: skip
+    assert out.strip() == "[]"
+    assert {"scipy.integrate", "scipy.optimize", "scipy.stats"} <= set(PRELOAD)

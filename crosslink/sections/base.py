@@ -33,22 +33,12 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any, ClassVar, Protocol
+from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
-if TYPE_CHECKING:
-    # scipy has no annotations; inferred from its code, brentq would take numpy float64
-    # tolerances only and return float | tuple (the tuple for full_output=True).
-    def brentq(
-        f: Callable[[float], float], a: float, b: float, *, xtol: float, rtol: float
-    ) -> float:
-        """scipy.optimize.brentq as called here (full_output=False): the root."""
-        ...
-else:
-    from scipy.optimize import brentq
-
 from ..errors import InvalidParameterError, NoSolutionError, check_choice, check_number
+from ..roots import brentq
 
 __all__ = [
     "IN_PLANE_AXES",
