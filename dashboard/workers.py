@@ -38,9 +38,10 @@ T = TypeVar("T")
 #: Environment variable: number of worker processes (0: compute in the calling thread).
 WORKERS_ENV = "CROSSLINK_WORKERS"
 #: Modules a new worker imports before its first task (the forkserver preloads them once):
-#: the core, and the SciPy it imports only when it first integrates, solves or samples.
-PRELOAD = ["crosslink", "crosslink.propagation", "scipy.integrate", "scipy.optimize",
-           "scipy.stats"]  # fmt: skip
+#: the core, and the SciPy it imports only when it first integrates or solves. Not
+#: scipy.stats (0.3 s more, on the first page's critical path: the forkserver imports while
+#: the page does, on two cores): a worker imports it at its first sampling method.
+PRELOAD = ["crosslink", "crosslink.propagation", "scipy.integrate", "scipy.optimize"]
 
 _lock = threading.Lock()
 _pool: cf.ProcessPoolExecutor | None = None

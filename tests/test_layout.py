@@ -171,4 +171,4 @@ def test_import_crosslink_leaves_scipy_to_the_first_computation():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True).stdout  # fmt: skip
     assert out.strip() == "[]"
-    assert {"scipy.integrate", "scipy.optimize", "scipy.stats"} <= set(PRELOAD)
+    assert {"scipy.integrate", "scipy.optimize"} <= set(PRELOAD)
