@@ -8,6 +8,7 @@ import pytest
 
 import crosslink
 from crosslink.figures import bar_figure, end_effector_figure, unvalidated
+from crosslink.figures.common import new_figure
 from dashboard import charts
 
 
@@ -47,7 +48,7 @@ def test_validation_is_back_on_after_the_block():
     with unvalidated():
         pass
     with pytest.raises(ValueError, match="Invalid property"):
-        end_effector_figure.__globals__["_figure"]({"data": [{"type": "bar", "nonsense": 1}]})
+        new_figure({"data": [{"type": "bar", "nonsense": 1}]})
 
 
 def test_explore_charts_carry_the_template(result):
