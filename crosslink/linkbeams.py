@@ -61,6 +61,7 @@ __all__ = [
     "arm_beam_measures",
     "arm_frequency",
     "cantilever_frequency",
+    "static_tip_shift",
 ]
 
 #: Points of the scan for the frequency determinant's first sign change, on (0, λ₁].
@@ -269,6 +270,64 @@ def _poses(lengths: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return phi, np.vstack([np.zeros(2), np.cumsum(steps, axis=0)])
 
 
+def static_tip_shift(lengths: np.ndarray, q: np.ndarray, line_mass: np.ndarray,
+                     stiffness: np.ndarray, payload_mass: float, gravity: float
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """The tip's static displacement of arms held at poses ``q``, under gravity (0, −g).
+
+    Each link k is a cantilever from its joint bent by its own weight (ρA g cos φ_k across
+    it) and by the weight of what lies beyond it (a tip force M g cos φ_k and a tip moment
+    −g Σ m x̄, x̄ each part's horizontal lever from the link's tip): its tip deflection
+    w_k and slope ψ_k, carried to the arm's tip as w_k n_k + ψ_k ẑ × (p_tip − p_k+1). The
+    links are axially rigid, the payload a point mass at the tip.
+
+    Parameters
+    ----------
+    lengths, q, line_mass, stiffness : numpy.ndarray, shape (N, n)
+        Each arm's link lengths [m], joint angles [rad], ρA [kg/m] and E I in the plane of
+        motion [N·m²], one row per arm (run).
+    payload_mass : float
+        [kg].
+    gravity : float
+        g [m/s²].
+
+    Returns
+    -------
+    displacement : numpy.ndarray, shape (N, 2)
+        The tip's (x, y) displacement [m].
+    deflection, slope : numpy.ndarray, shape (N, n)
+        Each link's own tip deflection across it [m] (positive to its left) and slope
+        [rad] (anticlockwise).
+    """
+    phi = np.cumsum(q, axis=1)
+    e = np.stack([np.cos(phi), np.sin(phi)], axis=-1)  # (N, n, 2): along each link
+    normal = np.stack([-e[..., 1], e[..., 0]], axis=-1)
+    steps = lengths[..., None] * e
+    joints = np.concatenate([np.zeros_like(steps[:, :1]), np.cumsum(steps, axis=1)], axis=1)
+    tip = joints[:, -1]
+    masses = line_mass * lengths
+    centres = joints[:, :-1] + steps / 2
+    n = lengths.shape[1]
+    displacement = np.zeros_like(tip)
+    deflection, slope = np.empty_like(lengths), np.empty_like(lengths)
+    for k in range(n):
+        end = joints[:, k + 1]
+        beyond = masses[:, k + 1:].sum(axis=1) + payload_mass
+        # Σ m x̄ about the link's tip: the later links' centres and the payload at the tip
+        lever = ((masses[:, k + 1:] * (centres[:, k + 1:, 0] - end[:, None, 0])).sum(axis=1)
+                 + payload_mass * (tip[:, 0] - end[:, 0]))  # fmt: skip
+        across = -gravity * normal[:, k, 1]  # gravity's component along n, per unit mass
+        force, tip_moment, q_line = beyond * across, -gravity * lever, line_mass[:, k] * across
+        l, ei = lengths[:, k], stiffness[:, k]
+        w = force * l**3 / (3 * ei) + tip_moment * l**2 / (2 * ei) + q_line * l**4 / (8 * ei)
+        psi = force * l**2 / (2 * ei) + tip_moment * l / ei + q_line * l**3 / (6 * ei)
+        r = tip - end
+        displacement = (displacement + w[:, None] * normal[:, k]
+                        + psi[:, None] * np.column_stack([-r[:, 1], r[:, 0]]))  # fmt: skip
+        deflection[:, k], slope[:, k] = w, psi
+    return displacement, deflection, slope
+
+
 def arm_beam_measures(arm: planar.PlanarArm, motion: JointMotion) -> ArmBeam:
     """Every link of ``arm`` as a beam over ``motion``, and the static tip deflection.
 
@@ -295,36 +354,31 @@ def arm_beam_measures(arm: planar.PlanarArm, motion: JointMotion) -> ArmBeam:
         centre = joints[k] + lengths[k] / 2 * np.array([math.cos(phi[k]), math.sin(phi[k])])
         parts.append((k, link.mass, centre, link.rotary_inertia))
     parts.append((arm.n, arm.payload_mass, tip, 0.0))
-    beams, displacement = [], np.zeros(2)
+    stiffness = np.array([bending_stiffness(link.section, material(link.material).youngs_modulus,
+                                            link.in_plane_axis) for link in arm.links])  # fmt: skip
+    line_mass = np.array([cast(float, link.density) * link.section.area for link in arm.links])
+    shift, deflection, slope = static_tip_shift(
+        lengths[None, :], np.array(motion.targets, dtype=float)[None, :], line_mass[None, :],
+        stiffness[None, :], arm.payload_mass, g)  # fmt: skip
+    beams = []
     for k, link in enumerate(arm.links):
         mat = material(link.material)
         sec, axis = link.section, link.in_plane_axis
-        ei = bending_stiffness(sec, mat.youngs_modulus, axis)
+        ei = float(stiffness[k])
         i_in, i_out = in_plane_moments(sec.properties, axis)
         ei_vib = mat.youngs_modulus * vibration_moment(i_in, i_out, sec.product_moment)
         line = cast(float, link.density) * sec.area
         l = lengths[k]
         e = np.array([math.cos(phi[k]), math.sin(phi[k])])
-        n = np.array([-e[1], e[0]])
         beyond = [(m, c, jc) for i, m, c, jc in parts if i > k]
         mass = sum(m for m, _, _ in beyond)
         offsets = [(m, c - joints[k + 1], jc) for m, c, jc in beyond]
         moment = sum(m * float(r @ e) for m, r, _ in offsets)
         inertia = sum(jc + m * float(r @ r) for m, r, jc in offsets)
         f1 = cantilever_frequency(ei_vib, line, l, mass, moment, inertia)
-        # statics under gravity (0, −g): the load across the link, the body's weight
-        across = -g * n[1]  # the component of gravity along n, per unit mass
-        force = mass * across
-        lever = sum(m * float(r[0]) for m, r, _ in offsets)  # Σ m x̄ about the tip
-        tip_moment = -g * lever
-        q_line = line * across
-        w = force * l**3 / (3 * ei) + tip_moment * l**2 / (2 * ei) + q_line * l**4 / (8 * ei)
-        slope = force * l**2 / (2 * ei) + tip_moment * l / ei + q_line * l**3 / (6 * ei)
-        arm_r = tip - joints[k + 1]
-        displacement = displacement + w * n + slope * np.array([-arm_r[1], arm_r[0]])
         peak = peak_of(torques[:, k])
         stress = peak * sec.extreme_fibre(axis) / i_in
         beams.append(LinkBeam(k + 1, link.mass, ei, peak, stress,
                               mat.yield_strength / stress if stress > 0 else math.inf,
-                              f1, w, slope))  # fmt: skip
-    return ArmBeam(tuple(beams), displacement, arm_frequency(arm, motion.targets))
+                              f1, float(deflection[0, k]), float(slope[0, k])))  # fmt: skip
+    return ArmBeam(tuple(beams), shift[0], arm_frequency(arm, motion.targets))

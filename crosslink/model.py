@@ -29,7 +29,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -41,6 +42,7 @@ from .control import Control, JointMotion, integrate_arm, pd_gains, peak_torques
 from .drawing import Spec, format_spec
 from .dynamics import integrate_batch
 from .errors import InvalidParameterError
+from .linkbeams import static_tip_shift
 from .materials import material
 from .sections import Section, in_plane_moments
 from .study import (
@@ -72,6 +74,7 @@ __all__ = [
     "check_planar",
     "joint_errors",
     "run_parameters",
+    "run_tips",
     "torque_actuation",
     "torque_columns",
 ]
@@ -291,18 +294,27 @@ def arm_corners(arm: planar.PlanarArm, options: StudyOptions,
     return levels, nominal, _values(names, nominal, np.where(levels < 0, low, high))
 
 
-def run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParameters:
-    """Each run's dynamic parameters from its values (rows: runs)."""
-    masses, lengths, inertias = [], [], []
+_LinkColumns = tuple[planar.Link, np.ndarray, tuple[Any, ...], np.ndarray]
+
+
+def _link_columns(arm: planar.PlanarArm, values: np.ndarray) -> Iterator[_LinkColumns]:
+    """Each link, its runs' dimensions (one row per dimension), section properties
+    (:meth:`~crosslink.sections.Section.formula`'s) and lengths [m], from the runs' values.
+    """  # noqa: D205
     col = 0
     n_dims = [len(link.section.dimension_names()) for link in arm.links]
     length_col = sum(n_dims)
     for k, link in enumerate(arm.links):
         dims = values[:, col : col + n_dims[k]].T
         col += n_dims[k]
-        props = link.section.formula(*dims)
+        yield link, dims, link.section.formula(*dims), values[:, length_col + k]
+
+
+def run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParameters:
+    """Each run's dynamic parameters from its values (rows: runs)."""
+    masses, lengths, inertias = [], [], []
+    for link, _, props, l in _link_columns(arm, values):
         i_y, _ = in_plane_moments(props, link.in_plane_axis)
-        l = values[:, length_col + k]
         m = link.density * props[0] * l
         masses.append(m)
         lengths.append(l)
@@ -310,6 +322,29 @@ def run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParam
     columns = (np.column_stack(x) for x in (masses, lengths, inertias))
     # three columns (masses, lengths, inertias): pyright cannot count a generator's items
     return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)  # pyright: ignore[reportCallIssue]
+
+
+def run_tips(arm: planar.PlanarArm, values: np.ndarray, lengths: np.ndarray, q_end: np.ndarray,
+             options: StudyOptions) -> np.ndarray:  # fmt: skip
+    """Each run's tip at its end angles ``q_end`` [rad], shape (N, 2) [m].
+
+    Rigid links, or, with :attr:`StudyOptions.elastic`, each run's links bent by gravity at
+    that pose (:func:`crosslink.linkbeams.static_tip_shift`), from its own dimensions and
+    lengths (``values``, ``lengths`` [m]) and each link's material's E.
+    """
+    tips = planar.tip_position(lengths, q_end)
+    if not options.elastic:
+        return tips
+    line, stiffness = [], []
+    for link, dims, props, _ in _link_columns(arm, values):
+        i_in, i_out = in_plane_moments(props, link.in_plane_axis)
+        i_hw = link.section.offsets(*dims)[1]
+        line.append(link.density * props[0])
+        stiffness.append(material(link.material).youngs_modulus * (i_in * i_out - i_hw**2) / i_out)
+    shift, _, _ = static_tip_shift(lengths, q_end, np.column_stack(line),
+                                   np.column_stack(stiffness), arm.payload_mass,
+                                   arm.gravity)  # fmt: skip
+    return tips + shift
 
 
 def check_planar(arm: object, motion: object, options: object, control: object
@@ -320,7 +355,8 @@ def check_planar(arm: object, motion: object, options: object, control: object
     ------
     InvalidParameterError
         For something that is not an arm, a motion, options or a control, a motion whose
-        joints do not match the arm's, or an elastic end position (an arm's links are rigid).
+        joints do not match the arm's, or a band of Young's modulus (an arm's links have
+        their materials' E).
     """
     opts = StudyOptions() if options is None else options
     ctrl = Control() if control is None else control
@@ -332,11 +368,11 @@ def check_planar(arm: object, motion: object, options: object, control: object
         raise InvalidParameterError("options", opts, "a StudyOptions")
     if not isinstance(ctrl, Control):
         raise InvalidParameterError("control", ctrl, "a Control")
-    if opts.elastic:
+    if opts.tolerances.youngs_modulus is not None:
         raise InvalidParameterError(
-            "elastic", True, "False for an arm (its links are rigid)",
-            "The elastic end position is the one-link study's: run_study, or crosslink study "
-            "without [arm].",
+            "tolerances.youngs_modulus", opts.tolerances.youngs_modulus,
+            "None for an arm (each link's E is its material's)",
+            "A band of E is the one-link study's: run_study, or crosslink study without [arm].",
         )  # fmt: skip
     links = list(enumerate(arm.links, 1))
     opts.tolerances.check_drawing([
@@ -483,8 +519,8 @@ class UncertainArm:
         ------
         InvalidParameterError
             For something that is not an arm, a motion, options or a control, a motion
-            whose joints do not match the arm's, or an elastic end position (the links of
-            an arm are rigid).
+            whose joints do not match the arm's, or a band of Young's modulus (the links of
+            an arm have their materials' E).
         """
         opts, ctrl = check_planar(arm, motion, options, control)
         names = arm_parameter_names(arm, opts)
@@ -589,7 +625,7 @@ class UncertainArm:
                               pd_gains(p_nom, motion, ctrl), peaks,
                               relative=relative)  # fmt: skip
         q_end = q_end + joint_errors(self.names, values, arm.n)  # the joints' true angles
-        return planar.tip_position(params.lengths, q_end), q_end
+        return run_tips(arm, values, params.lengths, q_end, opts), q_end
 
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """Every output (:attr:`outputs`) of runs with these values, shape (N, outputs).

@@ -49,6 +49,7 @@ from .model import (
     check_planar,
     joint_errors,
     run_parameters,
+    run_tips,
     torque_actuation,
     torque_columns,
 )
@@ -304,7 +305,7 @@ def _studies(
         strict=True,
     ):  # fmt: skip
         q_end = q_end + joint_errors(arm_names, values, n)  # the joints' true angles
-        positions = planar.tip_position(params.lengths, q_end)
+        positions = run_tips(arm, values, params.lengths, q_end, opts)
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         measures = ellipse_measures(positions, target, opts.covariance, opts.ellipse_scale)
         validity = UncertainArm.planar(arm, motion, opts, ctrl).validity(levels, positions, q_end)

@@ -251,10 +251,10 @@ def _arm(
     n = int(v[P.LINKS.key])
     if n == 1 and v[P.CONTROL.key] == "open-loop":
         return None
-    if options is not None and options.elastic:
-        errors[P.LINKS.key] = ("**An arm's links are rigid**: the elastic end position is the "
-                               "one-link study's. Turn off the elastic link (Conventions), or "
-                               "go back to one link in open loop.")  # fmt: skip
+    if options is not None and options.tolerances.youngs_modulus is not None:
+        errors[P.YOUNGS_TOL.key] = (f"**{P.YOUNGS_TOL.label} = {v[P.YOUNGS_TOL.key]:g}** — an "
+                                    "arm's links take their materials' E: set 0, or go back "
+                                    "to one link in open loop.")  # fmt: skip
         return None
     others = []
     for k in range(2, n + 1):
@@ -329,6 +329,8 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     left_out: dict[str, str] = {}
     sections = _sections(values, errors, solved, left_out)
     arm = _arm(values, errors, sections, options)
+    if P.YOUNGS_TOL.key in errors:  # a band of E that an arm cannot take (_arm): no study
+        options = None
     if options is not None and options.tolerances.drawing and not _drawing_fits(
             options, sections, arm, values, errors):  # fmt: skip
         options = None

@@ -553,11 +553,20 @@ def test_three_links_and_pd_from_the_url():
     assert any("one-link arm**, driven **PD control**" in m.value for m in one_pd.markdown)
 
 
-def test_an_arm_refuses_the_elastic_link_at_its_input():
-    at = page("explore", {"links": "2", "elastic": "true"}, open_groups=("arm",))
+def test_an_arm_with_elastic_links_is_drawn_and_refuses_a_band_of_e_at_its_input():
+    """An arm's links bend too (each run's static deflection at its end pose); a band of E is
+    the one-link study's, said at the E input."""
+    at = page("explore", {"links": "2", "elastic": "true"})
+    no_trouble(at)
+    assert not at.sidebar.error and charts(at)
+    rigid = page("explore", {"links": "2"})
+    mpd = at.dataframe[0].value["MPD [mm]"].tolist()
+    assert mpd != rigid.dataframe[0].value["MPD [mm]"].tolist()
+    at = page("explore", {"links": "2", "elastic": "true", "E_tol": "5"},
+              open_groups=("tolerances",))  # fmt: skip
     no_trouble(at)
     errors = [e.value for e in at.sidebar.error]
-    assert len(errors) == 1 and "An arm's links are rigid" in errors[0]
+    assert len(errors) == 1 and "take their materials' E" in errors[0]
     assert any("Fix the setting" in i.value for i in at.info)
     assert not charts(at)
 

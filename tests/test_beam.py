@@ -546,15 +546,19 @@ def test_the_command_line_and_design_files_take_an_e_band(capsys, tmp_path):
         read_design("paper_sections = true\ncases = [1]\n[tolerances]\nyoungs_modulus = 0.05\n")
 
 
-def test_an_arm_refuses_the_elastic_end_position():
+def test_an_arm_refuses_a_band_of_young_s_modulus():
+    """An arm's links take their materials' E (its elastic end position is
+    tests/test_linkbeams.py's); a band of E is the one-link study's."""
     from crosslink import multilink, planar
 
     link = planar.Link(crosslink.PAPER_SECTIONS["solid_circle"], 0.5)
     arm = planar.PlanarArm((link, link), payload_mass=5.0, gravity=9.81)
     motion = multilink.JointMotion((0.5, 0.5), 1.0)
-    with pytest.raises(crosslink.InvalidParameterError, match="elastic") as err:
-        multilink.run_arm_study(arm, motion, crosslink.StudyOptions(elastic=True))
-    assert "rigid" in str(err.value)
+    options = crosslink.StudyOptions(elastic=True, tolerances=ONLY_E)
+    with pytest.raises(crosslink.InvalidParameterError,
+                       match=r"tolerances.youngs_modulus = .* is invalid: must be None for an "
+                             r"arm \(each link's E is its material's\)"):  # fmt: skip
+        multilink.run_arm_study(arm, motion, options)
 
 
 # -- an unsymmetric section vibrates in its principal directions ------------------------------

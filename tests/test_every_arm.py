@@ -328,3 +328,24 @@ def test_crosslink_optimise_takes_a_one_link_design_file_s_cases_and_conventions
                  "--out", str(out)]) == 0  # fmt: skip
     frame = pd.read_csv(out)
     assert list(frame["case"]) == ["pick"] and list(frame["family"]) == ["hollow_circle"]
+
+
+def test_an_elastic_arm_s_design_file_gives_its_model_s_mpd(tmp_path):
+    """`elastic = true` in a design file of an arm: each run's links bend (it was refused).
+    The CSV's MPD is the model's, from its corners' tips; under PD the rigid arm holds its
+    angles, so the links' sag is most of the miss."""
+    path = tmp_path / "elastic.toml"
+    path.write_text("[options]\nelastic = true\n" + ONE_ARM)
+    rigid_path = tmp_path / "rigid.toml"
+    rigid_path.write_text(ONE_ARM)
+    out, rigid_out = tmp_path / "elastic.csv", tmp_path / "rigid.csv"
+    assert main(["study", "--design", str(path), "--out", str(out)]) == 0
+    assert main(["study", "--design", str(rigid_path), "--out", str(rigid_out)]) == 0
+    [model] = _arm_models(load_design(str(path)))
+    assert model.options.elastic
+    _, corners = model.corners()
+    tips = model.tips(corners)
+    want = float(np.hypot(*(tips.mean(axis=0) - model.target)))
+    got = pd.read_csv(out)["mpd"].iloc[0]
+    assert got == pytest.approx(want, rel=1e-9)
+    assert got > 100 * pd.read_csv(rigid_out)["mpd"].iloc[0]

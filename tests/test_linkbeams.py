@@ -307,3 +307,88 @@ def test_the_arm_s_frequency_takes_only_its_angles():
         arm_frequency(_two_links(), (1.0,))
     with pytest.raises(InvalidParameterError, match="a PlanarArm"):
         arm_frequency("arm", (1.0,))  # type: ignore[arg-type]
+
+
+# -- the elastic end position of an arm's runs ----------------------------------------------
+def _run_arm(arm, names, row):
+    """The arm one run's values describe: its links' dimensions and lengths."""
+    values = dict(zip(names, row, strict=True))
+    links = []
+    for k, link in enumerate(arm.links, 1):
+        dims = {d: float(values[f"link{k}.{d}"]) for d in link.section.dimension_names()}
+        links.append(dataclasses.replace(link, section=link.section.replace(**dims),
+                                         length=float(values[f"link{k}.length"])))  # fmt: skip
+    return dataclasses.replace(arm, links=tuple(links))
+
+
+def test_each_run_s_elastic_tip_moves_as_the_frame_model_of_its_own_arm_at_its_own_pose():
+    """With StudyOptions.elastic an arm's run ends where its rigid tip is, moved by its links'
+    static deflection at its own end angles, from its own sizes: the frame FE model of that
+    run's arm, to FE_STATIC (corners at ±3σ of 1 % bands, so each run differs)."""
+    from crosslink.control import Control
+    from crosslink.model import UncertainArm, run_tips
+
+    arm = _two_links("aluminium", payload=8.0)
+    wide = crosslink.Tolerances(dimension=crosslink.Band.symmetric(0.01),
+                                length=crosslink.Band.symmetric(0.01))  # fmt: skip
+    options = crosslink.StudyOptions(elastic=True, tolerances=wide)
+    model = UncertainArm.planar(arm, MOTION, options, Control("pd"))
+    _, values = model.corners()
+    rng = np.random.default_rng(7)
+    rows = values[rng.choice(len(values), 4, replace=False)]
+    q = rng.uniform(-1.5, 1.5, (4, 2))  # any poses: the shift takes the run's end angles
+    lengths = rows[:, [model.names.index("link1.length"), model.names.index("link2.length")]]
+    shift = run_tips(arm, rows, lengths, q, options) - planar.tip_position(lengths, q)
+    rigid = run_tips(arm, rows, lengths, q, dataclasses.replace(options, elastic=False))
+    assert np.array_equal(rigid, planar.tip_position(lengths, q))
+    for row, pose, got in zip(rows, q, shift, strict=True):
+        own = _run_arm(arm, model.names, row)
+        K, _, F, tip = frame_model(_frame_links(own), pose, own.payload_mass, own.gravity)
+        want = _static_tip(K, F, tip)
+        assert got == pytest.approx(want, rel=FE_STATIC, abs=FE_STATIC * np.hypot(*want))
+
+
+def test_a_one_link_arm_s_elastic_shift_is_the_paper_arm_s():
+    """The same link through the two doors (the arm's statics, the one-link closed form
+    :func:`crosslink.study.elastic_shift`), at the same runs and angles."""
+    from crosslink.model import run_tips
+    from crosslink.study import elastic_shift, parameter_names
+
+    sec = crosslink.PAPER_SECTIONS["hollow_trapezoid"]
+    case = crosslink.PAPER_CASES[3]
+    options = crosslink.StudyOptions(elastic=True, material="aluminium", density=2700.0,
+                                     link_length=0.8)  # fmt: skip
+    arm = planar.PlanarArm((planar.Link(sec, 0.8, "aluminium", 2700.0),), case.payload_mass,
+                           case.gravity)  # fmt: skip
+    rng = np.random.default_rng(3)
+    dims = np.array(list(sec.dimensions.values()))
+    runs = np.column_stack([dims * (1 + 0.02 * rng.standard_normal((6, len(dims)))),
+                            0.8 * (1 + 0.02 * rng.standard_normal(6))])  # fmt: skip
+    angles = rng.uniform(-1.5, 1.5, 6)
+    got = (run_tips(arm, runs, runs[:, -1:], angles[:, None], options)
+           - planar.tip_position(runs[:, -1:], angles[:, None]))  # fmt: skip
+    paper = np.column_stack([runs, np.zeros(6)])  # the torque error's column
+    assert len(parameter_names(sec, options.tolerances)) == paper.shape[1]
+    want = elastic_shift(sec, case, paper, angles, options)
+    assert got == pytest.approx(want, rel=CLOSED, abs=CLOSED * np.abs(want).max())
+
+
+def test_an_elastic_arm_study_ends_where_its_model_says_and_bends_with_gravity():
+    from crosslink.model import UncertainArm
+    from crosslink.multilink import run_arm_study
+
+    arm = _two_links("steel")
+    options = crosslink.StudyOptions(elastic=True)
+    study = run_arm_study(arm, MOTION, options)
+    model = UncertainArm.planar(arm, MOTION, options)
+    assert np.allclose(study.end_positions, model.tips(study.parameter_values), rtol=0,
+                       atol=1e-12)  # the study's batch and the model's: one solver's rounding
+    rigid = run_arm_study(arm, MOTION, crosslink.StudyOptions())
+    sag = (study.end_positions - rigid.end_positions).mean(axis=0)
+    nominal = arm_beam_measures(arm, MOTION).displacement
+    assert sag == pytest.approx(nominal, rel=0.05)  # the runs' mean shift: the nominal's
+    assert nominal[1] < 0  # towards the ground
+    weightless = dataclasses.replace(arm, gravity=0.0)
+    values = study.parameter_values[:8]
+    flat = UncertainArm.planar(weightless, MOTION, options).tips(values)
+    assert np.array_equal(flat, UncertainArm.planar(weightless, MOTION).tips(values))

@@ -157,6 +157,9 @@ def test_bad_input_is_named(call, expected):
 # -- the other propagation methods ---------------------------------------------------------
 TWO = arm_of("hollow_rectangle", "i_beam")
 MOTION = ml.JointMotion((1.0, 0.5), 0.5)
+#: A band of Young's modulus: the one-link study's (an arm's links have their materials' E).
+E_BAND = crosslink.StudyOptions(
+    elastic=True, tolerances=crosslink.Tolerances(youngs_modulus=crosslink.Band.symmetric(0.05)))
 
 
 def test_the_methods_agree_on_a_nearly_linear_arm():
@@ -193,8 +196,7 @@ def test_the_sobol_error_is_the_spread_of_its_scramblings():
         ({"method": "monte-carlo", "samples": 1}, "samples = 1 is invalid: must be an integer"),
         ({"method": "sobol", "samples": 100}, "samples = 100 is invalid: must be a multiple of 8"),
         ({"method": "monte-carlo", "seed": -1}, "seed = -1 is invalid"),
-        ({"method": "unscented", "options": crosslink.StudyOptions(elastic=True)},
-         "elastic = True is invalid"),
+        ({"method": "unscented", "options": E_BAND}, "tolerances.youngs_modulus = "),
         ({"method": "monte-carlo", "options": crosslink.StudyOptions(
             tolerances=crosslink.Tolerances(length=crosslink.Band(-0.9, 0.9), sigma_level=0.5,
                                             worst_case_level=0.5))},
@@ -240,8 +242,8 @@ def test_a_comparison_is_each_arm_alone_in_one_batch(control, torque_error):
 def test_a_comparison_names_a_bad_section():
     with pytest.raises(crosslink.InvalidParameterError, match=r"sections\['x'\]"):
         ml.compare_link_sections(TWO, 1, {"x": 3}, MOTION)
-    with pytest.raises(crosslink.InvalidParameterError, match="elastic"):
-        ml.compare_link_sections(TWO, 1, COMPARED, MOTION, crosslink.StudyOptions(elastic=True))
+    with pytest.raises(crosslink.InvalidParameterError, match=r"tolerances\.youngs_modulus"):
+        ml.compare_link_sections(TWO, 1, COMPARED, MOTION, E_BAND)
 
 
 @pytest.mark.parametrize(
@@ -271,7 +273,7 @@ def test_the_papers_arm_has_a_history_too():
     ("kwargs", "expected"),
     [({"n_points": 1}, "n_points = 1 is invalid"), ({"n_points": True}, "n_points = True"),
      ({"motion": ml.JointMotion((1.0,), 0.5)}, "motion = "),
-     ({"options": crosslink.StudyOptions(elastic=True)}, "elastic = True is invalid")],
+     ({"options": E_BAND}, "tolerances.youngs_modulus = ")],
 )  # fmt: skip
 def test_a_history_refuses_bad_input(kwargs, expected):
     args = {"arm": TWO, "motion": MOTION, **kwargs}
