@@ -1,10 +1,13 @@
 """crosslink's dashboard: the Overview page and the navigation (run: streamlit run app.py)."""
 
-# First, the worker pool starts in the background (dashboard.workers imports only the standard
-# library): its processes import the core on the other core while this script imports the rest;
-# and the browser starts loading plotly.js (dashboard.livechart imports only Streamlit).
-from dashboard import livechart, workers
+# First, out of Streamlit's legacy mode (a fresh server's first run reruns here, before the
+# pool starts: see dashboard/legacy.py); then the worker pool starts in the background
+# (dashboard.workers imports only the standard library): its processes import the core on the
+# other core while this script imports the rest; and the browser starts loading plotly.js
+# (dashboard.livechart imports only Streamlit).
+from dashboard import legacy, livechart, workers
 
+legacy.leave()
 workers.warm()
 livechart.preload()
 
@@ -21,7 +24,7 @@ from crosslink.export import study_csv
 from crosslink.figures import case_bars_figure, sections_figure
 from crosslink.paper import check_findings
 from crosslink.verdict import candidates_of_study, verdict
-from dashboard import compute, legacy, sidebar, style, views
+from dashboard import compute, sidebar, style, views
 
 # The icon is a file served by this server: a ":material/…:" icon would make every browser
 # fetch it from fonts.gstatic.com (a request off the machine, and none on a closed network).
@@ -190,5 +193,4 @@ pages = [
         url_path="methods",
     ),
 ]
-legacy.leave()  # see dashboard/legacy.py
 st.navigation(pages).run()

@@ -89,6 +89,9 @@ _MET = 1e-6
 _SCALE_STEPS = 8
 #: The forward-difference step of an MPD allocation's gradient, in log t: SLSQP's default.
 _FD_STEP = float(np.sqrt(np.finfo(float).eps))
+#: The most runs of one batched gradient (the point and its neighbours): the largest single
+#: evaluation's, 2^16 corners, so its time limit and memory stay what they were.
+_GRADIENT_RUNS = 2**16
 
 
 def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> float:
@@ -1084,7 +1087,11 @@ def allocate_mpd(
         at = margins(np.exp(points))
         return (at[1:] - at[0]) / step
 
-    res = _minimise_cost(model, c, reference, x0, bounds, margin, margin_gradient)
+    # one batch a gradient while it is no larger than the largest single evaluation (2^16
+    # corners at the worst-case cap); beyond, SLSQP's own differences, one batch each
+    batched = (len(names) + 1) * len(levels) <= _GRADIENT_RUNS
+    res = _minimise_cost(model, c, reference, x0, bounds, margin,
+                         margin_gradient if batched else None)  # fmt: skip
     t = np.exp(np.clip(res.x, *bounds[0]))
     report(1)
     scale = 1.0

@@ -221,14 +221,16 @@ def _options_parser() -> _Parser:
         "--youngs-tol",
         type=_finite,
         metavar="FRAC",
-        help="Young's modulus E: symmetric band ±FRAC (default none: E certain; needs --elastic)",
+        help="Young's modulus E: symmetric band ±FRAC (default none: E certain; needs --elastic; "
+        "one link only: an arm's links take their materials' E)",
     )
     g.add_argument(
         "--youngs-band",
         type=_finite,
         nargs=2,
         metavar=("LOWER", "UPPER"),
-        help="Young's modulus E: asymmetric band as two signed fractions (needs --elastic)",
+        help="Young's modulus E: asymmetric band as two signed fractions (needs --elastic; one "
+        "link only)",
     )
     g.add_argument(
         "--tol",
@@ -287,8 +289,9 @@ def _options_parser() -> _Parser:
     g.add_argument(
         "--elastic",
         action="store_true",
-        help="add each run's static tip deflection (its own link, under gravity and the payload "
-        "at rest at the end) to its end position (default: rigid, as the paper)",
+        help="add each run's static tip deflection (its own link's, or an arm's every link's, "
+        "under gravity and the payload at rest at the end) to its end position (default: "
+        "rigid, as the paper)",
     )
     g.add_argument(
         "--include-length",

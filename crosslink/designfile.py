@@ -50,7 +50,7 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     dimension = [-0.001, 0.001]
     length = [-0.001, 0.001]
     torque = [-0.002, 0.002]
-    # youngs_modulus = [-0.05, 0.05]  E uncertain (default certain; needs options.elastic)
+    # youngs_modulus = [-0.05, 0.05]  E uncertain (default certain; needs options.elastic; one link)
     sigma_level = 3.0
     worst_case_level = 3.0
 

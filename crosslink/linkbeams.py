@@ -308,8 +308,9 @@ def static_tip_shift(lengths: np.ndarray, q: np.ndarray, line_mass: np.ndarray,
     masses = line_mass * lengths
     centres = joints[:, :-1] + steps / 2
     n = lengths.shape[1]
-    displacement = np.zeros_like(tip)
-    deflection, slope = np.empty_like(lengths), np.empty_like(lengths)
+    kind = np.result_type(lengths, q, line_mass, stiffness)  # complex under a complex step
+    displacement = np.zeros(tip.shape, dtype=kind)
+    deflection, slope = np.empty(lengths.shape, dtype=kind), np.empty(lengths.shape, dtype=kind)
     for k in range(n):
         end = joints[:, k + 1]
         beyond = masses[:, k + 1:].sum(axis=1) + payload_mass

@@ -110,7 +110,8 @@ class StudyOptions:
         Add to every run's end position the quasi-static tip deflection of its own
         (perturbed) link under gravity and the payload at the end of the motion, where the
         arm is at rest (default False: the paper's rigid link). See
-        :func:`crosslink.beam.gravity_sag`; E is the material's.
+        :func:`crosslink.beam.gravity_sag`; E is the material's. For a planar arm, every
+        link's (:func:`crosslink.linkbeams.static_tip_shift`), E each link's material's.
     material : str or Material
         The link's material for its beam measures: Young's modulus and yield strength
         (default "steel"; see :mod:`crosslink.materials`). The density of the study is

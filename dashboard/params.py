@@ -597,7 +597,8 @@ ELASTIC = Flag(
     "Elastic link: end points include its static deflection",
     False,
     help="Off (the paper): a rigid link. On: every run's end point also sags by its own "
-    "link's quasi-static deflection under gravity and the payload (Euler–Bernoulli).",
+    "link's (an arm's: every link's) quasi-static deflection under gravity and the payload "
+    "(Euler–Bernoulli).",
 )
 
 #: Every setting by its URL key, in the order the sidebar shows them.

@@ -147,12 +147,15 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
         where = {"link_length": P.LINK_LENGTH, "tolerances.youngs_modulus": P.YOUNGS_TOL}.get(
             err.parameter, P.WORST_CASE_LEVEL
         )
+        arm = int(v[P.LINKS.key]) > 1 or v[P.CONTROL.key] != "open-loop"
         errors[where.key] = (
-            f"**{where.label} = {v[where.key]:g}** — E moves the end point only through the "
-            "link's deflection: turn on the elastic link under Conventions, or set 0."
+            (f"**{where.label} = {v[where.key]:g}** — an arm's links take their materials' E:"
+             " set 0, or go back to one link in open loop." if arm else
+             f"**{where.label} = {v[where.key]:g}** — E moves the end point only through the "
+             "link's deflection: turn on the elastic link under Conventions, or set 0.")
             if where is P.YOUNGS_TOL
             else _message(where, v[where.key], err)
-        )
+        )  # fmt: skip
         return None
 
 

@@ -25,6 +25,7 @@ import concurrent.futures as cf
 import contextlib
 import multiprocessing
 import multiprocessing.connection
+import multiprocessing.forkserver
 import os
 import sys
 import threading
@@ -45,8 +46,9 @@ PRELOAD = ["crosslink", "crosslink.propagation", "scipy.integrate", "scipy.optim
 
 _lock = threading.Lock()
 _pool: cf.ProcessPoolExecutor | None = None
-#: How long each worker's first task keeps it busy [s], so that each submit at the pool's
-#: start finds no idle worker and starts one: the next submit follows within microseconds.
+#: How long each worker's first task keeps it busy [s], per worker of the pool, so that each
+#: submit at the pool's start finds no idle worker and starts one (a fork from the running
+#: forkserver takes milliseconds); checked, and tried once more ten times longer.
 _BARRIER = 0.05
 
 
@@ -71,11 +73,12 @@ def stand_in_main() -> Iterator[None]:
     """
     with _main_lock:
         main = sys.modules["__main__"]
-        sys.modules["__main__"] = types.ModuleType("__main__")
+        stand_in = sys.modules["__main__"] = types.ModuleType("__main__")
         try:
             yield
         finally:
-            sys.modules["__main__"] = main
+            if sys.modules["__main__"] is stand_in:  # not a newer run's, set meanwhile
+                sys.modules["__main__"] = main
 
 
 def worker_count() -> int:
@@ -138,11 +141,18 @@ def _start(n: int) -> cf.ProcessPoolExecutor:
     """
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(PRELOAD)
-    pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context, initializer=lifeline)
-    with stand_in_main():
-        started = [pool.submit(time.sleep, _BARRIER) for _ in range(n)]
-    cf.wait(started)
-    return pool
+    # the forkserver's imports (about a second) before the stand-in, so that only the forks
+    # themselves (milliseconds) happen while __main__ is swapped; it never imports __main__
+    multiprocessing.forkserver.ensure_running()
+    for barrier in (_BARRIER * n, 10 * _BARRIER * n):
+        pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=context, initializer=lifeline)
+        with stand_in_main():
+            started = [pool.submit(time.sleep, barrier) for _ in range(n)]
+        cf.wait(started)
+        if len(pool._processes) == n:  # every worker started here, none left to start later
+            return pool
+        pool.shutdown(wait=True)  # a worker was idle before the last submit: a longer barrier
+    raise RuntimeError(f"the server could not start its {n} worker processes")
 
 
 def _get_pool() -> cf.ProcessPoolExecutor:

@@ -152,9 +152,11 @@ def test_every_page_leaves_the_legacy_mode_before_anything_else(page):
 
 
 def test_app_starts_the_pool_and_plotly_before_its_imports():
+    """And after it leaves the legacy mode: a rerun while the pool starts its workers would
+    put app.py in place of the stand-in ``__main__`` they are started with."""
     first = _first_statements(ROOT / "app.py")
-    assert first[:3] == ["from dashboard import livechart, workers", "workers.warm()",
-                         "livechart.preload()"]  # fmt: skip
+    assert first[:4] == ["from dashboard import legacy, livechart, workers", "legacy.leave()",
+                         "workers.warm()", "livechart.preload()"]  # fmt: skip
 
 
 def test_import_crosslink_leaves_scipy_to_the_first_computation():

@@ -392,3 +392,20 @@ def test_an_elastic_arm_study_ends_where_its_model_says_and_bends_with_gravity()
     values = study.parameter_values[:8]
     flat = UncertainArm.planar(weightless, MOTION, options).tips(values)
     assert np.array_equal(flat, UncertainArm.planar(weightless, MOTION).tips(values))
+
+
+def test_an_elastic_arm_s_complex_step_jacobian_is_its_central_difference():
+    """The allocation's linear model takes the tip's Jacobian by the complex step, which must
+    pass through the links' bending too."""
+    from crosslink.model import UncertainArm
+
+    arm = UncertainArm.planar(_two_links("aluminium"), MOTION, crosslink.StudyOptions(elastic=True))
+    mean, sigma = arm.distribution()
+    jac = arm.jacobian(mean)
+    rigid = UncertainArm.planar(_two_links("aluminium"), MOTION).jacobian(mean)
+    assert not np.allclose(jac, rigid, rtol=1e-3)  # the bending is in it
+    for i in (0, 4, 5):  # a dimension of each link and a length
+        h = np.zeros_like(mean)
+        h[i] = 1e-4 * sigma[i] * 1e3
+        central = (arm.tips((mean + h)[None, :]) - arm.tips((mean - h)[None, :]))[0] / (2 * h[i])
+        assert jac[:, i] == pytest.approx(central, rel=1e-5, abs=1e-9 * np.abs(jac).max())

@@ -180,13 +180,19 @@ def test_warm_starts_every_worker_in_the_background(page_script):
 
 def test_warm_without_workers_or_with_a_bad_count_starts_nothing(monkeypatch):
     workers.shutdown()
+    started, real = [], threading.Thread
+    monkeypatch.setattr(workers.threading, "Thread",
+                        lambda *a, **k: started.append(k) or real(*a, **k))  # fmt: skip
     for raw in ("0", "many"):
         monkeypatch.setenv(workers.WORKERS_ENV, raw)
         workers.warm()  # a bad count is said where the page first computes, not here
-        time.sleep(0.2)
-        assert workers._pool is None
+        assert started == [] and workers._pool is None
     with pytest.raises(ValueError, match=f"{workers.WORKERS_ENV} = 'many' is invalid"):
         workers.run(os.getpid)
+    monkeypatch.setenv(workers.WORKERS_ENV, "1")
+    monkeypatch.setattr(workers, "_get_pool", lambda: None)
+    workers.warm()  # the check can fail: with a worker, warm() starts its thread
+    assert [k["name"] for k in started] == ["crosslink-warm-workers"]
 
 
 def test_warm_returns_while_the_pool_is_still_starting(monkeypatch):
