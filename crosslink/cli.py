@@ -81,7 +81,7 @@ from .propagation import (
     fraction_inside,
     normalise_seed,
     probability_within,
-    propagate,
+    propagate_model,
 )
 from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
 from .study import StudyOptions, StudyResult, check_drawing, run_study
@@ -520,7 +520,7 @@ _DESIGNED = ("sections", "cases", "dim", "equal_area", "motion_time", "payload",
              "dim_band", "length_tol", "length_band", "torque_tol", "torque_band",
              "sigma_level", "worst_case_level", "torque_error", "covariance", "ellipse_scale",
              "include_length", "elastic", "solver", "rtol", "atol", "time_limit", "max_steps",
-             "method", "youngs_tol", "youngs_band", "tol", "joint_offset", "encoder_counts",
+             "youngs_tol", "youngs_band", "tol", "joint_offset", "encoder_counts",
              "backlash")  # fmt: skip
 
 
@@ -978,31 +978,36 @@ def _row_seed(seed: int | None, *names: str) -> np.random.Generator | None:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(key,)))
 
 
-def _methods_table(args: argparse.Namespace) -> pd.DataFrame:
-    """One row per section × case × method (``study --method ...``)."""
-    sections, cases, options = _sections(args), _cases(args), _study_options(args)
-    check_drawing(options, sections.values())  # each key names a parameter of some section
+def _methods_table(args: argparse.Namespace, models: Sequence[UncertainArm]) -> pd.DataFrame:
+    """One row per arm (a section × case for the paper's) × method (``study --method ...``)."""
     _named(normalise_seed, {"seed": "--seed"}, args.seed)  # validate it once
     rows = []
-    for case_name, case in cases.items():
-        for name, section in sections.items():
-            results = [propagate(section, case, method, args.samples,
-                                 _row_seed(args.seed, name, case_name, method), options,
-                                 name=name, case_name=case_name)
-                       for method in args.method]  # fmt: skip
-            worst = next((r for r in results if r.method == "worst-case"), None)
-            for r in results:
-                row = r.row()
-                sampled = r.mpp_std_error is not None
-                points = cast(np.ndarray, r.points)  # not None when sampled (None: "linear")
-                row["inside_worst_case"] = (fraction_inside(points, worst.measures)
-                                            if sampled and worst is not None else None)  # fmt: skip
-                if args.epsilon is not None:
-                    p, lo, hi = (probability_within(points, r.measures.target, args.epsilon)
-                                 if sampled else (None, None, None))  # fmt: skip
-                    row.update(p_within=p, p_within_low=lo, p_within_high=hi)
-                rows.append(row)
+    for model in models:
+        results = [_named(propagate_model, {"samples": "--samples"}, model, method,
+                          args.samples, _row_seed(args.seed, model.name, model.case_name, method))
+                   for method in args.method]  # fmt: skip
+        worst = next((r for r in results if r.method == "worst-case"), None)
+        for r in results:
+            row = r.row()
+            sampled = r.mpp_std_error is not None
+            points = cast(np.ndarray, r.points)  # not None when sampled (None: "linear")
+            row["inside_worst_case"] = (fraction_inside(points, worst.measures)
+                                        if sampled and worst is not None else None)  # fmt: skip
+            if args.epsilon is not None:
+                p, lo, hi = (probability_within(points, r.measures.target, args.epsilon)
+                             if sampled else (None, None, None))  # fmt: skip
+                row.update(p_within=p, p_within_low=lo, p_within_high=hi)
+            rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _report_methods(args: argparse.Namespace, models: Sequence[UncertainArm]) -> int:
+    """``study --method ...``: the methods table of these arms, printed and written."""
+    frame = _methods_table(args, models)
+    if args.out != "-":
+        _print_methods(frame)
+    _write(frame, args.out)
+    return _flushed(args)
 
 
 def _print_methods(frame: pd.DataFrame) -> None:
@@ -1062,10 +1067,14 @@ def _main(argv: Sequence[str] | None) -> int:
                     "--area", args.area, "left out with --design",
                     "A [sections.NAME] table gives its own equal_area and area (see "
                     "examples/).")  # fmt: skip
+            if args.method and args.command != "study":
+                raise InvalidParameterError("--method", args.method, "used with `study` only")
             design = load_design(args.design)
             if design.arm is not None:
                 return _report_arm(args, design)
             models = _link_models(design.sections, design.cases, design.options)
+            if args.method:
+                return _report_methods(args, models)
             if args.command == "sobol":
                 return _report_sobol(args, models)
             if args.command == "allocate":
@@ -1094,11 +1103,8 @@ def _main(argv: Sequence[str] | None) -> int:
         if args.method:
             if args.command != "study":
                 raise InvalidParameterError("--method", args.method, "used with `study` only")
-            frame = _methods_table(args)
-            if args.out != "-":
-                _print_methods(frame)
-            _write(frame, args.out)
-            return 0
+            return _report_methods(args, _link_models(_sections(args), _cases(args),
+                                                      _study_options(args)))  # fmt: skip
         result = run_study(_sections(args), _cases(args), _study_options(args))
         return _report(args, result)
     except CrosslinkError as err:
@@ -1140,6 +1146,8 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         return _report_sobol(args, _arm_models(design))
     if args.command == "allocate":
         return _report_allocate(args, _arm_models(design), design.cost)
+    if args.method:  # `study` alone takes --method (checked above)
+        return _report_methods(args, _arm_models(design))
     if args.command == "answer":
         models = _arm_models(design)
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Iterator, Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -45,6 +45,7 @@ from .errors import InvalidParameterError
 from .linkbeams import static_tip_shift
 from .materials import material
 from .sections import Section, in_plane_moments
+from .sensitivity import Sensitivity, inertia_sensitivity
 from .study import (
     LENGTH,
     TORQUE,
@@ -73,6 +74,7 @@ __all__ = [
     "check_bands",
     "check_planar",
     "joint_errors",
+    "link_sensitivity",
     "run_parameters",
     "run_tips",
     "torque_actuation",
@@ -429,6 +431,9 @@ class UncertainArm:
         The links' nominal total length [m] (the scale of the validity test's noise).
     unstable : bool
         Whether the arm is driven open loop under gravity (which amplifies small errors).
+    compared_link : int
+        The link whose section a comparison varies, 1-based (what a result is coloured
+        and named by; default 1).
     """
 
     name: str
@@ -447,6 +452,7 @@ class UncertainArm:
     arm: planar.PlanarArm | None = dataclasses.field(default=None, repr=False)
     motion: JointMotion | None = dataclasses.field(default=None, repr=False)
     control: Control | None = dataclasses.field(default=None, repr=False)
+    compared_link: int = 1
 
     # -- the two doors ------------------------------------------------------------------------
     @classmethod
@@ -499,6 +505,7 @@ class UncertainArm:
         control: Control | None = None,
         name: str = "",
         case_name: str = "",
+        compared_link: int = 1,
     ) -> UncertainArm:
         """Any planar arm of one to three links, open loop or under joint PD.
 
@@ -514,15 +521,22 @@ class UncertainArm:
             Default open loop (the paper's drive).
         name, case_name : str
             Identifiers in tables (default the links' families joined by "+", and "").
+        compared_link : int
+            The link whose section names and colours the arm in a comparison (1-based,
+            default 1).
 
         Raises
         ------
         InvalidParameterError
             For something that is not an arm, a motion, options or a control, a motion
-            whose joints do not match the arm's, or a band of Young's modulus (the links of
-            an arm have their materials' E).
+            whose joints do not match the arm's, a band of Young's modulus (the links of
+            an arm have their materials' E), or a compared link not in 1 to n.
         """
         opts, ctrl = check_planar(arm, motion, options, control)
+        if (isinstance(compared_link, bool) or not isinstance(compared_link, int)
+                or not 1 <= compared_link <= arm.n):  # fmt: skip
+            raise InvalidParameterError("compared_link", compared_link,
+                                        f"a link number from 1 to {arm.n}")  # fmt: skip
         names = arm_parameter_names(arm, opts)
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         return cls(
@@ -533,10 +547,36 @@ class UncertainArm:
             target=np.asarray(target, dtype=float), options=opts, outputs=PLANAR_OUTPUTS,
             reach=float(sum(link.length for link in arm.links)),
             unstable=ctrl.kind == "open-loop" and arm.gravity > 0,
-            arm=arm, motion=motion, control=ctrl,
+            arm=arm, motion=motion, control=ctrl, compared_link=compared_link,
         )  # fmt: skip
 
     # -- what every method asks of it ----------------------------------------------------------
+    @property
+    def section(self) -> Section:
+        """The compared link's section (the paper's arm's one section)."""
+        if self.runs is not None:
+            return self.runs.section
+        return self._planar()[0].links[self.compared_link - 1].section
+
+    @property
+    def n_links(self) -> int:
+        """How many links the arm has."""
+        return 1 if self.runs is not None else self._planar()[0].n
+
+    def sensitivities(self) -> tuple[Sensitivity, ...]:
+        """The paper's inertia sensitivity (TI, K, c_i, L) of each link, base first.
+
+        The paper's arm's under the study's conventions (link length, density, orientation,
+        the payload); an arm's by :func:`link_sensitivity`. With the length's coefficient
+        where the options include it (``include_length_sensitivity``).
+        """
+        o = self.options
+        if self.runs is not None:
+            return (inertia_sensitivity(self.runs.section, o.link_length, o.density,
+                                        self.runs.case.payload_mass, o.in_plane_axis,
+                                        o.include_length_sensitivity),)  # fmt: skip
+        return link_sensitivity(self._planar()[0], o.include_length_sensitivity)
+
     @property
     def uniforms(self) -> np.ndarray:
         """:attr:`uniform`, all False when not given."""
@@ -712,3 +752,33 @@ class UncertainArm:
     def corner_count(self) -> int:
         """Runs of the worst-case design (2^p)."""
         return 2 ** len(self.names)
+
+
+def link_sensitivity(
+    arm: planar.PlanarArm, include_length: bool = False
+) -> tuple[Sensitivity, ...]:
+    """The paper's inertia sensitivity (TI, K, c_i, L) of each link, base first.
+
+    Each link's own pseudo-inertia matrix (the paper's Eq. 2-3, with its own length, density
+    and orientation); the payload, a point mass at the last link's tip, counts in the last
+    link's J₄₄, as the one-link study counts it, and in no other link's.
+
+    Raises
+    ------
+    InvalidParameterError
+        For something that is not a :class:`~crosslink.planar.PlanarArm`.
+    """
+    if not isinstance(arm, planar.PlanarArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    last = arm.n
+    return tuple(
+        inertia_sensitivity(
+            link.section,
+            link.length,
+            cast(float, link.density),  # a Link resolves its material's density
+            arm.payload_mass if k == last else 0.0,
+            link.in_plane_axis,
+            include_length,
+        )
+        for k, link in enumerate(arm.links, 1)
+    )

@@ -39,15 +39,16 @@ from .control import (
     integrate_arm,
     pd_gains,
 )
-from .errors import InvalidParameterError, check_choice
+from .errors import InvalidParameterError
 from .linkbeams import arm_beam_measures
-from .metrics import EllipseMeasures, ellipse_from_moments, ellipse_measures, measure_columns
+from .metrics import EllipseMeasures, ellipse_measures, measure_columns
 from .model import (
     UncertainArm,
     arm_corners,
     arm_parameter_names,
     check_planar,
     joint_errors,
+    link_sensitivity,
     run_parameters,
     run_tips,
     torque_actuation,
@@ -55,24 +56,18 @@ from .model import (
 )
 from .propagation import (
     METHODS,
+    MethodResult,
     UnscentedParameters,
-    check_samples,
-    noise_warning,
-    normalise_seed,
-    sample_error,
-    standard_draws,
-    unscented_design,
-    weighted_moments,
+    check_propagation,
+    propagate_model,
 )
 from .sections import Section
-from .sensitivity import Sensitivity, inertia_sensitivity
 from .study import StudyOptions, Validity, run_study
 
 __all__ = [
     "CONTROL_KINDS",
     "METHODS",
     "ArmHistory",
-    "ArmMethodResult",
     "ArmResult",
     "Control",
     "JointMotion",
@@ -449,31 +444,6 @@ def compare_link_sections(
             for name, r in zip(sections, studies, strict=True)}  # fmt: skip
 
 
-def link_sensitivity(
-    arm: planar.PlanarArm, include_length: bool = False
-) -> tuple[Sensitivity, ...]:
-    """The paper's inertia sensitivity (TI, K, c_i, L) of each link, base first.
-
-    Each link's own pseudo-inertia matrix (the paper's Eq. 2-3, with its own length, density
-    and orientation); the payload, a point mass at the last link's tip, counts in the last
-    link's J₄₄, as the one-link study counts it, and in no other link's.
-    """
-    if not isinstance(arm, planar.PlanarArm):
-        raise InvalidParameterError("arm", arm, "a PlanarArm")
-    last = arm.n
-    return tuple(
-        inertia_sensitivity(
-            link.section,
-            link.length,
-            cast(float, link.density),
-            arm.payload_mass if k == last else 0.0,
-            link.in_plane_axis,
-            include_length,
-        )
-        for k, link in enumerate(arm.links, 1)
-    )
-
-
 def arm_sensitivity_table(arms: dict[str, planar.PlanarArm], include_length: bool = False
                           ) -> pd.DataFrame:  # fmt: skip
     """One row per arm and link: TI, K, Σ eigenvalues, each c_i and L (:func:`link_sensitivity`).
@@ -533,52 +503,6 @@ def arm_table(results: dict[str, ArmResult]) -> pd.DataFrame:
 
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
-class ArmMethodResult:
-    """What one propagation method says about one arm and motion.
-
-    Attributes
-    ----------
-    method : str
-    measures : EllipseMeasures
-        Of the tip (from the propagated moments for "unscented" and "linear").
-    mpp_std_error : float or None
-        Standard error of the MPP [m]: √(trace C / N) for Monte Carlo; for Sobol', from
-        the spread of :data:`~crosslink.propagation.SOBOL_REPLICATES` scrambled replicates
-        (randomised quasi-Monte Carlo), which the plain bound overstates by far.
-    n_runs : int
-        Forward-dynamics runs.
-    seconds : float
-    points : numpy.ndarray or None
-        The runs' tips [m], shape (n_runs, 2) (None for "linear").
-    validity : Validity or None
-    warning : str
-    """
-
-    method: str
-    measures: EllipseMeasures
-    mpp_std_error: float | None
-    n_runs: int
-    seconds: float
-    points: np.ndarray | None
-    validity: Validity | None
-    warning: str
-
-    def row(self) -> dict[str, Any]:
-        """One table row: method, runs, the tip's measures, the MPP's error, time, warning."""
-        v = self.validity
-        return {
-            "method": self.method,
-            "n_runs": self.n_runs,
-            **measure_columns(self.measures),
-            "mpp_std_error": self.mpp_std_error,
-            "end_angle_spread": None if v is None else v.end_angle_spread,
-            "nonlinearity": None if v is None else v.nonlinearity,
-            "seconds": self.seconds,
-            "warning": self.warning,
-        }
-
-
 def propagate_arm(
     arm: planar.PlanarArm,
     motion: JointMotion,
@@ -587,12 +511,14 @@ def propagate_arm(
     seed: int | np.random.Generator | None = None,
     options: StudyOptions | None = None,
     control: Control | None = None,
-) -> ArmMethodResult:
+) -> MethodResult:
     """Propagate an arm's tolerances with one method (:mod:`crosslink.propagation`'s).
 
     Every parameter is normal, its mean at the centre of its band and σ = half-width /
     ``sigma_level`` (a joint's encoder and backlash errors uniform on their bands, as
-    :mod:`crosslink.propagation` states). "worst-case" is :func:`run_arm_study`;
+    :mod:`crosslink.propagation` states), through
+    :func:`~crosslink.propagation.propagate_model`, every arm's one path. "worst-case" runs
+    :func:`run_arm_study`'s corners;
     "monte-carlo" N normal samples;
     "sobol" N scrambled Sobol' points through the normal quantile, as
     :data:`~crosslink.propagation.SOBOL_REPLICATES` scramblings (N a multiple of it, a power of two
@@ -605,45 +531,6 @@ def propagate_arm(
         For an unknown method, a bad sample count or seed, or bands so wide that a sample
         is not physical; and as :func:`run_arm_study`.
     """
-    check_choice("method", method, METHODS)
-    started = time.perf_counter()
+    rng = check_propagation(method, samples, UnscentedParameters(), seed)
     opts, ctrl = check_planar(arm, motion, options, control)
-    if method == "worst-case":
-        r = run_arm_study(arm, motion, opts, ctrl)
-        return ArmMethodResult(method, r.measures, None, len(r.levels), r.seconds,
-                               r.end_positions, r.validity, r.validity.warning)  # fmt: skip
-    check_samples(method, samples)
-    rng = normalise_seed(seed)
-    model = UncertainArm.planar(arm, motion, opts, ctrl)
-    mean, sigma = model.distribution()
-    p, target = len(mean), model.target
-    std_error, points, z, joints = None, None, None, None
-    if method in ("monte-carlo", "sobol"):
-        z = standard_draws(method, samples, p, rng)
-        points, joints = model.ends(model.values_at(z), "samples")
-        measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
-        std_error = sample_error(method, points, measures)
-    elif method == "unscented":
-        values, z, wm, wc = unscented_design(mean, sigma, UnscentedParameters())
-        points, joints = model.ends(values, "samples")
-        mpp, cov = weighted_moments(points, wm, wc)
-        measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
-    else:  # linear
-        jac = model.jacobian(mean)
-        cov = jac @ np.diag(sigma**2) @ jac.T
-        measures = ellipse_from_moments(model.tips(mean[None, :])[0], cov, target,
-                                        opts.ellipse_scale)  # fmt: skip
-    # z and points: both None ("linear") or neither
-    validity = None
-    if points is not None:  # with its draws and joint angles
-        draws = cast(np.ndarray, z)
-        levels = model.standardised(draws) if method in ("monte-carlo", "sobol") else draws
-        validity = model.validity(levels, points, cast(np.ndarray, joints))
-    notes = [] if validity is None or not validity.warning else [validity.warning]
-    if std_error is not None and (
-        noise := noise_warning(measures, std_error, len(cast(np.ndarray, points)))
-    ):
-        notes.append(noise)
-    n_runs = p + 1 if method == "linear" else len(cast(np.ndarray, points))
-    return ArmMethodResult(method, measures, std_error, n_runs, time.perf_counter() - started,
-                           points, validity, " ".join(notes))  # fmt: skip
+    return propagate_model(UncertainArm.planar(arm, motion, opts, ctrl), method, samples, rng)

@@ -51,14 +51,13 @@ from .metrics import (
 )
 from .model import UncertainArm
 from .sections import Section
-from .sensitivity import inertia_sensitivity
-from .study import LinkRuns, StudyOptions, Validity, options_from
+from .study import StudyOptions, Validity, options_from
 
 
 class Sampled(Protocol):
     """What a convergence plot reads of a method's result (:func:`convergence_row`).
 
-    A :class:`MethodResult`, or :class:`crosslink.multilink.ArmMethodResult` for an arm.
+    A :class:`MethodResult` of any arm.
     """
 
     @property
@@ -77,6 +76,7 @@ __all__ = [
     "MethodResult",
     "Sampled",
     "UnscentedParameters",
+    "check_propagation",
     "check_samples",
     "compare_methods",
     "convergence_row",
@@ -84,6 +84,7 @@ __all__ = [
     "normalise_seed",
     "probability_within",
     "propagate",
+    "propagate_model",
     "sample_error",
     "standard_draws",
     "unscented_design",
@@ -143,12 +144,16 @@ class UnscentedParameters:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class MethodResult:
-    """What one propagation method says about one section in one case.
+    """What one propagation method says about one uncertain arm (:func:`propagate_model`).
+
+    The paper's one-link arm (:func:`propagate`) and any planar arm
+    (:func:`crosslink.multilink.propagate_arm`) alike.
 
     Attributes
     ----------
     method : str
-    section_name, case_name : str
+    model : UncertainArm
+        The arm, its motion, control, conventions and uncertain parameters.
     measures : EllipseMeasures
         MPP, MPD, covariance and ellipse (for "unscented" and "linear" computed from the
         propagated moments; their Mahalanobis fields are None).
@@ -165,37 +170,61 @@ class MethodResult:
     validity : Validity or None
         Nonlinearity of the runs' response (a linear fit in the parameters' standardised
         deviations) and end-angle spread; None for "linear", which has no spread to judge.
-    n_parameters : int
-        Number of uncertain parameters n.
     warning : str
         Plain-language warnings: the validity warning, and for sampling methods whether
         the MPD is within the MPP's sampling noise ("" if none).
     """
 
     method: str
-    section_name: str
-    case_name: str
+    model: UncertainArm
     measures: EllipseMeasures
     mpp_std_error: float | None
     n_runs: int
     seconds: float
     points: np.ndarray | None
     validity: Validity | None
-    n_parameters: int
-    section: Section
-    case: Case
-    options: StudyOptions
     warning: str
+
+    @property
+    def section_name(self) -> str:
+        """What tables call the arm (the paper's arm: its section)."""
+        return self.model.name
+
+    @property
+    def case_name(self) -> str:
+        """What tables call its motion (the paper's arm: its case)."""
+        return self.model.case_name
+
+    @property
+    def n_parameters(self) -> int:
+        """Number of uncertain parameters n."""
+        return self.model.n_parameters
+
+    @property
+    def section(self) -> Section:
+        """The compared link's section (the paper's arm's one section)."""
+        return self.model.section
+
+    @property
+    def options(self) -> StudyOptions:
+        """The conventions the arm was propagated under."""
+        return self.model.options
 
     def row(self) -> dict[str, Any]:
         """One table row: the study table's columns plus method, mpp_std_error, seconds.
 
-        None (an empty CSV cell) where a method has no value.
+        The inertia sensitivity is the paper's ``TI``, ``K``, ``L`` for the paper's arm,
+        and ``link{k}_TI``, ``link{k}_K``, ``link{k}_L`` per link for an arm. None (an
+        empty CSV cell) where a method has no value.
         """
-        m, v, o = self.measures, self.validity, self.options
-        sens = inertia_sensitivity(self.section, o.link_length, o.density,
-                                   self.case.payload_mass, o.in_plane_axis,
-                                   o.include_length_sensitivity)  # fmt: skip
+        m, v = self.measures, self.validity
+        sens = self.model.sensitivities()
+        if self.model.runs is not None:  # the paper's arm: the one-link study's columns
+            inertia = {"TI": sens[0].total_inertia, "K": sens[0].trace, "L": sens[0].vector_length}
+        else:
+            inertia = {f"link{k}_{key}": value for k, s in enumerate(sens, 1)
+                       for key, value in (("TI", s.total_inertia), ("K", s.trace),
+                                          ("L", s.vector_length))}  # fmt: skip
         return {
             "method": self.method,
             "section": self.section_name,
@@ -206,9 +235,7 @@ class MethodResult:
             "mpp_std_error": self.mpp_std_error,
             "end_angle_spread": None if v is None else v.end_angle_spread,
             "nonlinearity": None if v is None else v.nonlinearity,
-            "TI": sens.total_inertia,
-            "K": sens.trace,
-            "L": sens.vector_length,
+            **inertia,
             "seconds": self.seconds,
             "warning": self.warning,
         }
@@ -347,63 +374,109 @@ def propagate(
     -------
     MethodResult
     """
+    rng = check_propagation(method, samples, unscented, seed)
+    opts = options_from(options, overrides)
+    model = UncertainArm.link(section, case, opts, name, case_name)
+    return propagate_model(model, method, samples, rng, unscented)
+
+
+def check_propagation(method: str, samples: Any, unscented: Any, seed: Any) -> np.random.Generator:
+    """Check a propagation's method, sample count, unscented parameters and seed; the seed's
+    generator (:func:`normalise_seed`).
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown method, a bad sample count, unscented parameters or seed.
+    """  # noqa: D205
     check_choice("method", method, METHODS)
     check_samples(method, samples)
     if not isinstance(unscented, UnscentedParameters):
         raise InvalidParameterError("unscented", unscented, "an UnscentedParameters")
-    rng = normalise_seed(seed)
+    return normalise_seed(seed)
+
+
+def propagate_model(
+    model: UncertainArm,
+    method: str = "monte-carlo",
+    samples: int = 4096,
+    seed: int | np.random.Generator | None = None,
+    unscented: UnscentedParameters = UnscentedParameters(),
+) -> MethodResult:
+    """Propagate an uncertain arm's tolerances with one method: every arm's one path.
+
+    Parameters
+    ----------
+    model : UncertainArm
+        The paper's arm (:meth:`UncertainArm.link <crosslink.model.UncertainArm.link>`) or
+        any planar arm (:meth:`UncertainArm.planar <crosslink.model.UncertainArm.planar>`).
+    method : {"worst-case", "monte-carlo", "sobol", "unscented", "linear"}
+        The worst case runs the model's corners (:meth:`~crosslink.model.UncertainArm.corners`).
+    samples : int
+        Sample count for "monte-carlo" and "sobol", 2 to :data:`MAX_SAMPLES`.
+    seed : None, int or numpy.random.Generator
+        Randomness of "monte-carlo" and of Sobol's scrambling (see :func:`normalise_seed`).
+    unscented : UnscentedParameters
+
+    Returns
+    -------
+    MethodResult
+
+    Raises
+    ------
+    InvalidParameterError
+        For something that is not an UncertainArm, an unknown method, a bad sample count,
+        seed or unscented parameters, or bands so wide that a sample is not physical.
+    ComputationTimeout, IntegrationError
+        As :func:`crosslink.run_study`.
+    """
+    if not isinstance(model, UncertainArm):
+        raise InvalidParameterError("model", model, "an UncertainArm (crosslink.model)")
+    rng = check_propagation(method, samples, unscented, seed)
     start = time.perf_counter()
-    opts = options_from(options, overrides)
-    arm = UncertainArm.link(section, case, opts, name, case_name)
-    runs = cast(LinkRuns, arm.runs)  # the paper's arm: its one-link runs
-    target = (float(arm.target[0]), float(arm.target[1]))
-    mean, sigma = arm.distribution()
+    opts, target = model.options, model.target
+    mean, sigma = model.distribution()
     n = len(mean)
     std_error, points, z, angles = None, None, None, None
 
     if method == "worst-case":
-        z = runs.levels
-        points, angles = arm.ends(runs.values, "model samples")
+        z, values = model.corners()
+        points, angles = model.ends(values, "model samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
     elif method in ("monte-carlo", "sobol"):
         z = standard_draws(method, samples, n, rng)
-        points, angles = arm.ends(arm.values_at(z), "model samples")
+        points, angles = model.ends(model.values_at(z), "model samples")
         measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
         std_error = sample_error(method, points, measures)
     elif method == "unscented":
         values, z, wm, wc = unscented_design(mean, sigma, unscented)
-        points, angles = arm.ends(values, "model samples")
+        points, angles = model.ends(values, "model samples")
         mpp, cov = weighted_moments(points, wm, wc)
         measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
-        jac = arm.jacobian(mean)
-        f0 = arm.tips(mean[None, :], "model samples")[0]
+        jac = model.jacobian(mean)
+        f0 = model.tips(mean[None, :], "model samples")[0]
         cov = jac @ np.diag(sigma**2) @ jac.T
         measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
     validity = None
     if points is not None:
         assert z is not None  # every method with points has their draws and end angles
         assert angles is not None
-        levels = arm.standardised(z) if method in ("monte-carlo", "sobol") else z
-        validity = arm.validity(levels, points, angles)
+        levels = model.standardised(z) if method in ("monte-carlo", "sobol") else z
+        validity = model.validity(levels, points, angles)
     warnings_ = [] if validity is None or not validity.warning else [validity.warning]
     if std_error is not None:  # a sampling method's: it has points
         warnings_.append(noise_warning(measures, std_error, len(cast(np.ndarray, points))))
     n_runs = n + 1 if method == "linear" else len(cast(np.ndarray, points))
     return MethodResult(
         method=method,
-        section_name=arm.name,
-        case_name=arm.case_name,
+        model=model,
         measures=measures,
         mpp_std_error=std_error,
         n_runs=n_runs,
         seconds=time.perf_counter() - start,
         points=points,
         validity=validity,
-        n_parameters=n,
-        section=runs.section,
-        case=runs.case,
-        options=opts,
         warning=" ".join(w for w in warnings_ if w),
     )
 
@@ -501,7 +574,7 @@ def convergence_row(result: Sampled) -> dict[str, float]:
     """
     if not all(hasattr(result, a) for a in ("method", "measures", "mpp_std_error", "n_runs")):
         raise InvalidParameterError(
-            "result", result, "a MethodResult of propagate() or an ArmMethodResult"
+            "result", result, "a MethodResult of propagate_model()"
         )
     if result.mpp_std_error is None:
         raise InvalidParameterError("result.method", result.method, "monte-carlo or sobol")

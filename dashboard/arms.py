@@ -14,6 +14,7 @@ import crosslink.cost
 from crosslink import multilink, planar
 from crosslink.control import Control, JointMotion
 from crosslink.model import UncertainArm
+from crosslink.propagation import MethodResult, propagate_model
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,11 +48,14 @@ class ArmInputs:
         return JointMotion(self.targets, case.motion_time)
 
     def model(
-        self, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions
-    ) -> UncertainArm:
-        """The uncertain arm with ``section`` on link 1 (:class:`crosslink.model.UncertainArm`)."""
+        self, section: crosslink.Section, case: crosslink.Case, options: crosslink.StudyOptions,
+        name: str = "",
+    ) -> UncertainArm:  # fmt: skip
+        """The uncertain arm with ``section`` on link 1 (:class:`crosslink.model.UncertainArm`),
+        called ``name`` in tables (default the links' families joined by "+").
+        """  # noqa: D205
         return UncertainArm.planar(self.arm(section, case, options), self.motion(case), options,
-                                   self.control)  # fmt: skip
+                                   self.control, name=name)  # fmt: skip
 
 
 def probe(arm: ArmInputs, section: crosslink.Section, case: crosslink.Case,
@@ -68,6 +72,14 @@ def probe(arm: ArmInputs, section: crosslink.Section, case: crosslink.Case,
         return crosslink.cost.probe_evaluations(arm.model(section, case, capped))
     except crosslink.ComputationTimeout:
         return None
+
+
+def propagate(
+    arm: ArmInputs, name: str, section: crosslink.Section, case: crosslink.Case,
+    options: crosslink.StudyOptions, method: str, samples: int, seed: int,
+) -> MethodResult:  # fmt: skip
+    """One propagation method for the arm with section ``name`` on link 1 (in a worker)."""
+    return propagate_model(arm.model(section, case, options, name), method, samples, seed)
 
 
 def compare(

@@ -17,7 +17,8 @@ import crosslink.cost
 from crosslink.designfile import write_arm_design
 from crosslink.export import table_csv
 from crosslink.model import arm_parameter_names
-from crosslink.multilink import ArmMethodResult, arm_table
+from crosslink.multilink import arm_table
+from crosslink.propagation import MethodResult
 from crosslink.verdict import candidates_of_arms, verdict
 
 from . import compute, style, views
@@ -215,13 +216,13 @@ def method_results(inputs: Inputs, name: str, methods: list, samples: int, seed:
     bar = st.progress(0.0, text="Propagating…")
     for k, method in enumerate(methods):
         results.append(views.computed(lambda m=method: compute.arm_method_result(
-            arm, section, case, options, m, samples, seed)))  # fmt: skip
+            arm, name, section, case, options, m, samples, seed)))  # fmt: skip
         bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
     bar.empty()
     return results
 
 
-def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> ArmMethodResult:
+def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> MethodResult:
     """Monte Carlo with ``samples`` samples for the arm (one point of the convergence)."""
     arm, case, options = inputs.arm, inputs.case, inputs.options
     assert arm is not None
@@ -229,4 +230,4 @@ def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> Ar
     assert options is not None
     affordable(inputs, samples, what=f"a Monte Carlo of {samples:,} samples")
     return views.computed(lambda: compute.arm_method_result(
-        arm, inputs.sections[name], case, options, "monte-carlo", samples, seed))  # fmt: skip
+        arm, name, inputs.sections[name], case, options, "monte-carlo", samples, seed))  # fmt: skip

@@ -201,14 +201,13 @@ def arm_motion_charts(
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
 def arm_method_result(
     arm: arms.ArmInputs,
+    name: str,
     section: crosslink.Section,
     case: crosslink.Case,
     options: crosslink.StudyOptions,
     method: str,
     samples: int,
     seed: int,
-) -> multilink.ArmMethodResult:
-    """One propagation method for the arm with ``section`` on link 1 (seeded: cacheable)."""
-    return workers.run(multilink.propagate_arm, arm.arm(section, case, options),
-                       arm.motion(case), method, samples, seed, options,
-                       arm.control)  # fmt: skip
+) -> MethodResult:
+    """One propagation method for the arm with section ``name`` on link 1 (seeded: cacheable)."""
+    return workers.run(arms.propagate, arm, name, section, case, options, method, samples, seed)

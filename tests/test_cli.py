@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -594,3 +595,53 @@ def test_a_flag_not_given_is_said_missing_not_none(args, capsys):
     assert main([*args, "--cases", "1"]) == 2
     err = capsys.readouterr().err
     assert "--epsilon is missing: it must be" in err and "None" not in err
+
+
+# -- the propagation methods of a design file: every arm (issue 21) -------------------------
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def test_a_two_link_pd_design_compares_methods(tmp_path, capsys):
+    """`study --design --method` was refused; now every arm of the file, every method. The
+    worst-case rows are the design's own study (its corners, integrated on the study's path)."""
+    design = str(EXAMPLES / "two_link_arm.toml")
+    methods, study = tmp_path / "methods.csv", tmp_path / "study.csv"
+    assert main(["study", "--design", design, "--method", "worst-case", "--method", "unscented",
+                 "--out", str(methods)]) == 0  # fmt: skip
+    assert main(["study", "--design", design, "--out", str(study)]) == 0
+    capsys.readouterr()
+    got, own = pd.read_csv(methods), pd.read_csv(study)
+    assert len(got) == 2 * 7  # the paper's six and the tube on link 1
+    worst = got[got["method"] == "worst-case"].reset_index(drop=True)
+    assert worst["section"].tolist() == own["arm"].tolist()
+    assert worst["n_runs"].tolist() == own["n_runs"].tolist()
+    # the study integrates the seven arms in one batch, the model each alone (BATCH_ABS)
+    np.testing.assert_allclose(worst["mpp_x"], own["mpp_x"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(worst["semi_major"], own["semi_major"], rtol=1e-6)
+    np.testing.assert_allclose(worst["link2_TI"], own["link2_TI"], rtol=1e-12)
+    assert {"link1_K", "link2_L"} <= set(got.columns) and "TI" not in got.columns
+
+
+def test_a_one_link_design_compares_methods_as_the_flags_do(tmp_path, capsys):
+    """The same sections and case from a design file and from flags: the same table."""
+    design = tmp_path / "one.toml"
+    design.write_text("paper_sections = true\ncases = [2]\n")
+    tail = ["--method", "monte-carlo", "--method", "linear", "--samples", "256", "--seed", "3",
+            "--out", "-"]  # fmt: skip
+    assert main(["study", "--design", str(design), *tail]) == 0
+    from_file = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert main(["study", "--cases", "2", *tail]) == 0
+    from_flags = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    cols = [c for c in from_flags.columns if c != "seconds"]
+    pd.testing.assert_frame_equal(from_file[cols], from_flags[cols])
+
+
+@pytest.mark.parametrize("command", ["runs", "sensitivity", "sobol", "allocate", "report"])
+@pytest.mark.parametrize("design", ["two_link_arm.toml", "catalogue.toml"])
+def test_a_design_s_methods_are_for_study_only(command, design, capsys):
+    args = [command, "--design", str(EXAMPLES / design), "--method", "linear"]
+    if command == "allocate":
+        args += ["--epsilon", "0.001"]
+    assert main(args) == 2
+    assert "--method = ['linear'] is invalid: must be used with `study` only" in (
+        capsys.readouterr().err)

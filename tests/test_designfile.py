@@ -148,9 +148,10 @@ def test_the_command_line_gives_one_line_and_status_2_for_a_bad_file(tmp_path, c
 
 @pytest.mark.parametrize(
     "extra", [["--link-length", "0.7"], ["--sections", "solid_circle"], ["--material", "cfrp"],
-              ["--method", "sobol"], ["--dim-tol", "0.01"]],
+              ["--dim-tol", "0.01"]],
 )  # fmt: skip
 def test_options_the_file_replaces_are_refused_beside_it(tmp_path, capsys, extra):
+    """What the file describes; not --method, which asks a question of its arms."""
     path = tmp_path / "d.toml"
     path.write_text(GOOD)
     assert main(["study", "--design", str(path), *extra]) == 2

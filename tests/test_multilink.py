@@ -12,7 +12,7 @@ import crosslink
 from crosslink import control, planar
 from crosslink import multilink as ml
 from crosslink.dynamics import SolverOptions
-from crosslink.model import arm_parameter_names, run_parameters
+from crosslink.model import UncertainArm, arm_parameter_names, run_parameters
 from crosslink.presets import example_section
 
 ANGLE_ABS = 1e-8  # rad: the batch against a tight per-run solve_ivp (the issue's bound)
@@ -435,3 +435,53 @@ def test_the_sensitivity_table_refuses_bad_input():
         ml.link_sensitivity(3)
     with pytest.raises(crosslink.InvalidParameterError, match="link = 3 is invalid"):
         ml.compared_arms(TWO, 3, COMPARED)
+
+
+# -- one propagation path for every arm (issue 21) ------------------------------------------
+def test_an_arms_worst_case_method_is_its_study_s_corners():
+    """propagate_model runs the model's corners; run_arm_study integrates them on its own path
+    (multilink._studies). The same runs, integrated alone in both: equal to round-off."""
+    from crosslink.propagation import propagate_model
+
+    model = UncertainArm.planar(TWO, MOTION, control=ml.Control("pd", 2 * math.pi * 5))
+    got = propagate_model(model, "worst-case")
+    study = ml.run_arm_study(TWO, MOTION, control=ml.Control("pd", 2 * math.pi * 5))
+    np.testing.assert_allclose(got.points, study.end_positions, rtol=0, atol=1e-15)
+    assert got.measures.mpd == pytest.approx(study.measures.mpd, rel=1e-9)
+    assert got.n_runs == len(study.levels) == 2**got.n_parameters
+
+
+def test_an_arms_method_row_has_the_study_s_columns_then_each_link_s():
+    """One schema: the columns every arm has (as the paper's arm's row), then link{k}_…; each
+    link's inertia sensitivity is link_sensitivity's (the paper's Eq. 2-3 per link)."""
+    from crosslink.propagation import propagate
+
+    arm_row = ml.propagate_arm(TWO, MOTION, "unscented").row()
+    paper_row = propagate(SIX["solid_circle"], crosslink.PAPER_CASES[1], "unscented").row()
+    shared = [c for c in paper_row if c not in ("TI", "K", "L")]
+    assert [c for c in arm_row if not c.startswith("link")] == shared
+    assert arm_row["section"] == "hollow_rectangle+i_beam" and arm_row["n_parameters"] == 11
+    for k, sens in enumerate(ml.link_sensitivity(TWO), 1):
+        assert arm_row[f"link{k}_TI"] == sens.total_inertia
+        assert arm_row[f"link{k}_K"] == sens.trace and arm_row[f"link{k}_L"] == sens.vector_length
+    assert not any(c.startswith("link3") for c in arm_row)
+
+
+def test_the_compared_link_names_the_section_a_result_is_coloured_by():
+    from crosslink.propagation import propagate_model
+
+    model = UncertainArm.planar(TWO, MOTION, compared_link=2)
+    assert model.section is TWO.links[1].section and model.n_links == 2
+    assert propagate_model(model, "linear").section is TWO.links[1].section
+    for bad in (0, 3, 1.0, True):
+        with pytest.raises(crosslink.InvalidParameterError, match=r"compared_link = .* is invalid: "
+                           "must be a link number from 1 to 2"):  # fmt: skip
+            UncertainArm.planar(TWO, MOTION, compared_link=bad)
+
+
+def test_propagate_model_refuses_what_is_not_a_model():
+    from crosslink.propagation import propagate_model
+
+    with pytest.raises(crosslink.InvalidParameterError, match=r"model = .* is invalid: must be "
+                       "an UncertainArm"):  # fmt: skip
+        propagate_model(TWO, "linear")

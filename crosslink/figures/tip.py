@@ -11,7 +11,7 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from ..metrics import ellipse_outline
-from ..multilink import ArmMethodResult, ArmResult
+from ..multilink import ArmResult
 from ..study import CaseResult
 from .common import (
     BOTTOM_LEGEND,
@@ -203,13 +203,14 @@ def mpp_figure(results: Sequence[CaseResult | ArmResult]) -> go.Figure:
 def methods_figure(results: Sequence[object], max_points: int = 4000) -> go.Figure:
     """Each method's ellipse over the Monte Carlo cloud, relative to the target [mm].
 
-    ``results`` are :class:`crosslink.propagation.MethodResult` objects of one section and
-    case. Sample clouds are downsampled to ``max_points`` and drawn with WebGL.
+    ``results`` are :class:`crosslink.propagation.MethodResult` objects of one arm (one
+    section and case for the paper's). Sample clouds are downsampled to ``max_points``
+    and drawn with WebGL.
     """
     from ..propagation import MethodResult
 
-    wanted = "a sequence of MethodResult (or ArmMethodResult) objects"
-    results = sequence_of("results", results, (MethodResult, ArmMethodResult), wanted)
+    wanted = "a sequence of MethodResult objects"
+    results = sequence_of("results", results, (MethodResult,), wanted)
     colours = {"worst-case": "#D55E00", "monte-carlo": "#1F7FD0", "sobol": "#56B4E9",
                "unscented": "#009E73", "linear": "#CC79A7"}  # fmt: skip
     data: list[dict[str, Any]] = []
