@@ -29,6 +29,14 @@ class ArmInputs:
     others: tuple[planar.Link, ...]
     targets: tuple[float, ...]
     control: Control
+    #: What the sidebar calls the sections of links 2, … (default their families).
+    names: tuple[str, ...] = ()
+
+    def name_of(self, k: int) -> str:
+        """What the sidebar calls link ``k``'s section (``k`` ≥ 2)."""
+        if len(self.names) == len(self.others):
+            return self.names[k - 2]
+        return self.others[k - 2].section.kind
 
     @property
     def n(self) -> int:

@@ -14,6 +14,7 @@ import streamlit as st
 
 import crosslink
 import crosslink.cost
+from crosslink import plain
 from crosslink.designfile import write_arm_design
 from crosslink.export import table_csv
 from crosslink.model import arm_parameter_names
@@ -32,7 +33,8 @@ MM, MM2 = 1e3, 1e6
 def describe(arm: ArmInputs) -> str:
     """One sentence on the arm: its links, targets and control."""
     others = "; ".join(
-        f"link {k}: {link.section.kind.replace('_', ' ')}, {link.length:g} m, joint {k} to "
+        f"link {k}: {plain.markdown(arm.name_of(k).replace('_', ' '))}, {link.length:g} m, "
+        f"joint {k} to "
         f"{math.degrees(q):g}°"
         for k, (link, q) in enumerate(zip(arm.others, arm.targets[1:], strict=True), 2)
     )

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from decimal import Decimal
 from typing import Any
 
@@ -292,8 +292,15 @@ def number(container: Any, p: Param, disabled: bool = False) -> float:
     return float(value)
 
 
-def choice(container: Any, c: Choice, on_change: Any = None) -> str:
-    """A radio or select box showing the stored choice; returns it."""
+def choice(
+    container: Any, c: Choice, on_change: Any = None, shown: Sequence[str] | None = None,
+    labels: Mapping[str, str] | None = None,
+) -> str:  # fmt: skip
+    """A radio or select box showing the stored choice; returns it.
+
+    ``shown`` narrows the options drawn (the stored choice is always among them);
+    ``labels`` overrides some of their labels.
+    """
     value = store()[c.key]
     _prime(c.key, value)
 
@@ -303,12 +310,15 @@ def choice(container: Any, c: Choice, on_change: Any = None) -> str:
             on_change(st.session_state[c.key])
 
     kwargs = {"key": c.key, "on_change": commit, "help": c.help}
-    if c.labels is not None:
-        kwargs["format_func"] = c.labels.get
+    names = {**(c.labels or {}), **(labels or {})}
+    if names:
+        kwargs["format_func"] = lambda option: names.get(option, option)
+    options = c.options if shown is None else tuple(
+        o for o in c.options if o in shown or o == value)  # fmt: skip
     if c.widget == "selectbox":
-        container.selectbox(c.label, c.options, **kwargs)
+        container.selectbox(c.label, options, **kwargs)
     else:
-        container.radio(c.label, c.options, horizontal=c.horizontal, **kwargs)
+        container.radio(c.label, options, horizontal=c.horizontal, **kwargs)
     return value
 
 
@@ -357,10 +367,16 @@ LINKS = Choice(
 )
 #: The links after the first: section (one of the paper's six, with its sidebar
 #: dimensions), length and the joint's final angle relative to the link before it.
+#: Links 2 and 3 take one of the paper's six (as sized under its section) or a section of
+#: one's own (by its slot's URL key, ``cs1`` …: :mod:`dashboard.custom`), of any family.
 LINK_SECTIONS = {
-    k: Choice(f"l{k}_sec", f"Link {k}: section", tuple(crosslink.PAPER_SECTIONS), "solid_circle",
-              labels={n: n.replace("_", " ") for n in crosslink.PAPER_SECTIONS},
-              widget="selectbox")
+    k: Choice(f"l{k}_sec", f"Link {k}: section", (*crosslink.PAPER_SECTIONS, *custom.KEYS),
+              "solid_circle",
+              labels={**{n: n.replace("_", " ") for n in crosslink.PAPER_SECTIONS},
+                      **{key: f"your section {j}" for j, key in enumerate(custom.KEYS, 1)}},
+              widget="selectbox",
+              help="One of the paper's six, as sized under its section, or one of your own "
+                   "sections (added under Your sections), of any family.")
     for k in (2, 3)
 }  # fmt: skip
 LINK_LENGTHS = {

@@ -161,8 +161,11 @@ def _options(v: dict[str, Any], errors: dict[str, str]) -> crosslink.StudyOption
 
 def _sections(
     v: dict[str, Any], errors: dict[str, str], solved: dict[str, str],
-    left_out: dict[str, str],
+    left_out: dict[str, str], slots: dict[str, str],
 ) -> dict[str, crosslink.Section]:  # fmt: skip
+    """The sections compared; ``slots`` gets the name of each of one's own that is among
+    them, by its slot's key.
+    """  # noqa: D205
     sections = {}
     area = P.to_si(v["area"], 10**6)
     for name, paper in crosslink.PAPER_SECTIONS.items():
@@ -212,6 +215,7 @@ def _sections(
                 f"area, {common * 1e6:.6g} mm²)"
             )
         sections[name] = section
+        slots[key] = name
     return sections
 
 
@@ -249,8 +253,13 @@ def _arm(
     errors: dict[str, str],
     sections: dict[str, crosslink.Section],
     options: crosslink.StudyOptions | None,
+    slots: dict[str, str],
 ) -> ArmInputs | None:
-    """The arm, or None for the paper's (one link, open loop); errors at their inputs."""
+    """The arm, or None for the paper's (one link, open loop); errors at their inputs.
+
+    Links 2 and 3 take a paper section by its name or one's own by its slot (``slots``:
+    the names of those among ``sections``).
+    """
     n = int(v[P.LINKS.key])
     if n == 1 and v[P.CONTROL.key] == "open-loop":
         return None
@@ -259,14 +268,23 @@ def _arm(
                                     "arm's links take their materials' E: set 0, or go back "
                                     "to one link in open loop.")  # fmt: skip
         return None
-    others = []
+    others, names = [], []
     for k in range(2, n + 1):
-        name = v[P.LINK_SECTIONS[k].key]
-        if name not in sections:
-            errors[P.LINK_SECTIONS[k].key] = (
-                f"**Link {k}: {name.replace('_', ' ')}** is left out (an input of it is "
-                "invalid): fix it under its section, or choose another.")  # fmt: skip
+        key = P.LINK_SECTIONS[k].key
+        chosen = v[key]
+        if chosen in custom.KEYS and not v[chosen]:
+            errors[key] = (f"**Link {k}: your section {custom.KEYS.index(chosen) + 1}** is not "
+                           "there: add it under Your sections, or choose another.")  # fmt: skip
             continue
+        name = slots.get(chosen) if chosen in custom.KEYS else chosen
+        if name is None or name not in sections:
+            shown = custom.parse(v[chosen])[0] if name is None else name  # valid texts only
+            where = "under Your sections" if chosen in custom.KEYS else "under its section"
+            errors[key] = (
+                f"**Link {k}: {plain.markdown(shown.replace('_', ' '))}** is left out (an "
+                f"input of it is invalid): fix it {where}, or choose another.")  # fmt: skip
+            continue
+        names.append(name)
         if options is not None:  # else the sidebar says what to fix in the options
             others.append(planar.Link(sections[name], v[P.LINK_LENGTHS[k].key],
                                       options.material, options.density,
@@ -279,7 +297,7 @@ def _arm(
                                 feedforward=v[P.FEEDFORWARD.key])  # fmt: skip
     if len(others) < n - 1:
         return None
-    return ArmInputs(tuple(others), targets, control)
+    return ArmInputs(tuple(others), targets, control, tuple(names))
 
 
 def _band_links(
@@ -288,8 +306,9 @@ def _band_links(
 ) -> list[tuple[int, str, crosslink.Section, float]]:  # fmt: skip
     """(link, label, section, length [m]) of every link the study gives a band to."""
     links = [(1, name, section, options.link_length) for name, section in sections.items()]
-    for k, link in enumerate(arm.others if arm is not None else (), 2):
-        links.append((k, v[P.LINK_SECTIONS[k].key], link.section, link.length))
+    if arm is not None:
+        links += [(k, arm.name_of(k), link.section, link.length)
+                  for k, link in enumerate(arm.others, 2)]  # fmt: skip
     return links
 
 
@@ -330,8 +349,9 @@ def build(values: dict[str, Any]) -> tuple[Inputs, dict[str, str]]:
     case = _case(values, errors)
     options = _options(values, errors)
     left_out: dict[str, str] = {}
-    sections = _sections(values, errors, solved, left_out)
-    arm = _arm(values, errors, sections, options)
+    slots: dict[str, str] = {}
+    sections = _sections(values, errors, solved, left_out, slots)
+    arm = _arm(values, errors, sections, options, slots)
     if P.YOUNGS_TOL.key in errors:  # a band of E that an arm cannot take (_arm): no study
         options = None
     if options is not None and options.tolerances.drawing and not _drawing_fits(
@@ -398,8 +418,13 @@ def _arm_inputs(box: Any, errors: dict[str, str]) -> None:
     if n > 1:
         box.caption("Link 1 takes each section in turn, with the Conventions' length; joint 1 "
                     "goes to the Case's final angle θf.")  # fmt: skip
+    v = P.store()
+    mine = {key: custom.parse(v[key])[0] for key in custom.KEYS if v[key]}
+    shown = (*crosslink.PAPER_SECTIONS, *mine)
+    labels = {key: f"{name} (your section {custom.KEYS.index(key) + 1})"
+              for key, name in mine.items()}  # fmt: skip
     for k in range(2, n + 1):
-        P.choice(box, P.LINK_SECTIONS[k])
+        P.choice(box, P.LINK_SECTIONS[k], shown=shown, labels=labels)
         _show_error(box, errors, P.LINK_SECTIONS[k].key)
         P.number(box, P.LINK_LENGTHS[k])
         P.number(box, P.JOINT_TARGETS[k])

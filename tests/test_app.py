@@ -580,6 +580,46 @@ def test_a_left_out_section_on_link_two_is_said_at_its_input():
     assert not charts(at)
 
 
+def test_link_two_takes_a_section_of_one_s_own_of_any_family():
+    """Issue 21: links 2 and 3 took only the paper's six; now one's own sections too."""
+    tube = "rectangular_tube;my tube;b=40;h=70;tw=4;tf=6"
+    at = page("explore", {"links": "2", "cs2": tube, "l2_sec": "cs2"}, open_groups=("arm",))
+    no_trouble(at)
+    assert not at.sidebar.error
+    box = at.sidebar.selectbox(key="l2_sec")
+    assert box.value == "cs2" and "my tube (your section 2)" in box.options
+    assert "your section 1" not in " ".join(box.options)  # an empty slot is not offered
+    text = next(m.value for m in at.markdown if "-link arm**" in m.value)
+    assert "link 2: my tube, 0.4 m" in text
+    table = at.dataframe[0].value
+    assert "my tube" in table["section on link 1"].tolist()  # it is compared on link 1 too
+    # the arm's link 2 is that section, re-solved to the common area as the six are
+    from dashboard import sidebar
+    from dashboard.params import SETTINGS
+
+    values = {key: s.default for key, s in SETTINGS.items()}
+    values.update({"links": "2", "cs2": tube, "l2_sec": "cs2"})
+    inputs, _ = sidebar.build(values)
+    assert inputs.arm is not None
+    link2 = inputs.arm.others[0].section
+    assert link2 is inputs.sections["my tube"] and link2.kind == "rectangular_tube"
+    assert link2.area == pytest.approx(crosslink.PAPER_AREA, rel=1e-12)
+
+
+@pytest.mark.parametrize(("query", "said"), [
+    ({"l2_sec": "cs3"}, "Link 2: your section 3** is not there: add it under Your sections"),
+    ({"l2_sec": "cs1", "cs1": "rectangular_tube;solid_circle;b=40;h=70;tw=4;tf=6"},
+     "Link 2: solid circle** is left out (an input of it is invalid): fix it under Your "
+     "sections"),
+])  # fmt: skip
+def test_a_missing_or_left_out_section_of_one_s_own_on_link_two_is_said_at_its_input(query,
+                                                                                     said):
+    at = page("explore", {"links": "2", **query}, open_groups=("arm",))
+    no_trouble(at)
+    assert any(said in e.value for e in at.sidebar.error)
+    assert not charts(at)
+
+
 def test_the_arms_csv_equals_the_command_line_on_its_design_file(capsys, tmp_path):
     from crosslink.export import table_csv
     from crosslink.multilink import arm_table
