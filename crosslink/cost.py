@@ -62,6 +62,7 @@ __all__ = [
     "history_cost",
     "longest_motion_time",
     "method_cost",
+    "model_method_cost",
     "probe_evaluations",
     "report_cost",
     "sobol_cost",
@@ -426,3 +427,31 @@ def arm_designs_cost(arm: Any, designs: int, batches: int = 1,
     batch = arm_batch_cost(arm, 2 ** len(arm.names) * int(designs), 1, evaluations=e)
     work = dataclasses.replace(batch, seconds=batch.seconds + int(designs) * DESIGN_SECONDS)
     return _times(work, int(batches))
+
+
+def model_method_cost(arm: Any, method: str = "monte-carlo", samples: int = 4096,
+                      evaluations: int | None = None) -> Cost:  # fmt: skip
+    """The cost of :func:`crosslink.propagation.propagate_model` of any arm.
+
+    The paper's arm by :func:`method_cost` (its stiffness in closed form); a planar arm by
+    its evaluations per batch (:func:`probe_evaluations`, measured if not given): the
+    worst case 2^p runs, Monte Carlo and Sobol' ``samples``, the unscented transform 2p + 1,
+    the first order p complex-step runs and one real.
+
+    Raises
+    ------
+    InvalidParameterError
+        For an unknown method.
+    """
+    from .propagation import METHODS
+
+    check_choice("method", method, METHODS)
+    if arm.runs is not None:
+        return method_cost(arm.runs.section, arm.runs.case, method, samples, arm.options)
+    p = len(arm.names)
+    e = probe_evaluations(arm) if evaluations is None else evaluations
+    if method == "linear":
+        return arm_batch_cost(arm, p, 1, COMPLEX_RUN_WEIGHT, e) + arm_batch_cost(arm, 1, 1,
+                                                                               evaluations=e)
+    runs = {"worst-case": 2**p, "unscented": 2 * p + 1}.get(method, int(samples))
+    return arm_batch_cost(arm, runs, evaluations=e)

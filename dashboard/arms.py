@@ -14,6 +14,7 @@ import crosslink.cost
 from crosslink import multilink, planar
 from crosslink.control import Control, JointMotion
 from crosslink.model import UncertainArm
+from crosslink.presets import case_label
 from crosslink.propagation import MethodResult, propagate_model
 
 
@@ -82,12 +83,22 @@ def probe(arm: ArmInputs, section: crosslink.Section, case: crosslink.Case,
         return None
 
 
+def model_of(
+    arm: ArmInputs | None, name: str, section: crosslink.Section, case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> UncertainArm:  # fmt: skip
+    """The sidebar's arm with section ``name`` on link 1: the paper's (``arm`` None) or any."""
+    if arm is None:
+        return UncertainArm.link(section, case, options, name, case_label(case))
+    return arm.model(section, case, options, name)
+
+
 def propagate(
-    arm: ArmInputs, name: str, section: crosslink.Section, case: crosslink.Case,
+    arm: ArmInputs | None, name: str, section: crosslink.Section, case: crosslink.Case,
     options: crosslink.StudyOptions, method: str, samples: int, seed: int,
 ) -> MethodResult:  # fmt: skip
-    """One propagation method for the arm with section ``name`` on link 1 (in a worker)."""
-    return propagate_model(arm.model(section, case, options, name), method, samples, seed)
+    """One propagation method for the sidebar's arm with section ``name`` (in a worker)."""
+    return propagate_model(model_of(arm, name, section, case, options), method, samples, seed)
 
 
 def compare(

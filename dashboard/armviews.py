@@ -12,20 +12,16 @@ import math
 import pandas as pd
 import streamlit as st
 
-import crosslink
-import crosslink.cost
 from crosslink import plain
 from crosslink.designfile import write_arm_design
 from crosslink.export import table_csv
-from crosslink.model import arm_parameter_names
 from crosslink.multilink import arm_table
-from crosslink.propagation import MethodResult
 from crosslink.verdict import candidates_of_arms, verdict
 
 from . import compute, style, views
 from . import params as P
 from .arms import ArmInputs
-from .sidebar import Inputs, stop_page
+from .sidebar import Inputs
 
 MM, MM2 = 1e3, 1e6
 
@@ -72,50 +68,6 @@ def results_table(table: pd.DataFrame) -> pd.DataFrame:
     })  # fmt: skip
 
 
-def corners(inputs: Inputs, section: crosslink.Section) -> int:
-    """Runs of the worst-case design of the arm with ``section`` on link 1 (2^p)."""
-    arm, case, options = inputs.arm, inputs.case, inputs.options
-    assert arm is not None
-    assert case is not None
-    assert options is not None
-    return 2 ** len(arm_parameter_names(arm.arm(section, case, options), options))
-
-
-def affordable(inputs: Inputs, runs: int, batches: int = 1, what: str = "") -> None:
-    """Refuse, before it starts, an arm's computation estimated past the budget.
-
-    ``batches`` batches of ``runs`` runs of the arm (:func:`crosslink.cost.arm_batch_cost`),
-    from a probe of the arm with the first section on link 1 (cached per settings, itself
-    stopped at ``params.PROBE_SHARE`` of the budget). The error stands where the results
-    would be and says what would fit; the page ends there, the sidebar drawn.
-    """
-    arm, case, options = inputs.arm, inputs.case, inputs.options
-    assert arm is not None
-    assert case is not None
-    assert options is not None
-    first = next(iter(inputs.sections.values()))
-    limit = P.PROBE_SHARE * P.BUDGET
-    evaluations = views.computed(lambda: compute.arm_probe(arm, first, case, options, limit))
-    if evaluations is not None:
-        model = arm.model(first, case, options)
-        cost = crosslink.cost.arm_batch_cost(model, runs, batches, evaluations=evaluations)
-        if cost.seconds <= P.BUDGET:
-            return
-        head = (f"{what or 'these settings'} would take up to about {cost.seconds:.0f} s "
-                f"({cost.runs:,} runs × ~{evaluations:,} solver evaluations) to compute, more "
-                f"than the {P.BUDGET:g} s")  # fmt: skip
-    else:
-        head = (f"a probe of a few runs of {what or 'these settings'} alone took over {limit:g} "
-                f"s, so all of them would take more than the {P.BUDGET:g} s")  # fmt: skip
-    st.error(
-        f"Not started: {head} this shared server gives one computation. What would fit: a "
-        "shorter motion time (Case), a looser solver preset (Conventions), a lower PD "
-        "bandwidth or fewer links (Arm), or fewer sections.",
-        icon=":material/timer_off:",
-    )
-    stop_page()
-
-
 def explore(inputs: Inputs) -> None:
     """Explore for the arm: every section's tip runs, MPP and ellipse, bars and table."""
     arm, case, options = inputs.arm, inputs.case, inputs.options
@@ -123,7 +75,7 @@ def explore(inputs: Inputs) -> None:
     assert case is not None
     assert options is not None
     st.markdown(describe(arm))
-    affordable(inputs, sum(corners(inputs, s) for s in inputs.sections.values()))
+    views.affordable_arm(inputs, sum(views.corners(inputs, s) for s in inputs.sections.values()))
     with st.spinner("Integrating the arm's worst-case runs…"):
         results = views.computed(lambda: compute.arm_study(arm, inputs.sections, case, options))
     views.show_verdict(st, verdict(candidates_of_arms(results)))
@@ -193,43 +145,10 @@ def motion(inputs: Inputs) -> None:
     st.markdown(describe(arm))
     name = _section_choice(inputs, "motion_section")
     deviation = P.page_number(st, P.DEVIATION)
-    affordable(inputs, corners(inputs, inputs.sections[name]))
+    views.affordable_arm(inputs, views.corners(inputs, inputs.sections[name]))
     with st.spinner("Integrating the runs' time histories…"):
         charts = views.computed(lambda: compute.arm_motion_charts(
             arm, inputs.sections[name], case, options, deviation))  # fmt: skip
     style.chart(st, charts[0], "fig_motion")
     st.subheader("Animation")
     style.chart(st, charts[1], "fig_animation")
-
-
-def method_results(inputs: Inputs, name: str, methods: list, samples: int, seed: int) -> list:
-    """Each method's result for the arm with section ``name`` on link 1, with progress."""
-    arm, case, options = inputs.arm, inputs.case, inputs.options
-    assert arm is not None
-    assert case is not None
-    assert options is not None
-    section = inputs.sections[name]
-    p = len(arm_parameter_names(arm.arm(section, case, options), options))
-    # each method is one batch: the worst case its 2^p corners, the unscented 2p + 1 sigma
-    # points, the first-order p complex-step runs (about 4 real ones each) and one
-    sizes = {"worst-case": 2**p, "unscented": 2 * p + 1, "linear": 4 * p + 1}
-    affordable(inputs, max(sizes.get(m, samples) for m in methods), what="these methods")
-    results = []
-    bar = st.progress(0.0, text="Propagating…")
-    for k, method in enumerate(methods):
-        results.append(views.computed(lambda m=method: compute.arm_method_result(
-            arm, name, section, case, options, m, samples, seed)))  # fmt: skip
-        bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
-    bar.empty()
-    return results
-
-
-def convergence_result(inputs: Inputs, name: str, samples: int, seed: int) -> MethodResult:
-    """Monte Carlo with ``samples`` samples for the arm (one point of the convergence)."""
-    arm, case, options = inputs.arm, inputs.case, inputs.options
-    assert arm is not None
-    assert case is not None
-    assert options is not None
-    affordable(inputs, samples, what=f"a Monte Carlo of {samples:,} samples")
-    return views.computed(lambda: compute.arm_method_result(
-        arm, name, inputs.sections[name], case, options, "monte-carlo", samples, seed))  # fmt: skip

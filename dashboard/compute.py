@@ -24,7 +24,7 @@ import streamlit as st
 import crosslink
 from crosslink import multilink
 from crosslink.presets import case_label
-from crosslink.propagation import MethodResult, propagate
+from crosslink.propagation import MethodResult
 from crosslink.sections import SECTION_TYPES
 from dashboard import arms, charts, workers
 
@@ -132,6 +132,7 @@ def bars(
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
 def method_result(
+    arm: arms.ArmInputs | None,
     name: str,
     section: crosslink.Section,
     case: crosslink.Case,
@@ -140,9 +141,10 @@ def method_result(
     samples: int,
     seed: int,
 ) -> MethodResult:
-    """One propagation method for one section and case (seeded, so cacheable)."""
-    return workers.run(propagate, section, case, method, samples, seed, options, name=name,
-                       case_name=case_label(case))  # fmt: skip
+    """One propagation method for the sidebar's arm with section ``name`` on link 1 (the
+    paper's arm when ``arm`` is None), seeded, so cacheable.
+    """  # noqa: D205
+    return workers.run(arms.propagate, arm, name, section, case, options, method, samples, seed)
 
 
 # -- an arm of several links, or under feedback (:mod:`dashboard.arms`) ------------------
@@ -197,17 +199,3 @@ def arm_motion_charts(
     """Motion's charts for the arm with ``section`` on link 1 (JSON, worker-built)."""
     return workers.run(charts.arm_motion_charts, arm, section, case, options, exaggeration)
 
-
-@st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)
-def arm_method_result(
-    arm: arms.ArmInputs,
-    name: str,
-    section: crosslink.Section,
-    case: crosslink.Case,
-    options: crosslink.StudyOptions,
-    method: str,
-    samples: int,
-    seed: int,
-) -> MethodResult:
-    """One propagation method for the arm with section ``name`` on link 1 (seeded: cacheable)."""
-    return workers.run(arms.propagate, arm, name, section, case, options, method, samples, seed)

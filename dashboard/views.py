@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any, TypeVar
 
 import pandas as pd
@@ -15,6 +15,8 @@ import crosslink.cost
 from crosslink import plain
 from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
+from crosslink.model import UncertainArm, arm_parameter_names
+from crosslink.propagation import MethodResult
 from crosslink.report import results_table as report_results_table
 from crosslink.study import combined_warning
 from crosslink.verdict import Verdict, common_area, equal_area
@@ -263,3 +265,111 @@ def computed(make: Callable[[], T]) -> T:
     except crosslink.CrosslinkError as err:
         st.error(str(err), icon=":material/warning:")
         stop_page()
+
+
+# -- any arm: the paper's one link, or the sidebar's arm ------------------------------------
+def corners(inputs: Inputs, section: crosslink.Section) -> int:
+    """Runs of the worst-case design of the arm with ``section`` on link 1 (2^p)."""
+    arm, case, options = inputs.arm, inputs.case, inputs.options
+    assert arm is not None
+    assert case is not None
+    assert options is not None
+    return 2 ** len(arm_parameter_names(arm.arm(section, case, options), options))
+
+
+def affordable_arm(
+    inputs: Inputs, runs: int, batches: int = 1, what: str = "",
+    cost_of: Callable[[UncertainArm, int], crosslink.cost.Cost] | None = None,
+) -> None:  # fmt: skip
+    """Refuse, before it starts, an arm's computation estimated past the budget.
+
+    ``batches`` batches of ``runs`` runs of the arm (:func:`crosslink.cost.arm_batch_cost`),
+    or ``cost_of(model, evaluations)``, from a probe of the arm with the first section on
+    link 1 (cached per settings, itself stopped at ``params.PROBE_SHARE`` of the budget).
+    The error stands where the results would be and says what would fit; the page ends
+    there, the sidebar drawn.
+    """
+    arm, case, options = inputs.arm, inputs.case, inputs.options
+    assert arm is not None
+    assert case is not None
+    assert options is not None
+    first = next(iter(inputs.sections.values()))
+    limit = P.PROBE_SHARE * P.BUDGET
+    evaluations = computed(lambda: compute.arm_probe(arm, first, case, options, limit))
+    if evaluations is not None:
+        model = arm.model(first, case, options)
+        cost = (crosslink.cost.arm_batch_cost(model, runs, batches, evaluations=evaluations)
+                if cost_of is None else cost_of(model, evaluations))  # fmt: skip
+        if cost.seconds <= P.BUDGET:
+            return
+        head = (f"{what or 'these settings'} would take up to about {cost.seconds:.0f} s "
+                f"({cost.runs:,} runs × ~{evaluations:,} solver evaluations) to compute, more "
+                f"than the {P.BUDGET:g} s")  # fmt: skip
+    else:
+        head = (f"a probe of a few runs of {what or 'these settings'} alone took over {limit:g} "
+                f"s, so all of them would take more than the {P.BUDGET:g} s")  # fmt: skip
+    st.error(
+        f"Not started: {head} this shared server gives one computation. What would fit: a "
+        "shorter motion time (Case), a looser solver preset (Conventions), a lower PD "
+        "bandwidth or fewer links (Arm), or fewer sections.",
+        icon=":material/timer_off:",
+    )
+    stop_page()
+
+
+def affordable_methods(inputs: Inputs, name: str, methods: Iterable[str], samples: int) -> None:
+    """Refuse, before it starts, a propagation of the sidebar's arm past the budget.
+
+    Every method is one computation, and so is each size of Methods' convergence study (a
+    Monte Carlo of up to ``samples``): the dearest of them is what must fit. The paper's
+    arm's cost in closed form, with its fixes (fewer samples, a shorter motion, a solver
+    preset); an arm's from its probe (:func:`affordable_arm`).
+    """
+    case, options = inputs.case, inputs.options
+    assert case is not None
+    assert options is not None
+    section = inputs.sections[name]
+    checked = sorted({*methods, "monte-carlo"})
+    if inputs.arm is not None:
+
+        def dearest(model: UncertainArm, evaluations: int) -> crosslink.cost.Cost:
+            return max((crosslink.cost.model_method_cost(model, m, samples, evaluations)
+                        for m in checked), key=lambda cost: cost.seconds)  # fmt: skip
+
+        affordable_arm(inputs, 0, what="these methods", cost_of=dearest)
+        return
+
+    def costliest(c: crosslink.Case, o: crosslink.StudyOptions, n: int = samples
+                  ) -> crosslink.cost.Cost:  # fmt: skip
+        """The dearest of the page's computations with this case, options and N."""
+        return max((crosslink.cost.method_cost(section, c, m, n, o) for m in checked),
+                   key=lambda cost: cost.seconds)  # fmt: skip
+
+    cost = costliest(case, options)
+    if cost.seconds > P.BUDGET:
+        fits = [int(n) for n in P.SAMPLES.options
+                if costliest(case, options, int(n)).seconds <= P.BUDGET]  # fmt: skip
+        affordable(cost, costliest, case, options,
+                   f"at most {fits[-1]:,} samples (Samples)" if fits else "")  # fmt: skip
+
+
+def method_result(inputs: Inputs, name: str, method: str, samples: int, seed: int
+                  ) -> MethodResult:  # fmt: skip
+    """One method's result for the sidebar's arm with section ``name`` (on link 1)."""
+    case, options = inputs.case, inputs.options
+    assert case is not None
+    assert options is not None
+    return computed(lambda: compute.method_result(inputs.arm, name, inputs.sections[name], case,
+                                                  options, method, samples, seed))  # fmt: skip
+
+
+def method_results(inputs: Inputs, name: str, methods: Sequence[str], samples: int, seed: int
+                   ) -> list[MethodResult]:  # fmt: skip
+    """Each method's result for the sidebar's arm with section ``name``, with progress."""
+    results = []
+    bar = st.progress(0.0, text="Propagating…")
+    for k, method in enumerate(methods):
+        results.append(method_result(inputs, name, method, samples, seed))
+        bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
+    bar.empty()
+    return results

@@ -6,17 +6,17 @@ from dashboard import legacy
 
 legacy.leave()
 
+
 from typing import cast
 
+import numpy as np
 import pandas as pd
 import streamlit as st
 
-import crosslink
-import crosslink.cost
 from crosslink.export import table_csv
 from crosslink.figures import convergence_figure, methods_figure
 from crosslink.propagation import METHODS, convergence_row, fraction_inside, probability_within
-from dashboard import armviews, compute, sidebar, style, views
+from dashboard import armviews, sidebar, style, views
 from dashboard import params as P
 
 with sidebar.settings() as inputs:
@@ -46,37 +46,8 @@ with sidebar.settings() as inputs:
                                   int(P.SEED.default), key=P.SEED.key,
                                   bind="query-params")  # fmt: skip
         methods = st.multiselect("Methods", list(METHODS), default=list(METHODS), key="methods")
-        # valid (views.need_valid_inputs); cast, as no assert reaches the lambdas below
-        section = inputs.sections[name]
-        case = cast(crosslink.Case, inputs.case)
-        options = cast(crosslink.StudyOptions, inputs.options)
-        # Every method is one computation, and so is each size of the convergence study
-        # below (Monte Carlo, up to the chosen sample count).
-        checked = sorted({*methods, "monte-carlo"})
-
-        def costliest(c: crosslink.Case, o: crosslink.StudyOptions, n: int = samples):
-            """The dearest of the page's computations with this case, options and N."""
-            return max((crosslink.cost.method_cost(section, c, m, n, o) for m in checked),
-                       key=lambda cost: cost.seconds)  # fmt: skip
-
-        # an arm has no cost estimate yet: its time limit stops it (TIME_LIMIT)
-        cost = costliest(case, options) if arm is None else None
-        if cost is not None and cost.seconds > P.BUDGET:
-            fits = [int(n) for n in P.SAMPLES.options
-                    if costliest(case, options, int(n)).seconds <= P.BUDGET]  # fmt: skip
-            views.affordable(cost, costliest, case, options,
-                             f"at most {fits[-1]:,} samples (Samples)" if fits else "")  # fmt: skip
-
-        if arm is not None:
-            results = armviews.method_results(inputs, name, methods, samples, int(seed))
-        else:
-            results = []
-            bar = st.progress(0.0, text="Propagating…")
-            for k, method in enumerate(methods):
-                results.append(views.computed(lambda m=method: compute.method_result(
-                    name, section, case, options, m, samples, int(seed))))  # fmt: skip
-                bar.progress((k + 1) / max(1, len(methods)), text=f"{method} done")
-            bar.empty()
+        views.affordable_methods(inputs, name, methods, samples)
+        results = views.method_results(inputs, name, methods, samples, int(seed))
         if results:
             for r in results:
                 if r.warning:
@@ -101,16 +72,17 @@ with sidebar.settings() as inputs:
             by_method = {r.method: r for r in results}
             sample = by_method.get("monte-carlo") or by_method.get("sobol")
             if sample is not None:
+                points = cast(np.ndarray, sample.points)  # a sampling method's: never None
                 st.subheader("What the samples say")
                 col1, col2 = st.columns(2)
                 if "worst-case" in by_method:
-                    inside = fraction_inside(sample.points, by_method["worst-case"].measures)
+                    inside = fraction_inside(points, by_method["worst-case"].measures)
                     col1.metric(f"{sample.method} points inside the worst-case ellipse",
                                 "–" if inside is None else f"{inside:.2%}")  # fmt: skip
                 eps_mm = col2.number_input(P.EPSILON.label, P.EPSILON.low, P.EPSILON.high,
                                            P.EPSILON.default, key=P.EPSILON.key,
                                            bind="query-params")  # fmt: skip
-                p, lo, hi = probability_within(sample.points, sample.measures.target, eps_mm / 1e3)
+                p, lo, hi = probability_within(points, sample.measures.target, eps_mm / 1e3)
                 col2.metric(f"P(|end − target| ≤ {eps_mm:g} mm)", f"{p:.2%}",
                             help=f"95 % Wilson interval {lo:.2%} – {hi:.2%}, "
                                  f"from {sample.n_runs:,} {sample.method} samples")  # fmt: skip
@@ -128,10 +100,8 @@ with sidebar.settings() as inputs:
         rows = []
         bar = st.progress(0.0, text="Sampling…")
         for k, n in enumerate(sizes):
-            r = (armviews.convergence_result(inputs, name, n, int(seed)) if arm is not None
-                 else views.computed(lambda n=n: compute.method_result(
-                     name, section, case, options, "monte-carlo", n, int(seed))))  # fmt: skip
-            rows.append(convergence_row(r))
+            rows.append(convergence_row(views.method_result(inputs, name, "monte-carlo", n,
+                                                            int(seed))))  # fmt: skip
             bar.progress((k + 1) / len(sizes), text=f"N = {n:,}")
         bar.empty()
         if rows:

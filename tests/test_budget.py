@@ -142,7 +142,7 @@ def test_an_arm_within_the_budget_runs(motion_time):
 def test_the_arm_s_estimate_is_its_batch_cost_from_the_probe():
     import crosslink
     import crosslink.cost
-    from dashboard import arms, armviews
+    from dashboard import arms, views
     from dashboard.sidebar import build
 
     values = {key: s.default for key, s in P.SETTINGS.items()}
@@ -152,7 +152,7 @@ def test_the_arm_s_estimate_is_its_batch_cost_from_the_probe():
     e = arms.probe(inputs.arm, first, inputs.case, inputs.options, 60.0)
     model = inputs.arm.model(first, inputs.case, inputs.options)
     assert e == crosslink.cost.probe_evaluations(model)
-    assert armviews.corners(inputs, first) == 2 ** len(model.names)
+    assert views.corners(inputs, first) == 2 ** len(model.names)
     assert arms.probe(inputs.arm, first, crosslink.Case(10.0, 5.0, 9.81), inputs.options,
                       1e-3) is None  # a probe stopped at its limit says so
 

@@ -601,21 +601,49 @@ def test_a_flag_not_given_is_said_missing_not_none(args, capsys):
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
+#: A two-link PD arm of few parameters (6: 64 corners), two sections compared on link 1.
+SMALL_ARM = """
+[sections.rod]
+family = "solid_circle"
+r = 0.02
+[sections.pipe]
+family = "hollow_circle"
+r = 0.03
+t = 0.008
+[arm]
+payload_mass = 2.0
+compare_link = 1
+[[arm.links]]
+section = "rod"
+length = 0.5
+[[arm.links]]
+section = "rod"
+length = 0.4
+[arm.motion]
+targets = [1.0, 0.5]
+motion_time = 0.5
+[arm.control]
+kind = "pd"
+bandwidth = 31.4
+"""
+
+
 def test_a_two_link_pd_design_compares_methods(tmp_path, capsys):
     """`study --design --method` was refused; now every arm of the file, every method. The
     worst-case rows are the design's own study (its corners, integrated on the study's path)."""
-    design = str(EXAMPLES / "two_link_arm.toml")
+    design = tmp_path / "arm.toml"
+    design.write_text(SMALL_ARM)
     methods, study = tmp_path / "methods.csv", tmp_path / "study.csv"
-    assert main(["study", "--design", design, "--method", "worst-case", "--method", "unscented",
-                 "--out", str(methods)]) == 0  # fmt: skip
-    assert main(["study", "--design", design, "--out", str(study)]) == 0
+    assert main(["study", "--design", str(design), "--method", "worst-case", "--method",
+                 "unscented", "--out", str(methods)]) == 0  # fmt: skip
+    assert main(["study", "--design", str(design), "--out", str(study)]) == 0
     capsys.readouterr()
     got, own = pd.read_csv(methods), pd.read_csv(study)
-    assert len(got) == 2 * 7  # the paper's six and the tube on link 1
+    assert got["section"].tolist() == ["rod", "rod", "pipe", "pipe"]
+    assert got["n_runs"].tolist() == [2**6, 2 * 6 + 1, 2**7, 2 * 7 + 1]
     worst = got[got["method"] == "worst-case"].reset_index(drop=True)
     assert worst["section"].tolist() == own["arm"].tolist()
-    assert worst["n_runs"].tolist() == own["n_runs"].tolist()
-    # the study integrates the seven arms in one batch, the model each alone (BATCH_ABS)
+    # the study integrates the two arms in one batch, the model each alone (BATCH_ABS)
     np.testing.assert_allclose(worst["mpp_x"], own["mpp_x"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(worst["semi_major"], own["semi_major"], rtol=1e-6)
     np.testing.assert_allclose(worst["link2_TI"], own["link2_TI"], rtol=1e-12)

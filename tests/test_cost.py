@@ -262,3 +262,26 @@ def test_an_arm_s_designs_cost_their_corners_and_their_own_work():
     one = cost.arm_batch_cost(arm, 2**d * 16, 1, evaluations=e)
     assert got.seconds == pytest.approx(3 * (one.seconds + 16 * cost.DESIGN_SECONDS), rel=1e-12)
     assert got.runs == 3 * 16 * 2**d
+
+
+def test_a_method_of_any_arm_costs_its_one_batch():
+    """model_method_cost: the paper's arm's closed form; a planar arm's batch of the method's
+    runs (2^p corners, N samples, 2p + 1 sigma points, p complex-step runs and one)."""
+    from crosslink.model import UncertainArm
+
+    case = crosslink.PAPER_CASES[1]
+    paper = UncertainArm.link(SOLID, case, crosslink.StudyOptions())
+    for method in ("worst-case", "sobol", "linear"):
+        assert cost.model_method_cost(paper, method, 1024) == cost.method_cost(SOLID, case,
+                                                                               method, 1024)
+    arm = _two_link("pd")
+    p, e = len(arm.names), 1500
+    batch = {"worst-case": 2**p, "monte-carlo": 777, "sobol": 777, "unscented": 2 * p + 1}
+    for method, runs in batch.items():
+        assert cost.model_method_cost(arm, method, 777, e) == cost.arm_batch_cost(
+            arm, runs, evaluations=e)
+    assert cost.model_method_cost(arm, "linear", 777, e) == (
+        cost.arm_batch_cost(arm, p, 1, cost.COMPLEX_RUN_WEIGHT, e)
+        + cost.arm_batch_cost(arm, 1, 1, evaluations=e))
+    with pytest.raises(crosslink.InvalidParameterError, match="method = 'kriging' is invalid"):
+        cost.model_method_cost(arm, "kriging")

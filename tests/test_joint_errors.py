@@ -241,8 +241,8 @@ def test_a_dominant_uniform_error_does_not_read_as_non_linear_in_monte_carlo():
 
 def test_the_dashboard_counts_the_joints_errors_in_its_runs():
     from dashboard import params as P
-    from dashboard.armviews import corners
     from dashboard.sidebar import build
+    from dashboard.views import corners
 
     query = {"links": ["2"], "j_off": ["10"], "enc": ["4096"], "backlash": ["1"]}
     inputs, _ = build(P.settings_from_url(query)[0])
