@@ -1202,7 +1202,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         return _flushed(args)
     table = arm_table(results)
     if args.out != "-":
-        shown = cast(pd.DataFrame, table[["arm", "n_runs", "mpd", "semi_major", "semi_minor",
+        shown = cast(pd.DataFrame, table[["section", "n_runs", "mpd", "semi_major", "semi_minor",
                                           "axis_ratio", "area"]])  # fmt: skip
         _say(shown.rename(columns={"mpd": "MPD [m]", "semi_major": "a [m]", "semi_minor": "b [m]",
                                    "axis_ratio": "b/a", "area": "area [m²]"})

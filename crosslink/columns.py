@@ -78,7 +78,6 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "youngs_modulus": ("Pa", "the link's Young's modulus"),
     "end_angle": ("rad", "the joint's angle at T"),
     "end_x": ("m", "the tip's x at T"), "end_y": ("m", "the tip's y at T"),
-    "x": ("m", "the tip's x at T"), "y": ("m", "the tip's y at T"),
     "mpp_std_error": ("m", "the MPP's standard error"),
     "seconds": ("s", "wall time"),
     "inside_worst_case": ("–", "the share of the samples inside the worst-case ellipse"),
@@ -145,6 +144,12 @@ BY_FILE: dict[str, dict[str, tuple[str, str]]] = {
                  "mass": ("kg", "the link's mass")},
     "sweep": {"area": ("m²", "the cross section's area (also section_area)")},
     "sensitivity": {"payload_mass": ("kg", "the payload, which enters K")},
+    "arm": {"section": ("", "the arm's name (the compared section's, on its link)"),
+            "case": ("", "the motion's name (move if it has none)"),
+            "static_deflection": ("m", "the arm's static tip deflection at its final pose"),
+            "first_frequency": ("Hz", "the arm's first in-plane frequency at its final pose")},
+    "arm-runs": {"section": ("", "the arm's name (the compared section's, on its link)"),
+                 "case": ("", "the motion's name (move if it has none)")},
     "morris": {"r": ("", "Morris trajectories")},
 }  # fmt: skip
 
@@ -168,9 +173,10 @@ PATTERNS: tuple[tuple[str, str, str], ...] = (
     (r"joint(\d)\.torque", "–", "joint {}'s torque error, a fraction of the command (of its "
      "peak torque for a band in N·m)"),
     (r"joint(\d)\.(offset|encoder|backlash)", "rad", "joint {}'s angle error"),
-    (r"target_q(\d)", "rad", "joint {}'s target angle"),
+    (r"joint(\d)_target", "rad", "joint {}'s target angle"),
     (r"q(\d)", "rad", "joint {}'s angle at T"),
-    (r"k[pd]_(\d\d)", "N·m/rad, N·m·s/rad", "PD gain matrix entry {}"),
+    (r"joint(\d)_kp\d", "N·m/rad", "PD proportional gain: row {} of K_p, by joint"),
+    (r"joint(\d)_kd\d", "N·m·s/rad", "PD derivative gain: row {} of K_d, by joint"),
 )
 
 

@@ -152,51 +152,73 @@ class ArmResult:
         m = self.measures
         return m.semi_minor / m.semi_major if m.semi_major > 0 else math.nan
 
-    def row(self, name: str = "") -> dict[str, Any]:
-        """One row of :func:`arm_table` (SI units): the arm, the control, the measures.
+    @property
+    def case_name(self) -> str:
+        """What tables call the motion: its name, or "move"."""
+        return self.motion.name or "move"
 
-        Then each link's inertia sensitivity and its beam measures, and the arm's static
-        tip deflection (:func:`crosslink.linkbeams.arm_beam_measures`).
+    def row(self, name: str = "") -> dict[str, Any]:
+        """One row of :func:`arm_table` (SI units), in the one schema of a study's rows.
+
+        First the columns every arm's study has, as the paper's arm's
+        (:meth:`crosslink.study.CaseResult.row`): ``section`` (``name``, default
+        :attr:`section_name`), ``case`` (:attr:`case_name`), the runs, the ellipse's
+        measures, the validity and the warning; then the arm's static tip deflection and
+        first frequency (:func:`crosslink.linkbeams.arm_beam_measures`), its payload,
+        gravity, motion time and control; then ``link{k}_…`` (each link's section, length,
+        area, inertia sensitivity and beam measures) and ``joint{k}_…`` (each joint's
+        target, its row of the PD gains).
         """
         n = self.arm.n
         ctrl = self.control
-        out: dict[str, Any] = {"arm": name, "n_links": n}
-        for k, link in enumerate(self.arm.links, 1):
-            out[f"link{k}_section"] = link.section.kind
-            out[f"link{k}_length"] = link.length
-            out[f"link{k}_section_area"] = link.section.properties.area
-        out.update({"payload_mass": self.arm.payload_mass, "gravity": self.arm.gravity,
-                    "motion_time": self.motion.motion_time})  # fmt: skip
-        out.update({f"target_q{k}": q for k, q in enumerate(self.motion.targets, 1)})
-        out.update({"control": ctrl.kind, "feedforward": ctrl.kind == "open-loop"
-                    or ctrl.feedforward})  # fmt: skip
+        v = self.validity
+        beams = arm_beam_measures(self.arm, self.motion).columns()
+        out: dict[str, Any] = {
+            "section": name or self.section_name, "case": self.case_name,
+            "n_parameters": len(self.parameter_names), "n_runs": len(self.levels),
+            **measure_columns(self.measures),
+            "end_angle_spread": v.end_angle_spread, "nonlinearity": v.nonlinearity,
+            "axis_ratio": self.axis_ratio, "warning": v.warning,
+            "static_deflection": beams.pop("static_deflection"),
+            "first_frequency": beams.pop("first_frequency"),
+            "n_links": n, "payload_mass": self.arm.payload_mass, "gravity": self.arm.gravity,
+            "motion_time": self.motion.motion_time, "control": ctrl.kind,
+            "feedforward": ctrl.kind == "open-loop" or ctrl.feedforward,
+        }  # fmt: skip
         pd_on = self.gains is not None
         out.update({"bandwidth": ctrl.bandwidth if pd_on else math.nan,
                     "damping": ctrl.damping if pd_on else math.nan})  # fmt: skip
-        for label, k_matrix in zip(("kp", "kd"), self.gains or (None, None), strict=True):
-            for i in range(n):
+        for k, (link, sens) in enumerate(zip(self.arm.links, link_sensitivity(self.arm),
+                                             strict=True), 1):  # fmt: skip
+            out.update({f"link{k}_section": link.section.kind, f"link{k}_length": link.length,
+                        f"link{k}_section_area": link.section.properties.area,
+                        f"link{k}_TI": sens.total_inertia, f"link{k}_K": sens.trace,
+                        f"link{k}_L": sens.vector_length})  # fmt: skip
+            out.update({key: value for key, value in beams.items()
+                        if key.startswith(f"link{k}_")})  # fmt: skip
+        for i in range(n):
+            out[f"joint{i + 1}_target"] = self.motion.targets[i]
+            for label, k_matrix in zip(("kp", "kd"), self.gains or (None, None), strict=True):
                 for j in range(n):
-                    out[f"{label}_{i + 1}{j + 1}"] = (
+                    out[f"joint{i + 1}_{label}{j + 1}"] = (
                         math.nan if k_matrix is None else k_matrix[i, j]
                     )
-        out.update({"n_parameters": len(self.parameter_names), "n_runs": len(self.levels)})
-        out.update(measure_columns(self.measures))
-        out.update({"axis_ratio": self.axis_ratio, "nonlinearity": self.validity.nonlinearity})
-        for k, sens in enumerate(link_sensitivity(self.arm), 1):
-            out.update({f"link{k}_TI": sens.total_inertia, f"link{k}_K": sens.trace,
-                        f"link{k}_L": sens.vector_length})  # fmt: skip
-        out.update(arm_beam_measures(self.arm, self.motion).columns())
-        out["warning"] = self.validity.warning
         return out
 
     def runs_dataframe(self, name: str = "") -> pd.DataFrame:
-        """Every run: its parameters by name, its end joint angles [rad] and tip [m]."""
+        """Every run: its parameters by name, its end joint angles [rad] and tip [m].
+
+        The columns of the paper's runs (:meth:`crosslink.StudyResult.runs_dataframe`):
+        ``section``, ``case``, ``run``, the parameters, then ``q1`` … (each joint's angle
+        at T, where the paper's arm has ``end_angle``), ``end_x``, ``end_y``.
+        """
         frame = pd.DataFrame(self.parameter_values, columns=list(self.parameter_names))
         for k in range(self.arm.n):
             frame[f"q{k + 1}"] = self.end_joint_angles[:, k]
-        frame["x"], frame["y"] = self.end_positions[:, 0], self.end_positions[:, 1]
+        frame["end_x"], frame["end_y"] = self.end_positions[:, 0], self.end_positions[:, 1]
         frame.insert(0, "run", np.arange(1, len(frame) + 1))
-        frame.insert(0, "arm", name)
+        frame.insert(0, "case", self.case_name)
+        frame.insert(0, "section", name or self.section_name)
         return frame
 
 

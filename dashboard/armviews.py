@@ -56,7 +56,7 @@ def _warnings(results: dict) -> None:
 def results_table(table: pd.DataFrame) -> pd.DataFrame:
     """The arm table in display units, one row per section on link 1."""
     return pd.DataFrame({
-        "section on link 1": table["arm"].str.replace("_", " "),
+        "section on link 1": table["section"].str.replace("_", " "),
         "runs": table["n_runs"],
         "MPD [mm]": table["mpd"] * MM,
         "semi-major [mm]": table["semi_major"] * MM,

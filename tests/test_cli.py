@@ -642,7 +642,8 @@ def test_a_two_link_pd_design_compares_methods(tmp_path, capsys):
     assert got["section"].tolist() == ["rod", "rod", "pipe", "pipe"]
     assert got["n_runs"].tolist() == [2**6, 2 * 6 + 1, 2**7, 2 * 7 + 1]
     worst = got[got["method"] == "worst-case"].reset_index(drop=True)
-    assert worst["section"].tolist() == own["arm"].tolist()
+    assert worst["section"].tolist() == own["section"].tolist()
+    assert worst["case"].tolist() == own["case"].tolist() == ["move", "move"]
     # the study integrates the two arms in one batch, the model each alone (BATCH_ABS)
     np.testing.assert_allclose(worst["mpp_x"], own["mpp_x"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(worst["semi_major"], own["semi_major"], rtol=1e-6)

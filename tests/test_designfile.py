@@ -210,13 +210,16 @@ def test_an_arm_design_is_the_api_study_of_that_arm(capsys, tmp_path):
     assert main(["study", "--design", str(path), "--out", "-"]) == 0
     frame = pd.read_csv(io.StringIO(capsys.readouterr().out), keep_default_na=False)
     expected = multilink.run_arm_study(arm, multilink.JointMotion((1.0, 0.5), 0.5))
-    assert frame["arm"].tolist() == ["hollow_circle+rectangular_tube"]
+    assert frame["section"].tolist() == ["hollow_circle+rectangular_tube"]
+    assert frame["case"].tolist() == ["move"]
     assert frame["mpd"].item() == expected.measures.mpd
     assert frame["axis_ratio"].item() == pytest.approx(expected.axis_ratio, rel=1e-15)
-    assert {"control", "kp_11", "kd_22", "feedforward", "link2_length"} <= set(frame.columns)
+    assert {"control", "joint1_kp1", "joint2_kd2", "feedforward", "link2_length",
+            "joint2_target"} <= set(frame.columns)
     assert main(["runs", "--design", str(path), "--out", "-"]) == 0
     runs = pd.read_csv(io.StringIO(capsys.readouterr().out))
-    assert len(runs) == 2**10 and {"link2.tf", "joint2.torque", "q2", "x", "y"} <= set(runs.columns)
+    assert len(runs) == 2**10 and {"link2.tf", "joint2.torque", "q2", "end_x",
+                                      "end_y"} <= set(runs.columns)
 
 
 def test_the_two_link_example_compares_the_papers_six_on_link_1(capsys):

@@ -258,7 +258,17 @@ def test_the_arm_study_s_row_carries_every_link_s_beam_measures():
     row = run_arm_study(arm, MOTION).row("x")
     beams = arm_beam_measures(arm, MOTION).columns()
     assert {k: row[k] for k in beams} == beams
-    assert list(row)[-1] == "warning"
+    # the columns every arm has, as the paper's arm's row, then the arm's, links', joints'
+    from crosslink.study import run_study
+
+    paper = list(run_study("solid_circle", 1).results[0].row())
+    shared = paper[:paper.index("nonlinearity") + 1]
+    assert list(row)[:len(shared)] == shared
+    tail = [c for c in row if c.startswith(("link", "joint"))]
+    assert list(row)[-len(tail):] == tail and tail[0] == "link1_section"
+    assert tail[-10:] == [f"joint{i}_{c}" for i in (1, 2)
+                          for c in ("target", "kp1", "kp2", "kd1", "kd2")]  # fmt: skip
+    assert row["joint2_target"] == MOTION.targets[1]
     assert row["link2_first_frequency"] == arm_beam_measures(arm, MOTION).links[1].first_frequency
 
 

@@ -101,7 +101,7 @@ def test_the_minor_axis_grows_with_a_second_link():
     one = ml.arm_table(ml.compare_link_sections(arm_of("solid_circle"), 1, SIX, motion1))
     two = ml.arm_table(ml.compare_link_sections(arm_of("solid_circle", "solid_circle"), 1, SIX,
                                                 motion2))  # fmt: skip
-    assert list(one["arm"]) == list(SIX) and set(two["n_links"]) == {2}
+    assert list(one["section"]) == list(SIX) and set(two["n_links"]) == {2}
     assert list(two["link1_section"]) == list(SIX) and set(two["link2_section"]) == {"solid_circle"}
     assert np.all(two["axis_ratio"].to_numpy() > 1.3 * one["axis_ratio"].to_numpy())
 
@@ -405,7 +405,7 @@ def test_each_links_sensitivity_is_the_one_link_measure_of_that_link():
     assert ml.link_sensitivity(one) == (paper,)
     row = ml.run_arm_study(arm, MOTION).row("x")
     assert (row["link1_TI"], row["link2_L"]) == (first.total_inertia, second.vector_length)
-    assert list(row)[-1] == "warning"
+    assert list(row)[-1] == "joint2_kd2"  # the joints' columns last
 
 
 def test_the_sensitivity_command_takes_an_arm_design(capsys):
@@ -485,3 +485,21 @@ def test_propagate_model_refuses_what_is_not_a_model():
     with pytest.raises(crosslink.InvalidParameterError, match=r"model = .* is invalid: must be "
                        "an UncertainArm"):  # fmt: skip
         propagate_model(TWO, "linear")
+
+
+def test_an_arm_s_gains_are_its_joints_rows_of_k():
+    """joint{i}_kp{j} is K_p[i, j] (and K_d), the study's own gains; NaN in open loop."""
+    pd_ctrl = ml.Control("pd", 2 * math.pi * 5)
+    r = ml.run_arm_study(TWO, MOTION, control=pd_ctrl)
+    row = r.row()
+    kp, kd = r.gains
+    for i in range(2):
+        for j in range(2):
+            assert row[f"joint{i + 1}_kp{j + 1}"] == kp[i, j]
+            assert row[f"joint{i + 1}_kd{j + 1}"] == kd[i, j]
+    assert row["section"] == "hollow_rectangle+i_beam" and row["case"] == "move"
+    open_loop = ml.run_arm_study(TWO, MOTION).row("mine")
+    assert open_loop["section"] == "mine" and math.isnan(open_loop["joint2_kp1"])
+    runs = r.runs_dataframe()
+    assert list(runs.columns[:3]) == ["section", "case", "run"]
+    np.testing.assert_array_equal(runs[["end_x", "end_y"]].to_numpy(), r.end_positions)
