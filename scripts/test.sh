@@ -8,8 +8,9 @@
 #     two crosslink servers): Debian's package. Without it that test FAILS.
 # Usage: bash scripts/test.sh [pytest arguments]
 #   With no arguments: the fast lane (pytest -m "not slow", on every core) and then the slow
-#   lane (real browsers, servers, thousands of fuzzed inputs), each printing its slowest
-#   tests, and the time of every step. With arguments: pytest with them, once.
+#   lane (real browsers, servers, thousands of fuzzed inputs: its computations on every core,
+#   then its browsers, servers and signals one at a time), each printing its slowest tests,
+#   and the time of every step. With arguments: pytest with them, once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 started=$SECONDS
@@ -47,7 +48,13 @@ if [ "$#" -gt 0 ]; then
 else
   step "the fast lane: pytest -m 'not slow' -n auto"
   .venv/bin/python -m pytest -m "not slow" -n auto --durations=15
-  step "the slow lane: pytest -m slow"
-  .venv/bin/python -m pytest -m slow --durations=15
+  # the slow lane in two: its computations on every core (seeded, deterministic), then what
+  # measures time or owns a server, a browser or a signal, one at a time
+  serial=(tests/browser tests/test_deploy.py tests/test_lifecycle.py)
+  step "the slow lane's computations: pytest -m slow -n auto (all but ${serial[*]})"
+  .venv/bin/python -m pytest -m slow -n auto --durations=15 tests \
+    "${serial[@]/#/--ignore=}"
+  step "the slow lane's browsers, servers and signals: pytest -m slow ${serial[*]}"
+  .venv/bin/python -m pytest -m slow --durations=15 "${serial[@]}"
 fi
 step "done"

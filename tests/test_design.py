@@ -174,7 +174,7 @@ def _design(query: dict[str, str] | None = None) -> AppTest:
 
 def _wait(at: AppTest, kind: str) -> AppTest:
     """Rerun (as the page's progress fragment does) until the run of ``kind`` has ended."""
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600  # a safety net, not a speed test: the slow lane shares cores
     while design.JOB in at.session_state:
         assert time.monotonic() < deadline
         time.sleep(0.3)
