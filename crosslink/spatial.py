@@ -1,0 +1,433 @@
+r"""The rigid-body dynamics of a spatial serial arm of revolute joints, batched over runs.
+
+All quantities in SI: m, kg, s, rad, N·m.
+
+An arm of n = 1 to :data:`MAX_JOINTS` revolute joints is described by a **standard
+Denavit–Hartenberg table** (J. Denavit and R. S. Hartenberg, 1955; the convention of
+P. Corke's Robotics Toolbox, ``DHRobot`` of ``RevoluteDH`` links): link j's frame follows
+link j − 1's by
+
+.. math:: A_j = R_z(q_j + \theta_j^0)\, T_z(d_j)\, T_x(a_j)\, R_x(\alpha_j),
+
+joint j turning about link j − 1's z axis. Each link carries its mass m_j, its centre of
+mass r_j and its inertia tensor I_j about the centre of mass, both in link j's frame, and
+its joint's armature (the motor's rotor inertia reflected through its gear, G² J_m
+[kg·m²], added to the joint's own inertia).
+
+:func:`inverse_dynamics` is the recursive Newton–Euler algorithm (J. Y. S. Luh, M. W. Walker
+and R. P. C. Paul, "On-line computational scheme for mechanical manipulators", J. Dyn. Sys.
+Meas. Control 102, 1980), in each link's own frame, vectorised over any leading axes of runs:
+every parameter of :class:`SpatialParameters` may differ from run to run (a tolerance study
+perturbs every length and every link's mass properties). The joint-space mass matrix
+(:func:`mass_matrix`) is its response to unit accelerations without gravity or velocity, and
+forward dynamics (:func:`forward_dynamics`) solves M q̈ = τ − h(q, q̇). Tests check the three
+against roboticstoolbox-python and Pinocchio on random arms of 2 to 6 joints and on the
+Puma 560's published dynamic parameters.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .errors import InvalidParameterError, check_number
+
+__all__ = [
+    "MAX_JOINTS",
+    "DHLink",
+    "SpatialArm",
+    "SpatialParameters",
+    "forward_dynamics",
+    "forward_kinematics",
+    "gravity_torque",
+    "inverse_dynamics",
+    "link_frames",
+    "mass_matrix",
+]
+
+#: The most joints an arm may have.
+MAX_JOINTS = 6
+#: The largest length (a, d, a centre of mass's coordinate) of a link [m].
+MAX_LENGTH = 100.0
+#: The largest mass of a link [kg].
+MAX_MASS = 1e5
+
+
+def _vector(name: str, value: Any, size: int) -> tuple[float, ...]:
+    try:
+        out = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(name, value, f"{size} finite numbers") from None
+    if out.shape != (size,) or not np.all(np.isfinite(out)):
+        raise InvalidParameterError(name, value, f"{size} finite numbers")
+    return tuple(float(x) for x in out)
+
+
+@dataclasses.dataclass(frozen=True)
+class DHLink:
+    """One link of a spatial arm: its standard DH row and its mass properties.
+
+    Parameters
+    ----------
+    a : float
+        Link length, along x_j [m], within ± :data:`MAX_LENGTH`.
+    alpha : float
+        Link twist, about x_j [rad], within ±2π.
+    d : float
+        Link offset, along z_{j-1} [m], within ± :data:`MAX_LENGTH`.
+    offset : float
+        Joint angle offset θ⁰ [rad], within ±2π: the link's angle is q + θ⁰.
+    mass : float
+        m [kg], 0 to :data:`MAX_MASS`.
+    com : sequence of 3 float
+        Centre of mass in link j's frame [m].
+    inertia : 3×3 array-like
+        Inertia tensor about the centre of mass, in link j's frame [kg·m²]: symmetric and
+        positive semi-definite. A real body's principal moments also obey the triangle
+        inequality; published models need not (the Puma 560's link 1 carries only its
+        inertia about joint 1, I_yy = 0.35 kg·m²), so it is not required.
+    armature : float
+        The joint's reflected rotor inertia G² J_m [kg·m²], ≥ 0.
+
+    Raises
+    ------
+    InvalidParameterError
+        For any value out of its range, named with its field.
+    """
+
+    a: float
+    alpha: float
+    d: float
+    offset: float = 0.0
+    mass: float = 0.0
+    com: tuple[float, ...] = (0.0, 0.0, 0.0)
+    inertia: tuple[tuple[float, ...], ...] = ((0.0, 0.0, 0.0),) * 3
+    armature: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, limit in (("a", MAX_LENGTH), ("d", MAX_LENGTH), ("alpha", 2 * math.pi),
+                            ("offset", 2 * math.pi)):  # fmt: skip
+            object.__setattr__(self, name, check_number(f"link.{name}", getattr(self, name),
+                                                        low=-limit, high=limit,
+                                                        low_open=False))  # fmt: skip
+        object.__setattr__(self, "mass", check_number("link.mass", self.mass, low=0.0,
+                                                      high=MAX_MASS, low_open=False))  # fmt: skip
+        object.__setattr__(self, "armature", check_number(
+            "link.armature", self.armature, low=0.0, high=1e6, low_open=False))  # fmt: skip
+        com = _vector("link.com", self.com, 3)
+        if max(abs(c) for c in com) > MAX_LENGTH:
+            raise InvalidParameterError("link.com", self.com,
+                                        f"coordinates within ±{MAX_LENGTH:g} m")  # fmt: skip
+        object.__setattr__(self, "com", com)
+        try:
+            tensor = np.asarray(self.inertia, dtype=float)
+        except (TypeError, ValueError):
+            tensor = np.full(1, np.nan)
+        valid = "a symmetric positive semi-definite 3×3 tensor [kg·m²]"
+        if tensor.shape != (3, 3) or not np.all(np.isfinite(tensor)) or not np.allclose(
+                tensor, tensor.T, rtol=1e-12, atol=1e-15):  # fmt: skip
+            raise InvalidParameterError("link.inertia", self.inertia, valid)
+        moments = np.linalg.eigvalsh(tensor)
+        scale = max(float(np.abs(moments).max()), 1e-300)
+        if moments[0] < -1e-12 * scale:
+            raise InvalidParameterError("link.inertia", self.inertia, valid)
+        symmetric = 0.5 * (tensor + tensor.T)
+        object.__setattr__(self, "inertia", tuple(tuple(float(x) for x in row)
+                                                  for row in symmetric))  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
+class SpatialArm:
+    """A serial arm of 1 to :data:`MAX_JOINTS` revolute joints, base first.
+
+    Parameters
+    ----------
+    links : sequence of DHLink
+    gravity : sequence of 3 float
+        The gravitational acceleration in the base frame [m/s²] (default (0, 0, −9.81):
+        z up), each component within ±100.
+
+    Raises
+    ------
+    InvalidParameterError
+        For no link, more than :data:`MAX_JOINTS`, something that is not a DHLink, or a
+        gravity that is not three finite numbers within ±100 m/s².
+    """
+
+    links: tuple[DHLink, ...]
+    gravity: tuple[float, ...] = (0.0, 0.0, -9.81)
+
+    def __post_init__(self) -> None:
+        links = self.links
+        if isinstance(links, DHLink) or not isinstance(links, Sequence):
+            raise InvalidParameterError("links", links, "a sequence of DHLink")
+        if not 1 <= len(links) <= MAX_JOINTS or not all(isinstance(k, DHLink) for k in links):
+            raise InvalidParameterError("links", links,
+                                        f"1 to {MAX_JOINTS} DHLink objects")  # fmt: skip
+        object.__setattr__(self, "links", tuple(links))
+        g = _vector("gravity", self.gravity, 3)
+        if max(abs(x) for x in g) > 100:
+            raise InvalidParameterError("gravity", self.gravity, "components within ±100 m/s²")
+        object.__setattr__(self, "gravity", g)
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.links)
+
+    def parameters(self) -> SpatialParameters:
+        """The arm's parameters as arrays (one run; :class:`SpatialParameters`)."""
+        col = {f: np.array([getattr(k, f) for k in self.links], dtype=float)
+               for f in ("a", "alpha", "d", "offset", "mass", "armature")}  # fmt: skip
+        return SpatialParameters(
+            **col,
+            com=np.array([k.com for k in self.links], dtype=float),
+            inertia=np.array([k.inertia for k in self.links], dtype=float),
+            gravity=np.array(self.gravity, dtype=float),
+        )
+
+
+@dataclasses.dataclass(frozen=True)
+class SpatialParameters:
+    """An arm's DH rows and mass properties as arrays, batched over leading axes of runs.
+
+    Attributes
+    ----------
+    a, alpha, d, offset : numpy.ndarray, shape (..., n)
+        [m, rad, m, rad].
+    mass : numpy.ndarray, shape (..., n)
+        [kg].
+    com : numpy.ndarray, shape (..., n, 3)
+        Each link's centre of mass in its own frame [m].
+    inertia : numpy.ndarray, shape (..., n, 3, 3)
+        Each link's inertia tensor about its centre of mass, in its own frame [kg·m²].
+    armature : numpy.ndarray, shape (..., n)
+        Each joint's reflected rotor inertia [kg·m²].
+    gravity : numpy.ndarray, shape (3,)
+        [m/s²], in the base frame.
+    """
+
+    a: np.ndarray
+    alpha: np.ndarray
+    d: np.ndarray
+    offset: np.ndarray
+    mass: np.ndarray
+    com: np.ndarray
+    inertia: np.ndarray
+    armature: np.ndarray
+    gravity: np.ndarray
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return int(np.shape(self.a)[-1])
+
+
+def _rotations(p: SpatialParameters, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """R_j (frame j in frame j − 1) and p*_j (O_{j−1} to O_j in frame j), shape (..., n, 3, 3)
+    and (..., n, 3).
+    """  # noqa: D205
+    theta = q + p.offset
+    ct, st = np.cos(theta), np.sin(theta)
+    ca, sa = np.cos(p.alpha), np.sin(p.alpha)
+    ca, sa = np.broadcast_arrays(ca, sa, ct)[:2]
+    zero = np.zeros_like(ct)
+    rot = np.stack([
+        np.stack([ct, -st * ca, st * sa], axis=-1),
+        np.stack([st, ct * ca, -ct * sa], axis=-1),
+        np.stack([zero, sa, ca], axis=-1),
+    ], axis=-2)  # fmt: skip
+    a, d = np.broadcast_arrays(p.a, p.d, ct)[:2]
+    pstar = np.stack([a, d * sa, d * ca], axis=-1)
+    return rot, pstar
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The cross product u × v over the last axis (of 3), real or complex."""
+    u0, u1, u2 = u[..., 0], u[..., 1], u[..., 2]
+    v0, v1, v2 = v[..., 0], v[..., 1], v[..., 2]
+    return np.stack([u1 * v2 - u2 * v1, u2 * v0 - u0 * v2, u0 * v1 - u1 * v0], axis=-1)
+
+
+def _apply(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """M v over the last axes."""
+    return np.einsum("...ij,...j->...i", m, v)
+
+
+def _apply_transposed(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Mᵀ v over the last axes."""
+    return np.einsum("...ji,...j->...i", m, v)
+
+
+def _arrays(p: SpatialParameters, *values: Any) -> list[np.ndarray]:
+    if not isinstance(p, SpatialParameters):
+        raise InvalidParameterError("p", p, "SpatialParameters (SpatialArm.parameters())")
+    out = [np.asarray(v) for v in values]
+    for name, v in zip(("q", "qd", "qdd", "tau"), out, strict=False):
+        if v.shape[-1:] != (p.n,):
+            raise InvalidParameterError(name, v.shape, f"an array whose last axis has the "
+                                        f"arm's {p.n} joints")  # fmt: skip
+    return out
+
+
+def _rnea(p: SpatialParameters, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+          gravity: np.ndarray) -> np.ndarray:  # fmt: skip
+    """τ of the recursive Newton–Euler algorithm, in each link's frame; shape (..., n)."""
+    rot, pstar = _rotations(p, q)
+    shape = np.broadcast_shapes(rot.shape[:-3], qd.shape[:-1], qdd.shape[:-1],
+                                p.mass.shape[:-1], p.com.shape[:-2], p.inertia.shape[:-3])
+    dtype = np.result_type(rot, qd, qdd, p.mass, p.com, p.inertia, float)
+    n = p.n
+    w = np.zeros((*shape, 3), dtype=dtype)
+    wd = np.zeros_like(w)
+    vd = np.broadcast_to(-gravity, (*shape, 3)).astype(dtype)  # the base accelerates up
+    z0 = np.array([0.0, 0.0, 1.0])
+    forces, moments = [], []
+    for j in range(n):
+        r_j, ps = rot[..., j, :, :], pstar[..., j, :]
+        spin = z0 * qd[..., j, None]
+        wd = _apply_transposed(r_j, wd + z0 * qdd[..., j, None] + _cross(w, spin))
+        w = _apply_transposed(r_j, w + spin)
+        vd = _cross(wd, ps) + _cross(w, _cross(w, ps)) + _apply_transposed(r_j, vd)
+        c = p.com[..., j, :]
+        vc = _cross(wd, c) + _cross(w, _cross(w, c)) + vd
+        inertia = p.inertia[..., j, :, :]
+        forces.append(p.mass[..., j, None] * vc)
+        moments.append(_apply(inertia, wd) + _cross(w, _apply(inertia, w)))
+    tau = []
+    f = np.zeros((*shape, 3), dtype=dtype)
+    nn = np.zeros_like(f)
+    for j in range(n - 1, -1, -1):
+        ps, c = pstar[..., j, :], p.com[..., j, :]
+        if j < n - 1:
+            r_next = rot[..., j + 1, :, :]
+            nn = _apply(r_next, nn + _cross(_apply_transposed(r_next, ps), f))
+            f = _apply(r_next, f)
+        nn = nn + _cross(ps + c, forces[j]) + moments[j]
+        f = f + forces[j]
+        axis = rot[..., j, 2, :]  # Rᵀ z₀: joint j's axis in link j's frame
+        tau.append(np.sum(nn * axis, axis=-1) + p.armature[..., j] * qdd[..., j])
+    return np.stack(tau[::-1], axis=-1)
+
+
+def inverse_dynamics(p: SpatialParameters, q: Any, qd: Any, qdd: Any,
+                     gravity: bool = True) -> np.ndarray:  # fmt: skip
+    """τ = M(q) q̈ + C(q, q̇) q̇ + G(q) [N·m], shape (..., n) (recursive Newton–Euler).
+
+    ``q``, ``qd``, ``qdd`` [rad, rad/s, rad/s²] broadcast against each other and against
+    the parameters' run axes; complex values pass through (a complex-step derivative).
+    ``gravity`` False leaves G out.
+
+    Raises
+    ------
+    InvalidParameterError
+        For parameters that are not :class:`SpatialParameters`, or joint arrays whose last
+        axis is not the arm's joints.
+    """
+    q, qd, qdd = _arrays(p, q, qd, qdd)
+    g = p.gravity if gravity else np.zeros(3)
+    return _rnea(p, q, qd, qdd, g)
+
+
+def gravity_torque(p: SpatialParameters, q: Any) -> np.ndarray:
+    """G(q) [N·m], shape (..., n): the torques that hold the arm still at ``q``."""
+    (q,) = _arrays(p, q)
+    zero = np.zeros(q.shape)
+    return _rnea(p, q, zero, zero, p.gravity)
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """[v]ₓ, shape (..., 3, 3): [v]ₓ u = v × u."""
+    zero = np.zeros_like(v[..., 0])
+    return np.stack([
+        np.stack([zero, -v[..., 2], v[..., 1]], axis=-1),
+        np.stack([v[..., 2], zero, -v[..., 0]], axis=-1),
+        np.stack([-v[..., 1], v[..., 0], zero], axis=-1),
+    ], axis=-2)  # fmt: skip
+
+
+def _blocks(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """The 6×6 matrix [[a, b], [c, d]] of 3×3 blocks, over leading axes."""
+    return np.concatenate([np.concatenate([a, b], axis=-1), np.concatenate([c, d], axis=-1)],
+                          axis=-2)  # fmt: skip
+
+
+def mass_matrix(p: SpatialParameters, q: Any) -> np.ndarray:
+    """M(q) [kg·m²], shape (..., n, n), symmetric positive definite.
+
+    The composite-rigid-body algorithm (R. Featherstone, *Rigid Body Dynamics Algorithms*,
+    2008, §6.2) in spatial vectors [ω; v] about each link's own origin: each link's spatial
+    inertia, the composite of it and every link beyond, and joint j's motion subspace
+    S_j = [u_j; (−p*_j) × u_j] (its axis u_j through O_{j−1}), vectorised over the runs.
+    """
+    (q,) = _arrays(p, q)
+    rot, pstar = _rotations(p, q)
+    n = p.n
+    com, mass = np.asarray(p.com), np.asarray(p.mass)
+    shape = np.broadcast_shapes(rot.shape[:-3], mass.shape[:-1], com.shape[:-2],
+                                np.shape(p.inertia)[:-3])  # fmt: skip
+    dtype = np.result_type(rot, mass, com, p.inertia, float)
+    eye = np.eye(3)
+    cx = _skew(np.broadcast_to(com, (*shape, n, 3)))
+    m = np.broadcast_to(mass, (*shape, n))[..., None, None]
+    inertia = np.broadcast_to(p.inertia, (*shape, n, 3, 3))
+    composite = _blocks(inertia + m * cx @ np.swapaxes(cx, -1, -2), m * cx,
+                        m * np.swapaxes(cx, -1, -2), m * eye).astype(dtype)  # fmt: skip
+    rot = np.broadcast_to(rot, (*shape, n, 3, 3))
+    pstar = np.broadcast_to(pstar, (*shape, n, 3))
+    axis = rot[..., 2, :]  # u_j in link j's frame
+    motion = np.concatenate([axis, _cross(-pstar, axis)], axis=-1)  # S_j, (..., n, 6)
+    # force transforms from link j's frame to link j − 1's: [[E, [r]ₓ E], [0, E]], E = R_j,
+    # r = O_{j−1} → O_j in frame j − 1
+    zero = np.zeros((*shape, n, 3, 3), dtype=rot.dtype)
+    to_parent = _blocks(rot, _skew(_apply(rot, pstar)) @ rot, zero, rot)
+    composite = [composite[..., j, :, :] for j in range(n)]
+    for j in range(n - 1, 0, -1):
+        x = to_parent[..., j, :, :]
+        composite[j - 1] = composite[j - 1] + x @ composite[j] @ np.swapaxes(x, -1, -2)
+    out = np.zeros((*shape, n, n), dtype=dtype)
+    for j in range(n):
+        force = _apply(composite[j], motion[..., j, :])
+        out[..., j, j] = np.sum(motion[..., j, :] * force, axis=-1)
+        for i in range(j - 1, -1, -1):
+            force = _apply(to_parent[..., i + 1, :, :], force)
+            out[..., i, j] = out[..., j, i] = np.sum(motion[..., i, :] * force, axis=-1)
+    diag = np.arange(n)
+    out[..., diag, diag] += np.broadcast_to(p.armature, (*shape, n))
+    return out
+
+
+def forward_dynamics(p: SpatialParameters, q: Any, qd: Any, tau: Any) -> np.ndarray:
+    """q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − G(q)) [rad/s²], shape (..., n)."""
+    q, qd, tau = _arrays(p, q, qd, tau)
+    h = _rnea(p, q, qd, np.zeros(np.broadcast_shapes(q.shape, qd.shape)), p.gravity)
+    rhs = tau - h
+    m = mass_matrix(p, q)
+    m, rhs = np.broadcast_arrays(m, rhs[..., None])
+    return np.linalg.solve(m, rhs)[..., 0]
+
+
+def link_frames(p: SpatialParameters, q: Any) -> np.ndarray:
+    """Every link's frame in the base frame, shape (..., n, 4, 4) (homogeneous)."""
+    (q,) = _arrays(p, q)
+    rot, pstar = _rotations(p, q)
+    origin = _apply(rot, pstar)  # O_{j-1} → O_j in frame j − 1
+    frames = []
+    total = np.broadcast_to(np.eye(4), (*rot.shape[:-3], 4, 4)).astype(rot.dtype)
+    for j in range(p.n):
+        step = np.zeros((*rot.shape[:-3], 4, 4), dtype=rot.dtype)
+        step[..., :3, :3] = rot[..., j, :, :]
+        step[..., :3, 3] = origin[..., j, :]
+        step[..., 3, 3] = 1.0
+        total = total @ step
+        frames.append(total)
+    return np.stack(frames, axis=-3)
+
+
+def forward_kinematics(p: SpatialParameters, q: Any) -> np.ndarray:
+    """The last link's frame (the tool) in the base frame, shape (..., 4, 4)."""
+    return link_frames(p, q)[..., -1, :, :]
