@@ -35,18 +35,22 @@ from typing import Any
 import numpy as np
 
 from .errors import InvalidParameterError, check_number
+from .materials import Material, material
+from .sections import Section
 
 __all__ = [
     "MAX_JOINTS",
     "DHLink",
     "SpatialArm",
     "SpatialParameters",
+    "beam_body",
     "forward_dynamics",
     "forward_kinematics",
     "gravity_torque",
     "inverse_dynamics",
     "link_frames",
     "mass_matrix",
+    "section_link",
 ]
 
 #: The most joints an arm may have.
@@ -138,6 +142,107 @@ class DHLink:
         symmetric = 0.5 * (tensor + tensor.T)
         object.__setattr__(self, "inertia", tuple(tuple(float(x) for x in row)
                                                   for row in symmetric))  # fmt: skip
+
+
+def beam_body(section: Section, start: Any, end: Any, density: float, roll: float = 0.0
+              ) -> tuple[float, np.ndarray, np.ndarray]:  # fmt: skip
+    r"""Mass [kg], centre of mass [m] and inertia tensor about it [kg·m²] of a beam.
+
+    A straight prismatic beam of ``section`` from ``start`` to ``end`` (points in one
+    frame [m]).
+
+    The beam's axis e runs through the section's centroid. The section's height direction v
+    (``second_moment_height``, :math:`I_{vv}`) lies along u: the frame's z axis made
+    perpendicular to e (its x axis where e is along z), turned by ``roll`` [rad] about e;
+    its width direction w along t = e × u (:math:`I_{ww}`, and the product moment
+    :math:`I_{vw}`). With m = ρ A L, in the basis (e, u, t):
+
+    .. math::
+
+        J = \begin{pmatrix} ρL(I_{vv} + I_{ww}) & 0 & 0 \\
+                             0 & mL^2/12 + ρL I_{ww} & -ρL I_{vw} \\
+                             0 & -ρL I_{vw} & mL^2/12 + ρL I_{vv} \end{pmatrix},
+
+    and the tensor is B J Bᵀ, B = [e u t]. Exact for the prismatic body (a test checks it
+    against a quadrature of the solid).
+
+    Raises
+    ------
+    InvalidParameterError
+        For a beam shorter than 1e-6 m, a density outside (0, 50 000] kg/m³ or a roll
+        outside ±2π.
+    """
+    if not isinstance(section, Section):
+        raise InvalidParameterError("section", section, "a Section")
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    axis = end - start
+    length = float(np.linalg.norm(axis))
+    if not length >= 1e-6:
+        raise InvalidParameterError("link length", length, "a beam of at least 1e-6 m: a "
+                                    "link whose DH row has a = d = 0 has no beam")  # fmt: skip
+    rho = check_number("density", density, low=0.0, high=50_000.0)
+    roll = check_number("roll", roll, low=-2 * math.pi, high=2 * math.pi, low_open=False)
+    e = axis / length
+    ref = np.array([0.0, 0.0, 1.0]) if abs(e[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    u0 = ref - (ref @ e) * e
+    u0 /= np.linalg.norm(u0)
+    t0 = np.cross(e, u0)
+    u = math.cos(roll) * u0 + math.sin(roll) * t0
+    t = np.cross(e, u)
+    props = section.properties
+    i_vv, i_ww, i_vw = props.second_moment_height, props.second_moment_width, \
+        section.product_moment
+    mass = rho * props.area * length
+    bend = mass * length**2 / 12
+    local = np.array([[rho * length * (i_vv + i_ww), 0.0, 0.0],
+                      [0.0, bend + rho * length * i_ww, -rho * length * i_vw],
+                      [0.0, -rho * length * i_vw, bend + rho * length * i_vv]])  # fmt: skip
+    basis = np.column_stack([e, u, t])
+    return mass, 0.5 * (start + end), basis @ local @ basis.T
+
+
+def section_link(
+    a: float, alpha: float, d: float, section: Section, offset: float = 0.0,
+    material_: str | Material = "steel", density: float | None = None, roll: float = 0.0,
+    lumped: Sequence[tuple[float, Sequence[float]]] = (), armature: float = 0.0,
+) -> DHLink:  # fmt: skip
+    """A link whose body is a beam of ``section`` spanning its DH row, plus lumped masses.
+
+    The beam runs from the joint's axis to the link's frame origin, O_{j−1} to O_j (in link
+    j's frame, from −p* = −(a, d sin α, d cos α) to 0), of the material's density (or
+    ``density`` [kg/m³]); :func:`beam_body` gives its mass properties, ``roll`` [rad] its
+    section's turn about its axis. ``lumped`` adds point masses (motors, flanges, a
+    payload): (mass [kg], position in link j's frame [m]) each. Their sum is the link's
+    mass, centre of mass and inertia about it (parallel axes).
+
+    Raises
+    ------
+    InvalidParameterError
+        As :class:`DHLink` and :func:`beam_body`, for an unknown material, or a lumped
+        mass that is not (mass ≥ 0, three coordinates).
+    """
+    row = DHLink(a, alpha, d, offset)  # checks the row
+    rho = material(material_).density if density is None else density
+    pstar = np.array([row.a, row.d * math.sin(row.alpha), row.d * math.cos(row.alpha)])
+    mass, com, tensor = beam_body(section, -pstar, np.zeros(3), rho, roll)
+    bodies = [(mass, com, tensor)]
+    for k, item in enumerate(lumped):
+        try:
+            m_k, where = item
+        except (TypeError, ValueError):
+            raise InvalidParameterError(f"lumped[{k}]", item, "(mass [kg], (x, y, z) [m])"
+                                        ) from None  # fmt: skip
+        m_k = check_number(f"lumped[{k}] mass", m_k, low=0.0, high=MAX_MASS, low_open=False)
+        point = np.array(_vector(f"lumped[{k}] position", where, 3))
+        bodies.append((m_k, point, np.zeros((3, 3))))
+    total = float(sum(b[0] for b in bodies))
+    centre = np.sum([b[0] * b[1] for b in bodies], axis=0) / total
+    inertia = np.zeros((3, 3))
+    for m_k, c_k, i_k in bodies:
+        r = c_k - centre
+        inertia += i_k + m_k * (float(r @ r) * np.eye(3) - np.outer(r, r))
+    return DHLink(row.a, row.alpha, row.d, row.offset, total, tuple(centre),
+                  tuple(map(tuple, inertia)), armature)  # fmt: skip
 
 
 @dataclasses.dataclass(frozen=True)

@@ -167,3 +167,124 @@ def test_the_composite_rigid_body_mass_matrix_is_newton_euler_s_response_to_unit
         np.testing.assert_allclose(m[..., :, k], sp.inverse_dynamics(p, q, np.zeros(6), unit,
                                                                      gravity=False),
                                    rtol=1e-13, atol=1e-13)  # fmt: skip
+
+
+# -- links built from sections (issue 26, item 2) ----------------------------------------------
+def _quadrature(section, start, end, density, roll, n=500):
+    """The solid's mass, centre and inertia by a midpoint rule over the section's outline (a
+    grid of n × n cells, each cell inside the outline or one of its holes counted or not) and
+    a 4-point Gauss rule along the axis: independent of the section's formulas."""
+    from matplotlib.path import Path
+
+    outer, holes = section.boundary()
+    lo, hi = outer.min(axis=0), outer.max(axis=0)
+    w = np.linspace(lo[0], hi[0], n + 1)
+    v = np.linspace(lo[1], hi[1], n + 1)
+    wc, vc = np.meshgrid(0.5 * (w[1:] + w[:-1]), 0.5 * (v[1:] + v[:-1]))
+    pts = np.column_stack([wc.ravel(), vc.ravel()])
+    inside = Path(outer).contains_points(pts)
+    for hole in holes:
+        inside &= ~Path(hole).contains_points(pts)
+    cell = (w[1] - w[0]) * (v[1] - v[0])
+    pw, pv = pts[inside, 0], pts[inside, 1]
+    pw, pv = pw - pw.mean(), pv - pv.mean()  # about the (grid's) centroid
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    length = np.linalg.norm(end - start)
+    e = (end - start) / length
+    ref = np.array([0.0, 0.0, 1.0]) if abs(e[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    u0 = ref - (ref @ e) * e
+    u0 /= np.linalg.norm(u0)
+    u = math.cos(roll) * u0 + math.sin(roll) * np.cross(e, u0)
+    t = np.cross(e, u)
+    x, wx = np.polynomial.legendre.leggauss(4)
+    mass, first, second = 0.0, np.zeros(3), np.zeros((3, 3))
+    for xi, wi in zip(x, wx, strict=True):
+        along = start + (xi + 1) / 2 * (end - start)
+        points = along + np.outer(pv, u) + np.outer(pw, t)
+        dm = density * cell * wi * length / 2
+        mass += dm * len(points)
+        first += dm * points.sum(axis=0)
+        second += dm * points.T @ points
+    centre = first / mass
+    cov = second / mass - np.outer(centre, centre)
+    return mass, centre, mass * (np.trace(cov) * np.eye(3) - cov)
+
+
+#: A midpoint grid is exact on a rectilinear outline up to its cell edges (measured 4e-8 and
+#: 1e-7) and misses slivers along a slanted one (measured 7.5e-4 for the trapezoid).
+@pytest.mark.parametrize(("name", "roll", "tolerance"), [
+    ("angle", 0.3, 1e-6), ("i_beam", 0.0, 1e-6), ("hollow_trapezoid", -1.2, 2e-3)])  # fmt: skip
+def test_a_beam_s_mass_properties_are_its_solid_s(name, roll, tolerance):
+    """An oblique beam of an unsymmetric section (the angle's product moment ≠ 0), turned
+    about its axis: mass, centre and tensor against a quadrature of the solid."""
+    from crosslink.presets import example_section
+
+    section = (crosslink.PAPER_SECTIONS[name] if name in crosslink.PAPER_SECTIONS
+               else example_section(name))  # fmt: skip
+    start, end = np.array([0.1, -0.2, 0.05]), np.array([-0.3, 0.25, 0.4])
+    mass, centre, tensor = sp.beam_body(section, start, end, 2700.0, roll)
+    q_mass, _, q_tensor = _quadrature(section, start, end, 2700.0, roll)  # centred by both
+    assert mass == pytest.approx(2700.0 * section.area * np.linalg.norm(end - start), rel=1e-12)
+    assert mass == pytest.approx(q_mass, rel=tolerance)
+    np.testing.assert_allclose(centre, 0.5 * (start + end), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(tensor, q_tensor, rtol=0, atol=tolerance * np.abs(q_tensor).max())
+
+
+def test_a_planar_arm_of_section_links_is_the_planar_arm():
+    """Links built from sections along x, the section's height in the plane (roll π/2), the
+    payload lumped at the last frame's origin: crosslink.planar's mass matrix and torques."""
+    arm = PLANAR
+    links = []
+    for k, link in enumerate(arm.links, 1):
+        lumped = [(arm.payload_mass, (0.0, 0.0, 0.0))] if k == arm.n else []
+        links.append(sp.section_link(link.length, 0.0, 0.0, link.section,
+                                     material_=link.material, roll=math.pi / 2,
+                                     lumped=lumped))  # fmt: skip
+    s = sp.SpatialArm(tuple(links), (0.0, -arm.gravity, 0.0)).parameters()
+    p = arm.parameters()
+    q, qd, qdd = np.random.default_rng(5).uniform(-2, 2, (3, 6, 3))
+    m = planar.mass_matrix(p, q)
+    np.testing.assert_allclose(sp.mass_matrix(s, q), m, rtol=0, atol=REL * np.abs(m).max())
+    tau = planar.inverse_dynamics(p, q, qd, qdd)
+    np.testing.assert_allclose(sp.inverse_dynamics(s, q, qd, qdd), tau, rtol=0,
+                               atol=REL * np.abs(tau).max())  # fmt: skip
+
+
+def test_lumped_masses_add_by_parallel_axes():
+    section = crosslink.PAPER_SECTIONS["solid_circle"]
+    bare = sp.section_link(0.5, 0.4, 0.1, section)
+    motor = (2.0, (0.05, -0.02, 0.1))
+    link = sp.section_link(0.5, 0.4, 0.1, section, lumped=[motor])
+    total = bare.mass + 2.0
+    centre = (bare.mass * np.array(bare.com) + 2.0 * np.array(motor[1])) / total
+    assert link.mass == pytest.approx(total, rel=1e-15)
+    np.testing.assert_allclose(link.com, centre, rtol=1e-14)
+    def shift(m, r):
+        return m * (r @ r * np.eye(3) - np.outer(r, r))
+    expected = (np.array(bare.inertia) + shift(bare.mass, np.array(bare.com) - centre)
+                + shift(2.0, np.array(motor[1]) - centre))  # fmt: skip
+    np.testing.assert_allclose(link.inertia, expected, rtol=1e-13, atol=1e-16)
+    assert bare.mass == pytest.approx(7850.0 * section.area * math.hypot(0.5, 0.1), rel=1e-14)
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda: sp.section_link(0.0, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"]),
+     "link length = 0 is invalid: must be a beam of at least 1e-6 m"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, "round"), "section = 'round' is invalid"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"],
+                             density=-5.0), "density = -5 is invalid: must be a finite number > 0"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"],
+                             material_="cheese"), "material = 'cheese' is invalid"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"],
+                             lumped=[(1.0, (0, 0))]), "lumped[0] position = (0, 0) is invalid"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"],
+                             lumped=[(-1.0, (0, 0, 0))]), "lumped[0] mass = -1 is invalid"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"],
+                             lumped=[5]), "lumped[0] = 5 is invalid: must be (mass [kg]"),
+    (lambda: sp.section_link(0.5, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"],
+                             roll=9.0), "roll = 9 is invalid"),
+])  # fmt: skip
+def test_a_bad_section_link_is_named_with_its_value_and_range(make, message):
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        make()
+    assert message in str(err.value)
