@@ -1461,8 +1461,8 @@ def _arm_models(design: Design) -> list[UncertainArm]:
         return [UncertainArm.planar(spec.arm, spec.motion, design.options, spec.control,
                                     case_name=move)]  # fmt: skip
     arms = compared_arms(spec.arm, spec.compare_link, spec.compare)
-    return [UncertainArm.planar(arm, spec.motion, design.options, spec.control, name, move)
-            for name, arm in arms.items()]  # fmt: skip
+    return [UncertainArm.planar(arm, spec.motion, design.options, spec.control, name, move,
+                                spec.compare_link) for name, arm in arms.items()]  # fmt: skip
 
 
 def _allocation_weights(items: Sequence[str], models: Sequence[UncertainArm]

@@ -25,8 +25,8 @@ FILES = ("study", "runs", "sensitivity", "methods", "sobol", "morris", "allocate
 
 #: Column → (unit, meaning), wherever it appears (see :data:`BY_FILE` for the exceptions).
 COLUMNS: dict[str, tuple[str, str]] = {
-    "section": ("", "the section's name"),
-    "case": ("", "the case's name (the paper's: 1–4)"),
+    "section": ("", "the section's name (an arm's: the compared section's, or its links')"),
+    "case": ("", "the case's name (the paper's: 1–4; an arm's: its motion's, or move)"),
     "run": ("", "the worst-case run's number"),
     "arm": ("", "the arm's name"),
     "method": ("", "the propagation method"),

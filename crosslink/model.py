@@ -520,7 +520,8 @@ class UncertainArm:
         control : Control, optional
             Default open loop (the paper's drive).
         name, case_name : str
-            Identifiers in tables (default the links' families joined by "+", and "").
+            Identifiers in tables (default the links' families joined by "+", and the
+            motion's name, or "move").
         compared_link : int
             The link whose section names and colours the arm in a comparison (1-based,
             default 1).
@@ -540,7 +541,8 @@ class UncertainArm:
         names = arm_parameter_names(arm, opts)
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
         return cls(
-            name=name or "+".join(link.section.kind for link in arm.links), case_name=case_name,
+            name=name or "+".join(link.section.kind for link in arm.links),
+            case_name=case_name or motion.name or "move",
             names=names, nominal=arm_nominal(arm, opts),
             bands=tuple(arm_bands(arm, opts, motion)),
             fraction=_absolute(names), uniform=_uniform(arm, opts),

@@ -19,10 +19,11 @@ and R. P. C. Paul, "On-line computational scheme for mechanical manipulators", J
 Meas. Control 102, 1980), in each link's own frame, vectorised over any leading axes of runs:
 every parameter of :class:`SpatialParameters` may differ from run to run (a tolerance study
 perturbs every length and every link's mass properties). The joint-space mass matrix
-(:func:`mass_matrix`) is its response to unit accelerations without gravity or velocity, and
-forward dynamics (:func:`forward_dynamics`) solves M q̈ = τ − h(q, q̇). Tests check the three
-against roboticstoolbox-python and Pinocchio on random arms of 2 to 6 joints and on the
-Puma 560's published dynamic parameters.
+(:func:`mass_matrix`) is the composite-rigid-body algorithm's (a test checks it against the
+recursion's response to unit accelerations), and forward dynamics (:func:`forward_dynamics`)
+solves M q̈ = τ − h(q, q̇). Tests check the three against roboticstoolbox-python and
+Pinocchio on random arms of 2 to 6 joints and on the Puma 560's published dynamic
+parameters.
 """
 
 from __future__ import annotations
@@ -337,16 +338,17 @@ def _rotations(p: SpatialParameters, q: np.ndarray) -> tuple[np.ndarray, np.ndar
     and (..., n, 3).
     """  # noqa: D205
     theta = q + p.offset
-    ct, st = np.cos(theta), np.sin(theta)
-    ca, sa = np.cos(p.alpha), np.sin(p.alpha)
-    ca, sa = np.broadcast_arrays(ca, sa, ct)[:2]
+    shape = np.broadcast_shapes(np.shape(theta), np.shape(p.alpha), np.shape(p.a),
+                                np.shape(p.d))  # every run axis of the geometry and of q
+    ct, st = (np.broadcast_to(f(theta), shape) for f in (np.cos, np.sin))
+    ca, sa = (np.broadcast_to(f(p.alpha), shape) for f in (np.cos, np.sin))
     zero = np.zeros_like(ct)
     rot = np.stack([
         np.stack([ct, -st * ca, st * sa], axis=-1),
         np.stack([st, ct * ca, -ct * sa], axis=-1),
         np.stack([zero, sa, ca], axis=-1),
     ], axis=-2)  # fmt: skip
-    a, d = np.broadcast_arrays(p.a, p.d, ct)[:2]
+    a, d = np.broadcast_to(p.a, shape), np.broadcast_to(p.d, shape)
     pstar = np.stack([a, d * sa, d * ca], axis=-1)
     return rot, pstar
 
@@ -384,7 +386,8 @@ def _rnea(p: SpatialParameters, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
     """τ of the recursive Newton–Euler algorithm, in each link's frame; shape (..., n)."""
     rot, pstar = _rotations(p, q)
     shape = np.broadcast_shapes(rot.shape[:-3], qd.shape[:-1], qdd.shape[:-1],
-                                p.mass.shape[:-1], p.com.shape[:-2], p.inertia.shape[:-3])
+                                p.mass.shape[:-1], p.com.shape[:-2], p.inertia.shape[:-3],
+                                np.shape(p.armature)[:-1])
     dtype = np.result_type(rot, qd, qdd, p.mass, p.com, p.inertia, float)
     n = p.n
     w = np.zeros((*shape, 3), dtype=dtype)
@@ -474,7 +477,7 @@ def mass_matrix(p: SpatialParameters, q: Any) -> np.ndarray:
     n = p.n
     com, mass = np.asarray(p.com), np.asarray(p.mass)
     shape = np.broadcast_shapes(rot.shape[:-3], mass.shape[:-1], com.shape[:-2],
-                                np.shape(p.inertia)[:-3])  # fmt: skip
+                                np.shape(p.inertia)[:-3], np.shape(p.armature)[:-1])  # fmt: skip
     dtype = np.result_type(rot, mass, com, p.inertia, float)
     eye = np.eye(3)
     cx = _skew(np.broadcast_to(com, (*shape, n, 3)))

@@ -280,14 +280,16 @@ def corners(inputs: Inputs, section: crosslink.Section) -> int:
 def affordable_arm(
     inputs: Inputs, runs: int, batches: int = 1, what: str = "",
     cost_of: Callable[[UncertainArm, int], crosslink.cost.Cost] | None = None,
+    section: crosslink.Section | None = None, first_fix: str = "",
 ) -> None:  # fmt: skip
     """Refuse, before it starts, an arm's computation estimated past the budget.
 
     ``batches`` batches of ``runs`` runs of the arm (:func:`crosslink.cost.arm_batch_cost`),
-    or ``cost_of(model, evaluations)``, from a probe of the arm with the first section on
-    link 1 (cached per settings, itself stopped at ``params.PROBE_SHARE`` of the budget).
-    The error stands where the results would be and says what would fit; the page ends
-    there, the sidebar drawn.
+    or ``cost_of(model, evaluations)`` of the arm with ``section`` on link 1 (default the
+    first), from a probe of the arm with the first section on link 1 (cached per settings,
+    itself stopped at ``params.PROBE_SHARE`` of the budget). The error stands where the
+    results would be and says what would fit (``first_fix`` first); the page ends there,
+    the sidebar drawn.
     """
     arm, case, options = inputs.arm, inputs.case, inputs.options
     assert arm is not None
@@ -297,7 +299,7 @@ def affordable_arm(
     limit = P.PROBE_SHARE * P.BUDGET
     evaluations = computed(lambda: compute.arm_probe(arm, first, case, options, limit))
     if evaluations is not None:
-        model = arm.model(first, case, options)
+        model = arm.model(first if section is None else section, case, options)
         cost = (crosslink.cost.arm_batch_cost(model, runs, batches, evaluations=evaluations)
                 if cost_of is None else cost_of(model, evaluations))  # fmt: skip
         if cost.seconds <= P.BUDGET:
@@ -309,9 +311,9 @@ def affordable_arm(
         head = (f"a probe of a few runs of {what or 'these settings'} alone took over {limit:g} "
                 f"s, so all of them would take more than the {P.BUDGET:g} s")  # fmt: skip
     st.error(
-        f"Not started: {head} this shared server gives one computation. What would fit: a "
-        "shorter motion time (Case), a looser solver preset (Conventions), a lower PD "
-        "bandwidth or fewer links (Arm), or fewer sections.",
+        f"Not started: {head} this shared server gives one computation. What would fit: "
+        f"{first_fix + ', ' if first_fix else ''}a shorter motion time (Case), a looser solver "
+        "preset (Conventions), a lower PD bandwidth or fewer links (Arm), or fewer sections.",
         icon=":material/timer_off:",
     )
     stop_page()
@@ -336,7 +338,8 @@ def affordable_methods(inputs: Inputs, name: str, methods: Iterable[str], sample
             return max((crosslink.cost.model_method_cost(model, m, samples, evaluations)
                         for m in checked), key=lambda cost: cost.seconds)  # fmt: skip
 
-        affordable_arm(inputs, 0, what="these methods", cost_of=dearest)
+        affordable_arm(inputs, 0, what="these methods", cost_of=dearest, section=section,
+                       first_fix="fewer samples (Samples)")
         return
 
     def costliest(c: crosslink.Case, o: crosslink.StudyOptions, n: int = samples

@@ -171,3 +171,29 @@ def test_the_report_of_an_arm_that_fits_is_offered():
     at = page("pages/sensitivity.py", {"links": "2", "control": "pd"})
     button = _report_button(at)
     assert not button.disabled and "self-contained HTML" in button.help
+
+
+def test_an_arm_s_methods_are_costed_with_the_section_chosen(monkeypatch):
+    """Regression (review): the Methods page costed an arm's methods with the first section
+    on link 1 (a solid circle, 2⁶ corners) whatever the section chosen (a hollow trapezoid,
+    2⁹): a run eight times dearer was admitted."""
+    import crosslink
+    from dashboard import views
+    from dashboard.sidebar import build
+
+    values = {key: s.default for key, s in P.SETTINGS.items()}
+    inputs, _ = build({**values, "links": "2", "control": "pd"})
+    seen = {}
+
+    def record(inputs_, runs, batches=1, what="", cost_of=None, section=None, first_fix=""):
+        seen.update(section=section, cost_of=cost_of, first_fix=first_fix)
+
+    monkeypatch.setattr(views, "affordable_arm", record)
+    views.affordable_methods(inputs, "hollow_trapezoid", ["worst-case"], 256)
+    chosen = inputs.sections["hollow_trapezoid"]
+    assert seen["section"] is chosen and seen["first_fix"] == "fewer samples (Samples)"
+    model = inputs.arm.model(chosen, inputs.case, inputs.options)
+    dearest = seen["cost_of"](model, 1000)
+    assert dearest == max((crosslink.cost.model_method_cost(model, m, 256, 1000)
+                           for m in ("monte-carlo", "worst-case")), key=lambda c: c.seconds)
+    assert dearest.runs == 2**model.n_parameters == 2**9  # the first section's: 256 samples

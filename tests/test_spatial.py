@@ -288,3 +288,25 @@ def test_a_bad_section_link_is_named_with_its_value_and_range(make, message):
     with pytest.raises(crosslink.InvalidParameterError) as err:
         make()
     assert message in str(err.value)
+
+
+@pytest.mark.parametrize("field", ["a", "alpha", "d", "offset", "mass", "armature", "com",
+                                   "inertia"])  # fmt: skip
+def test_one_parameter_batched_alone_is_each_run_alone(field):
+    """Regression (review): a batch of only α (or a, d, the armature) with one pose raised
+    'all input arrays must have the same shape'."""
+    arm = random_arm(3, 8)
+    p = arm.parameters()
+    value = np.asarray(getattr(p, field))
+    runs = np.stack([value * (1 + 0.1 * k) for k in range(4)])
+    batch = dataclasses.replace(p, **{field: runs})
+    q, qd, qdd = np.random.default_rng(4).normal(size=(3, 3))
+    got = (sp.inverse_dynamics(batch, q, qd, qdd), sp.mass_matrix(batch, q),
+           sp.link_frames(batch, q), sp.forward_dynamics(batch, q, qd, np.ones(3)))
+    for k in range(4):
+        alone = dataclasses.replace(p, **{field: runs[k]})
+        want = (sp.inverse_dynamics(alone, q, qd, qdd), sp.mass_matrix(alone, q),
+                sp.link_frames(alone, q), sp.forward_dynamics(alone, q, qd, np.ones(3)))
+        for g, w in zip(got, want, strict=True):
+            run = g[k] if g.ndim > w.ndim else g  # the frames do not see a mass property
+            np.testing.assert_allclose(run, w, rtol=1e-13, atol=1e-13)
