@@ -69,6 +69,7 @@ def test_the_quadrature_has_no_seam_where_it_changes_form():
     assert below == pytest.approx(above, abs=1e-12)
 
 
+@pytest.mark.slow  # 12-23 s; the fast lane keeps the MPD allocation's and the linear model's tests
 def test_an_allocation_meets_its_target_and_widens_what_does_not_matter():
     """Issue 14: the confirming Monte Carlo meets P ≥ target (its interval reported), and a
     parameter of small total index is widened beyond the paper's ±0.1 %."""

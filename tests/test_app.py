@@ -620,6 +620,7 @@ def test_a_missing_or_left_out_section_of_one_s_own_on_link_two_is_said_at_its_i
     assert not charts(at)
 
 
+@pytest.mark.slow  # 10-14 s; the browser test downloads the same CSV and design file
 def test_the_arms_csv_equals_the_command_line_on_its_design_file(capsys, tmp_path):
     from crosslink.export import table_csv
     from crosslink.multilink import arm_table

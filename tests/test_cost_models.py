@@ -177,6 +177,7 @@ def test_a_grade_table_needs_a_grade_search_and_an_mpd_takes_none():
         al.allocate(ARM, 6e-3, samples=2000, cost="exponential")  # type: ignore[arg-type]
 
 
+@pytest.mark.slow  # 6-10 s; the fast lane keeps the probability allocation's exponential model
 def test_an_mpd_allocation_takes_the_exponential_model():
     a = al.allocate_mpd(ARM, 1e-4, cost=al.CostModel("exponential", 1.0))
     assert a.mpd <= 1e-4 * (1 + 1e-6)

@@ -360,6 +360,7 @@ def test_an_allocation_reads_in_mm_and_in_grades():
     assert "IT" in a.summary() and " mm" in a.summary()
 
 
+@pytest.mark.slow  # 10 s; the fast lane keeps the grade table's and the summary's tests
 def test_a_grade_search_takes_each_size_to_an_iso_grade_that_still_meets_the_target():
     from crosslink.allocate import allocate_tolerances
     from crosslink.drawing import it_tolerance
