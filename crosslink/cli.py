@@ -24,6 +24,7 @@ import shlex
 import shutil
 import sys
 import tempfile
+import time
 import zlib
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any, cast, overload
@@ -956,6 +957,10 @@ def _print_study(result: StudyResult) -> None:
     for _, row in frame[frame["warning"] != ""].iterrows():
         _say(f"warning: {row['section']}, case {row['case']}: {row['warning']}")
     _say(f"({sum(r.n_runs for r in result.results)} runs in {result.seconds * 1e3:.1f} ms)")
+    for case in result.case_names:  # the answer, as the dashboard gives it first
+        found = [r for r in result.results if r.case_name == case]
+        if len(found) > 1:
+            _say(f"verdict, case {case}: {verdict(candidates_of_study(found)).text}")
 
 
 def _print_paper(result: StudyResult) -> None:
@@ -1190,6 +1195,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
             _say(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
         _write(frame, args.out)
         return _flushed(args)
+    started = time.perf_counter()
     if spec.compare_link is None:
         name = "+".join(link.section.kind for link in spec.arm.links)
         results = {name: run_arm_study(spec.arm, spec.motion, design.options, spec.control)}
@@ -1210,9 +1216,12 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         for name, r in results.items():
             if r.validity.warning:
                 _say(f"warning: {name}: {r.validity.warning}")
-        seconds = sum(r.seconds for r in results.values())
+        seconds = time.perf_counter() - started  # one batch: its results share its time
         runs = sum(len(r.levels) for r in results.values())
         _say(f"({runs} runs of a {spec.arm.n}-link arm, {spec.control.kind}, in {seconds:.2f} s)")
+        if len(results) > 1:  # sections compared on a link: the answer, as on the dashboard
+            _say(f"verdict, link {spec.compare_link}: "
+                 f"{verdict(candidates_of_arms(results)).text}")
     _write(table, args.out)
     return _flushed(args)
 

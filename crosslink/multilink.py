@@ -112,6 +112,9 @@ class ArmResult:
         Whether the ellipse describes the spread.
     gains : (numpy.ndarray, numpy.ndarray) or None
         K_p [N·m/rad] and K_d [N·m·s/rad], n×n, under PD; None in open loop.
+    seconds : float
+        Wall time of the study [s]; in a comparison (:func:`compare_link_sections`), of the
+        one batch that computed every section's (so the results share it: do not add them).
     label : str
         What tables and figures call it (:func:`compare_link_sections` sets the section's
         name; default the links' families joined by "+").

@@ -674,3 +674,39 @@ def test_a_design_s_methods_are_for_study_only(command, design, capsys):
     assert main(args) == 2
     assert "--method = ['linear'] is invalid: must be used with `study` only" in (
         capsys.readouterr().err)
+
+
+def test_a_study_prints_each_case_s_verdict_after_its_table(capsys):
+    """The answer first on the dashboard; on the command line after the table it comes from."""
+    from crosslink.verdict import candidates_of_study, verdict
+
+    assert main(["study", "--cases", "1", "3"]) == 0
+    out = capsys.readouterr().out
+    result = crosslink.run_study(cases=[1, 3])
+    for case in ("1", "3"):
+        found = [r for r in result.results if r.case_name == case]
+        assert f"verdict, case {case}: {verdict(candidates_of_study(found)).text}\n" in out
+    assert main(["study", "--sections", "solid_circle", "--cases", "1"]) == 0
+    assert "verdict" not in capsys.readouterr().out  # one section: nothing to choose
+
+
+def test_an_arm_comparison_prints_its_wall_time_once_and_its_verdict(tmp_path, capsys,
+                                                                     monkeypatch):
+    """Regression: the comparison's runs share one batch, whose time each result carries;
+    the command line added them (56 s printed for a 9 s run of the two-link example)."""
+    import types
+
+    from crosslink import cli
+    from crosslink.verdict import candidates_of_arms, verdict
+
+    design = tmp_path / "arm.toml"
+    design.write_text(SMALL_ARM)
+    clock = iter([100.0, 103.5])
+    monkeypatch.setattr(cli, "time", types.SimpleNamespace(perf_counter=lambda: next(clock)))
+    assert main(["study", "--design", str(design)]) == 0
+    out = capsys.readouterr().out
+    assert "(192 runs of a 2-link arm, pd, in 3.50 s)" in out
+    spec = cli.load_design(str(design)).arm
+    results = cli.compare_link_sections(spec.arm, 1, spec.compare, spec.motion,
+                                        cli.load_design(str(design)).options, spec.control)
+    assert f"verdict, link 1: {verdict(candidates_of_arms(results)).text}\n" in out
