@@ -6,7 +6,7 @@ Starts ``streamlit run app.py`` on a free loopback port and drives N concurrent 
 run the Explore page script for real, exactly as a browser tab would, without 30 browsers
 competing with the server for two cores.
 
-Two profiles:
+Three profiles:
 
 ``gentle`` (the default): each session opens Explore with its own payload
 (``?payload=...``), then makes 10 changes of the final-angle slider at random intervals over
@@ -15,6 +15,11 @@ about two minutes.
 ``random``: each session opens Explore and, every 1-3 s, moves a random slider of the case
 group (motion time, payload, gravity, final angle) to a random value on its step within the
 slider's range, for ``--spread`` seconds. Nearly every change misses the cache.
+
+``lecture`` (issue 25: 60 sessions on two cores): each session opens Explore, then makes
+``--changes`` changes (default 10), each a second's thought (0.5-1.5 s) after the page
+answered the last: a random case slider to a random value, or the "Overlay" switch (a
+change that re-draws the figures of a cached computation).
 
 Every run's "Least MPD" metric is compared with the value the core computes for that
 session's own settings (for ``random``, on a sample of the changes, after the load): a
@@ -146,6 +151,43 @@ async def random_student(s: Session, port: int, spread: float, rng: random.Rando
         s.errors.append(f"{type(exc).__name__}: {exc}")
 
 
+async def lecturer_student(s: Session, port: int, changes: int, rng: random.Random) -> None:
+    """``changes`` changes, each a second's thought after the last answer (``lecture``)."""
+    await asyncio.sleep(rng.uniform(0, 10))
+    try:
+        async with websockets.connect(f"ws://127.0.0.1:{port}/_stcore/stream",
+                                      subprotocols=["streamlit"], max_size=None) as ws:  # fmt: skip
+            state = BackMsg().rerun_script
+            state.page_name = "explore"
+            _, found, errors = await run_script(ws, state)
+            s.errors += errors
+            ids = {p.key: found[p.label].id for p in CASE_SLIDERS}
+            values = {p.key: p.default for p in CASE_SLIDERS}
+            overlay_id, overlay = found[P.OVERLAY.label].id, P.OVERLAY.default
+            for _ in range(changes):
+                await asyncio.sleep(rng.uniform(0.5, 1.5))
+                if rng.random() < 0.2:  # the switch: the same computation, other figures
+                    overlay = not overlay
+                else:
+                    p = rng.choice(CASE_SLIDERS)
+                    first = 1 if p is P.MOTION_TIME else 0  # T = 0 is not a valid motion
+                    k = rng.randint(first, round((p.high - p.low) / p.step))
+                    values[p.key] = round(p.low + p.step * k, 6)
+                state.widget_states.widgets.clear()
+                for key, value in values.items():
+                    state.widget_states.widgets.append(
+                        WidgetState(id=ids[key], double_array_value=DoubleArray(data=[value]))
+                    )
+                state.widget_states.widgets.append(WidgetState(id=overlay_id, bool_value=overlay))
+                seconds, found, errors = await run_script(ws, state)
+                s.run_times.append(seconds)
+                s.errors += errors
+                s.shown.append((dict(values), found.get(MPD_LABEL)))
+            s.completed = True
+    except Exception as exc:  # a benchmark reports failures instead of stopping
+        s.errors.append(f"{type(exc).__name__}: {exc}")
+
+
 def _stat(pid: int) -> list[str]:
     return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
 
@@ -206,6 +248,9 @@ async def drive(port: int, sessions: list[Session], changes: int, spread: float,
     if profile == "random":
         await asyncio.gather(*(random_student(s, port, spread, random.Random(rng.random()))
                                for s in sessions))  # fmt: skip
+    elif profile == "lecture":
+        await asyncio.gather(*(lecturer_student(s, port, changes, random.Random(rng.random()))
+                               for s in sessions))  # fmt: skip
     else:
         await asyncio.gather(*(student(s, port, changes, spread, random.Random(rng.random()),
                                        expected) for s in sessions))  # fmt: skip
@@ -226,10 +271,11 @@ def random_leaks(sessions: list[Session], sample: int, rng: random.Random) -> tu
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sessions", type=int, default=30)
+    parser.add_argument("--sessions", type=int, default=None,
+                        help="default 30 (60 for the lecture)")
     parser.add_argument("--changes", type=int, default=10)
     parser.add_argument("--spread", type=float, default=120.0, help="seconds of activity")
-    parser.add_argument("--profile", choices=["gentle", "random"], default="gentle")
+    parser.add_argument("--profile", choices=["gentle", "random", "lecture"], default="gentle")
     parser.add_argument(
         "--check",
         type=int,
@@ -237,6 +283,8 @@ def main() -> None:
         help="random profile: changes checked for leaks after the load",
     )
     args = parser.parse_args()
+    if args.sessions is None:
+        args.sessions = 60 if args.profile == "lecture" else 30
 
     sessions = [Session(i, round(0.5 * i, 1)) for i in range(args.sessions)]
     expected = {}
@@ -260,7 +308,7 @@ def main() -> None:
         tree_peak = sum(peak_memory_mb(p) for p in process_tree(server.pid))
     finally:
         stop(server)
-    if args.profile == "random":
+    if args.profile in ("random", "lecture"):
         leaks, checked = random_leaks(sessions, args.check, random.Random(7))
 
     times = [t for s in sessions for t in s.run_times]
@@ -282,7 +330,12 @@ def main() -> None:
         f"CPU use, cores on average : server {cores:.2f}, its workers {worker_cores:.2f}, "
         f"total {cores + worker_cores:.2f}; this benchmark's client {client:.2f}"
     )
-    if args.profile == "random":
+    if times:
+        per = wall / len(times)
+        total = (cores + worker_cores) * per
+        print(f"CPU per change            : server {cores * per * 1e3:.0f} ms, its workers "
+              f"{worker_cores * per * 1e3:.0f} ms, total {total * 1e3:.0f} ms")
+    if args.profile in ("random", "lecture"):
         print(f"runs showing another session's state: {leaks} of {checked} checked")
     else:
         print(f"runs showing another session's state: {sum(s.leaks for s in sessions)}")

@@ -34,6 +34,8 @@ async def run_script(ws, state) -> tuple[float, dict, list[str]]:
             which = el.WhichOneof("type")
             if which == "slider":
                 found[el.slider.label] = el.slider
+            elif which == "checkbox":  # a checkbox or a toggle
+                found[el.checkbox.label] = el.checkbox
             elif which == "metric":
                 found[el.metric.label] = el.metric.body
             elif which == "exception":
