@@ -25,6 +25,7 @@ import crosslink
 from crosslink import multilink
 from crosslink.presets import case_label
 from crosslink.propagation import MethodResult
+from crosslink.report import results_table as report_results_table
 from crosslink.sections import SECTION_TYPES
 from dashboard import arms, charts, workers
 
@@ -48,6 +49,54 @@ def study(
 ) -> crosslink.StudyResult:
     """The worst-case study of these sections in one case, in one batch."""
     return _study(tuple(sections.items()), case, options)
+
+
+@st.cache_data(max_entries=600, show_spinner=False, hash_funcs=HASH)
+def _results_table(
+    sections: tuple[tuple[str, crosslink.Section], ...],
+    case: crosslink.Case,
+    options: crosslink.StudyOptions,
+) -> pd.DataFrame:
+    return report_results_table(_study(sections, case, options))
+
+
+def results_table(
+    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
+) -> pd.DataFrame:
+    """:func:`crosslink.report.results_table` of :func:`study`, once per settings.
+
+    In a lecture's profile the table's pandas work was a tenth of the server's time.
+    """
+    return _results_table(tuple(sections.items()), case, options)
+
+
+@st.cache_data(max_entries=256, show_spinner=False, hash_funcs=HASH)
+def _study_cost(
+    sections: tuple[tuple[str, crosslink.Section], ...] | None,
+    case: crosslink.Case | None,
+    options: crosslink.StudyOptions,
+) -> crosslink.cost.Cost:
+    return crosslink.cost.study_cost(None if sections is None else dict(sections),
+                                     None if case is None else [case], options)  # fmt: skip
+
+
+def study_cost(
+    sections: dict[str, crosslink.Section] | None,
+    case: crosslink.Case | None,
+    options: crosslink.StudyOptions,
+) -> crosslink.cost.Cost:
+    """:func:`crosslink.cost.study_cost` of these sections in this case (None: the paper's
+    six, its four cases), once per settings: every rerun's admission and the report button
+    ask it, and the paper's part does not change while the sliders move.
+    """  # noqa: D205
+    return _study_cost(None if sections is None else tuple(sections.items()), case, options)
+
+
+def report_cost(
+    sections: dict[str, crosslink.Section], case: crosslink.Case, options: crosslink.StudyOptions
+) -> crosslink.cost.Cost:
+    """:func:`crosslink.cost.report_cost` of one case: its study and the paper's, each cached."""
+    return study_cost(sections, case, options) + study_cost(None, None, options)
 
 
 @st.cache_data(max_entries=128, show_spinner=False, hash_funcs=HASH)

@@ -789,8 +789,10 @@ def _report_button(box: Any, inputs: Inputs) -> None:
     if not why and arm is None:
         assert case is not None  # ready
         assert options is not None
+        from . import compute
+
         try:
-            cost = crosslink.cost.report_cost(sections, {case_label(case): case}, options)
+            cost = compute.report_cost(sections, case, options)  # cached: asked every rerun
         except crosslink.CrosslinkError:
             cost = None  # the page says why the study cannot run
         if cost is not None and cost.seconds > P.BUDGET:

@@ -17,7 +17,6 @@ from crosslink.designfile import write_design
 from crosslink.export import runs_csv, study_csv
 from crosslink.model import UncertainArm, arm_parameter_names
 from crosslink.propagation import MethodResult
-from crosslink.report import results_table as report_results_table
 from crosslink.study import combined_warning
 from crosslink.verdict import Verdict, common_area, equal_area
 
@@ -28,11 +27,6 @@ from .sidebar import Inputs, open_group, stop_page
 MM, MM2 = 1e3, 1e6
 
 T = TypeVar("T")
-
-
-def results_table(result: crosslink.StudyResult) -> pd.DataFrame:
-    """The study table in display units, one row per section (the report's table too)."""
-    return report_results_table(result)
 
 
 #: What a table shows where a number does not apply to its row (Streamlit shows "None").
@@ -249,7 +243,7 @@ def affordable_study(
     """:func:`affordable` for the worst-case study of these sections in this case."""
 
     def cost_with(c: crosslink.Case, o: crosslink.StudyOptions) -> crosslink.cost.Cost:
-        return crosslink.cost.study_cost(sections, [c], o)
+        return compute.study_cost(sections, c, o)
 
     affordable(cost_with(case, options), cost_with, case, options)
 

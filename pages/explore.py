@@ -48,7 +48,7 @@ def one_link(inputs: sidebar.Inputs) -> None:
     style.chart(col2, area_bars, "fig_area")
 
     st.subheader("Results")
-    table = views.results_table(result)
+    table = compute.results_table(sections, case, options)
     views.numbers_table(table, "results_table")
     st.caption(
         f"{sum(r.n_runs for r in result.results)} runs, integrated in one batch exactly as "

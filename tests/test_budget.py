@@ -197,3 +197,23 @@ def test_an_arm_s_methods_are_costed_with_the_section_chosen(monkeypatch):
     assert dearest == max((crosslink.cost.model_method_cost(model, m, 256, 1000)
                            for m in ("monte-carlo", "worst-case")), key=lambda c: c.seconds)
     assert dearest.runs == 2**model.n_parameters == 2**9  # the first section's: 256 samples
+
+
+def test_the_report_s_estimate_is_the_core_s_and_its_paper_part_is_asked_once(monkeypatch):
+    """A lecture's profile: the report button's estimate (its study and the paper's 24
+    studies, every rerun) was a fifth of the server's time; now each part once per settings."""
+    import crosslink
+    import crosslink.cost
+    from dashboard import compute
+
+    compute._study_cost.clear()
+    calls = []
+    real = crosslink.cost.study_cost
+    monkeypatch.setattr(crosslink.cost, "study_cost",
+                        lambda *a, **k: calls.append(a) or real(*a, **k))  # fmt: skip
+    sections, options = dict(crosslink.PAPER_SECTIONS), crosslink.StudyOptions()
+    for theta in (0.9, 1.0, 0.9):
+        case = crosslink.Case(0.5, 5.0, 9.81, theta)
+        assert compute.report_cost(sections, case, options) == real(
+            sections, [case], options) + real(None, None, options)
+    assert len(calls) == 3  # two cases' studies, the paper's once
