@@ -131,6 +131,13 @@ def _mm(x: float) -> str:
     return f"{x * 1e3:.3g} mm" if x >= 1e-6 else f"{x * 1e6:.3g} µm"
 
 
+def _of_spread(part: float, spread: float) -> str:
+    """``part`` [m] as a share of the spread, with the spread [m]; the words for none."""
+    if not spread > 0:  # no tolerance: every run ends where the nominal one does
+        return "and the runs do not spread at all"
+    return f"{_share(part / spread)} of the spread ({_mm(spread)})"
+
+
 def _share(x: float) -> str:
     """A small share as 1/N (``1/1,500``), a larger one as a number."""
     return f"1/{1 / x:,.0f}" if 0 < x < 0.1 else f"{x:.2g}"
@@ -230,8 +237,7 @@ def verdict(candidates: Sequence[Candidate]) -> Verdict:
         if runner is not None:
             headline += (f"; the next, {_shown(runner.name)}, lands "
                          f"{_mm(runner.mpd - best.mpd)} farther, "
-                         f"{_share((runner.mpd - best.mpd) / best.spread)} of the spread "
-                         f"({_mm(best.spread)})")  # fmt: skip
+                         f"{_of_spread(runner.mpd - best.mpd, best.spread)}")  # fmt: skip
         headline += (f". It deflects {_mm(best.deflection)} (SF {best.safety_factor:.3g}, "
                      f"{best.frequency:.3g} Hz).")  # fmt: skip
         return Verdict(best.name, headline, tuple(reasons), (best.name,))
@@ -246,8 +252,7 @@ def verdict(candidates: Sequence[Candidate]) -> Verdict:
     stiff, next_, worst = by_stiffness[0], by_stiffness[1], by_stiffness[-1]
     gap = max(c.mpd for c in tied) - best.mpd
     among = (f"accuracy barely separates these {len(tied)} sections: their MPDs lie within "
-             f"{_mm(gap)}, {_share(gap / best.spread)} of the spread "
-             f"({_mm(best.spread)})" if gap > 0 else
+             f"{_mm(gap)}, {_of_spread(gap, best.spread)}" if gap > 0 else
              f"accuracy does not separate these {len(tied)} sections: their MPDs are "
              f"equal")  # fmt: skip
     if all(softness(c) <= softness(stiff) * (1 + STIFFNESS_MARGIN) for c in tied):
@@ -266,9 +271,9 @@ def verdict(candidates: Sequence[Candidate]) -> Verdict:
         accuracy = f"the least MPD ({_mm(best.mpd)}), though {among}"
     else:
         d = chosen.mpd - best.mpd
-        accuracy = (f"its MPD is within {d / best.mpd:.2%} of the best ({_shown(best.name)}'s "
-                    f"{_mm(best.mpd)}), a difference {_share(d / best.spread)} of the spread "
-                    f"({_mm(best.spread)})")  # fmt: skip
+        within = f"within {d / best.mpd:.2%} of" if best.mpd > 0 else "next to"
+        accuracy = (f"its MPD is {within} the best ({_shown(best.name)}'s {_mm(best.mpd)}), "
+                    f"a difference {_of_spread(d, best.spread)}")  # fmt: skip
     if static:
         stiffness = (f"it deflects least, {_mm(chosen.deflection)}, "
                      f"{worst.deflection / chosen.deflection:.3g}× less than the "

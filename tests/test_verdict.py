@@ -122,3 +122,23 @@ def test_equal_area_is_the_verdicts_rule_one():
     assert equal_area([1.0e-3, 1.0e-3 * (1 + 1.1 * AREA_TOLERANCE)]) == (True, False)
     with pytest.raises(crosslink.InvalidParameterError, match="areas = \\[\\] is invalid"):
         common_area([])
+
+
+@pytest.mark.parametrize("mpds", [(1e-4, 2e-4), (1e-4, 1e-4 + 1e-12), (0.0, 1e-9)])
+def test_runs_that_do_not_spread_get_a_verdict_not_a_division_by_zero(mpds):
+    """Regression (review): with every tolerance 0 the ellipse has no size, and the verdict
+    divided by it (ZeroDivisionError; `crosslink study` then wrote no CSV)."""
+    found = verdict([dataclasses.replace(BASE, name=n, mpd=m, spread=0.0, deflection=d)
+                     for n, m, d in (("a", mpds[0], 2e-5), ("b", mpds[1], 1e-5))])  # fmt: skip
+    assert "the runs do not spread at all" in found.text
+    assert found.chosen in ("a", "b")
+
+
+def test_the_command_line_writes_the_csv_and_a_verdict_with_no_tolerance(tmp_path, capsys):
+    from crosslink.cli import main
+
+    out = tmp_path / "study.csv"
+    assert main(["study", "--sections", "solid_circle", "hollow_circle", "--cases", "1",
+                 "--dim-tol", "0", "--length-tol", "0", "--torque-tol", "0",
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert "the runs do not spread at all" in capsys.readouterr().out and out.exists()
