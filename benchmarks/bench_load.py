@@ -44,6 +44,7 @@ import random
 import statistics
 import sys
 import time
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -118,42 +119,22 @@ async def student(s: Session, port: int, changes: int, spread: float, rng: rando
         s.errors.append(f"{type(exc).__name__}: {exc}")
 
 
-async def random_student(s: Session, port: int, spread: float, rng: random.Random) -> None:
-    """Every 1-3 s, a random case slider to a random value on its step, for ``spread`` s."""
-    await asyncio.sleep(rng.uniform(0, 10))
-    try:
-        async with websockets.connect(f"ws://127.0.0.1:{port}/_stcore/stream",
-                                      subprotocols=["streamlit"], max_size=None) as ws:  # fmt: skip
-            state = BackMsg().rerun_script
-            state.page_name = "explore"
-            _, found, errors = await run_script(ws, state)
-            s.errors += errors
-            ids = {p.key: found[p.label].id for p in CASE_SLIDERS}
-            values = {p.key: p.default for p in CASE_SLIDERS}
-            end = time.perf_counter() + spread
-            while time.perf_counter() < end:
-                await asyncio.sleep(rng.uniform(1.0, 3.0))
-                p = rng.choice(CASE_SLIDERS)
-                first = 1 if p is P.MOTION_TIME else 0  # T = 0 is not a valid motion
-                k = rng.randint(first, round((p.high - p.low) / p.step))
-                values[p.key] = round(p.low + p.step * k, 6)
-                state.widget_states.widgets.clear()
-                for key, value in values.items():
-                    state.widget_states.widgets.append(
-                        WidgetState(id=ids[key], double_array_value=DoubleArray(data=[value]))
-                    )
-                seconds, found, errors = await run_script(ws, state)
-                s.run_times.append(seconds)
-                s.errors += errors
-                s.shown.append((dict(values), found.get(MPD_LABEL)))
-            s.completed = True
-    except Exception as exc:  # a benchmark reports failures instead of stopping
-        s.errors.append(f"{type(exc).__name__}: {exc}")
+def move_a_case_slider(values: dict[str, float], rng: random.Random) -> None:
+    """A random case slider to a random value on its step (T = 0 is not a valid motion)."""
+    p = rng.choice(CASE_SLIDERS)
+    first = 1 if p is P.MOTION_TIME else 0
+    k = rng.randint(first, round((p.high - p.low) / p.step))
+    values[p.key] = round(p.low + p.step * k, 6)
 
 
-async def lecturer_student(s: Session, port: int, changes: int, rng: random.Random) -> None:
-    """``changes`` changes, each a second's thought after the last answer (``lecture``)."""
-    await asyncio.sleep(rng.uniform(0, 10))
+async def changing_student(
+    s: Session, port: int, rng: random.Random, think: Callable[[], Awaitable[bool]],
+    switch: float = 0.0,
+) -> None:  # fmt: skip
+    """Open Explore, then while ``think()`` (which waits) says so, make a change: a case
+    slider, or with probability ``switch`` the Overlay switch (``random`` and ``lecture``).
+    """  # noqa: D205
+    await asyncio.sleep(rng.uniform(0, 10))  # students arrive over ten seconds
     try:
         async with websockets.connect(f"ws://127.0.0.1:{port}/_stcore/stream",
                                       subprotocols=["streamlit"], max_size=None) as ws:  # fmt: skip
@@ -164,21 +145,19 @@ async def lecturer_student(s: Session, port: int, changes: int, rng: random.Rand
             ids = {p.key: found[p.label].id for p in CASE_SLIDERS}
             values = {p.key: p.default for p in CASE_SLIDERS}
             overlay_id, overlay = found[P.OVERLAY.label].id, P.OVERLAY.default
-            for _ in range(changes):
-                await asyncio.sleep(rng.uniform(0.5, 1.5))
-                if rng.random() < 0.2:  # the switch: the same computation, other figures
+            while await think():
+                if switch and rng.random() < switch:  # the same computation, other figures
                     overlay = not overlay
                 else:
-                    p = rng.choice(CASE_SLIDERS)
-                    first = 1 if p is P.MOTION_TIME else 0  # T = 0 is not a valid motion
-                    k = rng.randint(first, round((p.high - p.low) / p.step))
-                    values[p.key] = round(p.low + p.step * k, 6)
+                    move_a_case_slider(values, rng)
                 state.widget_states.widgets.clear()
                 for key, value in values.items():
                     state.widget_states.widgets.append(
                         WidgetState(id=ids[key], double_array_value=DoubleArray(data=[value]))
                     )
-                state.widget_states.widgets.append(WidgetState(id=overlay_id, bool_value=overlay))
+                if switch:
+                    state.widget_states.widgets.append(WidgetState(id=overlay_id,
+                                                                   bool_value=overlay))
                 seconds, found, errors = await run_script(ws, state)
                 s.run_times.append(seconds)
                 s.errors += errors
@@ -186,6 +165,33 @@ async def lecturer_student(s: Session, port: int, changes: int, rng: random.Rand
             s.completed = True
     except Exception as exc:  # a benchmark reports failures instead of stopping
         s.errors.append(f"{type(exc).__name__}: {exc}")
+
+
+async def random_student(s: Session, port: int, spread: float, rng: random.Random) -> None:
+    """Every 1-3 s, a random case slider to a random value on its step, for ``spread`` s."""
+    end: list[float] = []  # ``spread`` seconds from the page's first answer
+
+    async def think() -> bool:
+        if not end:
+            end.append(time.perf_counter() + spread)
+        await asyncio.sleep(rng.uniform(1.0, 3.0))
+        return time.perf_counter() < end[0]
+
+    await changing_student(s, port, rng, think)
+
+
+async def lecturer_student(s: Session, port: int, changes: int, rng: random.Random) -> None:
+    """``changes`` changes, each a second's thought after the last answer (``lecture``)."""
+    left = [changes]
+
+    async def think() -> bool:
+        if left[0] == 0:
+            return False
+        left[0] -= 1
+        await asyncio.sleep(rng.uniform(0.5, 1.5))
+        return True
+
+    await changing_student(s, port, rng, think, switch=0.2)
 
 
 def _stat(pid: int) -> list[str]:
