@@ -18,6 +18,9 @@ at T. Each run of a study drives its own (perturbed) arm with the nominal arm's 
 :func:`integrate_arm` integrates every run in one batch, in normalised time s = t/T
 (q'' = M⁻¹(T²(τ − G) − C(q, q')q'), one linear solve per run and step), with the same
 Runge–Kutta stepping and limits as the one-link study (:func:`crosslink.dynamics.step_through`).
+It drives a planar arm's runs (:class:`crosslink.planar.ArmParameters`, closed forms) and a
+spatial arm's (:class:`crosslink.spatial.SpatialParameters`, Newton–Euler and the
+composite-rigid-body algorithm) alike: one integrator for every arm.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from typing import Any, cast, overload
 
 import numpy as np
 
-from . import planar
+from . import planar, spatial
 from .dynamics import OutOfTime, SolverOptions, step_through
 from .errors import IntegrationError, InvalidParameterError, check_choice, check_number
 from .trajectory import (
@@ -64,7 +67,8 @@ class JointMotion:
     Parameters
     ----------
     targets : sequence of float
-        Final joint angles q_f [rad], one per joint, each in [−2π, 2π].
+        Final joint angles q_f [rad], one per joint (1 to
+        :data:`crosslink.spatial.MAX_JOINTS`), each in [−2π, 2π].
     motion_time : float
         T [s], in (0, 100].
     start : sequence of float, optional
@@ -113,8 +117,8 @@ def _angles(name: str, values: Any) -> tuple[float, ...]:
         items = tuple(values)
     except TypeError:
         raise InvalidParameterError(name, values, "a sequence of angles [rad]") from None
-    if not 1 <= len(items) <= planar.MAX_LINKS:
-        raise InvalidParameterError(name, values, f"1 to {planar.MAX_LINKS} angles [rad]")
+    if not 1 <= len(items) <= spatial.MAX_JOINTS:
+        raise InvalidParameterError(name, values, f"1 to {spatial.MAX_JOINTS} angles [rad]")
     return tuple(
         check_number(f"{name}[{k}]", v, low=-2 * math.pi, high=2 * math.pi, low_open=False,
                      unit="rad")
@@ -187,10 +191,63 @@ class Control:
             raise InvalidParameterError("control.feedforward", self.feedforward, "True or False")
 
 
-def peak_torques(p: planar.ArmParameters, motion: JointMotion) -> np.ndarray:
+#: The parameters of an arm whose runs :func:`integrate_arm` drives: planar or spatial.
+Parameters = planar.ArmParameters | spatial.SpatialParameters
+
+
+def _inverse(p: Parameters, q: Any, qd: Any, qdd: Any) -> np.ndarray:
+    """τ(q, q̇, q̈) [N·m] of a planar or a spatial arm's parameters."""
+    if isinstance(p, spatial.SpatialParameters):
+        return spatial.inverse_dynamics(p, q, qd, qdd)
+    return planar.inverse_dynamics(p, q, qd, qdd)
+
+
+def _planned_torque(p: Parameters, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+                    ) -> np.ndarray:  # fmt: skip
+    """τ_nom [N·m] of the nominal arm at one point of the plan (joint vectors of shape (n,)):
+    a spatial arm's by the compiled recursion (:mod:`crosslink.kernels`).
+    """  # noqa: D205
+    if isinstance(p, spatial.SpatialParameters):
+        from . import kernels  # Numba: only for a spatial arm
+
+        if kernels.supports(p, q[None], qd[None], qdd[None]):
+            return kernels.inverse_dynamics(p, q[None], qd[None], qdd[None])[0]
+    return _inverse(p, q, qd, qdd)
+
+
+def _mass(p: Parameters, q: Any) -> np.ndarray:
+    """M(q) [kg·m²] of a planar or a spatial arm's parameters."""
+    if isinstance(p, spatial.SpatialParameters):
+        return spatial.mass_matrix(p, q)
+    return planar.mass_matrix(p, q)
+
+
+def _acceleration(p: Parameters, q: np.ndarray, dq: np.ndarray, tau: np.ndarray,
+                  motion_time: float) -> np.ndarray:  # fmt: skip
+    """d²q/ds² in normalised time s = t/T [rad] of a planar or a spatial arm's runs (a
+    spatial arm's by the compiled recursions of :mod:`crosslink.kernels` where they apply).
+    """  # noqa: D205
+    if isinstance(p, spatial.SpatialParameters):
+        from . import kernels  # Numba: only for a spatial arm
+
+        if kernels.supports(p, q, dq, tau):
+            return motion_time**2 * kernels.forward_dynamics(p, q, dq / motion_time, tau)
+        return spatial.normalised_acceleration(p, q, dq, tau, motion_time)
+    return planar.normalised_acceleration(p, q, dq, tau, motion_time)
+
+
+def _dtype(p: Parameters) -> np.dtype[Any]:
+    """The runs' number type: complex for a complex-step derivative."""
+    if isinstance(p, spatial.SpatialParameters):
+        return np.result_type(p.a, p.d, p.alpha, p.offset, p.mass, p.com, p.inertia,
+                              p.armature, float)  # fmt: skip
+    return np.result_type(p.mu, float)
+
+
+def peak_torques(p: Parameters, motion: JointMotion) -> np.ndarray:
     """The peak over the motion of abs(τ_nom,j) per joint [N·m] (a grid and a parabola)."""
     s = np.linspace(0.0, 1.0, PEAK_GRID)
-    tau = np.abs(planar.inverse_dynamics(p, *motion.at(s)))
+    tau = np.abs(_inverse(p, *motion.at(s)))
     peaks = []
     for j in range(tau.shape[1]):
         k = int(np.argmax(tau[:, j]))
@@ -204,32 +261,32 @@ def peak_torques(p: planar.ArmParameters, motion: JointMotion) -> np.ndarray:
 
 
 def pd_gains(
-    p: planar.ArmParameters, motion: JointMotion, ctrl: Control
+    p: Parameters, motion: JointMotion, ctrl: Control
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """K_p = ω² M(q₀) [N·m/rad] and K_d = 2ζω M(q₀) [N·m·s/rad] under PD; None in open loop."""
     if ctrl.kind == "open-loop":
         return None
-    inertia = planar.mass_matrix(p, np.array(motion.start))
+    inertia = _mass(p, np.array(motion.start))
     return ctrl.bandwidth**2 * inertia, 2 * ctrl.damping * ctrl.bandwidth * inertia
 
 
 @overload
 def integrate_arm(
-    runs: planar.ArmParameters, p_nom: planar.ArmParameters, motion: JointMotion,
+    runs: Parameters, p_nom: Parameters, motion: JointMotion,
     errors: np.ndarray, solver: SolverOptions, ctrl: Control,
     gains: tuple[np.ndarray, np.ndarray] | None, peaks: np.ndarray | None, grid: None = None,
     relative: np.ndarray | None = None,
 ) -> np.ndarray: ...  # fmt: skip
 @overload
 def integrate_arm(
-    runs: planar.ArmParameters, p_nom: planar.ArmParameters, motion: JointMotion,
+    runs: Parameters, p_nom: Parameters, motion: JointMotion,
     errors: np.ndarray, solver: SolverOptions, ctrl: Control,
     gains: tuple[np.ndarray, np.ndarray] | None, peaks: np.ndarray | None, grid: np.ndarray,
     relative: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]: ...  # fmt: skip
 def integrate_arm(
-    runs: planar.ArmParameters,
-    p_nom: planar.ArmParameters,
+    runs: Parameters,
+    p_nom: Parameters,
     motion: JointMotion,
     errors: np.ndarray,
     solver: SolverOptions,
@@ -278,16 +335,16 @@ def integrate_arm(
         q = y[: n_runs * n].reshape(n_runs, n)
         dq = y[n_runs * n :].reshape(n_runs, n)  # d/ds
         q_d, qd_d, qdd_d = motion.at(s)
-        tau_nom = planar.inverse_dynamics(p_nom, q_d, qd_d, qdd_d)
+        tau_nom = _planned_torque(p_nom, q_d, qd_d, qdd_d)
         if gains is None:
             command = np.broadcast_to(tau_nom, (n_runs, n))
         else:
             error, rate = q_d - q, qd_d - dq / t_motion
             command = (tau_nom if ctrl.feedforward else 0.0) + feedback(error, rate)
-        ddq = planar.normalised_acceleration(runs, q, dq, actuator(command), t_motion)
+        ddq = _acceleration(runs, q, dq, actuator(command), t_motion)
         return np.concatenate([dq.ravel(), ddq.ravel()])
 
-    dtype = np.result_type(runs.mu, errors, float)  # complex for a complex-step derivative
+    dtype = np.result_type(_dtype(runs), errors)  # complex for a complex-step derivative
     y0 = np.concatenate([np.tile(start, n_runs), np.zeros(n_runs * n)]).astype(dtype)
     with np.errstate(all="ignore"):
         end, history = step_through(rhs, y0, solver, grid, n_runs * n, n_runs)

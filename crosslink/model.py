@@ -23,6 +23,11 @@ Two doors lead to it:
   and its control (open loop or joint PD, :class:`~crosslink.control.Control`); parameters
   ``link1.<dimension>``, …, ``link1.length``, …, ``joint1.torque``, … (a torque error is
   itself a fraction of the command; every other parameter is a length [m]).
+* :meth:`UncertainArm.spatial` — a spatial arm of one to six revolute joints whose links are
+  beams of their sections (:class:`~crosslink.spatial.SectionArm`), with the same
+  parameters, motion and control; its tip is a point in space, and every method's measures
+  are the error ellipsoid's (:class:`~crosslink.metrics.EllipsoidMeasures`). The same
+  integrator drives it (:func:`crosslink.control.integrate_arm`).
 """
 
 from __future__ import annotations
@@ -35,10 +40,10 @@ from typing import Any, cast
 import numpy as np
 import numpy.typing as npt
 
-from . import planar
+from . import planar, spatial
 from .beam import gravity_sag
 from .case import Case
-from .control import Control, JointMotion, integrate_arm, pd_gains, peak_torques
+from .control import Control, JointMotion, Parameters, integrate_arm, pd_gains, peak_torques
 from .drawing import Spec, format_spec
 from .dynamics import integrate_batch
 from .errors import InvalidParameterError
@@ -65,6 +70,7 @@ from .uncertainty import JOINT_ERRORS, Band, check_worst_case, worst_case_levels
 __all__ = [
     "LINK_OUTPUTS",
     "PLANAR_OUTPUTS",
+    "SPATIAL_OUTPUTS",
     "UncertainArm",
     "arm_bands",
     "arm_corners",
@@ -86,11 +92,16 @@ __all__ = [
 LINK_OUTPUTS = ("distance", "error_x", "error_y", "deflection")
 #: The outputs of a planar arm of several links, or under PD.
 PLANAR_OUTPUTS = ("distance", "error_x", "error_y")
+#: The outputs of a spatial arm: the tip's distance from the target and its error in x, y
+#: and z [m].
+SPATIAL_OUTPUTS = ("distance", "error_x", "error_y", "error_z")
+#: An arm whose links are sections: planar or spatial.
+Arm = planar.PlanarArm | spatial.SectionArm
 #: Step of the complex-step derivative, relative to each parameter [–].
 _STEP = 1e-20
 
 
-def arm_parameter_names(arm: planar.PlanarArm, options: StudyOptions) -> tuple[str, ...]:
+def arm_parameter_names(arm: Arm, options: StudyOptions) -> tuple[str, ...]:
     """The uncertain parameters of a planar arm, by name.
 
     Each link's dimensions, the lengths, the joints' torque errors, then the joints' own
@@ -101,7 +112,7 @@ def arm_parameter_names(arm: planar.PlanarArm, options: StudyOptions) -> tuple[s
     return (*_link_names(arm), *joint)
 
 
-def _link_names(arm: planar.PlanarArm) -> tuple[str, ...]:
+def _link_names(arm: Arm) -> tuple[str, ...]:
     """:func:`arm_parameter_names` before the joints' angle errors."""
     names = [f"link{k}.{d}" for k, link in enumerate(arm.links, 1)
              for d in link.section.dimension_names()]  # fmt: skip
@@ -110,7 +121,7 @@ def _link_names(arm: planar.PlanarArm) -> tuple[str, ...]:
     return tuple(names)
 
 
-def arm_nominal(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
+def arm_nominal(arm: Arm, options: StudyOptions) -> np.ndarray:
     """The nominal values of :func:`arm_parameter_names` [m; the torque and joint errors 0]."""
     dims = [v for link in arm.links for v in link.section.dimensions.values()]
     joint = options.tolerances.joint_bands(arm.n)
@@ -118,7 +129,7 @@ def arm_nominal(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
                      *([0.0] * (arm.n + len(joint)))])  # fmt: skip
 
 
-def arm_bands(arm: planar.PlanarArm, options: StudyOptions,
+def arm_bands(arm: Arm, options: StudyOptions,
               motion: JointMotion | None = None) -> list[Band]:  # fmt: skip
     """Each parameter's band, in the order of :func:`arm_parameter_names`.
 
@@ -140,7 +151,7 @@ def arm_bands(arm: planar.PlanarArm, options: StudyOptions,
             *(band for _, band, _ in tol.joint_bands(arm.n))]  # fmt: skip
 
 
-def torque_actuation(p_nom: planar.ArmParameters, motion: JointMotion, options: StudyOptions,
+def torque_actuation(p_nom: Parameters, motion: JointMotion, options: StudyOptions,
                      joints: int) -> tuple[np.ndarray | None, np.ndarray | None]:  # fmt: skip
     """How each joint's torque error acts, as :func:`crosslink.control.integrate_arm` takes
     it: ``(peaks, relative)``.
@@ -164,7 +175,7 @@ def _absolute(names: Sequence[str]) -> np.ndarray:
     return np.array([n.startswith("joint") for n in names])
 
 
-def _uniform(arm: planar.PlanarArm, options: StudyOptions) -> np.ndarray:
+def _uniform(arm: Arm, options: StudyOptions) -> np.ndarray:
     """Which of :func:`arm_parameter_names` are uniform (encoder and backlash errors)."""
     joint = options.tolerances.joint_bands(arm.n)
     n = len(_link_names(arm))
@@ -276,7 +287,7 @@ def _values(names: Sequence[str], nominal: np.ndarray, fractions: np.ndarray) ->
     return values
 
 
-def arm_corners(arm: planar.PlanarArm, options: StudyOptions,
+def arm_corners(arm: Arm, options: StudyOptions,
                 motion: JointMotion | None = None) -> tuple[np.ndarray, ...]:  # fmt: skip
     """The worst-case design: coded levels, nominal values and every run's values.
 
@@ -296,10 +307,10 @@ def arm_corners(arm: planar.PlanarArm, options: StudyOptions,
     return levels, nominal, _values(names, nominal, np.where(levels < 0, low, high))
 
 
-_LinkColumns = tuple[planar.Link, np.ndarray, tuple[Any, ...], np.ndarray]
+_LinkColumns = tuple[Any, np.ndarray, tuple[Any, ...], np.ndarray]
 
 
-def _link_columns(arm: planar.PlanarArm, values: np.ndarray) -> Iterator[_LinkColumns]:
+def _link_columns(arm: Arm, values: np.ndarray) -> Iterator[_LinkColumns]:
     """Each link, its runs' dimensions (one row per dimension), section properties
     (:meth:`~crosslink.sections.Section.formula`'s) and lengths [m], from the runs' values.
     """  # noqa: D205
@@ -324,6 +335,16 @@ def run_parameters(arm: planar.PlanarArm, values: np.ndarray) -> planar.ArmParam
     columns = (np.column_stack(x) for x in (masses, lengths, inertias))
     # three columns (masses, lengths, inertias): pyright cannot count a generator's items
     return planar.ArmParameters.of(*columns, arm.payload_mass, arm.gravity)  # pyright: ignore[reportCallIssue]
+
+
+def spatial_run_parameters(arm: spatial.SectionArm, values: np.ndarray
+                           ) -> spatial.SpatialParameters:  # fmt: skip
+    """Each run's dynamic parameters of a spatial arm from its values (rows: runs)."""
+    dims, lengths = [], []
+    for _, d, _, l in _link_columns(arm, values):
+        dims.append(list(d))
+        lengths.append(l)
+    return arm.run_parameters(dims, np.column_stack(lengths))
 
 
 def run_tips(arm: planar.PlanarArm, values: np.ndarray, lengths: np.ndarray, q_end: np.ndarray,
@@ -351,7 +372,8 @@ def run_tips(arm: planar.PlanarArm, values: np.ndarray, lengths: np.ndarray, q_e
 
 def check_planar(arm: object, motion: object, options: object, control: object
                  ) -> tuple[StudyOptions, Control]:  # fmt: skip
-    """The options and the control of a planar arm's study (defaults for None), checked.
+    """The options and the control of an arm's study (defaults for None), checked: a planar
+    arm's or a spatial one's (:class:`~crosslink.spatial.SectionArm`).
 
     Raises
     ------
@@ -359,11 +381,11 @@ def check_planar(arm: object, motion: object, options: object, control: object
         For something that is not an arm, a motion, options or a control, a motion whose
         joints do not match the arm's, or a band of Young's modulus (an arm's links have
         their materials' E).
-    """
+    """  # noqa: D205
     opts = StudyOptions() if options is None else options
     ctrl = Control() if control is None else control
-    if not isinstance(arm, planar.PlanarArm):
-        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if not isinstance(arm, planar.PlanarArm | spatial.SectionArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm or a SectionArm")
     if not isinstance(motion, JointMotion) or motion.n != arm.n:
         raise InvalidParameterError("motion", motion, f"a JointMotion with {arm.n} targets")
     if not isinstance(opts, StudyOptions):
@@ -395,6 +417,11 @@ def _check_physical(values: npt.NDArray[np.inexact], fraction: np.ndarray, what:
             "error > -100 % (a normal model of such a wide band is not physical)",
             "Narrow the bands or raise sigma_level.",
         )  # fmt: skip
+
+
+def _check_compared(link: object, n: int) -> None:
+    if isinstance(link, bool) or not isinstance(link, int) or not 1 <= link <= n:
+        raise InvalidParameterError("compared_link", link, f"a link number from 1 to {n}")
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -449,7 +476,7 @@ class UncertainArm:
     unstable: bool
     runs: LinkRuns | None = dataclasses.field(default=None, repr=False)
     uniform: np.ndarray | None = dataclasses.field(default=None, repr=False)
-    arm: planar.PlanarArm | None = dataclasses.field(default=None, repr=False)
+    arm: Arm | None = dataclasses.field(default=None, repr=False)
     motion: JointMotion | None = dataclasses.field(default=None, repr=False)
     control: Control | None = dataclasses.field(default=None, repr=False)
     compared_link: int = 1
@@ -534,21 +561,82 @@ class UncertainArm:
             an arm have their materials' E), or a compared link not in 1 to n.
         """
         opts, ctrl = check_planar(arm, motion, options, control)
-        if (isinstance(compared_link, bool) or not isinstance(compared_link, int)
-                or not 1 <= compared_link <= arm.n):  # fmt: skip
-            raise InvalidParameterError("compared_link", compared_link,
-                                        f"a link number from 1 to {arm.n}")  # fmt: skip
-        names = arm_parameter_names(arm, opts)
+        if not isinstance(arm, planar.PlanarArm):
+            raise InvalidParameterError("arm", arm, "a PlanarArm (a SectionArm is "
+                                        "UncertainArm.spatial's)")  # fmt: skip
         target = planar.tip_position(arm.parameters().lengths, np.array(motion.targets))
+        return cls._of_arm(arm, motion, opts, ctrl, (name, case_name), compared_link, target,
+                           PLANAR_OUTPUTS, arm.gravity > 0)  # fmt: skip
+
+    @classmethod
+    def spatial(
+        cls,
+        arm: spatial.SectionArm,
+        motion: JointMotion,
+        options: StudyOptions | None = None,
+        control: Control | None = None,
+        name: str = "",
+        case_name: str = "",
+        compared_link: int = 1,
+    ) -> UncertainArm:
+        """A spatial arm of one to six joints whose links are sections, open loop or PD.
+
+        Its parameters are named as a planar arm's (each link's dimensions and length,
+        each joint's torque and angle errors); a link's length scales its DH row's a and d
+        together. Its tip is the last link's frame origin, a point in space: its outputs
+        are :data:`SPATIAL_OUTPUTS`, and a method's measures the error ellipsoid's.
+
+        Parameters
+        ----------
+        arm : SectionArm
+        motion : JointMotion
+            One target per joint.
+        options : StudyOptions, optional
+            As :meth:`planar`; ``elastic`` is not available (a spatial arm's links bend in
+            two planes and twist: their compliance is not modelled yet).
+        control : Control, optional
+            Default open loop.
+        name, case_name : str
+            Identifiers in tables (default the links' families joined by "+", and the
+            motion's name, or "move").
+        compared_link : int
+            The link whose section names the arm in a comparison (1-based, default 1).
+
+        Raises
+        ------
+        InvalidParameterError
+            As :meth:`planar`, and for ``elastic`` options.
+        """
+        opts, ctrl = check_planar(arm, motion, options, control)
+        if not isinstance(arm, spatial.SectionArm):
+            raise InvalidParameterError("arm", arm, "a SectionArm (a PlanarArm is "
+                                        "UncertainArm.planar's)")  # fmt: skip
+        if opts.elastic:
+            raise InvalidParameterError(
+                "elastic", True, "False for a spatial arm (its links' bending in two planes "
+                "and torsion are not modelled yet)")  # fmt: skip
+        target = spatial.forward_kinematics(arm.parameters(), np.array(motion.targets))[:3, 3]
+        return cls._of_arm(arm, motion, opts, ctrl, (name, case_name), compared_link, target,
+                           SPATIAL_OUTPUTS, any(g != 0 for g in arm.gravity))  # fmt: skip
+
+    @classmethod
+    def _of_arm(cls, arm: Arm, motion: JointMotion, opts: StudyOptions, ctrl: Control,
+                names: tuple[str, str], compared_link: int, target: np.ndarray,
+                outputs: tuple[str, ...], gravity: bool) -> UncertainArm:  # fmt: skip
+        """What :meth:`planar` and :meth:`spatial` share: the parameters of an arm of
+        sections, its target and its outputs.
+        """  # noqa: D205
+        _check_compared(compared_link, arm.n)
+        params = arm_parameter_names(arm, opts)
         return cls(
-            name=name or "+".join(link.section.kind for link in arm.links),
-            case_name=case_name or motion.name or "move",
-            names=names, nominal=arm_nominal(arm, opts),
+            name=names[0] or "+".join(link.section.kind for link in arm.links),
+            case_name=names[1] or motion.name or "move",
+            names=params, nominal=arm_nominal(arm, opts),
             bands=tuple(arm_bands(arm, opts, motion)),
-            fraction=_absolute(names), uniform=_uniform(arm, opts),
-            target=np.asarray(target, dtype=float), options=opts, outputs=PLANAR_OUTPUTS,
+            fraction=_absolute(params), uniform=_uniform(arm, opts),
+            target=np.asarray(target, dtype=float), options=opts, outputs=outputs,
             reach=float(sum(link.length for link in arm.links)),
-            unstable=ctrl.kind == "open-loop" and arm.gravity > 0,
+            unstable=ctrl.kind == "open-loop" and gravity,
             arm=arm, motion=motion, control=ctrl, compared_link=compared_link,
         )  # fmt: skip
 
@@ -631,7 +719,9 @@ class UncertainArm:
         return levels, values
 
     def tips(self, values: np.ndarray, what: str = "runs") -> np.ndarray:
-        """The tip at the end of the motion [m], shape (N, 2), of runs with these values.
+        """The tip at the end of the motion of runs with these values [m], shape (N, 2).
+
+        A spatial arm's has shape (N, 3).
 
         ``values`` (rows: runs; columns: :attr:`names`) may be complex: a complex step
         passes through the dynamics. ``what`` names the runs in an error.
@@ -659,6 +749,8 @@ class UncertainArm:
                 ends = ends + elastic_shift(runs.section, runs.case, values, angles, opts)
             return ends, angles[:, None]
         arm, motion, ctrl = self._planar()
+        if isinstance(arm, spatial.SectionArm):
+            return self._spatial_ends(arm, motion, ctrl, values)
         params = run_parameters(arm, values)
         p_nom = arm.parameters()
         peaks, relative = torque_actuation(p_nom, motion, opts, arm.n)
@@ -669,16 +761,31 @@ class UncertainArm:
         q_end = q_end + joint_errors(self.names, values, arm.n)  # the joints' true angles
         return run_tips(arm, values, params.lengths, q_end, opts), q_end
 
+    def _spatial_ends(self, arm: spatial.SectionArm, motion: JointMotion, ctrl: Control,
+                      values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """:meth:`ends` of a spatial arm: its tips in space, shape (N, 3) [m]."""
+        opts = self.options
+        params = spatial_run_parameters(arm, values)
+        p_nom = arm.parameters()
+        peaks, relative = torque_actuation(p_nom, motion, opts, arm.n)
+        torques = values[:, torque_columns(self.names, arm.n)]
+        q_end = integrate_arm(params, p_nom, motion, torques, opts.solver, ctrl,
+                              pd_gains(p_nom, motion, ctrl), peaks,
+                              relative=relative)  # fmt: skip
+        q_end = q_end + joint_errors(self.names, values, arm.n)  # the joints' true angles
+        return spatial.forward_kinematics(params, q_end)[..., :3, 3], q_end
+
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """Every output (:attr:`outputs`) of runs with these values, shape (N, outputs).
 
-        The distance of the tip from the target and its error in x and y [m]; for the
-        paper's arm also the link's static deflection under its weight and the payload at
+        The distance of the tip from the target and its error in x and y (and z, for a
+        spatial arm) [m]; for the paper's arm also the link's static deflection under its
+        weight and the payload at
         the end of the motion [m] (:func:`crosslink.beam.gravity_sag`), E each run's own
         where it has a band.
         """
         error = self.tips(values, "model runs") - self.target
-        out = [np.hypot(error[:, 0], error[:, 1]), error[:, 0], error[:, 1]]
+        out = [np.sqrt(np.sum(error**2, axis=1)), *error.T]
         if self.runs is not None:
             runs, opts = self.runs, self.options
             n_dim = len(runs.section.dimension_names())
@@ -699,7 +806,8 @@ class UncertainArm:
     def jacobian(self, at: np.ndarray) -> np.ndarray:
         """∂(tip x, tip y)/∂(parameters) at ``at`` [m per unit], exact by the complex step.
 
-        Shape (2, p). One complex run per parameter, in one batch.
+        Shape (2, p); a spatial arm's (3, p), with ∂(tip z). One complex run per parameter,
+        in one batch.
         """
         n = len(at)
         values = np.tile(np.asarray(at).astype(complex), (n, 1))
@@ -738,7 +846,7 @@ class UncertainArm:
                 out[list(self.names).index(f"joint{k}.torque")] = peaks[k - 1]
         return out
 
-    def _planar(self) -> tuple[planar.PlanarArm, JointMotion, Control]:
+    def _planar(self) -> tuple[Arm, JointMotion, Control]:
         arm, motion, ctrl = self.arm, self.motion, self.control
         assert arm is not None  # made by planar()
         assert motion is not None
@@ -757,29 +865,33 @@ class UncertainArm:
 
 
 def link_sensitivity(
-    arm: planar.PlanarArm, include_length: bool = False
+    arm: planar.PlanarArm | spatial.SectionArm, include_length: bool = False
 ) -> tuple[Sensitivity, ...]:
     """The paper's inertia sensitivity (TI, K, c_i, L) of each link, base first.
 
     Each link's own pseudo-inertia matrix (the paper's Eq. 2-3, with its own length, density
     and orientation); the payload, a point mass at the last link's tip, counts in the last
-    link's J₄₄, as the one-link study counts it, and in no other link's.
+    link's J₄₄, as the one-link study counts it, and in no other link's. A spatial arm's
+    link (:class:`~crosslink.spatial.SectionLink`) takes its section's height as the
+    paper's in-plane direction (its bending about the section's width), whatever its roll,
+    and leaves its lumped masses out, as the paper's link has none.
 
     Raises
     ------
     InvalidParameterError
-        For something that is not a :class:`~crosslink.planar.PlanarArm`.
+        For something that is not a :class:`~crosslink.planar.PlanarArm` or a
+        :class:`~crosslink.spatial.SectionArm`.
     """
-    if not isinstance(arm, planar.PlanarArm):
-        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if not isinstance(arm, planar.PlanarArm | spatial.SectionArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm or a SectionArm")
     last = arm.n
     return tuple(
         inertia_sensitivity(
             link.section,
             link.length,
-            cast(float, link.density),  # a Link resolves its material's density
+            cast(float, link.density),  # a link resolves its material's density
             arm.payload_mass if k == last else 0.0,
-            link.in_plane_axis,
+            link.in_plane_axis if isinstance(link, planar.Link) else "height",
             include_length,
         )
         for k, link in enumerate(arm.links, 1)

@@ -44,10 +44,11 @@ from .case import Case
 from .errors import InvalidParameterError, check_choice, check_number
 from .metrics import (
     EllipseMeasures,
+    EllipsoidMeasures,
     check_points,
-    ellipse_from_moments,
-    ellipse_measures,
     measure_columns,
+    measures_of,
+    moments_measures,
 )
 from .model import UncertainArm
 from .sections import Section
@@ -63,7 +64,7 @@ class Sampled(Protocol):
     @property
     def method(self) -> str: ...  # noqa: D102
     @property
-    def measures(self) -> EllipseMeasures: ...  # noqa: D102
+    def measures(self) -> EllipseMeasures | EllipsoidMeasures: ...  # noqa: D102
     @property
     def mpp_std_error(self) -> float | None: ...  # noqa: D102
     @property
@@ -154,9 +155,10 @@ class MethodResult:
     method : str
     model : UncertainArm
         The arm, its motion, control, conventions and uncertain parameters.
-    measures : EllipseMeasures
-        MPP, MPD, covariance and ellipse (for "unscented" and "linear" computed from the
-        propagated moments; their Mahalanobis fields are None).
+    measures : EllipseMeasures or EllipsoidMeasures
+        MPP, MPD, covariance and ellipse — a spatial arm's error ellipsoid — (for
+        "unscented" and "linear" computed from the propagated moments; their Mahalanobis
+        fields are None).
     mpp_std_error : float or None
         Standard error of the MPP [m]: √(trace C / N) for "monte-carlo"; for "sobol", from
         the spread of :data:`SOBOL_REPLICATES` independently scrambled replicates of N/8
@@ -166,7 +168,8 @@ class MethodResult:
     seconds : float
         Wall time [s].
     points : numpy.ndarray or None
-        End positions of the runs, shape (n_runs, 2) [m] (None for "linear").
+        End positions of the runs, shape (n_runs, 2) — a spatial arm's (n_runs, 3) — [m]
+        (None for "linear").
     validity : Validity or None
         Nonlinearity of the runs' response (a linear fit in the parameters' standardised
         deviations) and end-angle spread; None for "linear", which has no spread to judge.
@@ -177,7 +180,7 @@ class MethodResult:
 
     method: str
     model: UncertainArm
-    measures: EllipseMeasures
+    measures: EllipseMeasures | EllipsoidMeasures
     mpp_std_error: float | None
     n_runs: int
     seconds: float
@@ -241,7 +244,7 @@ class MethodResult:
         }
 
 
-def noise_warning(m: EllipseMeasures, std_error: float, samples: int) -> str:
+def noise_warning(m: EllipseMeasures | EllipsoidMeasures, std_error: float, samples: int) -> str:
     """A warning when the MPD is within two standard errors of the MPP."""
     if m.mpd < 2 * std_error:
         return (f"The MPD ({m.mpd:.3g} m) is smaller than twice the standard error of the MPP "
@@ -259,7 +262,7 @@ SOBOL_REPLICATES = 8
 
 def _replicate_error(points: np.ndarray, replicates: int) -> float:
     """Standard error of the mean of ``points`` [m] from the spread of its replicates."""
-    means = points.reshape(replicates, -1, 2).mean(axis=1)
+    means = points.reshape(replicates, -1, points.shape[1]).mean(axis=1)
     spread = float(np.sum((means - means.mean(axis=0)) ** 2))
     return math.sqrt(spread / (replicates * (replicates - 1)))
 
@@ -305,11 +308,12 @@ def standard_draws(method: str, samples: int, n: int, rng: np.random.Generator) 
                           for _ in range(SOBOL_REPLICATES)])  # fmt: skip
 
 
-def sample_error(method: str, points: np.ndarray, measures: EllipseMeasures) -> float:
+def sample_error(method: str, points: np.ndarray,
+                 measures: EllipseMeasures | EllipsoidMeasures) -> float:  # fmt: skip
     """Standard error of the MPP [m] of :func:`standard_draws`' points."""
     if method == "monte-carlo":
         c = measures.covariance
-        return float(math.sqrt((c[0][0] + c[1][1]) / len(points)))
+        return float(math.sqrt(sum(c[k][k] for k in range(len(c))) / len(points)))
     return _replicate_error(points, SOBOL_REPLICATES)
 
 
@@ -442,22 +446,22 @@ def propagate_model(
     if method == "worst-case":
         z, values = model.corners()
         points, angles = model.ends(values, "model samples")
-        measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
+        measures = measures_of(points, target, opts.covariance, opts.ellipse_scale)
     elif method in ("monte-carlo", "sobol"):
         z = standard_draws(method, samples, n, rng)
         points, angles = model.ends(model.values_at(z), "model samples")
-        measures = ellipse_measures(points, target, opts.covariance, opts.ellipse_scale)
+        measures = measures_of(points, target, opts.covariance, opts.ellipse_scale)
         std_error = sample_error(method, points, measures)
     elif method == "unscented":
         values, z, wm, wc = unscented_design(mean, sigma, unscented)
         points, angles = model.ends(values, "model samples")
         mpp, cov = weighted_moments(points, wm, wc)
-        measures = ellipse_from_moments(mpp, cov, target, opts.ellipse_scale)
+        measures = moments_measures(mpp, cov, target, opts.ellipse_scale)
     else:  # linear
         jac = model.jacobian(mean)
         f0 = model.tips(mean[None, :], "model samples")[0]
         cov = jac @ np.diag(sigma**2) @ jac.T
-        measures = ellipse_from_moments(f0, cov, target, opts.ellipse_scale)
+        measures = moments_measures(f0, cov, target, opts.ellipse_scale)
     validity = None
     if points is not None:
         assert z is not None  # every method with points has their draws and end angles
@@ -499,19 +503,22 @@ def compare_methods(
     return pd.DataFrame(rows)
 
 
-def fraction_inside(points: np.ndarray, measures: EllipseMeasures) -> float | None:
-    """Fraction of ``points`` [m] inside or on the ellipse of ``measures``.
+def fraction_inside(points: np.ndarray,
+                    measures: EllipseMeasures | EllipsoidMeasures) -> float | None:  # fmt: skip
+    """Fraction of ``points`` [m] inside or on the ellipse (a spatial arm's ellipsoid) of
+    ``measures``.
 
     For example, the Monte Carlo points inside the worst-case ellipse. None when the
-    ellipse has no area (e.g. no tolerances, or θf = 0 without gravity): a share of a zero-area
-    region says nothing.
-    """
-    if not isinstance(measures, EllipseMeasures):
-        raise InvalidParameterError("measures", measures, "an EllipseMeasures")
+    ellipse has no area (e.g. no tolerances, or θf = 0 without gravity), or the ellipsoid no
+    volume: a share of a region of no size says nothing.
+    """  # noqa: D205
+    if not isinstance(measures, EllipseMeasures | EllipsoidMeasures):
+        raise InvalidParameterError("measures", measures, "an EllipseMeasures or an "
+                                    "EllipsoidMeasures")  # fmt: skip
     c = np.array(measures.covariance)
-    d = check_points(points) - measures.mpp
-    lam, vec = np.linalg.eigh(c)
-    if lam[0] <= lam[1] * 1e-20 or lam[1] <= 0:
+    d = check_points(points, dims=len(c)) - measures.mpp
+    lam, vec = np.linalg.eigh(c)  # ascending
+    if lam[-1] <= 0 or lam[0] <= lam[-1] * 1e-20:
         return None
     coords = d @ vec
     inside = (coords**2 / lam).sum(axis=1) <= measures.scale**2
@@ -565,7 +572,8 @@ def convergence_row(result: Sampled) -> dict[str, float]:
 
     The MPD's error bar is the MPP's standard error; the area's is area/√N, the first-order
     standard error of π s² √(λ1 λ2) estimated from N normal samples (each eigenvalue has a
-    relative standard error of about √(2/N)).
+    relative standard error of about √(2/N)). A spatial arm's has the ellipsoid's volume
+    instead, with volume·√(3/(2N)) (three semi-axes).
 
     Raises
     ------
@@ -578,11 +586,14 @@ def convergence_row(result: Sampled) -> dict[str, float]:
         )
     if result.mpp_std_error is None:
         raise InvalidParameterError("result.method", result.method, "monte-carlo or sobol")
-    n = result.n_runs
+    n, m = result.n_runs, result.measures
+    if isinstance(m, EllipsoidMeasures):  # three semi-axes, each √(1/(2N)) relative
+        return {"samples": n, "mpd": m.mpd, "mpd_error": result.mpp_std_error,
+                "volume": m.volume, "volume_error": m.volume * math.sqrt(1.5 / n)}  # fmt: skip
     return {
         "samples": n,
-        "mpd": result.measures.mpd,
+        "mpd": m.mpd,
         "mpd_error": result.mpp_std_error,
-        "area": result.measures.area,
-        "area_error": result.measures.area / math.sqrt(n),
+        "area": m.area,
+        "area_error": m.area / math.sqrt(n),
     }

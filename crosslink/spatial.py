@@ -31,7 +31,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -42,6 +42,8 @@ from .sections import Section
 __all__ = [
     "MAX_JOINTS",
     "DHLink",
+    "SectionArm",
+    "SectionLink",
     "SpatialArm",
     "SpatialParameters",
     "beam_body",
@@ -51,6 +53,7 @@ __all__ = [
     "inverse_dynamics",
     "link_frames",
     "mass_matrix",
+    "normalised_acceleration",
     "section_link",
 ]
 
@@ -145,6 +148,34 @@ class DHLink:
                                                   for row in symmetric))  # fmt: skip
 
 
+def _beam_basis(axis: np.ndarray, roll: float) -> np.ndarray:
+    """[e u t] of a beam along ``axis`` (unit), its section turned by ``roll`` [rad]."""
+    e = axis
+    ref = np.array([0.0, 0.0, 1.0]) if abs(e[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    u0 = ref - (ref @ e) * e
+    u0 /= np.linalg.norm(u0)
+    t0 = np.cross(e, u0)
+    u = math.cos(roll) * u0 + math.sin(roll) * t0
+    return np.column_stack([e, u, np.cross(e, u)])
+
+
+def _beam_tensor(rho: float, length: Any, area: Any, i_vv: Any, i_ww: Any, i_vw: Any,
+                 basis: np.ndarray) -> tuple[Any, np.ndarray]:  # fmt: skip
+    """Mass [kg] and inertia tensor about the centre [kg·m²] of beams, batched over runs
+    (every argument but ``basis`` may be an array of runs; complex values pass through).
+    """  # noqa: D205
+    mass = rho * area * length
+    bend = mass * length**2 / 12
+    r = rho * length
+    zero = 0.0 * mass
+    local = np.stack([
+        np.stack(np.broadcast_arrays(r * (i_vv + i_ww), zero, zero), axis=-1),
+        np.stack(np.broadcast_arrays(zero, bend + r * i_ww, -r * i_vw), axis=-1),
+        np.stack(np.broadcast_arrays(zero, -r * i_vw, bend + r * i_vv), axis=-1),
+    ], axis=-2)  # fmt: skip
+    return mass, basis @ local @ basis.T
+
+
 def beam_body(section: Section, start: Any, end: Any, density: float, roll: float = 0.0
               ) -> tuple[float, np.ndarray, np.ndarray]:  # fmt: skip
     r"""Mass [kg], centre of mass [m] and inertia tensor about it [kg·m²] of a beam.
@@ -183,38 +214,53 @@ def beam_body(section: Section, start: Any, end: Any, density: float, roll: floa
                                     "link whose DH row has a = d = 0 has no beam")  # fmt: skip
     rho = check_number("density", density, low=0.0, high=50_000.0)
     roll = check_number("roll", roll, low=-2 * math.pi, high=2 * math.pi, low_open=False)
-    e = axis / length
-    ref = np.array([0.0, 0.0, 1.0]) if abs(e[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    u0 = ref - (ref @ e) * e
-    u0 /= np.linalg.norm(u0)
-    t0 = np.cross(e, u0)
-    u = math.cos(roll) * u0 + math.sin(roll) * t0
-    t = np.cross(e, u)
     props = section.properties
-    i_vv, i_ww, i_vw = props.second_moment_height, props.second_moment_width, \
-        section.product_moment
-    mass = rho * props.area * length
-    bend = mass * length**2 / 12
-    local = np.array([[rho * length * (i_vv + i_ww), 0.0, 0.0],
-                      [0.0, bend + rho * length * i_ww, -rho * length * i_vw],
-                      [0.0, -rho * length * i_vw, bend + rho * length * i_vv]])  # fmt: skip
-    basis = np.column_stack([e, u, t])
-    return mass, 0.5 * (start + end), basis @ local @ basis.T
+    mass, tensor = _beam_tensor(rho, length, props.area, props.second_moment_height,
+                                props.second_moment_width, section.product_moment,
+                                _beam_basis(axis / length, roll))  # fmt: skip
+    return float(mass), 0.5 * (start + end), tensor
 
 
-def section_link(
-    a: float, alpha: float, d: float, section: Section, offset: float = 0.0,
-    material_: str | Material = "steel", density: float | None = None, roll: float = 0.0,
-    lumped: Sequence[tuple[float, Sequence[float]]] = (), armature: float = 0.0,
-) -> DHLink:  # fmt: skip
-    """A link whose body is a beam of ``section`` spanning its DH row, plus lumped masses.
+def _combine(bodies: Sequence[tuple[Any, Any, Any]]) -> tuple[Any, np.ndarray, np.ndarray]:
+    """Total mass, centre of mass and inertia about it of bodies (mass, centre, tensor about
+    its centre), by parallel axes; batched over leading axes of runs.
+    """  # noqa: D205
+    total = sum(np.asarray(b[0]) for b in bodies)
+    centre = sum(np.asarray(b[0])[..., None] * np.asarray(b[1]) for b in bodies) \
+        / np.asarray(total)[..., None]
+    inertia: Any = 0.0
+    for m_k, c_k, i_k in bodies:
+        r = np.asarray(c_k) - centre
+        m = np.asarray(m_k)[..., None, None]
+        rr = np.sum(r * r, axis=-1)[..., None, None]
+        inertia = inertia + i_k + m * (rr * np.eye(3) - r[..., :, None] * r[..., None, :])
+    return total, np.asarray(centre), np.asarray(inertia)
+
+
+@dataclasses.dataclass(frozen=True)
+class SectionLink:
+    """A link whose body is a beam of a section spanning its DH row, plus lumped masses.
 
     The beam runs from the joint's axis to the link's frame origin, O_{j−1} to O_j (in link
-    j's frame, from −p* = −(a, d sin α, d cos α) to 0), of the material's density (or
-    ``density`` [kg/m³]); :func:`beam_body` gives its mass properties, ``roll`` [rad] its
-    section's turn about its axis. ``lumped`` adds point masses (motors, flanges, a
-    payload): (mass [kg], position in link j's frame [m]) each. Their sum is the link's
-    mass, centre of mass and inertia about it (parallel axes).
+    j's frame, from −p* = −(a, d sin α, d cos α) to 0), so its length is √(a² + d²); its
+    mass properties are :func:`beam_body`'s. What a tolerance study perturbs: the section's
+    dimensions and the length (which scales a and d together, the beam keeping its
+    direction).
+
+    Parameters
+    ----------
+    a, alpha, d, offset : float
+        The DH row [m, rad, m, rad], as :class:`DHLink`.
+    section : Section
+    material : str or Material
+        Its density, unless ``density`` [kg/m³] is given (default steel).
+    density : float, optional
+    roll : float
+        The section's turn about the beam's axis [rad] (:func:`beam_body`).
+    lumped : sequence of (mass [kg], (x, y, z) [m])
+        Point masses in link j's frame (motors, flanges).
+    armature : float
+        The joint's reflected rotor inertia [kg·m²].
 
     Raises
     ------
@@ -222,28 +268,110 @@ def section_link(
         As :class:`DHLink` and :func:`beam_body`, for an unknown material, or a lumped
         mass that is not (mass ≥ 0, three coordinates).
     """
-    row = DHLink(a, alpha, d, offset)  # checks the row
-    rho = material(material_).density if density is None else density
-    pstar = np.array([row.a, row.d * math.sin(row.alpha), row.d * math.cos(row.alpha)])
-    mass, com, tensor = beam_body(section, -pstar, np.zeros(3), rho, roll)
-    bodies = [(mass, com, tensor)]
-    for k, item in enumerate(lumped):
-        try:
-            m_k, where = item
-        except (TypeError, ValueError):
-            raise InvalidParameterError(f"lumped[{k}]", item, "(mass [kg], (x, y, z) [m])"
-                                        ) from None  # fmt: skip
-        m_k = check_number(f"lumped[{k}] mass", m_k, low=0.0, high=MAX_MASS, low_open=False)
-        point = np.array(_vector(f"lumped[{k}] position", where, 3))
-        bodies.append((m_k, point, np.zeros((3, 3))))
-    total = float(sum(b[0] for b in bodies))
-    centre = np.sum([b[0] * b[1] for b in bodies], axis=0) / total
-    inertia = np.zeros((3, 3))
-    for m_k, c_k, i_k in bodies:
-        r = c_k - centre
-        inertia += i_k + m_k * (float(r @ r) * np.eye(3) - np.outer(r, r))
-    return DHLink(row.a, row.alpha, row.d, row.offset, total, tuple(centre),
-                  tuple(map(tuple, inertia)), armature)  # fmt: skip
+
+    a: float
+    alpha: float
+    d: float
+    section: Section
+    offset: float = 0.0
+    material: str | Material = "steel"
+    density: float | None = None
+    roll: float = 0.0
+    lumped: tuple[tuple[float, tuple[float, float, float]], ...] = ()
+    armature: float = 0.0
+
+    def __post_init__(self) -> None:
+        row = DHLink(self.a, self.alpha, self.d, self.offset, armature=self.armature)
+        for name in ("a", "alpha", "d", "offset", "armature"):
+            object.__setattr__(self, name, getattr(row, name))
+        if not isinstance(self.section, Section):
+            raise InvalidParameterError("link.section", self.section, "a Section")
+        rho = material(self.material).density if self.density is None else self.density
+        object.__setattr__(self, "density", check_number("link.density", rho, low=0.0,
+                                                         high=50_000.0, unit="kg/m³"))  # fmt: skip
+        object.__setattr__(self, "roll", check_number("link.roll", self.roll,
+                                                      low=-2 * math.pi, high=2 * math.pi,
+                                                      low_open=False, unit="rad"))  # fmt: skip
+        items = []
+        for k, item in enumerate(self.lumped):
+            try:
+                m_k, where = item
+            except (TypeError, ValueError):
+                raise InvalidParameterError(f"lumped[{k}]", item, "(mass [kg], (x, y, z) [m])"
+                                            ) from None  # fmt: skip
+            m_k = check_number(f"lumped[{k}] mass", m_k, low=0.0, high=MAX_MASS,
+                               low_open=False, unit="kg")  # fmt: skip
+            point = _vector(f"lumped[{k}] position", where, 3)
+            items.append((m_k, point))
+        object.__setattr__(self, "lumped", tuple(items))
+        if not self.length >= 1e-6:
+            raise InvalidParameterError(
+                "link length", self.length,
+                "a beam of at least 1e-6 m: a link whose DH row has a = d = 0 has no beam")
+
+    @property
+    def length(self) -> float:
+        """The beam's length √(a² + d²) [m]."""
+        return math.hypot(self.a, self.d)
+
+    @property
+    def pstar(self) -> np.ndarray:
+        """O_{j−1} to O_j in link j's frame, (a, d sin α, d cos α) [m]."""
+        return np.array([self.a, self.d * math.sin(self.alpha), self.d * math.cos(self.alpha)])
+
+    def bodies(self, dimensions: Sequence[Any] | None = None, length: Any = None,
+               extra: Sequence[tuple[float, Sequence[float]]] = ()
+               ) -> tuple[Any, np.ndarray, np.ndarray, Any]:  # fmt: skip
+        """Mass [kg], centre of mass [m], inertia about it [kg·m²] and the length scale s
+        [–] of the link, batched over runs.
+
+        ``dimensions`` (one array of runs per section dimension, default the section's) and
+        ``length`` (the runs' beam lengths [m], default the nominal) may be complex (a
+        complex step); ``extra`` adds point masses (a payload) to :attr:`lumped`.
+        """  # noqa: D205
+        sec = self.section
+        dims = list(sec.dimensions.values()) if dimensions is None else list(dimensions)
+        area, _, i_vv, i_ww = sec.formula(*dims)
+        i_vw = sec.offsets(*dims)[1]
+        length = self.length if length is None else length
+        scale = np.asarray(length) / self.length
+        pstar = self.pstar
+        basis = _beam_basis(pstar / self.length, self.roll)  # from O_{j−1} towards O_j
+        mass, tensor = _beam_tensor(cast(float, self.density), length, area, i_vv, i_ww, i_vw,
+                                    basis)  # fmt: skip
+        centre = -0.5 * np.asarray(scale)[..., None] * pstar
+        bodies: list[tuple[Any, Any, Any]] = [(mass, centre, tensor)]
+        bodies += [(m_k, np.array(where, dtype=float), np.zeros((3, 3)))
+                   for m_k, where in (*self.lumped, *extra)]  # fmt: skip
+        total, com, inertia = _combine(bodies)
+        return total, com, inertia, scale
+
+    def rigid(self, extra: Sequence[tuple[float, Sequence[float]]] = ()) -> DHLink:
+        """The link's DH row and mass properties (``extra``: more point masses)."""
+        mass, com, inertia, _ = self.bodies(extra=extra)
+        return DHLink(self.a, self.alpha, self.d, self.offset, float(mass), tuple(com),
+                      tuple(map(tuple, inertia)), self.armature)  # fmt: skip
+
+
+def section_link(
+    a: float, alpha: float, d: float, section: Section, offset: float = 0.0,
+    material_: str | Material = "steel", density: float | None = None, roll: float = 0.0,
+    lumped: Sequence[tuple[float, Sequence[float]]] = (), armature: float = 0.0,
+) -> DHLink:  # fmt: skip
+    """A link whose body is a beam of ``section`` spanning its DH row, plus lumped masses:
+    :meth:`SectionLink.rigid` of those arguments.
+
+    Raises
+    ------
+    InvalidParameterError
+        As :class:`SectionLink`.
+    """  # noqa: D205
+    try:
+        items = tuple((m, tuple(w)) for m, w in lumped)  # type: ignore[misc]
+    except (TypeError, ValueError):
+        items = tuple(lumped)  # SectionLink names the bad item
+    return SectionLink(a, alpha, d, section, offset, material_, density, roll,
+                       items, armature).rigid()  # type: ignore[arg-type]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -295,6 +423,101 @@ class SpatialArm:
             inertia=np.array([k.inertia for k in self.links], dtype=float),
             gravity=np.array(self.gravity, dtype=float),
         )
+
+
+@dataclasses.dataclass(frozen=True)
+class SectionArm:
+    """A spatial arm of 1 to :data:`MAX_JOINTS` links, each a beam of its section.
+
+    What a tolerance study of a spatial arm perturbs (:meth:`crosslink.model.UncertainArm.spatial`):
+    each link's section dimensions and length; :meth:`run_parameters` gives every run's
+    dynamics from them, in one batch.
+
+    Parameters
+    ----------
+    links : sequence of SectionLink
+        Base first.
+    payload_mass : float
+        A point mass at the last link's frame origin, the tool point [kg] (default 0),
+        0 to :data:`MAX_MASS`.
+    gravity : sequence of 3 float
+        As :class:`SpatialArm` [m/s²] (default (0, 0, −9.81)).
+
+    Raises
+    ------
+    InvalidParameterError
+        For no link, more than :data:`MAX_JOINTS`, something that is not a SectionLink, a
+        payload out of range, or a gravity that is not three numbers within ±100 m/s².
+    """
+
+    links: tuple[SectionLink, ...]
+    payload_mass: float = 0.0
+    gravity: tuple[float, ...] = (0.0, 0.0, -9.81)
+
+    def __post_init__(self) -> None:
+        links = self.links
+        if isinstance(links, SectionLink) or not isinstance(links, Sequence):
+            raise InvalidParameterError("links", links, "a sequence of SectionLink")
+        if not 1 <= len(links) <= MAX_JOINTS or not all(isinstance(k, SectionLink)
+                                                         for k in links):  # fmt: skip
+            raise InvalidParameterError("links", links,
+                                        f"1 to {MAX_JOINTS} SectionLink objects")  # fmt: skip
+        object.__setattr__(self, "links", tuple(links))
+        object.__setattr__(self, "payload_mass", check_number(
+            "payload_mass", self.payload_mass, low=0.0, high=MAX_MASS, low_open=False,
+            unit="kg"))  # fmt: skip
+        object.__setattr__(self, "gravity", SpatialArm((DHLink(1.0, 0.0, 0.0),),
+                                                       self.gravity).gravity)  # fmt: skip
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.links)
+
+    def _extra(self, j: int) -> tuple[tuple[float, tuple[float, float, float]], ...]:
+        """The payload, on the last link."""
+        return ((self.payload_mass, (0.0, 0.0, 0.0)),) if j == self.n - 1 else ()
+
+    def rigid(self) -> SpatialArm:
+        """The nominal arm's DH rows and mass properties."""
+        return SpatialArm(tuple(k.rigid(self._extra(j)) for j, k in enumerate(self.links)),
+                          self.gravity)  # fmt: skip
+
+    def parameters(self) -> SpatialParameters:
+        """The nominal arm's parameters (one run)."""
+        return self.rigid().parameters()
+
+    def run_parameters(self, dimensions: Sequence[Sequence[Any]], lengths: Any
+                       ) -> SpatialParameters:  # fmt: skip
+        """Every run's parameters from its links' dimensions and lengths, in one batch.
+
+        Parameters
+        ----------
+        dimensions : sequence of sequences of arrays
+            Per link, one array of the runs' values [m] per section dimension.
+        lengths : array_like, shape (N, n)
+            The runs' beam lengths [m]: each scales its link's a and d.
+
+        Complex values pass through (a complex-step derivative).
+        """
+        lengths = np.asarray(lengths)
+        cols: dict[str, list[Any]] = {f: [] for f in ("a", "d", "mass", "com", "inertia")}
+        for j, link in enumerate(self.links):
+            mass, com, inertia, scale = link.bodies(dimensions[j], lengths[:, j],
+                                                    self._extra(j))  # fmt: skip
+            cols["a"].append(link.a * scale)
+            cols["d"].append(link.d * scale)
+            cols["mass"].append(np.broadcast_to(mass, scale.shape))
+            cols["com"].append(np.broadcast_to(com, (*scale.shape, 3)))
+            cols["inertia"].append(np.broadcast_to(inertia, (*scale.shape, 3, 3)))
+        fixed = {f: np.array([getattr(k, f) for k in self.links], dtype=float)
+                 for f in ("alpha", "offset", "armature")}  # fmt: skip
+        return SpatialParameters(
+            a=np.stack(cols["a"], axis=-1), d=np.stack(cols["d"], axis=-1),
+            mass=np.stack(cols["mass"], axis=-1), com=np.stack(cols["com"], axis=-2),
+            inertia=np.stack(cols["inertia"], axis=-3), **fixed,
+            gravity=np.array(self.gravity, dtype=float),
+        )  # fmt: skip
 
 
 @dataclasses.dataclass(frozen=True)
@@ -517,6 +740,17 @@ def forward_dynamics(p: SpatialParameters, q: Any, qd: Any, tau: Any) -> np.ndar
     m = mass_matrix(p, q)
     m, rhs = np.broadcast_arrays(m, rhs[..., None])
     return np.linalg.solve(m, rhs)[..., 0]
+
+
+def normalised_acceleration(p: SpatialParameters, q: Any, dq: Any, tau: Any,
+                            motion_time: float) -> np.ndarray:  # fmt: skip
+    """d²q/ds² in normalised time s = t/T [rad], shape (..., n): T² q̈ at q̇ = (dq/ds) / T.
+
+    The same equations as :func:`crosslink.planar.normalised_acceleration`, so that
+    :func:`crosslink.control.integrate_arm` drives a spatial arm's runs as it drives a
+    planar one's.
+    """
+    return motion_time**2 * forward_dynamics(p, q, np.asarray(dq) / motion_time, tau)
 
 
 def link_frames(p: SpatialParameters, q: Any) -> np.ndarray:

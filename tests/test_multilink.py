@@ -130,7 +130,7 @@ def test_elbow_angles_put_the_tip_on_the_point():
         (lambda: ml.elbow_angles((0.5, 0.3), 2.0, 0.0), "tip target = (2.0, 0.0) is invalid"),
         (lambda: ml.elbow_angles((0.5, 0.3), 0.1, 0.0), "a point from 0.2 to 0.8 m"),
         (lambda: ml.elbow_angles((0.5, 0.3), 0.4, 0.5, "left"), "elbow = 'left'"),
-        (lambda: ml.JointMotion(()), "motion.targets = () is invalid: must be 1 to 3 angles"),
+        (lambda: ml.JointMotion(()), "motion.targets = () is invalid: must be 1 to 6 angles"),
         (lambda: ml.JointMotion((1.0, 7.0)), "motion.targets[2] = 7"),
         (lambda: ml.JointMotion((1.0,), 0.0), "motion.motion_time = 0"),
         (lambda: ml.JointMotion((1.0,), start=(0.0, 0.0)), "1 angles, one per target"),
