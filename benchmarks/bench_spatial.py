@@ -9,7 +9,9 @@ lengths and masses perturbed by 0.1 %: a tolerance study's runs differ), in one 
   2. Pinocchio (C++ through Python): rnea, crba and aba, one call per run, on a model per
      run built beforehand (building is not timed);
 
-and prints both times per call, their ratio and the largest difference.
+and prints both times per call, their ratio and the largest difference; then the compiled
+kernels the integrator uses (crosslink.kernels: inverse and forward dynamics, one run after
+another in Numba) against the same Pinocchio calls.
 
     python benchmarks/bench_spatial.py [--runs 10000] [--repeat 3]
 
@@ -28,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from crosslink import kernels
 from crosslink import spatial as sp
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -88,11 +91,17 @@ def main() -> None:
                                                for k, (m, d)
                                                in enumerate(zip(models, datas, strict=True))])),
     }  # fmt: skip
+    kernels.forward_dynamics(batch, q[:2], qd[:2], tau_ours[:2])  # compile (or load) first
+    kernels.inverse_dynamics(batch, q[:2], qd[:2], qdd[:2])
+    cases["inverse dynamics (compiled)"] = (lambda: kernels.inverse_dynamics(batch, q, qd, qdd),
+                                            cases["inverse dynamics"][1])  # fmt: skip
+    cases["forward dynamics (compiled)"] = (
+        lambda: kernels.forward_dynamics(batch, q, qd, tau_ours), cases["forward dynamics"][1])
     for name, (ours, theirs) in cases.items():
         t_ours, a = _best(ours, args.repeat)
         t_pin, b = _best(theirs, args.repeat)
         diff = float(np.abs(np.asarray(a) - np.asarray(b)).max() / np.abs(np.asarray(b)).max())
-        print(f"{name:17}: crosslink {t_ours * 1e3:8.1f} ms, Pinocchio per run "
+        print(f"{name:28}: crosslink {t_ours * 1e3:8.1f} ms, Pinocchio per run "
               f"{t_pin * 1e3:8.1f} ms ({t_pin / args.runs * 1e6:.1f} µs a call): ratio "
               f"{t_pin / t_ours:.2f}x; "
               f"largest relative difference {diff:.1e}")  # fmt: skip

@@ -95,14 +95,16 @@ _GRADIENT_RUNS = 2**16
 
 
 def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> float:
-    """P(‖e‖ ≤ ε) for e ~ N(mean, cov) in the plane [–].
+    """P(‖e‖ ≤ ε) for e ~ N(mean, cov) in the plane, or in space [–].
 
-    ``cov`` [m²] is 2 × 2, symmetric and positive semi-definite; ``epsilon`` [m] > 0;
-    ``mean`` [m] the error's mean (the tip's miss at the nominal design). In the principal
-    axes (variances λ₁ ≥ λ₂, the mean at (m₁, m₂)),
+    ``cov`` [m²] is 2 × 2 (a spatial arm's 3 × 3), symmetric and positive semi-definite;
+    ``epsilon`` [m] > 0; ``mean`` [m] the error's mean (the tip's miss at the nominal
+    design). In the principal axes (variances λ₁ ≥ λ₂, the mean at (m₁, m₂)),
     P = ∫ φ((x₁ − m₁)/√λ₁)/√λ₁ [Φ((c − m₂)/√λ₂) − Φ((−c − m₂)/√λ₂)] dx₁ with
     c = √(ε² − x₁²), over abs(x₁) ≤ ε within 9 √λ₁ of m₁, written with x₁ = ε sin u so that
-    the integrand stays smooth at the circle's edge, by Gauss–Legendre quadrature.
+    the integrand stays smooth at the circle's edge, by Gauss–Legendre quadrature. In
+    space the same quadrature over x₁ integrates the plane's probability of the disc of
+    radius c across the two other axes (λ₁ then the largest variance).
 
     Examples
     --------
@@ -112,43 +114,77 @@ def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> floa
     >>> round(probability_linear(np.diag([1e-6, 1e-6]), 2e-3), 6)
     0.864665
     """
-    from scipy.special import ndtr
-
     try:
         c_mat = np.asarray(cov, dtype=float)
         centre = np.asarray(mean, dtype=float)
     except (TypeError, ValueError):
-        raise InvalidParameterError("cov", cov, "a 2 x 2 covariance matrix [m²]") from None
-    if c_mat.shape != (2, 2) or not np.all(np.isfinite(c_mat)):
-        raise InvalidParameterError("cov", cov, "a finite 2 x 2 covariance matrix [m²]")
-    if centre.shape != (2,) or not np.all(np.isfinite(centre)):
-        raise InvalidParameterError("mean", mean, "two finite coordinates [m]")
+        raise InvalidParameterError("cov", cov, "a 2 x 2 (or 3 x 3) covariance matrix [m²]"
+                                    ) from None  # fmt: skip
+    if c_mat.shape not in ((2, 2), (3, 3)) or not np.all(np.isfinite(c_mat)):
+        raise InvalidParameterError("cov", cov, "a finite 2 x 2 (or 3 x 3) covariance "
+                                    "matrix [m²]")  # fmt: skip
+    dims = len(c_mat)
+    if centre.shape != (dims,) or not np.all(np.isfinite(centre)):
+        raise InvalidParameterError("mean", mean, f"{dims} finite coordinates [m]")
     eps = check_number("epsilon", epsilon, low=0.0, high=MAX_EPSILON, unit="m")
     lam, vec = np.linalg.eigh((c_mat + c_mat.T) / 2)
     scale = max(float(np.max(np.abs(lam))), 1e-300)
     if lam[0] < -1e-9 * scale:
         raise InvalidParameterError("cov", cov, "positive semi-definite (no negative variance)")
     lam, vec = np.clip(lam[::-1], 0.0, None), vec[:, ::-1]
-    m1, m2 = vec.T @ centre
-    if lam[0] <= 0:  # no spread: inside or not
-        return float(math.hypot(m1, m2) <= eps)
-    s1, s2 = math.sqrt(lam[0]), math.sqrt(lam[1])
-    if lam[1] <= lam[0] * 1e-14:  # a line along the major axis, offset m₂ across it
-        if abs(m2) > eps:
-            return 0.0
-        c = math.sqrt(eps**2 - m2**2)
-        return float(ndtr((c - m1) / s1) - ndtr((-c - m1) / s1))
-    lo, hi = max(-eps, m1 - _TAIL * s1), min(eps, m1 + _TAIL * s1)
+    m = vec.T @ centre
+    if dims == 2:
+        return float(_disc(np.array([eps]), lam, m)[0])
+    if lam[2] <= lam[0] * 1e-14:  # flat: the plane of the two larger axes, offset m₃ across
+        if abs(m[2]) > eps or lam[0] <= 0:
+            return float(abs(m[2]) <= eps and math.hypot(m[0], m[1]) ** 2 + m[2] ** 2 <= eps**2)
+        return float(_disc(np.array([math.sqrt(eps**2 - m[2] ** 2)]), lam[:2], m[:2])[0])
+    # across the smallest axis: each slice at x₃ is a disc of radius √(ε² − x₃²) in the
+    # plane of the two larger axes
+    s3 = math.sqrt(lam[2])
+    lo, hi = max(-eps, m[2] - _TAIL * s3), min(eps, m[2] + _TAIL * s3)
     if lo >= hi:
         return 0.0
     u_lo, u_hi = math.asin(lo / eps), math.asin(hi / eps)
     x, w = _legendre_nodes()
     u = (u_hi - u_lo) / 2 * x + (u_hi + u_lo) / 2
     weight = w * (u_hi - u_lo) / 2 * eps * np.cos(u)
-    x1, half = eps * np.sin(u), eps * np.cos(u)
-    density = np.exp(-0.5 * ((x1 - m1) / s1) ** 2) / (math.sqrt(2 * math.pi) * s1)
-    inner = ndtr((half - m2) / s2) - ndtr((-half - m2) / s2)
-    return float(np.clip(np.sum(weight * density * inner), 0.0, 1.0))
+    x3, radius = eps * np.sin(u), eps * np.cos(u)
+    density = np.exp(-0.5 * ((x3 - m[2]) / s3) ** 2) / (math.sqrt(2 * math.pi) * s3)
+    return float(np.clip(np.sum(weight * density * _disc(radius, lam[:2], m[:2])), 0.0, 1.0))
+
+
+def _disc(eps: np.ndarray, lam: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """P(‖e‖ ≤ ε) in the plane for each radius ``eps`` [m], the error's variances λ₁ ≥ λ₂
+    [m²] along its principal axes and its mean ``m`` [m] in them.
+    """  # noqa: D205
+    from scipy.special import ndtr
+
+    m1, m2 = float(m[0]), float(m[1])
+    if lam[0] <= 0:  # no spread: inside or not
+        return (math.hypot(m1, m2) <= eps).astype(float)
+    s1, s2 = math.sqrt(lam[0]), math.sqrt(lam[1])
+    out = np.zeros(len(eps))
+    for k, e in enumerate(eps):
+        if e <= 0:
+            continue
+        if lam[1] <= lam[0] * 1e-14:  # a line along the major axis, offset m₂ across it
+            if abs(m2) <= e:
+                c = math.sqrt(e**2 - m2**2)
+                out[k] = ndtr((c - m1) / s1) - ndtr((-c - m1) / s1)
+            continue
+        lo, hi = max(-e, m1 - _TAIL * s1), min(e, m1 + _TAIL * s1)
+        if lo >= hi:
+            continue
+        u_lo, u_hi = math.asin(lo / e), math.asin(hi / e)
+        x, w = _legendre_nodes()
+        u = (u_hi - u_lo) / 2 * x + (u_hi + u_lo) / 2
+        weight = w * (u_hi - u_lo) / 2 * e * np.cos(u)
+        x1, half = e * np.sin(u), e * np.cos(u)
+        density = np.exp(-0.5 * ((x1 - m1) / s1) ** 2) / (math.sqrt(2 * math.pi) * s1)
+        inner = ndtr((half - m2) / s2) - ndtr((-half - m2) / s2)
+        out[k] = np.sum(weight * density * inner)
+    return np.clip(out, 0.0, 1.0)
 
 
 @functools.cache
@@ -827,7 +863,8 @@ def allocate(
     jac = arm.jacobian(mean)
     # the tip's miss at the mean design: the static sag with an elastic link, the shift of
     # an asymmetric band; 0 (to rounding) for the paper's rigid, centred runs
-    bias = arm.evaluate(mean[None, :])[0, 1:3]
+    dims = len(arm.target)  # the plane's 2, or a spatial arm's 3
+    bias = arm.evaluate(mean[None, :])[0, 1 : 1 + dims]
 
     def p_lin(t: np.ndarray) -> float:
         s = unit * t
@@ -864,7 +901,7 @@ def allocate(
     def p_mc(tol: np.ndarray) -> tuple[float, float, float]:
         x = arm.values_at(z, tol / reference)  # a uniform parameter stays uniform
         out = arm.evaluate(x)
-        return probability_within(out[:, 1:3], (0.0, 0.0), eps)
+        return probability_within(out[:, 1 : 1 + dims], np.zeros(dims), eps)
 
     p, lo_p, hi_p = p_mc(t)
     report(2)
@@ -1053,7 +1090,8 @@ def allocate_mpd(
         """The MPD of each row of bands ``ts``, every row's corners in one batch."""
         values = mean + (levels * (k * unit))[None, :, :] * ts[:, None, :]
         ends = arm.tips(values.reshape(-1, len(names)), "model samples")
-        return np.hypot(*(ends.reshape(len(ts), len(levels), 2).mean(axis=1) - arm.target).T)
+        miss = ends.reshape(len(ts), len(levels), len(arm.target)).mean(axis=1) - arm.target
+        return np.sqrt(np.sum(miss**2, axis=1))
 
     def mpd(t: np.ndarray) -> float:
         return float(mpds(t[None, :])[0])

@@ -68,6 +68,7 @@ from .multilink import (
 )
 from .optimise import BOUND_FACTORS, OBJECTIVES, ArmSlot, DesignConstraints, optimise_section
 from .paper import check_findings
+from .planar import PlanarArm
 from .presets import (
     MATERIALS,
     PAPER_AREA,
@@ -85,6 +86,7 @@ from .propagation import (
     propagate_model,
 )
 from .sections import IN_PLANE_AXES, SECTION_TYPES, Polygon, Section, solve_equal_area
+from .spatial import SectionArm
 from .study import StudyOptions, StudyResult, check_drawing, run_study
 from .sweep import end_progress, pareto_front, print_progress, sweep_designs
 from .tasks import connected
@@ -1019,7 +1021,15 @@ def _print_methods(frame: pd.DataFrame) -> None:
     columns = {"method": "method", "section": "section", "case": "case", "n_runs": "runs",
                "mpd": "MPD [m]", "mpp_std_error": "± SE [m]", "semi_major": "semi-major [m]",
                "area": "area [m²]", "seconds": "time [s]"}  # fmt: skip
-    table = cast(pd.DataFrame, frame[list(columns)]).rename(columns=columns)
+    if "volume" in frame:  # a spatial arm's: the ellipsoid's three semi-axes and volume
+        columns = {**{k: v for k, v in columns.items() if k not in ("semi_major", "area")},
+                   "semi_axis_1": "a1 [m]", "semi_axis_2": "a2 [m]", "semi_axis_3": "a3 [m]",
+                   "volume": "volume [m³]"}  # fmt: skip
+        columns["seconds"] = columns.pop("seconds")
+    table = cast(pd.DataFrame, frame[list(columns)]).copy()
+    for name in list(columns)[3:]:  # a method without a value (None) shows blank, not "None"
+        table[name] = pd.to_numeric(table[name], errors="coerce")
+    table = table.rename(columns=columns)
     _say(table.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.4g}"))
     for _, row in frame[frame["warning"] != ""].iterrows():
         _say(f"warning: {row['section']}, case {row['case']}, {row['method']}: {row['warning']}")
@@ -1143,10 +1153,34 @@ def _report(args: argparse.Namespace, result: StudyResult) -> int:
     return _flushed(args)
 
 
+def _report_spatial(args: argparse.Namespace, design: Design) -> int:
+    """`study`, `sobol` and `allocate` of a spatial arm's design: through its one model.
+
+    ``study`` without ``--method`` is the worst case (the paper's technique) through the
+    methods' path, which names the 2¹⁶ cap when the arm has more than 16 parameters.
+    """
+    models = _arm_models(design)
+    if args.command == "sobol":
+        return _report_sobol(args, models)
+    if args.command == "allocate":
+        return _report_allocate(args, models, design.cost)
+    if args.command != "study":
+        raise InvalidParameterError(
+            "--design", args.design, "used with study, sobol or allocate for a spatial arm "
+            "(its links' DH rows): the other subcommands take a planar arm so far",
+        )  # fmt: skip
+    if not args.method:
+        args.method = ["worst-case"]
+    return _report_methods(args, models)
+
+
 def _report_arm(args: argparse.Namespace, design: Design) -> int:
     """`study`, `runs` and `sensitivity` of an arm design (:mod:`crosslink.multilink`)."""
     spec = design.arm
     assert spec is not None
+    if isinstance(spec.arm, SectionArm):
+        return _report_spatial(args, design)
+    arm = spec.arm
     if args.command == "sobol":
         return _report_sobol(args, _arm_models(design))
     if args.command == "allocate":
@@ -1159,7 +1193,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         def compared() -> dict[str, Verdict]:
             if spec.compare_link is None:
                 return {}
-            results = compare_link_sections(spec.arm, spec.compare_link, spec.compare,
+            results = compare_link_sections(arm, spec.compare_link, spec.compare,
                                             spec.motion, design.options, spec.control)  # fmt: skip
             return {models[0].case_name: verdict(candidates_of_arms(results))}
 
@@ -1178,7 +1212,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         compare = None if spec.compare_link is None else spec.compare
         bar = _bar(args, "report")
         try:
-            text = _named(arm_report, {"link": "--link"}, spec.arm, spec.motion,
+            text = _named(arm_report, {"link": "--link"}, arm, spec.motion,
                           design.options, spec.control, compare, spec.compare_link or 1,
                           link=args.link, how=how, progress=bar)  # fmt: skip
         finally:
@@ -1187,9 +1221,9 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         _write_text(text, out, f"the report ({len(text) / 1e6:.1f} MB, opens offline)")
         return _flushed(args)
     if args.command == "sensitivity":  # per link; no integration
-        name = "+".join(link.section.kind for link in spec.arm.links)
-        arms = ({name: spec.arm} if spec.compare_link is None
-                else compared_arms(spec.arm, spec.compare_link, spec.compare))  # fmt: skip
+        name = "+".join(link.section.kind for link in arm.links)
+        arms = ({name: arm} if spec.compare_link is None
+                else compared_arms(arm, spec.compare_link, spec.compare))  # fmt: skip
         frame = arm_sensitivity_table(arms, design.options.include_length_sensitivity)
         if args.out != "-":
             _say(frame.to_string(index=False, na_rep="", float_format=lambda x: f"{x:.6g}"))
@@ -1197,10 +1231,10 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
         return _flushed(args)
     started = time.perf_counter()
     if spec.compare_link is None:
-        name = "+".join(link.section.kind for link in spec.arm.links)
-        results = {name: run_arm_study(spec.arm, spec.motion, design.options, spec.control)}
+        name = "+".join(link.section.kind for link in arm.links)
+        results = {name: run_arm_study(arm, spec.motion, design.options, spec.control)}
     else:
-        results = compare_link_sections(spec.arm, spec.compare_link, spec.compare, spec.motion,
+        results = compare_link_sections(arm, spec.compare_link, spec.compare, spec.motion,
                                         design.options, spec.control)  # fmt: skip
     if args.command == "runs":
         _write(pd.concat([r.runs_dataframe(n) for n, r in results.items()], ignore_index=True),
@@ -1218,7 +1252,7 @@ def _report_arm(args: argparse.Namespace, design: Design) -> int:
                 _say(f"warning: {name}: {r.validity.warning}")
         seconds = time.perf_counter() - started  # one batch: its results share its time
         runs = sum(len(r.levels) for r in results.values())
-        _say(f"({runs} runs of a {spec.arm.n}-link arm, {spec.control.kind}, in {seconds:.2f} s)")
+        _say(f"({runs} runs of a {arm.n}-link arm, {spec.control.kind}, in {seconds:.2f} s)")
         if len(results) > 1:  # sections compared on a link: the answer, as on the dashboard
             _say(f"verdict, link {spec.compare_link}: "
                  f"{verdict(candidates_of_arms(results)).text}")
@@ -1327,6 +1361,10 @@ def _optimised_where(
     if design.arm is None:
         return design.options, dict(design.cases), None
     spec = design.arm
+    if isinstance(spec.arm, SectionArm):
+        raise InvalidParameterError(
+            "--design", args.design, "a planar arm's or a one-link design for "
+            f"{args.command}: a spatial arm answers study, sobol and allocate so far")  # fmt: skip
     slot = ArmSlot(spec.arm, spec.compare_link or 1, spec.motion, spec.control)
     return design.options, {spec.motion.name or "move": None}, slot
 
@@ -1466,12 +1504,20 @@ def _arm_models(design: Design) -> list[UncertainArm]:
     spec = design.arm
     assert spec is not None  # an [arm] design
     move = spec.motion.name or "move"
+
+    def model(arm: PlanarArm | SectionArm, name: str = "", link: int = 1
+              ) -> UncertainArm:  # fmt: skip
+        if isinstance(arm, SectionArm):
+            return UncertainArm.spatial(arm, spec.motion, design.options, spec.control, name,
+                                        move, link)  # fmt: skip
+        return UncertainArm.planar(arm, spec.motion, design.options, spec.control, name, move,
+                                   link)  # fmt: skip
+
     if spec.compare_link is None:
-        return [UncertainArm.planar(spec.arm, spec.motion, design.options, spec.control,
-                                    case_name=move)]  # fmt: skip
-    arms = compared_arms(spec.arm, spec.compare_link, spec.compare)
-    return [UncertainArm.planar(arm, spec.motion, design.options, spec.control, name, move,
-                                spec.compare_link) for name, arm in arms.items()]  # fmt: skip
+        return [model(spec.arm)]
+    link = spec.compare_link
+    arms = compared_arms(spec.arm, link, spec.compare)
+    return [model(arm, name, link) for name, arm in arms.items()]
 
 
 def _allocation_weights(items: Sequence[str], models: Sequence[UncertainArm]

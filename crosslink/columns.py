@@ -136,6 +136,13 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "bandwidth": ("rad/s", "PD bandwidth ω"),
     "damping": ("–", "PD damping ratio ζ"),
     "axis_ratio": ("–", "semi-minor over semi-major axis"),
+    "target_z": ("m", "the target's z (a spatial arm)"),
+    "mpp_z": ("m", "the most probable point's z"), "dz": ("m", "MPP z − target z"),
+    "cov_xz": ("m²", "covariance of the tips, xz"),
+    "cov_yz": ("m²", "covariance of the tips, yz"),
+    "cov_zz": ("m²", "covariance of the tips, zz"),
+    "lambda_3": ("m²", "the 3×3 covariance's smallest eigenvalue (λ1 ≥ λ2 ≥ λ3)"),
+    "volume": ("m³", "the error ellipsoid's volume, 4/3 π a1 a2 a3"),
 }  # fmt: skip
 
 #: Columns that mean something else in one file: file → column → (unit, meaning).
@@ -175,6 +182,8 @@ PATTERNS: tuple[tuple[str, str, str], ...] = (
     (r"joint(\d)\.(offset|encoder|backlash)", "rad", "joint {}'s angle error"),
     (r"joint(\d)_target", "rad", "joint {}'s target angle"),
     (r"q(\d)", "rad", "joint {}'s angle at T"),
+    (r"semi_axis_(\d)", "m", "the error ellipsoid's semi-axis {} (s σ, the largest first)"),
+    (r"axis_(\d)_[xyz]", "–", "the direction of the ellipsoid's semi-axis {}, a unit vector"),
     (r"joint(\d)_kp\d", "N·m/rad", "PD proportional gain: row {} of K_p, by joint"),
     (r"joint(\d)_kd\d", "N·m·s/rad", "PD derivative gain: row {} of K_d, by joint"),
 )

@@ -137,6 +137,7 @@ from .materials import NAMED_MATERIALS, Material
 from .planar import Link, PlanarArm
 from .presets import PAPER_AREA, PAPER_CASES, PAPER_SECTIONS
 from .sections import SECTION_TYPES, Polygon, Section, solve_equal_area
+from .spatial import DH_KEYS, SectionArm, SectionLink
 from .study import StudyOptions
 from .uncertainty import Band, JointErrors, Tolerances
 
@@ -198,6 +199,9 @@ TEXT = Kind("a text (in quotes)", lambda v: isinstance(v, str))
 NUMBERS = Kind("a list of numbers, e.g. [1.0, 0.5]", _numbers)
 BAND = Kind("[lower, upper] fractions, e.g. [-0.001, 0.001]", lambda v: _numbers(v, 2))
 POINT = Kind("[x, y] [m]", lambda v: _numbers(v, 2))
+VECTOR = Kind("[x, y, z] [m/s²]", lambda v: _numbers(v, 3))
+LUMPED = Kind("point masses [[mass, x, y, z], ...] [kg, m]",
+              lambda v: isinstance(v, list) and all(_numbers(p, 4) for p in v))
 VERTICES = Kind("vertices [[w, v], ...] [m]",
                 lambda v: isinstance(v, list) and all(_numbers(p, 2) for p in v))
 HOLES = Kind("holes [[[w, v], ...], ...] [m]",
@@ -268,6 +272,10 @@ SCHEMA: dict[str, dict[str, Kind]] = {
     "[arm]": {**_schema(PlanarArm, links=TABLES), "compare_link": INTEGER, "motion": TABLE,
               "control": TABLE},
     "[[arm.links]]": _schema(Link, section=TEXT, material=TEXT),
+    "[arm] (spatial)": {**_schema(SectionArm, links=TABLES, gravity=VECTOR),
+                        "compare_link": INTEGER, "motion": TABLE, "control": TABLE},
+    "[[arm.links]] (spatial)": _schema(SectionLink, section=TEXT, material=TEXT,
+                                       lumped=LUMPED),
     "[arm.motion]": {**_schema(JointMotion), "tip": POINT, "elbow": TEXT},
     "[arm.control]": {**_schema(Control), "bandwidth_hz": NUMBER},
     "[cost]": {"model": TEXT, "rate": NUMBER, "grades": TABLE},
@@ -329,13 +337,14 @@ def _build(where: str, table: str, make: Any, *args: Any, **kwargs: Any) -> Any:
 
 @dataclasses.dataclass(frozen=True)
 class ArmDesign:
-    """An ``[arm]`` table: arguments for :func:`crosslink.multilink.run_arm_study`.
+    """An ``[arm]`` table: arguments for :func:`crosslink.multilink.run_arm_study`, or a
+    spatial arm's for :meth:`crosslink.model.UncertainArm.spatial`.
 
     ``compare`` holds the sections that link ``compare_link`` takes in turn (every named
     section of the file), or is empty for one study of the arm as given.
-    """
+    """  # noqa: D205
 
-    arm: PlanarArm
+    arm: PlanarArm | SectionArm
     motion: JointMotion
     control: Control
     compare_link: int | None
@@ -482,12 +491,24 @@ def _read_cost(where: str, data: dict[str, Any]) -> CostModel | None:
                   spec.get("rate", 1.0), spec.get("grades"))  # fmt: skip
 
 
+def _is_spatial(arm: dict[str, Any]) -> bool:
+    """Whether an ``[arm]`` table is a spatial arm's: gravity a vector, or links of DH rows."""
+    links = arm.get("links")
+    rows = isinstance(links, list) and any(isinstance(k, dict) and set(DH_KEYS) & set(k)
+                                           for k in links)  # fmt: skip
+    return isinstance(arm.get("gravity"), list) or rows
+
+
 def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
-    """A design whose ``[arm]`` table describes a planar arm of one to three links."""
+    """A design whose ``[arm]`` table describes a planar arm of one to three links, or a
+    spatial one of one to six (its links' DH rows, its gravity a vector).
+    """  # noqa: D205
     for key in ("cases", "case"):
         if key in data:
             raise _fail(where, key, "is left out with [arm]: the arm's [arm.motion] is its case")
-    spec = _checked(where, "[arm]", data["arm"], SCHEMA["[arm]"])
+    raw = data["arm"]
+    spec = _checked(where, "[arm]", raw, SCHEMA["[arm] (spatial)" if isinstance(raw, dict)
+                                             and _is_spatial(raw) else "[arm]"])  # fmt: skip
     for key in sorted(_PER_LINK & set(_checked(where, "[options]", data.get("options", {}),
                                              SCHEMA["[options]"]))):  # fmt: skip
         raise _fail(where, "[options]", f"{key} is given per link in [[arm.links]], not here")
@@ -495,26 +516,37 @@ def _read_arm_design(where: str, data: dict[str, Any]) -> Design:
                                                data.get("paper_sections")) else {}  # fmt: skip
     known = {**PAPER_SECTIONS, **sections}
     links = spec.get("links")
+    spatial = _is_spatial(spec)
     if not links:
         raise _fail(where, "[[arm.links]]", "none given: add one [[arm.links]] table per link, "
-                    "base first (1 to 3)")  # fmt: skip
-    built = []
+                    f"base first (1 to {6 if spatial else 3})")  # fmt: skip
+    built: list[Any] = []
     for k, link in enumerate(links, start=1):
         table = f"[[arm.links]] #{k}"
-        _checked(where, table, link, SCHEMA["[[arm.links]]"])
+        _checked(where, table, link, SCHEMA["[[arm.links]] (spatial)" if spatial
+                                             else "[[arm.links]]"])  # fmt: skip
         name = link.get("section")
         if name not in known:
             raise _fail(where, table, f"section = {_shown(name)} is invalid: must be a "
                         "[sections.NAME] of this file or a paper section: "
                         + ", ".join(known))  # fmt: skip
         args = {key: v for key, v in link.items() if key != "section"}
-        built.append(_build(where, table, Link, known[name], **args))
+        if spatial:
+            missing = [key for key in DH_KEYS if key not in args]
+            if missing:
+                raise _fail(where, table, f"{missing[0]} is missing: a spatial arm's link "
+                            "gives its DH row a [m], alpha [rad] and d [m]")  # fmt: skip
+            args["lumped"] = tuple((m, (x, y, z)) for m, x, y, z in args.get("lumped", ()))
+            built.append(_build(where, table, SectionLink, section=known[name], **args))
+        else:
+            built.append(_build(where, table, Link, known[name], **args))
     arm_args = {key: spec[key] for key in ("payload_mass", "gravity") if key in spec}
-    arm = _build(where, "[arm]", PlanarArm, tuple(built), **arm_args)
+    arm: PlanarArm | SectionArm = _build(where, "[arm]", SectionArm if spatial else PlanarArm,
+                                         tuple(built), **arm_args)  # fmt: skip
     motion_spec = dict(_checked(where, "[arm.motion]", spec.get("motion", {}),
                               SCHEMA["[arm.motion]"]))  # fmt: skip
     if "tip" in motion_spec:
-        if "targets" in motion_spec or arm.n != 2:
+        if "targets" in motion_spec or not isinstance(arm, PlanarArm) or arm.n != 2:
             raise _fail(where, "[arm.motion]", "tip = [x, y] is for a two-link arm, instead of "
                         "targets")  # fmt: skip
         tip = motion_spec.pop("tip")

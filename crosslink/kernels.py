@@ -13,9 +13,10 @@ another, with no array temporaries. They compute the same numbers (a test holds 
 * :func:`inverse_dynamics` — the recursive Newton–Euler algorithm, as
   :func:`crosslink.spatial.inverse_dynamics`;
 * :func:`forward_dynamics` — q̈ = M⁻¹(τ − h), with h from the same recursion at q̈ = 0 and
-  each column of M from it at a unit acceleration without gravity or velocity (n + 1
-  recursions), solved by a Cholesky factorisation without conjugation, so that a complex
-  step passes through it analytically.
+  each column of M from it at a unit acceleration, at rest and without gravity (n + 1
+  recursions, the n columns' without the velocity terms, which vanish, and without the
+  links before the joint, which do not move), solved by a Cholesky factorisation without
+  conjugation, so that a complex step passes through it analytically.
 
 Both take a :class:`~crosslink.spatial.SpatialParameters` whose leading axes are either
 none (one arm for every run) or the runs' one axis, and joint arrays of shape (N, n); any
@@ -95,6 +96,22 @@ def _cross(u0, u1, u2, v0, v1, v2):
 
 
 @numba.njit(cache=True)
+def _mul(m, x0, x1, x2):
+    """M x of a 3×3 matrix."""
+    return (m[0, 0] * x0 + m[0, 1] * x1 + m[0, 2] * x2,
+            m[1, 0] * x0 + m[1, 1] * x1 + m[1, 2] * x2,
+            m[2, 0] * x0 + m[2, 1] * x1 + m[2, 2] * x2)  # fmt: skip
+
+
+@numba.njit(cache=True)
+def _tmul(m, x0, x1, x2):
+    """Mᵀ x of a 3×3 matrix."""
+    return (m[0, 0] * x0 + m[1, 0] * x1 + m[2, 0] * x2,
+            m[0, 1] * x0 + m[1, 1] * x1 + m[2, 1] * x2,
+            m[0, 2] * x0 + m[1, 2] * x1 + m[2, 2] * x2)  # fmt: skip
+
+
+@numba.njit(cache=True)
 def _rnea(rot, pstar, mass, com, inertia, armature, gravity, qd, qdd, tau, force, moment):
     """τ of one run into ``tau`` (the recursion of :func:`crosslink.spatial._rnea`)."""
     n = qd.shape[0]
@@ -107,18 +124,12 @@ def _rnea(rot, pstar, mass, com, inertia, armature, gravity, qd, qdd, tau, force
         # ω̇ ← Rᵀ(ω̇ + z q̈ + ω × z q̇);  ω ← Rᵀ(ω + z q̇)
         c0, c1, c2 = _cross(w0, w1, w2, 0.0, 0.0, s)
         b0, b1, b2 = e0 + c0, e1 + c1, e2 + c2 + qdd[j]
-        e0 = r[0, 0] * b0 + r[1, 0] * b1 + r[2, 0] * b2
-        e1 = r[0, 1] * b0 + r[1, 1] * b1 + r[2, 1] * b2
-        e2 = r[0, 2] * b0 + r[1, 2] * b1 + r[2, 2] * b2
+        e0, e1, e2 = _tmul(r, b0, b1, b2)
         b0, b1, b2 = w0, w1, w2 + s
-        w0 = r[0, 0] * b0 + r[1, 0] * b1 + r[2, 0] * b2
-        w1 = r[0, 1] * b0 + r[1, 1] * b1 + r[2, 1] * b2
-        w2 = r[0, 2] * b0 + r[1, 2] * b1 + r[2, 2] * b2
+        w0, w1, w2 = _tmul(r, b0, b1, b2)
         # v̇ ← ω̇ × p + ω × (ω × p) + Rᵀ v̇
         p0, p1, p2 = pstar[j, 0], pstar[j, 1], pstar[j, 2]
-        b0 = r[0, 0] * v0 + r[1, 0] * v1 + r[2, 0] * v2
-        b1 = r[0, 1] * v0 + r[1, 1] * v1 + r[2, 1] * v2
-        b2 = r[0, 2] * v0 + r[1, 2] * v1 + r[2, 2] * v2
+        b0, b1, b2 = _tmul(r, v0, v1, v2)
         c0, c1, c2 = _cross(e0, e1, e2, p0, p1, p2)
         x0, x1, x2 = _cross(w0, w1, w2, p0, p1, p2)
         y0, y1, y2 = _cross(w0, w1, w2, x0, x1, x2)
@@ -132,38 +143,70 @@ def _rnea(rot, pstar, mass, com, inertia, armature, gravity, qd, qdd, tau, force
         force[j, 0], force[j, 1], force[j, 2] = (m * (c0 + y0 + v0), m * (c1 + y1 + v1),
                                                  m * (c2 + y2 + v2))  # fmt: skip
         i = inertia[j]
-        a0 = i[0, 0] * w0 + i[0, 1] * w1 + i[0, 2] * w2
-        a1 = i[1, 0] * w0 + i[1, 1] * w1 + i[1, 2] * w2
-        a2 = i[2, 0] * w0 + i[2, 1] * w1 + i[2, 2] * w2
+        a0, a1, a2 = _mul(i, w0, w1, w2)
         c0, c1, c2 = _cross(w0, w1, w2, a0, a1, a2)
-        moment[j, 0] = i[0, 0] * e0 + i[0, 1] * e1 + i[0, 2] * e2 + c0
-        moment[j, 1] = i[1, 0] * e0 + i[1, 1] * e1 + i[1, 2] * e2 + c1
-        moment[j, 2] = i[2, 0] * e0 + i[2, 1] * e1 + i[2, 2] * e2 + c2
-    f0 = f1 = f2 = 0.0 * qd[0]
-    n0 = n1 = n2 = 0.0 * qd[0]
+        a0, a1, a2 = _mul(i, e0, e1, e2)
+        moment[j, 0], moment[j, 1], moment[j, 2] = a0 + c0, a1 + c1, a2 + c2
+    _backward(rot, pstar, com, force, moment, tau)
+    for j in range(n):
+        tau[j] += armature[j] * qdd[j]
+
+
+@numba.njit(cache=True)
+def _column(rot, pstar, mass, com, inertia, armature, c, out, force, moment):
+    """Column ``c`` of M of one run into ``out``: :func:`_rnea` at rest, without gravity,
+    at the unit acceleration of joint c (every ω and every velocity term is 0).
+    """  # noqa: D205
+    n = out.shape[0]
+    zero = 0.0 * pstar[0, 0]
+    e0 = e1 = e2 = zero  # ω̇
+    v0 = v1 = v2 = zero  # v̇
+    for j in range(n):
+        r = rot[j]
+        if j < c:  # links before joint c do not move
+            force[j, 0] = force[j, 1] = force[j, 2] = zero
+            moment[j, 0] = moment[j, 1] = moment[j, 2] = zero
+            continue
+        b2 = e2 + (1.0 if j == c else 0.0)
+        b0, b1 = e0, e1
+        e0, e1, e2 = _tmul(r, b0, b1, b2)
+        p0, p1, p2 = pstar[j, 0], pstar[j, 1], pstar[j, 2]
+        b0, b1, b2 = _tmul(r, v0, v1, v2)
+        c0, c1, c2 = _cross(e0, e1, e2, p0, p1, p2)
+        v0, v1, v2 = c0 + b0, c1 + b1, c2 + b2
+        c0, c1, c2 = _cross(e0, e1, e2, com[j, 0], com[j, 1], com[j, 2])
+        m = mass[j]
+        force[j, 0], force[j, 1], force[j, 2] = m * (c0 + v0), m * (c1 + v1), m * (c2 + v2)
+        i = inertia[j]
+        moment[j, 0], moment[j, 1], moment[j, 2] = _mul(i, e0, e1, e2)
+    _backward(rot, pstar, com, force, moment, out)
+    out[c] += armature[c]
+
+
+@numba.njit(cache=True)
+def _backward(rot, pstar, com, force, moment, tau):
+    """The recursion's backward pass: each joint's torque from the links' forces and moments."""
+    n = tau.shape[0]
+    zero = 0.0 * pstar[0, 0]
+    f0 = f1 = f2 = zero
+    n0 = n1 = n2 = zero
     for j in range(n - 1, -1, -1):
         p0, p1, p2 = pstar[j, 0], pstar[j, 1], pstar[j, 2]
         if j < n - 1:
             r = rot[j + 1]
             # p in frame j + 1 (Rᵀ p), crossed with f, added to n, all turned by R
-            t0 = r[0, 0] * p0 + r[1, 0] * p1 + r[2, 0] * p2
-            t1 = r[0, 1] * p0 + r[1, 1] * p1 + r[2, 1] * p2
-            t2 = r[0, 2] * p0 + r[1, 2] * p1 + r[2, 2] * p2
+            t0, t1, t2 = _tmul(r, p0, p1, p2)
             c0, c1, c2 = _cross(t0, t1, t2, f0, f1, f2)
             b0, b1, b2 = n0 + c0, n1 + c1, n2 + c2
-            n0 = r[0, 0] * b0 + r[0, 1] * b1 + r[0, 2] * b2
-            n1 = r[1, 0] * b0 + r[1, 1] * b1 + r[1, 2] * b2
-            n2 = r[2, 0] * b0 + r[2, 1] * b1 + r[2, 2] * b2
+            n0, n1, n2 = _mul(r, b0, b1, b2)
             b0, b1, b2 = f0, f1, f2
-            f0 = r[0, 0] * b0 + r[0, 1] * b1 + r[0, 2] * b2
-            f1 = r[1, 0] * b0 + r[1, 1] * b1 + r[1, 2] * b2
-            f2 = r[2, 0] * b0 + r[2, 1] * b1 + r[2, 2] * b2
+            f0, f1, f2 = _mul(r, b0, b1, b2)
         c0, c1, c2 = _cross(p0 + com[j, 0], p1 + com[j, 1], p2 + com[j, 2],
                             force[j, 0], force[j, 1], force[j, 2])  # fmt: skip
         n0, n1, n2 = n0 + c0 + moment[j, 0], n1 + c1 + moment[j, 1], n2 + c2 + moment[j, 2]
         f0, f1, f2 = f0 + force[j, 0], f1 + force[j, 1], f2 + force[j, 2]
         r = rot[j]
-        tau[j] = n0 * r[2, 0] + n1 * r[2, 1] + n2 * r[2, 2] + armature[j] * qdd[j]
+        tau[j] = n0 * r[2, 0] + n1 * r[2, 1] + n2 * r[2, 2]
 
 
 @numba.njit(cache=True)
@@ -192,9 +235,7 @@ def _forward_all(a, alpha, d, offset, mass, armature, com, inertia, gravity, q, 
     m = np.empty((n, n), dtype=dtype)
     h = np.empty(n, dtype=dtype)
     column = np.empty(n, dtype=dtype)
-    unit = np.zeros(n, dtype=dtype)
     still = np.zeros(n, dtype=dtype)
-    no_gravity = np.zeros(3)
     shared = a.shape[0] == 1
     for r in range(runs):
         k = 0 if shared else r
@@ -202,10 +243,8 @@ def _forward_all(a, alpha, d, offset, mass, armature, com, inertia, gravity, q, 
         _rnea(rot, pstar, mass[k], com[k], inertia[k], armature[k], gravity, qd[r], still, h,
               force, moment)  # fmt: skip
         for c in range(n):  # M's columns: unit accelerations, at rest, without gravity
-            unit[c] = 1.0
-            _rnea(rot, pstar, mass[k], com[k], inertia[k], armature[k], no_gravity, still,
-                  unit, column, force, moment)  # fmt: skip
-            unit[c] = 0.0
+            _column(rot, pstar, mass[k], com[k], inertia[k], armature[k], c, column, force,
+                    moment)  # fmt: skip
             for i in range(n):
                 m[i, c] = column[i]
         # Cholesky M = L Lᵀ (no conjugation: analytic in a complex step), in place

@@ -24,6 +24,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+import typing
 from typing import Any, cast
 
 import numpy as np
@@ -62,6 +63,7 @@ from .propagation import (
     propagate_model,
 )
 from .sections import Section
+from .spatial import SectionArm
 from .study import StudyOptions, Validity, run_study
 
 __all__ = [
@@ -495,18 +497,25 @@ def arm_sensitivity_table(arms: dict[str, planar.PlanarArm], include_length: boo
     return cast(pd.DataFrame, frame[[*head, *coeffs, "L"]])
 
 
-def compared_arms(
-    arm: planar.PlanarArm, link: int, sections: dict[str, Section]
-) -> dict[str, planar.PlanarArm]:
+@typing.overload
+def compared_arms(arm: planar.PlanarArm, link: int, sections: dict[str, Section]
+                  ) -> dict[str, planar.PlanarArm]: ...  # fmt: skip
+@typing.overload
+def compared_arms(arm: SectionArm, link: int, sections: dict[str, Section]
+                  ) -> dict[str, SectionArm]: ...  # fmt: skip
+def compared_arms(arm: planar.PlanarArm | SectionArm, link: int, sections: dict[str, Section]
+                  ) -> dict[str, planar.PlanarArm] | dict[str, SectionArm]:  # fmt: skip
     """The arm with each of ``sections`` on link ``link`` (1-based), the others as they are.
+
+    A planar arm or a spatial one (:class:`~crosslink.spatial.SectionArm`).
 
     Raises
     ------
     InvalidParameterError
         For a link not in 1 to n, or ``sections`` not a non-empty dict of Sections.
     """
-    if not isinstance(arm, planar.PlanarArm):
-        raise InvalidParameterError("arm", arm, "a PlanarArm")
+    if not isinstance(arm, planar.PlanarArm | SectionArm):
+        raise InvalidParameterError("arm", arm, "a PlanarArm or a SectionArm")
     if isinstance(link, bool) or not isinstance(link, int) or not 1 <= link <= arm.n:
         raise InvalidParameterError("link", link, f"a link number from 1 to {arm.n}")
     if not isinstance(sections, dict) or not sections:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 from .case import Case
 from .errors import check_choice
@@ -28,13 +29,20 @@ from .sections import (
     SolidTrapezoid,
 )
 
+if TYPE_CHECKING:
+    from .control import JointMotion
+    from .spatial import SectionArm
+
 __all__ = [
     "MATERIALS",
     "PAPER_AREA",
     "PAPER_CASES",
     "PAPER_SECTIONS",
+    "SIX_AXIS_TARGETS",
     "case_label",
     "example_section",
+    "six_axis_arm",
+    "six_axis_motion",
 ]
 
 #: The common area of the paper's sections, π (0.02 m)² [m²].
@@ -118,3 +126,47 @@ def example_section(kind: str) -> Section:
     if cls is Polygon:
         return EXAMPLE_POLYGON
     return cls(**cls.example)
+
+
+#: The six-axis arm's move (:func:`six_axis_motion`): each joint from 0 to its angle [rad].
+SIX_AXIS_TARGETS = (0.6, -0.5, 0.8, -0.4, 0.5, 0.3)
+
+
+def six_axis_motion() -> JointMotion:
+    """:func:`six_axis_arm`'s move: every joint from 0 to :data:`SIX_AXIS_TARGETS` in 1 s."""
+    from .control import JointMotion
+
+    return JointMotion(SIX_AXIS_TARGETS, motion_time=1.0, name="six-axis move")
+
+
+def six_axis_arm() -> SectionArm:
+    """A six-axis arm of a collaborative arm's sizes, each link an aluminium tube.
+
+    Its standard DH table has the proportions of a 5 kg-payload collaborative arm (the
+    UR5's published kinematics: d₁ = 0.089159, a₂ = −0.425, a₃ = −0.39225, d₄ = 0.10915,
+    d₅ = 0.09465, d₆ = 0.0823 m; α = (π/2, 0, 0, π/2, −π/2, 0)); its bodies are crosslink's
+    own choice, stated here, not that arm's published masses:
+
+    * links 1 and 2: aluminium tubes of 45 mm outer radius, 5 and 4 mm wall; link 3: 35 mm,
+      3 mm; the wrist links 4–6: 30 mm, 3 mm (:class:`~crosslink.sections.HollowCircle`
+      takes the inner radius r and the wall t);
+    * the motors of joints 2 to 6 as point masses at the end of the link before them
+      (3.0, 2.0, 1.0, 0.8 and 0.6 kg), and each joint's reflected rotor inertia G² J_m
+      (0.6 kg·m² for joints 1–3, 0.1 for 4–6: a 100:1 gear on a 60 µkg·m² rotor, and on a
+      10 µkg·m² one);
+    * a 2 kg payload at the tool point, gravity along −z of the base.
+
+    Its move is :func:`six_axis_motion`.
+    """
+    from .spatial import SectionArm, SectionLink
+
+    tube = {1: HollowCircle(r=0.040, t=0.005), 2: HollowCircle(r=0.041, t=0.004),
+            3: HollowCircle(r=0.032, t=0.003), 4: HollowCircle(r=0.027, t=0.003)}  # fmt: skip
+    rows = ((0.0, math.pi / 2, 0.089159, 1, 3.0, 0.6), (-0.425, 0.0, 0.0, 2, 2.0, 0.6),
+            (-0.39225, 0.0, 0.0, 3, 1.0, 0.6), (0.0, math.pi / 2, 0.10915, 4, 0.8, 0.1),
+            (0.0, -math.pi / 2, 0.09465, 4, 0.6, 0.1), (0.0, 0.0, 0.0823, 4, 0.0, 0.1))  # fmt: skip
+    links = tuple(SectionLink(a, alpha, d, tube[k], material="aluminium",
+                              lumped=((motor, (0.0, 0.0, 0.0)),) if motor else (),
+                              armature=armature)
+                  for a, alpha, d, k, motor, armature in rows)  # fmt: skip
+    return SectionArm(links, payload_mass=2.0, gravity=(0.0, 0.0, -9.81))

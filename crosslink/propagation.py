@@ -534,9 +534,9 @@ def probability_within(
     ----------
     points : numpy.ndarray, shape (N, 2)
         Sampled end positions [m] (Monte Carlo; the corners of a worst-case design are not
-        a sample and give no probability).
+        a sample and give no probability); a spatial arm's (N, 3).
     target : array_like, shape (2,)
-        Target [m].
+        Target [m] (a spatial arm's (3,)).
     epsilon : float
         Allowed distance [m], > 0.
     confidence : float
@@ -551,15 +551,16 @@ def probability_within(
 
     epsilon = check_number("epsilon", epsilon, low=0.0, unit="m")
     confidence = check_number("confidence", confidence, low=0.0, high=1.0, high_open=True)
-    p_points = check_points(points)
-    n = len(p_points)
     try:
         centre_xy = np.asarray(target, dtype=float)
     except (TypeError, ValueError):
-        centre_xy = np.full(3, np.nan)
-    if centre_xy.shape != (2,) or not np.all(np.isfinite(centre_xy)):
-        raise InvalidParameterError("target", target, "two finite coordinates (x, y) [m]")
-    hits = int((np.hypot(*(p_points - centre_xy).T) <= epsilon).sum())
+        centre_xy = np.full(4, np.nan)
+    if centre_xy.shape not in ((2,), (3,)) or not np.all(np.isfinite(centre_xy)):
+        raise InvalidParameterError("target", target, "two finite coordinates (x, y) [m], "
+                                    "or three (x, y, z) of a spatial arm")  # fmt: skip
+    p_points = check_points(points, dims=len(centre_xy))
+    n = len(p_points)
+    hits = int((np.sqrt(np.sum((p_points - centre_xy) ** 2, axis=1)) <= epsilon).sum())
     z = cast(float, norm.ppf(0.5 + confidence / 2))
     p = hits / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)

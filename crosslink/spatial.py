@@ -40,6 +40,7 @@ from .materials import Material, material
 from .sections import Section
 
 __all__ = [
+    "DH_KEYS",
     "MAX_JOINTS",
     "DHLink",
     "SectionArm",
@@ -59,6 +60,8 @@ __all__ = [
 
 #: The most joints an arm may have.
 MAX_JOINTS = 6
+#: The keys of a link's DH row in a design file (and :class:`DHLink`'s first fields).
+DH_KEYS = ("a", "alpha", "d")
 #: The largest length (a, d, a centre of mass's coordinate) of a link [m].
 MAX_LENGTH = 100.0
 #: The largest mass of a link [kg].

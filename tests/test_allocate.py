@@ -210,12 +210,43 @@ def test_the_probability_of_an_offset_error_matches_sampling():
     assert al.probability_linear(np.diag([1e-6, 0.0]), 1e-3, (0, 2e-3)) == 0.0
 
 
+def test_the_probability_in_space_is_maxwell_s_for_an_isotropic_error():
+    """P(‖e‖ ≤ ε), e ~ N(0, σ² I₃): the Maxwell distribution's CDF,
+    erf(x/√2) − √(2/π) x e^(−x²/2) with x = ε/σ."""
+    from scipy.special import erf
+
+    sigma = 1e-3
+    for eps in (0.5e-3, 1e-3, 2e-3, 4e-3):
+        x = eps / sigma
+        exact = erf(x / math.sqrt(2)) - math.sqrt(2 / math.pi) * x * math.exp(-x * x / 2)
+        assert al.probability_linear(np.eye(3) * sigma**2, eps, (0, 0, 0)) == pytest.approx(
+            exact, abs=1e-12)
+
+
+def test_the_probability_in_space_of_a_tilted_offset_error_is_its_sample_s():
+    """An anisotropic, rotated, offset error against two million draws (4 standard errors),
+    and a flat one (no spread along one axis) against the plane's with its offset across."""
+    rng = np.random.default_rng(11)
+    a = rng.standard_normal((3, 3)) * 1e-3
+    cov, mean, eps = a @ a.T, np.array([4e-4, -2e-4, 1e-4]), 2.5e-3
+    draws = rng.multivariate_normal(mean, cov, 2_000_000)
+    p_mc = float(np.mean(np.sqrt(np.sum(draws**2, axis=1)) <= eps))
+    p = al.probability_linear(cov, eps, mean)
+    assert p == pytest.approx(p_mc, abs=4 * math.sqrt(p_mc * (1 - p_mc) / len(draws)))
+    flat = np.diag([4e-6, 1e-6, 0.0])
+    plane = al.probability_linear(flat[:2, :2], math.sqrt(eps**2 - 1e-3**2), (3e-4, 0.0))
+    assert al.probability_linear(flat, eps, (3e-4, 0.0, 1e-3)) == pytest.approx(plane,
+                                                                                rel=1e-14)
+    assert al.probability_linear(flat, eps, (3e-4, 0.0, 3e-3)) == 0.0  # off the ball
+
+
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        ((np.eye(3), 1e-3), "cov = "),
+        ((np.eye(4), 1e-3), "cov = "),
+        ((np.eye(3), 1e-3), "mean = (0.0, 0.0) is invalid: must be 3 finite coordinates"),
         (("x", 1e-3), "cov = 'x' is invalid"),
-        ((np.diag([1.0, np.nan]), 1e-3), "a finite 2 x 2"),
+        ((np.diag([1.0, np.nan]), 1e-3), "a finite 2 x 2 (or 3 x 3)"),
         ((np.diag([1.0, -1.0]), 1e-3), "positive semi-definite"),
         ((np.eye(2), -1.0), "epsilon = -1"),
         ((np.eye(2), 1e300), "epsilon = 1e+300"),

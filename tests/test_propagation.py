@@ -237,7 +237,9 @@ def test_linear_jacobian_matches_central_differences():
         (lambda: probability_within(np.ones((3, 3)), (0, 0), 1e-3), r"shape \(3, 3\)"),
         (lambda: probability_within([[np.nan, 0.0], [0, 0]], (0, 0), 1e-3), "1 of 2 points not"),
         (lambda: probability_within(None, (0, 0), 1e-3), "points"),
-        (lambda: probability_within([[0.0, 0.0]], (0, 0, 0), 1e-3), "target"),
+        (lambda: probability_within([[0.0, 0.0]], (0, 0, 0, 0), 1e-3), "target"),
+        (lambda: probability_within([[0.0, 0.0]], (0, 0, 0), 1e-3),
+         r"must be a finite \(N, 3\) array"),  # a spatial target, points in the plane
         (lambda: probability_within([[0.0, 0.0]], (np.nan, 0), 1e-3), "target"),
         (lambda: fraction_inside(None, None), "measures = None"),
         (lambda: convergence_row(None), "result = None"),
