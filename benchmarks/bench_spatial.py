@@ -91,8 +91,9 @@ def main() -> None:
                                                for k, (m, d)
                                                in enumerate(zip(models, datas, strict=True))])),
     }  # fmt: skip
-    kernels.forward_dynamics(batch, q[:2], qd[:2], tau_ours[:2])  # compile (or load) first
-    kernels.inverse_dynamics(batch, q[:2], qd[:2], qdd[:2])
+    one = puma.parameters()  # compile (or load) the kernels first, on one run
+    kernels.forward_dynamics(one, q[:2], qd[:2], tau_ours[:2])
+    kernels.inverse_dynamics(one, q[:2], qd[:2], qdd[:2])
     cases["inverse dynamics (compiled)"] = (lambda: kernels.inverse_dynamics(batch, q, qd, qdd),
                                             cases["inverse dynamics"][1])  # fmt: skip
     cases["forward dynamics (compiled)"] = (

@@ -94,17 +94,18 @@ _FD_STEP = float(np.sqrt(np.finfo(float).eps))
 _GRADIENT_RUNS = 2**16
 
 
-def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> float:
+def probability_linear(cov: Any, epsilon: float, mean: Any = None) -> float:
     """P(‖e‖ ≤ ε) for e ~ N(mean, cov) in the plane, or in space [–].
 
     ``cov`` [m²] is 2 × 2 (a spatial arm's 3 × 3), symmetric and positive semi-definite;
     ``epsilon`` [m] > 0; ``mean`` [m] the error's mean (the tip's miss at the nominal
-    design). In the principal axes (variances λ₁ ≥ λ₂, the mean at (m₁, m₂)),
+    design; default none). In the principal axes (variances λ₁ ≥ λ₂, the mean at (m₁, m₂)),
     P = ∫ φ((x₁ − m₁)/√λ₁)/√λ₁ [Φ((c − m₂)/√λ₂) − Φ((−c − m₂)/√λ₂)] dx₁ with
     c = √(ε² − x₁²), over abs(x₁) ≤ ε within 9 √λ₁ of m₁, written with x₁ = ε sin u so that
     the integrand stays smooth at the circle's edge, by Gauss–Legendre quadrature. In
     space the same quadrature over x₁ integrates the plane's probability of the disc of
-    radius c across the two other axes (λ₁ then the largest variance).
+    radius c in the plane of the two larger axes, integrated across the smallest one
+    (x₃ = ε sin u, the same nodes).
 
     Examples
     --------
@@ -116,7 +117,7 @@ def probability_linear(cov: Any, epsilon: float, mean: Any = (0.0, 0.0)) -> floa
     """
     try:
         c_mat = np.asarray(cov, dtype=float)
-        centre = np.asarray(mean, dtype=float)
+        centre = np.zeros(len(c_mat)) if mean is None else np.asarray(mean, dtype=float)
     except (TypeError, ValueError):
         raise InvalidParameterError("cov", cov, "a 2 x 2 (or 3 x 3) covariance matrix [m²]"
                                     ) from None  # fmt: skip

@@ -529,14 +529,17 @@ def morris_screening(
 
 # -- the one-link study's model ----------------------------------------------------------------
 def _tangent(
-    model: Callable[[np.ndarray], np.ndarray], mean: np.ndarray, sigma: np.ndarray
+    model: Callable[[np.ndarray], np.ndarray], mean: np.ndarray, sigma: np.ndarray,
+    outputs: tuple[str, ...] = ("distance", "error_x", "error_y"),
 ) -> Callable[[np.ndarray], np.ndarray]:
-    """The tangent model of the one-link outputs, a control variate for their indices.
+    """The tangent model of an arm's outputs, a control variate for their indices.
 
-    The tip error and the deflection linear in the parameters, their slopes by central
-    differences over ±1σ (2D + 1 runs of ``model``, here); the distance is the linear
-    error's length, so the tangent keeps the distance's kink where the error crosses zero.
+    The tip error (in x and y, and z for a spatial arm: every ``error_*`` of ``outputs``)
+    and the deflection linear in the parameters, their slopes by central differences over
+    ±1σ (2D + 1 runs of ``model``, here); the distance is the linear error's length, so the
+    tangent keeps the distance's kink where the error crosses zero.
     """
+    errors = [k for k, name in enumerate(outputs) if name.startswith("error_")]
     steps = np.diag(sigma)
     y = model(np.vstack([mean, mean + steps, mean - steps]))
     d = len(mean)
@@ -544,7 +547,7 @@ def _tangent(
 
     def tangent(x: np.ndarray) -> np.ndarray:
         out = y[0] + (x - mean) @ slope
-        out[:, 0] = np.hypot(out[:, 1], out[:, 2])
+        out[:, 0] = np.sqrt(np.sum(out[:, errors] ** 2, axis=1))
         return out
 
     return tangent
@@ -625,10 +628,10 @@ def sobol(
 ) -> SobolStudy:
     """Sobol' indices of every output of an arm, over all its uncertain parameters.
 
-    Any arm (:class:`~crosslink.model.UncertainArm`: the paper's, or a planar arm of up
-    to three links, open loop or under PD). The parameters are distributed as in
-    :func:`crosslink.propagation.propagate` (normal; a joint's encoder and backlash errors
-    uniform on their bands). ``samples`` is N, a power of two: N (D + 2)
+    Any arm (:class:`~crosslink.model.UncertainArm`: the paper's, a planar arm of up to
+    three links or a spatial one of up to six, open loop or under PD). The parameters are
+    distributed as in :func:`crosslink.propagation.propagate` (normal; a joint's encoder
+    and backlash errors uniform on their bands). ``samples`` is N, a power of two: N (D + 2)
     runs of the batched forward dynamics, in :data:`REPLICATES` batches, each one task on
     ``scheduler`` (as :func:`sobol_indices`); ``progress(done, total)`` is called after
     each.
@@ -667,7 +670,7 @@ def sobol(
     dists = [("unif", m - math.sqrt(3) * s, m + math.sqrt(3) * s) if u else ("norm", m, s)
              for m, s, u in zip(mean, sigma, arm.uniforms, strict=True)]  # fmt: skip
     model = arm.model()
-    tangent = _tangent(model, mean, sigma) if control == "tangent" else None
+    tangent = _tangent(model, mean, sigma, arm.outputs) if control == "tangent" else None
     indices = sobol_indices(model, arm.names, dists, samples, seed, arm.outputs, progress,
                             scheduler, tangent, control_samples)  # fmt: skip
     runs = n * (len(arm.names) + 2) + (2 * len(arm.names) + 1) * (tangent is not None)

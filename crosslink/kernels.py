@@ -20,8 +20,12 @@ another, with no array temporaries. They compute the same numbers (a test holds 
 
 Both take a :class:`~crosslink.spatial.SpatialParameters` whose leading axes are either
 none (one arm for every run) or the runs' one axis, and joint arrays of shape (N, n); any
-other shape is left to :mod:`crosslink.spatial` (:func:`supports`). The first call of each
-number type compiles its kernel (a few seconds), cached on disk beside the package.
+other shape is left to :mod:`crosslink.spatial` (:func:`supports`), and either function
+raises :class:`~crosslink.InvalidParameterError` for one. The first call of each number
+type compiles its kernel (a few seconds), cached on disk beside the package. The packed
+parameters are kept with the :class:`~crosslink.spatial.SpatialParameters` they come from
+(per number type): its arrays are not to be changed in place after a kernel has read them
+(make a new one with :func:`dataclasses.replace`).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from typing import Any
 import numba
 import numpy as np
 
+from .errors import InvalidParameterError
 from .spatial import SpatialParameters
 
 __all__ = ["forward_dynamics", "inverse_dynamics", "supports"]
@@ -55,8 +60,9 @@ def supports(p: SpatialParameters, *joints: np.ndarray) -> bool:
     batch = _batch(p)
     if batch is None or any(np.ndim(x) != 2 for x in joints):
         return False
-    runs = joints[0].shape[0]
-    return all(x.shape == joints[0].shape for x in joints) and batch in ((), (runs,))
+    runs, n = joints[0].shape
+    return (n == p.n and all(x.shape == joints[0].shape for x in joints)
+            and batch in ((), (runs,)))  # fmt: skip
 
 
 def _packed(p: SpatialParameters, dtype: np.dtype[Any]) -> tuple[np.ndarray, ...]:
@@ -273,6 +279,14 @@ def _forward_all(a, alpha, d, offset, mass, armature, com, inertia, gravity, q, 
 
 def _call(kernel: Any, p: SpatialParameters, q: np.ndarray, qd: np.ndarray, last: np.ndarray
           ) -> np.ndarray:  # fmt: skip
+    if not isinstance(p, SpatialParameters):
+        raise InvalidParameterError("p", p, "SpatialParameters (SpatialArm.parameters())")
+    q, qd, last = np.asarray(q), np.asarray(qd), np.asarray(last)
+    if not supports(p, q, qd, last) or q.shape[1] != p.n:
+        raise InvalidParameterError(
+            "joint arrays", f"shapes {q.shape}, {qd.shape}, {last.shape}",
+            f"three arrays of shape (N, {p.n}) for parameters of one run or of N runs "
+            "(crosslink.spatial takes any other shape)")  # fmt: skip
     dtype = np.result_type(q, qd, last, *(getattr(p, f) for f in _FIELDS), float)
     arrays = _packed(p, dtype)
     q, qd, last = (np.ascontiguousarray(x, dtype=dtype) for x in (q, qd, last))

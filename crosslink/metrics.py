@@ -397,9 +397,21 @@ def moments_measures(
     return ellipse_from_moments(mpp, covariance, target, scale)
 
 
+def _three(name: str, value: Any) -> np.ndarray:
+    """``value`` as three finite coordinates [m], or an error naming it."""
+    try:
+        out = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        out = np.full(1, np.nan)
+    if out.shape != (3,) or not np.all(np.isfinite(out)):
+        raise InvalidParameterError(name, value, "three finite coordinates (x, y, z) [m]")
+    return out
+
+
 def _ellipsoid(mpp: np.ndarray, cov: np.ndarray, target: Any, scale: float,
                centred: np.ndarray | None) -> EllipsoidMeasures:  # fmt: skip
-    goal = np.asarray(target, dtype=float).reshape(3)
+    goal = _three("target", target)
+    mpp = _three("mpp", mpp)
     d = mpp - goal
     lam, vec = np.linalg.eigh(cov)  # ascending
     lam, vec = np.clip(lam, 0.0, None)[::-1], vec[:, ::-1]

@@ -448,7 +448,8 @@ class UncertainArm:
         Which parameters are uniform on their band (a joint's encoder and backlash
         errors); the others are normal (default: none).
     target : numpy.ndarray, shape (2,)
-        Where the nominal arm's tip aims at the end of the motion [m].
+        Where the nominal arm's tip aims at the end of the motion [m] (a spatial arm's:
+        shape (3,)).
     options : StudyOptions
         The study's conventions (tolerances, torque-error model, solver, ...).
     outputs : tuple of str
@@ -804,7 +805,7 @@ class UncertainArm:
         return self.evaluate
 
     def jacobian(self, at: np.ndarray) -> np.ndarray:
-        """∂(tip x, tip y)/∂(parameters) at ``at`` [m per unit], exact by the complex step.
+        """∂(tip)/∂(parameters) at ``at`` [m per unit], exact by the complex step.
 
         Shape (2, p); a spatial arm's (3, p), with ∂(tip z). One complex run per parameter,
         in one batch.

@@ -614,7 +614,7 @@ def _rnea(p: SpatialParameters, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
     shape = np.broadcast_shapes(rot.shape[:-3], qd.shape[:-1], qdd.shape[:-1],
                                 p.mass.shape[:-1], p.com.shape[:-2], p.inertia.shape[:-3],
                                 np.shape(p.armature)[:-1])
-    dtype = np.result_type(rot, qd, qdd, p.mass, p.com, p.inertia, float)
+    dtype = np.result_type(rot, pstar, qd, qdd, p.mass, p.com, p.inertia, float)
     n = p.n
     w = np.zeros((*shape, 3), dtype=dtype)
     wd = np.zeros_like(w)
@@ -704,7 +704,7 @@ def mass_matrix(p: SpatialParameters, q: Any) -> np.ndarray:
     com, mass = np.asarray(p.com), np.asarray(p.mass)
     shape = np.broadcast_shapes(rot.shape[:-3], mass.shape[:-1], com.shape[:-2],
                                 np.shape(p.inertia)[:-3], np.shape(p.armature)[:-1])  # fmt: skip
-    dtype = np.result_type(rot, mass, com, p.inertia, float)
+    dtype = np.result_type(rot, pstar, mass, com, p.inertia, float)  # a, d complex too
     eye = np.eye(3)
     cx = _skew(np.broadcast_to(com, (*shape, n, 3)))
     m = np.broadcast_to(mass, (*shape, n))[..., None, None]

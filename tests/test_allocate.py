@@ -219,8 +219,8 @@ def test_the_probability_in_space_is_maxwell_s_for_an_isotropic_error():
     for eps in (0.5e-3, 1e-3, 2e-3, 4e-3):
         x = eps / sigma
         exact = erf(x / math.sqrt(2)) - math.sqrt(2 / math.pi) * x * math.exp(-x * x / 2)
-        assert al.probability_linear(np.eye(3) * sigma**2, eps, (0, 0, 0)) == pytest.approx(
-            exact, abs=1e-12)
+        assert al.probability_linear(np.eye(3) * sigma**2, eps) == pytest.approx(exact,
+                                                                              abs=1e-12)
 
 
 def test_the_probability_in_space_of_a_tilted_offset_error_is_its_sample_s():
@@ -244,7 +244,7 @@ def test_the_probability_in_space_of_a_tilted_offset_error_is_its_sample_s():
     ("args", "needle"),
     [
         ((np.eye(4), 1e-3), "cov = "),
-        ((np.eye(3), 1e-3), "mean = (0.0, 0.0) is invalid: must be 3 finite coordinates"),
+        ((np.eye(3), 1e-3, (0.0, 0.0)), "mean = (0.0, 0.0) is invalid: must be 3 finite"),
         (("x", 1e-3), "cov = 'x' is invalid"),
         ((np.diag([1.0, np.nan]), 1e-3), "a finite 2 x 2 (or 3 x 3)"),
         ((np.diag([1.0, -1.0]), 1e-3), "positive semi-definite"),

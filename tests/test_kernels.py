@@ -114,3 +114,36 @@ def test_fields_of_one_run_beside_fields_of_every_run():
     assert kernels.supports(mixed, q, qd, tau)
     assert rel(kernels.forward_dynamics(mixed, q, qd, tau),
                sp.forward_dynamics(mixed, q, qd, tau)) < REL  # fmt: skip
+
+
+def test_a_complex_step_in_the_geometry_passes_through_both_kernels():
+    """∂/∂a_j and ∂/∂d_j by the complex step, inverse and forward dynamics, against NumPy.
+
+    Regression: NumPy's mass matrix took its number type from the rotations alone, so a
+    complex a or d was cast to real (a ComplexWarning, and no derivative)."""
+    arm = random_arm(5, 6)
+    p = batch(arm, 5, 1)
+    rng = np.random.default_rng(4)
+    q, qd, qdd = rng.uniform(-1, 1, (3, 5, 5))
+    h = 1e-20
+    step = dataclasses.replace(p, a=p.a + 1j * h * np.eye(5), d=p.d - 1j * h * np.eye(5)[::-1])
+    for fast, slow in ((kernels.inverse_dynamics, sp.inverse_dynamics),
+                       (kernels.forward_dynamics, sp.forward_dynamics)):  # fmt: skip
+        a, b = fast(step, q, qd, qdd), slow(step, q, qd, qdd)
+        assert rel(a.real, b.real) < REL
+        assert rel(a.imag, b.imag) < 1e-12
+
+
+@pytest.mark.parametrize(("shape", "runs"), [((5, 6), 2), ((2, 3), 2), ((1, 7), 1)])
+def test_joint_arrays_that_do_not_fit_the_arm_are_refused(shape, runs):
+    """Regression (review): a q of the wrong shape read past the arrays' ends (NaN, or a
+    shorter arm's torques) instead of an error."""
+    from crosslink import InvalidParameterError
+
+    arm = random_arm(6, 0)
+    p = batch(arm, runs, 0) if runs > 1 else arm.parameters()
+    q = np.zeros(shape)
+    with pytest.raises(InvalidParameterError, match=r"must be three arrays of shape \(N, 6\)"):
+        kernels.forward_dynamics(p, q, q, q)
+    with pytest.raises(InvalidParameterError, match="SpatialParameters"):
+        kernels.inverse_dynamics("arm", q, q, q)  # type: ignore[arg-type]

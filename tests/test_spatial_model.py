@@ -165,8 +165,8 @@ def test_points_in_a_plane_give_that_plane_s_ellipse_and_no_volume():
     assert m3.semi_axes[2] == 0.0 and m3.volume == 0.0
     assert m3.max_mahalanobis == pytest.approx(m2.max_mahalanobis, rel=1e-12)
     lifted = np.column_stack([flat, np.zeros(40)])
-    lifted[0, 2] = 1e-3  # one point off the plane of an otherwise flat cloud
-    assert ellipsoid_measures(lifted[1:], (0, 0, 0)).volume == 0.0
+    lifted[0, 2] = 1e-3  # one point off the plane: the cloud has a volume
+    assert ellipsoid_measures(lifted, (0, 0, 0)).volume > 0.0
     assert ellipsoid_from_moments(m3.mpp, m3.covariance, m3.target).semi_axes == \
         pytest.approx(m3.semi_axes, rel=1e-12)
 
@@ -203,6 +203,11 @@ def test_a_spatial_arm_s_sensitivity_is_each_link_s_as_a_planar_link_s():
      "must be a finite (N, 3) array of end positions [m] with N >= 2"),
     (lambda: ellipsoid_from_moments(np.zeros(3), np.eye(2), (0, 0, 0)),
      "must be a finite 3x3 matrix"),
+    (lambda: ellipsoid_measures(np.zeros((5, 3)), (0, 0)),
+     "target = (0, 0) is invalid: must be three finite coordinates (x, y, z) [m]"),
+    (lambda: ellipsoid_measures(np.zeros((5, 3)), (0, 0, math.nan)), "target = (0, 0, nan)"),
+    (lambda: ellipsoid_from_moments(np.zeros(2), np.eye(3), (0, 0, 0)),
+     "mpp = array([0., 0.]) is invalid"),
 ])  # fmt: skip
 def test_bad_spatial_input_is_named_with_its_value_and_range(make, message):
     with pytest.raises(crosslink.InvalidParameterError) as err:
@@ -228,10 +233,32 @@ def test_the_share_of_points_inside_an_ellipsoid_counts_its_mahalanobis_distance
 def test_a_spatial_convergence_point_has_the_volume_and_its_error():
     from crosslink.propagation import convergence_row
 
-    model = UncertainArm.spatial(as_section_arm(PLANAR), JointMotion((0.3, 0.2), motion_time=0.3))
+    arm = sp.SectionArm((
+        sp.SectionLink(0.0, math.pi / 2, 0.2, crosslink.PAPER_SECTIONS["hollow_circle"]),
+        sp.SectionLink(0.4, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"]),
+    ), payload_mass=1.0)  # fmt: skip
+    model = UncertainArm.spatial(arm, JointMotion((0.5, 0.7), motion_time=0.3))
     result = propagate_model(model, "monte-carlo", samples=16, seed=2)
     row = convergence_row(result)
-    assert row["volume"] == result.measures.volume
+    assert row["volume"] == result.measures.volume > 1e-18  # a real volume, not a flat 0
     assert row["volume_error"] == pytest.approx(result.measures.volume * math.sqrt(1.5 / 16),
                                                 rel=1e-15)  # fmt: skip
     assert "area" not in row
+
+
+def test_the_sobol_control_variate_of_a_spatial_arm_counts_the_error_in_z():
+    """Regression (review): the tangent control's distance was the length of the error in x
+    and y alone, so a spatial arm's control missed its z and the intervals widened."""
+    from crosslink.gsa import _tangent  # the control variate itself
+
+    arm = sp.SectionArm((
+        sp.SectionLink(0.0, math.pi / 2, 0.2, crosslink.PAPER_SECTIONS["hollow_circle"]),
+        sp.SectionLink(0.4, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"]),
+    ), payload_mass=1.0)  # fmt: skip
+    model = UncertainArm.spatial(arm, JointMotion((0.5, 0.7), motion_time=0.3))
+    mean, sigma = model.distribution()
+    tangent = _tangent(model.model(), mean, sigma, model.outputs)
+    x = mean + sigma * np.random.default_rng(0).standard_normal((6, len(mean)))
+    exact, linear = model.evaluate(x), tangent(x)
+    np.testing.assert_allclose(linear[:, 0], np.linalg.norm(linear[:, 1:], axis=1), rtol=1e-15)
+    np.testing.assert_allclose(linear[:, 0], exact[:, 0], rtol=1e-3)  # the tangent is close

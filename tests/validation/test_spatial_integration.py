@@ -6,7 +6,8 @@ reference integrates each run on its own, in physical time, with SciPy's ``solve
 Pinocchio's articulated-body algorithm (``pinocchio.aba``), the nominal torques from
 Pinocchio's own RNEA, the gains from its CRBA and the quintic written out here: nothing of
 crosslink's dynamics or trajectory. The issue asks 1e-8 rad; the ends agree to 2e-13 rad
-(measured; PD's take 3,000 steps' evaluations, 12-21 s, and run in the slow lane).
+(measured), and the test holds them to 1e-11. The PD runs' reference takes about 3,300
+evaluations of each run's dynamics, and runs in the slow lane.
 """
 
 from __future__ import annotations
@@ -24,8 +25,8 @@ from crosslink.dynamics import SolverOptions
 
 from .test_spatial_peers import pinocchio_model, puma_560, random_arm
 
-#: The issue's tolerance on the end angles [rad].
-ANGLE_TOL = 1e-8
+#: The issue asks 1e-8 rad; the ends agree to 2e-13 (measured), so the test holds 1e-11.
+ANGLE_TOL = 1e-11
 
 
 def perturbed(arm: sp.SpatialArm, rng: np.random.Generator) -> sp.SpatialArm:
