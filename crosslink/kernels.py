@@ -7,7 +7,9 @@ checked against Pinocchio and roboticstoolbox-python. Under joint PD an integrat
 thousands of evaluations of the forward dynamics of every run, and NumPy's cost per call
 over small 3-vectors dominates them; these kernels run the same recursions compiled by
 Numba (a maintained JIT, `numba.pydata.org <https://numba.pydata.org>`_), one run after
-another, with no array temporaries. They compute the same numbers (a test holds each to
+another, with no array temporaries; a batch of thousands of runs is split across the
+process's cores, each thread its own runs (the kernels release the GIL), so the numbers do
+not depend on the split. They compute the same numbers (a test holds each to
 1e-13 of its NumPy twin, real and complex):
 
 * :func:`inverse_dynamics` — the recursive Newton–Euler algorithm, as
@@ -30,6 +32,10 @@ parameters are kept with the :class:`~crosslink.spatial.SpatialParameters` they 
 
 from __future__ import annotations
 
+import concurrent.futures
+import functools
+import itertools
+import os
 from typing import Any
 
 import numba
@@ -215,7 +221,7 @@ def _backward(rot, pstar, com, force, moment, tau):
         tau[j] = n0 * r[2, 0] + n1 * r[2, 1] + n2 * r[2, 2]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _inverse_all(a, alpha, d, offset, mass, armature, com, inertia, gravity, q, qd, qdd, out):
     runs, n = q.shape
     rot = np.empty((n, 3, 3), dtype=out.dtype)
@@ -230,7 +236,7 @@ def _inverse_all(a, alpha, d, offset, mass, armature, com, inertia, gravity, q, 
               out[r], force, moment)  # fmt: skip
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def _forward_all(a, alpha, d, offset, mass, armature, com, inertia, gravity, q, qd, tau, out):
     runs, n = q.shape
     dtype = out.dtype
@@ -291,8 +297,52 @@ def _call(kernel: Any, p: SpatialParameters, q: np.ndarray, qd: np.ndarray, last
     arrays = _packed(p, dtype)
     q, qd, last = (np.ascontiguousarray(x, dtype=dtype) for x in (q, qd, last))
     out = np.empty(q.shape, dtype=dtype)
-    kernel(*arrays, np.ascontiguousarray(p.gravity, dtype=float), q, qd, last, out)
+    gravity = np.ascontiguousarray(p.gravity, dtype=float)
+    runs = len(q)
+    chunks = _chunks(runs)
+    if len(chunks) == 1:
+        kernel(*arrays, gravity, q, qd, last, out)
+        return out
+
+    def part(rows: slice) -> None:  # one thread's runs: views of every array's rows
+        kernel(*(a if a.shape[0] == 1 else a[rows] for a in arrays), gravity, q[rows],
+               qd[rows], last[rows], out[rows])  # fmt: skip
+
+    list(_pool().map(part, chunks))  # the kernels release the GIL; every run is its own
     return out
+
+
+#: The fewest runs worth a thread of their own.
+MIN_RUNS_PER_THREAD = 1000
+
+
+def _cores() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _chunks(runs: int) -> list[slice]:
+    """The runs split into contiguous slices, one per thread: as many threads as cores,
+    at least :data:`MIN_RUNS_PER_THREAD` runs each (one slice for a small batch).
+    """  # noqa: D205
+    k = max(1, min(_cores(), runs // MIN_RUNS_PER_THREAD))
+    edges = np.linspace(0, runs, k + 1).astype(int)
+    return [slice(int(a), int(b)) for a, b in itertools.pairwise(edges)]
+
+
+@functools.cache
+def _pool() -> concurrent.futures.ThreadPoolExecutor:
+    """One pool of threads for the kernels' slices, made on first use (and anew in a forked
+    child, whose copy of the parent's pool has no threads).
+    """  # noqa: D205
+    return concurrent.futures.ThreadPoolExecutor(max_workers=_cores(),
+                                                 thread_name_prefix="crosslink-kernel")
+
+
+os.register_at_fork(after_in_child=_pool.cache_clear)
 
 
 def inverse_dynamics(p: SpatialParameters, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray

@@ -147,3 +147,34 @@ def test_joint_arrays_that_do_not_fit_the_arm_are_refused(shape, runs):
         kernels.forward_dynamics(p, q, q, q)
     with pytest.raises(InvalidParameterError, match="SpatialParameters"):
         kernels.inverse_dynamics("arm", q, q, q)  # type: ignore[arg-type]
+
+
+def test_a_batch_split_across_threads_is_the_batch_in_one_thread(monkeypatch):
+    """The threads each take their own runs: the same numbers to the last bit."""
+    arm = random_arm(6, 7)
+    p = batch(arm, 2500, 3)
+    q, qd, tau = np.random.default_rng(8).uniform(-1, 1, (3, 2500, 6))
+    monkeypatch.setattr(kernels, "MIN_RUNS_PER_THREAD", 10**9)
+    one = kernels.forward_dynamics(p, q, qd, tau)
+    monkeypatch.setattr(kernels, "MIN_RUNS_PER_THREAD", 500)
+    monkeypatch.setattr(kernels, "_cores", lambda: 3)
+    assert len(kernels._chunks(2500)) == 3
+    np.testing.assert_array_equal(kernels.forward_dynamics(p, q, qd, tau), one)
+    shared = arm.parameters()  # one arm for every run: its one row goes to every thread
+    threaded = kernels.inverse_dynamics(shared, q, qd, tau)
+    monkeypatch.setattr(kernels, "MIN_RUNS_PER_THREAD", 10**9)
+    np.testing.assert_array_equal(threaded, kernels.inverse_dynamics(shared, q, qd, tau))
+
+
+def test_a_forked_child_makes_its_own_thread_pool():
+    """A child forked after the parent's threads ran gets a pool of its own (a copy of the
+    parent's has no threads, and would wait forever)."""
+    import multiprocessing
+
+    arm = random_arm(3, 1)
+    p = batch(arm, 2000, 2)
+    q = np.zeros((2000, 3))
+    parent = kernels.forward_dynamics(p, q, q, q)  # the parent's pool, with threads
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        child = pool.apply_async(kernels.forward_dynamics, (p, q, q, q)).get(timeout=120)
+    np.testing.assert_array_equal(child, parent)
