@@ -53,6 +53,7 @@ one section (``paper_sections = true`` or a ``[sections.NAME]`` table) and one c
     # youngs_modulus = [-0.05, 0.05]  E uncertain (default certain; needs options.elastic; one link)
     sigma_level = 3.0
     worst_case_level = 3.0
+    # worst_case = ["link2.*", "joint*.torque"]  the worst case of these alone (default all)
 
     [tolerances.drawing]           # bands as a drawing gives them (override the fractions)
     dimension = "IT9"              # ISO 286-1 IT5–IT14 (IT9: ±IT/2; h9: -IT/0; H9: 0/+IT)
@@ -105,6 +106,24 @@ tolerances, solver and conventions come from ``[options]``, ``[tolerances]`` and
     # bandwidth_hz = 5.0           # or ω/2π [Hz], the sidebar's unit (one of the two)
     damping = 1.0                  # ζ
     feedforward = true             # add the nominal torque to the PD command
+
+A spatial arm of one to six joints has links of standard DH rows instead of lengths, and a
+gravity vector (``examples/six_axis_arm.toml``; :class:`crosslink.spatial.SectionLink`)::
+
+    [arm]
+    payload_mass = 2.0             # [kg], at the tool point (the last frame's origin)
+    gravity = [0.0, 0.0, -9.81]    # [m/s²], in the base frame: a spatial arm
+
+    [[arm.links]]
+    section = "tube"
+    a = 0.0                        # the DH row: a [m], alpha [rad], d [m]
+    alpha = 1.5707963267948966
+    d = 0.089159
+    offset = 0.0                   # optional [rad]
+    material = "aluminium"         # optional; density optional
+    roll = 0.0                     # optional: the section's turn about the beam [rad]
+    lumped = [[3.0, 0.0, 0.0, 0.0]]  # optional point masses [mass kg, x, y, z m]
+    armature = 0.6                 # optional rotor inertia G² J_m [kg·m²]
 
 Every key's kind (a number, a text, a list of numbers, a table, ...) is declared once, in
 :data:`SCHEMA` (from the fields of the dataclasses each table builds: :class:`Case`,
@@ -197,6 +216,8 @@ INTEGER = Kind("an integer", _is_integer)
 FLAG = Kind("true or false", lambda v: isinstance(v, bool))
 TEXT = Kind("a text (in quotes)", lambda v: isinstance(v, str))
 NUMBERS = Kind("a list of numbers, e.g. [1.0, 0.5]", _numbers)
+TEXTS = Kind('a list of texts, e.g. ["link2.*", "joint*.torque"]',
+             lambda v: isinstance(v, list) and all(isinstance(t, str) for t in v))
 BAND = Kind("[lower, upper] fractions, e.g. [-0.001, 0.001]", lambda v: _numbers(v, 2))
 POINT = Kind("[x, y] [m]", lambda v: _numbers(v, 2))
 VECTOR = Kind("[x, y, z] [m/s²]", lambda v: _numbers(v, 3))
@@ -235,6 +256,7 @@ DRAWING = Kind('a table of KEY = "TOL" (e.g. dimension = "IT9", link1.t = "±0.0
 _KIND_OF_TYPE: dict[Any, Kind] = {
     float: NUMBER, float | None: NUMBER, int: INTEGER, bool: FLAG, str: TEXT,
     Band: BAND, Band | None: BAND, tuple[float, ...]: NUMBERS, tuple[float, ...] | None: NUMBERS,
+    tuple[str, ...] | None: TEXTS,
 }  # fmt: skip
 
 

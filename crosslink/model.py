@@ -65,7 +65,7 @@ from .study import (
     resolve_sections,
     validity_of,
 )
-from .uncertainty import JOINT_ERRORS, Band, check_worst_case, worst_case_levels
+from .uncertainty import JOINT_ERRORS, Band, worst_case_design
 
 __all__ = [
     "LINK_OUTPUTS",
@@ -295,16 +295,15 @@ def arm_corners(arm: Arm, options: StudyOptions,
     encoder and backlash errors) at its band's edges.
     """
     names = arm_parameter_names(arm, options)
-    check_worst_case(names)
-    levels = worst_case_levels(len(names))
     tol = options.tolerances
     uniform = _uniform(arm, options)
     corners = [tol.corners_of(b, u)
                for b, u in zip(arm_bands(arm, options, motion), uniform,
                                strict=True)]  # fmt: skip
     low, high = (np.array(x) for x in zip(*corners, strict=True))
+    levels, fractions = worst_case_design(names, low, high, tol.worst_case)
     nominal = arm_nominal(arm, options)
-    return levels, nominal, _values(names, nominal, np.where(levels < 0, low, high))
+    return levels, nominal, _values(names, nominal, fractions)
 
 
 _LinkColumns = tuple[Any, np.ndarray, tuple[Any, ...], np.ndarray]

@@ -41,7 +41,7 @@ from .materials import MAX_DENSITY, MIN_DENSITY, Material, material
 from .metrics import COVARIANCE_KINDS, EllipseMeasures, ellipse_measures, measure_columns
 from .sections import IN_PLANE_AXES, Section, in_plane_moments
 from .sensitivity import Sensitivity, inertia_sensitivity
-from .uncertainty import Band, Tolerances, check_worst_case, worst_case_levels
+from .uncertainty import Band, Tolerances, worst_case_design
 
 __all__ = [
     "MAX_DENSITY",
@@ -691,12 +691,10 @@ def prepare_runs(
     names, nominal, bands = _layout(section, opts, torque_peak or 0.0)
     joint = tol.joint_bands(1)  # last, after the torque error
     uniform = np.array([False] * (len(names) - len(joint)) + [u for _, _, u in joint])
-    check_worst_case(names)
-    levels = worst_case_levels(len(names))
     corners = [tol.corners_of(b, u) for b, u in zip(bands, uniform, strict=True)]
     low = np.array([c[0] for c in corners])
     high = np.array([c[1] for c in corners])
-    fractions = np.where(levels < 0, low, high)
+    levels, fractions = worst_case_design(names, low, high, tol.worst_case)
     fractions = np.vstack([fractions, np.zeros(len(names))])  # the nominal run, last
     values = nominal * (1 + fractions)
     absolute = np.array([n == TORQUE or n.startswith(JOINT) for n in names])

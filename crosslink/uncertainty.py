@@ -11,10 +11,11 @@ defaults the corners are the band's edges) and runs every one of the 2^n combina
 from __future__ import annotations
 
 import dataclasses
+import fnmatch
 import itertools
 import math
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -33,6 +34,7 @@ __all__ = [
     "drawing_keys",
     "drawing_text",
     "is_joint_angle",
+    "worst_case_design",
     "worst_case_levels",
 ]
 
@@ -201,6 +203,12 @@ class Tolerances:
         is a fraction of the command or ± N·m (``"±0.5 N·m"``: an offset of the command,
         :meth:`torque_offset`). Stored sorted by key, so equal drawings hash alike. Default
         none: the paper's bands.
+    worst_case : tuple of str, optional
+        The parameters the worst case varies, by name or pattern (``fnmatch``'s ``*`` and
+        ``?``: ``("link2.*", "joint*.torque")``); the others stay at their means, so the
+        design has 2^k corners for the k parameters named, within the cap of
+        2^:data:`MAX_WORST_CASE_PARAMETERS`. Default None: every parameter (the paper's
+        technique). The sampling methods sample every parameter whatever it says.
     """
 
     dimension: Band = Band(-0.001, 0.001)
@@ -211,9 +219,20 @@ class Tolerances:
     youngs_modulus: Band | None = None
     drawing: tuple[tuple[str, Spec], ...] = ()
     joints: tuple[JointErrors, ...] = ()
+    worst_case: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "drawing", _drawing(self.drawing))
+        if self.worst_case is not None:
+            chosen = (tuple(self.worst_case) if isinstance(self.worst_case, list | tuple)
+                      else self.worst_case)  # fmt: skip
+            valid = (isinstance(chosen, tuple) and 1 <= len(chosen) <= 100
+                     and all(isinstance(c, str) and 0 < len(c) <= 100 for c in chosen))
+            if not valid:
+                raise InvalidParameterError(
+                    "tolerances.worst_case", self.worst_case, "None (every parameter) or 1 "
+                    "to 100 parameter names or patterns, e.g. ('link2.*', 'joint*.torque')")
+            object.__setattr__(self, "worst_case", chosen)
         joints = tuple(self.joints) if isinstance(self.joints, list | tuple) else self.joints
         if (not isinstance(joints, tuple) or len(joints) > 6
                 or not all(isinstance(j, JointErrors) for j in joints)):  # fmt: skip
@@ -479,6 +498,39 @@ def check_worst_case(names: Iterable[str]) -> None:
              if joints else "Fewer links or dimensions, or ")
             + "use a sampling method (Monte Carlo, Sobol', unscented, linear) instead.",
         )  # fmt: skip
+
+
+def worst_case_design(names: Sequence[str], low: np.ndarray, high: np.ndarray,
+                      chosen: Sequence[str] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The worst-case design: each run's coded levels and band fractions, shape (2^k, p).
+
+    Every parameter at its ``low`` or ``high`` corner fraction (:meth:`Tolerances.corners_of`)
+    in every combination; with ``chosen`` (names or ``fnmatch`` patterns,
+    :attr:`Tolerances.worst_case`), only the k parameters they name, the others at level 0
+    and the middle of their corners, their mean.
+
+    Raises
+    ------
+    InvalidParameterError
+        For a pattern that names no parameter, or more than the cap's parameters.
+    """
+    names = list(names)
+    if chosen is None:
+        check_worst_case(names)
+        levels = worst_case_levels(len(names))
+        return levels, np.where(levels < 0, low, high)
+    picked = [k for k, name in enumerate(names) if any(fnmatch.fnmatchcase(name, c)
+                                                       for c in chosen)]  # fmt: skip
+    for c in chosen:
+        if not any(fnmatch.fnmatchcase(name, c) for name in names):
+            raise InvalidParameterError(
+                "tolerances.worst_case", c, "a name or pattern of this arm's parameters: "
+                + ", ".join(names))  # fmt: skip
+    check_worst_case([names[k] for k in picked])
+    levels = np.zeros((2 ** len(picked), len(names)))
+    levels[:, picked] = worst_case_levels(len(picked))
+    middle = (np.asarray(low) + np.asarray(high)) / 2
+    return levels, np.where(levels < 0, low, np.where(levels > 0, high, middle))
 
 
 def worst_case_levels(n_parameters: int) -> np.ndarray:

@@ -158,6 +158,62 @@ def test_the_subcommands_a_spatial_arm_does_not_answer_yet_exit_2(tmp_path, caps
     assert "spatial arm" in err and "Traceback" not in err
 
 
-def test_the_six_axis_worst_case_names_the_cap(capsys):
-    assert main(["study", "--design", str(ROOT / "examples" / "six_axis_arm.toml")]) == 2
+def test_the_six_axis_worst_case_of_every_parameter_names_the_cap(tmp_path, capsys):
+    text = (ROOT / "examples" / "six_axis_arm.toml").read_text()
+    line = 'worst_case = ["link2.*", "link3.*", "joint*.torque"]\n'
+    assert line in text
+    path = tmp_path / "all.toml"
+    path.write_text(text.replace(line, ""))  # every parameter: 2^24 corners
+    assert main(["study", "--design", str(path)]) == 2
     assert "2^24 worst-case runs" in capsys.readouterr().err
+
+
+def test_a_worst_case_of_some_parameters_holds_the_others_at_their_means():
+    """``[tolerances] worst_case`` names the parameters the corners vary: 2^k runs, each
+    chosen parameter at μ ± kσ, every other at μ (checked against the distribution)."""
+    text = TWO_LINKS + '\n[tolerances]\nworst_case = ["link2.*", "joint?.torque"]\n'
+    design = read_design(text)
+    assert design.options.tolerances.worst_case == ("link2.*", "joint?.torque")
+    spec = design.arm
+    assert spec is not None
+    model = UncertainArm.spatial(spec.arm, spec.motion, design.options, spec.control)
+    levels, values = model.corners()
+    chosen = [n.startswith("link2.") or n.endswith(".torque") for n in model.names]
+    assert sum(chosen) == 4 and len(values) == 2**4
+    np.testing.assert_array_equal(levels[:, ~np.array(chosen)], 0.0)
+    mean, sigma = model.distribution()
+    k = model.options.tolerances.worst_case_level
+    np.testing.assert_allclose(values, mean + levels * k * sigma, rtol=1e-14, atol=1e-18)
+    result = propagate_model(model, "worst-case")
+    assert result.n_runs == 16 and result.measures.volume > 0
+
+
+def test_the_paper_s_arm_takes_a_worst_case_of_some_parameters_too():
+    import crosslink
+
+    opts = crosslink.StudyOptions(tolerances=crosslink.Tolerances(worst_case=("r", "t")))
+    result = crosslink.run_study({"hc": PAPER_SECTIONS["hollow_circle"]}, [1], opts)
+    [case] = result.results
+    assert len(case.levels) == 4  # r and t at their corners; length and torque at μ
+    full = crosslink.run_study({"hc": PAPER_SECTIONS["hollow_circle"]}, [1])
+    assert len(full.results[0].levels) == 16
+
+
+@pytest.mark.parametrize(("chosen", "message"), [
+    (("link9.*",), "tolerances.worst_case = 'link9.*' is invalid: must be a name or pattern "
+                   "of this arm's parameters: link1.r, link1.t"),
+    ((), "must be None (every parameter) or 1 to 100 parameter names or patterns"),
+    ((5,), "tolerances.worst_case = (5,) is invalid"),
+])  # fmt: skip
+def test_a_bad_worst_case_choice_is_named(chosen, message):
+    import crosslink
+
+    def corners() -> object:
+        options = crosslink.StudyOptions(tolerances=crosslink.Tolerances(worst_case=chosen))
+        motion = JointMotion((0.5, 0.7), motion_time=0.5)
+        return UncertainArm.spatial(two_links(), motion, options).corners()
+
+    with pytest.raises(crosslink.InvalidParameterError) as err:
+        corners()
+    assert message in str(err.value)
+
