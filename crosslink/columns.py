@@ -32,7 +32,9 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "method": ("", "the propagation method"),
     "family": ("", "the section family"),
     "design": ("", "the drawn design's number"),
-    "output": ("", "the output the indices are of (distance, error_x, error_y, deflection)"),
+    "output": ("", "the output the indices are of (distance, error_x, error_y, deflection; "
+               "a spatial arm's error_z and rotation_x, _y, _z [rad], the tool's orientation "
+               "error)"),
     "parameter": ("", "the uncertain parameter"),
     "n_parameters": ("", "how many uncertain parameters"),
     "n_runs": ("", "how many runs"),

@@ -93,8 +93,10 @@ LINK_OUTPUTS = ("distance", "error_x", "error_y", "deflection")
 #: The outputs of a planar arm of several links, or under PD.
 PLANAR_OUTPUTS = ("distance", "error_x", "error_y")
 #: The outputs of a spatial arm: the tip's distance from the target and its error in x, y
-#: and z [m].
-SPATIAL_OUTPUTS = ("distance", "error_x", "error_y", "error_z")
+#: and z [m], and the tool's orientation error, the rotation vector of R Rₜᵀ in the base
+#: frame [rad] (:func:`crosslink.spatial.rotation_vector`).
+SPATIAL_OUTPUTS = ("distance", "error_x", "error_y", "error_z", "rotation_x", "rotation_y",
+                   "rotation_z")  # fmt: skip
 #: An arm whose links are sections: planar or spatial.
 Arm = planar.PlanarArm | spatial.SectionArm
 #: Step of the complex-step derivative, relative to each parameter [–].
@@ -452,8 +454,8 @@ class UncertainArm:
     options : StudyOptions
         The study's conventions (tolerances, torque-error model, solver, ...).
     outputs : tuple of str
-        What :meth:`evaluate` returns, in its columns' order (:data:`LINK_OUTPUTS` or
-        :data:`PLANAR_OUTPUTS`).
+        What :meth:`evaluate` returns, in its columns' order (:data:`LINK_OUTPUTS`,
+        :data:`PLANAR_OUTPUTS` or :data:`SPATIAL_OUTPUTS`).
     reach : float
         The links' nominal total length [m] (the scale of the validity test's noise).
     unstable : bool
@@ -764,6 +766,14 @@ class UncertainArm:
     def _spatial_ends(self, arm: spatial.SectionArm, motion: JointMotion, ctrl: Control,
                       values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """:meth:`ends` of a spatial arm: its tips in space, shape (N, 3) [m]."""
+        frames, q_end = self._spatial_frames(arm, motion, ctrl, values)
+        return frames[..., :3, 3], q_end
+
+    def _spatial_frames(self, arm: spatial.SectionArm, motion: JointMotion, ctrl: Control,
+                        values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Each run's tool frame at the end of the motion, shape (N, 4, 4), and its end joint
+        angles [rad].
+        """  # noqa: D205
         opts = self.options
         params = spatial_run_parameters(arm, values)
         p_nom = arm.parameters()
@@ -773,17 +783,26 @@ class UncertainArm:
                               pd_gains(p_nom, motion, ctrl), peaks,
                               relative=relative)  # fmt: skip
         q_end = q_end + joint_errors(self.names, values, arm.n)  # the joints' true angles
-        return spatial.forward_kinematics(params, q_end)[..., :3, 3], q_end
+        return spatial.forward_kinematics(params, q_end), q_end
 
     def evaluate(self, values: np.ndarray) -> np.ndarray:
         """Every output (:attr:`outputs`) of runs with these values, shape (N, outputs).
 
-        The distance of the tip from the target and its error in x and y (and z, for a
-        spatial arm) [m]; for the paper's arm also the link's static deflection under its
-        weight and the payload at
-        the end of the motion [m] (:func:`crosslink.beam.gravity_sag`), E each run's own
-        where it has a band.
+        The distance of the tip from the target and its error in x and y [m]; a spatial
+        arm's in z too, and its tool's orientation error, the rotation vector of R Rₜᵀ
+        [rad]; the paper's arm's also the link's static deflection under its weight and the
+        payload at the end of the motion [m] (:func:`crosslink.beam.gravity_sag`), E each
+        run's own where it has a band.
         """
+        arm = self.arm
+        if isinstance(arm, spatial.SectionArm):
+            _, motion, ctrl = self._planar()
+            _check_physical(values, self.fraction, "model runs")
+            frames, _ = self._spatial_frames(arm, motion, ctrl, values)
+            goal = spatial.forward_kinematics(arm.parameters(), np.array(motion.targets))
+            error = frames[:, :3, 3] - self.target
+            turn = spatial.rotation_vector(frames[:, :3, :3] @ goal[:3, :3].T)
+            return np.column_stack([np.sqrt(np.sum(error**2, axis=1)), error, turn])
         error = self.tips(values, "model runs") - self.target
         out = [np.sqrt(np.sum(error**2, axis=1)), *error.T]
         if self.runs is not None:

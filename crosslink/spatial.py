@@ -55,6 +55,7 @@ __all__ = [
     "link_frames",
     "mass_matrix",
     "normalised_acceleration",
+    "rotation_vector",
     "section_link",
 ]
 
@@ -776,3 +777,22 @@ def link_frames(p: SpatialParameters, q: Any) -> np.ndarray:
 def forward_kinematics(p: SpatialParameters, q: Any) -> np.ndarray:
     """The last link's frame (the tool) in the base frame, shape (..., 4, 4)."""
     return link_frames(p, q)[..., -1, :, :]
+
+
+def rotation_vector(rotation: Any) -> np.ndarray:
+    """The rotation vector θ u of rotation matrices [rad], shape (..., 3) for (..., 3, 3).
+
+    The axis u and angle θ in [0, π) of each rotation (the matrix logarithm's vector):
+    θ = atan2(‖v‖, (tr R − 1)/2) with v = vee(R − Rᵀ)/2 = sin θ u, so that a small
+    rotation's vector is exact to rounding, not to first order. A tool's orientation error
+    is the rotation vector of R Rₜᵀ, R its frame and Rₜ the target's, in the base frame.
+    """
+    r = np.asarray(rotation, dtype=float)
+    v = 0.5 * np.stack([r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0],
+                        r[..., 1, 0] - r[..., 0, 1]], axis=-1)  # fmt: skip
+    sin = np.sqrt(np.sum(v * v, axis=-1))
+    cos = 0.5 * (r[..., 0, 0] + r[..., 1, 1] + r[..., 2, 2] - 1.0)
+    angle = np.arctan2(sin, cos)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        factor = np.where(sin > 1e-300, angle / sin, 1.0)
+    return v * factor[..., None]

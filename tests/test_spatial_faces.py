@@ -117,14 +117,15 @@ def test_a_spatial_design_prints_the_ellipsoid_s_semi_axes(tmp_path, capsys):
     assert {"cov_xz", "lambda_3", "axis_3_z"} <= set(pd.read_csv(out).columns)
 
 
-def test_sobol_of_a_spatial_design_ranks_the_tip_s_error_in_z(tmp_path, capsys):
+def test_sobol_of_a_spatial_design_ranks_the_tip_s_error_in_z_and_its_turn(tmp_path, capsys):
     path = tmp_path / "arm.toml"
     path.write_text(TWO_LINKS)
     out = tmp_path / "s.csv"
     assert main(["sobol", "--design", str(path), "--samples", "16", "--out", str(out)]) == 0
     assert "error_z:" in capsys.readouterr().out
     frame = pd.read_csv(out)
-    assert set(frame["output"]) == {"distance", "error_x", "error_y", "error_z"}
+    assert set(frame["output"]) == {"distance", "error_x", "error_y", "error_z",
+                                    "rotation_x", "rotation_y", "rotation_z"}  # fmt: skip
 
 
 @pytest.mark.parametrize(("change", "message"), [

@@ -260,5 +260,47 @@ def test_the_sobol_control_variate_of_a_spatial_arm_counts_the_error_in_z():
     tangent = _tangent(model.model(), mean, sigma, model.outputs)
     x = mean + sigma * np.random.default_rng(0).standard_normal((6, len(mean)))
     exact, linear = model.evaluate(x), tangent(x)
-    np.testing.assert_allclose(linear[:, 0], np.linalg.norm(linear[:, 1:], axis=1), rtol=1e-15)
+    np.testing.assert_allclose(linear[:, 0], np.linalg.norm(linear[:, 1:4], axis=1), rtol=1e-15)
     np.testing.assert_allclose(linear[:, 0], exact[:, 0], rtol=1e-3)  # the tangent is close
+
+
+def _rodrigues(axis: np.ndarray, angle: float) -> np.ndarray:
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+@pytest.mark.parametrize("angle", [0.0, 1e-9, 1e-4, 0.3, 2.0, math.pi - 0.1])
+def test_the_rotation_vector_is_the_axis_times_the_angle(angle):
+    rng = np.random.default_rng(int(angle * 1000))
+    axis = rng.standard_normal(3)
+    axis /= np.linalg.norm(axis)
+    got = sp.rotation_vector(_rodrigues(axis, angle))
+    np.testing.assert_allclose(got, angle * axis, rtol=0, atol=1e-15 + 1e-13 * angle)
+
+
+def test_a_joint_s_offset_error_turns_the_tool_about_that_joint_s_axis():
+    """An angle error δ of joint k alone turns the tool by δ about joint k's axis, z of
+    frame k − 1 in the base frame at the end pose: the orientation outputs are δ z_{k−1}."""
+    from crosslink.uncertainty import JointErrors
+
+    arm = sp.SectionArm((
+        sp.SectionLink(0.0, math.pi / 2, 0.2, crosslink.PAPER_SECTIONS["hollow_circle"]),
+        sp.SectionLink(0.4, 0.0, 0.0, crosslink.PAPER_SECTIONS["solid_circle"]),
+        sp.SectionLink(0.0, math.pi / 2, 0.1, crosslink.PAPER_SECTIONS["solid_circle"]),
+    ), payload_mass=1.0)  # fmt: skip
+    motion = JointMotion((0.5, 0.7, -0.4), motion_time=0.3)
+    options = crosslink.StudyOptions(tolerances=crosslink.Tolerances(
+        joints=(JointErrors(offset=1e-3),)))  # fmt: skip
+    model = UncertainArm.spatial(arm, motion, options, Control("pd"))
+    assert model.outputs[-3:] == ("rotation_x", "rotation_y", "rotation_z")
+    values = np.tile(model.nominal, (4, 1))
+    delta = 2e-3
+    for k in (1, 2, 3):
+        values[k, model.names.index(f"joint{k}.offset")] = delta
+    out = model.evaluate(values)
+    np.testing.assert_allclose(out[0, 4:], 0.0, atol=1e-10)  # the nominal run: no error
+    frames = sp.link_frames(arm.parameters(), np.array(motion.targets))
+    for k in (1, 2, 3):
+        axis = np.array([0.0, 0.0, 1.0]) if k == 1 else frames[k - 2, :3, 2]
+        np.testing.assert_allclose(out[k, 4:] - out[0, 4:], delta * axis, rtol=0,
+                                   atol=1e-10)  # fmt: skip
