@@ -137,8 +137,8 @@ def probability_linear(cov: Any, epsilon: float, mean: Any = None) -> float:
     if dims == 2:
         return float(_disc(np.array([eps]), lam, m)[0])
     if lam[2] <= lam[0] * 1e-14:  # flat: the plane of the two larger axes, offset m₃ across
-        if abs(m[2]) > eps or lam[0] <= 0:
-            return float(abs(m[2]) <= eps and math.hypot(m[0], m[1]) ** 2 + m[2] ** 2 <= eps**2)
+        if abs(m[2]) > eps:
+            return 0.0
         return float(_disc(np.array([math.sqrt(eps**2 - m[2] ** 2)]), lam[:2], m[:2])[0])
     # across the smallest axis: each slice at x₃ is a disc of radius √(ε² − x₃²) in the
     # plane of the two larger axes

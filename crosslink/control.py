@@ -19,8 +19,8 @@ at T. Each run of a study drives its own (perturbed) arm with the nominal arm's 
 (q'' = M⁻¹(T²(τ − G) − C(q, q')q'), one linear solve per run and step), with the same
 Runge–Kutta stepping and limits as the one-link study (:func:`crosslink.dynamics.step_through`).
 It drives a planar arm's runs (:class:`crosslink.planar.ArmParameters`, closed forms) and a
-spatial arm's (:class:`crosslink.spatial.SpatialParameters`, Newton–Euler and the
-composite-rigid-body algorithm) alike: one integrator for every arm.
+spatial arm's (:class:`crosslink.spatial.SpatialParameters`, Newton–Euler compiled in
+:mod:`crosslink.kernels`) alike: one integrator for every arm.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ Numba (a maintained JIT, `numba.pydata.org <https://numba.pydata.org>`_), one ru
 another, with no array temporaries; a batch of thousands of runs is split across the
 process's cores, each thread its own runs (the kernels release the GIL), so the numbers do
 not depend on the split. They compute the same numbers (a test holds each to
-1e-13 of its NumPy twin, real and complex):
+1e-13 of its NumPy twin, and a complex step's derivative to 1e-12):
 
 * :func:`inverse_dynamics` — the recursive Newton–Euler algorithm, as
   :func:`crosslink.spatial.inverse_dynamics`;

@@ -33,6 +33,7 @@ __all__ = [
     "ellipsoid_measures",
     "measure_columns",
     "measures_of",
+    "moments_measures",
 ]
 
 #: ``"sample"`` divides by N - 1 (MATLAB's ``cov``), ``"population"`` by N.

@@ -370,12 +370,8 @@ def section_link(
     InvalidParameterError
         As :class:`SectionLink`.
     """  # noqa: D205
-    try:
-        items = tuple((m, tuple(w)) for m, w in lumped)  # type: ignore[misc]
-    except (TypeError, ValueError):
-        items = tuple(lumped)  # SectionLink names the bad item
     return SectionLink(a, alpha, d, section, offset, material_, density, roll,
-                       items, armature).rigid()  # type: ignore[arg-type]
+                       tuple(lumped), armature).rigid()  # type: ignore[arg-type]  # checked there
 
 
 @dataclasses.dataclass(frozen=True)
